@@ -1,0 +1,49 @@
+cmake_minimum_required(VERSION 3.25)
+project(penumbra VERSION 0.1.0 LANGUAGES CXX)
+
+# penumbra: a bit-exact software GPU for the shading passes of soft-shadow
+# algorithms. Libraries: raster <- shaders_cpp <- pipeline; tests and bench on top.
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PENUMBRA_WERROR "Treat warnings as errors" OFF)
+option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PENUMBRA_BUILD_TESTS "Build the test suites" ON)
+option(PENUMBRA_BUILD_BENCH "Build the benchmarks" ON)
+
+# The exactness contract (DESIGN.md): IEEE binary32/64 in SSE registers,
+# no FMA contraction, no fast-math; every target gets these.
+add_library(penumbra_flags INTERFACE)
+target_compile_options(penumbra_flags INTERFACE -ffp-contract=off -fno-fast-math -Wall -Wextra)
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  # SSE arithmetic: no x87 excess precision (the x86-64 default, made explicit).
+  target_compile_options(penumbra_flags INTERFACE -mfpmath=sse -msse2)
+endif()
+if(PENUMBRA_WERROR)
+  target_compile_options(penumbra_flags INTERFACE -Werror)
+endif()
+if(PENUMBRA_SANITIZE)
+  target_compile_options(penumbra_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(penumbra_flags INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(glm REQUIRED)
+find_package(TBB REQUIRED)
+
+add_subdirectory(raster)
+add_subdirectory(shaders_cpp)
+add_subdirectory(pipeline)
+
+if(PENUMBRA_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(PENUMBRA_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,50 @@
+// The bunny_plane scene of shared/data/SCENE.md, built exactly as that page
+// defines it: normalised bunny on the 10x10 ground, gluLookAt/gluPerspective
+// camera, light centre Lc, and the z-pass shadow-volume quads of its
+// silhouette. Everything is transformed to clip space on the CPU in double and
+// rounded once to float, so raster and a peer (llvmpipe) are fed identical
+// clip-space vertices. The scene issue replaces this with scene files.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "pipeline/obj_mesh.hpp"
+
+namespace pipeline {
+
+struct ClipMesh {
+  std::vector<glm::vec4> clip;       // clip-space positions
+  std::vector<glm::vec4> color;      // per-vertex lit colour (demo shading)
+  std::vector<uint32_t> indices;     // triangle list
+};
+
+struct BunnyPlaneScene {
+  int width = 512, height = 512;
+  glm::dvec3 light_center{1.5, 3.0, 1.0};
+  double light_radius = 0.3;
+  TriangleMesh bunny_world;          // normalised, world space
+  TriangleMesh ground_world;
+  ClipMesh bunny, ground;            // prepass geometry
+  ClipMesh shadow_quads;             // z-pass volume sides, two triangles per silhouette edge
+  size_t silhouette_edges = 0;
+};
+
+// Directory holding bunny.obj and plane.obj: $PENUMBRA_DATA_DIR/meshes if set,
+// else the repository's data/meshes.
+std::string meshDirectory();
+
+BunnyPlaneScene makeBunnyPlane(int width = 512, int height = 512);
+
+// Column-major 4x4 matrices in double, gluLookAt and gluPerspective semantics.
+std::array<double, 16> lookAt(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up);
+std::array<double, 16> perspective(double fovy_degrees, double aspect, double near, double far);
+std::array<double, 16> multiply(const std::array<double, 16>& a, const std::array<double, 16>& b);
+glm::vec4 transformToClip(const std::array<double, 16>& m, const glm::vec3& p);
+
+}  // namespace pipeline

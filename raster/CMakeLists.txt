@@ -1,0 +1,13 @@
+# raster: the emulated GPU. Depends on GLM, oneTBB and the standard library only.
+add_library(penumbra_raster
+  bin.cpp
+  clip.cpp
+  counters.cpp
+  device.cpp
+  primitive_stage.cpp
+  setup_triangle.cpp
+  state.cpp
+  surface.cpp)
+add_library(penumbra::raster ALIAS penumbra_raster)
+target_include_directories(penumbra_raster PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(penumbra_raster PUBLIC penumbra_flags glm::glm TBB::tbb)

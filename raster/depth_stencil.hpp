@@ -1,0 +1,81 @@
+// Depth and stencil arithmetic: depth format conversion, compare functions and
+// stencil operations, each one small exact function (docs/precision.md,
+// "Depth" and "Stencil"). Depth values travel as a 32-bit "key" whose unsigned
+// order is the depth order: the D24 integer itself, or the bits of a
+// non-negative D32F float. Hierarchical depth and the per-pixel tests both use it.
+#pragma once
+
+#include <bit>
+#include <cstdint>
+
+#include "raster/limits.hpp"
+#include "raster/state.hpp"
+
+namespace raster {
+
+enum class DepthFormat : uint8_t { D24_UNORM_S8_UINT, D32_FLOAT_S8_UINT };
+
+// Window depth z in [0, 1] (already clamped, +0 for zero) to a D24 value:
+// floor(z * (2^24 - 1) + 0.5) (D3D11 FLOAT -> UNORM, 3.2.3.6). The product of a
+// float (24-bit significand) and 2^24 - 1 is exact in a double, so is + 0.5,
+// so the rule is evaluated without rounding.
+inline uint32_t depth24FromFloat(float z) {
+  return static_cast<uint32_t>(static_cast<double>(z) * double{kDepth24Max} + 0.5);
+}
+
+// D24 value to float: d / (2^24 - 1), correctly rounded (one division).
+inline float floatFromDepth24(uint32_t d) {
+  return static_cast<float>(static_cast<double>(d) / double{kDepth24Max});
+}
+
+inline uint32_t depthKey(DepthFormat f, float z) {
+  return f == DepthFormat::D24_UNORM_S8_UINT ? depth24FromFloat(z) : std::bit_cast<uint32_t>(z);
+}
+
+inline float depthFromKey(DepthFormat f, uint32_t key) {
+  return f == DepthFormat::D24_UNORM_S8_UINT ? floatFromDepth24(key) : std::bit_cast<float>(key);
+}
+
+// Clamp to [lo, hi] with NaN -> lo and -0 -> +0, so keys stay ordered.
+inline float clampDepth(float z, float lo, float hi) {
+  if (!(z > lo)) return lo + 0.0f;  // also catches NaN
+  return z < hi ? z : hi;
+}
+
+// "fragment FUNC stored": e.g. Less passes when the incoming value is smaller.
+inline bool compare(CompareFunc f, uint32_t incoming, uint32_t stored) {
+  switch (f) {
+    case CompareFunc::Never: return false;
+    case CompareFunc::Less: return incoming < stored;
+    case CompareFunc::Equal: return incoming == stored;
+    case CompareFunc::LessEqual: return incoming <= stored;
+    case CompareFunc::Greater: return incoming > stored;
+    case CompareFunc::NotEqual: return incoming != stored;
+    case CompareFunc::GreaterEqual: return incoming >= stored;
+    case CompareFunc::Always: return true;
+  }
+  return false;
+}
+
+// GL stencil test: (ref & mask) FUNC (stored & mask).
+inline bool stencilTest(const StencilFaceState& s, uint8_t stored) {
+  return compare(s.func, uint32_t{s.ref} & s.read_mask, uint32_t{stored} & s.read_mask);
+}
+
+// Applies op, then the write mask: new = (stored & ~mask) | (op(stored) & mask).
+inline uint8_t applyStencilOp(StencilOp op, uint8_t stored, uint8_t ref, uint8_t write_mask) {
+  uint8_t v = stored;
+  switch (op) {
+    case StencilOp::Keep: return stored;
+    case StencilOp::Zero: v = 0; break;
+    case StencilOp::Replace: v = ref; break;
+    case StencilOp::IncrSat: v = stored == 0xff ? 0xff : static_cast<uint8_t>(stored + 1); break;
+    case StencilOp::DecrSat: v = stored == 0 ? 0 : static_cast<uint8_t>(stored - 1); break;
+    case StencilOp::Invert: v = static_cast<uint8_t>(~stored); break;
+    case StencilOp::IncrWrap: v = static_cast<uint8_t>(stored + 1); break;
+    case StencilOp::DecrWrap: v = static_cast<uint8_t>(stored - 1); break;
+  }
+  return static_cast<uint8_t>((stored & ~write_mask) | (v & write_mask));
+}
+
+}  // namespace raster

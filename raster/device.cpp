@@ -1,0 +1,201 @@
+#include "raster/device.hpp"
+
+#include <oneapi/tbb/blocked_range.h>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/partitioner.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <bit>
+#include <cmath>
+#include <string>
+
+namespace raster {
+
+struct Device::Workers {
+  explicit Workers(int threads) : arena(threads) {}
+  tbb::task_arena arena;
+};
+
+namespace {
+
+int resolveThreads(int threads) {
+  if (threads < 0) throw InvalidArgument("DeviceConfig.threads must be >= 0");
+  return threads == 0 ? tbb::this_task_arena::max_concurrency() : threads;
+}
+
+bool isHizFunc(CompareFunc f) { return f != CompareFunc::Always && f != CompareFunc::NotEqual; }
+
+bool faceModifiesStencil(const StencilFaceState& f) {
+  return f.write_mask != 0 &&
+         (f.fail != StencilOp::Keep || f.depth_fail != StencilOp::Keep || f.pass != StencilOp::Keep);
+}
+
+// [min, max] bounds on the stored value turned into keys (docs/precision.md,
+// "Depth bounds"). For D24 the rule d/(2^24-1) in [min, max] is evaluated
+// exactly as ceil(min * (2^24-1)) <= d <= floor(max * (2^24-1)).
+void depthBoundsKeys(DepthFormat f, float lo, float hi, uint32_t& lo_key, uint32_t& hi_key) {
+  if (f == DepthFormat::D24_UNORM_S8_UINT) {
+    const double l = std::ceil(static_cast<double>(lo) * double{kDepth24Max});
+    const double h = std::floor(static_cast<double>(hi) * double{kDepth24Max});
+    lo_key = l <= 0.0 ? 0u : (l >= kDepth24Max ? kDepth24Max : static_cast<uint32_t>(l));
+    hi_key = h < 0.0 ? 0u : (h >= kDepth24Max ? kDepth24Max : static_cast<uint32_t>(h));
+    if (h < 0.0 || l > double{kDepth24Max}) lo_key = 1, hi_key = 0;  // nothing passes
+  } else {
+    // Stored D32F values are in [0, 1]; non-negative floats order as their bits.
+    lo_key = lo <= 0.0f ? 0u : std::bit_cast<uint32_t>(lo);
+    hi_key = std::bit_cast<uint32_t>(hi);
+    if (hi < 0.0f) lo_key = 1, hi_key = 0;
+  }
+}
+
+}  // namespace
+
+Device::Device(DeviceConfig config) : config_(config) {
+  config_.threads = resolveThreads(config.threads);
+  if (config.tile_size < kMinTileSize || config.tile_size > kMaxTileSize ||
+      !std::has_single_bit(static_cast<unsigned>(config.tile_size))) {
+    throw InvalidArgument("DeviceConfig.tile_size " + std::to_string(config.tile_size) +
+                          " is not a power of two in [8, 256]");
+  }
+  workers_ = std::make_unique<Workers>(config_.threads);
+}
+
+Device::~Device() = default;
+
+void Device::runTilesParallel(const std::vector<int>& tiles, void (*fn)(void*, int), void* user) {
+  const int n = static_cast<int>(tiles.size());
+  if (config_.threads == 1 || n <= 1) {
+    for (int i = 0; i < n; ++i) fn(user, i);
+    return;
+  }
+  // Each index is one tile; which worker runs it cannot change any result.
+  workers_->arena.execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
+      for (int i = r.begin(); i != r.end(); ++i) fn(user, i);
+    }, tbb::simple_partitioner());
+  });
+}
+
+void Device::prepare(const Framebuffer& fb, const PipelineState& state,
+                     const FragmentTraits& traits, std::span<const uint32_t> indices,
+                     size_t vertex_count, int varying_count) {
+  validateState(state);
+  if (indices.size() % 3 != 0) {
+    throw InvalidArgument("draw: index count " + std::to_string(indices.size()) +
+                          " is not a multiple of 3");
+  }
+  for (size_t i = 0; i < indices.size(); ++i) {
+    if (indices[i] >= vertex_count) {
+      throw InvalidArgument("draw: index " + std::to_string(i) + " = " +
+                            std::to_string(indices[i]) + " is out of range (" +
+                            std::to_string(vertex_count) + " vertices)");
+    }
+  }
+  // All bound surfaces must have one size.
+  int width = 0, height = 0;
+  auto bindSize = [&](int w, int h, const std::string& what) {
+    if (width == 0) {
+      width = w, height = h;
+    } else if (w != width || h != height) {
+      throw InvalidArgument("draw: " + what + " is " + std::to_string(w) + "x" +
+                            std::to_string(h) + ", other targets are " + std::to_string(width) +
+                            "x" + std::to_string(height));
+    }
+  };
+  for (int t = 0; t < kMaxColorTargets; ++t) {
+    if (fb.color[t] != nullptr) {
+      bindSize(fb.color[t]->width(), fb.color[t]->height(), "color target " + std::to_string(t));
+    }
+  }
+  if (fb.depth_stencil != nullptr) {
+    bindSize(fb.depth_stencil->width(), fb.depth_stencil->height(), "depth-stencil target");
+  }
+  if (width == 0) throw InvalidArgument("draw: no render target is bound");
+  for (int t = 0; t < traits.color_targets; ++t) {
+    if (fb.color[t] == nullptr && state.color_write_mask[t] != 0) {
+      throw InvalidArgument("draw: the fragment program writes color target " +
+                            std::to_string(t) + " but none is bound");
+    }
+  }
+
+  const Viewport& vp = state.viewport;
+  const int vw = vp.width == 0 ? width : vp.width;
+  const int vh = vp.height == 0 ? height : vp.height;
+  const bool zero_to_one = state.rasterizer.clip_depth == ClipDepth::ZeroToOne;
+  WindowTransform& t = transform_;
+  t.sx = 0.5f * static_cast<float>(vw);
+  t.tx = static_cast<float>(vp.x) + t.sx;
+  t.sy = -0.5f * static_cast<float>(vh);
+  t.ty = static_cast<float>(vp.y) - t.sy;
+  t.sz = zero_to_one ? vp.max_depth - vp.min_depth : 0.5f * (vp.max_depth - vp.min_depth);
+  t.tz = zero_to_one ? vp.min_depth : 0.5f * (vp.max_depth + vp.min_depth);
+  t.min_depth = std::min(vp.min_depth, vp.max_depth);
+  t.max_depth = std::max(vp.min_depth, vp.max_depth);
+  t.area_x0 = std::max(vp.x, 0);
+  t.area_y0 = std::max(vp.y, 0);
+  t.area_x1 = std::min(vp.x + vw, width);
+  t.area_y1 = std::min(vp.y + vh, height);
+  t.depth_format = fb.depth_stencil ? fb.depth_stencil->format() : DepthFormat::D24_UNORM_S8_UINT;
+  t.has_depth = fb.depth_stencil != nullptr;
+  t.cull = state.rasterizer.cull;
+  t.front_face = state.rasterizer.front_face;
+  t.depth_bias = state.rasterizer.depth_bias;
+  t.slope_scaled_depth_bias = state.rasterizer.slope_scaled_depth_bias;
+  t.depth_bias_clamp = state.rasterizer.depth_bias_clamp;
+
+  // Guard band in NDC: window x in [-G, G] <=> ndc in [(-G - tx)/sx, (G - tx)/sx].
+  const float g = static_cast<float>(kGuardBandPixels);
+  planes_.x_min = (-g - t.tx) / t.sx;
+  planes_.x_max = (g - t.tx) / t.sx;
+  planes_.y_min = (g - t.ty) / t.sy;  // sy < 0 flips the order
+  planes_.y_max = (-g - t.ty) / t.sy;
+  planes_.clip_depth = state.rasterizer.clip_depth;
+  planes_.depth_clamp = state.rasterizer.depth_clamp;
+
+  bins_.reset(width, height, config_.tile_size);
+  batch_.clear();
+
+  DrawContext& c = ctx_;
+  c = DrawContext{};
+  for (int k = 0; k < kMaxColorTargets; ++k) {
+    c.color[k] = fb.color[k];
+    c.color_mask[k] = state.color_write_mask[k];
+  }
+  const DepthStencilState& d = state.depth_stencil;
+  DepthStencilSurface* ds = fb.depth_stencil;
+  c.depth_stencil = ds;
+  c.depth_format = t.depth_format;
+  // Without a depth-stencil surface the tests pass and nothing is written (GL).
+  c.depth_test = ds != nullptr && d.depth_test;
+  c.depth_write = c.depth_test && d.depth_write;
+  c.depth_func = d.depth_func;
+  c.stencil_test = ds != nullptr && d.stencil_test;
+  c.stencil_face[0] = d.back;
+  c.stencil_face[1] = d.front;
+  c.depth_bounds_test = ds != nullptr && d.depth_bounds_test;
+  if (c.depth_bounds_test) {
+    depthBoundsKeys(c.depth_format, d.depth_bounds_min, d.depth_bounds_max,
+                    c.depth_bounds_min_key, c.depth_bounds_max_key);
+  }
+  const RasterizerState& r = state.rasterizer;
+  c.scissor = r.scissor_enable;
+  c.scissor_x0 = r.scissor.x;
+  c.scissor_y0 = r.scissor.y;
+  c.scissor_x1 = r.scissor.x + r.scissor.width;
+  c.scissor_y1 = r.scissor.y + r.scissor.height;
+  c.min_depth = t.min_depth;
+  c.max_depth = t.max_depth;
+
+  const bool stencil_effects =
+      c.stencil_test && (faceModifiesStencil(d.front) || faceModifiesStencil(d.back));
+  c.early_tests = !traits.writes_depth && (!traits.may_discard || (!c.depth_write && !stencil_effects));
+  for (int face = 0; face < 2; ++face) {
+    const StencilFaceState& f = c.stencil_face[face];
+    const bool stencil_quiet = !c.stencil_test || f.write_mask == 0 ||
+                               (f.fail == StencilOp::Keep && f.depth_fail == StencilOp::Keep);
+    c.hiz_reject[face] = c.depth_test && !traits.writes_depth && isHizFunc(d.depth_func) && stencil_quiet;
+  }
+  (void)varying_count;
+}
+
+}  // namespace raster

@@ -1,0 +1,79 @@
+#include "raster/surface.hpp"
+
+#include <algorithm>
+#include <string>
+
+#include "raster/error.hpp"
+
+namespace raster {
+namespace {
+
+void checkSize(const char* what, int width, int height) {
+  if (width <= 0 || height <= 0 || width > kMaxSurfaceSize || height > kMaxSurfaceSize) {
+    throw InvalidArgument(std::string(what) + ": size " + std::to_string(width) + "x" +
+                          std::to_string(height) + " is outside 1..8192 on a side");
+  }
+}
+
+}  // namespace
+
+ColorSurface::ColorSurface(int width, int height, ColorFormat format)
+    : width_(width), height_(height), format_(format) {
+  checkSize("ColorSurface", width, height);
+  if (format != ColorFormat::RGBA8_UNORM) throw InvalidArgument("ColorSurface: unknown format");
+  bytes_.assign(static_cast<size_t>(width) * height * bytesPerPixel(format), 0);
+}
+
+void ColorSurface::clear(const std::array<uint8_t, 4>& rgba) {
+  for (size_t i = 0; i < bytes_.size(); i += 4) std::copy(rgba.begin(), rgba.end(), &bytes_[i]);
+}
+
+DepthStencilSurface::DepthStencilSurface(int width, int height, DepthFormat format)
+    : width_(width),
+      height_(height),
+      blocks_x_((width + kBlockSize - 1) / kBlockSize),
+      blocks_y_((height + kBlockSize - 1) / kBlockSize),
+      format_(format) {
+  checkSize("DepthStencilSurface", width, height);
+  if (format != DepthFormat::D24_UNORM_S8_UINT && format != DepthFormat::D32_FLOAT_S8_UINT) {
+    throw InvalidArgument("DepthStencilSurface: unknown format");
+  }
+  const size_t n = static_cast<size_t>(width) * height;
+  depth_.assign(n, 0);
+  stencil_.assign(n, 0);
+  hiz_min_.assign(static_cast<size_t>(blocks_x_) * blocks_y_, 0);
+  hiz_max_.assign(hiz_min_.size(), 0);
+}
+
+void DepthStencilSurface::clear(float depth, uint8_t stencil) {
+  clearDepth(depth);
+  clearStencil(stencil);
+}
+
+void DepthStencilSurface::clearDepth(float depth) {
+  const uint32_t key = depthKey(format_, clampDepth(depth, 0.0f, 1.0f));
+  std::fill(depth_.begin(), depth_.end(), key);
+  std::fill(hiz_min_.begin(), hiz_min_.end(), key);
+  std::fill(hiz_max_.begin(), hiz_max_.end(), key);
+}
+
+void DepthStencilSurface::clearStencil(uint8_t stencil) {
+  std::fill(stencil_.begin(), stencil_.end(), stencil);
+}
+
+void DepthStencilSurface::summarizeBlock(int bx, int by) {
+  const int x0 = bx * kBlockSize, y0 = by * kBlockSize;
+  const int x1 = std::min(x0 + kBlockSize, width_), y1 = std::min(y0 + kBlockSize, height_);
+  uint32_t lo = UINT32_MAX, hi = 0;
+  for (int y = y0; y < y1; ++y) {
+    const uint32_t* r = depth_.data() + index(0, y);
+    for (int x = x0; x < x1; ++x) {
+      lo = std::min(lo, r[x]);
+      hi = std::max(hi, r[x]);
+    }
+  }
+  hiz_min_[blockIndex(bx, by)] = lo;
+  hiz_max_[blockIndex(bx, by)] = hi;
+}
+
+}  // namespace raster

@@ -1,0 +1,90 @@
+// Render targets: colour surfaces and the depth/stencil surface with its
+// hierarchical-depth summary. Storage is linear, row 0 at the top; each tile
+// worker writes only the pixels of its own tile, so no locking is needed.
+// A Framebuffer names the surfaces one draw renders into.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "raster/depth_stencil.hpp"
+#include "raster/limits.hpp"
+
+namespace raster {
+
+enum class ColorFormat : uint8_t { RGBA8_UNORM };
+
+inline constexpr int bytesPerPixel(ColorFormat) { return 4; }
+
+class ColorSurface {
+ public:
+  ColorSurface(int width, int height, ColorFormat format = ColorFormat::RGBA8_UNORM);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  ColorFormat format() const { return format_; }
+  int pitch() const { return width_ * bytesPerPixel(format_); }  // bytes per row
+
+  void clear(const std::array<uint8_t, 4>& rgba);
+  uint8_t* row(int y) { return bytes_.data() + static_cast<size_t>(y) * pitch(); }
+  const uint8_t* row(int y) const { return bytes_.data() + static_cast<size_t>(y) * pitch(); }
+  std::span<const uint8_t> bytes() const { return bytes_; }
+
+ private:
+  int width_, height_;
+  ColorFormat format_;
+  std::vector<uint8_t> bytes_;
+};
+
+// Depth keys (see depth_stencil.hpp) and 8-bit stencil in separate planes, plus
+// per 8x8 block the exact min and max depth key of the block's pixels
+// (pixels outside the surface do not count). The rasterizer keeps the summary
+// exact: every block it writes depth into is re-summarised before it moves on.
+class DepthStencilSurface {
+ public:
+  DepthStencilSurface(int width, int height, DepthFormat format);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+  DepthFormat format() const { return format_; }
+  int blocksX() const { return blocks_x_; }
+  int blocksY() const { return blocks_y_; }
+
+  // depth is clamped to [0, 1] and converted by the format's rule.
+  void clear(float depth, uint8_t stencil);
+  void clearDepth(float depth);
+  void clearStencil(uint8_t stencil);
+
+  uint32_t depthKeyAt(int x, int y) const { return depth_[index(x, y)]; }
+  float depthAt(int x, int y) const { return depthFromKey(format_, depthKeyAt(x, y)); }
+  uint8_t stencilAt(int x, int y) const { return stencil_[index(x, y)]; }
+  std::span<const uint32_t> depthKeys() const { return depth_; }
+  std::span<const uint8_t> stencil() const { return stencil_; }
+
+  // Raw access for the rasterizer; callers that write depth through it
+  // must call summarizeBlock() for each block they touched.
+  uint32_t* depthRow(int y) { return depth_.data() + static_cast<size_t>(y) * width_; }
+  uint8_t* stencilRow(int y) { return stencil_.data() + static_cast<size_t>(y) * width_; }
+  uint32_t blockMin(int bx, int by) const { return hiz_min_[blockIndex(bx, by)]; }
+  uint32_t blockMax(int bx, int by) const { return hiz_max_[blockIndex(bx, by)]; }
+  void summarizeBlock(int bx, int by);
+
+ private:
+  size_t index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }
+  size_t blockIndex(int bx, int by) const { return static_cast<size_t>(by) * blocks_x_ + bx; }
+
+  int width_, height_, blocks_x_, blocks_y_;
+  DepthFormat format_;
+  std::vector<uint32_t> depth_;
+  std::vector<uint8_t> stencil_;
+  std::vector<uint32_t> hiz_min_, hiz_max_;
+};
+
+struct Framebuffer {
+  std::array<ColorSurface*, kMaxColorTargets> color{};
+  DepthStencilSurface* depth_stencil = nullptr;
+};
+
+}  // namespace raster

@@ -1,0 +1,43 @@
+// Basic vertex and fragment programs: clip-space pass-through, constant and
+// interpolated colour. The building blocks of depth prepasses, stencil passes
+// and the tests; the algorithms' own programs live in their own headers.
+#pragma once
+
+#include <glm/vec4.hpp>
+
+#include "raster/fragment.hpp"
+
+namespace shaders {
+
+// Vertex input already in clip space (the CPU transformed it).
+struct ClipPositionVertex {
+  raster::VertexOutput<0> operator()(const glm::vec4& clip) const { return {clip, {}}; }
+};
+
+struct ColoredVertex {
+  glm::vec4 clip;
+  glm::vec4 color;
+};
+
+struct ColoredVertexProgram {
+  raster::VertexOutput<4> operator()(const ColoredVertex& v) const {
+    return {v.clip, {v.color.r, v.color.g, v.color.b, v.color.a}};
+  }
+};
+
+struct ConstantColor {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  glm::vec4 color{1.0f};
+  void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<1>& out) const {
+    out.color[0] = color;
+  }
+};
+
+struct InterpolatedColor {
+  static constexpr raster::FragmentTraits traits{.varyings = 4, .color_targets = 1};
+  void operator()(const raster::FragmentInput<4>& in, raster::FragmentOutput<1>& out) const {
+    out.color[0] = glm::vec4(in.varyings[0], in.varyings[1], in.varyings[2], in.varyings[3]);
+  }
+};
+
+}  // namespace shaders
