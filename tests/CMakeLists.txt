@@ -1,1 +1,28 @@
+# Test suites by folder, run by CTest. The llvmpipe cross-checks need OSMesa.
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+include(GoogleTest)
 
+add_library(penumbra_test_support STATIC support/osmesa_peer.cpp support/random_triangles.cpp)
+target_include_directories(penumbra_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(penumbra_test_support PUBLIC penumbra_pipeline PkgConfig::OSMESA)
+
+add_executable(raster_tests
+  raster/bad_input_test.cpp
+  raster/clip_test.cpp
+  raster/counters_test.cpp
+  raster/depth_test.cpp
+  raster/determinism_test.cpp
+  raster/fill_rule_test.cpp
+  raster/interpolation_test.cpp
+  raster/snapping_test.cpp
+  raster/stencil_test.cpp
+  raster/watertight_property_test.cpp)
+target_link_libraries(raster_tests PRIVATE penumbra_test_support GTest::gtest_main rapidcheck rapidcheck_gtest)
+gtest_discover_tests(raster_tests DISCOVERY_TIMEOUT 60)
+
+add_executable(llvmpipe_crosscheck_tests raster/llvmpipe_crosscheck_test.cpp)
+target_link_libraries(llvmpipe_crosscheck_tests PRIVATE penumbra_test_support GTest::gtest_main)
+gtest_discover_tests(llvmpipe_crosscheck_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")

@@ -1,0 +1,143 @@
+#define GL_GLEXT_PROTOTYPES 1
+#include "tests/support/osmesa_peer.hpp"
+
+#include <GL/osmesa.h>
+#include <GL/gl.h>
+#include <GL/glext.h>
+
+#include <stdexcept>
+
+namespace peer {
+namespace {
+
+constexpr int kViewport = 16384;  // GL_MAX_VIEWPORT_DIMS of llvmpipe
+
+GLenum glCompare(raster::CompareFunc f) {
+  static const GLenum map[] = {GL_NEVER,   GL_LESS,     GL_EQUAL,  GL_LEQUAL,
+                               GL_GREATER, GL_NOTEQUAL, GL_GEQUAL, GL_ALWAYS};
+  return map[static_cast<int>(f)];
+}
+
+GLenum glStencilOpOf(raster::StencilOp op) {
+  static const GLenum map[] = {GL_KEEP,   GL_ZERO,   GL_REPLACE,   GL_INCR,
+                               GL_DECR,   GL_INVERT, GL_INCR_WRAP, GL_DECR_WRAP};
+  return map[static_cast<int>(op)];
+}
+
+}  // namespace
+
+struct OsMesaPeer::Impl {
+  OSMesaContext ctx = nullptr;
+  std::vector<uint8_t> buffer;
+};
+
+OsMesaPeer::OsMesaPeer(int width, int height)
+    : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
+  impl_->ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 8, 0, nullptr);
+  if (impl_->ctx == nullptr) throw std::runtime_error("OSMesaCreateContextExt failed");
+  impl_->buffer.assign(static_cast<size_t>(width) * height * 4, 0);
+  if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
+    throw std::runtime_error("OSMesaMakeCurrent failed");
+  }
+  if (width > kViewport || height > kViewport) throw std::runtime_error("OsMesaPeer: buffer too large");
+  glViewport(-(kViewport - width) / 2, -(kViewport - height) / 2, kViewport, kViewport);
+  glMatrixMode(GL_PROJECTION);
+  glLoadIdentity();
+  glMatrixMode(GL_MODELVIEW);
+  glLoadIdentity();
+  glDisable(GL_DITHER);
+  glDisable(GL_LIGHTING);
+  glShadeModel(GL_SMOOTH);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+}
+
+OsMesaPeer::~OsMesaPeer() {
+  if (impl_->ctx != nullptr) OSMesaDestroyContext(impl_->ctx);
+}
+
+void OsMesaPeer::clear(const uint8_t rgba[4], float depth, uint8_t stencil) {
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glStencilMask(0xff);
+  glClearColor(rgba[0] / 255.0f, rgba[1] / 255.0f, rgba[2] / 255.0f, rgba[3] / 255.0f);
+  glClearDepth(depth);
+  glClearStencil(stencil);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+}
+
+void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4> clip,
+                      std::span<const glm::vec4> colors, std::span<const uint32_t> indices) {
+  const raster::DepthStencilState& d = s.depth_stencil;
+  if (d.depth_test) glEnable(GL_DEPTH_TEST); else glDisable(GL_DEPTH_TEST);
+  glDepthFunc(glCompare(d.depth_func));
+  glDepthMask(d.depth_write ? GL_TRUE : GL_FALSE);
+  if (d.stencil_test) glEnable(GL_STENCIL_TEST); else glDisable(GL_STENCIL_TEST);
+  const raster::StencilFaceState* faces[2] = {&d.front, &d.back};
+  const GLenum gl_faces[2] = {GL_FRONT, GL_BACK};
+  for (int f = 0; f < 2; ++f) {
+    glStencilFuncSeparate(gl_faces[f], glCompare(faces[f]->func), faces[f]->ref, faces[f]->read_mask);
+    glStencilOpSeparate(gl_faces[f], glStencilOpOf(faces[f]->fail),
+                        glStencilOpOf(faces[f]->depth_fail), glStencilOpOf(faces[f]->pass));
+    glStencilMaskSeparate(gl_faces[f], faces[f]->write_mask);
+  }
+  // Negated y mirrors the winding: reverse the front face to keep facing.
+  glFrontFace(s.rasterizer.front_face == raster::FrontFace::CounterClockwise ? GL_CW : GL_CCW);
+  if (s.rasterizer.cull == raster::CullMode::None) {
+    glDisable(GL_CULL_FACE);
+  } else {
+    glEnable(GL_CULL_FACE);
+    glCullFace(s.rasterizer.cull == raster::CullMode::Front ? GL_FRONT : GL_BACK);
+  }
+  const uint8_t m = s.color_write_mask[0];
+  glColorMask((m & 1) != 0, (m & 2) != 0, (m & 4) != 0, (m & 8) != 0);
+  if (s.rasterizer.scissor_enable) {
+    const raster::ScissorRect& r = s.rasterizer.scissor;
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(r.x, r.y, r.width, r.height);  // rows are not flipped (see header)
+  } else {
+    glDisable(GL_SCISSOR_TEST);
+  }
+
+  flipped_.resize(clip.size());
+  const float sx = static_cast<float>(width_) / kViewport, sy = static_cast<float>(height_) / kViewport;
+  for (size_t i = 0; i < clip.size(); ++i) {
+    flipped_[i] = {clip[i].x * sx, -clip[i].y * sy, clip[i].z, clip[i].w};
+  }
+  glEnableClientState(GL_VERTEX_ARRAY);
+  glVertexPointer(4, GL_FLOAT, 0, flipped_.data());
+  if (!colors.empty()) {
+    glEnableClientState(GL_COLOR_ARRAY);
+    glColorPointer(4, GL_FLOAT, 0, colors.data());
+  } else {
+    glDisableClientState(GL_COLOR_ARRAY);
+    glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
+  }
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, indices.data());
+  glDisableClientState(GL_VERTEX_ARRAY);
+  glDisableClientState(GL_COLOR_ARRAY);
+}
+
+void OsMesaPeer::finish() { glFinish(); }
+
+
+
+std::vector<uint8_t> OsMesaPeer::readColor() const {
+  std::vector<uint8_t> px(static_cast<size_t>(width_) * height_ * 4);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
+  return px;  // GL row r is raster row r (y negated on input)
+}
+
+std::vector<uint32_t> OsMesaPeer::readDepth24() const {
+  std::vector<uint32_t> px(static_cast<size_t>(width_) * height_);
+  glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, px.data());
+  for (uint32_t& v : px) v >>= 8;  // 24-bit value replicated into 32 bits: keep the top 24
+  return px;
+}
+
+std::vector<uint8_t> OsMesaPeer::readStencil() const {
+  std::vector<uint8_t> px(static_cast<size_t>(width_) * height_);
+  glReadPixels(0, 0, width_, height_, GL_STENCIL_INDEX, GL_UNSIGNED_BYTE, px.data());
+  return px;
+}
+
+}  // namespace peer

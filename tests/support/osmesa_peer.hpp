@@ -1,0 +1,61 @@
+// Mesa's llvmpipe, through OSMesa, as the peer rasterizer the tests and the
+// bench compare raster/ with. It draws clip-space triangle lists with
+// identity matrices (so both sides see the same vertices), with the depth and
+// stencil state of raster::PipelineState mapped to GL, and reads the buffers
+// back top row first, as raster stores them.
+//
+// The one convention mapped here: llvmpipe (in an OSMesa window framebuffer)
+// includes the edges at the smallest window y and x in GL's y-up window
+// coordinates, while raster's top-left rule includes the smallest y and x in
+// its y-down coordinates. Feeding GL the clip-space y negated (and the front
+// face reversed, since negating y mirrors the winding) makes GL's window
+// coordinates numerically equal to raster's, so GL's row r is raster's row r
+// and both rules pick the same edges (docs/precision.md, "The peer").
+//
+// The second: llvmpipe has no guard band; it clips every triangle that leaves
+// the viewport, in float, which moves the clipped edges by rounding. The peer
+// therefore draws into a 16384 x 16384 viewport centred on the buffer, with
+// clip x and y scaled by width/16384 and height/16384: for power-of-two sizes
+// the scaling is exact and the window coordinates equal raster's, so only
+// triangles reaching 8000 pixels past the buffer are clipped by GL.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <glm/vec4.hpp>
+
+#include "raster/state.hpp"
+
+namespace peer {
+
+class OsMesaPeer {
+ public:
+  // A context with an RGBA8 colour buffer and a D24S8 depth-stencil buffer.
+  OsMesaPeer(int width, int height);
+  ~OsMesaPeer();
+
+  void clear(const uint8_t rgba[4], float depth, uint8_t stencil);
+  // Draws with the state's depth, stencil, cull and colour mask (viewport =
+  // whole buffer). colors: one RGBA per vertex (empty means white).
+  void draw(const raster::PipelineState& state, std::span<const glm::vec4> clip,
+            std::span<const glm::vec4> colors, std::span<const uint32_t> indices);
+  void finish();
+
+  std::vector<uint8_t> readColor() const;     // RGBA8, width*height*4
+  std::vector<uint32_t> readDepth24() const;  // D24 values
+  std::vector<uint8_t> readStencil() const;
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  std::vector<glm::vec4> flipped_;
+  int width_, height_;
+};
+
+}  // namespace peer
