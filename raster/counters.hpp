@@ -13,7 +13,7 @@ struct DrawCounters {
   // Primitive stage.
   uint64_t triangles_in = 0;         // triangles submitted
   uint64_t triangles_nonfinite = 0;  // dropped: a vertex had a NaN or infinite coordinate
-  uint64_t triangles_outside = 0;    // dropped: entirely outside one clip plane
+  uint64_t triangles_outside = 0;    // dropped: outside a clip plane or the render area
   uint64_t triangles_clipped = 0;    // needed real clipping
   uint64_t triangles_culled = 0;     // dropped by face culling
   uint64_t triangles_degenerate = 0; // dropped: zero area after snapping

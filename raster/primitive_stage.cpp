@@ -71,7 +71,9 @@ void runPrimitiveStage(std::span<const float> vertices, int stride,
       const SetupResult r = setupTriangle(tri, area2 > 0, front, varying_count, t, batch.varyings, s);
       if (r == SetupResult::Degenerate) {
         ++c.triangles_degenerate;
-      } else if (r == SetupResult::Ok) {
+      } else if (r == SetupResult::Empty) {
+        ++c.triangles_outside;  // no sample of the render area inside its bounds
+      } else {
         ++c.triangles_setup;
         bins.add(static_cast<uint32_t>(batch.triangles.size()), s);
         batch.triangles.push_back(s);

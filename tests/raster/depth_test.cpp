@@ -1,1 +1,153 @@
+// Depth: conversion to D24 and D32F, compare functions, depth range, clamp,
+// bias (D3D11 15.10) and the depth-bounds test, by hand-computed values
+// (docs/precision.md, "Depth").
 #include <gtest/gtest.h>
+
+#include <bit>
+
+#include "raster/depth_stencil.hpp"
+#include "tests/support/render_helpers.hpp"
+
+namespace {
+
+using testing_support::Target;
+
+TEST(Depth24, ConversionEdges) {
+  EXPECT_EQ(raster::depth24FromFloat(0.0f), 0u);
+  EXPECT_EQ(raster::depth24FromFloat(1.0f), 16777215u);
+  // 0.5 * (2^24 - 1) = 8388607.5, + 0.5 = 8388608 exactly: the tie goes up.
+  EXPECT_EQ(raster::depth24FromFloat(0.5f), 8388608u);
+  // 2^-25 * (2^24 - 1) + 0.5 = 0.99999997: truncates to 0; 2^-24 gives 1.49999994 -> 1.
+  EXPECT_EQ(raster::depth24FromFloat(std::ldexp(1.0f, -25)), 0u);
+  EXPECT_EQ(raster::depth24FromFloat(std::ldexp(1.0f, -24)), 1u);
+  // 1 - 2^-24: (2^24 - 1)(1 - 2^-24) + 0.5 = 16777214.50000006 -> 16777214.
+  EXPECT_EQ(raster::depth24FromFloat(std::nextafter(1.0f, 0.0f)), 16777214u);
+}
+
+TEST(Depth24, EveryValueRoundTrips) {
+  for (uint32_t d = 0; d <= raster::kDepth24Max; ++d) {
+    const uint32_t back = raster::depth24FromFloat(raster::floatFromDepth24(d));
+    if (back != d) FAIL() << "D24 value " << d << " came back as " << back;
+  }
+}
+
+TEST(Depth, ClampMapsNanAndNegativeZeroToPositiveZero) {
+  EXPECT_EQ(std::bit_cast<uint32_t>(raster::clampDepth(-0.0f, 0.0f, 1.0f)), 0u);
+  EXPECT_EQ(std::bit_cast<uint32_t>(raster::clampDepth(std::nanf(""), 0.0f, 1.0f)), 0u);
+  EXPECT_EQ(raster::clampDepth(2.0f, 0.0f, 1.0f), 1.0f);
+  EXPECT_EQ(raster::clampDepth(0.25f, 0.5f, 1.0f), 0.5f);
+}
+
+TEST(Depth, CompareFunctions) {
+  using raster::CompareFunc;
+  const struct { CompareFunc f; bool lt, eq, gt; } table[] = {
+      {CompareFunc::Never, false, false, false},      {CompareFunc::Less, true, false, false},
+      {CompareFunc::Equal, false, true, false},       {CompareFunc::LessEqual, true, true, false},
+      {CompareFunc::Greater, false, false, true},     {CompareFunc::NotEqual, true, false, true},
+      {CompareFunc::GreaterEqual, false, true, true}, {CompareFunc::Always, true, true, true}};
+  for (const auto& row : table) {
+    EXPECT_EQ(raster::compare(row.f, 1, 2), row.lt);
+    EXPECT_EQ(raster::compare(row.f, 2, 2), row.eq);
+    EXPECT_EQ(raster::compare(row.f, 3, 2), row.gt);
+  }
+}
+
+// A full-screen triangle pair at constant NDC depth z (w = 1).
+std::vector<glm::vec4> fullScreen(float z) {
+  return {{-1, -1, z, 1}, {1, -1, z, 1}, {1, 1, z, 1}, {-1, -1, z, 1}, {1, 1, z, 1}, {-1, 1, z, 1}};
+}
+
+raster::PipelineState depthWrite() {
+  raster::PipelineState s;
+  s.depth_stencil.depth_test = true;
+  s.depth_stencil.depth_write = true;
+  s.depth_stencil.depth_func = raster::CompareFunc::Always;
+  return s;
+}
+
+void drawFullScreen(raster::Device& d, Target& t, const raster::PipelineState& s, float z) {
+  const auto v = fullScreen(z);
+  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+}
+
+TEST(Depth, DepthRangeMapsNdcToWindow) {
+  Target t(16, 16);
+  raster::Device d({.threads = 1});
+  raster::PipelineState s = depthWrite();
+  s.viewport.min_depth = 0.25f;
+  s.viewport.max_depth = 0.5f;
+  drawFullScreen(d, t, s, 0.0f);  // GL: z_w = 0.375
+  EXPECT_EQ(t.ds.depthKeyAt(3, 3), raster::depth24FromFloat(0.375f));
+  s = depthWrite();
+  s.rasterizer.clip_depth = raster::ClipDepth::ZeroToOne;
+  drawFullScreen(d, t, s, 0.25f);  // D3D: z_w = z_ndc
+  EXPECT_EQ(t.ds.depthKeyAt(3, 3), raster::depth24FromFloat(0.25f));
+}
+
+TEST(Depth, DepthClampKeepsGeometryBeyondFar) {
+  Target t(16, 16);
+  raster::Device d({.threads = 1});
+  t.ds.clear(0.5f, 0);
+  raster::PipelineState s = depthWrite();
+  drawFullScreen(d, t, s, 1.5f);  // beyond the far plane: clipped away
+  EXPECT_EQ(t.ds.depthKeyAt(5, 5), raster::depth24FromFloat(0.5f));
+  s.rasterizer.depth_clamp = true;
+  drawFullScreen(d, t, s, 1.5f);  // kept, window depth clamped to 1
+  EXPECT_EQ(t.ds.depthKeyAt(5, 5), raster::kDepth24Max);
+}
+
+TEST(DepthBias, ConstantUnitsD24) {
+  Target t(16, 16);
+  raster::Device d({.threads = 1});
+  raster::PipelineState s = depthWrite();
+  s.rasterizer.depth_bias = 3;  // 3 * 2^-24
+  drawFullScreen(d, t, s, 0.0f);
+  // (0.5 + 3 * 2^-24) * (2^24 - 1) + 0.5 = 8388610.99999982 -> 8388610.
+  EXPECT_EQ(t.ds.depthKeyAt(0, 0), 8388610u);
+}
+
+TEST(DepthBias, ConstantUnitsD32FollowExponentOfMaxDepth) {
+  Target t(16, 16, raster::DepthFormat::D32_FLOAT_S8_UINT);
+  raster::Device d({.threads = 1});
+  raster::PipelineState s = depthWrite();
+  s.rasterizer.depth_bias = 4;
+  drawFullScreen(d, t, s, 0.5f);  // z_w = 0.75, exponent -1: unit 2^(-1-23)
+  EXPECT_EQ(t.ds.depthAt(0, 0), 0.75f + std::ldexp(1.0f, -22));
+}
+
+TEST(DepthBias, SlopeScaledAndClamped) {
+  // Window depth 0.25 + 0.5 x / 256 across a 256-wide target: dz/dx = 2^-9.
+  Target t(256, 256);
+  raster::Device d({.threads = 1});
+  const std::vector<glm::vec4> v = {{-1, 1, -0.5f, 1}, {1, 1, 0.5f, 1}, {-1, -1, -0.5f, 1}};
+  raster::PipelineState s = depthWrite();
+  s.rasterizer.slope_scaled_depth_bias = 2.0f;  // bias = 2 * 2^-9 = 2^-8
+  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  // Pixel (0,0): z = 0.25 + 2^-10, + 2^-8 = 0.2548828125 -> 4276224 (by hand).
+  EXPECT_EQ(t.ds.depthKeyAt(0, 0), 4276224u);
+  s.rasterizer.depth_bias_clamp = std::ldexp(1.0f, -10);
+  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  EXPECT_EQ(t.ds.depthKeyAt(0, 0), raster::depth24FromFloat(0.25f + std::ldexp(1.0f, -9)));
+}
+
+TEST(DepthBounds, TestsTheStoredValue) {
+  Target t(64, 64);
+  raster::Device d({.threads = 1, .counters = true});
+  drawFullScreen(d, t, depthWrite(), 0.0f);  // stored 0.5 everywhere
+  // Left half stored 0.2 (z_ndc = -0.6).
+  const std::vector<glm::vec4> left = {{-1, -1, -0.6f, 1}, {0, -1, -0.6f, 1}, {0, 1, -0.6f, 1},
+                                       {-1, -1, -0.6f, 1}, {0, 1, -0.6f, 1}, {-1, 1, -0.6f, 1}};
+  d.draw(t.fb, depthWrite(), std::span<const glm::vec4>(left), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  raster::PipelineState s = testing_support::coverageCountState();
+  s.depth_stencil.depth_bounds_test = true;
+  s.depth_stencil.depth_bounds_min = 0.4f;
+  s.depth_stencil.depth_bounds_max = 0.6f;
+  const auto v = fullScreen(0.0f);
+  const raster::DrawCounters c =
+      d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  EXPECT_EQ(t.ds.stencilAt(10, 10), 0);  // stored 0.2: outside the bounds
+  EXPECT_EQ(t.ds.stencilAt(50, 10), 1);  // stored 0.5: inside
+  EXPECT_EQ(c.fragments_depth_bounds, 64u * 32u);
+}
+
+}  // namespace
