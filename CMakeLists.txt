@@ -21,9 +21,14 @@ option(PENUMBRA_BUILD_BENCH "Build the benchmarks" ON)
 # no FMA contraction, no fast-math; every target gets these.
 add_library(penumbra_flags INTERFACE)
 target_compile_options(penumbra_flags INTERFACE -ffp-contract=off -fno-fast-math -Wall -Wextra)
+# Instruction set of the build. Results do not depend on it (no FMA
+# contraction, IEEE operations lane by lane); only speed does. x86-64-v3
+# (AVX2, Haswell and later) lets the 4-lane block loops run natively; use
+# x86-64 for older processors.
+set(PENUMBRA_ISA "x86-64-v3" CACHE STRING "x86-64 micro-architecture level (-march)")
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # SSE arithmetic: no x87 excess precision (the x86-64 default, made explicit).
-  target_compile_options(penumbra_flags INTERFACE -mfpmath=sse -msse2)
+  target_compile_options(penumbra_flags INTERFACE -march=${PENUMBRA_ISA} -mfpmath=sse)
 endif()
 if(PENUMBRA_WERROR)
   target_compile_options(penumbra_flags INTERFACE -Werror)
@@ -40,6 +45,9 @@ add_subdirectory(raster)
 add_subdirectory(shaders_cpp)
 add_subdirectory(pipeline)
 
+if(PENUMBRA_BUILD_TESTS OR PENUMBRA_BUILD_BENCH)
+  add_subdirectory(tests/support)  # the llvmpipe peer and random scenes, shared with bench/
+endif()
 if(PENUMBRA_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

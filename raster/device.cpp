@@ -196,6 +196,28 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     c.hiz_reject[face] = c.depth_test && !traits.writes_depth && isHizFunc(d.depth_func) && stencil_quiet;
   }
   (void)varying_count;
+
+  // The vectorized block path of NullFragment draws (rasterize_tile.hpp).
+  auto affine = [](StencilOp op, uint8_t ref, DrawContext::AffineStencilOp& out) {
+    switch (op) {
+      case StencilOp::Keep: out = {0xff, 0, 0}; return true;
+      case StencilOp::Zero: out = {0, 0, 0}; return true;
+      case StencilOp::Replace: out = {0, ref, 0}; return true;
+      case StencilOp::Invert: out = {0xff, 0xff, 0}; return true;
+      case StencilOp::IncrWrap: out = {0xff, 0, 1}; return true;
+      case StencilOp::DecrWrap: out = {0xff, 0, 0xff}; return true;
+      default: return false;
+    }
+  };
+  for (int face = 0; face < 2; ++face) {
+    const StencilFaceState& f = c.stencil_face[face];
+    bool ok = c.early_tests && !c.depth_bounds_test;
+    if (c.stencil_test) {
+      ok = ok && f.func == CompareFunc::Always && affine(f.pass, f.ref, c.stencil_pass_op[face]) &&
+           affine(f.depth_fail, f.ref, c.stencil_zfail_op[face]);
+    }
+    c.block_path[face] = ok && ds != nullptr;
+  }
 }
 
 }  // namespace raster

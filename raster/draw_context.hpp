@@ -7,11 +7,13 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstring>
 
 #include "raster/depth_stencil.hpp"
 #include "raster/fragment.hpp"
 #include "raster/limits.hpp"
 #include "raster/setup_triangle.hpp"
+#include "raster/simd.hpp"
 #include "raster/state.hpp"
 #include "raster/surface.hpp"
 
@@ -41,6 +43,16 @@ struct DrawContext {
 
   bool early_tests = true;   // depth/stencil before the fragment program
   bool hiz_reject[2] = {};   // whole-block depth rejection is invisible, per face
+
+  // Stencil ops of the depth-pass and depth-fail cases as ((s & a) ^ x) + d
+  // (mod 256), for faces whose stencil func is Always and whose two ops are
+  // of that form (Keep, Zero, Replace, Invert, IncrWrap, DecrWrap): then a
+  // NullFragment draw takes the vectorized block path.
+  struct AffineStencilOp {
+    uint8_t a = 0xff, x = 0, d = 0;
+  };
+  bool block_path[2] = {};
+  AffineStencilOp stencil_pass_op[2], stencil_zfail_op[2];
 };
 
 // Window depth of the sample with unbiased edge values e1, e2 (docs/precision.md,
@@ -53,8 +65,52 @@ inline float interpolateDepth(const SetupTriangle& t, int64_t e1, int64_t e2, fl
   const double b2 = static_cast<double>(e2) * t.inv_area2;
   float z = static_cast<float>(t.z0 + b1 * t.dz1 + b2 * t.dz2);
   z = std::clamp(z, t.zmin, t.zmax);
-  if (t.bias != 0.0f) z = z + t.bias;
+  z = z + t.bias;  // also when 0: -0 + 0 = +0, which the clamp below would give anyway
   return clampDepth(z, min_depth, max_depth);
+}
+
+// The same rule for the samples of one 8x8 block, written so the compiler can
+// vectorize it: e_k at sample (i, j) is e_k(origin) + i sx_k + j sy_k, an
+// integer below 2^50, so forming it as a sum of doubles is exact and the
+// result is bit-identical to interpolateDepth (tests/raster/depth_test.cpp
+// compares the two). Fills z and, when `keys` is non-null, the depth keys, for
+// the rows whose bit is set in row_mask.
+inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int64_t e2_origin,
+                                  int64_t sx1, int64_t sy1, int64_t sx2, int64_t sy2,
+                                  unsigned row_mask, float min_depth, float max_depth,
+                                  DepthFormat format, float* z, uint32_t* keys) {
+  using namespace simd;
+  const d4 lane = {0.0, 1.0, 2.0, 3.0};
+  // i * s_k for lanes i = 0..3 and 4..7, exact (integers below 2^50).
+  const d4 dx1[2] = {lane * static_cast<double>(sx1), (lane + 4.0) * static_cast<double>(sx1)};
+  const d4 dx2[2] = {lane * static_cast<double>(sx2), (lane + 4.0) * static_cast<double>(sx2)};
+  const double inv = t.inv_area2, z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
+  const f4 zmin = splat<f4>(t.zmin), zmax = splat<f4>(t.zmax), bias = splat<f4>(t.bias);
+  const f4 lo = splat<f4>(min_depth + 0.0f), hi = splat<f4>(max_depth);
+  const bool d24 = format == DepthFormat::D24_UNORM_S8_UINT;
+  for (int j = 0; j < 8; ++j) {
+    if (!(row_mask & (1u << j))) continue;
+    const double r1 = static_cast<double>(e1_origin + sy1 * j);
+    const double r2 = static_cast<double>(e2_origin + sy2 * j);
+    for (int h = 0; h < 2; ++h) {
+      const d4 b1 = (r1 + dx1[h]) * inv;
+      const d4 b2 = (r2 + dx2[h]) * inv;
+      f4 v = __builtin_convertvector(z0 + b1 * dz1 + b2 * dz2, f4);
+      v = maxOf(zmin, v);
+      v = minOf(v, zmax);
+      v = v + bias;
+      v = maxOf(v, lo);  // as clampDepth: -0 -> +0
+      v = minOf(v, hi);
+      store(z + 8 * j + 4 * h, v);
+      if (keys == nullptr) continue;
+      if (d24) {
+        const d4 k = __builtin_convertvector(v, d4) * double{kDepth24Max} + 0.5;
+        store(keys + 8 * j + 4 * h, __builtin_convertvector(k, i4));
+      } else {
+        store(keys + 8 * j + 4 * h, reinterpret_cast<u4>(v));
+      }
+    }
+  }
 }
 
 // Perspective-correct varyings (docs/precision.md, "Varyings"): with screen

@@ -9,12 +9,14 @@
 
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 
 #include "raster/bin.hpp"
 #include "raster/counters.hpp"
 #include "raster/draw_context.hpp"
 #include "raster/fixed_point.hpp"
 #include "raster/fragment.hpp"
+#include "raster/simd.hpp"
 
 namespace raster {
 namespace detail {
@@ -51,6 +53,71 @@ inline void writeColors(const DrawContext& ctx, const FragmentOutput<T>& out, in
       if (mask & (1u << c)) p[c] = unorm8FromFloat(out.color[t][c]);
     }
   }
+}
+
+// Depth test and stencil update of the covered samples of one full 8x8 block
+// for a NullFragment draw (DrawContext::block_path): the same tests and ops as
+// the per-sample path, four samples at a time. Returns the mask of samples
+// that passed.
+inline uint64_t depthStencilBlock(const DrawContext& ctx, int face, DepthStencilSurface& ds,
+                                  int ox, int oy, uint64_t mask, const uint32_t* keys) {
+  using namespace simd;
+  const DrawContext::AffineStencilOp p_op = ctx.stencil_pass_op[face];
+  const DrawContext::AffineStencilOp f_op = ctx.stencil_zfail_op[face];
+  const u4 pa = splat<u4>(p_op.a), px = splat<u4>(p_op.x), pd = splat<u4>(p_op.d);
+  const u4 fa = splat<u4>(f_op.a), fx = splat<u4>(f_op.x), fd = splat<u4>(f_op.d);
+  const u4 wm = splat<u4>(ctx.stencil_face[face].write_mask);
+  const CompareFunc func = ctx.depth_test ? ctx.depth_func : CompareFunc::Always;
+  auto depthPass = [func](u4 k, u4 d) -> i4 {
+    switch (func) {
+      case CompareFunc::Never: return i4{};
+      case CompareFunc::Less: return k < d;
+      case CompareFunc::Equal: return k == d;
+      case CompareFunc::LessEqual: return k <= d;
+      case CompareFunc::Greater: return k > d;
+      case CompareFunc::NotEqual: return k != d;
+      case CompareFunc::GreaterEqual: return k >= d;
+      case CompareFunc::Always: break;
+    }
+    return splat<i4>(-1);
+  };
+  uint64_t passed = 0;
+  u4 lo = splat<u4>(UINT32_MAX), hi = splat<u4>(0);  // block summary, when depth is written
+  for (int j = 0; j < 8; ++j) {
+    uint32_t* drow = ds.depthRow(oy + j) + ox;
+    uint8_t* srow = ds.stencilRow(oy + j) + ox;
+    const unsigned m = static_cast<unsigned>(mask >> (8 * j)) & 0xffu;
+    for (int h = 0; h < 2; ++h) {
+      const u4 d = load<u4>(drow + 4 * h);
+      const unsigned mh = (m >> (4 * h)) & 0xfu;
+      if (mh == 0) {
+        lo = minOf(lo, d), hi = maxOf(hi, d);
+        continue;
+      }
+      const i4 cov = laneMask(mh);
+      const u4 k = load<u4>(keys + 8 * j + 4 * h);
+      const i4 pass = depthPass(k, d) & cov;
+      if (ctx.depth_write) {
+        const u4 nd = select(pass, k, d);
+        store(drow + 4 * h, nd);
+        lo = minOf(lo, nd), hi = maxOf(hi, nd);
+      }
+      if (ctx.stencil_test) {
+        const u4 st = __builtin_convertvector(load<b4>(srow + 4 * h), u4);
+        const u4 via_pass = (((st & pa) ^ px) + pd) & 0xffu;
+        const u4 via_fail = (((st & fa) ^ fx) + fd) & 0xffu;
+        const u4 next = (st & ~wm) | (select(pass, via_pass, via_fail) & wm);
+        store(srow + 4 * h, __builtin_convertvector(select(cov, next, st), b4));
+      }
+      passed |= uint64_t{bitsOf(pass)} << (8 * j + 4 * h);
+    }
+  }
+  if (ctx.depth_write) {
+    const uint32_t l = std::min(std::min(lo[0], lo[1]), std::min(lo[2], lo[3]));
+    const uint32_t u = std::max(std::max(hi[0], hi[1]), std::max(hi[2], hi[3]));
+    ds.setBlockSummary(ox >> kBlockShift, oy >> kBlockShift, l, u);
+  }
+  return passed;
 }
 
 }  // namespace detail
@@ -91,18 +158,27 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
         const int x0 = std::max(rx0, ox), x1 = std::min(rx1, ox + kBlockSize - 1);
         const int y0 = std::max(ry0, oy), y1 = std::min(ry1, oy + kBlockSize - 1);
 
-        // Coverage of the block's part of the bounding box.
-        bool reject = false, accept = true;
-        for (const EdgeFunction& e : tri.edge) {
-          reject |= edgeMaxOverRect(e, x0, y0, x1, y1) < 0;
-          accept &= edgeMinOverRect(e, x0, y0, x1, y1) >= 0;
-        }
-        if (reject) continue;
-        // Unbiased edge values at the block origin's sample.
+        // Unbiased edge values at the block origin's sample; the extremes of
+        // each edge over the block's part of the bounding box lie at corners.
         int64_t e_origin[3];
+        bool reject = false, accept = true;
+        const int i0 = x0 - ox, i1 = x1 - ox, j0 = y0 - oy, j1 = y1 - oy;
         for (int k = 0; k < 3; ++k) {
           const EdgeFunction& e = tri.edge[k];
           e_origin[k] = e.a * pixelCenterFixed(ox) + e.b * pixelCenterFixed(oy) + e.c;
+          const int64_t ax0 = step_x[k] * i0, ax1 = step_x[k] * i1;
+          const int64_t by0 = step_y[k] * j0, by1 = step_y[k] * j1;
+          const int64_t base = e_origin[k] + e.bias;
+          reject |= base + std::max(ax0, ax1) + std::max(by0, by1) < 0;
+          accept &= base + std::min(ax0, ax1) + std::min(by0, by1) >= 0;
+        }
+        if (reject) continue;
+        if constexpr (!kCount) {
+          // Not counting: an invisible block need not know its coverage.
+          if (hiz && detail::hizRejects(ctx.depth_func, tri_min_key, tri_max_key,
+                                        ds->blockMin(bx, by), ds->blockMax(bx, by))) {
+            continue;
+          }
         }
         uint64_t mask;
         if (accept) {
@@ -151,6 +227,28 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           continue;
         }
 
+        // Depth of every covered row's samples, vectorized.
+        alignas(32) float zs[64];
+        alignas(32) uint32_t keys[64];
+        unsigned row_mask = 0;
+        for (int j = 0; j < 8; ++j) row_mask |= (((mask >> (8 * j)) & 0xffu) != 0 ? 1u : 0u) << j;
+        interpolateBlockDepth(tri, e_origin[1], e_origin[2], step_x[1], step_y[1], step_x[2], step_y[2],
+                              row_mask, ctx.min_depth, ctx.max_depth, ctx.depth_format, zs,
+                              ctx.depth_test ? keys : nullptr);
+
+        if constexpr (std::is_same_v<FS, NullFragment>) {
+          if (ctx.block_path[face] && ox + kBlockSize <= ds->width() && oy + kBlockSize <= ds->height()) {
+            const uint64_t passed = detail::depthStencilBlock(ctx, face, *ds, ox, oy, mask, keys);
+            if constexpr (kCount) {
+              const int n_passed = std::popcount(passed);
+              cnt.fragments_early_depth += std::popcount(mask) - n_passed;
+              cnt.fragments_shaded += n_passed;
+              cnt.fragments_written += n_passed;
+            }
+            continue;
+          }
+        }
+
         bool wrote_depth = false;
         while (mask != 0) {
           const int bit = std::countr_zero(mask);
@@ -176,9 +274,8 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           in.x = x;
           in.y = y;
           in.front_facing = tri.front_facing;
-          in.z = interpolateDepth(tri, e[1], e[2], ctx.min_depth, ctx.max_depth);
-          uint32_t key = 0;
-          if (ctx.depth_test) key = depthKey(ctx.depth_format, in.z);
+          in.z = zs[bit];
+          uint32_t key = ctx.depth_test ? keys[bit] : 0;
 
           // Stencil then depth, with their side effects on the stencil buffer.
           enum class Fate { Pass, StencilFail, DepthFail };

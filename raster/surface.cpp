@@ -65,6 +65,18 @@ void DepthStencilSurface::summarizeBlock(int bx, int by) {
   const int x0 = bx * kBlockSize, y0 = by * kBlockSize;
   const int x1 = std::min(x0 + kBlockSize, width_), y1 = std::min(y0 + kBlockSize, height_);
   uint32_t lo = UINT32_MAX, hi = 0;
+  if (x1 - x0 == kBlockSize) {  // fixed-length rows: vectorized
+    for (int y = y0; y < y1; ++y) {
+      const uint32_t* r = depth_.data() + index(x0, y);
+      for (int i = 0; i < kBlockSize; ++i) {
+        lo = r[i] < lo ? r[i] : lo;
+        hi = r[i] > hi ? r[i] : hi;
+      }
+    }
+    hiz_min_[blockIndex(bx, by)] = lo;
+    hiz_max_[blockIndex(bx, by)] = hi;
+    return;
+  }
   for (int y = y0; y < y1; ++y) {
     const uint32_t* r = depth_.data() + index(0, y);
     for (int x = x0; x < x1; ++x) {

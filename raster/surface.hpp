@@ -70,6 +70,11 @@ class DepthStencilSurface {
   uint32_t blockMin(int bx, int by) const { return hiz_min_[blockIndex(bx, by)]; }
   uint32_t blockMax(int bx, int by) const { return hiz_max_[blockIndex(bx, by)]; }
   void summarizeBlock(int bx, int by);
+  // For a caller that has just computed the exact min and max of a block.
+  void setBlockSummary(int bx, int by, uint32_t lo, uint32_t hi) {
+    hiz_min_[blockIndex(bx, by)] = lo;
+    hiz_max_[blockIndex(bx, by)] = hi;
+  }
 
  private:
   size_t index(int x, int y) const { return static_cast<size_t>(y) * width_ + x; }

@@ -1,13 +1,7 @@
 # Test suites by folder, run by CTest. The llvmpipe cross-checks need OSMesa.
 find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 include(GoogleTest)
-
-add_library(penumbra_test_support STATIC support/osmesa_peer.cpp support/random_triangles.cpp)
-target_include_directories(penumbra_test_support PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(penumbra_test_support PUBLIC penumbra_pipeline PkgConfig::OSMESA)
 
 add_executable(raster_tests
   raster/bad_input_test.cpp

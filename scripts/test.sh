@@ -1,0 +1,27 @@
+#!/usr/bin/env bash
+# Sets up and runs the whole test suite three times: GCC -O2 with warnings as
+# errors, Clang -O0 (the results must not depend on the compiler or the
+# optimiser), and GCC with AddressSanitizer + UndefinedBehaviorSanitizer.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+jobs=$(nproc)
+
+run_suite() {  # name, then cmake arguments
+  local name=$1; shift
+  echo "== $name"
+  cmake -S . -B "build-$name" -DPENUMBRA_WERROR=ON -DPENUMBRA_BUILD_BENCH=OFF "$@" > /dev/null
+  cmake --build "build-$name" -j"$jobs"
+  (cd "build-$name" && ctest -j"$jobs" --output-on-failure --timeout 600)
+}
+
+run_suite gcc-release -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
+run_suite clang-O0 -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g"
+# Mesa's llvmpipe keeps its JIT and screen alive until exit: leak reports
+# there are not ours, so leak detection covers penumbra's own suites only.
+ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
+  run_suite sanitize -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENUMBRA_SANITIZE=ON
+# The bench must keep building, although it is not run here.
+cmake -S . -B build-gcc-release -DPENUMBRA_BUILD_BENCH=ON > /dev/null
+cmake --build build-gcc-release -j"$jobs" --target bench_raster
+echo "all suites passed"
