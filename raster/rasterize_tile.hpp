@@ -152,25 +152,46 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
     const int64_t step_y[3] = {tri.edge[0].b * kSubPixelOne, tri.edge[1].b * kSubPixelOne,
                                tri.edge[2].b * kSubPixelOne};
 
+    // Per-triangle constants of the block walk.
+    const int bx0 = rx0 >> kBlockShift, bx1 = rx1 >> kBlockShift;
+    int64_t block_step_x[3], block_max_offset[3], block_min_offset[3];
+    for (int k = 0; k < 3; ++k) {
+      block_step_x[k] = step_x[k] * kBlockSize;
+      const int64_t ax = step_x[k] * (kBlockSize - 1), ay = step_y[k] * (kBlockSize - 1);
+      block_max_offset[k] = std::max<int64_t>(ax, 0) + std::max<int64_t>(ay, 0);
+      block_min_offset[k] = std::min<int64_t>(ax, 0) + std::min<int64_t>(ay, 0);
+    }
+
     for (int by = ry0 >> kBlockShift; by <= (ry1 >> kBlockShift); ++by) {
-      for (int bx = rx0 >> kBlockShift; bx <= (rx1 >> kBlockShift); ++bx) {
+      int64_t e_row[3];
+      for (int k = 0; k < 3; ++k) {
+        const EdgeFunction& e = tri.edge[k];
+        e_row[k] = e.a * pixelCenterFixed(bx0 << kBlockShift) + e.b * pixelCenterFixed(by << kBlockShift) + e.c;
+      }
+      for (int bx = bx0; bx <= bx1; ++bx) {
         const int ox = bx << kBlockShift, oy = by << kBlockShift;
         const int x0 = std::max(rx0, ox), x1 = std::min(rx1, ox + kBlockSize - 1);
         const int y0 = std::max(ry0, oy), y1 = std::min(ry1, oy + kBlockSize - 1);
 
-        // Unbiased edge values at the block origin's sample; the extremes of
-        // each edge over the block's part of the bounding box lie at corners.
+        // Unbiased edge values at the block origin's sample (stepped from the
+        // row's first block); the extremes of each edge over the block's part
+        // of the bounding box lie at its corners.
         int64_t e_origin[3];
         bool reject = false, accept = true;
+        const bool whole = x1 - x0 == kBlockSize - 1 && y1 - y0 == kBlockSize - 1;
         const int i0 = x0 - ox, i1 = x1 - ox, j0 = y0 - oy, j1 = y1 - oy;
         for (int k = 0; k < 3; ++k) {
-          const EdgeFunction& e = tri.edge[k];
-          e_origin[k] = e.a * pixelCenterFixed(ox) + e.b * pixelCenterFixed(oy) + e.c;
-          const int64_t ax0 = step_x[k] * i0, ax1 = step_x[k] * i1;
-          const int64_t by0 = step_y[k] * j0, by1 = step_y[k] * j1;
-          const int64_t base = e_origin[k] + e.bias;
-          reject |= base + std::max(ax0, ax1) + std::max(by0, by1) < 0;
-          accept &= base + std::min(ax0, ax1) + std::min(by0, by1) >= 0;
+          e_origin[k] = e_row[k] + block_step_x[k] * (bx - bx0);
+          const int64_t base = e_origin[k] + tri.edge[k].bias;
+          if (whole) {
+            reject |= base + block_max_offset[k] < 0;
+            accept &= base + block_min_offset[k] >= 0;
+          } else {
+            const int64_t ax0 = step_x[k] * i0, ax1 = step_x[k] * i1;
+            const int64_t by0 = step_y[k] * j0, by1 = step_y[k] * j1;
+            reject |= base + std::max(ax0, ax1) + std::max(by0, by1) < 0;
+            accept &= base + std::min(ax0, ax1) + std::min(by0, by1) >= 0;
+          }
         }
         if (reject) continue;
         if constexpr (!kCount) {
