@@ -70,9 +70,11 @@ uint64_t stencilPassFragments() {
   raster::DepthStencilSurface ds(kSize, kSize, raster::DepthFormat::D24_UNORM_S8_UINT);
   raster::Framebuffer fb;
   fb.depth_stencil = &ds;
-  return d.draw(fb, stencilState(), std::span<const glm::vec4>(scene().shadow_quads.clip),
-                std::span<const uint32_t>(scene().shadow_quads.indices), shaders::ClipPositionVertex{},
-                raster::NullFragment{}).fragments_rasterized;
+  return d
+      .draw(fb, stencilState(), std::span<const glm::vec4>(scene().shadow_quads.clip),
+            std::span<const uint32_t>(scene().shadow_quads.indices), shaders::ClipPositionVertex{},
+            raster::NullFragment{})
+      .fragments_rasterized;
 }
 
 void penumbraDepthOnly(benchmark::State& state) {
@@ -100,8 +102,9 @@ void penumbraStencil(benchmark::State& state) {
   raster::Framebuffer fb;
   fb.depth_stencil = &ds;
   for (const pipeline::ClipMesh* m : {&scene().bunny, &scene().ground}) {
-    d.draw(fb, prepassState(), std::span<const glm::vec4>(m->clip), std::span<const uint32_t>(m->indices),
-           shaders::ClipPositionVertex{}, raster::NullFragment{});
+    d.draw(fb, prepassState(), std::span<const glm::vec4>(m->clip),
+           std::span<const uint32_t>(m->indices), shaders::ClipPositionVertex{},
+           raster::NullFragment{});
   }
   const raster::PipelineState s = stencilState();
   for (auto _ : state) {
@@ -125,7 +128,8 @@ void llvmpipeDepthOnly(benchmark::State& state) {
   for (auto _ : state) {
     gl.clear(black, 1.0f, 0);
     for (int q = 0; q < kQuads; ++q) {
-      gl.draw(s, quads.clip, {}, std::span<const uint32_t>(quads.indices).subspan(static_cast<size_t>(q) * 6, 6));
+      gl.draw(s, quads.clip, {},
+              std::span<const uint32_t>(quads.indices).subspan(static_cast<size_t>(q) * 6, 6));
     }
     gl.finish();
   }
@@ -136,7 +140,8 @@ void llvmpipeStencil(benchmark::State& state) {
   peer::OsMesaPeer& gl = llvmpipe();
   const uint8_t black[4] = {0, 0, 0, 0};
   gl.clear(black, 1.0f, 0);
-  for (const pipeline::ClipMesh* m : {&scene().bunny, &scene().ground}) gl.draw(prepassState(), m->clip, {}, m->indices);
+  for (const pipeline::ClipMesh* m : {&scene().bunny, &scene().ground})
+    gl.draw(prepassState(), m->clip, {}, m->indices);
   gl.finish();
   const raster::PipelineState s = stencilState();
   for (auto _ : state) {
@@ -152,11 +157,25 @@ int main(int argc, char** argv) {
   const char* lp = std::getenv("LP_NUM_THREADS");
   const std::string lp_threads = lp ? lp : "default";
   for (int t : {1, 2}) {
-    benchmark::RegisterBenchmark("fill/depth_only/penumbra", penumbraDepthOnly)->Arg(t)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("fill/stencil_two_sided/penumbra", penumbraStencil)->Arg(t)->ArgName("threads")->UseRealTime()->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("fill/depth_only/penumbra", penumbraDepthOnly)
+        ->Arg(t)
+        ->ArgName("threads")
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+    benchmark::RegisterBenchmark("fill/stencil_two_sided/penumbra", penumbraStencil)
+        ->Arg(t)
+        ->ArgName("threads")
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
   }
-  benchmark::RegisterBenchmark(("fill/depth_only/llvmpipe/threads:" + lp_threads).c_str(), llvmpipeDepthOnly)->UseRealTime()->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark(("fill/stencil_two_sided/llvmpipe/threads:" + lp_threads).c_str(), llvmpipeStencil)->UseRealTime()->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("fill/depth_only/llvmpipe/threads:" + lp_threads).c_str(),
+                               llvmpipeDepthOnly)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark(("fill/stencil_two_sided/llvmpipe/threads:" + lp_threads).c_str(),
+                               llvmpipeStencil)
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -25,8 +25,22 @@ std::array<double, 16> lookAt(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up) 
   const glm::dvec3 f = glm::normalize(target - eye);
   const glm::dvec3 s = glm::normalize(glm::cross(f, up));
   const glm::dvec3 u = glm::cross(s, f);
-  return {s.x, u.x, -f.x, 0,  s.y, u.y, -f.y, 0,  s.z, u.z, -f.z, 0,
-          -glm::dot(s, eye), -glm::dot(u, eye), glm::dot(f, eye), 1};
+  return {s.x,
+          u.x,
+          -f.x,
+          0,
+          s.y,
+          u.y,
+          -f.y,
+          0,
+          s.z,
+          u.z,
+          -f.z,
+          0,
+          -glm::dot(s, eye),
+          -glm::dot(u, eye),
+          glm::dot(f, eye),
+          1};
 }
 
 std::array<double, 16> perspective(double fovy_degrees, double aspect, double n, double f) {
@@ -45,7 +59,8 @@ std::array<double, 16> multiply(const std::array<double, 16>& a, const std::arra
   for (int c = 0; c < 4; ++c) {
     for (int row = 0; row < 4; ++row) {
       double sum = 0.0;
-      for (int k = 0; k < 4; ++k) sum += a[k * 4 + row] * b[c * 4 + k];
+      for (int k = 0; k < 4; ++k)
+        sum += a[k * 4 + row] * b[c * 4 + k];
       r[c * 4 + row] = sum;
     }
   }
@@ -71,7 +86,8 @@ TriangleMesh normalizeBunny(TriangleMesh mesh) {
   }
   const double s = 1.0 / (hi.y - lo.y);
   const glm::dvec3 t(-s * (lo.x + hi.x) / 2.0, -s * lo.y, -s * (lo.z + hi.z) / 2.0);
-  for (glm::vec3& p : mesh.positions) p = glm::vec3(s * glm::dvec3(p) + t);
+  for (glm::vec3& p : mesh.positions)
+    p = glm::vec3(s * glm::dvec3(p) + t);
   return mesh;
 }
 
@@ -81,7 +97,8 @@ std::vector<glm::vec4> vertexColors(const TriangleMesh& m, glm::dvec3 light, glm
   for (const auto& t : m.triangles) {
     const glm::dvec3 a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
     const glm::dvec3 n = glm::cross(b - a, c - a);
-    for (uint32_t v : t) normals[v] += n;
+    for (uint32_t v : t)
+      normals[v] += n;
   }
   std::vector<glm::vec4> colors;
   for (size_t i = 0; i < m.positions.size(); ++i) {
@@ -96,9 +113,11 @@ std::vector<glm::vec4> vertexColors(const TriangleMesh& m, glm::dvec3 light, glm
 ClipMesh toClip(const TriangleMesh& m, const std::array<double, 16>& mvp,
                 std::vector<glm::vec4> colors) {
   ClipMesh c;
-  for (const glm::vec3& p : m.positions) c.clip.push_back(transformToClip(mvp, p));
+  for (const glm::vec3& p : m.positions)
+    c.clip.push_back(transformToClip(mvp, p));
   c.color = std::move(colors);
-  for (const auto& t : m.triangles) c.indices.insert(c.indices.end(), t.begin(), t.end());
+  for (const auto& t : m.triangles)
+    c.indices.insert(c.indices.end(), t.begin(), t.end());
   return c;
 }
 
@@ -116,8 +135,10 @@ BunnyPlaneScene makeBunnyPlane(int width, int height) {
   const auto proj = perspective(45.0, static_cast<double>(width) / height, 0.1, 100.0);
   const auto mvp = multiply(proj, view);
   const glm::dvec3 lc = scene.light_center;
-  scene.bunny = toClip(scene.bunny_world, mvp, vertexColors(scene.bunny_world, lc, {0.9, 0.85, 0.8}));
-  scene.ground = toClip(scene.ground_world, mvp, vertexColors(scene.ground_world, lc, {0.6, 0.65, 0.7}));
+  scene.bunny =
+      toClip(scene.bunny_world, mvp, vertexColors(scene.bunny_world, lc, {0.9, 0.85, 0.8}));
+  scene.ground =
+      toClip(scene.ground_world, mvp, vertexColors(scene.ground_world, lc, {0.6, 0.65, 0.7}));
 
   // Silhouette edges w.r.t. Lc (SCENE.md pass B): edge -> its two triangles.
   const TriangleMesh& m = scene.bunny_world;
@@ -140,7 +161,8 @@ BunnyPlaneScene makeBunnyPlane(int width, int height) {
     for (int k = 0; k < 3; ++k) {
       const uint32_t a = m.triangles[i][k], b = m.triangles[i][(k + 1) % 3];
       const auto& faces = edge_faces.at({std::min(a, b), std::max(a, b)});
-      if (faces.size() != 2) throw std::runtime_error("bunny.obj: edge not shared by two triangles");
+      if (faces.size() != 2)
+        throw std::runtime_error("bunny.obj: edge not shared by two triangles");
       const size_t other = faces[0] == i ? faces[1] : faces[0];
       if (lit[other]) continue;
       auto extrude = [&](uint32_t v) {
@@ -157,7 +179,8 @@ BunnyPlaneScene makeBunnyPlane(int width, int height) {
       ++scene.silhouette_edges;
     }
   }
-  scene.shadow_quads = toClip(quads, mvp, std::vector<glm::vec4>(quads.positions.size(), glm::vec4(1.0f)));
+  scene.shadow_quads =
+      toClip(quads, mvp, std::vector<glm::vec4>(quads.positions.size(), glm::vec4(1.0f)));
   return scene;
 }
 

@@ -19,19 +19,19 @@
 namespace pipeline {
 
 struct ClipMesh {
-  std::vector<glm::vec4> clip;       // clip-space positions
-  std::vector<glm::vec4> color;      // per-vertex lit colour (demo shading)
-  std::vector<uint32_t> indices;     // triangle list
+  std::vector<glm::vec4> clip;    // clip-space positions
+  std::vector<glm::vec4> color;   // per-vertex lit colour (demo shading)
+  std::vector<uint32_t> indices;  // triangle list
 };
 
 struct BunnyPlaneScene {
   int width = 512, height = 512;
   glm::dvec3 light_center{1.5, 3.0, 1.0};
   double light_radius = 0.3;
-  TriangleMesh bunny_world;          // normalised, world space
+  TriangleMesh bunny_world;  // normalised, world space
   TriangleMesh ground_world;
-  ClipMesh bunny, ground;            // prepass geometry
-  ClipMesh shadow_quads;             // z-pass volume sides, two triangles per silhouette edge
+  ClipMesh bunny, ground;  // prepass geometry
+  ClipMesh shadow_quads;   // z-pass volume sides, two triangles per silhouette edge
   size_t silhouette_edges = 0;
 };
 

@@ -26,7 +26,8 @@ struct Options {
 };
 
 [[noreturn]] void usage(const std::string& problem) {
-  std::fprintf(stderr, "penumbra_demo: %s (usage: penumbra_demo [--out DIR] [--size N] [--threads T])\n",
+  std::fprintf(stderr,
+               "penumbra_demo: %s (usage: penumbra_demo [--out DIR] [--size N] [--threads T])\n",
                problem.c_str());
   std::exit(2);
 }
@@ -60,14 +61,15 @@ Options parse(int argc, char** argv) {
 }
 
 void report(const char* pass, const raster::DrawCounters& c) {
-  std::printf("%s: triangles %llu in, %llu set up; fragments %llu rasterized, %llu hi-z rejected, "
-              "%llu early-depth rejected, %llu early-stencil rejected, %llu shaded, %llu written; "
-              "tiles %llu, blocks %llu\n",
-              pass, (unsigned long long)c.triangles_in, (unsigned long long)c.triangles_setup,
-              (unsigned long long)c.fragments_rasterized, (unsigned long long)c.fragments_hiz,
-              (unsigned long long)c.fragments_early_depth, (unsigned long long)c.fragments_early_stencil,
-              (unsigned long long)c.fragments_shaded, (unsigned long long)c.fragments_written,
-              (unsigned long long)c.tiles_touched, (unsigned long long)c.blocks_touched);
+  std::printf(
+      "%s: triangles %llu in, %llu set up; fragments %llu rasterized, %llu hi-z rejected, "
+      "%llu early-depth rejected, %llu early-stencil rejected, %llu shaded, %llu written; "
+      "tiles %llu, blocks %llu\n",
+      pass, (unsigned long long)c.triangles_in, (unsigned long long)c.triangles_setup,
+      (unsigned long long)c.fragments_rasterized, (unsigned long long)c.fragments_hiz,
+      (unsigned long long)c.fragments_early_depth, (unsigned long long)c.fragments_early_stencil,
+      (unsigned long long)c.fragments_shaded, (unsigned long long)c.fragments_written,
+      (unsigned long long)c.tiles_touched, (unsigned long long)c.blocks_touched);
 }
 
 std::vector<shaders::ColoredVertex> colored(const pipeline::ClipMesh& m, float scale) {
@@ -100,9 +102,10 @@ int main(int argc, char** argv) {
     a.depth_stencil.depth_func = raster::CompareFunc::Less;
     for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
       const auto v = colored(*m, 1.0f);
-      report("A depth prepass", device.draw(fb, a, std::span<const shaders::ColoredVertex>(v),
-                                            std::span<const uint32_t>(m->indices),
-                                            shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{}));
+      report("A depth prepass",
+             device.draw(fb, a, std::span<const shaders::ColoredVertex>(v),
+                         std::span<const uint32_t>(m->indices), shaders::ColoredVertexProgram{},
+                         shaders::InterpolatedColor{}));
     }
 
     // B. z-pass shadow volumes: two-sided stencil, colour writes off.
@@ -126,14 +129,16 @@ int main(int argc, char** argv) {
     c.depth_stencil.back = c.depth_stencil.front;
     for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
       const auto v = colored(*m, 0.3f);
-      report("C shadowed", device.draw(fb, c, std::span<const shaders::ColoredVertex>(v),
-                                       std::span<const uint32_t>(m->indices),
-                                       shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{}));
+      report("C shadowed",
+             device.draw(fb, c, std::span<const shaders::ColoredVertex>(v),
+                         std::span<const uint32_t>(m->indices), shaders::ColoredVertexProgram{},
+                         shaders::InterpolatedColor{}));
     }
 
     std::filesystem::create_directories(opt.out_dir);
     std::vector<uint8_t> stencil_view(ds.stencil().begin(), ds.stencil().end());
-    for (uint8_t& s : stencil_view) s = static_cast<uint8_t>(s == 0 ? 0 : 64 * std::min<int>(s, 3) + 63);
+    for (uint8_t& s : stencil_view)
+      s = static_cast<uint8_t>(s == 0 ? 0 : 64 * std::min<int>(s, 3) + 63);
     pipeline::writePpmFromRgba(opt.out_dir + "/bunny_plane.ppm", opt.size, opt.size, color.bytes());
     pipeline::writePgm(opt.out_dir + "/bunny_stencil.pgm", opt.size, opt.size, stencil_view);
     std::printf("silhouette edges: %zu; wrote %s/bunny_plane.ppm and %s/bunny_stencil.pgm\n",

@@ -12,7 +12,8 @@ inline constexpr double kPi = 3.14159265358979323846;
 inline double deterministicTan(double x) {
   const double x2 = x * x;
   double d = 49.0;  // 2k + 1 for k = 24
-  for (int k = 23; k >= 0; --k) d = (2.0 * k + 1.0) - x2 / d;
+  for (int k = 23; k >= 0; --k)
+    d = (2.0 * k + 1.0) - x2 / d;
   return x / d;
 }
 

@@ -16,7 +16,8 @@ void writeAtomically(const std::string& path, const std::string& header,
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
     if (!out) throw std::runtime_error(path + ": cannot open for writing");
     out << header;
-    out.write(reinterpret_cast<const char*>(payload.data()), static_cast<std::streamsize>(payload.size()));
+    out.write(reinterpret_cast<const char*>(payload.data()),
+              static_cast<std::streamsize>(payload.size()));
     if (!out) {
       std::remove(tmp.c_str());
       throw std::runtime_error(path + ": write failed");
@@ -30,11 +31,14 @@ void writeAtomically(const std::string& path, const std::string& header,
 
 }  // namespace
 
-void writePpmFromRgba(const std::string& path, int width, int height, std::span<const uint8_t> rgba) {
+void writePpmFromRgba(const std::string& path, int width, int height,
+                      std::span<const uint8_t> rgba) {
   std::vector<uint8_t> rgb;
   rgb.reserve(static_cast<size_t>(width) * height * 3);
-  for (size_t i = 0; i + 3 < rgba.size(); i += 4) rgb.insert(rgb.end(), &rgba[i], &rgba[i] + 3);
-  writeAtomically(path, "P6\n" + std::to_string(width) + " " + std::to_string(height) + "\n255\n", rgb);
+  for (size_t i = 0; i + 3 < rgba.size(); i += 4)
+    rgb.insert(rgb.end(), &rgba[i], &rgba[i] + 3);
+  writeAtomically(path, "P6\n" + std::to_string(width) + " " + std::to_string(height) + "\n255\n",
+                  rgb);
 }
 
 void writePgm(const std::string& path, int width, int height, std::span<const uint8_t> gray) {

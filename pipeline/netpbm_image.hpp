@@ -10,7 +10,8 @@
 namespace pipeline {
 
 // rgba: width*height*4 bytes, row 0 at the top; alpha is dropped.
-void writePpmFromRgba(const std::string& path, int width, int height, std::span<const uint8_t> rgba);
+void writePpmFromRgba(const std::string& path, int width, int height,
+                      std::span<const uint8_t> rgba);
 void writePgm(const std::string& path, int width, int height, std::span<const uint8_t> gray);
 
 }  // namespace pipeline

@@ -24,7 +24,8 @@ TriangleMesh readObj(const std::string& path) {
     if (tag == "v") {
       glm::vec3 p;
       if (!(s >> p.x >> p.y >> p.z)) fail("expected three coordinates after 'v'");
-      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z)) fail("non-finite vertex");
+      if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+        fail("non-finite vertex");
       mesh.positions.push_back(p);
     } else if (tag == "f") {
       std::array<uint32_t, 3> tri{};

@@ -24,7 +24,8 @@ void TileBins::reset(int width, int height, int tile_size) {
   tiles_x_ = (width + tile_size - 1) >> shift_;
   tiles_y_ = (height + tile_size - 1) >> shift_;
   bins_.resize(static_cast<size_t>(tiles_x_) * tiles_y_);
-  for (auto& b : bins_) b.clear();
+  for (auto& b : bins_)
+    b.clear();
 }
 
 void TileBins::add(uint32_t index, const SetupTriangle& tri) {
@@ -34,10 +35,13 @@ void TileBins::add(uint32_t index, const SetupTriangle& tri) {
   for (int ty = ty0; ty <= ty1; ++ty) {
     for (int tx = tx0; tx <= tx1; ++tx) {
       if (!single) {
-        const int x0 = std::max(tx << shift_, tri.min_x), x1 = std::min(((tx + 1) << shift_) - 1, tri.max_x);
-        const int y0 = std::max(ty << shift_, tri.min_y), y1 = std::min(((ty + 1) << shift_) - 1, tri.max_y);
+        const int x0 = std::max(tx << shift_, tri.min_x),
+                  x1 = std::min(((tx + 1) << shift_) - 1, tri.max_x);
+        const int y0 = std::max(ty << shift_, tri.min_y),
+                  y1 = std::min(((ty + 1) << shift_) - 1, tri.max_y);
         bool outside = false;
-        for (const EdgeFunction& e : tri.edge) outside |= edgeMaxOverRect(e, x0, y0, x1, y1) < 0;
+        for (const EdgeFunction& e : tri.edge)
+          outside |= edgeMaxOverRect(e, x0, y0, x1, y1) < 0;
         if (outside) continue;
       }
       bins_[static_cast<size_t>(ty) * tiles_x_ + tx].push_back(index);

@@ -13,13 +13,20 @@ constexpr float kClipMinW = 1e-30f;
 float planeDistance(int plane, const float* v, const ClipPlanes& p) {
   const float x = v[0], y = v[1], z = v[2], w = v[3];
   switch (plane) {
-    case 0: return p.clip_depth == ClipDepth::NegativeOneToOne ? z + w : z;  // near
-    case 1: return w - z;                                                   // far
-    case 2: return x - p.x_min * w;
-    case 3: return p.x_max * w - x;
-    case 4: return y - p.y_min * w;
-    case 5: return p.y_max * w - y;
-    default: return w - kClipMinW;
+    case 0:
+      return p.clip_depth == ClipDepth::NegativeOneToOne ? z + w : z;  // near
+    case 1:
+      return w - z;  // far
+    case 2:
+      return x - p.x_min * w;
+    case 3:
+      return p.x_max * w - x;
+    case 4:
+      return y - p.y_min * w;
+    case 5:
+      return p.y_max * w - y;
+    default:
+      return w - kClipMinW;
   }
 }
 
@@ -40,13 +47,15 @@ int clipTriangle(const float* const in[3], uint32_t planes_mask, int stride,
   float* src = buf[0];
   float* dst = buf[1];
   const size_t bytes = sizeof(float) * stride;
-  for (int i = 0; i < 3; ++i) std::memcpy(src + i * stride, in[i], bytes);
+  for (int i = 0; i < 3; ++i)
+    std::memcpy(src + i * stride, in[i], bytes);
   int n = 3;
   float dist[kMaxClippedVertices];
 
   for (int plane = 0; plane < kNumClipPlanes && n > 0; ++plane) {
     if (!(planes_mask & (1u << plane))) continue;
-    for (int i = 0; i < n; ++i) dist[i] = planeDistance(plane, src + i * stride, planes);
+    for (int i = 0; i < n; ++i)
+      dist[i] = planeDistance(plane, src + i * stride, planes);
     int m = 0;
     for (int i = 0; i < n; ++i) {
       const int j = i + 1 == n ? 0 : i + 1;
@@ -59,7 +68,8 @@ int clipTriangle(const float* const in[3], uint32_t planes_mask, int stride,
         const float* vo = src + k_out * stride;
         const float t = dist[k_in] / (dist[k_in] - dist[k_out]);
         float* o = dst + (m++) * stride;
-        for (int c = 0; c < stride; ++c) o[c] = vi[c] + t * (vo[c] - vi[c]);
+        for (int c = 0; c < stride; ++c)
+          o[c] = vi[c] + t * (vo[c] - vi[c]);
       }
     }
     n = m;

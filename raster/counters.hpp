@@ -11,13 +11,13 @@ namespace raster {
 
 struct DrawCounters {
   // Primitive stage.
-  uint64_t triangles_in = 0;         // triangles submitted
-  uint64_t triangles_nonfinite = 0;  // dropped: a vertex had a NaN or infinite coordinate
-  uint64_t triangles_outside = 0;    // dropped: outside a clip plane or the render area
-  uint64_t triangles_clipped = 0;    // needed real clipping
-  uint64_t triangles_culled = 0;     // dropped by face culling
-  uint64_t triangles_degenerate = 0; // dropped: zero area after snapping
-  uint64_t triangles_setup = 0;      // rasterized primitives (after clipping)
+  uint64_t triangles_in = 0;          // triangles submitted
+  uint64_t triangles_nonfinite = 0;   // dropped: a vertex had a NaN or infinite coordinate
+  uint64_t triangles_outside = 0;     // dropped: outside a clip plane or the render area
+  uint64_t triangles_clipped = 0;     // needed real clipping
+  uint64_t triangles_culled = 0;      // dropped by face culling
+  uint64_t triangles_degenerate = 0;  // dropped: zero area after snapping
+  uint64_t triangles_setup = 0;       // rasterized primitives (after clipping)
   // Tiles and 8x8 blocks.
   uint64_t tiles_touched = 0;        // tiles with at least one primitive binned
   uint64_t blocks_touched = 0;       // blocks with at least one covered sample

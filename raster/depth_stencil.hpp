@@ -45,14 +45,22 @@ inline float clampDepth(float z, float lo, float hi) {
 // "fragment FUNC stored": e.g. Less passes when the incoming value is smaller.
 inline bool compare(CompareFunc f, uint32_t incoming, uint32_t stored) {
   switch (f) {
-    case CompareFunc::Never: return false;
-    case CompareFunc::Less: return incoming < stored;
-    case CompareFunc::Equal: return incoming == stored;
-    case CompareFunc::LessEqual: return incoming <= stored;
-    case CompareFunc::Greater: return incoming > stored;
-    case CompareFunc::NotEqual: return incoming != stored;
-    case CompareFunc::GreaterEqual: return incoming >= stored;
-    case CompareFunc::Always: return true;
+    case CompareFunc::Never:
+      return false;
+    case CompareFunc::Less:
+      return incoming < stored;
+    case CompareFunc::Equal:
+      return incoming == stored;
+    case CompareFunc::LessEqual:
+      return incoming <= stored;
+    case CompareFunc::Greater:
+      return incoming > stored;
+    case CompareFunc::NotEqual:
+      return incoming != stored;
+    case CompareFunc::GreaterEqual:
+      return incoming >= stored;
+    case CompareFunc::Always:
+      return true;
   }
   return false;
 }
@@ -66,14 +74,29 @@ inline bool stencilTest(const StencilFaceState& s, uint8_t stored) {
 inline uint8_t applyStencilOp(StencilOp op, uint8_t stored, uint8_t ref, uint8_t write_mask) {
   uint8_t v = stored;
   switch (op) {
-    case StencilOp::Keep: return stored;
-    case StencilOp::Zero: v = 0; break;
-    case StencilOp::Replace: v = ref; break;
-    case StencilOp::IncrSat: v = stored == 0xff ? 0xff : static_cast<uint8_t>(stored + 1); break;
-    case StencilOp::DecrSat: v = stored == 0 ? 0 : static_cast<uint8_t>(stored - 1); break;
-    case StencilOp::Invert: v = static_cast<uint8_t>(~stored); break;
-    case StencilOp::IncrWrap: v = static_cast<uint8_t>(stored + 1); break;
-    case StencilOp::DecrWrap: v = static_cast<uint8_t>(stored - 1); break;
+    case StencilOp::Keep:
+      return stored;
+    case StencilOp::Zero:
+      v = 0;
+      break;
+    case StencilOp::Replace:
+      v = ref;
+      break;
+    case StencilOp::IncrSat:
+      v = stored == 0xff ? 0xff : static_cast<uint8_t>(stored + 1);
+      break;
+    case StencilOp::DecrSat:
+      v = stored == 0 ? 0 : static_cast<uint8_t>(stored - 1);
+      break;
+    case StencilOp::Invert:
+      v = static_cast<uint8_t>(~stored);
+      break;
+    case StencilOp::IncrWrap:
+      v = static_cast<uint8_t>(stored + 1);
+      break;
+    case StencilOp::DecrWrap:
+      v = static_cast<uint8_t>(stored - 1);
+      break;
   }
   return static_cast<uint8_t>((stored & ~write_mask) | (v & write_mask));
 }

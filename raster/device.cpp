@@ -23,11 +23,13 @@ int resolveThreads(int threads) {
   return threads == 0 ? tbb::this_task_arena::max_concurrency() : threads;
 }
 
-bool isHizFunc(CompareFunc f) { return f != CompareFunc::Always && f != CompareFunc::NotEqual; }
+bool isHizFunc(CompareFunc f) {
+  return f != CompareFunc::Always && f != CompareFunc::NotEqual;
+}
 
 bool faceModifiesStencil(const StencilFaceState& f) {
-  return f.write_mask != 0 &&
-         (f.fail != StencilOp::Keep || f.depth_fail != StencilOp::Keep || f.pass != StencilOp::Keep);
+  return f.write_mask != 0 && (f.fail != StencilOp::Keep || f.depth_fail != StencilOp::Keep ||
+                               f.pass != StencilOp::Keep);
 }
 
 // [min, max] bounds on the stored value turned into keys (docs/precision.md,
@@ -65,14 +67,19 @@ Device::~Device() = default;
 void Device::runTilesParallel(const std::vector<int>& tiles, void (*fn)(void*, int), void* user) {
   const int n = static_cast<int>(tiles.size());
   if (config_.threads == 1 || n <= 1) {
-    for (int i = 0; i < n; ++i) fn(user, i);
+    for (int i = 0; i < n; ++i)
+      fn(user, i);
     return;
   }
   // Each index is one tile; which worker runs it cannot change any result.
   workers_->arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, n, 1), [&](const tbb::blocked_range<int>& r) {
-      for (int i = r.begin(); i != r.end(); ++i) fn(user, i);
-    }, tbb::simple_partitioner());
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, n, 1),
+        [&](const tbb::blocked_range<int>& r) {
+          for (int i = r.begin(); i != r.end(); ++i)
+            fn(user, i);
+        },
+        tbb::simple_partitioner());
   });
 }
 
@@ -97,9 +104,9 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     if (width == 0) {
       width = w, height = h;
     } else if (w != width || h != height) {
-      throw InvalidArgument("draw: " + what + " is " + std::to_string(w) + "x" +
-                            std::to_string(h) + ", other targets are " + std::to_string(width) +
-                            "x" + std::to_string(height));
+      throw InvalidArgument("draw: " + what + " is " + std::to_string(w) + "x" + std::to_string(h) +
+                            ", other targets are " + std::to_string(width) + "x" +
+                            std::to_string(height));
     }
   };
   for (int t = 0; t < kMaxColorTargets; ++t) {
@@ -113,8 +120,8 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
   if (width == 0) throw InvalidArgument("draw: no render target is bound");
   for (int t = 0; t < traits.color_targets; ++t) {
     if (fb.color[t] == nullptr && state.color_write_mask[t] != 0) {
-      throw InvalidArgument("draw: the fragment program writes color target " +
-                            std::to_string(t) + " but none is bound");
+      throw InvalidArgument("draw: the fragment program writes color target " + std::to_string(t) +
+                            " but none is bound");
     }
   }
 
@@ -174,8 +181,8 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
   c.stencil_face[1] = d.front;
   c.depth_bounds_test = ds != nullptr && d.depth_bounds_test;
   if (c.depth_bounds_test) {
-    depthBoundsKeys(c.depth_format, d.depth_bounds_min, d.depth_bounds_max,
-                    c.depth_bounds_min_key, c.depth_bounds_max_key);
+    depthBoundsKeys(c.depth_format, d.depth_bounds_min, d.depth_bounds_max, c.depth_bounds_min_key,
+                    c.depth_bounds_max_key);
   }
   const RasterizerState& r = state.rasterizer;
   c.scissor = r.scissor_enable;
@@ -188,25 +195,40 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
 
   const bool stencil_effects =
       c.stencil_test && (faceModifiesStencil(d.front) || faceModifiesStencil(d.back));
-  c.early_tests = !traits.writes_depth && (!traits.may_discard || (!c.depth_write && !stencil_effects));
+  c.early_tests =
+      !traits.writes_depth && (!traits.may_discard || (!c.depth_write && !stencil_effects));
   for (int face = 0; face < 2; ++face) {
     const StencilFaceState& f = c.stencil_face[face];
     const bool stencil_quiet = !c.stencil_test || f.write_mask == 0 ||
                                (f.fail == StencilOp::Keep && f.depth_fail == StencilOp::Keep);
-    c.hiz_reject[face] = c.depth_test && !traits.writes_depth && isHizFunc(d.depth_func) && stencil_quiet;
+    c.hiz_reject[face] =
+        c.depth_test && !traits.writes_depth && isHizFunc(d.depth_func) && stencil_quiet;
   }
   (void)varying_count;
 
   // The vectorized block path of NullFragment draws (rasterize_tile.hpp).
   auto affine = [](StencilOp op, uint8_t ref, DrawContext::AffineStencilOp& out) {
     switch (op) {
-      case StencilOp::Keep: out = {0xff, 0, 0}; return true;
-      case StencilOp::Zero: out = {0, 0, 0}; return true;
-      case StencilOp::Replace: out = {0, ref, 0}; return true;
-      case StencilOp::Invert: out = {0xff, 0xff, 0}; return true;
-      case StencilOp::IncrWrap: out = {0xff, 0, 1}; return true;
-      case StencilOp::DecrWrap: out = {0xff, 0, 0xff}; return true;
-      default: return false;
+      case StencilOp::Keep:
+        out = {0xff, 0, 0};
+        return true;
+      case StencilOp::Zero:
+        out = {0, 0, 0};
+        return true;
+      case StencilOp::Replace:
+        out = {0, ref, 0};
+        return true;
+      case StencilOp::Invert:
+        out = {0xff, 0xff, 0};
+        return true;
+      case StencilOp::IncrWrap:
+        out = {0xff, 0, 1};
+        return true;
+      case StencilOp::DecrWrap:
+        out = {0xff, 0, 0xff};
+        return true;
+      default:
+        return false;
     }
   };
   for (int face = 0; face < 2; ++face) {

@@ -27,9 +27,9 @@
 namespace raster {
 
 struct DeviceConfig {
-  int threads = 0;                     // worker threads; 0 = all hardware threads
-  int tile_size = kDefaultTileSize;    // power of two in [8, 256]
-  bool counters = false;               // fill DrawCounters (a separate inner loop)
+  int threads = 0;                   // worker threads; 0 = all hardware threads
+  int tile_size = kDefaultTileSize;  // power of two in [8, 256]
+  bool counters = false;             // fill DrawCounters (a separate inner loop)
 };
 
 class Device {
@@ -45,8 +45,8 @@ class Device {
   // VertexOutput<M> with M >= FS::traits.varyings.
   template <class VIn, class VS, FragmentProgram FS>
   DrawCounters draw(const Framebuffer& fb, const PipelineState& state,
-                    std::span<const VIn> vertices, std::span<const uint32_t> indices,
-                    const VS& vs, const FS& fs);
+                    std::span<const VIn> vertices, std::span<const uint32_t> indices, const VS& vs,
+                    const FS& fs);
 
   // Non-indexed triangle list: vertices 3k, 3k+1, 3k+2 form triangle k.
   template <class VIn, class VS, FragmentProgram FS>
@@ -98,7 +98,8 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
     d[1] = o.position.y;
     d[2] = o.position.z;
     d[3] = o.position.w;
-    for (int k = 0; k < N; ++k) d[4 + k] = o.varyings[k];
+    for (int k = 0; k < N; ++k)
+      d[4 + k] = o.varyings[k];
   }
 
   // Primitive stage.
@@ -118,18 +119,22 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
     DrawCounters* counters;
     bool count;
   } job{&ctx_, &fs, &tiles, tile_counters_.data(), config_.counters};
-  runTilesParallel(tiles, [](void* user, int i) {
-    const Job& j = *static_cast<const Job*>(user);
-    if (j.count) {
-      rasterizeTile<FS, true>(*j.ctx, (*j.tiles)[i], *j.fs, j.counters[i]);
-    } else {
-      rasterizeTile<FS, false>(*j.ctx, (*j.tiles)[i], *j.fs, j.counters[i]);
-    }
-  }, &job);
+  runTilesParallel(
+      tiles,
+      [](void* user, int i) {
+        const Job& j = *static_cast<const Job*>(user);
+        if (j.count) {
+          rasterizeTile<FS, true>(*j.ctx, (*j.tiles)[i], *j.fs, j.counters[i]);
+        } else {
+          rasterizeTile<FS, false>(*j.ctx, (*j.tiles)[i], *j.fs, j.counters[i]);
+        }
+      },
+      &job);
 
   if (!config_.counters) return DrawCounters{};
   counters_.tiles_touched = tiles.size();
-  for (const DrawCounters& c : tile_counters_) counters_ += c;
+  for (const DrawCounters& c : tile_counters_)
+    counters_ += c;
   return counters_;
 }
 

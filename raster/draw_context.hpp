@@ -41,8 +41,8 @@ struct DrawContext {
   int scissor_x0 = 0, scissor_y0 = 0, scissor_x1 = 0, scissor_y1 = 0;  // [x0, x1)
   float min_depth = 0.0f, max_depth = 1.0f;
 
-  bool early_tests = true;   // depth/stencil before the fragment program
-  bool hiz_reject[2] = {};   // whole-block depth rejection is invisible, per face
+  bool early_tests = true;  // depth/stencil before the fragment program
+  bool hiz_reject[2] = {};  // whole-block depth rejection is invisible, per face
 
   // Stencil ops of the depth-pass and depth-fail cases as ((s & a) ^ x) + d
   // (mod 256), for faces whose stencil func is Always and whose two ops are
@@ -127,7 +127,8 @@ inline void interpolateVaryings(const SetupTriangle& t, const float* arena, int6
   const float* a0 = arena + t.varyings;
   const float* d1 = a0 + N;
   const float* d2 = a0 + 2 * N;
-  for (int i = 0; i < N; ++i) out[i] = a0[i] + p1 * d1[i] + p2 * d2[i];
+  for (int i = 0; i < N; ++i)
+    out[i] = a0[i] + p1 * d1[i] + p2 * d2[i];
 }
 
 // FLOAT -> UNORM8 for the plain RGBA8 colour path: clamp to [0, 1] (NaN -> 0),

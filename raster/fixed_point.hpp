@@ -15,6 +15,8 @@ inline int64_t snapToFixed(float window_coord) {
 }
 
 // Fixed-point position of the centre of pixel i: 256 i + 128.
-inline int64_t pixelCenterFixed(int i) { return int64_t{i} * kSubPixelOne + kSubPixelHalf; }
+inline int64_t pixelCenterFixed(int i) {
+  return int64_t{i} * kSubPixelOne + kSubPixelHalf;
+}
 
 }  // namespace raster

@@ -14,10 +14,10 @@
 namespace raster {
 
 struct FragmentTraits {
-  int varyings = 0;            // how many varyings the program reads
-  int color_targets = 0;       // outputs 0 .. color_targets-1
-  bool writes_depth = false;   // program replaces the interpolated depth
-  bool may_discard = false;    // program may set FragmentOutput::discard
+  int varyings = 0;           // how many varyings the program reads
+  int color_targets = 0;      // outputs 0 .. color_targets-1
+  bool writes_depth = false;  // program replaces the interpolated depth
+  bool may_discard = false;   // program may set FragmentOutput::discard
 };
 
 template <int N>
@@ -28,8 +28,8 @@ struct VertexOutput {
 
 template <int N>
 struct FragmentInput {
-  int x = 0, y = 0;           // pixel, top-left origin; the sample is at (x + 0.5, y + 0.5)
-  float z = 0.0f;             // window depth after bias and clamp
+  int x = 0, y = 0;  // pixel, top-left origin; the sample is at (x + 0.5, y + 0.5)
+  float z = 0.0f;    // window depth after bias and clamp
   bool front_facing = true;
   std::array<float, N> varyings{};  // perspective-correct
 };
@@ -46,8 +46,9 @@ concept FragmentProgram = requires(const FS& fs, const FragmentInput<FS::traits.
                                    FragmentOutput<FS::traits.color_targets>& out) {
   { FS::traits } -> std::convertible_to<FragmentTraits>;
   fs(in, out);
-} && FS::traits.varyings >= 0 && FS::traits.varyings <= kMaxVaryings &&
-    FS::traits.color_targets >= 0 && FS::traits.color_targets <= kMaxColorTargets;
+}
+&&FS::traits.varyings >= 0 && FS::traits.varyings <= kMaxVaryings&& FS::traits.color_targets >= 0 &&
+    FS::traits.color_targets <= kMaxColorTargets;
 
 // A program that only lets depth and stencil happen (colour writes off).
 struct NullFragment {

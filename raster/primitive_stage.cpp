@@ -42,9 +42,11 @@ void runPrimitiveStage(std::span<const float> vertices, int stride,
     if (o0 | o1 | o2) {
       ++c.triangles_clipped;
       n = clipTriangle(v, o0 | o1 | o2, stride, planes, clipped);
-      for (int k = 0; k < n; ++k) win[k] = toWindow(clipped + k * stride, t);
+      for (int k = 0; k < n; ++k)
+        win[k] = toWindow(clipped + k * stride, t);
     } else {
-      for (int k = 0; k < 3; ++k) win[k] = toWindow(v[k], t);
+      for (int k = 0; k < 3; ++k)
+        win[k] = toWindow(v[k], t);
     }
     if (n < 3) {
       ++c.triangles_outside;
@@ -53,7 +55,8 @@ void runPrimitiveStage(std::span<const float> vertices, int stride,
 
     // Facing from the winding of the whole (clipped) polygon on screen.
     int64_t area2 = 0;
-    for (int k = 1; k + 1 < n; ++k) area2 += signedArea2(win[0], win[k], win[k + 1]);
+    for (int k = 1; k + 1 < n; ++k)
+      area2 += signedArea2(win[0], win[k], win[k + 1]);
     if (area2 == 0) {
       ++c.triangles_degenerate;
       continue;
@@ -68,7 +71,8 @@ void runPrimitiveStage(std::span<const float> vertices, int stride,
     for (int k = 1; k + 1 < n; ++k) {
       const WindowVertex tri[3] = {win[0], win[k], win[k + 1]};
       SetupTriangle s;
-      const SetupResult r = setupTriangle(tri, area2 > 0, front, varying_count, t, batch.varyings, s);
+      const SetupResult r =
+          setupTriangle(tri, area2 > 0, front, varying_count, t, batch.varyings, s);
       if (r == SetupResult::Degenerate) {
         ++c.triangles_degenerate;
       } else if (r == SetupResult::Empty) {

@@ -25,20 +25,28 @@ namespace detail {
 inline uint64_t rectMask(int x0, int y0, int x1, int y1) {
   const uint64_t row = ((uint64_t{1} << (x1 - x0 + 1)) - 1) << x0;
   uint64_t m = 0;
-  for (int y = y0; y <= y1; ++y) m |= row << (8 * y);
+  for (int y = y0; y <= y1; ++y)
+    m |= row << (8 * y);
   return m;
 }
 
 inline bool hizRejects(CompareFunc f, uint32_t tri_min, uint32_t tri_max, uint32_t blk_min,
                        uint32_t blk_max) {
   switch (f) {
-    case CompareFunc::Never: return true;
-    case CompareFunc::Less: return tri_min >= blk_max;
-    case CompareFunc::LessEqual: return tri_min > blk_max;
-    case CompareFunc::Greater: return tri_max <= blk_min;
-    case CompareFunc::GreaterEqual: return tri_max < blk_min;
-    case CompareFunc::Equal: return tri_max < blk_min || tri_min > blk_max;
-    default: return false;
+    case CompareFunc::Never:
+      return true;
+    case CompareFunc::Less:
+      return tri_min >= blk_max;
+    case CompareFunc::LessEqual:
+      return tri_min > blk_max;
+    case CompareFunc::Greater:
+      return tri_max <= blk_min;
+    case CompareFunc::GreaterEqual:
+      return tri_max < blk_min;
+    case CompareFunc::Equal:
+      return tri_max < blk_min || tri_min > blk_max;
+    default:
+      return false;
   }
 }
 
@@ -59,8 +67,8 @@ inline void writeColors(const DrawContext& ctx, const FragmentOutput<T>& out, in
 // for a NullFragment draw (DrawContext::block_path): the same tests and ops as
 // the per-sample path, four samples at a time. Returns the mask of samples
 // that passed.
-inline uint64_t depthStencilBlock(const DrawContext& ctx, int face, DepthStencilSurface& ds,
-                                  int ox, int oy, uint64_t mask, const uint32_t* keys) {
+inline uint64_t depthStencilBlock(const DrawContext& ctx, int face, DepthStencilSurface& ds, int ox,
+                                  int oy, uint64_t mask, const uint32_t* keys) {
   using namespace simd;
   const DrawContext::AffineStencilOp p_op = ctx.stencil_pass_op[face];
   const DrawContext::AffineStencilOp f_op = ctx.stencil_zfail_op[face];
@@ -70,14 +78,22 @@ inline uint64_t depthStencilBlock(const DrawContext& ctx, int face, DepthStencil
   const CompareFunc func = ctx.depth_test ? ctx.depth_func : CompareFunc::Always;
   auto depthPass = [func](u4 k, u4 d) -> i4 {
     switch (func) {
-      case CompareFunc::Never: return i4{};
-      case CompareFunc::Less: return k < d;
-      case CompareFunc::Equal: return k == d;
-      case CompareFunc::LessEqual: return k <= d;
-      case CompareFunc::Greater: return k > d;
-      case CompareFunc::NotEqual: return k != d;
-      case CompareFunc::GreaterEqual: return k >= d;
-      case CompareFunc::Always: break;
+      case CompareFunc::Never:
+        return i4{};
+      case CompareFunc::Less:
+        return k < d;
+      case CompareFunc::Equal:
+        return k == d;
+      case CompareFunc::LessEqual:
+        return k <= d;
+      case CompareFunc::Greater:
+        return k > d;
+      case CompareFunc::NotEqual:
+        return k != d;
+      case CompareFunc::GreaterEqual:
+        return k >= d;
+      case CompareFunc::Always:
+        break;
     }
     return splat<i4>(-1);
   };
@@ -144,8 +160,10 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
     const bool hiz = ctx.hiz_reject[face];
     uint32_t tri_min_key = 0, tri_max_key = 0;
     if (hiz) {
-      tri_min_key = depthKey(ctx.depth_format, clampDepth(tri.zmin + tri.bias, ctx.min_depth, ctx.max_depth));
-      tri_max_key = depthKey(ctx.depth_format, clampDepth(tri.zmax + tri.bias, ctx.min_depth, ctx.max_depth));
+      tri_min_key =
+          depthKey(ctx.depth_format, clampDepth(tri.zmin + tri.bias, ctx.min_depth, ctx.max_depth));
+      tri_max_key =
+          depthKey(ctx.depth_format, clampDepth(tri.zmax + tri.bias, ctx.min_depth, ctx.max_depth));
     }
     const int64_t step_x[3] = {tri.edge[0].a * kSubPixelOne, tri.edge[1].a * kSubPixelOne,
                                tri.edge[2].a * kSubPixelOne};
@@ -166,7 +184,8 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
       int64_t e_row[3];
       for (int k = 0; k < 3; ++k) {
         const EdgeFunction& e = tri.edge[k];
-        e_row[k] = e.a * pixelCenterFixed(bx0 << kBlockShift) + e.b * pixelCenterFixed(by << kBlockShift) + e.c;
+        e_row[k] = e.a * pixelCenterFixed(bx0 << kBlockShift) +
+                   e.b * pixelCenterFixed(by << kBlockShift) + e.c;
       }
       for (int bx = bx0; bx <= bx1; ++bx) {
         const int ox = bx << kBlockShift, oy = by << kBlockShift;
@@ -214,7 +233,8 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
             }
             for (int x = x0; x <= x1; ++x) {
               if ((e[0] | e[1] | e[2]) >= 0) mask |= uint64_t{1} << (j * 8 + (x - ox));
-              for (int k = 0; k < 3; ++k) e[k] += step_x[k];
+              for (int k = 0; k < 3; ++k)
+                e[k] += step_x[k];
             }
           }
           if (mask == 0) continue;
@@ -228,8 +248,9 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
         if (ctx.scissor) {
           const int sx0 = std::max(x0, ctx.scissor_x0), sx1 = std::min(x1, ctx.scissor_x1 - 1);
           const int sy0 = std::max(y0, ctx.scissor_y0), sy1 = std::min(y1, ctx.scissor_y1 - 1);
-          const uint64_t keep =
-              (sx0 > sx1 || sy0 > sy1) ? 0 : detail::rectMask(sx0 - ox, sy0 - oy, sx1 - ox, sy1 - oy);
+          const uint64_t keep = (sx0 > sx1 || sy0 > sy1)
+                                    ? 0
+                                    : detail::rectMask(sx0 - ox, sy0 - oy, sx1 - ox, sy1 - oy);
           if constexpr (kCount) cnt.fragments_scissor += std::popcount(mask & ~keep);
           mask &= keep;
           if (mask == 0) continue;
@@ -252,13 +273,15 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
         alignas(32) float zs[64];
         alignas(32) uint32_t keys[64];
         unsigned row_mask = 0;
-        for (int j = 0; j < 8; ++j) row_mask |= (((mask >> (8 * j)) & 0xffu) != 0 ? 1u : 0u) << j;
-        interpolateBlockDepth(tri, e_origin[1], e_origin[2], step_x[1], step_y[1], step_x[2], step_y[2],
-                              row_mask, ctx.min_depth, ctx.max_depth, ctx.depth_format, zs,
-                              ctx.depth_test ? keys : nullptr);
+        for (int j = 0; j < 8; ++j)
+          row_mask |= (((mask >> (8 * j)) & 0xffu) != 0 ? 1u : 0u) << j;
+        interpolateBlockDepth(tri, e_origin[1], e_origin[2], step_x[1], step_y[1], step_x[2],
+                              step_y[2], row_mask, ctx.min_depth, ctx.max_depth, ctx.depth_format,
+                              zs, ctx.depth_test ? keys : nullptr);
 
         if constexpr (std::is_same_v<FS, NullFragment>) {
-          if (ctx.block_path[face] && ox + kBlockSize <= ds->width() && oy + kBlockSize <= ds->height()) {
+          if (ctx.block_path[face] && ox + kBlockSize <= ds->width() &&
+              oy + kBlockSize <= ds->height()) {
             const uint64_t passed = detail::depthStencilBlock(ctx, face, *ds, ox, oy, mask, keys);
             if constexpr (kCount) {
               const int n_passed = std::popcount(passed);
@@ -277,7 +300,8 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           const int i = bit & 7, j = bit >> 3;
           const int x = ox + i, y = oy + j;
           int64_t e[3];
-          for (int k = 0; k < 3; ++k) e[k] = e_origin[k] + step_x[k] * i + step_y[k] * j;
+          for (int k = 0; k < 3; ++k)
+            e[k] = e_origin[k] + step_x[k] * i + step_y[k] * j;
 
           uint32_t* depth_px = nullptr;
           uint8_t* stencil_px = nullptr;
@@ -339,7 +363,8 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
             const Fate fate = depthStencil();
             if (fate != Fate::Pass) {
               if constexpr (kCount) {
-                ++(fate == Fate::DepthFail ? cnt.fragments_early_depth : cnt.fragments_early_stencil);
+                ++(fate == Fate::DepthFail ? cnt.fragments_early_depth
+                                           : cnt.fragments_early_stencil);
               }
               continue;
             }

@@ -16,8 +16,12 @@ int64_t floorDiv(int64_t a, int64_t b) {
 }
 
 // First pixel index whose centre is >= fixed coordinate v, last one <= v.
-int64_t firstPixelAtOrAfter(int64_t v) { return -floorDiv(kSubPixelHalf - v, kSubPixelOne); }
-int64_t lastPixelAtOrBefore(int64_t v) { return floorDiv(v - kSubPixelHalf, kSubPixelOne); }
+int64_t firstPixelAtOrAfter(int64_t v) {
+  return -floorDiv(kSubPixelHalf - v, kSubPixelOne);
+}
+int64_t lastPixelAtOrBefore(int64_t v) {
+  return floorDiv(v - kSubPixelHalf, kSubPixelOne);
+}
 
 EdgeFunction makeEdge(const WindowVertex& p, const WindowVertex& q) {
   // Edge p -> q with the interior on its right on screen (area2 > 0).
@@ -98,8 +102,10 @@ SetupResult setupTriangle(const WindowVertex (&in)[3], bool polygon_positive, bo
   out.bias = 0.0f;
   if (t.has_depth && (t.depth_bias != 0 || t.slope_scaled_depth_bias != 0.0f)) {
     // Depth gradient per pixel, from the snapped plane (see docs/precision.md).
-    const double ya = static_cast<double>(v[2]->y - v[0]->y), yb = static_cast<double>(v[1]->y - v[0]->y);
-    const double xa = static_cast<double>(v[0]->x - v[2]->x), xb = static_cast<double>(v[1]->x - v[0]->x);
+    const double ya = static_cast<double>(v[2]->y - v[0]->y),
+                 yb = static_cast<double>(v[1]->y - v[0]->y);
+    const double xa = static_cast<double>(v[0]->x - v[2]->x),
+                 xb = static_cast<double>(v[1]->x - v[0]->x);
     const double one = static_cast<double>(kSubPixelOne);
     const float dzdx = static_cast<float>((out.dz1 * ya - out.dz2 * yb) * out.inv_area2 * one);
     const float dzdy = static_cast<float>((out.dz1 * xa + out.dz2 * xb) * out.inv_area2 * one);
@@ -111,15 +117,19 @@ SetupResult setupTriangle(const WindowVertex (&in)[3], bool polygon_positive, bo
     out.bias = bias;
   }
 
-  for (int k = 0; k < 3; ++k) out.inv_w[k] = v[k]->inv_w;
+  for (int k = 0; k < 3; ++k)
+    out.inv_w[k] = v[k]->inv_w;
   out.varyings = static_cast<uint32_t>(arena.size());
   if (varying_count > 0) {
     const float* a0 = v[0]->varyings;
     const float* a1 = v[1]->varyings;
     const float* a2 = v[2]->varyings;
-    for (int i = 0; i < varying_count; ++i) arena.push_back(a0[i]);
-    for (int i = 0; i < varying_count; ++i) arena.push_back(a1[i] - a0[i]);
-    for (int i = 0; i < varying_count; ++i) arena.push_back(a2[i] - a0[i]);
+    for (int i = 0; i < varying_count; ++i)
+      arena.push_back(a0[i]);
+    for (int i = 0; i < varying_count; ++i)
+      arena.push_back(a1[i] - a0[i]);
+    for (int i = 0; i < varying_count; ++i)
+      arena.push_back(a2[i] - a0[i]);
   }
   return SetupResult::Ok;
 }

@@ -22,20 +22,20 @@ struct EdgeFunction {
 };
 
 struct SetupTriangle {
-  EdgeFunction edge[3];  // edge k is opposite vertex k
+  EdgeFunction edge[3];            // edge k is opposite vertex k
   int min_x, min_y, max_x, max_y;  // inclusive pixel bounds, clipped to the render area
-  double inv_area2;      // 1 / (twice the area, in fixed units squared)
-  double z0, dz1, dz2;   // window depth at vertex 0, and z1 - z0, z2 - z0 (exact)
-  float zmin, zmax;      // vertex depth range, before bias
-  float bias;            // D3D11 depth bias of this triangle
-  float inv_w[3];        // 1 / w_clip per vertex
-  uint32_t varyings;     // offset in the draw's varying arena (a0[N], a1-a0[N], a2-a0[N])
+  double inv_area2;                // 1 / (twice the area, in fixed units squared)
+  double z0, dz1, dz2;             // window depth at vertex 0, and z1 - z0, z2 - z0 (exact)
+  float zmin, zmax;                // vertex depth range, before bias
+  float bias;                      // D3D11 depth bias of this triangle
+  float inv_w[3];                  // 1 / w_clip per vertex
+  uint32_t varyings;               // offset in the draw's varying arena (a0[N], a1-a0[N], a2-a0[N])
   bool front_facing;
 };
 
 // Viewport, depth range and render area of one draw, derived once.
 struct WindowTransform {
-  float sx, tx, sy, ty, sz, tz;      // window = ndc * s + t  (sy < 0: +y down)
+  float sx, tx, sy, ty, sz, tz;  // window = ndc * s + t  (sy < 0: +y down)
   float min_depth, max_depth;
   int area_x0, area_y0, area_x1, area_y1;  // render area: viewport ∩ surface, [x0, x1)
   DepthFormat depth_format;
@@ -47,8 +47,8 @@ struct WindowTransform {
 };
 
 struct WindowVertex {
-  int64_t x, y;    // 16.8 fixed point
-  float z;         // window depth, before bias
+  int64_t x, y;  // 16.8 fixed point
+  float z;       // window depth, before bias
   float inv_w;
   const float* varyings;
 };

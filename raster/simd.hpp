@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
+#include <utility>
 
 namespace raster::simd {
 
@@ -26,7 +28,10 @@ inline void store(T* p, V v) {
   std::memcpy(p, &v, sizeof(V));
 }
 template <class V>
-inline V splat(decltype(V{}[0]) s) {
+using Lane = std::remove_cvref_t<decltype(std::declval<V>()[0])>;
+
+template <class V>
+inline V splat(Lane<V> s) {
   return V{} + s;
 }
 
@@ -38,8 +43,12 @@ inline u4 select(i4 mask, u4 a, u4 b) {
   return (a & reinterpret_cast<u4>(mask)) | (b & ~reinterpret_cast<u4>(mask));
 }
 // (a > b ? a : b) and (a < b ? a : b) lane by lane: the x86 maxss/minss rules.
-inline f4 maxOf(f4 a, f4 b) { return select(a > b, a, b); }
-inline f4 minOf(f4 a, f4 b) { return select(a < b, a, b); }
+inline f4 maxOf(f4 a, f4 b) {
+  return select(a > b, a, b);
+}
+inline f4 minOf(f4 a, f4 b) {
+  return select(a < b, a, b);
+}
 
 // The mask of lanes whose bit is set in the low four bits of m.
 inline i4 laneMask(unsigned m) {
@@ -53,7 +62,11 @@ inline unsigned bitsOf(i4 mask) {
   return b[0] | b[1] | b[2] | b[3];
 }
 
-inline u4 minOf(u4 a, u4 b) { return select(a < b, a, b); }
-inline u4 maxOf(u4 a, u4 b) { return select(a > b, a, b); }
+inline u4 minOf(u4 a, u4 b) {
+  return select(a < b, a, b);
+}
+inline u4 maxOf(u4 a, u4 b) {
+  return select(a > b, a, b);
+}
 
 }  // namespace raster::simd

@@ -31,9 +31,9 @@ void validateFace(const StencilFaceState& f, const char* which) {
 
 void validateState(const PipelineState& s) {
   const Viewport& v = s.viewport;
-  require(v.width >= 0 && v.height >= 0 && v.width <= kMaxSurfaceSize &&
-              v.height <= kMaxSurfaceSize,
-          "viewport", "size must be in [0, 8192]");
+  require(
+      v.width >= 0 && v.height >= 0 && v.width <= kMaxSurfaceSize && v.height <= kMaxSurfaceSize,
+      "viewport", "size must be in [0, 8192]");
   require(std::abs(v.x) <= kMaxSurfaceSize && std::abs(v.y) <= kMaxSurfaceSize, "viewport",
           "origin must be in [-8192, 8192]");
   require(std::isfinite(v.min_depth) && std::isfinite(v.max_depth) && v.min_depth >= 0.0f &&

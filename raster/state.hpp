@@ -11,9 +11,27 @@
 
 namespace raster {
 
-enum class CompareFunc : uint8_t { Never, Less, Equal, LessEqual, Greater, NotEqual, GreaterEqual, Always };
+enum class CompareFunc : uint8_t {
+  Never,
+  Less,
+  Equal,
+  LessEqual,
+  Greater,
+  NotEqual,
+  GreaterEqual,
+  Always
+};
 
-enum class StencilOp : uint8_t { Keep, Zero, Replace, IncrSat, DecrSat, Invert, IncrWrap, DecrWrap };
+enum class StencilOp : uint8_t {
+  Keep,
+  Zero,
+  Replace,
+  IncrSat,
+  DecrSat,
+  Invert,
+  IncrWrap,
+  DecrWrap
+};
 
 enum class CullMode : uint8_t { None, Front, Back };
 
@@ -23,8 +41,8 @@ enum class FrontFace : uint8_t { CounterClockwise, Clockwise };
 enum class ClipDepth : uint8_t { NegativeOneToOne, ZeroToOne };
 
 struct Viewport {
-  int x = 0, y = 0;            // top-left corner, in pixels
-  int width = 0, height = 0;   // in pixels; 0 means "the whole framebuffer"
+  int x = 0, y = 0;                          // top-left corner, in pixels
+  int width = 0, height = 0;                 // in pixels; 0 means "the whole framebuffer"
   float min_depth = 0.0f, max_depth = 1.0f;  // glDepthRange
   bool operator==(const Viewport&) const = default;
 };

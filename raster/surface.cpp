@@ -25,7 +25,8 @@ ColorSurface::ColorSurface(int width, int height, ColorFormat format)
 }
 
 void ColorSurface::clear(const std::array<uint8_t, 4>& rgba) {
-  for (size_t i = 0; i < bytes_.size(); i += 4) std::copy(rgba.begin(), rgba.end(), &bytes_[i]);
+  for (size_t i = 0; i < bytes_.size(); i += 4)
+    std::copy(rgba.begin(), rgba.end(), &bytes_[i]);
 }
 
 DepthStencilSurface::DepthStencilSurface(int width, int height, DepthFormat format)

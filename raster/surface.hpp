@@ -16,7 +16,9 @@ namespace raster {
 
 enum class ColorFormat : uint8_t { RGBA8_UNORM };
 
-inline constexpr int bytesPerPixel(ColorFormat) { return 4; }
+inline constexpr int bytesPerPixel(ColorFormat) {
+  return 4;
+}
 
 class ColorSurface {
  public:

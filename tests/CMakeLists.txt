@@ -10,6 +10,7 @@ add_executable(raster_tests
   raster/depth_test.cpp
   raster/determinism_test.cpp
   raster/fill_rule_test.cpp
+  raster/golden_hash_test.cpp
   raster/interpolation_test.cpp
   raster/snapping_test.cpp
   raster/stencil_test.cpp

@@ -61,7 +61,8 @@ TEST(Clip, VerticesAtInfinityProjectToTheirVanishingDirection) {
   raster::PipelineState s = testing_support::coverageCountState();
   s.rasterizer.depth_clamp = true;  // z = 0 at w = 0 must not be clipped by far
   const std::vector<glm::vec4> v = {{-0.5f, -0.5f, 0, 1}, {0.5f, -0.5f, 0, 1}, {0, 1, 0, 0}};
-  const raster::DrawCounters c = testing_support::drawClip(d, t, s, v, std::vector<uint32_t>{0, 1, 2});
+  const raster::DrawCounters c =
+      testing_support::drawClip(d, t, s, v, std::vector<uint32_t>{0, 1, 2});
   EXPECT_EQ(c.triangles_clipped, 1u);
   for (int y = 0; y < 256; ++y)
     for (int x = 0; x < 256; ++x)
@@ -77,13 +78,15 @@ TEST(Clip, GroundThroughTheEyePlaneIsWatertightAndMatchesRayCasting) {
   auto project = [&](double x, double y, double z) {
     // gluPerspective(90 degrees, 1, n, f): cot = 1.
     return glm::vec4(static_cast<float>(x), static_cast<float>(y),
-                     static_cast<float>((f + n) / (n - f) * z + 2 * f * n / (n - f)), static_cast<float>(-z));
+                     static_cast<float>((f + n) / (n - f) * z + 2 * f * n / (n - f)),
+                     static_cast<float>(-z));
   };
   std::vector<glm::vec4> clip;
   std::vector<uint32_t> idx;
   const int N = 10;
   for (int j = 0; j <= N; ++j)
-    for (int i = 0; i <= N; ++i) clip.push_back(project(-10.0 + 2.0 * i, -1.0, -10.0 + 2.0 * j));
+    for (int i = 0; i <= N; ++i)
+      clip.push_back(project(-10.0 + 2.0 * i, -1.0, -10.0 + 2.0 * j));
   for (int j = 0; j < N; ++j) {
     for (int i = 0; i < N; ++i) {
       const uint32_t a = j * (N + 1) + i, b = a + 1, c = a + N + 1, d = c + 1;
@@ -92,7 +95,8 @@ TEST(Clip, GroundThroughTheEyePlaneIsWatertightAndMatchesRayCasting) {
   }
   Target t(w, h);
   raster::Device dev({.threads = 2, .counters = true});
-  const raster::DrawCounters c = testing_support::drawClip(dev, t, testing_support::coverageCountState(), clip, idx);
+  const raster::DrawCounters c =
+      testing_support::drawClip(dev, t, testing_support::coverageCountState(), clip, idx);
   EXPECT_GT(c.triangles_clipped, 0u);
   // Ray through pixel centre (x, y): direction (ndc_x, ndc_y, -1); it hits the
   // ground y = -1 at t = 1 / -ndc_y when ndc_y < 0, at depth t <= f within the grid.

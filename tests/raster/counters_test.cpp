@@ -11,21 +11,23 @@ namespace {
 using testing_support::Target;
 
 void expectPartitions(const raster::DrawCounters& c) {
-  EXPECT_EQ(c.fragments_rasterized, c.fragments_scissor + c.fragments_hiz + c.fragments_depth_bounds +
-                                        c.fragments_early_stencil + c.fragments_early_depth +
-                                        c.fragments_late_stencil + c.fragments_late_depth +
-                                        c.fragments_discarded + c.fragments_written);
-  EXPECT_EQ(c.fragments_shaded, c.fragments_discarded + c.fragments_late_stencil + c.fragments_late_depth +
-                                    c.fragments_written);
+  EXPECT_EQ(c.fragments_rasterized,
+            c.fragments_scissor + c.fragments_hiz + c.fragments_depth_bounds +
+                c.fragments_early_stencil + c.fragments_early_depth + c.fragments_late_stencil +
+                c.fragments_late_depth + c.fragments_discarded + c.fragments_written);
+  EXPECT_EQ(c.fragments_shaded, c.fragments_discarded + c.fragments_late_stencil +
+                                    c.fragments_late_depth + c.fragments_written);
 }
 
 std::vector<glm::vec4> quad(float x0, float y0, float x1, float y1, float z) {
-  return {{x0, y0, z, 1}, {x1, y0, z, 1}, {x1, y1, z, 1}, {x0, y0, z, 1}, {x1, y1, z, 1}, {x0, y1, z, 1}};
+  return {{x0, y0, z, 1}, {x1, y0, z, 1}, {x1, y1, z, 1},
+          {x0, y0, z, 1}, {x1, y1, z, 1}, {x0, y1, z, 1}};
 }
 
 raster::DrawCounters draw(raster::Device& d, Target& t, const raster::PipelineState& s,
                           const std::vector<glm::vec4>& v) {
-  return d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  return d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{},
+                raster::NullFragment{});
 }
 
 TEST(Counters, FullScreenQuadCountsEveryPixelOnce) {
@@ -50,7 +52,7 @@ TEST(Counters, HierarchicalDepthRejectsOccludedBlocksWhole) {
   raster::PipelineState s;
   s.depth_stencil.depth_test = true;
   s.depth_stencil.depth_write = true;
-  draw(d, t, s, quad(-1, -1, 1, 1, -0.5f));              // near occluder everywhere
+  draw(d, t, s, quad(-1, -1, 1, 1, -0.5f));  // near occluder everywhere
   const raster::DrawCounters c = draw(d, t, s, quad(-1, -1, 1, 1, 0.5f));  // behind it
   EXPECT_EQ(c.fragments_hiz, 64u * 64u);
   EXPECT_EQ(c.blocks_hiz_rejected, 64u + 8u);
@@ -68,7 +70,8 @@ TEST(Counters, HierarchicalDepthStaysOffWhenDepthFailChangesStencil) {
   raster::PipelineState zfail = s;
   zfail.depth_stencil.depth_write = false;
   zfail.depth_stencil.stencil_test = true;
-  zfail.depth_stencil.front.depth_fail = raster::StencilOp::IncrWrap;  // z-fail volumes need every fragment
+  zfail.depth_stencil.front.depth_fail =
+      raster::StencilOp::IncrWrap;  // z-fail volumes need every fragment
   const raster::DrawCounters c = draw(d, t, zfail, quad(-1, -1, 1, 1, 0.5f));
   EXPECT_EQ(c.fragments_hiz, 0u);
   EXPECT_EQ(c.fragments_early_depth, 64u * 64u);

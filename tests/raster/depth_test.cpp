@@ -6,6 +6,7 @@
 #include <bit>
 
 #include "raster/depth_stencil.hpp"
+#include "raster/fixed_point.hpp"
 #include "tests/support/render_helpers.hpp"
 
 namespace {
@@ -40,7 +41,10 @@ TEST(Depth, ClampMapsNanAndNegativeZeroToPositiveZero) {
 
 TEST(Depth, CompareFunctions) {
   using raster::CompareFunc;
-  const struct { CompareFunc f; bool lt, eq, gt; } table[] = {
+  const struct {
+    CompareFunc f;
+    bool lt, eq, gt;
+  } table[] = {
       {CompareFunc::Never, false, false, false},      {CompareFunc::Less, true, false, false},
       {CompareFunc::Equal, false, true, false},       {CompareFunc::LessEqual, true, true, false},
       {CompareFunc::Greater, false, false, true},     {CompareFunc::NotEqual, true, false, true},
@@ -67,7 +71,8 @@ raster::PipelineState depthWrite() {
 
 void drawFullScreen(raster::Device& d, Target& t, const raster::PipelineState& s, float z) {
   const auto v = fullScreen(z);
-  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{},
+         raster::NullFragment{});
 }
 
 TEST(Depth, DepthRangeMapsNdcToWindow) {
@@ -122,11 +127,13 @@ TEST(DepthBias, SlopeScaledAndClamped) {
   const std::vector<glm::vec4> v = {{-1, 1, -0.5f, 1}, {1, 1, 0.5f, 1}, {-1, -1, -0.5f, 1}};
   raster::PipelineState s = depthWrite();
   s.rasterizer.slope_scaled_depth_bias = 2.0f;  // bias = 2 * 2^-9 = 2^-8
-  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{},
+         raster::NullFragment{});
   // Pixel (0,0): z = 0.25 + 2^-10, + 2^-8 = 0.2548828125 -> 4276224 (by hand).
   EXPECT_EQ(t.ds.depthKeyAt(0, 0), 4276224u);
   s.rasterizer.depth_bias_clamp = std::ldexp(1.0f, -10);
-  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{},
+         raster::NullFragment{});
   EXPECT_EQ(t.ds.depthKeyAt(0, 0), raster::depth24FromFloat(0.25f + std::ldexp(1.0f, -9)));
 }
 
@@ -136,18 +143,89 @@ TEST(DepthBounds, TestsTheStoredValue) {
   drawFullScreen(d, t, depthWrite(), 0.0f);  // stored 0.5 everywhere
   // Left half stored 0.2 (z_ndc = -0.6).
   const std::vector<glm::vec4> left = {{-1, -1, -0.6f, 1}, {0, -1, -0.6f, 1}, {0, 1, -0.6f, 1},
-                                       {-1, -1, -0.6f, 1}, {0, 1, -0.6f, 1}, {-1, 1, -0.6f, 1}};
-  d.draw(t.fb, depthWrite(), std::span<const glm::vec4>(left), shaders::ClipPositionVertex{}, raster::NullFragment{});
+                                       {-1, -1, -0.6f, 1}, {0, 1, -0.6f, 1},  {-1, 1, -0.6f, 1}};
+  d.draw(t.fb, depthWrite(), std::span<const glm::vec4>(left), shaders::ClipPositionVertex{},
+         raster::NullFragment{});
   raster::PipelineState s = testing_support::coverageCountState();
   s.depth_stencil.depth_bounds_test = true;
   s.depth_stencil.depth_bounds_min = 0.4f;
   s.depth_stencil.depth_bounds_max = 0.6f;
   const auto v = fullScreen(0.0f);
-  const raster::DrawCounters c =
-      d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  const raster::DrawCounters c = d.draw(t.fb, s, std::span<const glm::vec4>(v),
+                                        shaders::ClipPositionVertex{}, raster::NullFragment{});
   EXPECT_EQ(t.ds.stencilAt(10, 10), 0);  // stored 0.2: outside the bounds
   EXPECT_EQ(t.ds.stencilAt(50, 10), 1);  // stored 0.5: inside
   EXPECT_EQ(c.fragments_depth_bounds, 64u * 32u);
+}
+
+}  // namespace
+
+namespace {
+
+// The vectorized block form of the depth rule against the scalar reference,
+// bit for bit, over random triangles, biases and depth ranges.
+TEST(DepthInterpolation, BlockFormEqualsScalarRuleBitForBit) {
+  testing_support::Pcg32 rng(3);
+  for (int trial = 0; trial < 2000; ++trial) {
+    raster::WindowVertex v[3];
+    float clip[3][4];
+    for (int k = 0; k < 3; ++k) {
+      clip[k][0] = clip[k][1] = 0.0f;
+      v[k].x = rng.range(-64 * 256, 128 * 256);
+      v[k].y = rng.range(-64 * 256, 128 * 256);
+      v[k].z = static_cast<float>(rng.range(0, 1 << 24)) / static_cast<float>(1 << 24);
+      v[k].inv_w = 1.0f;
+      v[k].varyings = clip[k];
+    }
+    raster::WindowTransform t{};
+    t.area_x0 = 0, t.area_y0 = 0, t.area_x1 = 64, t.area_y1 = 64;
+    t.has_depth = true;
+    t.depth_format = (trial & 1) ? raster::DepthFormat::D24_UNORM_S8_UINT
+                                 : raster::DepthFormat::D32_FLOAT_S8_UINT;
+    t.depth_bias = static_cast<int32_t>(rng.range(-8, 8));
+    t.slope_scaled_depth_bias = static_cast<float>(rng.range(-4, 4)) / 2.0f;
+    const int64_t area = raster::signedArea2(v[0], v[1], v[2]);
+    if (area == 0) continue;
+    std::vector<float> arena;
+    raster::SetupTriangle tri;
+    if (raster::setupTriangle(v, area > 0, true, 0, t, arena, tri) != raster::SetupResult::Ok)
+      continue;
+    const float lo = static_cast<float>(rng.range(0, 100)) / 400.0f, hi = 1.0f - lo;
+    const int ox = 8 * static_cast<int>(rng.range(0, 7)),
+              oy = 8 * static_cast<int>(rng.range(0, 7));
+    int64_t eo[3], sx[3], sy[3];
+    for (int k = 0; k < 3; ++k) {
+      eo[k] = tri.edge[k].a * raster::pixelCenterFixed(ox) +
+              tri.edge[k].b * raster::pixelCenterFixed(oy) + tri.edge[k].c;
+      sx[k] = tri.edge[k].a * 256, sy[k] = tri.edge[k].b * 256;
+    }
+    float z[64];
+    uint32_t keys[64];
+    raster::interpolateBlockDepth(tri, eo[1], eo[2], sx[1], sy[1], sx[2], sy[2], 0xffu, lo, hi,
+                                  t.depth_format, z, keys);
+    for (int j = 0; j < 8; ++j) {
+      for (int i = 0; i < 8; ++i) {
+        const float ref = raster::interpolateDepth(tri, eo[1] + sx[1] * i + sy[1] * j,
+                                                   eo[2] + sx[2] * i + sy[2] * j, lo, hi);
+        ASSERT_EQ(std::bit_cast<uint32_t>(z[j * 8 + i]), std::bit_cast<uint32_t>(ref))
+            << "trial " << trial;
+        ASSERT_EQ(keys[j * 8 + i], raster::depthKey(t.depth_format, ref)) << "trial " << trial;
+      }
+    }
+  }
+}
+
+TEST(ColorWrite, Unorm8FromFloatEdges) {
+  EXPECT_EQ(raster::unorm8FromFloat(0.0f), 0);
+  EXPECT_EQ(raster::unorm8FromFloat(-1.0f), 0);
+  EXPECT_EQ(raster::unorm8FromFloat(std::nanf("")), 0);
+  EXPECT_EQ(raster::unorm8FromFloat(1.0f), 255);
+  EXPECT_EQ(raster::unorm8FromFloat(7.0f), 255);
+  EXPECT_EQ(raster::unorm8FromFloat(0.5f), 128);  // 127.5 + 0.5 = 128: the tie goes up
+  // 1.5 / 255 -> 1.5 + 0.5 = 2 after float rounding of 255 * fl(1.5/255).
+  EXPECT_EQ(raster::unorm8FromFloat(1.5f / 255.0f), 2);
+  for (int k = 0; k <= 255; ++k)
+    EXPECT_EQ(raster::unorm8FromFloat(static_cast<float>(k) / 255.0f), k);
 }
 
 }  // namespace

@@ -14,7 +14,8 @@ struct Result {
   raster::DrawCounters counters;
 };
 
-Result renderBunny(const pipeline::BunnyPlaneScene& scene, int threads, int tile, raster::DepthFormat format) {
+Result renderBunny(const pipeline::BunnyPlaneScene& scene, int threads, int tile,
+                   raster::DepthFormat format) {
   testing_support::Target t(scene.width, scene.height, format);
   raster::Device d({.threads = threads, .tile_size = tile, .counters = true});
   raster::PipelineState a;
@@ -28,11 +29,14 @@ Result renderBunny(const pipeline::BunnyPlaneScene& scene, int threads, int tile
   Result r;
   for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
     std::vector<shaders::ColoredVertex> v;
-    for (size_t i = 0; i < m->clip.size(); ++i) v.push_back({m->clip[i], m->color[i]});
-    r.counters += d.draw(t.fb, a, std::span<const shaders::ColoredVertex>(v), std::span<const uint32_t>(m->indices),
-                         shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
+    for (size_t i = 0; i < m->clip.size(); ++i)
+      v.push_back({m->clip[i], m->color[i]});
+    r.counters += d.draw(t.fb, a, std::span<const shaders::ColoredVertex>(v),
+                         std::span<const uint32_t>(m->indices), shaders::ColoredVertexProgram{},
+                         shaders::InterpolatedColor{});
   }
-  r.counters += testing_support::drawClip(d, t, b, scene.shadow_quads.clip, scene.shadow_quads.indices);
+  r.counters +=
+      testing_support::drawClip(d, t, b, scene.shadow_quads.clip, scene.shadow_quads.indices);
   r.counters.tiles_touched = 0;  // the one counter that depends on the tile size
   r.color.assign(t.color.bytes().begin(), t.color.bytes().end());
   r.depth.assign(t.ds.depthKeys().begin(), t.ds.depthKeys().end());
@@ -42,7 +46,8 @@ Result renderBunny(const pipeline::BunnyPlaneScene& scene, int threads, int tile
 
 TEST(Determinism, BuffersIdenticalForAnyThreadCountAndTileSize) {
   const pipeline::BunnyPlaneScene scene = pipeline::makeBunnyPlane(256, 256);
-  for (raster::DepthFormat format : {raster::DepthFormat::D24_UNORM_S8_UINT, raster::DepthFormat::D32_FLOAT_S8_UINT}) {
+  for (raster::DepthFormat format :
+       {raster::DepthFormat::D24_UNORM_S8_UINT, raster::DepthFormat::D32_FLOAT_S8_UINT}) {
     const Result ref = renderBunny(scene, 1, 64, format);
     for (int threads : {1, 2, 7}) {
       for (int tile : {8, 64, 256}) {
@@ -69,7 +74,8 @@ TEST(Determinism, RandomTrianglesIdenticalAcrossTileSizes) {
         s.depth_stencil.depth_write = true;
         testing_support::drawClip(d, t, s, set.clip, set.indices);
         std::vector<uint8_t> got(t.ds.stencil().begin(), t.ds.stencil().end());
-        for (uint32_t k : t.ds.depthKeys()) got.push_back(static_cast<uint8_t>(k ^ (k >> 8) ^ (k >> 16)));
+        for (uint32_t k : t.ds.depthKeys())
+          got.push_back(static_cast<uint8_t>(k ^ (k >> 8) ^ (k >> 16)));
         if (ref.empty()) ref = got;
         EXPECT_EQ(got, ref) << "tile " << tile << " threads " << threads;
       }

@@ -11,7 +11,8 @@ using testing_support::Target;
 std::vector<int> coverage(Target& t) {
   std::vector<int> c;
   for (int y = 0; y < t.height; ++y)
-    for (int x = 0; x < t.width; ++x) c.push_back(t.ds.stencilAt(x, y));
+    for (int x = 0; x < t.width; ++x)
+      c.push_back(t.ds.stencilAt(x, y));
   return c;
 }
 
@@ -45,7 +46,8 @@ TEST(FillRule, SharedDiagonalCoversEachPixelOnce) {
   testing_support::drawWindow(device, t, testing_support::coverageCountState(),
                               square(0.5f, 0.5f, 12.5f, 12.5f, false));
   for (int y = 0; y < 16; ++y)
-    for (int x = 0; x < 16; ++x) EXPECT_LE(t.ds.stencilAt(x, y), 1) << x << "," << y;
+    for (int x = 0; x < 16; ++x)
+      EXPECT_LE(t.ds.stencilAt(x, y), 1) << x << "," << y;
   // Diagonal pixel (6,6): on the shared edge, inside the square: covered once.
   EXPECT_EQ(t.ds.stencilAt(6, 6), 1);
 }
@@ -85,7 +87,8 @@ TEST(FillRule, WindingDoesNotChangeCoverage) {
   Target a(16, 16), b(16, 16);
   raster::Device device({.threads = 1});
   testing_support::drawWindow(device, a, testing_support::coverageCountState(), tri);
-  testing_support::drawWindow(device, b, testing_support::coverageCountState(), {tri[0], tri[2], tri[1]});
+  testing_support::drawWindow(device, b, testing_support::coverageCountState(),
+                              {tri[0], tri[2], tri[1]});
   EXPECT_EQ(coverage(a), coverage(b));
 }
 

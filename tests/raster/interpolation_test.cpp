@@ -43,7 +43,8 @@ TEST(Interpolation, PerspectiveCorrectAgainstDoubleModel) {
     std::vector<float> got(static_cast<size_t>(w) * h * 2, NAN);
     testing_support::Target t(w, h);
     raster::Device device({.threads = 1});
-    device.draw(t.fb, raster::PipelineState{}, std::span<const Vert>(tri), VertProgram{}, Capture{got.data(), w});
+    device.draw(t.fb, raster::PipelineState{}, std::span<const Vert>(tri), VertProgram{},
+                Capture{got.data(), w});
 
     // Model: screen barycentrics from the snapped positions, weighted by 1/w.
     double X[3], Y[3], Q[3];
@@ -66,11 +67,14 @@ TEST(Interpolation, PerspectiveCorrectAgainstDoubleModel) {
           b[k] = ((X[j] - X[i]) * (py - Y[i]) - (Y[j] - Y[i]) * (px - X[i])) / area;
         }
         const double s = b[0] * Q[0] + b[1] * Q[1] + b[2] * Q[2];
-        const double u = (b[0] * Q[0] * tri[0].u + b[1] * Q[1] * tri[1].u + b[2] * Q[2] * tri[2].u) / s;
-        const double v = (b[0] * Q[0] * tri[0].v + b[1] * Q[1] * tri[1].v + b[2] * Q[2] * tri[2].v) / s;
+        const double u =
+            (b[0] * Q[0] * tri[0].u + b[1] * Q[1] * tri[1].u + b[2] * Q[2] * tri[2].u) / s;
+        const double v =
+            (b[0] * Q[0] * tri[0].v + b[1] * Q[1] * tri[1].v + b[2] * Q[2] * tri[2].v) / s;
         // Float evaluation a0 + p1 d1 + p2 d2: a few ulps of the largest term.
         EXPECT_NEAR(gu, u, 2e-5 * 100.0) << "trial " << trial << " pixel " << x << "," << y;
-        EXPECT_NEAR(got[(y * w + x) * 2 + 1], v, 2e-6) << "trial " << trial << " pixel " << x << "," << y;
+        EXPECT_NEAR(got[(y * w + x) * 2 + 1], v, 2e-6)
+            << "trial " << trial << " pixel " << x << "," << y;
         ++checked;
       }
     }
@@ -88,7 +92,8 @@ TEST(Interpolation, AffineWhenWIsConstant) {
   std::vector<float> got(static_cast<size_t>(w) * h * 2, NAN);
   testing_support::Target t(w, h);
   raster::Device device({.threads = 1});
-  device.draw(t.fb, raster::PipelineState{}, std::span<const Vert>(tri), VertProgram{}, Capture{got.data(), w});
+  device.draw(t.fb, raster::PipelineState{}, std::span<const Vert>(tri), VertProgram{},
+              Capture{got.data(), w});
   EXPECT_EQ(got[(3 * w + 5) * 2], 5.5f);
   EXPECT_EQ(got[(3 * w + 5) * 2 + 1], 3.5f);
 }

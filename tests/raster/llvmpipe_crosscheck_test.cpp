@@ -50,9 +50,11 @@ std::vector<glm::vec4> idColors(const testing_support::TriangleSet& set) {
   std::vector<glm::vec4> colors(set.clip.size());
   for (size_t t = 0; t * 3 < set.indices.size(); ++t) {
     const uint32_t id = static_cast<uint32_t>(t + 1);
-    const glm::vec4 c(static_cast<float>(id % 255) / 255.0f, static_cast<float>((id / 255) % 255) / 255.0f,
+    const glm::vec4 c(static_cast<float>(id % 255) / 255.0f,
+                      static_cast<float>((id / 255) % 255) / 255.0f,
                       static_cast<float>((id / 65025) % 255) / 255.0f, 1.0f);
-    for (int k = 0; k < 3; ++k) colors[set.indices[t * 3 + k]] = c;
+    for (int k = 0; k < 3; ++k)
+      colors[set.indices[t * 3 + k]] = c;
   }
   return colors;
 }
@@ -73,8 +75,10 @@ struct Buffers {
   std::vector<uint8_t> stencil;
 };
 
-Buffers renderOurs(int w, int h, const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>>& draws,
-                   const std::vector<std::vector<glm::vec4>>& colors) {
+Buffers renderOurs(
+    int w, int h,
+    const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>>& draws,
+    const std::vector<std::vector<glm::vec4>>& colors) {
   raster::Device device({.threads = 2});
   raster::ColorSurface color(w, h);
   raster::DepthStencilSurface ds(w, h, raster::DepthFormat::D24_UNORM_S8_UINT);
@@ -89,16 +93,18 @@ Buffers renderOurs(int w, int h, const std::vector<std::pair<raster::PipelineSta
       v.push_back({draws[d].second->clip[i], colors[d].empty() ? glm::vec4(1.0f) : colors[d][i]});
     }
     device.draw(fb, draws[d].first, std::span<const shaders::ColoredVertex>(v),
-                std::span<const uint32_t>(draws[d].second->indices), shaders::ColoredVertexProgram{},
-                shaders::InterpolatedColor{});
+                std::span<const uint32_t>(draws[d].second->indices),
+                shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
   }
   return {std::vector<uint8_t>(color.bytes().begin(), color.bytes().end()),
           std::vector<uint32_t>(ds.depthKeys().begin(), ds.depthKeys().end()),
           std::vector<uint8_t>(ds.stencil().begin(), ds.stencil().end())};
 }
 
-Buffers renderPeer(int w, int h, const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>>& draws,
-                   const std::vector<std::vector<glm::vec4>>& colors) {
+Buffers renderPeer(
+    int w, int h,
+    const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>>& draws,
+    const std::vector<std::vector<glm::vec4>>& colors) {
   peer::OsMesaPeer gl(w, h);
   const uint8_t black[4] = {0, 0, 0, 0};
   gl.clear(black, 1.0f, 0);
@@ -124,20 +130,24 @@ TEST_P(Coverage, MatchesLlvmpipe) {
   for (uint64_t seed = 1; seed <= 6; ++seed) {
     const auto set = unshare(testing_support::randomTriangles(GetParam(), seed, w, h, 200));
     const std::vector<std::vector<glm::vec4>> colors{idColors(set)};
-    const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>> draws{{countingState(), &set}};
+    const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>> draws{
+        {countingState(), &set}};
     const Buffers ours = renderOurs(w, h, draws, colors);
     const Buffers theirs = renderPeer(w, h, draws, colors);
     EXPECT_EQ(compareBuffers(ours.stencil, theirs.stencil, w, 1).differing, 0u)
-        << "seed " << seed << " stencil coverage counts: " << describe(compareBuffers(ours.stencil, theirs.stencil, w, 1));
+        << "seed " << seed << " stencil coverage counts: "
+        << describe(compareBuffers(ours.stencil, theirs.stencil, w, 1));
     EXPECT_EQ(compareBuffers(ours.color, theirs.color, w, 4).differing, 0u)
-        << "seed " << seed << " last-writer colour: " << describe(compareBuffers(ours.color, theirs.color, w, 4));
+        << "seed " << seed
+        << " last-writer colour: " << describe(compareBuffers(ours.color, theirs.color, w, 4));
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Kinds, Coverage,
-                         ::testing::Values(TriangleKind::General, TriangleKind::Slivers, TriangleKind::Tiny,
-                                           TriangleKind::Huge, TriangleKind::PixelCenters,
-                                           TriangleKind::SharedEdges, TriangleKind::Unsnapped),
+                         ::testing::Values(TriangleKind::General, TriangleKind::Slivers,
+                                           TriangleKind::Tiny, TriangleKind::Huge,
+                                           TriangleKind::PixelCenters, TriangleKind::SharedEdges,
+                                           TriangleKind::Unsnapped),
                          [](const auto& info) { return testing_support::toString(info.param); });
 
 }  // namespace
@@ -183,13 +193,15 @@ TEST(DepthCrossCheck, RandomTrianglesWithinBoundOfLlvmpipe) {
   raster::PipelineState s;
   s.depth_stencil.depth_test = true;
   s.depth_stencil.depth_write = true;
-  s.depth_stencil.depth_func = raster::CompareFunc::Always;  // depth = last writer: pure interpolation
+  s.depth_stencil.depth_func =
+      raster::CompareFunc::Always;  // depth = last writer: pure interpolation
   for (TriangleKind kind : {TriangleKind::General, TriangleKind::Slivers, TriangleKind::Unsnapped,
                             TriangleKind::SharedEdges}) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
       const auto set = unshare(testing_support::randomTriangles(kind, seed, w, h, 100));
       const std::vector<std::vector<glm::vec4>> colors{idColors(set)};
-      const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>> draws{{s, &set}};
+      const std::vector<std::pair<raster::PipelineState, const testing_support::TriangleSet*>>
+          draws{{s, &set}};
       const Buffers ours = renderOurs(w, h, draws, colors);
       const Buffers theirs = renderPeer(w, h, draws, colors);
       ASSERT_EQ(compareBuffers(ours.color, theirs.color, w, 4).differing, 0u);
@@ -197,7 +209,8 @@ TEST(DepthCrossCheck, RandomTrianglesWithinBoundOfLlvmpipe) {
       int64_t max_abs = 0;
       double worst_ratio = 0.0;
       for (size_t i = 0; i < ours.depth.size(); ++i) {
-        const int64_t d = std::abs(static_cast<int64_t>(ours.depth[i]) - static_cast<int64_t>(theirs.depth[i]));
+        const int64_t d =
+            std::abs(static_cast<int64_t>(ours.depth[i]) - static_cast<int64_t>(theirs.depth[i]));
         if (d == 0) continue;
         ++differing;
         max_abs = std::max(max_abs, d);
@@ -207,10 +220,11 @@ TEST(DepthCrossCheck, RandomTrianglesWithinBoundOfLlvmpipe) {
         worst_ratio = std::max(worst_ratio, (static_cast<double>(d) - 8.0) / g);
         outside += static_cast<double>(d) > 8.0 + g / 512.0;
       }
-      std::printf("%s seed %llu: %zu of %zu depth values differ, largest %lld D24 units, "
-                  "largest (diff - 8) / gradient %.5f\n",
-                  testing_support::toString(kind).c_str(), (unsigned long long)seed, differing,
-                  ours.depth.size(), (long long)max_abs, worst_ratio);
+      std::printf(
+          "%s seed %llu: %zu of %zu depth values differ, largest %lld D24 units, "
+          "largest (diff - 8) / gradient %.5f\n",
+          testing_support::toString(kind).c_str(), (unsigned long long)seed, differing,
+          ours.depth.size(), (long long)max_abs, worst_ratio);
       EXPECT_EQ(outside, 0u) << "depth values outside 8 + G/512 units of llvmpipe's";
     }
   }
@@ -256,9 +270,12 @@ TEST(BunnyPlaneCrossCheck, ShadowVolumeStencilMatchesLlvmpipe) {
   const DepthStats d = depthStats(ours.depth, theirs.depth);
   const Comparison st = compareBuffers(ours.stencil, theirs.stencil, w, 1);
   size_t shadowed = 0;
-  for (uint8_t v : ours.stencil) shadowed += v != 0;
-  std::printf("bunny_plane 512x512: %zu depth values differ (largest %lld D24 units); stencil: %s; "
-              "%zu pixels in shadow\n", d.differing, (long long)d.max_abs, describe(st).c_str(), shadowed);
+  for (uint8_t v : ours.stencil)
+    shadowed += v != 0;
+  std::printf(
+      "bunny_plane 512x512: %zu depth values differ (largest %lld D24 units); stencil: %s; "
+      "%zu pixels in shadow\n",
+      d.differing, (long long)d.max_abs, describe(st).c_str(), shadowed);
   // A stencil count can differ only where a volume's fragment and the stored
   // surface depth are a near-tie: within the depth bound of the two renderers.
   std::vector<uint32_t> gap(ours.depth.size(), UINT32_MAX);
@@ -269,8 +286,9 @@ TEST(BunnyPlaneCrossCheck, ShadowVolumeStencilMatchesLlvmpipe) {
     raster::Framebuffer fb;
     fb.depth_stencil = &ds;
     raster::PipelineState all;  // no tests: every fragment of every quad reaches the recorder
-    device.draw(fb, all, std::span<const glm::vec4>(quads.clip), std::span<const uint32_t>(quads.indices),
-                shaders::ClipPositionVertex{}, DepthGapRecorder{ours.depth.data(), gap.data(), w});
+    device.draw(fb, all, std::span<const glm::vec4>(quads.clip),
+                std::span<const uint32_t>(quads.indices), shaders::ClipPositionVertex{},
+                DepthGapRecorder{ours.depth.data(), gap.data(), w});
   }
   uint32_t worst_gap = 0;
   for (size_t i = 0; i < gap.size(); ++i) {

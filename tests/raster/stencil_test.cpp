@@ -46,9 +46,9 @@ TEST(StencilTest, ComparesMaskedReferenceWithMaskedStored) {
   f.func = raster::CompareFunc::Equal;
   f.ref = 0x13;
   f.read_mask = 0x0f;
-  EXPECT_TRUE(raster::stencilTest(f, 0xf3));   // 0x03 == 0x03
+  EXPECT_TRUE(raster::stencilTest(f, 0xf3));  // 0x03 == 0x03
   EXPECT_FALSE(raster::stencilTest(f, 0x14));
-  f.func = raster::CompareFunc::Less;          // ref < stored
+  f.func = raster::CompareFunc::Less;  // ref < stored
   EXPECT_TRUE(raster::stencilTest(f, 0x04));
   EXPECT_FALSE(raster::stencilTest(f, 0x03));
 }
@@ -63,11 +63,15 @@ TEST(StencilCounting, WrapsThroughZeroBothWays) {
   s.depth_stencil.back.pass = StencilOp::DecrWrap;
   const std::vector<glm::vec4> front = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {-1, 1, 0, 1}};
   const std::vector<glm::vec4> back = {{-1, -1, 0, 1}, {-1, 1, 0, 1}, {1, -1, 0, 1}};
-  for (int i = 0; i < 255; ++i) d.draw(t.fb, s, std::span<const glm::vec4>(front), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  for (int i = 0; i < 255; ++i)
+    d.draw(t.fb, s, std::span<const glm::vec4>(front), shaders::ClipPositionVertex{},
+           raster::NullFragment{});
   EXPECT_EQ(t.ds.stencilAt(0, 7), 255);
-  d.draw(t.fb, s, std::span<const glm::vec4>(front), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  d.draw(t.fb, s, std::span<const glm::vec4>(front), shaders::ClipPositionVertex{},
+         raster::NullFragment{});
   EXPECT_EQ(t.ds.stencilAt(0, 7), 0);
-  d.draw(t.fb, s, std::span<const glm::vec4>(back), shaders::ClipPositionVertex{}, raster::NullFragment{});
+  d.draw(t.fb, s, std::span<const glm::vec4>(back), shaders::ClipPositionVertex{},
+         raster::NullFragment{});
   EXPECT_EQ(t.ds.stencilAt(0, 7), 255);
 }
 
@@ -76,22 +80,27 @@ TEST(StencilCounting, WrapsThroughZeroBothWays) {
 std::vector<std::array<glm::vec3, 3>> randomClosedMeshes(uint64_t seed) {
   testing_support::Pcg32 rng(seed);
   std::vector<std::array<glm::vec3, 3>> tris;
-  auto coord = [&](float lo, float hi) { return lo + (hi - lo) * static_cast<float>(rng.range(0, 1024)) / 1024.0f; };
+  auto coord = [&](float lo, float hi) {
+    return lo + (hi - lo) * static_cast<float>(rng.range(0, 1024)) / 1024.0f;
+  };
   for (int m = 0; m < 12; ++m) {
     const glm::vec3 c(coord(-0.8f, 0.8f), coord(-0.8f, 0.8f), coord(-0.6f, 0.6f));
     const glm::vec3 r(coord(0.05f, 0.4f), coord(0.05f, 0.4f), coord(0.05f, 0.4f));
     if (rng.next() & 1) {
       glm::vec3 p[8];
-      for (int i = 0; i < 8; ++i) p[i] = c + glm::vec3(i & 1 ? r.x : -r.x, i & 2 ? r.y : -r.y, i & 4 ? r.z : -r.z);
+      for (int i = 0; i < 8; ++i)
+        p[i] = c + glm::vec3(i & 1 ? r.x : -r.x, i & 2 ? r.y : -r.y, i & 4 ? r.z : -r.z);
       // Faces as quads (a, b, c, d) counter-clockwise seen from outside.
-      const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4}, {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+      const int q[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
       for (const auto& f : q) {
         tris.push_back({p[f[0]], p[f[1]], p[f[2]]});
         tris.push_back({p[f[0]], p[f[2]], p[f[3]]});
       }
     } else {
       glm::vec3 p[4];
-      for (auto& v : p) v = c + glm::vec3(coord(-r.x, r.x), coord(-r.y, r.y), coord(-r.z, r.z));
+      for (auto& v : p)
+        v = c + glm::vec3(coord(-r.x, r.x), coord(-r.y, r.y), coord(-r.z, r.z));
       const int f[4][3] = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
       for (const auto& t : f) {
         std::array<glm::vec3, 3> tri{p[t[0]], p[t[1]], p[t[2]]};
@@ -115,8 +124,10 @@ TEST(StencilCounting, TwoSidedCountEqualsSignedCrossingsInFrontOfReceiver) {
     raster::PipelineState pre;
     pre.depth_stencil.depth_test = true;
     pre.depth_stencil.depth_write = true;
-    const std::vector<glm::vec4> recv = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1}, {-1, -1, 0, 1}, {1, 1, 0, 1}, {-1, 1, 0, 1}};
-    d.draw(t.fb, pre, std::span<const glm::vec4>(recv), shaders::ClipPositionVertex{}, raster::NullFragment{});
+    const std::vector<glm::vec4> recv = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
+                                         {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
+    d.draw(t.fb, pre, std::span<const glm::vec4>(recv), shaders::ClipPositionVertex{},
+           raster::NullFragment{});
     raster::PipelineState s;
     s.depth_stencil.depth_test = true;
     s.depth_stencil.depth_func = raster::CompareFunc::Less;
@@ -124,8 +135,11 @@ TEST(StencilCounting, TwoSidedCountEqualsSignedCrossingsInFrontOfReceiver) {
     s.depth_stencil.front.pass = StencilOp::IncrWrap;
     s.depth_stencil.back.pass = StencilOp::DecrWrap;
     std::vector<glm::vec4> clip;
-    for (const auto& tri : tris) for (const auto& p : tri) clip.emplace_back(p, 1.0f);
-    d.draw(t.fb, s, std::span<const glm::vec4>(clip), shaders::ClipPositionVertex{}, raster::NullFragment{});
+    for (const auto& tri : tris)
+      for (const auto& p : tri)
+        clip.emplace_back(p, 1.0f);
+    d.draw(t.fb, s, std::span<const glm::vec4>(clip), shaders::ClipPositionVertex{},
+           raster::NullFragment{});
 
     // Brute force: along each pixel's ray, +1 for every front face crossed in
     // front of the receiver, -1 for every back face (exact 2D inside tests on
@@ -160,7 +174,7 @@ TEST(StencilCounting, TwoSidedCountEqualsSignedCrossingsInFrontOfReceiver) {
           if (!inside) continue;
           const double z = b[0] * Z[0] + b[1] * Z[1] + b[2] * Z[2];
           near_tie |= std::abs(z - 0.5) < 0x1p-20;
-          if (z >= 0.5) continue;  // behind (or on) the receiver
+          if (z >= 0.5) continue;      // behind (or on) the receiver
           count += area < 0 ? 1 : -1;  // screen-clockwise area < 0: CCW in NDC, front
         }
         if (near_tie) continue;

@@ -25,12 +25,17 @@ RC_GTEST_PROP(Watertight, FanCoversEachPixelAtMostOnceAndFillsItsInterior, ()) {
   for (int i = 0; i < n; ++i) {
     const double u = (i + *rc::gen::inRange(0, 90) / 100.0) * 8.0 / n;
     glm::dvec2 d;
-    if (u < 2) d = {1, -1 + u};
-    else if (u < 4) d = {1 - (u - 2), 1};
-    else if (u < 6) d = {-1, 1 - (u - 4)};
-    else d = {-1 + (u - 6), -1};
+    if (u < 2)
+      d = {1, -1 + u};
+    else if (u < 4)
+      d = {1 - (u - 2), 1};
+    else if (u < 6)
+      d = {-1, 1 - (u - 4)};
+    else
+      d = {-1 + (u - 6), -1};
     const double r = *rc::gen::inRange(2 * 256, 22 * 256) / std::max(std::abs(d.x), std::abs(d.y));
-    ring.emplace_back(std::nearbyint(cx + r * d.x / std::sqrt(2.0)), std::nearbyint(cy + r * d.y / std::sqrt(2.0)));
+    ring.emplace_back(std::nearbyint(cx + r * d.x / std::sqrt(2.0)),
+                      std::nearbyint(cy + r * d.y / std::sqrt(2.0)));
   }
   const glm::dvec2 centre(cx, cy);
   for (int i = 0; i < n; ++i) {
@@ -38,7 +43,9 @@ RC_GTEST_PROP(Watertight, FanCoversEachPixelAtMostOnceAndFillsItsInterior, ()) {
     RC_PRE(a.x * b.y - a.y * b.x > 0.0);  // consecutive spokes turn one way: a valid fan
   }
   std::vector<glm::vec2> tris;
-  auto win = [](glm::dvec2 p) { return glm::vec2(static_cast<float>(p.x / 256.0), static_cast<float>(p.y / 256.0)); };
+  auto win = [](glm::dvec2 p) {
+    return glm::vec2(static_cast<float>(p.x / 256.0), static_cast<float>(p.y / 256.0));
+  };
   for (int i = 0; i < n; ++i) {
     tris.push_back(win(centre));
     tris.push_back(win(ring[i]));
@@ -98,7 +105,8 @@ RC_GTEST_PROP(Watertight, JitteredGridCoversEveryPixelExactlyOnce, ()) {
   raster::Device d({.threads = 2, .tile_size = 16});
   testing_support::drawWindow(d, t, testing_support::coverageCountState(), tris);
   for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) RC_ASSERT(t.ds.stencilAt(x, y) == 1);
+    for (int x = 0; x < w; ++x)
+      RC_ASSERT(t.ds.stencilAt(x, y) == 1);
   }
 }
 

@@ -1,9 +1,9 @@
 #define GL_GLEXT_PROTOTYPES 1
 #include "tests/support/osmesa_peer.hpp"
 
-#include <GL/osmesa.h>
 #include <GL/gl.h>
 #include <GL/glext.h>
+#include <GL/osmesa.h>
 
 #include <stdexcept>
 
@@ -19,8 +19,8 @@ GLenum glCompare(raster::CompareFunc f) {
 }
 
 GLenum glStencilOpOf(raster::StencilOp op) {
-  static const GLenum map[] = {GL_KEEP,   GL_ZERO,   GL_REPLACE,   GL_INCR,
-                               GL_DECR,   GL_INVERT, GL_INCR_WRAP, GL_DECR_WRAP};
+  static const GLenum map[] = {GL_KEEP, GL_ZERO,   GL_REPLACE,   GL_INCR,
+                               GL_DECR, GL_INVERT, GL_INCR_WRAP, GL_DECR_WRAP};
   return map[static_cast<int>(op)];
 }
 
@@ -39,7 +39,8 @@ OsMesaPeer::OsMesaPeer(int width, int height)
   if (!OSMesaMakeCurrent(impl_->ctx, impl_->buffer.data(), GL_UNSIGNED_BYTE, width, height)) {
     throw std::runtime_error("OSMesaMakeCurrent failed");
   }
-  if (width > kViewport || height > kViewport) throw std::runtime_error("OsMesaPeer: buffer too large");
+  if (width > kViewport || height > kViewport)
+    throw std::runtime_error("OsMesaPeer: buffer too large");
   glViewport(-(kViewport - width) / 2, -(kViewport - height) / 2, kViewport, kViewport);
   glMatrixMode(GL_PROJECTION);
   glLoadIdentity();
@@ -68,14 +69,21 @@ void OsMesaPeer::clear(const uint8_t rgba[4], float depth, uint8_t stencil) {
 void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4> clip,
                       std::span<const glm::vec4> colors, std::span<const uint32_t> indices) {
   const raster::DepthStencilState& d = s.depth_stencil;
-  if (d.depth_test) glEnable(GL_DEPTH_TEST); else glDisable(GL_DEPTH_TEST);
+  if (d.depth_test)
+    glEnable(GL_DEPTH_TEST);
+  else
+    glDisable(GL_DEPTH_TEST);
   glDepthFunc(glCompare(d.depth_func));
   glDepthMask(d.depth_write ? GL_TRUE : GL_FALSE);
-  if (d.stencil_test) glEnable(GL_STENCIL_TEST); else glDisable(GL_STENCIL_TEST);
+  if (d.stencil_test)
+    glEnable(GL_STENCIL_TEST);
+  else
+    glDisable(GL_STENCIL_TEST);
   const raster::StencilFaceState* faces[2] = {&d.front, &d.back};
   const GLenum gl_faces[2] = {GL_FRONT, GL_BACK};
   for (int f = 0; f < 2; ++f) {
-    glStencilFuncSeparate(gl_faces[f], glCompare(faces[f]->func), faces[f]->ref, faces[f]->read_mask);
+    glStencilFuncSeparate(gl_faces[f], glCompare(faces[f]->func), faces[f]->ref,
+                          faces[f]->read_mask);
     glStencilOpSeparate(gl_faces[f], glStencilOpOf(faces[f]->fail),
                         glStencilOpOf(faces[f]->depth_fail), glStencilOpOf(faces[f]->pass));
     glStencilMaskSeparate(gl_faces[f], faces[f]->write_mask);
@@ -99,7 +107,8 @@ void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4>
   }
 
   flipped_.resize(clip.size());
-  const float sx = static_cast<float>(width_) / kViewport, sy = static_cast<float>(height_) / kViewport;
+  const float sx = static_cast<float>(width_) / kViewport,
+              sy = static_cast<float>(height_) / kViewport;
   for (size_t i = 0; i < clip.size(); ++i) {
     flipped_[i] = {clip[i].x * sx, -clip[i].y * sy, clip[i].z, clip[i].w};
   }
@@ -112,14 +121,15 @@ void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4>
     glDisableClientState(GL_COLOR_ARRAY);
     glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
   }
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, indices.data());
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT,
+                 indices.data());
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_COLOR_ARRAY);
 }
 
-void OsMesaPeer::finish() { glFinish(); }
-
-
+void OsMesaPeer::finish() {
+  glFinish();
+}
 
 std::vector<uint8_t> OsMesaPeer::readColor() const {
   std::vector<uint8_t> px(static_cast<size_t>(width_) * height_ * 4);
@@ -130,7 +140,8 @@ std::vector<uint8_t> OsMesaPeer::readColor() const {
 std::vector<uint32_t> OsMesaPeer::readDepth24() const {
   std::vector<uint32_t> px(static_cast<size_t>(width_) * height_);
   glReadPixels(0, 0, width_, height_, GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, px.data());
-  for (uint32_t& v : px) v >>= 8;  // 24-bit value replicated into 32 bits: keep the top 24
+  for (uint32_t& v : px)
+    v >>= 8;  // 24-bit value replicated into 32 bits: keep the top 24
   return px;
 }
 

@@ -19,19 +19,27 @@ int64_t Pcg32::range(int64_t lo, int64_t hi) {
 }
 
 float Pcg32::fixedCoord(float lo, float hi) {
-  return static_cast<float>(range(static_cast<int64_t>(lo * 256.0f), static_cast<int64_t>(hi * 256.0f))) /
+  return static_cast<float>(
+             range(static_cast<int64_t>(lo * 256.0f), static_cast<int64_t>(hi * 256.0f))) /
          256.0f;
 }
 
 std::string toString(TriangleKind kind) {
   switch (kind) {
-    case TriangleKind::General: return "General";
-    case TriangleKind::Slivers: return "Slivers";
-    case TriangleKind::Tiny: return "Tiny";
-    case TriangleKind::Huge: return "Huge";
-    case TriangleKind::PixelCenters: return "PixelCenters";
-    case TriangleKind::SharedEdges: return "SharedEdges";
-    case TriangleKind::Unsnapped: return "Unsnapped";
+    case TriangleKind::General:
+      return "General";
+    case TriangleKind::Slivers:
+      return "Slivers";
+    case TriangleKind::Tiny:
+      return "Tiny";
+    case TriangleKind::Huge:
+      return "Huge";
+    case TriangleKind::PixelCenters:
+      return "PixelCenters";
+    case TriangleKind::SharedEdges:
+      return "SharedEdges";
+    case TriangleKind::Unsnapped:
+      return "Unsnapped";
   }
   return "?";
 }
@@ -81,7 +89,8 @@ TriangleSet randomTriangles(TriangleKind kind, uint64_t seed, int width, int hei
   for (int t = 0; t < count; ++t) {
     switch (kind) {
       case TriangleKind::General:
-        for (int k = 0; k < 3; ++k) push({rng.fixedCoord(-0.25f * W, 1.25f * W), rng.fixedCoord(-0.25f * H, 1.25f * H)});
+        for (int k = 0; k < 3; ++k)
+          push({rng.fixedCoord(-0.25f * W, 1.25f * W), rng.fixedCoord(-0.25f * H, 1.25f * H)});
         break;
       case TriangleKind::Slivers: {
         const glm::vec2 a(rng.fixedCoord(0, W), rng.fixedCoord(0, H));
@@ -94,11 +103,13 @@ TriangleSet randomTriangles(TriangleKind kind, uint64_t seed, int width, int hei
       }
       case TriangleKind::Tiny: {
         const glm::vec2 o(rng.fixedCoord(0, W), rng.fixedCoord(0, H));
-        for (int k = 0; k < 3; ++k) push(o + glm::vec2(rng.fixedCoord(-1.5f, 1.5f), rng.fixedCoord(-1.5f, 1.5f)));
+        for (int k = 0; k < 3; ++k)
+          push(o + glm::vec2(rng.fixedCoord(-1.5f, 1.5f), rng.fixedCoord(-1.5f, 1.5f)));
         break;
       }
       case TriangleKind::Huge:
-        for (int k = 0; k < 3; ++k) push({rng.fixedCoord(-8 * W, 9 * W), rng.fixedCoord(-8 * H, 9 * H)});
+        for (int k = 0; k < 3; ++k)
+          push({rng.fixedCoord(-8 * W, 9 * W), rng.fixedCoord(-8 * H, 9 * H)});
         break;
       case TriangleKind::PixelCenters:
         for (int k = 0; k < 3; ++k) {
@@ -113,7 +124,8 @@ TriangleSet randomTriangles(TriangleKind kind, uint64_t seed, int width, int hei
           push({fx * 1.2f * W - 0.1f * W, fy * 1.2f * H - 0.1f * H});
         }
         break;
-      case TriangleKind::SharedEdges: break;
+      case TriangleKind::SharedEdges:
+        break;
     }
   }
   return set;

@@ -32,8 +32,8 @@ enum class TriangleKind { General, Slivers, Tiny, Huge, PixelCenters, SharedEdge
 std::string toString(TriangleKind kind);
 
 struct TriangleSet {
-  std::vector<glm::vec4> clip;     // clip-space positions
-  std::vector<uint32_t> indices;   // triangle list
+  std::vector<glm::vec4> clip;    // clip-space positions
+  std::vector<uint32_t> indices;  // triangle list
 };
 
 // Window (top-left, +y down) to clip with w: exact for multiples of 1/256 when

@@ -37,13 +37,16 @@ inline raster::PipelineState coverageCountState() {
   return s;
 }
 
-inline raster::DrawCounters drawClip(raster::Device& device, Target& t, const raster::PipelineState& s,
-                                     std::span<const glm::vec4> clip, std::span<const uint32_t> indices) {
+inline raster::DrawCounters drawClip(raster::Device& device, Target& t,
+                                     const raster::PipelineState& s,
+                                     std::span<const glm::vec4> clip,
+                                     std::span<const uint32_t> indices) {
   return device.draw(t.fb, s, clip, indices, shaders::ClipPositionVertex{}, raster::NullFragment{});
 }
 
 // Triangles given in window coordinates (top-left origin), z = 0.5, w = 1.
-inline raster::DrawCounters drawWindow(raster::Device& device, Target& t, const raster::PipelineState& s,
+inline raster::DrawCounters drawWindow(raster::Device& device, Target& t,
+                                       const raster::PipelineState& s,
                                        const std::vector<glm::vec2>& window) {
   std::vector<glm::vec4> clip;
   std::vector<uint32_t> idx;
