@@ -22,6 +22,7 @@ DrawCounters& DrawCounters::operator+=(const DrawCounters& o) {
 
 std::string DrawCounters::toString() const {
   std::ostringstream s;
+// NOLINTNEXTLINE(bugprone-macro-parentheses): f is a field name, not an expression
 #define RASTER_PRINT(f) s << #f << '=' << f << '\n';
   RASTER_COUNTER_FIELDS(RASTER_PRINT)
 #undef RASTER_PRINT

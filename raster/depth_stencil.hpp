@@ -20,6 +20,7 @@ enum class DepthFormat : uint8_t { D24_UNORM_S8_UINT, D32_FLOAT_S8_UINT };
 // float (24-bit significand) and 2^24 - 1 is exact in a double, so is + 0.5,
 // so the rule is evaluated without rounding.
 inline uint32_t depth24FromFloat(float z) {
+  // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
   return static_cast<uint32_t>(static_cast<double>(z) * double{kDepth24Max} + 0.5);
 }
 

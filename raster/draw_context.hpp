@@ -136,6 +136,7 @@ inline void interpolateVaryings(const SetupTriangle& t, const float* arena, int6
 inline uint8_t unorm8FromFloat(float v) {
   if (!(v > 0.0f)) return 0;
   if (v >= 1.0f) return 255;
+  // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
   return static_cast<uint8_t>(v * 255.0f + 0.5f);
 }
 
