@@ -1,9 +1,11 @@
 # raster: the emulated GPU. Depends on GLM, oneTBB and the standard library only.
 add_library(penumbra_raster
   bin.cpp
+  blend_target.cpp
   clip.cpp
   counters.cpp
   device.cpp
+  precision_model.cpp
   primitive_stage.cpp
   setup_triangle.cpp
   state.cpp

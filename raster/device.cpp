@@ -59,6 +59,7 @@ Device::Device(DeviceConfig config) : config_(config) {
     throw InvalidArgument("DeviceConfig.tile_size " + std::to_string(config.tile_size) +
                           " is not a power of two in [8, 256]");
   }
+  validateModel(config_.precision);
   workers_ = std::make_unique<Workers>(config_.threads);
 }
 
@@ -165,8 +166,22 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
   DrawContext& c = ctx_;
   c = DrawContext{};
   for (int k = 0; k < kMaxColorTargets; ++k) {
-    c.color[k] = fb.color[k];
-    c.color_mask[k] = state.color_write_mask[k];
+    TargetContext& tc = c.target[k];
+    tc.surface = k < traits.color_targets ? fb.color[k] : nullptr;
+    tc.write_mask = state.color_write_mask[k];
+    tc.blend = state.blend[k];
+    tc.constant = glm::vec4(state.blend_constant[0], state.blend_constant[1], state.blend_constant[2],
+                            state.blend_constant[3]);
+    tc.model = config_.precision;
+    if (tc.surface != nullptr && isIntegerFormat(tc.surface->format()) && tc.blend.enable) {
+      const BlendState& b = tc.blend;
+      auto oneOrZero = [](BlendFactor f) { return f == BlendFactor::One || f == BlendFactor::Zero; };
+      if (!oneOrZero(b.src_color) || !oneOrZero(b.dst_color)) {
+        throw InvalidArgument("draw: color target " + std::to_string(k) + " is " +
+                              formatInfo(tc.surface->format()).name +
+                              ": integer blending takes only the factors One and Zero");
+      }
+    }
   }
   const DepthStencilState& d = state.depth_stencil;
   DepthStencilSurface* ds = fb.depth_stencil;

@@ -19,6 +19,7 @@
 #include "raster/draw_context.hpp"
 #include "raster/error.hpp"
 #include "raster/fragment.hpp"
+#include "raster/precision_model.hpp"
 #include "raster/primitive_stage.hpp"
 #include "raster/rasterize_tile.hpp"
 #include "raster/state.hpp"
@@ -30,6 +31,7 @@ struct DeviceConfig {
   int threads = 0;                   // worker threads; 0 = all hardware threads
   int tile_size = kDefaultTileSize;  // power of two in [8, 256]
   bool counters = false;             // fill DrawCounters (a separate inner loop)
+  PrecisionModel precision = referenceModel();  // the arithmetic choices (precision_model.hpp)
 };
 
 class Device {

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "raster/blend_target.hpp"
 #include "raster/depth_stencil.hpp"
 #include "raster/fragment.hpp"
 #include "raster/limits.hpp"
@@ -26,8 +27,7 @@ struct DrawContext {
   const float* varyings = nullptr;
   const TileBins* bins = nullptr;
 
-  ColorSurface* color[kMaxColorTargets] = {};
-  uint8_t color_mask[kMaxColorTargets] = {};
+  TargetContext target[kMaxColorTargets] = {};
   DepthStencilSurface* depth_stencil = nullptr;
   DepthFormat depth_format = DepthFormat::D24_UNORM_S8_UINT;
 
@@ -129,15 +129,6 @@ inline void interpolateVaryings(const SetupTriangle& t, const float* arena, int6
   const float* d2 = a0 + 2 * N;
   for (int i = 0; i < N; ++i)
     out[i] = a0[i] + p1 * d1[i] + p2 * d2[i];
-}
-
-// FLOAT -> UNORM8 for the plain RGBA8 colour path: clamp to [0, 1] (NaN -> 0),
-// then v * 255 + 0.5 in float and truncate (D3D11 3.2.3.6).
-inline uint8_t unorm8FromFloat(float v) {
-  if (!(v > 0.0f)) return 0;
-  if (v >= 1.0f) return 255;
-  // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
-  return static_cast<uint8_t>(v * 255.0f + 0.5f);
 }
 
 }  // namespace raster

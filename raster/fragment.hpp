@@ -36,7 +36,8 @@ struct FragmentInput {
 
 template <int T>
 struct FragmentOutput {
-  std::array<glm::vec4, T> color{};
+  std::array<glm::vec4, T> color{};    // float, UNORM and half targets
+  std::array<glm::ivec4, T> icolor{};  // integer targets (R16_SINT, R32_UINT): .x
   float depth = 0.0f;    // read only when traits.writes_depth
   bool discard = false;  // read only when traits.may_discard
 };

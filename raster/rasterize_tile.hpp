@@ -50,19 +50,6 @@ inline bool hizRejects(CompareFunc f, uint32_t tri_min, uint32_t tri_max, uint32
   }
 }
 
-template <int T>
-inline void writeColors(const DrawContext& ctx, const FragmentOutput<T>& out, int x, int y) {
-  for (int t = 0; t < T; ++t) {
-    ColorSurface* s = ctx.color[t];
-    const uint8_t mask = ctx.color_mask[t];
-    if (s == nullptr || mask == 0) continue;
-    uint8_t* p = s->row(y) + 4 * x;
-    for (int c = 0; c < 4; ++c) {
-      if (mask & (1u << c)) p[c] = unorm8FromFloat(out.color[t][c]);
-    }
-  }
-}
-
 // Depth test and stencil update of the covered samples of one full 8x8 block
 // for a NullFragment draw (DrawContext::block_path): the same tests and ops as
 // the per-sample path, four samples at a time. Returns the mask of samples
@@ -294,6 +281,10 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
         }
 
         bool wrote_depth = false;
+        // Outputs staged per block, then merged into each target once (blend_target.hpp).
+        [[maybe_unused]] glm::vec4 staged[T > 0 ? T : 1][64];
+        [[maybe_unused]] glm::ivec4 staged_int[T > 0 ? T : 1][64];
+        [[maybe_unused]] uint64_t staged_mask = 0;
         while (mask != 0) {
           const int bit = std::countr_zero(mask);
           mask &= mask - 1;
@@ -387,10 +378,19 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
             *depth_px = key;
             wrote_depth = true;
           }
-          if constexpr (T > 0) detail::writeColors<T>(ctx, out, x, y);
+          if constexpr (T > 0) {
+            for (int t = 0; t < T; ++t) {
+              staged[t][bit] = out.color[t];
+              staged_int[t][bit] = out.icolor[t];
+            }
+            staged_mask |= uint64_t{1} << bit;
+          }
           if constexpr (kCount) ++cnt.fragments_written;
         }
         if (wrote_depth) ds->summarizeBlock(bx, by);
+        if constexpr (T > 0) {
+          for (int t = 0; t < T; ++t) writeTargetBlock(ctx.target[t], ox, oy, staged_mask, staged[t], staged_int[t]);
+        }
       }
     }
   }

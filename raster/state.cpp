@@ -58,6 +58,15 @@ void validateState(const PipelineState& s) {
   for (uint8_t m : s.color_write_mask) {
     require(m <= 0xf, "color_write_mask", "only the four RGBA bits may be set");
   }
+  for (const BlendState& b : s.blend) {
+    requireEnum(b.color_op, BlendOp::Max, "blend.color_op");
+    requireEnum(b.alpha_op, BlendOp::Max, "blend.alpha_op");
+    requireEnum(b.src_color, BlendFactor::OneMinusConstantColor, "blend.src_color");
+    requireEnum(b.dst_color, BlendFactor::OneMinusConstantColor, "blend.dst_color");
+    requireEnum(b.src_alpha, BlendFactor::OneMinusConstantColor, "blend.src_alpha");
+    requireEnum(b.dst_alpha, BlendFactor::OneMinusConstantColor, "blend.dst_alpha");
+  }
+  for (float k : s.blend_constant) require(std::isfinite(k), "blend_constant", "must be finite");
 }
 
 }  // namespace raster

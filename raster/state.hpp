@@ -7,7 +7,10 @@
 // seen in normalised device coordinates (+y up), as glFrontFace(GL_CCW).
 #pragma once
 
+#include <array>
 #include <cstdint>
+
+#include "raster/blend.hpp"
 
 namespace raster {
 
@@ -96,6 +99,8 @@ struct PipelineState {
   RasterizerState rasterizer{};
   DepthStencilState depth_stencil{};
   uint8_t color_write_mask[8] = {0xf, 0xf, 0xf, 0xf, 0xf, 0xf, 0xf, 0xf};  // RGBA bits per target
+  std::array<BlendState, 8> blend{};  // per target
+  std::array<float, 4> blend_constant{};
   bool operator==(const PipelineState&) const = default;
 };
 

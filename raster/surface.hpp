@@ -9,16 +9,16 @@
 #include <span>
 #include <vector>
 
+#include <glm/vec4.hpp>
+
 #include "raster/depth_stencil.hpp"
+#include "raster/format.hpp"
 #include "raster/limits.hpp"
+#include "raster/precision_model.hpp"
 
 namespace raster {
 
-enum class ColorFormat : uint8_t { RGBA8_UNORM };
-
-inline constexpr int bytesPerPixel(ColorFormat) {
-  return 4;
-}
+inline constexpr int bytesPerPixel(ColorFormat f) { return formatInfo(f).bytes_per_pixel; }
 
 class ColorSurface {
  public:
@@ -29,7 +29,14 @@ class ColorSurface {
   ColorFormat format() const { return format_; }
   int pitch() const { return width_ * bytesPerPixel(format_); }  // bytes per row
 
+  // RGBA8_UNORM only: the four bytes as they are.
   void clear(const std::array<uint8_t, 4>& rgba);
+  // Any non-integer format: value encoded by the format's rule under the model.
+  void clearColor(const glm::vec4& value, const PrecisionModel& model = referenceModel());
+  // Integer formats: value saturated to the format's range.
+  void clearInteger(int64_t value);
+  // Decoded texel (texel.hpp): float view, missing channels (0, 0, 0, 1).
+  glm::vec4 texel(int x, int y) const;
   uint8_t* row(int y) { return bytes_.data() + static_cast<size_t>(y) * pitch(); }
   const uint8_t* row(int y) const { return bytes_.data() + static_cast<size_t>(y) * pitch(); }
   std::span<const uint8_t> bytes() const { return bytes_; }

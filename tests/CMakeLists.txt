@@ -5,6 +5,8 @@ include(GoogleTest)
 
 add_executable(raster_tests
   raster/bad_input_test.cpp
+  raster/blend_test.cpp
+  raster/convert_test.cpp
   raster/clip_test.cpp
   raster/counters_test.cpp
   raster/depth_test.cpp

@@ -51,19 +51,19 @@ TEST(BadInput, UnknownEnumsAndRanges) {
   raster::PipelineState s;
   s.depth_stencil.depth_func = static_cast<raster::CompareFunc>(8);
   EXPECT_NE(drawWith(s).find("depth_stencil.depth_func"), std::string::npos);
-  s = {};
+  s = raster::PipelineState{};
   s.depth_stencil.back.pass = static_cast<raster::StencilOp>(200);
   EXPECT_NE(drawWith(s).find("depth_stencil.back.pass"), std::string::npos);
-  s = {};
+  s = raster::PipelineState{};
   s.rasterizer.cull = static_cast<raster::CullMode>(3);
   EXPECT_NE(drawWith(s).find("rasterizer.cull"), std::string::npos);
-  s = {};
+  s = raster::PipelineState{};
   s.viewport.max_depth = 2.0f;
   EXPECT_NE(drawWith(s).find("viewport.depth"), std::string::npos);
-  s = {};
+  s = raster::PipelineState{};
   s.rasterizer.slope_scaled_depth_bias = INFINITY;
   EXPECT_NE(drawWith(s), "");
-  s = {};
+  s = raster::PipelineState{};
   s.color_write_mask[2] = 0x1f;
   EXPECT_NE(drawWith(s).find("color_write_mask"), std::string::npos);
 }

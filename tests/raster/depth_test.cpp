@@ -215,17 +215,4 @@ TEST(DepthInterpolation, BlockFormEqualsScalarRuleBitForBit) {
   }
 }
 
-TEST(ColorWrite, Unorm8FromFloatEdges) {
-  EXPECT_EQ(raster::unorm8FromFloat(0.0f), 0);
-  EXPECT_EQ(raster::unorm8FromFloat(-1.0f), 0);
-  EXPECT_EQ(raster::unorm8FromFloat(std::nanf("")), 0);
-  EXPECT_EQ(raster::unorm8FromFloat(1.0f), 255);
-  EXPECT_EQ(raster::unorm8FromFloat(7.0f), 255);
-  EXPECT_EQ(raster::unorm8FromFloat(0.5f), 128);  // 127.5 + 0.5 = 128: the tie goes up
-  // 1.5 / 255 -> 1.5 + 0.5 = 2 after float rounding of 255 * fl(1.5/255).
-  EXPECT_EQ(raster::unorm8FromFloat(1.5f / 255.0f), 2);
-  for (int k = 0; k <= 255; ++k)
-    EXPECT_EQ(raster::unorm8FromFloat(static_cast<float>(k) / 255.0f), k);
-}
-
 }  // namespace

@@ -1,0 +1,124 @@
+// Blend state and the scalar blend arithmetic per channel kind
+// (docs/precision.md, "Blending"). blend_target.cpp applies it to a block of
+// fragments; these functions are also the reference its tests compare with.
+#pragma once
+
+#include <cstdint>
+#include <glm/vec4.hpp>
+
+#include "raster/convert.hpp"
+
+namespace raster {
+
+enum class BlendOp : uint8_t { Add, Subtract, ReverseSubtract, Min, Max };
+
+enum class BlendFactor : uint8_t {
+  Zero, One,
+  SrcColor, OneMinusSrcColor, DstColor, OneMinusDstColor,
+  SrcAlpha, OneMinusSrcAlpha, DstAlpha, OneMinusDstAlpha,
+  ConstantColor, OneMinusConstantColor,
+};
+
+struct BlendState {
+  bool enable = false;
+  BlendOp color_op = BlendOp::Add, alpha_op = BlendOp::Add;
+  BlendFactor src_color = BlendFactor::One, dst_color = BlendFactor::Zero;
+  BlendFactor src_alpha = BlendFactor::One, dst_alpha = BlendFactor::Zero;
+  bool operator==(const BlendState&) const = default;
+};
+
+// Factor for channel c (0..3) from the source, destination and constant
+// colours; channel 3 uses the alpha factor, the others the colour factor.
+inline float blendFactor(BlendFactor f, int c, const glm::vec4& s, const glm::vec4& d,
+                         const glm::vec4& k) {
+  switch (f) {
+    case BlendFactor::Zero: return 0.0f;
+    case BlendFactor::One: return 1.0f;
+    case BlendFactor::SrcColor: return s[c];
+    case BlendFactor::OneMinusSrcColor: return 1.0f - s[c];
+    case BlendFactor::DstColor: return d[c];
+    case BlendFactor::OneMinusDstColor: return 1.0f - d[c];
+    case BlendFactor::SrcAlpha: return s[3];
+    case BlendFactor::OneMinusSrcAlpha: return 1.0f - s[3];
+    case BlendFactor::DstAlpha: return d[3];
+    case BlendFactor::OneMinusDstAlpha: return 1.0f - d[3];
+    case BlendFactor::ConstantColor: return k[c];
+    case BlendFactor::OneMinusConstantColor: return 1.0f - k[c];
+  }
+  return 0.0f;
+}
+
+// The equation in float: each product rounded (and flushed if the model
+// flushes denormals), then the sum or difference, rounded (no FMA). Min and
+// Max ignore the factors (GL, D3D): Min is (s < d ? s : d), Max is
+// (s > d ? s : d), so when either is NaN the result is d.
+inline float blendEquation(BlendOp op, float s, float sf, float d, float df, Denormals den) {
+  const float a = applyDenormals(s * sf, den), b = applyDenormals(d * df, den);
+  switch (op) {
+    case BlendOp::Add: return applyDenormals(a + b, den);
+    case BlendOp::Subtract: return applyDenormals(a - b, den);
+    case BlendOp::ReverseSubtract: return applyDenormals(b - a, den);
+    case BlendOp::Min: return s < d ? s : d;
+    case BlendOp::Max: return s > d ? s : d;
+  }
+  return 0.0f;
+}
+
+// llvmpipe's 8-bit normalized multiply (gallivm lp_build_mul_norm):
+// ab = a b; ab += ab >> 8; ab += 128; ab >>= 8. It differs from
+// round(a b / 255) for 24 of the 65,536 pairs.
+inline uint8_t mulNorm8(uint8_t a, uint8_t b) {
+  uint32_t ab = uint32_t{a} * b;
+  ab += ab >> 8;
+  ab += 128;
+  return static_cast<uint8_t>(ab >> 8);
+}
+
+inline uint8_t blendFactor8(BlendFactor f, int c, const uint8_t* s, const uint8_t* d,
+                            const uint8_t* k) {
+  switch (f) {
+    case BlendFactor::Zero: return 0;
+    case BlendFactor::One: return 255;
+    case BlendFactor::SrcColor: return s[c];
+    case BlendFactor::OneMinusSrcColor: return static_cast<uint8_t>(255 - s[c]);
+    case BlendFactor::DstColor: return d[c];
+    case BlendFactor::OneMinusDstColor: return static_cast<uint8_t>(255 - d[c]);
+    case BlendFactor::SrcAlpha: return s[3];
+    case BlendFactor::OneMinusSrcAlpha: return static_cast<uint8_t>(255 - s[3]);
+    case BlendFactor::DstAlpha: return d[3];
+    case BlendFactor::OneMinusDstAlpha: return static_cast<uint8_t>(255 - d[3]);
+    case BlendFactor::ConstantColor: return k[c];
+    case BlendFactor::OneMinusConstantColor: return static_cast<uint8_t>(255 - k[c]);
+  }
+  return 0;
+}
+
+// The 8-bit integer equation: two separately rounded products, then a
+// saturating sum or difference; Min/Max on the bytes.
+inline uint8_t blendEquation8(BlendOp op, uint8_t s, uint8_t sf, uint8_t d, uint8_t df) {
+  const int a = mulNorm8(s, sf), b = mulNorm8(d, df);
+  switch (op) {
+    case BlendOp::Add: return static_cast<uint8_t>(a + b > 255 ? 255 : a + b);
+    case BlendOp::Subtract: return static_cast<uint8_t>(a - b < 0 ? 0 : a - b);
+    case BlendOp::ReverseSubtract: return static_cast<uint8_t>(b - a < 0 ? 0 : b - a);
+    case BlendOp::Min: return s < d ? s : d;
+    case BlendOp::Max: return s > d ? s : d;
+  }
+  return 0;
+}
+
+// Integer targets: the equation on the integers with factors One or Zero
+// (checked at the draw), then saturate to [lo, hi] or wrap modulo 2^bits.
+inline int64_t blendInteger(BlendOp op, int64_t s, bool s_one, int64_t d, bool d_one) {
+  const int64_t a = s_one ? s : 0, b = d_one ? d : 0;
+  switch (op) {
+    case BlendOp::Add: return a + b;
+    case BlendOp::Subtract: return a - b;
+    case BlendOp::ReverseSubtract: return b - a;
+    case BlendOp::Min: return s < d ? s : d;
+    case BlendOp::Max: return s > d ? s : d;
+  }
+  return 0;
+}
+
+}  // namespace raster

@@ -1,0 +1,60 @@
+#include "raster/precision_model.hpp"
+
+#include "raster/error.hpp"
+
+namespace raster {
+
+PrecisionModel referenceModel() { return PrecisionModel{}; }
+
+PrecisionModel d3d11Model() {
+  PrecisionModel m;
+  m.unorm_rounding = UnormRounding::AddHalfTruncate;  // D3D11 3.2.3.6
+  m.half_rounding = HalfRounding::TowardZeroSaturate;  // D3D11 3.2.2 allows it; the hardware of the time did it
+  m.denormals = Denormals::FlushToZero;                // D3D11 3.1.3, float blending included
+  return m;
+}
+
+PrecisionModel llvmpipeModel() {
+  PrecisionModel m;
+  m.unorm_rounding = UnormRounding::NearestEven;  // lp_build_clamped_float_to_unsigned_norm
+  m.unorm8_blend = Unorm8Blend::Integer;          // lp_build_mul_norm in 8-bit lanes
+  m.denormals = Denormals::FlushToZero;           // llvmpipe sets DAZ/FTZ in its JIT code
+  return m;
+}
+
+std::optional<PrecisionModel> presetModel(std::string_view name) {
+  if (name == "reference") return referenceModel();
+  if (name == "d3d11") return d3d11Model();
+  if (name == "llvmpipe") return llvmpipeModel();
+  return std::nullopt;
+}
+
+std::string describe(const PrecisionModel& m) {
+  if (m == referenceModel()) return "reference";
+  if (m == d3d11Model()) return "d3d11";
+  if (m == llvmpipeModel()) return "llvmpipe";
+  std::string s = "unorm_rounding=";
+  s += m.unorm_rounding == UnormRounding::NearestEven ? "nearest_even" : "add_half_truncate";
+  s += " half_rounding=";
+  s += m.half_rounding == HalfRounding::NearestEven ? "nearest_even" : "toward_zero_saturate";
+  s += " denormals=";
+  s += m.denormals == Denormals::Keep ? "keep" : "flush";
+  s += " unorm8_blend=";
+  s += m.unorm8_blend == Unorm8Blend::Float ? "float" : "integer";
+  s += " integer_overflow=";
+  s += m.integer_overflow == IntegerOverflow::Saturate ? "saturate" : "wrap";
+  s += " subtexel_bits=" + std::to_string(m.subtexel_bits);
+  return s;
+}
+
+void validateModel(const PrecisionModel& m) {
+  auto bad = [](const char* f) { throw InvalidArgument(std::string("precision model: ") + f + " out of range"); };
+  if (static_cast<unsigned>(m.unorm_rounding) > 1) bad("unorm_rounding");
+  if (static_cast<unsigned>(m.half_rounding) > 1) bad("half_rounding");
+  if (static_cast<unsigned>(m.denormals) > 1) bad("denormals");
+  if (static_cast<unsigned>(m.unorm8_blend) > 1) bad("unorm8_blend");
+  if (static_cast<unsigned>(m.integer_overflow) > 1) bad("integer_overflow");
+  if (m.subtexel_bits > 16) bad("subtexel_bits (0..16)");
+}
+
+}  // namespace raster

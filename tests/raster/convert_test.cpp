@@ -1,0 +1,133 @@
+// Format conversions by hand-computed values at their edges, and exhaustively
+// where the domain is small (docs/precision.md, "Conversions").
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+
+#include "raster/convert.hpp"
+#include "raster/precision_model.hpp"
+
+namespace {
+
+using raster::HalfRounding;
+using raster::UnormRounding;
+
+TEST(UnormConversion, SaturationAndNan) {
+  for (UnormRounding r : {UnormRounding::AddHalfTruncate, UnormRounding::NearestEven}) {
+    EXPECT_EQ(raster::unormFromFloat(-0.5f, 8, r), 0u);
+    EXPECT_EQ(raster::unormFromFloat(-0.0f, 8, r), 0u);
+    EXPECT_EQ(raster::unormFromFloat(std::nanf(""), 8, r), 0u);
+    EXPECT_EQ(raster::unormFromFloat(1.0f, 8, r), 255u);
+    EXPECT_EQ(raster::unormFromFloat(3.0f, 8, r), 255u);
+    EXPECT_EQ(raster::unormFromFloat(INFINITY, 16, r), 65535u);
+    // The one exact tie: 0.5 (2^n - 1) = 2^(n-1) - 1/2 goes to 2^(n-1) under both rules.
+    EXPECT_EQ(raster::unormFromFloat(0.5f, 8, r), 128u);
+    EXPECT_EQ(raster::unormFromFloat(0.5f, 16, r), 32768u);
+  }
+}
+
+TEST(UnormConversion, FloatEvaluatedTruncationRoundsUpJustBelowHalf) {
+  // v = fl(128.5 / 255) = 0.503921568...: v * 255 = 128.49999994 exactly, but
+  // fl(v * 255) = 128.5 and + 0.5 = 129: the D3D rule gives 129, nearest 128.
+  const float v = 128.5f / 255.0f;
+  EXPECT_EQ(raster::unormFromFloat(v, 8, UnormRounding::AddHalfTruncate), 129u);
+  EXPECT_EQ(raster::unormFromFloat(v, 8, UnormRounding::NearestEven), 128u);
+  // v = 0.0019607842 (one ulp below fl(0.5 / 255)): v * 255 = 0.49999997,
+  // + 0.5 = 0.99999997 rounds to 1.0 in float: D3D gives 1, nearest 0.
+  const float w = std::nextafter(0.5f / 255.0f, 0.0f);
+  EXPECT_EQ(raster::unormFromFloat(w, 8, UnormRounding::AddHalfTruncate), 1u);
+  EXPECT_EQ(raster::unormFromFloat(w, 8, UnormRounding::NearestEven), 0u);
+}
+
+TEST(UnormConversion, All256RoundTrip) {
+  for (uint32_t k = 0; k < 256; ++k) {
+    const float f = raster::floatFromUnorm(k, 8);
+    EXPECT_EQ(f, static_cast<float>(k) / 255.0f);
+    EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::AddHalfTruncate), k);
+    EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::NearestEven), k);
+  }
+  for (uint32_t k = 0; k < 65536; k += 257) {
+    EXPECT_EQ(raster::unormFromFloat(raster::floatFromUnorm(k, 16), 16, UnormRounding::NearestEven), k);
+  }
+}
+
+TEST(SnormConversion, D3D11Rule) {
+  EXPECT_EQ(raster::snormFromFloat(1.0f, 8), 127);
+  EXPECT_EQ(raster::snormFromFloat(-1.0f, 8), -127);
+  EXPECT_EQ(raster::snormFromFloat(-2.0f, 8), -127);
+  EXPECT_EQ(raster::snormFromFloat(std::nanf(""), 16), 0);
+  EXPECT_EQ(raster::snormFromFloat(0.5f, 8), 64);    // 63.5 -> away from zero
+  EXPECT_EQ(raster::snormFromFloat(-0.5f, 8), -64);
+  EXPECT_EQ(raster::snormFromFloat(0.25f, 16), 8192);  // 8191.75 -> 8192
+}
+
+TEST(HalfConversion, EveryHalfRoundTrips) {
+  for (uint32_t h = 0; h < 65536; ++h) {
+    const float f = raster::floatFromHalf(static_cast<uint16_t>(h));
+    const bool nan = (h & 0x7c00u) == 0x7c00u && (h & 0x3ffu) != 0;
+    if (nan) {
+      ASSERT_TRUE(std::isnan(f)) << h;
+      ASSERT_TRUE(std::isnan(raster::floatFromHalf(raster::halfFromFloat(f, HalfRounding::NearestEven))));
+      continue;
+    }
+    ASSERT_EQ(raster::halfFromFloat(f, HalfRounding::NearestEven), h) << h;
+    ASSERT_EQ(raster::halfFromFloat(f, HalfRounding::TowardZeroSaturate), h) << h;
+  }
+}
+
+TEST(HalfConversion, RoundingOverflowAndTies) {
+  using R = HalfRounding;
+  // 1 + 2^-11 is half-way between 1 and 1 + 2^-10: ties to even (1.0).
+  EXPECT_EQ(raster::halfFromFloat(1.0f + 0x1p-11f, R::NearestEven), 0x3c00u);
+  EXPECT_EQ(raster::halfFromFloat(1.0f + 3 * 0x1p-11f, R::NearestEven), 0x3c02u);  // 1+3/2048 -> 1+2/1024
+  EXPECT_EQ(raster::halfFromFloat(1.0f + 3 * 0x1p-11f, R::TowardZeroSaturate), 0x3c01u);
+  // 65504 is the largest half; 65519.99 rounds down to it, 65520 rounds to infinity.
+  EXPECT_EQ(raster::halfFromFloat(65519.0f, R::NearestEven), 0x7bffu);
+  EXPECT_EQ(raster::halfFromFloat(65520.0f, R::NearestEven), 0x7c00u);
+  EXPECT_EQ(raster::halfFromFloat(65520.0f, R::TowardZeroSaturate), 0x7bffu);
+  EXPECT_EQ(raster::halfFromFloat(1e9f, R::TowardZeroSaturate), 0x7bffu);
+  EXPECT_EQ(raster::halfFromFloat(-1e9f, R::TowardZeroSaturate), 0xfbffu);
+  EXPECT_EQ(raster::halfFromFloat(INFINITY, R::TowardZeroSaturate), 0x7c00u);
+  EXPECT_EQ(raster::halfFromFloat(-INFINITY, R::NearestEven), 0xfc00u);
+  // Denormal halves: 2^-24 is the smallest; 2^-25 (a tie) goes to 0, just above it to 2^-24.
+  EXPECT_EQ(raster::halfFromFloat(0x1p-24f, R::NearestEven), 0x0001u);
+  EXPECT_EQ(raster::halfFromFloat(0x1p-25f, R::NearestEven), 0x0000u);
+  EXPECT_EQ(raster::halfFromFloat(std::nextafter(0x1p-25f, 1.0f), R::NearestEven), 0x0001u);
+  EXPECT_EQ(raster::halfFromFloat(std::nextafter(0x1p-24f, 1.0f), R::TowardZeroSaturate), 0x0001u);
+  EXPECT_EQ(raster::halfFromFloat(3 * 0x1p-25f, R::NearestEven), 0x0002u);  // 1.5 units: tie to even
+  EXPECT_EQ(raster::halfFromFloat(-0.0f, R::NearestEven), 0x8000u);
+  EXPECT_EQ(raster::halfFromFloat(std::nanf(""), R::NearestEven) & 0x7e00u, 0x7e00u);
+}
+
+TEST(Denormals, KeptOrFlushedToSignedZero) {
+  const float d = 0x1p-130f;
+  EXPECT_EQ(raster::applyDenormals(d, raster::Denormals::Keep), d);
+  EXPECT_EQ(std::bit_cast<uint32_t>(raster::applyDenormals(d, raster::Denormals::FlushToZero)), 0u);
+  EXPECT_EQ(std::bit_cast<uint32_t>(raster::applyDenormals(-d, raster::Denormals::FlushToZero)), 0x80000000u);
+  EXPECT_EQ(raster::applyDenormals(0x1p-126f, raster::Denormals::FlushToZero), 0x1p-126f);  // smallest normal stays
+}
+
+TEST(IntegerOverflow, SaturateOrWrap) {
+  using P = raster::IntegerOverflow;
+  EXPECT_EQ(raster::integerOverflow(40000, -32768, 32767, P::Saturate), 32767);
+  EXPECT_EQ(raster::integerOverflow(32768, -32768, 32767, P::Wrap), -32768);
+  EXPECT_EQ(raster::integerOverflow(-32769, -32768, 32767, P::Wrap), 32767);
+  EXPECT_EQ(raster::integerOverflow(-1, 0, 4294967295ll, P::Saturate), 0);
+  EXPECT_EQ(raster::integerOverflow(-1, 0, 4294967295ll, P::Wrap), 4294967295ll);
+}
+
+TEST(PrecisionModel, PresetsAreNamedAndDistinct) {
+  EXPECT_EQ(raster::describe(raster::referenceModel()), "reference");
+  EXPECT_EQ(raster::describe(raster::d3d11Model()), "d3d11");
+  EXPECT_EQ(raster::describe(raster::llvmpipeModel()), "llvmpipe");
+  EXPECT_EQ(raster::presetModel("d3d11"), raster::d3d11Model());
+  EXPECT_FALSE(raster::presetModel("opengl").has_value());
+  raster::PrecisionModel m = raster::referenceModel();
+  m.subtexel_bits = 6;
+  EXPECT_NE(raster::describe(m).find("subtexel_bits=6"), std::string::npos);
+  m.subtexel_bits = 17;
+  EXPECT_THROW(raster::validateModel(m), raster::InvalidArgument);
+}
+
+}  // namespace
