@@ -18,6 +18,19 @@ GLenum glCompare(raster::CompareFunc f) {
   return map[static_cast<int>(f)];
 }
 
+GLenum glBlendOpOf(raster::BlendOp op) {
+  static const GLenum map[] = {GL_FUNC_ADD, GL_FUNC_SUBTRACT, GL_FUNC_REVERSE_SUBTRACT, GL_MIN, GL_MAX};
+  return map[static_cast<int>(op)];
+}
+
+GLenum glBlendFactorOf(raster::BlendFactor f) {
+  static const GLenum map[] = {GL_ZERO,      GL_ONE,       GL_SRC_COLOR,           GL_ONE_MINUS_SRC_COLOR,
+                               GL_DST_COLOR, GL_ONE_MINUS_DST_COLOR, GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA,
+                               GL_DST_ALPHA, GL_ONE_MINUS_DST_ALPHA, GL_CONSTANT_COLOR,
+                               GL_ONE_MINUS_CONSTANT_COLOR};
+  return map[static_cast<int>(f)];
+}
+
 GLenum glStencilOpOf(raster::StencilOp op) {
   static const GLenum map[] = {GL_KEEP, GL_ZERO,   GL_REPLACE,   GL_INCR,
                                GL_DECR, GL_INVERT, GL_INCR_WRAP, GL_DECR_WRAP};
@@ -96,6 +109,16 @@ void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4>
     glEnable(GL_CULL_FACE);
     glCullFace(s.rasterizer.cull == raster::CullMode::Front ? GL_FRONT : GL_BACK);
   }
+  const raster::BlendState& b = s.blend[0];
+  if (b.enable) {
+    glEnable(GL_BLEND);
+    glBlendEquationSeparate(glBlendOpOf(b.color_op), glBlendOpOf(b.alpha_op));
+    glBlendFuncSeparate(glBlendFactorOf(b.src_color), glBlendFactorOf(b.dst_color), glBlendFactorOf(b.src_alpha),
+                        glBlendFactorOf(b.dst_alpha));
+    glBlendColor(s.blend_constant[0], s.blend_constant[1], s.blend_constant[2], s.blend_constant[3]);
+  } else {
+    glDisable(GL_BLEND);
+  }
   const uint8_t m = s.color_write_mask[0];
   glColorMask((m & 1) != 0, (m & 2) != 0, (m & 4) != 0, (m & 8) != 0);
   if (s.rasterizer.scissor_enable) {
@@ -135,6 +158,32 @@ std::vector<uint8_t> OsMesaPeer::readColor() const {
   std::vector<uint8_t> px(static_cast<size_t>(width_) * height_ * 4);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, px.data());
   return px;  // GL row r is raster row r (y negated on input)
+}
+
+void OsMesaPeer::useFloatTarget() {
+  GLuint fbo = 0, color = 0, depth = 0;
+  glGenFramebuffers(1, &fbo);
+  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
+  glGenRenderbuffers(1, &color);
+  glBindRenderbuffer(GL_RENDERBUFFER, color);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width_, height_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  glGenRenderbuffers(1, &depth);
+  glBindRenderbuffer(GL_RENDERBUFFER, depth);
+  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width_, height_);
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth);
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
+    throw std::runtime_error("OsMesaPeer: RGBA32F framebuffer incomplete");
+  }
+  glClampColor(GL_CLAMP_READ_COLOR, GL_FALSE);
+  glClampColor(GL_CLAMP_FRAGMENT_COLOR, GL_FALSE);
+  glClampColor(GL_CLAMP_VERTEX_COLOR, GL_FALSE);
+}
+
+std::vector<float> OsMesaPeer::readColorFloat() const {
+  std::vector<float> px(static_cast<size_t>(width_) * height_ * 4);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, px.data());
+  return px;
 }
 
 std::vector<uint32_t> OsMesaPeer::readDepth24() const {

@@ -38,13 +38,17 @@ class OsMesaPeer {
   ~OsMesaPeer();
 
   void clear(const uint8_t rgba[4], float depth, uint8_t stencil);
-  // Draws with the state's depth, stencil, cull and colour mask (viewport =
+  // Draws with the state's depth, stencil, cull, colour mask and target 0's
+  // blend state (viewport =
   // whole buffer). colors: one RGBA per vertex (empty means white).
   void draw(const raster::PipelineState& state, std::span<const glm::vec4> clip,
             std::span<const glm::vec4> colors, std::span<const uint32_t> indices);
   void finish();
 
+  // Renders into an RGBA32F framebuffer object (with its own D24S8) from now on.
+  void useFloatTarget();
   std::vector<uint8_t> readColor() const;     // RGBA8, width*height*4
+  std::vector<float> readColorFloat() const;  // RGBA32F, width*height*4
   std::vector<uint32_t> readDepth24() const;  // D24 values
   std::vector<uint8_t> readStencil() const;
 
