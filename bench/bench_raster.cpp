@@ -151,31 +151,109 @@ void llvmpipeStencil(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(stencilPassFragments()));
 }
 
+// --- blending: 64 full-screen quads, ONE/ONE, into RGBA8, RGBA32F, 4 x RGBA32F.
+
+struct ConstantMrt4 {
+  static constexpr raster::FragmentTraits traits{.color_targets = 4};
+  glm::vec4 color{0.001f, 0.002f, 0.003f, 0.004f};
+  void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<4>& out) const {
+    for (int t = 0; t < 4; ++t)
+      out.color[t] = color;
+  }
+};
+
+raster::PipelineState additiveState(int targets) {
+  raster::PipelineState s;
+  for (int t = 0; t < targets; ++t) {
+    s.blend[t] = {true,
+                  raster::BlendOp::Add,
+                  raster::BlendOp::Add,
+                  raster::BlendFactor::One,
+                  raster::BlendFactor::One,
+                  raster::BlendFactor::One,
+                  raster::BlendFactor::One};
+  }
+  return s;
+}
+
+template <class FS>
+void penumbraBlend(benchmark::State& state, raster::ColorFormat format, int targets, const FS& fs) {
+  static const FullScreenQuads quads;
+  raster::Device d({.threads = static_cast<int>(state.range(0))});
+  std::vector<std::unique_ptr<raster::ColorSurface>> surfaces;
+  raster::Framebuffer fb;
+  for (int t = 0; t < targets; ++t) {
+    surfaces.push_back(std::make_unique<raster::ColorSurface>(kSize, kSize, format));
+    fb.color[t] = surfaces.back().get();
+  }
+  const raster::PipelineState s = additiveState(targets);
+  for (auto _ : state) {
+    for (auto& surface : surfaces)
+      surface->clearColor(glm::vec4(0.0f));
+    for (int q = 0; q < kQuads; ++q) {
+      d.draw(fb, s, std::span<const glm::vec4>(quads.clip),
+             std::span<const uint32_t>(quads.indices).subspan(static_cast<size_t>(q) * 6, 6),
+             shaders::ClipPositionVertex{}, fs);
+    }
+  }
+  state.SetItemsProcessed(state.iterations() * kQuads * int64_t{kSize} * kSize);
+}
+
+void llvmpipeBlend(benchmark::State& state, int float_targets) {
+  static const FullScreenQuads quads;
+  peer::OsMesaPeer gl(kSize, kSize);
+  if (float_targets > 0) gl.useFloatTarget(float_targets);
+  const raster::PipelineState s = additiveState(1);  // the peer applies target 0's state to all
+  const std::vector<glm::vec4> colors(quads.clip.size(), glm::vec4(0.001f, 0.002f, 0.003f, 0.004f));
+  const uint8_t black[4] = {0, 0, 0, 0};
+  for (auto _ : state) {
+    gl.clear(black, 1.0f, 0);
+    for (int q = 0; q < kQuads; ++q) {
+      gl.draw(s, quads.clip, colors,
+              std::span<const uint32_t>(quads.indices).subspan(static_cast<size_t>(q) * 6, 6));
+    }
+    gl.finish();
+  }
+  state.SetItemsProcessed(state.iterations() * kQuads * int64_t{kSize} * kSize);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   const char* lp = std::getenv("LP_NUM_THREADS");
   const std::string lp_threads = lp ? lp : "default";
+  auto ours = [](const char* name, auto fn, int threads) {
+    benchmark::RegisterBenchmark(name, fn)->Arg(threads)->ArgName("threads")->UseRealTime()->Unit(
+        benchmark::kMillisecond);
+  };
+  auto peer = [&](const std::string& name, auto fn) {
+    benchmark::RegisterBenchmark((name + "/llvmpipe/threads:" + lp_threads).c_str(), fn)
+        ->UseRealTime()
+        ->Unit(benchmark::kMillisecond);
+  };
+  const shaders::ConstantColor small{glm::vec4(0.001f, 0.002f, 0.003f, 0.004f)};
   for (int t : {1, 2}) {
-    benchmark::RegisterBenchmark("fill/depth_only/penumbra", penumbraDepthOnly)
-        ->Arg(t)
-        ->ArgName("threads")
-        ->UseRealTime()
-        ->Unit(benchmark::kMillisecond);
-    benchmark::RegisterBenchmark("fill/stencil_two_sided/penumbra", penumbraStencil)
-        ->Arg(t)
-        ->ArgName("threads")
-        ->UseRealTime()
-        ->Unit(benchmark::kMillisecond);
+    ours("fill/depth_only/penumbra", penumbraDepthOnly, t);
+    ours("fill/stencil_two_sided/penumbra", penumbraStencil, t);
+    ours(
+        "fill/blend_rgba8_add/penumbra",
+        [=](benchmark::State& s) { penumbraBlend(s, raster::ColorFormat::RGBA8_UNORM, 1, small); },
+        t);
+    ours(
+        "fill/blend_rgba32f_add/penumbra",
+        [=](benchmark::State& s) { penumbraBlend(s, raster::ColorFormat::RGBA32F, 1, small); }, t);
+    ours(
+        "fill/mrt4_rgba32f_add/penumbra",
+        [](benchmark::State& s) {
+          penumbraBlend(s, raster::ColorFormat::RGBA32F, 4, ConstantMrt4{});
+        },
+        t);
   }
-  benchmark::RegisterBenchmark(("fill/depth_only/llvmpipe/threads:" + lp_threads).c_str(),
-                               llvmpipeDepthOnly)
-      ->UseRealTime()
-      ->Unit(benchmark::kMillisecond);
-  benchmark::RegisterBenchmark(("fill/stencil_two_sided/llvmpipe/threads:" + lp_threads).c_str(),
-                               llvmpipeStencil)
-      ->UseRealTime()
-      ->Unit(benchmark::kMillisecond);
+  peer("fill/depth_only", llvmpipeDepthOnly);
+  peer("fill/stencil_two_sided", llvmpipeStencil);
+  peer("fill/blend_rgba8_add", [](benchmark::State& s) { llvmpipeBlend(s, 0); });
+  peer("fill/blend_rgba32f_add", [](benchmark::State& s) { llvmpipeBlend(s, 1); });
+  peer("fill/mrt4_rgba32f_add", [](benchmark::State& s) { llvmpipeBlend(s, 4); });
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

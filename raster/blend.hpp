@@ -13,10 +13,18 @@ namespace raster {
 enum class BlendOp : uint8_t { Add, Subtract, ReverseSubtract, Min, Max };
 
 enum class BlendFactor : uint8_t {
-  Zero, One,
-  SrcColor, OneMinusSrcColor, DstColor, OneMinusDstColor,
-  SrcAlpha, OneMinusSrcAlpha, DstAlpha, OneMinusDstAlpha,
-  ConstantColor, OneMinusConstantColor,
+  Zero,
+  One,
+  SrcColor,
+  OneMinusSrcColor,
+  DstColor,
+  OneMinusDstColor,
+  SrcAlpha,
+  OneMinusSrcAlpha,
+  DstAlpha,
+  OneMinusDstAlpha,
+  ConstantColor,
+  OneMinusConstantColor,
 };
 
 struct BlendState {
@@ -32,18 +40,30 @@ struct BlendState {
 inline float blendFactor(BlendFactor f, int c, const glm::vec4& s, const glm::vec4& d,
                          const glm::vec4& k) {
   switch (f) {
-    case BlendFactor::Zero: return 0.0f;
-    case BlendFactor::One: return 1.0f;
-    case BlendFactor::SrcColor: return s[c];
-    case BlendFactor::OneMinusSrcColor: return 1.0f - s[c];
-    case BlendFactor::DstColor: return d[c];
-    case BlendFactor::OneMinusDstColor: return 1.0f - d[c];
-    case BlendFactor::SrcAlpha: return s[3];
-    case BlendFactor::OneMinusSrcAlpha: return 1.0f - s[3];
-    case BlendFactor::DstAlpha: return d[3];
-    case BlendFactor::OneMinusDstAlpha: return 1.0f - d[3];
-    case BlendFactor::ConstantColor: return k[c];
-    case BlendFactor::OneMinusConstantColor: return 1.0f - k[c];
+    case BlendFactor::Zero:
+      return 0.0f;
+    case BlendFactor::One:
+      return 1.0f;
+    case BlendFactor::SrcColor:
+      return s[c];
+    case BlendFactor::OneMinusSrcColor:
+      return 1.0f - s[c];
+    case BlendFactor::DstColor:
+      return d[c];
+    case BlendFactor::OneMinusDstColor:
+      return 1.0f - d[c];
+    case BlendFactor::SrcAlpha:
+      return s[3];
+    case BlendFactor::OneMinusSrcAlpha:
+      return 1.0f - s[3];
+    case BlendFactor::DstAlpha:
+      return d[3];
+    case BlendFactor::OneMinusDstAlpha:
+      return 1.0f - d[3];
+    case BlendFactor::ConstantColor:
+      return k[c];
+    case BlendFactor::OneMinusConstantColor:
+      return 1.0f - k[c];
   }
   return 0.0f;
 }
@@ -55,11 +75,16 @@ inline float blendFactor(BlendFactor f, int c, const glm::vec4& s, const glm::ve
 inline float blendEquation(BlendOp op, float s, float sf, float d, float df, Denormals den) {
   const float a = applyDenormals(s * sf, den), b = applyDenormals(d * df, den);
   switch (op) {
-    case BlendOp::Add: return applyDenormals(a + b, den);
-    case BlendOp::Subtract: return applyDenormals(a - b, den);
-    case BlendOp::ReverseSubtract: return applyDenormals(b - a, den);
-    case BlendOp::Min: return s < d ? s : d;
-    case BlendOp::Max: return s > d ? s : d;
+    case BlendOp::Add:
+      return applyDenormals(a + b, den);
+    case BlendOp::Subtract:
+      return applyDenormals(a - b, den);
+    case BlendOp::ReverseSubtract:
+      return applyDenormals(b - a, den);
+    case BlendOp::Min:
+      return s < d ? s : d;
+    case BlendOp::Max:
+      return s > d ? s : d;
   }
   return 0.0f;
 }
@@ -77,18 +102,30 @@ inline uint8_t mulNorm8(uint8_t a, uint8_t b) {
 inline uint8_t blendFactor8(BlendFactor f, int c, const uint8_t* s, const uint8_t* d,
                             const uint8_t* k) {
   switch (f) {
-    case BlendFactor::Zero: return 0;
-    case BlendFactor::One: return 255;
-    case BlendFactor::SrcColor: return s[c];
-    case BlendFactor::OneMinusSrcColor: return static_cast<uint8_t>(255 - s[c]);
-    case BlendFactor::DstColor: return d[c];
-    case BlendFactor::OneMinusDstColor: return static_cast<uint8_t>(255 - d[c]);
-    case BlendFactor::SrcAlpha: return s[3];
-    case BlendFactor::OneMinusSrcAlpha: return static_cast<uint8_t>(255 - s[3]);
-    case BlendFactor::DstAlpha: return d[3];
-    case BlendFactor::OneMinusDstAlpha: return static_cast<uint8_t>(255 - d[3]);
-    case BlendFactor::ConstantColor: return k[c];
-    case BlendFactor::OneMinusConstantColor: return static_cast<uint8_t>(255 - k[c]);
+    case BlendFactor::Zero:
+      return 0;
+    case BlendFactor::One:
+      return 255;
+    case BlendFactor::SrcColor:
+      return s[c];
+    case BlendFactor::OneMinusSrcColor:
+      return static_cast<uint8_t>(255 - s[c]);
+    case BlendFactor::DstColor:
+      return d[c];
+    case BlendFactor::OneMinusDstColor:
+      return static_cast<uint8_t>(255 - d[c]);
+    case BlendFactor::SrcAlpha:
+      return s[3];
+    case BlendFactor::OneMinusSrcAlpha:
+      return static_cast<uint8_t>(255 - s[3]);
+    case BlendFactor::DstAlpha:
+      return d[3];
+    case BlendFactor::OneMinusDstAlpha:
+      return static_cast<uint8_t>(255 - d[3]);
+    case BlendFactor::ConstantColor:
+      return k[c];
+    case BlendFactor::OneMinusConstantColor:
+      return static_cast<uint8_t>(255 - k[c]);
   }
   return 0;
 }
@@ -98,11 +135,16 @@ inline uint8_t blendFactor8(BlendFactor f, int c, const uint8_t* s, const uint8_
 inline uint8_t blendEquation8(BlendOp op, uint8_t s, uint8_t sf, uint8_t d, uint8_t df) {
   const int a = mulNorm8(s, sf), b = mulNorm8(d, df);
   switch (op) {
-    case BlendOp::Add: return static_cast<uint8_t>(a + b > 255 ? 255 : a + b);
-    case BlendOp::Subtract: return static_cast<uint8_t>(a - b < 0 ? 0 : a - b);
-    case BlendOp::ReverseSubtract: return static_cast<uint8_t>(b - a < 0 ? 0 : b - a);
-    case BlendOp::Min: return s < d ? s : d;
-    case BlendOp::Max: return s > d ? s : d;
+    case BlendOp::Add:
+      return static_cast<uint8_t>(a + b > 255 ? 255 : a + b);
+    case BlendOp::Subtract:
+      return static_cast<uint8_t>(a - b < 0 ? 0 : a - b);
+    case BlendOp::ReverseSubtract:
+      return static_cast<uint8_t>(b - a < 0 ? 0 : b - a);
+    case BlendOp::Min:
+      return s < d ? s : d;
+    case BlendOp::Max:
+      return s > d ? s : d;
   }
   return 0;
 }
@@ -112,11 +154,16 @@ inline uint8_t blendEquation8(BlendOp op, uint8_t s, uint8_t sf, uint8_t d, uint
 inline int64_t blendInteger(BlendOp op, int64_t s, bool s_one, int64_t d, bool d_one) {
   const int64_t a = s_one ? s : 0, b = d_one ? d : 0;
   switch (op) {
-    case BlendOp::Add: return a + b;
-    case BlendOp::Subtract: return a - b;
-    case BlendOp::ReverseSubtract: return b - a;
-    case BlendOp::Min: return s < d ? s : d;
-    case BlendOp::Max: return s > d ? s : d;
+    case BlendOp::Add:
+      return a + b;
+    case BlendOp::Subtract:
+      return a - b;
+    case BlendOp::ReverseSubtract:
+      return b - a;
+    case BlendOp::Min:
+      return s < d ? s : d;
+    case BlendOp::Max:
+      return s > d ? s : d;
   }
   return 0;
 }

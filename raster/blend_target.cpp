@@ -1,14 +1,19 @@
 #include "raster/blend_target.hpp"
 
+#include <array>
 #include <bit>
+#include <cstring>
 
+#include "raster/simd.hpp"
 #include "raster/surface.hpp"
 #include "raster/texel.hpp"
 
 namespace raster {
 namespace {
 
-float clamp01(float v) { return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f; }  // NaN -> 0
+float clamp01(float v) {
+  return v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+}  // NaN -> 0
 
 template <class Fn>
 void forEachSample(uint64_t mask, int ox, int oy, Fn&& fn) {
@@ -20,7 +25,8 @@ void forEachSample(uint64_t mask, int ox, int oy, Fn&& fn) {
 }
 
 // Float-evaluated blending for UNORM, half and float formats.
-void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask, const glm::vec4* color) {
+void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask,
+                const glm::vec4* color) {
   const FormatInfo fi = formatInfo(f);
   const bool unorm = fi.kind == ChannelKind::Unorm;
   const Denormals den = t.model.denormals;
@@ -31,12 +37,14 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
   forEachSample(mask, ox, oy, [&](int bit, int x, int y) {
     uint8_t* p = s.row(y) + x * fi.bytes_per_pixel;
     glm::vec4 src = color[bit];
-    for (int c = 0; c < 4; ++c) src[c] = unorm ? clamp01(src[c]) : applyDenormals(src[c], den);
+    for (int c = 0; c < 4; ++c)
+      src[c] = unorm ? clamp01(src[c]) : applyDenormals(src[c], den);
     glm::vec4 r = src;
     if (b.enable) {
       glm::vec4 dst = decodeTexel(f, p);
       if (!unorm) {
-        for (int c = 0; c < 4; ++c) dst[c] = applyDenormals(dst[c], den);
+        for (int c = 0; c < 4; ++c)
+          dst[c] = applyDenormals(dst[c], den);
       }
       for (int c = 0; c < 4; ++c) {
         const bool alpha = c == 3;
@@ -60,13 +68,16 @@ void unorm8IntegerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, u
   const BlendState& b = t.blend;
   const UnormRounding rnd = t.model.unorm_rounding;
   uint8_t k[4];
-  for (int c = 0; c < 4; ++c) k[c] = static_cast<uint8_t>(unormFromFloat(t.constant[c], 8, rnd));
+  for (int c = 0; c < 4; ++c)
+    k[c] = static_cast<uint8_t>(unormFromFloat(t.constant[c], 8, rnd));
   ColorSurface& s = *t.surface;
   forEachSample(mask, ox, oy, [&](int bit, int x, int y) {
     uint8_t* p = s.row(y) + x * fi.bytes_per_pixel;
     uint8_t src[4], dst[4] = {0, 0, 0, 255};
-    for (int c = 0; c < 4; ++c) src[c] = static_cast<uint8_t>(unormFromFloat(color[bit][c], 8, rnd));
-    for (int c = 0; c < fi.channels; ++c) dst[c] = p[c];
+    for (int c = 0; c < 4; ++c)
+      src[c] = static_cast<uint8_t>(unormFromFloat(color[bit][c], 8, rnd));
+    for (int c = 0; c < fi.channels; ++c)
+      dst[c] = p[c];
     for (int c = 0; c < fi.channels; ++c) {
       if (!(t.write_mask & (1u << c))) continue;
       const bool alpha = c == 3;
@@ -77,7 +88,8 @@ void unorm8IntegerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, u
   });
 }
 
-void integerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask, const glm::ivec4* icolor) {
+void integerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask,
+                  const glm::ivec4* icolor) {
   const FormatInfo fi = formatInfo(f);
   const BlendState& b = t.blend;
   if (!(t.write_mask & 1u)) return;  // one channel
@@ -93,24 +105,134 @@ void integerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_
   });
 }
 
+// --- Fast kernels for the two commonest merges: plain writes and ONE/ONE
+// additive blending (counting). Each computes exactly what the general path
+// above computes for that state (Blend.EveryFactorPerFormatClassMatchesTheScalarReference
+// runs both), without deciding per channel what to do.
+
+bool isAdditive(const BlendState& b) {
+  return b.enable && b.color_op == BlendOp::Add && b.alpha_op == BlendOp::Add &&
+         b.src_color == BlendFactor::One && b.dst_color == BlendFactor::One &&
+         b.src_alpha == BlendFactor::One && b.dst_alpha == BlendFactor::One;
+}
+
+// float32 formats: Add ONE/ONE is fl(s + d) on the (flushed) inputs, flushed.
+template <int C, bool kFlush>
+void float32Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const glm::vec4* color,
+                   bool additive) {
+  ColorSurface& s = *t.surface;
+  auto den = [](float v) { return kFlush ? applyDenormals(v, Denormals::FlushToZero) : v; };
+  for (int j = 0; j < 8; ++j) {
+    const unsigned row = static_cast<unsigned>(mask >> (8 * j)) & 0xffu;
+    if (row == 0) continue;
+    float* p = reinterpret_cast<float*>(s.row(oy + j)) + static_cast<size_t>(ox) * C;
+    const glm::vec4* src = color + 8 * j;
+    if (row == 0xffu && ox + 8 <= s.width()) {  // a full row: straight, vectorizable loop
+      for (int i = 0; i < 8; ++i) {
+        for (int c = 0; c < C; ++c) {
+          p[i * C + c] = additive ? den(den(src[i][c]) + den(p[i * C + c])) : den(src[i][c]);
+        }
+      }
+      continue;
+    }
+    for (int i = 0; i < 8; ++i) {
+      if (!(row & (1u << i))) continue;
+      for (int c = 0; c < C; ++c) {
+        p[i * C + c] = additive ? den(den(src[i][c]) + den(p[i * C + c])) : den(src[i][c]);
+      }
+    }
+  }
+}
+
+// RGBA8: the source converted once per sample; Add ONE/ONE in float is
+// clamp(s + k/255) then the model's rounding; in 8-bit integers (llvmpipe)
+// mul_norm(x, 255) = x, so it is the saturating byte sum.
+// unormFromFloat(v, 8, rnd) for four channels already clamped to [0, 1]:
+// AddHalfTruncate in float as the scalar rule; NearestEven by adding and
+// subtracting 2^52, which rounds a double in [0, 255] to the nearest integer,
+// ties to even, exactly.
+simd::u4 unorm8FromClamped(simd::f4 v, UnormRounding rnd) {
+  using namespace simd;
+  if (rnd == UnormRounding::AddHalfTruncate) {
+    return reinterpret_cast<u4>(__builtin_convertvector(v * 255.0f + 0.5f, i4));
+  }
+  const d4 x = __builtin_convertvector(v, d4) * 255.0;
+  return reinterpret_cast<u4>(__builtin_convertvector((x + 0x1p52) - 0x1p52, i4));
+}
+
+void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const glm::vec4* color,
+                 bool additive) {
+  using namespace simd;
+  // floatFromUnorm(k, 8) for every byte, computed once (the same divisions).
+  static const auto kToFloat = [] {
+    std::array<float, 256> table{};
+    for (uint32_t k = 0; k < 256; ++k)
+      table[k] = floatFromUnorm(k, 8);
+    return table;
+  }();
+  ColorSurface& s = *t.surface;
+  const UnormRounding rnd = t.model.unorm_rounding;
+  const bool integer = t.model.unorm8_blend == Unorm8Blend::Integer;
+  const f4 zero = splat<f4>(0.0f), one = splat<f4>(1.0f);
+  forEachSample(mask, ox, oy, [&](int bit, int x, int y) {
+    uint8_t* p = s.row(y) + 4 * x;
+    const f4 src = minOf(maxOf(load<f4>(&color[bit][0]), zero), one);  // NaN -> 0, as clamp01
+    u4 r;
+    if (!additive) {
+      r = unorm8FromClamped(src, rnd);
+    } else if (integer) {
+      const u4 d = __builtin_convertvector(load<b4>(p), u4);
+      r = minOf(unorm8FromClamped(src, rnd) + d, splat<u4>(255u));
+    } else {
+      const f4 d = {kToFloat[p[0]], kToFloat[p[1]], kToFloat[p[2]], kToFloat[p[3]]};
+      r = unorm8FromClamped(minOf(maxOf(src + d, zero), one), rnd);
+    }
+    store(p, __builtin_convertvector(r, b4));
+  });
+}
+
 }  // namespace
 
 void writeTargetBlock(const TargetContext& t, int ox, int oy, uint64_t mask, const glm::vec4* color,
                       const glm::ivec4* icolor) {
   if (t.surface == nullptr || t.write_mask == 0 || mask == 0) return;
   const ColorFormat f = t.surface->format();
+  const bool additive = isAdditive(t.blend);
+  if ((additive || !t.blend.enable) && t.write_mask == 0xf) {
+    const bool flush = t.model.denormals == Denormals::FlushToZero;
+    switch (f) {
+      case ColorFormat::RGBA32F:
+        (flush ? float32Kernel<4, true> : float32Kernel<4, false>)(t, ox, oy, mask, color,
+                                                                   additive);
+        return;
+      case ColorFormat::R32F:
+        (flush ? float32Kernel<1, true> : float32Kernel<1, false>)(t, ox, oy, mask, color,
+                                                                   additive);
+        return;
+      case ColorFormat::RGBA8_UNORM:
+        rgba8Kernel(t, ox, oy, mask, color, additive);
+        return;
+      default:
+        break;
+    }
+  }
   switch (formatInfo(f).kind) {
     case ChannelKind::Unorm:
-      if (formatInfo(f).bits == 8 && t.blend.enable && t.model.unorm8_blend == Unorm8Blend::Integer) {
+      if (formatInfo(f).bits == 8 && t.blend.enable &&
+          t.model.unorm8_blend == Unorm8Blend::Integer) {
         unorm8IntegerBlock(t, f, ox, oy, mask, color);
       } else {
         floatBlock(t, f, ox, oy, mask, color);
       }
       break;
     case ChannelKind::Half:
-    case ChannelKind::Float: floatBlock(t, f, ox, oy, mask, color); break;
+    case ChannelKind::Float:
+      floatBlock(t, f, ox, oy, mask, color);
+      break;
     case ChannelKind::Sint:
-    case ChannelKind::Uint: integerBlock(t, f, ox, oy, mask, icolor); break;
+    case ChannelKind::Uint:
+      integerBlock(t, f, ox, oy, mask, icolor);
+      break;
   }
 }
 

@@ -15,7 +15,8 @@ namespace raster {
 
 // Denormal -> zero of the same sign, when the model flushes.
 inline float applyDenormals(float v, Denormals d) {
-  if (d == Denormals::FlushToZero && v != 0.0f && std::fabs(v) < 0x1p-126f) return std::copysign(0.0f, v);
+  if (d == Denormals::FlushToZero && v != 0.0f && std::fabs(v) < 0x1p-126f)
+    return std::copysign(0.0f, v);
   return v;
 }
 
@@ -80,7 +81,7 @@ inline uint16_t halfFromFloat(float f, HalfRounding r) {
   if (exponent >= 1) {  // normal half
     mantissa = (abs & 0x7fffffu) | (static_cast<uint32_t>(exponent) << 23);
     shift = 13;
-  } else {  // denormal half (or zero): value = m * 2^-24
+  } else {                            // denormal half (or zero): value = m * 2^-24
     if (exponent < -10) return sign;  // below 2^-25, half the smallest denormal: 0 in both modes
     mantissa = (abs & 0x7fffffu) | 0x800000u;
     shift = static_cast<uint32_t>(14 - exponent);  // 13 + (1 - exponent)

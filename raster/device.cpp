@@ -170,12 +170,15 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     tc.surface = k < traits.color_targets ? fb.color[k] : nullptr;
     tc.write_mask = state.color_write_mask[k];
     tc.blend = state.blend[k];
-    tc.constant = glm::vec4(state.blend_constant[0], state.blend_constant[1], state.blend_constant[2],
-                            state.blend_constant[3]);
+    tc.constant = glm::vec4(state.blend_constant[0], state.blend_constant[1],
+                            state.blend_constant[2], state.blend_constant[3]);
     tc.model = config_.precision;
+    if (tc.surface != nullptr && isIntegerFormat(tc.surface->format())) c.integer_targets = true;
     if (tc.surface != nullptr && isIntegerFormat(tc.surface->format()) && tc.blend.enable) {
       const BlendState& b = tc.blend;
-      auto oneOrZero = [](BlendFactor f) { return f == BlendFactor::One || f == BlendFactor::Zero; };
+      auto oneOrZero = [](BlendFactor f) {
+        return f == BlendFactor::One || f == BlendFactor::Zero;
+      };
       if (!oneOrZero(b.src_color) || !oneOrZero(b.dst_color)) {
         throw InvalidArgument("draw: color target " + std::to_string(k) + " is " +
                               formatInfo(tc.surface->format()).name +

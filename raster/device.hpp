@@ -28,9 +28,9 @@
 namespace raster {
 
 struct DeviceConfig {
-  int threads = 0;                   // worker threads; 0 = all hardware threads
-  int tile_size = kDefaultTileSize;  // power of two in [8, 256]
-  bool counters = false;             // fill DrawCounters (a separate inner loop)
+  int threads = 0;                              // worker threads; 0 = all hardware threads
+  int tile_size = kDefaultTileSize;             // power of two in [8, 256]
+  bool counters = false;                        // fill DrawCounters (a separate inner loop)
   PrecisionModel precision = referenceModel();  // the arithmetic choices (precision_model.hpp)
 };
 

@@ -38,8 +38,8 @@ template <int T>
 struct FragmentOutput {
   std::array<glm::vec4, T> color{};    // float, UNORM and half targets
   std::array<glm::ivec4, T> icolor{};  // integer targets (R16_SINT, R32_UINT): .x
-  float depth = 0.0f;    // read only when traits.writes_depth
-  bool discard = false;  // read only when traits.may_discard
+  float depth = 0.0f;                  // read only when traits.writes_depth
+  bool discard = false;                // read only when traits.may_discard
 };
 
 template <class FS>

@@ -4,13 +4,16 @@
 
 namespace raster {
 
-PrecisionModel referenceModel() { return PrecisionModel{}; }
+PrecisionModel referenceModel() {
+  return PrecisionModel{};
+}
 
 PrecisionModel d3d11Model() {
   PrecisionModel m;
   m.unorm_rounding = UnormRounding::AddHalfTruncate;  // D3D11 3.2.3.6
-  m.half_rounding = HalfRounding::TowardZeroSaturate;  // D3D11 3.2.2 allows it; the hardware of the time did it
-  m.denormals = Denormals::FlushToZero;                // D3D11 3.1.3, float blending included
+  m.half_rounding =
+      HalfRounding::TowardZeroSaturate;  // D3D11 3.2.2 allows it; the hardware of the time did it
+  m.denormals = Denormals::FlushToZero;  // D3D11 3.1.3, float blending included
   return m;
 }
 
@@ -48,7 +51,9 @@ std::string describe(const PrecisionModel& m) {
 }
 
 void validateModel(const PrecisionModel& m) {
-  auto bad = [](const char* f) { throw InvalidArgument(std::string("precision model: ") + f + " out of range"); };
+  auto bad = [](const char* f) {
+    throw InvalidArgument(std::string("precision model: ") + f + " out of range");
+  };
   if (static_cast<unsigned>(m.unorm_rounding) > 1) bad("unorm_rounding");
   if (static_cast<unsigned>(m.half_rounding) > 1) bad("half_rounding");
   if (static_cast<unsigned>(m.denormals) > 1) bad("denormals");

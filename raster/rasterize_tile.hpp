@@ -280,6 +280,36 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           }
         }
 
+        // Colour-only draws (no depth, stencil or bounds test): shade and stage.
+        if constexpr (T > 0 && N == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
+          if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test) {
+            glm::vec4 staged_fast[T][64];
+            glm::ivec4 staged_fast_int[T][64];
+            for (uint64_t m = mask; m != 0; m &= m - 1) {
+              const int bit = std::countr_zero(m);
+              FragmentInput<0> in;
+              in.x = ox + (bit & 7);
+              in.y = oy + (bit >> 3);
+              in.z = zs[bit];
+              in.front_facing = tri.front_facing;
+              FragmentOutput<T> out;
+              fs(in, out);
+              for (int t = 0; t < T; ++t) {
+                staged_fast[t][bit] = out.color[t];
+                if (ctx.integer_targets) staged_fast_int[t][bit] = out.icolor[t];
+              }
+            }
+            if constexpr (kCount) {
+              cnt.fragments_shaded += std::popcount(mask);
+              cnt.fragments_written += std::popcount(mask);
+            }
+            for (int t = 0; t < T; ++t) {
+              writeTargetBlock(ctx.target[t], ox, oy, mask, staged_fast[t], staged_fast_int[t]);
+            }
+            continue;
+          }
+        }
+
         bool wrote_depth = false;
         // Outputs staged per block, then merged into each target once (blend_target.hpp).
         [[maybe_unused]] glm::vec4 staged[T > 0 ? T : 1][64];
@@ -290,9 +320,11 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           mask &= mask - 1;
           const int i = bit & 7, j = bit >> 3;
           const int x = ox + i, y = oy + j;
-          int64_t e[3];
-          for (int k = 0; k < 3; ++k)
-            e[k] = e_origin[k] + step_x[k] * i + step_y[k] * j;
+          [[maybe_unused]] int64_t e[3];  // unbiased edge values: only varyings need them
+          if constexpr (N > 0) {
+            for (int k = 0; k < 3; ++k)
+              e[k] = e_origin[k] + step_x[k] * i + step_y[k] * j;
+          }
 
           uint32_t* depth_px = nullptr;
           uint8_t* stencil_px = nullptr;
@@ -381,7 +413,7 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           if constexpr (T > 0) {
             for (int t = 0; t < T; ++t) {
               staged[t][bit] = out.color[t];
-              staged_int[t][bit] = out.icolor[t];
+              if (ctx.integer_targets) staged_int[t][bit] = out.icolor[t];
             }
             staged_mask |= uint64_t{1} << bit;
           }
@@ -389,7 +421,8 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
         }
         if (wrote_depth) ds->summarizeBlock(bx, by);
         if constexpr (T > 0) {
-          for (int t = 0; t < T; ++t) writeTargetBlock(ctx.target[t], ox, oy, staged_mask, staged[t], staged_int[t]);
+          for (int t = 0; t < T; ++t)
+            writeTargetBlock(ctx.target[t], ox, oy, staged_mask, staged[t], staged_int[t]);
         }
       }
     }

@@ -66,7 +66,8 @@ void validateState(const PipelineState& s) {
     requireEnum(b.src_alpha, BlendFactor::OneMinusConstantColor, "blend.src_alpha");
     requireEnum(b.dst_alpha, BlendFactor::OneMinusConstantColor, "blend.dst_alpha");
   }
-  for (float k : s.blend_constant) require(std::isfinite(k), "blend_constant", "must be finite");
+  for (float k : s.blend_constant)
+    require(std::isfinite(k), "blend_constant", "must be finite");
 }
 
 }  // namespace raster

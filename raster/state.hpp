@@ -99,7 +99,7 @@ struct PipelineState {
   RasterizerState rasterizer{};
   DepthStencilState depth_stencil{};
   uint8_t color_write_mask[8] = {0xf, 0xf, 0xf, 0xf, 0xf, 0xf, 0xf, 0xf};  // RGBA bits per target
-  std::array<BlendState, 8> blend{};  // per target
+  std::array<BlendState, 8> blend{};                                       // per target
   std::array<float, 4> blend_constant{};
   bool operator==(const PipelineState&) const = default;
 };

@@ -21,7 +21,8 @@ void checkSize(const char* what, int width, int height) {
 ColorSurface::ColorSurface(int width, int height, ColorFormat format)
     : width_(width), height_(height), format_(format) {
   checkSize("ColorSurface", width, height);
-  if (static_cast<int>(format) >= kColorFormatCount) throw InvalidArgument("ColorSurface: unknown format");
+  if (static_cast<int>(format) >= kColorFormatCount)
+    throw InvalidArgument("ColorSurface: unknown format");
   bytes_.assign(static_cast<size_t>(width) * height * bytesPerPixel(format), 0);
 }
 
@@ -30,23 +31,29 @@ void ColorSurface::clear(const std::array<uint8_t, 4>& rgba) {
     throw InvalidArgument(std::string("ColorSurface::clear(bytes) needs RGBA8_UNORM, surface is ") +
                           formatInfo(format_).name);
   }
-  for (size_t i = 0; i < bytes_.size(); i += 4) std::copy(rgba.begin(), rgba.end(), &bytes_[i]);
+  for (size_t i = 0; i < bytes_.size(); i += 4)
+    std::copy(rgba.begin(), rgba.end(), &bytes_[i]);
 }
 
 void ColorSurface::clearColor(const glm::vec4& value, const PrecisionModel& model) {
-  if (isIntegerFormat(format_)) throw InvalidArgument("ColorSurface::clearColor on an integer format");
+  if (isIntegerFormat(format_))
+    throw InvalidArgument("ColorSurface::clearColor on an integer format");
   const int bpp = bytesPerPixel(format_);
   std::vector<uint8_t> texel(static_cast<size_t>(bpp));
-  for (int c = 0; c < formatInfo(format_).channels; ++c) encodeChannel(format_, texel.data(), c, value[c], model);
-  for (size_t i = 0; i < bytes_.size(); i += bpp) std::copy(texel.begin(), texel.end(), &bytes_[i]);
+  for (int c = 0; c < formatInfo(format_).channels; ++c)
+    encodeChannel(format_, texel.data(), c, value[c], model);
+  for (size_t i = 0; i < bytes_.size(); i += bpp)
+    std::copy(texel.begin(), texel.end(), &bytes_[i]);
 }
 
 void ColorSurface::clearInteger(int64_t value) {
-  if (!isIntegerFormat(format_)) throw InvalidArgument("ColorSurface::clearInteger on a non-integer format");
+  if (!isIntegerFormat(format_))
+    throw InvalidArgument("ColorSurface::clearInteger on a non-integer format");
   const int bpp = bytesPerPixel(format_);
   std::vector<uint8_t> texel(static_cast<size_t>(bpp));
   encodeInteger(format_, texel.data(), value, IntegerOverflow::Saturate);
-  for (size_t i = 0; i < bytes_.size(); i += bpp) std::copy(texel.begin(), texel.end(), &bytes_[i]);
+  for (size_t i = 0; i < bytes_.size(); i += bpp)
+    std::copy(texel.begin(), texel.end(), &bytes_[i]);
 }
 
 glm::vec4 ColorSurface::texel(int x, int y) const {

@@ -18,7 +18,9 @@
 
 namespace raster {
 
-inline constexpr int bytesPerPixel(ColorFormat f) { return formatInfo(f).bytes_per_pixel; }
+inline constexpr int bytesPerPixel(ColorFormat f) {
+  return formatInfo(f).bytes_per_pixel;
+}
 
 class ColorSurface {
  public:

@@ -32,12 +32,21 @@ inline glm::vec4 decodeTexel(ColorFormat f, const uint8_t* p) {
   for (int c = 0; c < fi.channels; ++c) {
     switch (fi.kind) {
       case ChannelKind::Unorm:
-        v[c] = fi.bits == 8 ? floatFromUnorm(p[c], 8) : floatFromUnorm(detail::loadAs<uint16_t>(p + 2 * c), 16);
+        v[c] = fi.bits == 8 ? floatFromUnorm(p[c], 8)
+                            : floatFromUnorm(detail::loadAs<uint16_t>(p + 2 * c), 16);
         break;
-      case ChannelKind::Half: v[c] = floatFromHalf(detail::loadAs<uint16_t>(p + 2 * c)); break;
-      case ChannelKind::Float: v[c] = detail::loadAs<float>(p + 4 * c); break;
-      case ChannelKind::Sint: v[c] = static_cast<float>(detail::loadAs<int16_t>(p + 2 * c)); break;
-      case ChannelKind::Uint: v[c] = static_cast<float>(detail::loadAs<uint32_t>(p + 4 * c)); break;
+      case ChannelKind::Half:
+        v[c] = floatFromHalf(detail::loadAs<uint16_t>(p + 2 * c));
+        break;
+      case ChannelKind::Float:
+        v[c] = detail::loadAs<float>(p + 4 * c);
+        break;
+      case ChannelKind::Sint:
+        v[c] = static_cast<float>(detail::loadAs<int16_t>(p + 2 * c));
+        break;
+      case ChannelKind::Uint:
+        v[c] = static_cast<float>(detail::loadAs<uint32_t>(p + 4 * c));
+        break;
     }
   }
   return v;
@@ -59,13 +68,19 @@ inline void encodeChannel(ColorFormat f, uint8_t* p, int c, float v, const Preci
       if (fi.bits == 8) {
         p[c] = static_cast<uint8_t>(unormFromFloat(v, 8, m.unorm_rounding));
       } else {
-        detail::storeAs<uint16_t>(p + 2 * c, static_cast<uint16_t>(unormFromFloat(v, 16, m.unorm_rounding)));
+        detail::storeAs<uint16_t>(p + 2 * c,
+                                  static_cast<uint16_t>(unormFromFloat(v, 16, m.unorm_rounding)));
       }
       break;
-    case ChannelKind::Half: detail::storeAs<uint16_t>(p + 2 * c, halfFromFloat(v, m.half_rounding)); break;
-    case ChannelKind::Float: detail::storeAs<float>(p + 4 * c, applyDenormals(v, m.denormals)); break;
+    case ChannelKind::Half:
+      detail::storeAs<uint16_t>(p + 2 * c, halfFromFloat(v, m.half_rounding));
+      break;
+    case ChannelKind::Float:
+      detail::storeAs<float>(p + 4 * c, applyDenormals(v, m.denormals));
+      break;
     case ChannelKind::Sint:
-    case ChannelKind::Uint: break;
+    case ChannelKind::Uint:
+      break;
   }
 }
 
@@ -75,7 +90,8 @@ inline void encodeInteger(ColorFormat f, uint8_t* p, int64_t v, IntegerOverflow 
   if (f == ColorFormat::R16_SINT) {
     detail::storeAs<int16_t>(p, static_cast<int16_t>(integerOverflow(v, -32768, 32767, policy)));
   } else if (f == ColorFormat::R32_UINT) {
-    detail::storeAs<uint32_t>(p, static_cast<uint32_t>(integerOverflow(v, 0, 4294967295ll, policy)));
+    detail::storeAs<uint32_t>(p,
+                              static_cast<uint32_t>(integerOverflow(v, 0, 4294967295ll, policy)));
   }
 }
 

@@ -12,16 +12,20 @@ using raster::BlendOp;
 struct Value {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   glm::vec4 v;
-  void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<1>& out) const { out.color[0] = v; }
+  void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<1>& out) const {
+    out.color[0] = v;
+  }
 };
 
-const std::vector<glm::vec4> kQuad = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1}, {-1, -1, 0, 1}, {1, 1, 0, 1}, {-1, 1, 0, 1}};
+const std::vector<glm::vec4> kQuad = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
+                                      {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
 
 void blendValue(raster::Device& d, raster::ColorSurface& t, BlendOp op, glm::vec4 v) {
   raster::Framebuffer fb;
   fb.color[0] = &t;
   raster::PipelineState s;
-  s.blend[0] = {true, op, op, BlendFactor::One, BlendFactor::One, BlendFactor::One, BlendFactor::One};
+  s.blend[0] = {
+      true, op, op, BlendFactor::One, BlendFactor::One, BlendFactor::One, BlendFactor::One};
   d.draw(fb, s, std::span<const glm::vec4>(kQuad), shaders::ClipPositionVertex{}, Value{v});
 }
 
@@ -44,10 +48,12 @@ RC_GTEST_PROP(BlendProperty, AdditiveR32fEqualsIntegerModelBelow2To24, ()) {
 // subtraction saturated at 0, under every model.
 RC_GTEST_PROP(BlendProperty, SubtractThenAddRestoresRgba8UnlessSaturated, ()) {
   const int model_index = *rc::gen::inRange(0, 3);
-  const raster::PrecisionModel models[] = {raster::referenceModel(), raster::d3d11Model(), raster::llvmpipeModel()};
+  const raster::PrecisionModel models[] = {raster::referenceModel(), raster::d3d11Model(),
+                                           raster::llvmpipeModel()};
   const int d0 = *rc::gen::inRange(0, 256), v = *rc::gen::inRange(0, 256);
   raster::ColorSurface t(8, 8);
-  t.clear({static_cast<uint8_t>(d0), static_cast<uint8_t>(d0), static_cast<uint8_t>(d0), static_cast<uint8_t>(d0)});
+  t.clear({static_cast<uint8_t>(d0), static_cast<uint8_t>(d0), static_cast<uint8_t>(d0),
+           static_cast<uint8_t>(d0)});
   raster::Device d({.threads = 1, .precision = models[model_index]});
   const glm::vec4 value(raster::floatFromUnorm(static_cast<uint32_t>(v), 8));
   blendValue(d, t, BlendOp::ReverseSubtract, value);  // dst - src

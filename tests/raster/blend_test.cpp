@@ -29,7 +29,7 @@ struct Solid {
 };
 
 const std::vector<glm::vec4> kFullScreen = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
-                                            {-1, -1, 0, 1}, {1, 1, 0, 1}, {-1, 1, 0, 1}};
+                                            {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
 
 raster::PipelineState blendState(BlendOp op, BlendFactor src, BlendFactor dst) {
   raster::PipelineState s;
@@ -64,13 +64,15 @@ TEST(Blend, UnormInputsAndResultSaturate) {
   raster::ColorSurface t(8, 8);
   t.clear({200, 10, 0, 255});
   // Source 3.0 clamps to 1 before blending; 200/255 + 1 clamps to 1 after.
-  drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One), Solid{glm::vec4(3.0f, -1.0f, 0.25f, 0.0f)});
+  drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One),
+           Solid{glm::vec4(3.0f, -1.0f, 0.25f, 0.0f)});
   const uint8_t* p = t.row(0);
   EXPECT_EQ(p[0], 255);
   EXPECT_EQ(p[1], 10);
   EXPECT_EQ(p[2], 64);  // 63.75 -> 64
   EXPECT_EQ(p[3], 255);
-  drawOnce(t, blendState(BlendOp::Subtract, BlendFactor::One, BlendFactor::One), Solid{glm::vec4(0.0f)});
+  drawOnce(t, blendState(BlendOp::Subtract, BlendFactor::One, BlendFactor::One),
+           Solid{glm::vec4(0.0f)});
   EXPECT_EQ(t.row(0)[1], 0);  // 0 - 10/255 clamps to 0
 }
 
@@ -91,12 +93,12 @@ TEST(Blend, HalfOverflowFollowsTheModel) {
   raster::ColorSurface t(8, 8, ColorFormat::RGBA16F);
   t.clearColor(glm::vec4(60000.0f, 1.0f, 0.0f, 1.0f));
   drawOnce(t, add, Solid{glm::vec4(60000.0f, 0x1p-11f, 0.0f, 0.0f)});
-  EXPECT_TRUE(std::isinf(t.texel(0, 0).r));        // 120000 -> infinity (nearest)
-  EXPECT_EQ(t.texel(0, 0).g, 1.0f);                 // 1 + 2^-11: tie to even, 1
+  EXPECT_TRUE(std::isinf(t.texel(0, 0).r));  // 120000 -> infinity (nearest)
+  EXPECT_EQ(t.texel(0, 0).g, 1.0f);          // 1 + 2^-11: tie to even, 1
   t.clearColor(glm::vec4(60000.0f, 1.0f, 0.0f, 1.0f));
   drawOnce(t, add, Solid{glm::vec4(60000.0f, 3 * 0x1p-11f, 0.0f, 0.0f)}, raster::d3d11Model());
-  EXPECT_EQ(t.texel(0, 0).r, 65504.0f);             // toward zero: the largest finite half
-  EXPECT_EQ(t.texel(0, 0).g, 1.0f + 0x1p-10f);      // 1 + 3/2048 truncated
+  EXPECT_EQ(t.texel(0, 0).r, 65504.0f);         // toward zero: the largest finite half
+  EXPECT_EQ(t.texel(0, 0).g, 1.0f + 0x1p-10f);  // 1 + 3/2048 truncated
 }
 
 TEST(Blend, DenormalsKeptOrFlushedInFloatBlending) {
@@ -107,8 +109,8 @@ TEST(Blend, DenormalsKeptOrFlushedInFloatBlending) {
   EXPECT_EQ(t.texel(0, 0).r, 0x1p-130f);
   t.clearColor(glm::vec4(0x1p-126f));
   // d3d11: the destination stays (normal), 2^-126 * 0.5 as a product is flushed.
-  drawOnce(t, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor), Solid{glm::vec4(0.5f)},
-           raster::d3d11Model());
+  drawOnce(t, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor),
+           Solid{glm::vec4(0.5f)}, raster::d3d11Model());
   EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);
 }
 
@@ -120,7 +122,8 @@ TEST(Blend, NanAndSignedZeroRules) {
   drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One), Solid{glm::vec4(NAN)});
   EXPECT_TRUE(std::isnan(t.texel(0, 0).r));  // Add propagates NaN
   t.clearColor(glm::vec4(-0.0f));
-  drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One), Solid{glm::vec4(-0.0f)});
+  drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One),
+           Solid{glm::vec4(-0.0f)});
   EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0x80000000u);  // -0 + -0 = -0
   drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One), Solid{glm::vec4(0.0f)});
   EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);  // +0 + -0 = +0
@@ -136,15 +139,17 @@ TEST(Blend, IntegerTargetsSaturateOrWrap) {
   wrap.integer_overflow = raster::IntegerOverflow::Wrap;
   drawOnce(li, add, Solid{glm::vec4(0.0f), glm::ivec4(1)}, wrap);
   EXPECT_EQ(li.texel(0, 0).r, -32768.0f);
-  drawOnce(li, blendState(BlendOp::Subtract, BlendFactor::One, BlendFactor::One), Solid{glm::vec4(0.0f), glm::ivec4(-300)});
+  drawOnce(li, blendState(BlendOp::Subtract, BlendFactor::One, BlendFactor::One),
+           Solid{glm::vec4(0.0f), glm::ivec4(-300)});
   EXPECT_EQ(li.texel(0, 0).r, 32468.0f);  // Subtract: src - dst = -300 - (-32768) = 32468
   raster::ColorSurface u(8, 8, ColorFormat::R32_UINT);
   u.clearInteger(4294967295ll);
   drawOnce(u, add, Solid{glm::vec4(0.0f), glm::ivec4(1)}, wrap);
   EXPECT_EQ(u.texel(0, 0).r, 0.0f);
   // Factors other than One/Zero have no meaning on integers: refused at the draw.
-  EXPECT_THROW(drawOnce(u, blendState(BlendOp::Add, BlendFactor::SrcAlpha, BlendFactor::One), Solid{}),
-               raster::InvalidArgument);
+  EXPECT_THROW(
+      drawOnce(u, blendState(BlendOp::Add, BlendFactor::SrcAlpha, BlendFactor::One), Solid{}),
+      raster::InvalidArgument);
 }
 
 // The destination texel (x, y) holds x in every channel; the program writes
@@ -160,8 +165,10 @@ int productMismatches(const raster::PrecisionModel& model, int* vs_reference_for
   raster::ColorSurface t(256, 256);
   for (int y = 0; y < 256; ++y)
     for (int x = 0; x < 256; ++x)
-      for (int c = 0; c < 4; ++c) t.row(y)[4 * x + c] = static_cast<uint8_t>(x);
-  drawOnce(t, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor), RowValue{}, model);
+      for (int c = 0; c < 4; ++c)
+        t.row(y)[4 * x + c] = static_cast<uint8_t>(x);
+  drawOnce(t, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor), RowValue{},
+           model);
   int exact = 0, formula = 0;
   for (int y = 0; y < 256; ++y) {
     for (int x = 0; x < 256; ++x) {
@@ -201,7 +208,8 @@ TEST(Blend, MulNorm8DiffersFromRoundingFor24Pairs) {
   int differ = 0;
   for (int a = 0; a < 256; ++a)
     for (int b = 0; b < 256; ++b)
-      differ += raster::mulNorm8(static_cast<uint8_t>(a), static_cast<uint8_t>(b)) != (a * b * 2 + 255) / 510;
+      differ += raster::mulNorm8(static_cast<uint8_t>(a), static_cast<uint8_t>(b)) !=
+                (a * b * 2 + 255) / 510;
   EXPECT_EQ(differ, 24);
   EXPECT_EQ(raster::mulNorm8(255, 255), 255);
   EXPECT_EQ(raster::mulNorm8(128, 255), 128);  // One is exact
@@ -210,66 +218,75 @@ TEST(Blend, MulNorm8DiffersFromRoundingFor24Pairs) {
 // Every factor, once per format class, through the draw path against the
 // scalar reference (blend.hpp + texel.hpp).
 TEST(Blend, EveryFactorPerFormatClassMatchesTheScalarReference) {
-  const BlendFactor factors[] = {BlendFactor::Zero, BlendFactor::One, BlendFactor::SrcColor,
-                                 BlendFactor::OneMinusSrcColor, BlendFactor::DstColor,
-                                 BlendFactor::OneMinusDstColor, BlendFactor::SrcAlpha,
-                                 BlendFactor::OneMinusSrcAlpha, BlendFactor::DstAlpha,
-                                 BlendFactor::OneMinusDstAlpha, BlendFactor::ConstantColor,
-                                 BlendFactor::OneMinusConstantColor};
-  const ColorFormat formats[] = {ColorFormat::RGBA8_UNORM, ColorFormat::R8_UNORM, ColorFormat::R16_UNORM,
-                                 ColorFormat::RGBA16F, ColorFormat::RG16F, ColorFormat::R32F, ColorFormat::RGBA32F};
-  const glm::vec4 src(0.8f, 0.3f, 0.55f, 0.4f), dst_value(0.25f, 0.6f, 0.9f, 0.7f), k(0.1f, 0.2f, 0.3f, 0.45f);
-  for (const auto& model : {raster::referenceModel(), raster::d3d11Model(), raster::llvmpipeModel()}) {
+  const BlendFactor factors[] = {BlendFactor::Zero,          BlendFactor::One,
+                                 BlendFactor::SrcColor,      BlendFactor::OneMinusSrcColor,
+                                 BlendFactor::DstColor,      BlendFactor::OneMinusDstColor,
+                                 BlendFactor::SrcAlpha,      BlendFactor::OneMinusSrcAlpha,
+                                 BlendFactor::DstAlpha,      BlendFactor::OneMinusDstAlpha,
+                                 BlendFactor::ConstantColor, BlendFactor::OneMinusConstantColor};
+  const ColorFormat formats[] = {
+      ColorFormat::RGBA8_UNORM, ColorFormat::R8_UNORM, ColorFormat::R16_UNORM, ColorFormat::RGBA16F,
+      ColorFormat::RG16F,       ColorFormat::R32F,     ColorFormat::RGBA32F};
+  const glm::vec4 src(0.8f, 0.3f, 0.55f, 0.4f), dst_value(0.25f, 0.6f, 0.9f, 0.7f),
+      k(0.1f, 0.2f, 0.3f, 0.45f);
+  for (const auto& model :
+       {raster::referenceModel(), raster::d3d11Model(), raster::llvmpipeModel()}) {
     for (ColorFormat f : formats) {
       for (BlendFactor sf : factors) {
         for (BlendOp op : {BlendOp::Add, BlendOp::ReverseSubtract}) {
+          // Destination factor: OneMinusSrcAlpha, or One with sf = One (the additive fast path).
+          const BlendFactor df = sf == BlendFactor::One && op == BlendOp::Add
+                                     ? BlendFactor::One
+                                     : BlendFactor::OneMinusSrcAlpha;
           raster::ColorSurface t(8, 8, f);
           t.clearColor(dst_value, model);
           const glm::vec4 dst = t.texel(0, 0);
-          raster::PipelineState s = blendState(op, sf, BlendFactor::OneMinusSrcAlpha);
+          raster::PipelineState s = blendState(op, sf, df);
           s.blend_constant = {k.r, k.g, k.b, k.a};
           drawOnce(t, s, Solid{src}, model);
           // Reference.
           uint8_t expect[16] = {};
           const raster::FormatInfo fi = raster::formatInfo(f);
-          if (fi.kind == raster::ChannelKind::Unorm && fi.bits == 8 && model.unorm8_blend == raster::Unorm8Blend::Integer) {
+          if (fi.kind == raster::ChannelKind::Unorm && fi.bits == 8 &&
+              model.unorm8_blend == raster::Unorm8Blend::Integer) {
             uint8_t s8[4], d8[4] = {0, 0, 0, 255}, k8[4];
             for (int c = 0; c < 4; ++c) {
               s8[c] = static_cast<uint8_t>(raster::unormFromFloat(src[c], 8, model.unorm_rounding));
               k8[c] = static_cast<uint8_t>(raster::unormFromFloat(k[c], 8, model.unorm_rounding));
             }
-            for (int c = 0; c < fi.channels; ++c) d8[c] = static_cast<uint8_t>(std::lround(dst[c] * 255.0f));
+            for (int c = 0; c < fi.channels; ++c)
+              d8[c] = static_cast<uint8_t>(std::lround(dst[c] * 255.0f));
             for (int c = 0; c < fi.channels; ++c) {
-              expect[c] = raster::blendEquation8(op, s8[c], raster::blendFactor8(sf, c, s8, d8, k8), d8[c],
-                                                 raster::blendFactor8(BlendFactor::OneMinusSrcAlpha, c, s8, d8, k8));
+              expect[c] = raster::blendEquation8(op, s8[c], raster::blendFactor8(sf, c, s8, d8, k8),
+                                                 d8[c], raster::blendFactor8(df, c, s8, d8, k8));
             }
           } else {
             const bool unorm = fi.kind == raster::ChannelKind::Unorm;
             for (int c = 0; c < fi.channels; ++c) {
-              float r = raster::blendEquation(op, src[c], raster::blendFactor(sf, c, src, dst, k), dst[c],
-                                              raster::blendFactor(BlendFactor::OneMinusSrcAlpha, c, src, dst, k),
-                                              model.denormals);
+              float r =
+                  raster::blendEquation(op, src[c], raster::blendFactor(sf, c, src, dst, k), dst[c],
+                                        raster::blendFactor(df, c, src, dst, k), model.denormals);
               if (unorm) r = r < 0.0f ? 0.0f : (r > 1.0f ? 1.0f : r);
               raster::encodeChannel(f, expect, c, r, model);
             }
           }
           ASSERT_EQ(std::memcmp(t.row(2) + 2 * fi.bytes_per_pixel, expect, fi.bytes_per_pixel), 0)
-              << fi.name << " factor " << static_cast<int>(sf) << " op " << static_cast<int>(op) << " model "
-              << raster::describe(model);
+              << fi.name << " factor " << static_cast<int>(sf) << " op " << static_cast<int>(op)
+              << " model " << raster::describe(model);
         }
       }
     }
   }
 }
 
-  struct Mrt {
-    static constexpr raster::FragmentTraits traits{.color_targets = 3};
-    void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<3>& out) const {
-      out.color[0] = glm::vec4(0.5f, 0.25f, 1.0f, 1.0f);
-      out.color[1] = glm::vec4(1.5f);
-      out.icolor[2] = glm::ivec4(-7);
-    }
-  };
+struct Mrt {
+  static constexpr raster::FragmentTraits traits{.color_targets = 3};
+  void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<3>& out) const {
+    out.color[0] = glm::vec4(0.5f, 0.25f, 1.0f, 1.0f);
+    out.color[1] = glm::vec4(1.5f);
+    out.icolor[2] = glm::ivec4(-7);
+  }
+};
 
 TEST(Blend, MultipleRenderTargetsEachWithItsFormatAndState) {
   raster::ColorSurface a(16, 16), b(16, 16, ColorFormat::RGBA32F), c(16, 16, ColorFormat::R16_SINT);
@@ -280,7 +297,13 @@ TEST(Blend, MultipleRenderTargetsEachWithItsFormatAndState) {
   fb.color = {&a, &b, &c};
   raster::PipelineState s;
   s.color_write_mask[0] = 0x5;  // R and B only
-  s.blend[1] = {true, BlendOp::Add, BlendOp::Add, BlendFactor::One, BlendFactor::One, BlendFactor::One, BlendFactor::One};
+  s.blend[1] = {true,
+                BlendOp::Add,
+                BlendOp::Add,
+                BlendFactor::One,
+                BlendFactor::One,
+                BlendFactor::One,
+                BlendFactor::One};
   s.blend[2] = s.blend[1];
   raster::Device d({.threads = 2});
   d.draw(fb, s, std::span<const glm::vec4>(kFullScreen), shaders::ClipPositionVertex{}, Mrt{});

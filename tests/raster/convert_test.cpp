@@ -48,7 +48,8 @@ TEST(UnormConversion, All256RoundTrip) {
     EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::NearestEven), k);
   }
   for (uint32_t k = 0; k < 65536; k += 257) {
-    EXPECT_EQ(raster::unormFromFloat(raster::floatFromUnorm(k, 16), 16, UnormRounding::NearestEven), k);
+    EXPECT_EQ(raster::unormFromFloat(raster::floatFromUnorm(k, 16), 16, UnormRounding::NearestEven),
+              k);
   }
 }
 
@@ -57,7 +58,7 @@ TEST(SnormConversion, D3D11Rule) {
   EXPECT_EQ(raster::snormFromFloat(-1.0f, 8), -127);
   EXPECT_EQ(raster::snormFromFloat(-2.0f, 8), -127);
   EXPECT_EQ(raster::snormFromFloat(std::nanf(""), 16), 0);
-  EXPECT_EQ(raster::snormFromFloat(0.5f, 8), 64);    // 63.5 -> away from zero
+  EXPECT_EQ(raster::snormFromFloat(0.5f, 8), 64);  // 63.5 -> away from zero
   EXPECT_EQ(raster::snormFromFloat(-0.5f, 8), -64);
   EXPECT_EQ(raster::snormFromFloat(0.25f, 16), 8192);  // 8191.75 -> 8192
 }
@@ -68,7 +69,8 @@ TEST(HalfConversion, EveryHalfRoundTrips) {
     const bool nan = (h & 0x7c00u) == 0x7c00u && (h & 0x3ffu) != 0;
     if (nan) {
       ASSERT_TRUE(std::isnan(f)) << h;
-      ASSERT_TRUE(std::isnan(raster::floatFromHalf(raster::halfFromFloat(f, HalfRounding::NearestEven))));
+      ASSERT_TRUE(
+          std::isnan(raster::floatFromHalf(raster::halfFromFloat(f, HalfRounding::NearestEven))));
       continue;
     }
     ASSERT_EQ(raster::halfFromFloat(f, HalfRounding::NearestEven), h) << h;
@@ -80,7 +82,8 @@ TEST(HalfConversion, RoundingOverflowAndTies) {
   using R = HalfRounding;
   // 1 + 2^-11 is half-way between 1 and 1 + 2^-10: ties to even (1.0).
   EXPECT_EQ(raster::halfFromFloat(1.0f + 0x1p-11f, R::NearestEven), 0x3c00u);
-  EXPECT_EQ(raster::halfFromFloat(1.0f + 3 * 0x1p-11f, R::NearestEven), 0x3c02u);  // 1+3/2048 -> 1+2/1024
+  EXPECT_EQ(raster::halfFromFloat(1.0f + 3 * 0x1p-11f, R::NearestEven),
+            0x3c02u);  // 1+3/2048 -> 1+2/1024
   EXPECT_EQ(raster::halfFromFloat(1.0f + 3 * 0x1p-11f, R::TowardZeroSaturate), 0x3c01u);
   // 65504 is the largest half; 65519.99 rounds down to it, 65520 rounds to infinity.
   EXPECT_EQ(raster::halfFromFloat(65519.0f, R::NearestEven), 0x7bffu);
@@ -95,7 +98,8 @@ TEST(HalfConversion, RoundingOverflowAndTies) {
   EXPECT_EQ(raster::halfFromFloat(0x1p-25f, R::NearestEven), 0x0000u);
   EXPECT_EQ(raster::halfFromFloat(std::nextafter(0x1p-25f, 1.0f), R::NearestEven), 0x0001u);
   EXPECT_EQ(raster::halfFromFloat(std::nextafter(0x1p-24f, 1.0f), R::TowardZeroSaturate), 0x0001u);
-  EXPECT_EQ(raster::halfFromFloat(3 * 0x1p-25f, R::NearestEven), 0x0002u);  // 1.5 units: tie to even
+  EXPECT_EQ(raster::halfFromFloat(3 * 0x1p-25f, R::NearestEven),
+            0x0002u);  // 1.5 units: tie to even
   EXPECT_EQ(raster::halfFromFloat(-0.0f, R::NearestEven), 0x8000u);
   EXPECT_EQ(raster::halfFromFloat(std::nanf(""), R::NearestEven) & 0x7e00u, 0x7e00u);
 }
@@ -104,8 +108,10 @@ TEST(Denormals, KeptOrFlushedToSignedZero) {
   const float d = 0x1p-130f;
   EXPECT_EQ(raster::applyDenormals(d, raster::Denormals::Keep), d);
   EXPECT_EQ(std::bit_cast<uint32_t>(raster::applyDenormals(d, raster::Denormals::FlushToZero)), 0u);
-  EXPECT_EQ(std::bit_cast<uint32_t>(raster::applyDenormals(-d, raster::Denormals::FlushToZero)), 0x80000000u);
-  EXPECT_EQ(raster::applyDenormals(0x1p-126f, raster::Denormals::FlushToZero), 0x1p-126f);  // smallest normal stays
+  EXPECT_EQ(std::bit_cast<uint32_t>(raster::applyDenormals(-d, raster::Denormals::FlushToZero)),
+            0x80000000u);
+  EXPECT_EQ(raster::applyDenormals(0x1p-126f, raster::Denormals::FlushToZero),
+            0x1p-126f);  // smallest normal stays
 }
 
 TEST(IntegerOverflow, SaturateOrWrap) {

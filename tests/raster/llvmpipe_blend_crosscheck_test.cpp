@@ -35,7 +35,8 @@ Quads randomQuads(uint64_t seed, int w, int h, int count, float max_value, bool 
                   : max_value * static_cast<float>(rng.next() >> 8) / 16777216.0f;
     }
     const uint32_t b = static_cast<uint32_t>(q.clip.size());
-    for (glm::vec2 p : {glm::vec2(x0, y0), glm::vec2(x1, y0), glm::vec2(x1, y1), glm::vec2(x0, y1)}) {
+    for (glm::vec2 p :
+         {glm::vec2(x0, y0), glm::vec2(x1, y0), glm::vec2(x1, y1), glm::vec2(x0, y1)}) {
       q.clip.push_back(testing_support::windowToClip(p, 0.0f, 1.0f, w, h));
       q.color.push_back(c);
     }
@@ -44,11 +45,13 @@ Quads randomQuads(uint64_t seed, int w, int h, int count, float max_value, bool 
   return q;
 }
 
-void drawOurs(raster::Device& d, raster::ColorSurface& target, const raster::PipelineState& s, const Quads& q) {
+void drawOurs(raster::Device& d, raster::ColorSurface& target, const raster::PipelineState& s,
+              const Quads& q) {
   raster::Framebuffer fb;
   fb.color[0] = &target;
   std::vector<shaders::ColoredVertex> v;
-  for (size_t i = 0; i < q.clip.size(); ++i) v.push_back({q.clip[i], q.color[i]});
+  for (size_t i = 0; i < q.clip.size(); ++i)
+    v.push_back({q.clip[i], q.color[i]});
   d.draw(fb, s, std::span<const shaders::ColoredVertex>(v), std::span<const uint32_t>(q.indices),
          shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
 }
@@ -95,15 +98,17 @@ TEST_P(BlendRgba8, EveryByteEqualsLlvmpipeUnderItsModel) {
           ++differ;
         }
       }
-      EXPECT_EQ(differ, 0u) << mode.name << (unit ? " k/255 colours" : " float colours") << " seed " << seed
-                            << ": first at byte " << first << " ours " << (first >= 0 ? int(ours.bytes()[first]) : 0)
-                            << " llvmpipe " << (first >= 0 ? int(theirs[first]) : 0);
+      EXPECT_EQ(differ, 0u) << mode.name << (unit ? " k/255 colours" : " float colours") << " seed "
+                            << seed << ": first at byte " << first << " ours "
+                            << (first >= 0 ? int(ours.bytes()[first]) : 0) << " llvmpipe "
+                            << (first >= 0 ? int(theirs[first]) : 0);
     }
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, BlendRgba8,
-                         ::testing::Values(Mode{"SrcAlphaOver", BlendFactor::SrcAlpha, BlendFactor::OneMinusSrcAlpha},
+                         ::testing::Values(Mode{"SrcAlphaOver", BlendFactor::SrcAlpha,
+                                                BlendFactor::OneMinusSrcAlpha},
                                            Mode{"Additive", BlendFactor::One, BlendFactor::One},
                                            Mode{"ZeroOneMinusSrcColor", BlendFactor::Zero,
                                                 BlendFactor::OneMinusSrcColor}),
@@ -113,7 +118,13 @@ TEST(BlendRgba32f, AdditiveEqualsLlvmpipeBitForBit) {
   const int w = 128, h = 128;
   const Quads q = randomQuads(9, w, h, 60, 4.0f, false);
   raster::PipelineState s;
-  s.blend[0] = {true, BlendOp::Add, BlendOp::Add, BlendFactor::One, BlendFactor::One, BlendFactor::One, BlendFactor::One};
+  s.blend[0] = {true,
+                BlendOp::Add,
+                BlendOp::Add,
+                BlendFactor::One,
+                BlendFactor::One,
+                BlendFactor::One,
+                BlendFactor::One};
   raster::ColorSurface ours(w, h, raster::ColorFormat::RGBA32F);
   ours.clearColor(glm::vec4(0.0f));
   raster::Device d({.threads = 2, .precision = raster::llvmpipeModel()});

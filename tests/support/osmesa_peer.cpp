@@ -6,6 +6,8 @@
 #include <GL/osmesa.h>
 
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace peer {
 namespace {
@@ -19,15 +21,18 @@ GLenum glCompare(raster::CompareFunc f) {
 }
 
 GLenum glBlendOpOf(raster::BlendOp op) {
-  static const GLenum map[] = {GL_FUNC_ADD, GL_FUNC_SUBTRACT, GL_FUNC_REVERSE_SUBTRACT, GL_MIN, GL_MAX};
+  static const GLenum map[] = {GL_FUNC_ADD, GL_FUNC_SUBTRACT, GL_FUNC_REVERSE_SUBTRACT, GL_MIN,
+                               GL_MAX};
   return map[static_cast<int>(op)];
 }
 
 GLenum glBlendFactorOf(raster::BlendFactor f) {
-  static const GLenum map[] = {GL_ZERO,      GL_ONE,       GL_SRC_COLOR,           GL_ONE_MINUS_SRC_COLOR,
-                               GL_DST_COLOR, GL_ONE_MINUS_DST_COLOR, GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA,
-                               GL_DST_ALPHA, GL_ONE_MINUS_DST_ALPHA, GL_CONSTANT_COLOR,
-                               GL_ONE_MINUS_CONSTANT_COLOR};
+  static const GLenum map[] = {GL_ZERO,           GL_ONE,
+                               GL_SRC_COLOR,      GL_ONE_MINUS_SRC_COLOR,
+                               GL_DST_COLOR,      GL_ONE_MINUS_DST_COLOR,
+                               GL_SRC_ALPHA,      GL_ONE_MINUS_SRC_ALPHA,
+                               GL_DST_ALPHA,      GL_ONE_MINUS_DST_ALPHA,
+                               GL_CONSTANT_COLOR, GL_ONE_MINUS_CONSTANT_COLOR};
   return map[static_cast<int>(f)];
 }
 
@@ -113,9 +118,10 @@ void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4>
   if (b.enable) {
     glEnable(GL_BLEND);
     glBlendEquationSeparate(glBlendOpOf(b.color_op), glBlendOpOf(b.alpha_op));
-    glBlendFuncSeparate(glBlendFactorOf(b.src_color), glBlendFactorOf(b.dst_color), glBlendFactorOf(b.src_alpha),
-                        glBlendFactorOf(b.dst_alpha));
-    glBlendColor(s.blend_constant[0], s.blend_constant[1], s.blend_constant[2], s.blend_constant[3]);
+    glBlendFuncSeparate(glBlendFactorOf(b.src_color), glBlendFactorOf(b.dst_color),
+                        glBlendFactorOf(b.src_alpha), glBlendFactorOf(b.dst_alpha));
+    glBlendColor(s.blend_constant[0], s.blend_constant[1], s.blend_constant[2],
+                 s.blend_constant[3]);
   } else {
     glDisable(GL_BLEND);
   }
@@ -160,14 +166,20 @@ std::vector<uint8_t> OsMesaPeer::readColor() const {
   return px;  // GL row r is raster row r (y negated on input)
 }
 
-void OsMesaPeer::useFloatTarget() {
-  GLuint fbo = 0, color = 0, depth = 0;
+void OsMesaPeer::useFloatTarget(int count) {
+  GLuint fbo = 0, depth = 0;
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glGenRenderbuffers(1, &color);
-  glBindRenderbuffer(GL_RENDERBUFFER, color);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width_, height_);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
+  GLenum buffers[8];
+  for (int i = 0; i < count; ++i) {
+    GLuint color = 0;
+    glGenRenderbuffers(1, &color);
+    glBindRenderbuffer(GL_RENDERBUFFER, color);
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width_, height_);
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_RENDERBUFFER, color);
+    buffers[i] = GL_COLOR_ATTACHMENT0 + i;
+  }
+  glDrawBuffers(count, buffers);
   glGenRenderbuffers(1, &depth);
   glBindRenderbuffer(GL_RENDERBUFFER, depth);
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width_, height_);
@@ -178,6 +190,30 @@ void OsMesaPeer::useFloatTarget() {
   glClampColor(GL_CLAMP_READ_COLOR, GL_FALSE);
   glClampColor(GL_CLAMP_FRAGMENT_COLOR, GL_FALSE);
   glClampColor(GL_CLAMP_VERTEX_COLOR, GL_FALSE);
+  if (count > 1) {
+    const char* vs =
+        "#version 120\nvoid main() { gl_Position = gl_Vertex; gl_FrontColor = gl_Color; }\n";
+    const std::string fs = "#version 120\nvoid main() {\n" + [count] {
+      std::string body;
+      for (int i = 0; i < count; ++i)
+        body += "  gl_FragData[" + std::to_string(i) + "] = gl_Color;\n";
+      return body;
+    }() + "}\n";
+    const char* fs_text = fs.c_str();
+    const GLuint program = glCreateProgram();
+    for (auto [type, text] :
+         {std::pair<GLenum, const char*>{GL_VERTEX_SHADER, vs}, {GL_FRAGMENT_SHADER, fs_text}}) {
+      const GLuint shader = glCreateShader(type);
+      glShaderSource(shader, 1, &text, nullptr);
+      glCompileShader(shader);
+      GLint ok = 0;
+      glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+      if (!ok) throw std::runtime_error("OsMesaPeer: shader did not compile");
+      glAttachShader(program, shader);
+    }
+    glLinkProgram(program);
+    glUseProgram(program);
+  }
 }
 
 std::vector<float> OsMesaPeer::readColorFloat() const {

@@ -45,8 +45,10 @@ class OsMesaPeer {
             std::span<const glm::vec4> colors, std::span<const uint32_t> indices);
   void finish();
 
-  // Renders into an RGBA32F framebuffer object (with its own D24S8) from now on.
-  void useFloatTarget();
+  // Renders into `count` RGBA32F colour attachments of a framebuffer object
+  // (with its own D24S8) from now on; with count > 1 a GLSL program writes
+  // the vertex colour to every attachment.
+  void useFloatTarget(int count = 1);
   std::vector<uint8_t> readColor() const;     // RGBA8, width*height*4
   std::vector<float> readColorFloat() const;  // RGBA32F, width*height*4
   std::vector<uint32_t> readDepth24() const;  // D24 values
