@@ -9,7 +9,8 @@ add_library(penumbra_raster
   primitive_stage.cpp
   setup_triangle.cpp
   state.cpp
-  surface.cpp)
+  surface.cpp
+  texture.cpp)
 add_library(penumbra::raster ALIAS penumbra_raster)
 target_include_directories(penumbra_raster PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(penumbra_raster PUBLIC penumbra_flags glm::glm TBB::tbb)

@@ -11,6 +11,7 @@
 #include <memory>
 #include <numeric>
 #include <span>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -88,6 +89,22 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
   using VOut = std::invoke_result_t<const VS&, const VIn&>;
   static_assert(std::tuple_size_v<decltype(VOut::varyings)> >= N,
                 "the vertex program yields fewer varyings than the fragment program reads");
+  if constexpr (requires { fs.textures; }) {
+    for (const auto* tex : fs.textures) {
+      if (tex == nullptr) continue;
+      for (int t = 0; t < kMaxColorTargets; ++t) {
+        if (tex->reads(fb.color[t])) {
+          throw InvalidArgument(
+              "draw: the fragment program samples color target " + std::to_string(t) +
+              ", which the draw also renders into (ping-pong between two surfaces)");
+        }
+      }
+      if (tex->reads(fb.depth_stencil)) {
+        throw InvalidArgument(
+            "draw: the fragment program samples the depth-stencil target it renders into");
+      }
+    }
+  }
   prepare(fb, state, FS::traits, indices, vertices.size(), N);
 
   // Vertex stage.

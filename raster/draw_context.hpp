@@ -28,6 +28,7 @@ struct DrawContext {
   const TileBins* bins = nullptr;
 
   TargetContext target[kMaxColorTargets] = {};
+  const PrecisionModel* model = nullptr;
   bool integer_targets = false;  // any bound target is R16_SINT or R32_UINT (stage icolor)
   DepthStencilSurface* depth_stencil = nullptr;
   DepthFormat depth_format = DepthFormat::D24_UNORM_S8_UINT;

@@ -26,8 +26,14 @@ struct VertexOutput {
   std::array<float, N> varyings{};
 };
 
+struct PrecisionModel;
+
+// A program that samples textures lists them in a public member `textures`
+// (a range of const Texture*): the draw refuses to render into any surface
+// one of them reads (a pass that reads and writes one surface must ping-pong).
 template <int N>
 struct FragmentInput {
+  const PrecisionModel* model = nullptr;  // the device's, for sampling (texture.hpp)
   int x = 0, y = 0;  // pixel, top-left origin; the sample is at (x + 0.5, y + 0.5)
   float z = 0.0f;    // window depth after bias and clamp
   bool front_facing = true;

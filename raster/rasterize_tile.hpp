@@ -288,6 +288,7 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
             for (uint64_t m = mask; m != 0; m &= m - 1) {
               const int bit = std::countr_zero(m);
               FragmentInput<0> in;
+              in.model = ctx.model;
               in.x = ox + (bit & 7);
               in.y = oy + (bit >> 3);
               in.z = zs[bit];
@@ -339,6 +340,7 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           }
 
           FragmentInput<N> in;
+          in.model = ctx.model;
           in.x = x;
           in.y = y;
           in.front_facing = tri.front_facing;

@@ -1,0 +1,78 @@
+// Textures and samplers: views over colour (or depth) surfaces, so any target
+// a pass rendered can be sampled by a later pass. 1D, 2D, rectangle
+// (unnormalised coordinates) and cube maps; nearest and bilinear filtering
+// with the precision model's sub-texel bits (weights quantized as GPUs
+// quantize them); clamp-to-edge and repeat; integer texel fetch; cube-face
+// selection by the GL rule (docs/precision.md, "Textures"). Texel (i, j) is
+// row j as stored (row 0 first) and lies at s = (i + 1/2) / W, t = (j + 1/2) / H.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "raster/precision_model.hpp"
+#include "raster/surface.hpp"
+
+namespace raster {
+
+enum class TextureKind : uint8_t { Tex1D, Tex2D, Rectangle, Cube };
+enum class Filter : uint8_t { Nearest, Bilinear };
+enum class Wrap : uint8_t { ClampToEdge, Repeat };
+
+struct SamplerState {
+  Filter filter = Filter::Nearest;
+  Wrap wrap_s = Wrap::ClampToEdge, wrap_t = Wrap::ClampToEdge;
+  bool operator==(const SamplerState&) const = default;
+};
+
+class Texture {
+ public:
+  static Texture tex1D(const ColorSurface& s);  // height must be 1
+  static Texture tex2D(const ColorSurface& s);
+  static Texture rectangle(const ColorSurface& s);       // coordinates in texels
+  static Texture depth2D(const DepthStencilSurface& s);  // depth as R, (d, 0, 0, 1)
+  // Faces +X, -X, +Y, -Y, +Z, -Z: square, one size, one format.
+  static Texture cube(const std::array<const ColorSurface*, 6>& faces);
+
+  TextureKind kind() const { return kind_; }
+  int width() const { return width_; }
+  int height() const { return height_; }
+  // True when the texture reads this surface (the draw refuses to render into it).
+  bool reads(const void* surface) const;
+
+  // Texel (i, j) of a face, decoded (texel.hpp); outside the image: (0, 0, 0, 0).
+  glm::vec4 fetch(int i, int j, int face = 0) const;
+
+ private:
+  TextureKind kind_ = TextureKind::Tex2D;
+  int width_ = 0, height_ = 0;
+  std::array<const ColorSurface*, 6> faces_{};
+  const DepthStencilSurface* depth_ = nullptr;
+};
+
+// The fixed-point texel coordinate of the bilinear rule: u - 1/2 in units of
+// 2^-bits, rounded to nearest even (exact in double for |u| < 2^40).
+int64_t subtexelCoordinate(double u, int bits);
+
+// Sampling. s, t are normalised for 1D, 2D and cube faces, texels for
+// rectangles. Nearest: texel floor(fl(s W)). Bilinear: c = subtexelCoordinate(fl(s W), b),
+// i0 = c >> b, a = (c & (2^b - 1)) / 2^b, and likewise for t; the four texels
+// weighted (1-a)(1-b), a(1-b), (1-a)b, ab (exact in float) and summed in that order.
+glm::vec4 sample(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
+                 float s, float t = 0.5f);
+
+// GL cube-map face selection (GL 4.6, 8.13): the major axis is the largest
+// |r| component, ties broken x before y before z; face coordinates from the
+// GL table, s = (sc / |ma| + 1) / 2, t = (tc / |ma| + 1) / 2.
+struct CubeCoord {
+  int face;  // 0..5: +X, -X, +Y, -Y, +Z, -Z
+  float s, t;
+};
+CubeCoord cubeFace(const glm::vec3& r);
+glm::vec4 sampleCube(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
+                     const glm::vec3& r);
+
+}  // namespace raster
