@@ -43,14 +43,7 @@ raster::PipelineState depthOnlyState() {
 }
 
 raster::PipelineState stencilState() {
-  raster::PipelineState s;
-  s.depth_stencil.depth_test = true;
-  s.depth_stencil.depth_func = raster::CompareFunc::Less;
-  s.depth_stencil.stencil_test = true;
-  s.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
-  s.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
-  s.color_write_mask[0] = 0;
-  return s;
+  return pipeline::zpassShadowVolumeState(false);
 }
 
 const pipeline::BunnyPlaneScene& scene() {
@@ -59,8 +52,7 @@ const pipeline::BunnyPlaneScene& scene() {
 }
 
 raster::PipelineState prepassState() {
-  raster::PipelineState s = depthOnlyState();
-  return s;
+  return pipeline::depthPrepassState(false);
 }
 
 // Fragments the shadow-volume pass rasterizes (the same for both renderers,

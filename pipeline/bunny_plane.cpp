@@ -16,6 +16,26 @@
 
 namespace pipeline {
 
+raster::PipelineState depthPrepassState(bool color_writes) {
+  raster::PipelineState s;
+  s.depth_stencil.depth_test = true;
+  s.depth_stencil.depth_write = true;
+  s.depth_stencil.depth_func = raster::CompareFunc::Less;
+  if (!color_writes) s.color_write_mask[0] = 0;
+  return s;
+}
+
+raster::PipelineState zpassShadowVolumeState(bool color_writes) {
+  raster::PipelineState s;
+  s.depth_stencil.depth_test = true;
+  s.depth_stencil.depth_func = raster::CompareFunc::Less;
+  s.depth_stencil.stencil_test = true;
+  s.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
+  s.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
+  if (!color_writes) s.color_write_mask[0] = 0;
+  return s;
+}
+
 std::string meshDirectory() {
   if (const char* env = std::getenv("PENUMBRA_DATA_DIR")) return std::string(env) + "/meshes";
   return std::string(PENUMBRA_SOURCE_DATA_DIR) + "/meshes";

@@ -15,6 +15,7 @@
 #include <glm/vec4.hpp>
 
 #include "pipeline/obj_mesh.hpp"
+#include "raster/state.hpp"
 
 namespace pipeline {
 
@@ -34,6 +35,12 @@ struct BunnyPlaneScene {
   ClipMesh shadow_quads;   // z-pass volume sides, two triangles per silhouette edge
   size_t silhouette_edges = 0;
 };
+
+// SCENE.md pass A (depth prepass: LESS, writes on) and pass B (z-pass
+// volumes: LESS, writes off, two-sided stencil INCR_WRAP front / DECR_WRAP
+// back). Colour writes stay on unless color_writes is false.
+raster::PipelineState depthPrepassState(bool color_writes);
+raster::PipelineState zpassShadowVolumeState(bool color_writes);
 
 // Directory holding bunny.obj and plane.obj: $PENUMBRA_DATA_DIR/meshes if set,
 // else the repository's data/meshes.

@@ -96,10 +96,7 @@ int main(int argc, char** argv) {
     fb.depth_stencil = &ds;
 
     // A. Depth prepass, lit.
-    raster::PipelineState a;
-    a.depth_stencil.depth_test = true;
-    a.depth_stencil.depth_write = true;
-    a.depth_stencil.depth_func = raster::CompareFunc::Less;
+    const raster::PipelineState a = pipeline::depthPrepassState(true);
     for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
       const auto v = colored(*m, 1.0f);
       report("A depth prepass",
@@ -109,12 +106,7 @@ int main(int argc, char** argv) {
     }
 
     // B. z-pass shadow volumes: two-sided stencil, colour writes off.
-    raster::PipelineState b;
-    b.depth_stencil.depth_test = true;
-    b.depth_stencil.depth_func = raster::CompareFunc::Less;
-    b.depth_stencil.stencil_test = true;
-    b.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
-    b.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
+    const raster::PipelineState b = pipeline::zpassShadowVolumeState(false);
     report("B shadow volumes",
            device.draw(fb, b, std::span<const glm::vec4>(scene.shadow_quads.clip),
                        std::span<const uint32_t>(scene.shadow_quads.indices),

@@ -18,14 +18,8 @@ Result renderBunny(const pipeline::BunnyPlaneScene& scene, int threads, int tile
                    raster::DepthFormat format) {
   testing_support::Target t(scene.width, scene.height, format);
   raster::Device d({.threads = threads, .tile_size = tile, .counters = true});
-  raster::PipelineState a;
-  a.depth_stencil.depth_test = true;
-  a.depth_stencil.depth_write = true;
-  raster::PipelineState b;
-  b.depth_stencil.depth_test = true;
-  b.depth_stencil.stencil_test = true;
-  b.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
-  b.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
+  const raster::PipelineState a = pipeline::depthPrepassState(true);
+  const raster::PipelineState b = pipeline::zpassShadowVolumeState(true);
   Result r;
   for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
     std::vector<shaders::ColoredVertex> v;

@@ -22,9 +22,7 @@ TEST(GoldenHash, BunnyPlanePassesAreTheSameBytesEverywhere) {
   const pipeline::BunnyPlaneScene scene = pipeline::makeBunnyPlane(256, 256);
   testing_support::Target t(256, 256);
   raster::Device d({.threads = 2});
-  raster::PipelineState a;
-  a.depth_stencil.depth_test = true;
-  a.depth_stencil.depth_write = true;
+  const raster::PipelineState a = pipeline::depthPrepassState(true);
   for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
     std::vector<shaders::ColoredVertex> v;
     for (size_t i = 0; i < m->clip.size(); ++i)
@@ -33,11 +31,7 @@ TEST(GoldenHash, BunnyPlanePassesAreTheSameBytesEverywhere) {
            std::span<const uint32_t>(m->indices), shaders::ColoredVertexProgram{},
            shaders::InterpolatedColor{});
   }
-  raster::PipelineState b;
-  b.depth_stencil.depth_test = true;
-  b.depth_stencil.stencil_test = true;
-  b.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
-  b.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
+  const raster::PipelineState b = pipeline::zpassShadowVolumeState(true);
   testing_support::drawClip(d, t, b, scene.shadow_quads.clip, scene.shadow_quads.indices);
 
   const uint64_t color = fnv1a(t.color.bytes().data(), t.color.bytes().size());

@@ -247,18 +247,8 @@ struct DepthGapRecorder {
 TEST(BunnyPlaneCrossCheck, ShadowVolumeStencilMatchesLlvmpipe) {
   const pipeline::BunnyPlaneScene scene = pipeline::makeBunnyPlane(512, 512);
   const int w = scene.width, h = scene.height;
-  raster::PipelineState a;
-  a.depth_stencil.depth_test = true;
-  a.depth_stencil.depth_write = true;
-  a.depth_stencil.depth_func = raster::CompareFunc::Less;
-  a.color_write_mask[0] = 0;
-  raster::PipelineState b;
-  b.depth_stencil.depth_test = true;
-  b.depth_stencil.depth_func = raster::CompareFunc::Less;
-  b.depth_stencil.stencil_test = true;
-  b.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
-  b.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
-  b.color_write_mask[0] = 0;
+  const raster::PipelineState a = pipeline::depthPrepassState(false);
+  const raster::PipelineState b = pipeline::zpassShadowVolumeState(false);
   const testing_support::TriangleSet bunny{scene.bunny.clip, scene.bunny.indices};
   const testing_support::TriangleSet ground{scene.ground.clip, scene.ground.indices};
   const testing_support::TriangleSet quads{scene.shadow_quads.clip, scene.shadow_quads.indices};
