@@ -18,9 +18,11 @@ option(PENUMBRA_BUILD_TESTS "Build the test suites" ON)
 option(PENUMBRA_BUILD_BENCH "Build the benchmarks" ON)
 
 # The exactness contract (DESIGN.md): IEEE binary32/64 in SSE registers,
-# no FMA contraction, no fast-math; every target gets these.
+# no FMA contraction, no fast-math. Exported with the package: penumbra's
+# headers carry inline arithmetic, so a consumer compiles them the same way.
 add_library(penumbra_flags INTERFACE)
-target_compile_options(penumbra_flags INTERFACE -ffp-contract=off -fno-fast-math -Wall -Wextra)
+set_target_properties(penumbra_flags PROPERTIES EXPORT_NAME flags)
+target_compile_options(penumbra_flags INTERFACE -ffp-contract=off -fno-fast-math)
 # Instruction set of the build. Results do not depend on it (no FMA
 # contraction, IEEE operations lane by lane); only speed does. x86-64-v3
 # (AVX2, Haswell and later) lets the 4-lane block loops run natively; use
@@ -30,12 +32,16 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   # SSE arithmetic: no x87 excess precision (the x86-64 default, made explicit).
   target_compile_options(penumbra_flags INTERFACE -march=${PENUMBRA_ISA} -mfpmath=sse)
 endif()
+
+# Warnings and sanitizers: this build's own targets only, never exported.
+add_library(penumbra_warnings INTERFACE)
+target_compile_options(penumbra_warnings INTERFACE -Wall -Wextra)
 if(PENUMBRA_WERROR)
-  target_compile_options(penumbra_flags INTERFACE -Werror)
+  target_compile_options(penumbra_warnings INTERFACE -Werror)
 endif()
 if(PENUMBRA_SANITIZE)
-  target_compile_options(penumbra_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
-  target_link_options(penumbra_flags INTERFACE -fsanitize=address,undefined)
+  target_compile_options(penumbra_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_link_options(penumbra_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
 find_package(glm REQUIRED)
@@ -44,6 +50,25 @@ find_package(TBB REQUIRED)
 add_subdirectory(raster)
 add_subdirectory(shaders_cpp)
 add_subdirectory(pipeline)
+
+# The installed package: find_package(penumbra) gives penumbra::raster,
+# penumbra::shaders and penumbra::pipeline (examples/packing_test uses it).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS penumbra_flags penumbra_raster penumbra_shaders penumbra_pipeline
+        EXPORT penumbraTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra)
+install(DIRECTORY raster shaders_cpp pipeline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra
+        FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
+configure_package_config_file(cmake/penumbraConfig.cmake.in ${PROJECT_BINARY_DIR}/penumbraConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/penumbraConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/penumbraConfig.cmake ${PROJECT_BINARY_DIR}/penumbraConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
 
 if(PENUMBRA_BUILD_TESTS OR PENUMBRA_BUILD_BENCH)
   add_subdirectory(tests/support)  # the llvmpipe peer and random scenes, shared with bench/

@@ -5,6 +5,7 @@ add_library(penumbra_pipeline
   netpbm_image.cpp
   obj_mesh.cpp)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
+set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)
 target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders)
 target_compile_definitions(penumbra_pipeline PRIVATE PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 

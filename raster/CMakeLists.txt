@@ -12,5 +12,8 @@ add_library(penumbra_raster
   surface.cpp
   texture.cpp)
 add_library(penumbra::raster ALIAS penumbra_raster)
-target_include_directories(penumbra_raster PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(penumbra_raster PUBLIC penumbra_flags glm::glm TBB::tbb)
+set_target_properties(penumbra_raster PROPERTIES EXPORT_NAME raster)
+target_include_directories(penumbra_raster PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}>
+                                                  $<INSTALL_INTERFACE:include/penumbra>)
+target_link_libraries(penumbra_raster PUBLIC penumbra_flags glm::glm TBB::tbb
+                                             $<BUILD_INTERFACE:penumbra_warnings>)

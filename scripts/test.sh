@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Sets up and runs the whole test suite three times: GCC -O2 with warnings as
+# Sets up and runs the whole test suite three times: GCC -O3 with warnings as
 # errors, Clang -O0 (the results must not depend on the compiler or the
-# optimiser), and GCC with AddressSanitizer + UndefinedBehaviorSanitizer.
+# optimiser), and GCC with AddressSanitizer + UndefinedBehaviorSanitizer;
+# and builds examples/packing_test against a fresh install of the package.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -16,6 +17,13 @@ run_suite() {  # name, then cmake arguments
 }
 
 run_suite gcc-release -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=Release
+# The installed package, consumed by a separate project (examples/packing_test).
+echo "== installed package"
+rm -rf build-install build-packing-test
+cmake --install build-gcc-release --prefix "$PWD/build-install" > /dev/null
+cmake -S examples/packing_test -B build-packing-test -DCMAKE_PREFIX_PATH="$PWD/build-install" > /dev/null
+cmake --build build-packing-test -j"$jobs"
+(cd build-packing-test && ctest --output-on-failure)
 run_suite clang-O0 -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g"
 # Mesa's llvmpipe keeps its JIT and screen alive until exit: leak reports
 # there are not ours, so leak detection covers penumbra's own suites only.

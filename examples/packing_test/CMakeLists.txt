@@ -1,0 +1,17 @@
+# A consumer of the installed penumbra package: unit-tests a counter-packing
+# scheme against penumbra's emulated float32 blend unit. Built and run by
+# scripts/test.sh against a fresh `cmake --install`, so the package cannot
+# silently break.
+cmake_minimum_required(VERSION 3.25)
+project(penumbra_packing_test LANGUAGES CXX)
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
+find_package(penumbra 0.1 REQUIRED)
+find_package(GTest REQUIRED)
+include(GoogleTest)
+enable_testing()
+
+add_executable(packing_test base64_counters_test.cpp)
+target_link_libraries(packing_test PRIVATE penumbra::raster GTest::gtest_main)
+gtest_discover_tests(packing_test)
