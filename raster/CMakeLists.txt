@@ -1,6 +1,7 @@
 # raster: the emulated GPU. Depends on GLM, oneTBB and the standard library only.
 add_library(penumbra_raster
   bin.cpp
+  blend_probe.cpp
   blend_target.cpp
   clip.cpp
   counters.cpp

@@ -15,6 +15,7 @@ add_executable(raster_tests
   raster/fill_rule_test.cpp
   raster/golden_hash_test.cpp
   raster/interpolation_test.cpp
+  raster/packing_test.cpp
   raster/snapping_test.cpp
   raster/stencil_test.cpp
   raster/texture_test.cpp

@@ -13,5 +13,5 @@ include(GoogleTest)
 enable_testing()
 
 add_executable(packing_test base64_counters_test.cpp)
-target_link_libraries(packing_test PRIVATE penumbra::raster GTest::gtest_main)
+target_link_libraries(packing_test PRIVATE penumbra::shaders GTest::gtest_main)
 gtest_discover_tests(packing_test)

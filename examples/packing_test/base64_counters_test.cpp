@@ -10,7 +10,9 @@
 #include <span>
 #include <vector>
 
+#include "raster/blend_probe.hpp"
 #include "raster/device.hpp"
+#include "shaders_cpp/packing.hpp"
 
 namespace {
 
@@ -79,6 +81,18 @@ TEST(Base64Counters, FullScaleStaysExactInFloat32) {
     for (int n = 0; n < 63; ++n)
       c.increment(k);
   EXPECT_EQ(c.decode(), (std::array<int, 4>{63, 63, 63, 63}));  // 2^24 - 1, the largest exact total
+}
+
+// The same scheme through penumbra's ready encoder and its overflow report.
+TEST(Base64Counters, ReadyEncoderReportsTheCarry) {
+  raster::BlendProbe probe(raster::ColorFormat::R32F, 4, 4);
+  probe.surface().clearColor(glm::vec4(0.0f));
+  probe.setBlend({true, raster::BlendOp::Add, raster::BlendOp::Add, raster::BlendFactor::One,
+                  raster::BlendFactor::One, raster::BlendFactor::One, raster::BlendFactor::One});
+  const std::vector<int> increments(70, 3);  // counter 3 overflows at its 64th increment
+  const shaders::OverflowReport r = shaders::accumulateBaseK<64, 4>(probe, 1, 1, increments);
+  EXPECT_EQ(r.blend, 63);
+  EXPECT_EQ(r.channel, 3);
 }
 
 }  // namespace

@@ -1,0 +1,101 @@
+// The packing schemes on the emulated blend units: carry-packed RGBA8 (2003)
+// and base-k float32 counters (2008), exact within their limits, and the
+// overflow each reports at the first blend past them.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "shaders_cpp/packing.hpp"
+
+namespace {
+
+raster::BlendState additive() {
+  using raster::BlendFactor;
+  using raster::BlendOp;
+  return {true,
+          BlendOp::Add,
+          BlendOp::Add,
+          BlendFactor::One,
+          BlendFactor::One,
+          BlendFactor::One,
+          BlendFactor::One};
+}
+
+TEST(CarryPacked12, EncodesDigitsAndSums32MaximalValuesExactly) {
+  EXPECT_EQ(shaders::CarryPacked12::encode(2475),
+            glm::vec4(3.0f, 5.0f, 6.0f, 4.0f) / 255.0f);  // octal 4653
+  for (const auto& model :
+       {raster::referenceModel(), raster::d3d11Model(), raster::llvmpipeModel()}) {
+    raster::BlendProbe probe(raster::ColorFormat::RGBA8_UNORM, 8, 8, model);
+    probe.surface().clear({0, 0, 0, 0});
+    probe.setBlend(additive());
+    const std::vector<int> values(32, 4095);  // every digit 7, 32 times: 224 per channel
+    const shaders::OverflowReport r = shaders::accumulateCarryPacked12(probe, 3, 5, values);
+    EXPECT_FALSE(r.overflowed()) << raster::describe(model);
+    EXPECT_EQ(shaders::CarryPacked12::decode(probe.texelBytes(3, 5)), 32 * 4095);
+    EXPECT_EQ(probe.texelBytes(3, 5)[0], 224);
+  }
+}
+
+TEST(CarryPacked12, ReportsTheFirstSaturatedChannel) {
+  raster::BlendProbe probe(raster::ColorFormat::RGBA8_UNORM, 8, 8, raster::llvmpipeModel());
+  probe.surface().clear({0, 0, 0, 0});
+  probe.setBlend(additive());
+  // 0x007: digit 7 in R only. 36 blends reach 252, the 37th saturates at 255 (259 lost 4).
+  const std::vector<int> values(40, 7);
+  const shaders::OverflowReport r = shaders::accumulateCarryPacked12(probe, 0, 0, values);
+  EXPECT_EQ(r.blend, 36);
+  EXPECT_EQ(r.channel, 0);
+}
+
+TEST(BaseKCounters, FourBase64CountersStayExactToFullScale) {
+  raster::BlendProbe probe(raster::ColorFormat::R32F, 8, 8);
+  probe.surface().clearColor(glm::vec4(0.0f));
+  probe.setBlend(additive());
+  std::vector<int> seq;
+  for (int k = 0; k < 4; ++k)
+    for (int n = 0; n < 63; ++n)
+      seq.push_back(k);
+  EXPECT_FALSE((shaders::accumulateBaseK<64, 4>(probe, 2, 2, seq).overflowed()));
+  EXPECT_EQ(probe.texel(2, 2).r, 16777215.0f);  // 2^24 - 1
+  EXPECT_EQ((shaders::BaseKCounters<64, 4>::decode(probe.texel(2, 2).r)),
+            (std::array<int, 4>{63, 63, 63, 63}));
+}
+
+TEST(BaseKCounters, ReportsTheCounterThatCarriedAndWhen) {
+  raster::BlendProbe probe(raster::ColorFormat::R32F, 8, 8);
+  probe.surface().clearColor(glm::vec4(0.0f));
+  probe.setBlend(additive());
+  // Base 16, 6 counters: the 16th increment of counter 2 carries into counter 3.
+  std::vector<int> seq(20, 2);
+  const shaders::OverflowReport r = shaders::accumulateBaseK<16, 6>(probe, 0, 0, seq);
+  EXPECT_EQ(r.blend, 15);
+  EXPECT_EQ(r.channel, 2);
+}
+
+struct Half {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<1>& out) const {
+    out.color[0] = glm::vec4(0.5f, 0.25f, 0.125f, 1.0f);
+  }
+};
+
+TEST(BlendProbe, MatchesADrawThroughThePipeline) {
+  raster::BlendProbe a(raster::ColorFormat::RGBA16F, 16, 16),
+      b(raster::ColorFormat::RGBA16F, 16, 16);
+  a.surface().clearColor(glm::vec4(1.0f));
+  b.surface().clearColor(glm::vec4(1.0f));
+  a.setBlend(additive());
+  b.setBlend(additive());
+  a.drawRect(2, 3, 10, 9, Half{});
+  for (int y = 3; y < 9; ++y)
+    for (int x = 2; x < 10; ++x)
+      b.blend(x, y, glm::vec4(0.5f, 0.25f, 0.125f, 1.0f));
+  EXPECT_EQ(std::vector<uint8_t>(a.surface().bytes().begin(), a.surface().bytes().end()),
+            std::vector<uint8_t>(b.surface().bytes().begin(), b.surface().bytes().end()));
+  EXPECT_EQ(a.texel(2, 3), glm::vec4(1.5f, 1.25f, 1.125f, 2.0f));
+  EXPECT_EQ(a.texel(1, 3), glm::vec4(1.0f));
+  EXPECT_THROW(a.blend(16, 0, glm::vec4(0.0f)), raster::InvalidArgument);
+}
+
+}  // namespace
