@@ -1,5 +1,6 @@
 #include "raster/blend_target.hpp"
 
+#include <algorithm>
 #include <array>
 #include <bit>
 #include <cstring>
@@ -174,9 +175,8 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
   const UnormRounding rnd = t.model.unorm_rounding;
   const bool integer = t.model.unorm8_blend == Unorm8Blend::Integer;
   const f4 zero = splat<f4>(0.0f), one = splat<f4>(1.0f);
-  forEachSample(mask, ox, oy, [&](int bit, int x, int y) {
-    uint8_t* p = s.row(y) + 4 * x;
-    const f4 src = minOf(maxOf(load<f4>(&color[bit][0]), zero), one);  // NaN -> 0, as clamp01
+  auto one_sample = [&](const glm::vec4& color_in, uint8_t* p) {
+    const f4 src = minOf(maxOf(load<f4>(&color_in[0]), zero), one);  // NaN -> 0, as clamp01
     u4 r;
     if (!additive) {
       r = unorm8FromClamped(src, rnd);
@@ -188,7 +188,43 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
       r = unorm8FromClamped(minOf(maxOf(src + d, zero), one), rnd);
     }
     store(p, __builtin_convertvector(r, b4));
-  });
+  };
+  for (int j = 0; j < 8; ++j) {
+    const unsigned row = static_cast<unsigned>(mask >> (8 * j)) & 0xffu;
+    if (row == 0) continue;
+    uint8_t* p = s.row(oy + j) + 4 * ox;
+    const glm::vec4* src = color + 8 * j;
+    if (row != 0xffu) {
+      for (int i = 0; i < 8; ++i) {
+        if (row & (1u << i)) one_sample(src[i], p + 4 * i);
+      }
+      continue;
+    }
+    // A full row: 32 channels as plain loops the compiler vectorizes; the
+    // same operations as one_sample, lane by lane.
+    float v[32];
+    for (int i = 0; i < 8; ++i)
+      for (int c = 0; c < 4; ++c) v[4 * i + c] = src[i][c];
+    for (float& x : v) x = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+    int32_t q[32];
+    if (additive && !integer) {
+      for (int k = 0; k < 32; ++k) {
+        const float x = v[k] + kToFloat[p[k]];
+        v[k] = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+      }
+    }
+    if (rnd == UnormRounding::AddHalfTruncate) {
+      for (int k = 0; k < 32; ++k) q[k] = static_cast<int32_t>(v[k] * 255.0f + 0.5f);
+    } else {
+      for (int k = 0; k < 32; ++k) {
+        q[k] = static_cast<int32_t>((static_cast<double>(v[k]) * 255.0 + 0x1p52) - 0x1p52);
+      }
+    }
+    if (additive && integer) {
+      for (int k = 0; k < 32; ++k) q[k] = std::min(q[k] + static_cast<int32_t>(p[k]), 255);
+    }
+    for (int k = 0; k < 32; ++k) p[k] = static_cast<uint8_t>(q[k]);
+  }
 }
 
 }  // namespace
