@@ -78,11 +78,13 @@ void penumbraDepthOnly(benchmark::State& state) {
   const raster::PipelineState s = depthOnlyState();
   for (auto _ : state) {
     ds.clearDepth(1.0f);
+    d.beginBatch();  // like llvmpipe, run all 64 draws tile by tile
     for (int q = 0; q < kQuads; ++q) {
       d.draw(fb, s, std::span<const glm::vec4>(quads.clip),
              std::span<const uint32_t>(quads.indices).subspan(static_cast<size_t>(q) * 6, 6),
              shaders::ClipPositionVertex{}, raster::NullFragment{});
     }
+    d.submitBatch();
   }
   state.SetItemsProcessed(state.iterations() * kQuads * int64_t{kSize} * kSize);
 }
@@ -182,11 +184,13 @@ void penumbraBlend(benchmark::State& state, raster::ColorFormat format, int targ
   for (auto _ : state) {
     for (auto& surface : surfaces)
       surface->clearColor(glm::vec4(0.0f));
+    d.beginBatch();  // like llvmpipe, run all 64 draws tile by tile
     for (int q = 0; q < kQuads; ++q) {
       d.draw(fb, s, std::span<const glm::vec4>(quads.clip),
              std::span<const uint32_t>(quads.indices).subspan(static_cast<size_t>(q) * 6, 6),
              shaders::ClipPositionVertex{}, fs);
     }
+    d.submitBatch();
   }
   state.SetItemsProcessed(state.iterations() * kQuads * int64_t{kSize} * kSize);
 }

@@ -204,8 +204,10 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
     // same operations as one_sample, lane by lane.
     float v[32];
     for (int i = 0; i < 8; ++i)
-      for (int c = 0; c < 4; ++c) v[4 * i + c] = src[i][c];
-    for (float& x : v) x = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+      for (int c = 0; c < 4; ++c)
+        v[4 * i + c] = src[i][c];
+    for (float& x : v)
+      x = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
     int32_t q[32];
     if (additive && !integer) {
       for (int k = 0; k < 32; ++k) {
@@ -214,16 +216,19 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
       }
     }
     if (rnd == UnormRounding::AddHalfTruncate) {
-      for (int k = 0; k < 32; ++k) q[k] = static_cast<int32_t>(v[k] * 255.0f + 0.5f);
+      for (int k = 0; k < 32; ++k)
+        q[k] = static_cast<int32_t>(v[k] * 255.0f + 0.5f);
     } else {
       for (int k = 0; k < 32; ++k) {
         q[k] = static_cast<int32_t>((static_cast<double>(v[k]) * 255.0 + 0x1p52) - 0x1p52);
       }
     }
     if (additive && integer) {
-      for (int k = 0; k < 32; ++k) q[k] = std::min(q[k] + static_cast<int32_t>(p[k]), 255);
+      for (int k = 0; k < 32; ++k)
+        q[k] = std::min(q[k] + static_cast<int32_t>(p[k]), 255);
     }
-    for (int k = 0; k < 32; ++k) p[k] = static_cast<uint8_t>(q[k]);
+    for (int k = 0; k < 32; ++k)
+      p[k] = static_cast<uint8_t>(q[k]);
   }
 }
 

@@ -65,6 +65,101 @@ Device::Device(DeviceConfig config) : config_(config) {
 
 Device::~Device() = default;
 
+void Device::beginBatch() {
+  if (batching_) throw InvalidArgument("beginBatch: a batch is already open");
+  batching_ = true;
+}
+
+void Device::checkBatchRules(const Framebuffer& fb, const std::vector<const Texture*>& sampled) {
+  for (const Texture* tex : sampled) {
+    for (const void* w : batch_written_) {
+      if (tex->reads(w)) {
+        throw InvalidArgument(
+            "draw: the program samples a surface an earlier draw of this batch "
+            "renders into; submit the batch first");
+      }
+    }
+  }
+  std::vector<const void*> targets(fb.color.begin(), fb.color.end());
+  targets.push_back(fb.depth_stencil);
+  for (const void* t : targets) {
+    for (const Texture* tex : batch_sampled_) {
+      if (tex->reads(t)) {
+        throw InvalidArgument(
+            "draw: renders into a surface an earlier draw of this batch samples; "
+            "submit the batch first");
+      }
+    }
+  }
+  const int w =
+      fb.depth_stencil ? fb.depth_stencil->width() : (fb.color[0] ? fb.color[0]->width() : 0);
+  const int h =
+      fb.depth_stencil ? fb.depth_stencil->height() : (fb.color[0] ? fb.color[0]->height() : 0);
+  if (!recorded_.empty() && (w != batch_width_ || h != batch_height_)) {
+    throw InvalidArgument("draw: the batch renders " + std::to_string(batch_width_) + "x" +
+                          std::to_string(batch_height_) + " targets; this draw's are " +
+                          std::to_string(w) + "x" + std::to_string(h));
+  }
+  batch_width_ = w;
+  batch_height_ = h;
+}
+
+void Device::record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
+                    const std::vector<const Texture*>& sampled) {
+  for (ColorSurface* c : fb.color) {
+    if (c != nullptr) batch_written_.push_back(c);
+  }
+  if (fb.depth_stencil != nullptr) batch_written_.push_back(fb.depth_stencil);
+  batch_sampled_.insert(batch_sampled_.end(), sampled.begin(), sampled.end());
+  recorded_.push_back(std::move(draw));
+}
+
+DrawCounters Device::submitBatch() {
+  if (!batching_) throw InvalidArgument("submitBatch: no batch is open");
+  batching_ = false;
+  DrawCounters total;
+  if (!recorded_.empty()) {
+    const TileBins& grid = recorded_.front()->bins;
+    std::vector<char> used(static_cast<size_t>(grid.tilesX()) * grid.tilesY(), 0);
+    for (const auto& d : recorded_) {
+      for (int t : d->bins.nonEmptyTiles())
+        used[t] = 1;
+    }
+    std::vector<int> tiles;
+    for (size_t t = 0; t < used.size(); ++t) {
+      if (used[t]) tiles.push_back(static_cast<int>(t));
+    }
+    tile_counters_.assign(tiles.size(), DrawCounters{});
+    struct Job {
+      const std::vector<std::unique_ptr<RecordedDraw>>* draws;
+      const std::vector<int>* tiles;
+      DrawCounters* counters;
+      bool count;
+    } job{&recorded_, &tiles, tile_counters_.data(), config_.counters};
+    runTilesParallel(
+        tiles,
+        [](void* user, int i) {
+          const Job& j = *static_cast<const Job*>(user);
+          const int tile = (*j.tiles)[i];
+          for (const auto& d : *j.draws) {
+            if (!d->bins.bin(tile).empty()) d->run(*d, tile, j.count, j.counters[i]);
+          }
+        },
+        &job);
+    if (config_.counters) {
+      for (const auto& d : recorded_)
+        total += d->counters;
+      for (const DrawCounters& c : tile_counters_)
+        total += c;
+      total.tiles_touched = tiles.size();
+    }
+  }
+  recorded_.clear();
+  batch_written_.clear();
+  batch_sampled_.clear();
+  return total;
+}
+
 void Device::runTilesParallel(const std::vector<int>& tiles, void (*fn)(void*, int), void* user) {
   const int n = static_cast<int>(tiles.size());
   if (config_.threads == 1 || n <= 1) {

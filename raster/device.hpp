@@ -25,6 +25,7 @@
 #include "raster/rasterize_tile.hpp"
 #include "raster/state.hpp"
 #include "raster/surface.hpp"
+#include "raster/texture.hpp"
 
 namespace raster {
 
@@ -51,6 +52,19 @@ class Device {
                     std::span<const VIn> vertices, std::span<const uint32_t> indices, const VS& vs,
                     const FS& fs);
 
+  // Deferred execution, as tile-based GPUs and llvmpipe do it: between
+  // beginBatch() and submitBatch(), draw() runs its vertex and primitive
+  // stages, records the draw and returns the primitive-stage counters;
+  // submitBatch() runs every recorded draw tile by tile, in order, while the
+  // tile is in cache, and returns the totals. The bytes are those of drawing
+  // one by one (Determinism.BatchEqualsImmediateDraws). All draws of a batch
+  // have one framebuffer size; a draw may not sample a surface an earlier draw
+  // of the batch renders into, nor render into one an earlier draw samples.
+  // Surfaces, textures and the programs' data must outlive submitBatch().
+  void beginBatch();
+  DrawCounters submitBatch();
+  bool batching() const { return batching_; }
+
   // Non-indexed triangle list: vertices 3k, 3k+1, 3k+2 form triangle k.
   template <class VIn, class VS, FragmentProgram FS>
   DrawCounters draw(const Framebuffer& fb, const PipelineState& state,
@@ -64,6 +78,19 @@ class Device {
   // Validates the draw and derives the tile workers' context (non-template).
   void prepare(const Framebuffer& fb, const PipelineState& state, const FragmentTraits& traits,
                std::span<const uint32_t> indices, size_t vertex_count, int varying_count);
+  struct RecordedDraw {
+    DrawContext ctx;
+    PrimitiveBatch prims;
+    TileBins bins;
+    DrawCounters counters;  // primitive stage
+    std::shared_ptr<const void> program;
+    void (*run)(const RecordedDraw&, int tile, bool count, DrawCounters&) = nullptr;
+  };
+  // Refuses the draw when it breaks a rule of the batch (see beginBatch).
+  void checkBatchRules(const Framebuffer& fb, const std::vector<const Texture*>& sampled);
+  void record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
+              const std::vector<const Texture*>& sampled);
+
   // Runs fn(user, i) for i in [0, tiles.size()), spread over the workers.
   void runTilesParallel(const std::vector<int>& tiles, void (*fn)(void*, int), void* user);
 
@@ -79,6 +106,11 @@ class Device {
   ClipPlanes planes_{};
   DrawCounters counters_;
   std::vector<DrawCounters> tile_counters_;
+  bool batching_ = false;
+  std::vector<std::unique_ptr<RecordedDraw>> recorded_;
+  std::vector<const void*> batch_written_;
+  std::vector<const Texture*> batch_sampled_;
+  int batch_width_ = 0, batch_height_ = 0;
 };
 
 template <class VIn, class VS, FragmentProgram FS>
@@ -89,9 +121,11 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
   using VOut = std::invoke_result_t<const VS&, const VIn&>;
   static_assert(std::tuple_size_v<decltype(VOut::varyings)> >= N,
                 "the vertex program yields fewer varyings than the fragment program reads");
+  std::vector<const Texture*> sampled;
   if constexpr (requires { fs.textures; }) {
     for (const auto* tex : fs.textures) {
       if (tex == nullptr) continue;
+      sampled.push_back(tex);
       for (int t = 0; t < kMaxColorTargets; ++t) {
         if (tex->reads(fb.color[t])) {
           throw InvalidArgument(
@@ -105,6 +139,7 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
       }
     }
   }
+  if (batching_) checkBatchRules(fb, sampled);
   prepare(fb, state, FS::traits, indices, vertices.size(), N);
 
   // Vertex stage.
@@ -127,6 +162,28 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
   ctx_.triangles = batch_.triangles.data();
   ctx_.varyings = batch_.varyings.data();
   ctx_.bins = &bins_;
+
+  if (batching_) {
+    auto rec = std::make_unique<RecordedDraw>();
+    rec->ctx = ctx_;
+    rec->prims = std::move(batch_);
+    rec->bins = std::move(bins_);
+    rec->ctx.triangles = rec->prims.triangles.data();
+    rec->ctx.varyings = rec->prims.varyings.data();
+    rec->ctx.bins = &rec->bins;
+    rec->counters = counters_;
+    rec->program = std::make_shared<const FS>(fs);
+    rec->run = [](const RecordedDraw& d, int tile, bool count, DrawCounters& c) {
+      const FS& program = *static_cast<const FS*>(d.program.get());
+      if (count) {
+        rasterizeTile<FS, true>(d.ctx, tile, program, c);
+      } else {
+        rasterizeTile<FS, false>(d.ctx, tile, program, c);
+      }
+    };
+    record(std::move(rec), fb, sampled);
+    return config_.counters ? counters_ : DrawCounters{};
+  }
 
   // Tile stage.
   const std::vector<int> tiles = bins_.nonEmptyTiles();

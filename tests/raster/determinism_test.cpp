@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/bunny_plane.hpp"
+#include "raster/texture.hpp"
 #include "tests/support/render_helpers.hpp"
 
 namespace {
@@ -75,6 +76,102 @@ TEST(Determinism, RandomTrianglesIdenticalAcrossTileSizes) {
       }
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// Deferred execution must not change a byte: the bunny_plane passes and a
+// stack of blended quads, drawn one by one and as one batch.
+TEST(Determinism, BatchEqualsImmediateDraws) {
+  const pipeline::BunnyPlaneScene scene = pipeline::makeBunnyPlane(256, 256);
+  for (int threads : {1, 2}) {
+    testing_support::Target a(256, 256), b(256, 256);
+    raster::Device immediate({.threads = threads, .counters = true}),
+        batched({.threads = threads, .counters = true});
+    raster::DrawCounters ci, cb;
+    auto passes = [&](raster::Device& d, testing_support::Target& t, raster::DrawCounters& total) {
+      for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
+        std::vector<shaders::ColoredVertex> v;
+        for (size_t i = 0; i < m->clip.size(); ++i)
+          v.push_back({m->clip[i], m->color[i]});
+        total += d.draw(t.fb, pipeline::depthPrepassState(true),
+                        std::span<const shaders::ColoredVertex>(v),
+                        std::span<const uint32_t>(m->indices), shaders::ColoredVertexProgram{},
+                        shaders::InterpolatedColor{});
+      }
+      total += testing_support::drawClip(d, t, pipeline::zpassShadowVolumeState(false),
+                                         scene.shadow_quads.clip, scene.shadow_quads.indices);
+      raster::PipelineState over;
+      over.blend[0] = {true,
+                       raster::BlendOp::Add,
+                       raster::BlendOp::Add,
+                       raster::BlendFactor::SrcAlpha,
+                       raster::BlendFactor::OneMinusSrcAlpha,
+                       raster::BlendFactor::One,
+                       raster::BlendFactor::Zero};
+      const auto set =
+          testing_support::randomTriangles(testing_support::TriangleKind::General, 5, 256, 256, 60);
+      std::vector<shaders::ColoredVertex> v;
+      for (size_t i = 0; i < set.clip.size(); ++i) {
+        v.push_back({set.clip[i], glm::vec4(static_cast<float>(i % 7) / 7.0f, 0.3f, 0.9f, 0.4f)});
+      }
+      for (size_t i = 0; i + 2 < set.indices.size(); i += 3) {
+        total += d.draw(t.fb, over, std::span<const shaders::ColoredVertex>(v),
+                        std::span<const uint32_t>(set.indices).subspan(i, 3),
+                        shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
+      }
+    };
+    passes(immediate, a, ci);
+    batched.beginBatch();
+    raster::DrawCounters recorded;  // draw() reports the primitive stage; submitBatch() the totals
+    passes(batched, b, recorded);
+    cb = batched.submitBatch();
+    EXPECT_TRUE(
+        std::equal(a.color.bytes().begin(), a.color.bytes().end(), b.color.bytes().begin()));
+    EXPECT_TRUE(
+        std::equal(a.ds.depthKeys().begin(), a.ds.depthKeys().end(), b.ds.depthKeys().begin()));
+    EXPECT_TRUE(std::equal(a.ds.stencil().begin(), a.ds.stencil().end(), b.ds.stencil().begin()));
+    ci.tiles_touched = cb.tiles_touched = 0;  // per draw vs per batch
+    EXPECT_EQ(ci, cb);
+  }
+}
+
+struct SampleFirst {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  std::array<const raster::Texture*, 1> textures{};
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    out.color[0] = textures[0]->fetch(in.x, in.y);
+  }
+};
+
+TEST(Determinism, BatchRefusesDependenciesBetweenItsDraws) {
+  const std::vector<glm::vec4> quad = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1}};
+  raster::ColorSurface a(32, 32), b(32, 32), small(16, 16);
+  raster::Framebuffer to_a, to_b, to_small;
+  to_a.color[0] = &a;
+  to_b.color[0] = &b;
+  to_small.color[0] = &small;
+  const raster::Texture tex_a = raster::Texture::tex2D(a);
+  raster::Device d({.threads = 1});
+  d.beginBatch();
+  d.draw(to_a, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+         shaders::ClipPositionVertex{}, shaders::ConstantColor{});
+  // Sampling what an earlier draw of the batch renders: refused.
+  EXPECT_THROW(d.draw(to_b, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+                      shaders::ClipPositionVertex{}, SampleFirst{{&tex_a}}),
+               raster::InvalidArgument);
+  // Another size in one batch: refused.
+  EXPECT_THROW(d.draw(to_small, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+                      shaders::ClipPositionVertex{}, shaders::ConstantColor{}),
+               raster::InvalidArgument);
+  d.submitBatch();
+  // After the submit the same sampling draw is fine.
+  d.draw(to_b, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+         shaders::ClipPositionVertex{}, SampleFirst{{&tex_a}});
+  EXPECT_EQ(b.row(31)[0], 255);
+  EXPECT_THROW(d.submitBatch(), raster::InvalidArgument);
 }
 
 }  // namespace
