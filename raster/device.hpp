@@ -2,9 +2,11 @@
 // completion: vertex stage (the vertex program once per vertex), primitive
 // stage (assembly, clipping, setup, binning; submission order), and the tile
 // stage (tiles in parallel on oneTBB workers, each tile's triangles in
-// submission order). Results are bit-identical for any thread count and tile
-// size. Invalid input is refused with raster::InvalidArgument before any
-// buffer is touched.
+// submission order) — or, inside a batch, records the draw for a tile-by-tile
+// run at submitBatch(). Results are bit-identical for any thread count, tile
+// size and batching. Invalid input is refused with raster::InvalidArgument
+// before any buffer is touched. A Device runs one draw at a time: it is not
+// for concurrent use from several threads.
 #pragma once
 
 #include <cstdint>
