@@ -159,13 +159,7 @@ struct ConstantMrt4 {
 raster::PipelineState additiveState(int targets) {
   raster::PipelineState s;
   for (int t = 0; t < targets; ++t) {
-    s.blend[t] = {true,
-                  raster::BlendOp::Add,
-                  raster::BlendOp::Add,
-                  raster::BlendFactor::One,
-                  raster::BlendFactor::One,
-                  raster::BlendFactor::One,
-                  raster::BlendFactor::One};
+    s.blend[t] = raster::BlendState::additive();
   }
   return s;
 }

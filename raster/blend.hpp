@@ -33,6 +33,16 @@ struct BlendState {
   BlendFactor src_color = BlendFactor::One, dst_color = BlendFactor::Zero;
   BlendFactor src_alpha = BlendFactor::One, dst_alpha = BlendFactor::Zero;
   bool operator==(const BlendState&) const = default;
+  // ONE/ONE addition on every channel: the counting and accumulation blend.
+  static constexpr BlendState additive() {
+    return {true,
+            BlendOp::Add,
+            BlendOp::Add,
+            BlendFactor::One,
+            BlendFactor::One,
+            BlendFactor::One,
+            BlendFactor::One};
+  }
 };
 
 // Factor for channel c (0..3) from the source, destination and constant

@@ -112,9 +112,7 @@ void integerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_
 // runs both), without deciding per channel what to do.
 
 bool isAdditive(const BlendState& b) {
-  return b.enable && b.color_op == BlendOp::Add && b.alpha_op == BlendOp::Add &&
-         b.src_color == BlendFactor::One && b.dst_color == BlendFactor::One &&
-         b.src_alpha == BlendFactor::One && b.dst_alpha == BlendFactor::One;
+  return b == BlendState::additive();
 }
 
 // float32 formats: Add ONE/ONE is fl(s + d) on the (flushed) inputs, flushed.

@@ -34,13 +34,7 @@ class PackedCounters {
   PackedCounters() : target_(4, 4, raster::ColorFormat::R32F), device_({.threads = 1}) {
     target_.clearColor(glm::vec4(0.0f));
     fb_.color[0] = &target_;
-    state_.blend[0] = {true,
-                       raster::BlendOp::Add,
-                       raster::BlendOp::Add,
-                       raster::BlendFactor::One,
-                       raster::BlendFactor::One,
-                       raster::BlendFactor::One,
-                       raster::BlendFactor::One};
+    state_.blend[0] = raster::BlendState::additive();
   }
   void increment(int counter) {
     const std::vector<glm::vec4> quad = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
@@ -87,8 +81,7 @@ TEST(Base64Counters, FullScaleStaysExactInFloat32) {
 TEST(Base64Counters, ReadyEncoderReportsTheCarry) {
   raster::BlendProbe probe(raster::ColorFormat::R32F, 4, 4);
   probe.surface().clearColor(glm::vec4(0.0f));
-  probe.setBlend({true, raster::BlendOp::Add, raster::BlendOp::Add, raster::BlendFactor::One,
-                  raster::BlendFactor::One, raster::BlendFactor::One, raster::BlendFactor::One});
+  probe.setBlend(raster::BlendState::additive());
   const std::vector<int> increments(70, 3);  // counter 3 overflows at its 64th increment
   const shaders::OverflowReport r = shaders::accumulateBaseK<64, 4>(probe, 1, 1, increments);
   EXPECT_EQ(r.blend, 63);

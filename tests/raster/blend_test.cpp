@@ -297,13 +297,7 @@ TEST(Blend, MultipleRenderTargetsEachWithItsFormatAndState) {
   fb.color = {&a, &b, &c};
   raster::PipelineState s;
   s.color_write_mask[0] = 0x5;  // R and B only
-  s.blend[1] = {true,
-                BlendOp::Add,
-                BlendOp::Add,
-                BlendFactor::One,
-                BlendFactor::One,
-                BlendFactor::One,
-                BlendFactor::One};
+  s.blend[1] = raster::BlendState::additive();
   s.blend[2] = s.blend[1];
   raster::Device d({.threads = 2});
   d.draw(fb, s, std::span<const glm::vec4>(kFullScreen), shaders::ClipPositionVertex{}, Mrt{});

@@ -118,13 +118,7 @@ TEST(BlendRgba32f, AdditiveEqualsLlvmpipeBitForBit) {
   const int w = 128, h = 128;
   const Quads q = randomQuads(9, w, h, 60, 4.0f, false);
   raster::PipelineState s;
-  s.blend[0] = {true,
-                BlendOp::Add,
-                BlendOp::Add,
-                BlendFactor::One,
-                BlendFactor::One,
-                BlendFactor::One,
-                BlendFactor::One};
+  s.blend[0] = raster::BlendState::additive();
   raster::ColorSurface ours(w, h, raster::ColorFormat::RGBA32F);
   ours.clearColor(glm::vec4(0.0f));
   raster::Device d({.threads = 2, .precision = raster::llvmpipeModel()});

@@ -9,18 +9,6 @@
 
 namespace {
 
-raster::BlendState additive() {
-  using raster::BlendFactor;
-  using raster::BlendOp;
-  return {true,
-          BlendOp::Add,
-          BlendOp::Add,
-          BlendFactor::One,
-          BlendFactor::One,
-          BlendFactor::One,
-          BlendFactor::One};
-}
-
 TEST(CarryPacked12, EncodesDigitsAndSums32MaximalValuesExactly) {
   EXPECT_EQ(shaders::CarryPacked12::encode(2475),
             glm::vec4(3.0f, 5.0f, 6.0f, 4.0f) / 255.0f);  // octal 4653
@@ -28,7 +16,7 @@ TEST(CarryPacked12, EncodesDigitsAndSums32MaximalValuesExactly) {
        {raster::referenceModel(), raster::d3d11Model(), raster::llvmpipeModel()}) {
     raster::BlendProbe probe(raster::ColorFormat::RGBA8_UNORM, 8, 8, model);
     probe.surface().clear({0, 0, 0, 0});
-    probe.setBlend(additive());
+    probe.setBlend(raster::BlendState::additive());
     const std::vector<int> values(32, 4095);  // every digit 7, 32 times: 224 per channel
     const shaders::OverflowReport r = shaders::accumulateCarryPacked12(probe, 3, 5, values);
     EXPECT_FALSE(r.overflowed()) << raster::describe(model);
@@ -40,7 +28,7 @@ TEST(CarryPacked12, EncodesDigitsAndSums32MaximalValuesExactly) {
 TEST(CarryPacked12, ReportsTheFirstSaturatedChannel) {
   raster::BlendProbe probe(raster::ColorFormat::RGBA8_UNORM, 8, 8, raster::llvmpipeModel());
   probe.surface().clear({0, 0, 0, 0});
-  probe.setBlend(additive());
+  probe.setBlend(raster::BlendState::additive());
   // 0x007: digit 7 in R only. 36 blends reach 252, the 37th saturates at 255 (259 lost 4).
   const std::vector<int> values(40, 7);
   const shaders::OverflowReport r = shaders::accumulateCarryPacked12(probe, 0, 0, values);
@@ -51,7 +39,7 @@ TEST(CarryPacked12, ReportsTheFirstSaturatedChannel) {
 TEST(BaseKCounters, FourBase64CountersStayExactToFullScale) {
   raster::BlendProbe probe(raster::ColorFormat::R32F, 8, 8);
   probe.surface().clearColor(glm::vec4(0.0f));
-  probe.setBlend(additive());
+  probe.setBlend(raster::BlendState::additive());
   std::vector<int> seq;
   for (int k = 0; k < 4; ++k)
     for (int n = 0; n < 63; ++n)
@@ -65,7 +53,7 @@ TEST(BaseKCounters, FourBase64CountersStayExactToFullScale) {
 TEST(BaseKCounters, ReportsTheCounterThatCarriedAndWhen) {
   raster::BlendProbe probe(raster::ColorFormat::R32F, 8, 8);
   probe.surface().clearColor(glm::vec4(0.0f));
-  probe.setBlend(additive());
+  probe.setBlend(raster::BlendState::additive());
   // Base 16, 6 counters: the 16th increment of counter 2 carries into counter 3.
   std::vector<int> seq(20, 2);
   const shaders::OverflowReport r = shaders::accumulateBaseK<16, 6>(probe, 0, 0, seq);
@@ -85,8 +73,8 @@ TEST(BlendProbe, MatchesADrawThroughThePipeline) {
       b(raster::ColorFormat::RGBA16F, 16, 16);
   a.surface().clearColor(glm::vec4(1.0f));
   b.surface().clearColor(glm::vec4(1.0f));
-  a.setBlend(additive());
-  b.setBlend(additive());
+  a.setBlend(raster::BlendState::additive());
+  b.setBlend(raster::BlendState::additive());
   a.drawRect(2, 3, 10, 9, Half{});
   for (int y = 3; y < 9; ++y)
     for (int x = 2; x < 10; ++x)
