@@ -214,8 +214,10 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
       }
     }
     if (rnd == UnormRounding::AddHalfTruncate) {
-      for (int k = 0; k < 32; ++k)
+      for (int k = 0; k < 32; ++k) {
+        // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
         q[k] = static_cast<int32_t>(v[k] * 255.0f + 0.5f);
+      }
     } else {
       for (int k = 0; k < 32; ++k) {
         q[k] = static_cast<int32_t>((static_cast<double>(v[k]) * 255.0 + 0x1p52) - 0x1p52);
