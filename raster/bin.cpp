@@ -7,17 +7,17 @@
 
 namespace raster {
 
+namespace {
+
+// Largest value of edge e over the sample points of pixels [x0, x1] x [y0, y1]:
+// a linear function is extreme at a corner.
 int64_t edgeMaxOverRect(const EdgeFunction& e, int x0, int y0, int x1, int y1) {
   const int64_t px = pixelCenterFixed(e.a > 0 ? x1 : x0);
   const int64_t py = pixelCenterFixed(e.b > 0 ? y1 : y0);
   return e.a * px + e.b * py + e.c + e.bias;
 }
 
-int64_t edgeMinOverRect(const EdgeFunction& e, int x0, int y0, int x1, int y1) {
-  const int64_t px = pixelCenterFixed(e.a > 0 ? x0 : x1);
-  const int64_t py = pixelCenterFixed(e.b > 0 ? y0 : y1);
-  return e.a * px + e.b * py + e.c + e.bias;
-}
+}  // namespace
 
 void TileBins::reset(int width, int height, int tile_size) {
   shift_ = std::countr_zero(static_cast<unsigned>(tile_size));

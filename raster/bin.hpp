@@ -29,9 +29,4 @@ class TileBins {
   std::vector<std::vector<uint32_t>> bins_;
 };
 
-// Largest and smallest value of edge e over the sample points of pixels
-// [x0, x1] x [y0, y1]: a linear function is extreme at a corner.
-int64_t edgeMaxOverRect(const EdgeFunction& e, int x0, int y0, int x1, int y1);
-int64_t edgeMinOverRect(const EdgeFunction& e, int x0, int y0, int x1, int y1);
-
 }  // namespace raster

@@ -47,6 +47,12 @@ struct BlendState {
 
 // Factor for channel c (0..3) from the source, destination and constant
 // colours; channel 3 uses the alpha factor, the others the colour factor.
+// Integer targets blend with the factors One and Zero only (the draw refuses others).
+inline bool integerBlendSupported(const BlendState& b) {
+  auto oneOrZero = [](BlendFactor f) { return f == BlendFactor::One || f == BlendFactor::Zero; };
+  return !b.enable || (oneOrZero(b.src_color) && oneOrZero(b.dst_color));
+}
+
 inline float blendFactor(BlendFactor f, int c, const glm::vec4& s, const glm::vec4& d,
                          const glm::vec4& k) {
   switch (f) {

@@ -16,11 +16,8 @@ void BlendProbe::setBlend(const BlendState& blend, const glm::vec4& constant) {
   s.blend[0] = blend;
   s.blend_constant = {constant.r, constant.g, constant.b, constant.a};
   validateState(s);  // unknown enums are refused here, as at a draw
-  if (isIntegerFormat(surface_.format()) && blend.enable) {
-    auto oneOrZero = [](BlendFactor f) { return f == BlendFactor::One || f == BlendFactor::Zero; };
-    if (!oneOrZero(blend.src_color) || !oneOrZero(blend.dst_color)) {
-      throw InvalidArgument("BlendProbe: integer formats blend with the factors One and Zero only");
-    }
+  if (isIntegerFormat(surface_.format()) && !integerBlendSupported(blend)) {
+    throw InvalidArgument("BlendProbe: integer formats blend with the factors One and Zero only");
   }
   state_ = s;
   target_.blend = blend;
@@ -41,24 +38,22 @@ void BlendProbe::checkPixel(int x, int y) const {
   }
 }
 
-void BlendProbe::blend(int x, int y, const glm::vec4& v) {
+void BlendProbe::merge(int x, int y, const glm::vec4& v, int32_t iv) {
   checkPixel(x, y);
   glm::vec4 color[64];
   glm::ivec4 icolor[64];
   const int bit = (y & 7) * 8 + (x & 7);
   color[bit] = v;
-  icolor[bit] = glm::ivec4(0);
+  icolor[bit] = glm::ivec4(iv);
   writeTargetBlock(target_, x & ~7, y & ~7, uint64_t{1} << bit, color, icolor);
 }
 
+void BlendProbe::blend(int x, int y, const glm::vec4& v) {
+  merge(x, y, v, 0);
+}
+
 void BlendProbe::blendInteger(int x, int y, int32_t iv) {
-  checkPixel(x, y);
-  glm::vec4 color[64];
-  glm::ivec4 icolor[64];
-  const int bit = (y & 7) * 8 + (x & 7);
-  color[bit] = glm::vec4(0.0f);
-  icolor[bit] = glm::ivec4(iv);
-  writeTargetBlock(target_, x & ~7, y & ~7, uint64_t{1} << bit, color, icolor);
+  merge(x, y, glm::vec4(0.0f), iv);
 }
 
 void BlendProbe::blend(int x, int y, std::span<const glm::vec4> values) {

@@ -44,6 +44,8 @@ class BlendProbe {
     VertexOutput<0> operator()(const glm::vec4& p) const { return {p, {}}; }
   };
   void checkPixel(int x, int y) const;
+  void merge(int x, int y, const glm::vec4& v,
+             int32_t iv);  // one fragment, through writeTargetBlock
 
   ColorSurface surface_;
   PrecisionModel model_;

@@ -91,21 +91,18 @@ void Device::checkBatchRules(const Framebuffer& fb, const std::vector<const Text
       }
     }
   }
-  const int w =
-      fb.depth_stencil ? fb.depth_stencil->width() : (fb.color[0] ? fb.color[0]->width() : 0);
-  const int h =
-      fb.depth_stencil ? fb.depth_stencil->height() : (fb.color[0] ? fb.color[0]->height() : 0);
-  if (!recorded_.empty() && (w != batch_width_ || h != batch_height_)) {
-    throw InvalidArgument("draw: the batch renders " + std::to_string(batch_width_) + "x" +
-                          std::to_string(batch_height_) + " targets; this draw's are " +
-                          std::to_string(w) + "x" + std::to_string(h));
-  }
-  batch_width_ = w;
-  batch_height_ = h;
 }
 
 void Device::record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
                     const std::vector<const Texture*>& sampled) {
+  // prepare() has validated the framebuffer and set fb_width_, fb_height_.
+  if (!recorded_.empty() && (fb_width_ != batch_width_ || fb_height_ != batch_height_)) {
+    throw InvalidArgument("draw: the batch renders " + std::to_string(batch_width_) + "x" +
+                          std::to_string(batch_height_) + " targets; this draw's are " +
+                          std::to_string(fb_width_) + "x" + std::to_string(fb_height_));
+  }
+  batch_width_ = fb_width_;
+  batch_height_ = fb_height_;
   for (ColorSurface* c : fb.color) {
     if (c != nullptr) batch_written_.push_back(c);
   }
@@ -181,7 +178,7 @@ void Device::runTilesParallel(const std::vector<int>& tiles, void (*fn)(void*, i
 
 void Device::prepare(const Framebuffer& fb, const PipelineState& state,
                      const FragmentTraits& traits, std::span<const uint32_t> indices,
-                     size_t vertex_count, int varying_count) {
+                     size_t vertex_count) {
   validateState(state);
   if (indices.size() % 3 != 0) {
     throw InvalidArgument("draw: index count " + std::to_string(indices.size()) +
@@ -214,6 +211,8 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     bindSize(fb.depth_stencil->width(), fb.depth_stencil->height(), "depth-stencil target");
   }
   if (width == 0) throw InvalidArgument("draw: no render target is bound");
+  fb_width_ = width;
+  fb_height_ = height;
   for (int t = 0; t < traits.color_targets; ++t) {
     if (fb.color[t] == nullptr && state.color_write_mask[t] != 0) {
       throw InvalidArgument("draw: the fragment program writes color target " + std::to_string(t) +
@@ -269,13 +268,9 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     tc.constant = glm::vec4(state.blend_constant[0], state.blend_constant[1],
                             state.blend_constant[2], state.blend_constant[3]);
     tc.model = config_.precision;
-    if (tc.surface != nullptr && isIntegerFormat(tc.surface->format())) c.integer_targets = true;
-    if (tc.surface != nullptr && isIntegerFormat(tc.surface->format()) && tc.blend.enable) {
-      const BlendState& b = tc.blend;
-      auto oneOrZero = [](BlendFactor f) {
-        return f == BlendFactor::One || f == BlendFactor::Zero;
-      };
-      if (!oneOrZero(b.src_color) || !oneOrZero(b.dst_color)) {
+    if (tc.surface != nullptr && isIntegerFormat(tc.surface->format())) {
+      c.integer_targets = true;
+      if (!integerBlendSupported(tc.blend)) {
         throw InvalidArgument("draw: color target " + std::to_string(k) + " is " +
                               formatInfo(tc.surface->format()).name +
                               ": integer blending takes only the factors One and Zero");
@@ -318,7 +313,6 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     c.hiz_reject[face] =
         c.depth_test && !traits.writes_depth && isHizFunc(d.depth_func) && stencil_quiet;
   }
-  (void)varying_count;
 
   // The vectorized block path of NullFragment draws (rasterize_tile.hpp).
   auto affine = [](StencilOp op, uint8_t ref, DrawContext::AffineStencilOp& out) {

@@ -79,7 +79,7 @@ class Device {
  private:
   // Validates the draw and derives the tile workers' context (non-template).
   void prepare(const Framebuffer& fb, const PipelineState& state, const FragmentTraits& traits,
-               std::span<const uint32_t> indices, size_t vertex_count, int varying_count);
+               std::span<const uint32_t> indices, size_t vertex_count);
   struct RecordedDraw {
     DrawContext ctx;
     PrimitiveBatch prims;
@@ -88,7 +88,8 @@ class Device {
     std::shared_ptr<const void> program;
     void (*run)(const RecordedDraw&, int tile, bool count, DrawCounters&) = nullptr;
   };
-  // Refuses the draw when it breaks a rule of the batch (see beginBatch).
+  // Refuses a draw that samples or renders what an earlier draw of the batch
+  // renders or samples; record() refuses a framebuffer of another size.
   void checkBatchRules(const Framebuffer& fb, const std::vector<const Texture*>& sampled);
   void record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
               const std::vector<const Texture*>& sampled);
@@ -112,6 +113,7 @@ class Device {
   std::vector<std::unique_ptr<RecordedDraw>> recorded_;
   std::vector<const void*> batch_written_;
   std::vector<const Texture*> batch_sampled_;
+  int fb_width_ = 0, fb_height_ = 0;  // of the draw being prepared
   int batch_width_ = 0, batch_height_ = 0;
 };
 
@@ -142,7 +144,7 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
     }
   }
   if (batching_) checkBatchRules(fb, sampled);
-  prepare(fb, state, FS::traits, indices, vertices.size(), N);
+  prepare(fb, state, FS::traits, indices, vertices.size());
 
   // Vertex stage.
   constexpr int stride = 4 + N;

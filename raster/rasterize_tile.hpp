@@ -170,13 +170,14 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           mask &= keep;
           if (mask == 0) continue;
         }
-        if (hiz && detail::hizRejects(ctx.depth_func, tri_min_key, tri_max_key,
-                                      ds->blockMin(bx, by), ds->blockMax(bx, by))) {
-          if constexpr (kCount) {
+        if constexpr (kCount) {
+          // Counting: the same test as above, after the coverage it must count.
+          if (hiz && detail::hizRejects(ctx.depth_func, tri_min_key, tri_max_key,
+                                        ds->blockMin(bx, by), ds->blockMax(bx, by))) {
             ++cnt.blocks_hiz_rejected;
             cnt.fragments_hiz += std::popcount(mask);
+            continue;
           }
-          continue;
         }
         if (ctx.depth_bounds_test && (ds->blockMax(bx, by) < ctx.depth_bounds_min_key ||
                                       ds->blockMin(bx, by) > ctx.depth_bounds_max_key)) {
@@ -208,11 +209,26 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           }
         }
 
+        // Outputs staged per block, then merged into each target once (blend_target.hpp).
+        [[maybe_unused]] glm::vec4 staged[T > 0 ? T : 1][64];
+        [[maybe_unused]] glm::ivec4 staged_int[T > 0 ? T : 1][64];
+        [[maybe_unused]] uint64_t staged_mask = 0;
+        [[maybe_unused]] auto stage = [&](int bit, const FragmentOutput<T>& out) {
+          for (int t = 0; t < T; ++t) {
+            staged[t][bit] = out.color[t];
+            if (ctx.integer_targets) staged_int[t][bit] = out.icolor[t];
+          }
+          staged_mask |= uint64_t{1} << bit;
+        };
+        [[maybe_unused]] auto merge = [&] {
+          for (int t = 0; t < T; ++t) {
+            writeTargetBlock(ctx.target[t], ox, oy, staged_mask, staged[t], staged_int[t]);
+          }
+        };
+
         // Colour-only draws (no depth, stencil or bounds test): shade and stage.
         if constexpr (T > 0 && N == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
           if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test) {
-            glm::vec4 staged_fast[T][64];
-            glm::ivec4 staged_fast_int[T][64];
             for (uint64_t m = mask; m != 0; m &= m - 1) {
               const int bit = std::countr_zero(m);
               FragmentInput<0> in;
@@ -223,27 +239,18 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
               in.front_facing = tri.front_facing;
               FragmentOutput<T> out;
               fs(in, out);
-              for (int t = 0; t < T; ++t) {
-                staged_fast[t][bit] = out.color[t];
-                if (ctx.integer_targets) staged_fast_int[t][bit] = out.icolor[t];
-              }
+              stage(bit, out);
             }
             if constexpr (kCount) {
               cnt.fragments_shaded += std::popcount(mask);
               cnt.fragments_written += std::popcount(mask);
             }
-            for (int t = 0; t < T; ++t) {
-              writeTargetBlock(ctx.target[t], ox, oy, mask, staged_fast[t], staged_fast_int[t]);
-            }
+            merge();
             continue;
           }
         }
 
         bool wrote_depth = false;
-        // Outputs staged per block, then merged into each target once (blend_target.hpp).
-        [[maybe_unused]] glm::vec4 staged[T > 0 ? T : 1][64];
-        [[maybe_unused]] glm::ivec4 staged_int[T > 0 ? T : 1][64];
-        [[maybe_unused]] uint64_t staged_mask = 0;
         while (mask != 0) {
           const int bit = std::countr_zero(mask);
           mask &= mask - 1;
@@ -340,20 +347,11 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
             *depth_px = key;
             wrote_depth = true;
           }
-          if constexpr (T > 0) {
-            for (int t = 0; t < T; ++t) {
-              staged[t][bit] = out.color[t];
-              if (ctx.integer_targets) staged_int[t][bit] = out.icolor[t];
-            }
-            staged_mask |= uint64_t{1} << bit;
-          }
+          if constexpr (T > 0) stage(bit, out);
           if constexpr (kCount) ++cnt.fragments_written;
         }
         if (wrote_depth) ds->summarizeBlock(bx, by);
-        if constexpr (T > 0) {
-          for (int t = 0; t < T; ++t)
-            writeTargetBlock(ctx.target[t], ox, oy, staged_mask, staged[t], staged_int[t]);
-        }
+        if constexpr (T > 0) merge();
       }
     }
   }
