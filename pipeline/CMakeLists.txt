@@ -1,13 +1,36 @@
 # pipeline: scenes and meshes, per-frame geometry, technique drivers, image
 # output and the programs a user runs.
+find_package(draco REQUIRED)
+# OpenImageIO through pkg-config: Debian's CMake config for it names
+# /usr/include/opencv4, which exists only with libopencv-dev installed.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(nlohmann_json REQUIRED)
+
 add_library(penumbra_pipeline
+  atomic_file.cpp
   bunny_plane.cpp
+  camera.cpp
+  data_dir.cpp
+  geometry.cpp
+  image_io.cpp
+  json_reader.cpp
+  mesh.cpp
+  mesh_io.cpp
   netpbm_image.cpp
-  obj_mesh.cpp)
+  obj_mesh.cpp
+  procedural_meshes.cpp
+  scene.cpp)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)
-target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders)
-target_compile_definitions(penumbra_pipeline PRIVATE PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders nlohmann_json::nlohmann_json
+                      PRIVATE draco::draco PkgConfig::OpenImageIO)
+target_compile_definitions(penumbra_pipeline PRIVATE
+  PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra/data")
+
+add_executable(penumbra_make_scenes tools/make_scenes.cpp)
+target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 
 add_executable(penumbra_demo demo_main.cpp)
 target_link_libraries(penumbra_demo PRIVATE penumbra_pipeline)

@@ -8,11 +8,8 @@
 
 #include <glm/geometric.hpp>
 
-#include "pipeline/deterministic_math.hpp"
-
-#ifndef PENUMBRA_SOURCE_DATA_DIR
-#error "PENUMBRA_SOURCE_DATA_DIR must be defined by the build"
-#endif
+#include "pipeline/data_dir.hpp"
+#include "pipeline/mesh_io.hpp"
 
 namespace pipeline {
 
@@ -36,80 +33,7 @@ raster::PipelineState zpassShadowVolumeState(bool color_writes) {
   return s;
 }
 
-std::string meshDirectory() {
-  if (const char* env = std::getenv("PENUMBRA_DATA_DIR")) return std::string(env) + "/meshes";
-  return std::string(PENUMBRA_SOURCE_DATA_DIR) + "/meshes";
-}
-
-std::array<double, 16> lookAt(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up) {
-  const glm::dvec3 f = glm::normalize(target - eye);
-  const glm::dvec3 s = glm::normalize(glm::cross(f, up));
-  const glm::dvec3 u = glm::cross(s, f);
-  return {s.x,
-          u.x,
-          -f.x,
-          0,
-          s.y,
-          u.y,
-          -f.y,
-          0,
-          s.z,
-          u.z,
-          -f.z,
-          0,
-          -glm::dot(s, eye),
-          -glm::dot(u, eye),
-          glm::dot(f, eye),
-          1};
-}
-
-std::array<double, 16> perspective(double fovy_degrees, double aspect, double n, double f) {
-  const double cot = 1.0 / deterministicTan(fovy_degrees * kPi / 360.0);
-  std::array<double, 16> m{};
-  m[0] = cot / aspect;
-  m[5] = cot;
-  m[10] = (f + n) / (n - f);
-  m[11] = -1.0;
-  m[14] = 2.0 * f * n / (n - f);
-  return m;
-}
-
-std::array<double, 16> multiply(const std::array<double, 16>& a, const std::array<double, 16>& b) {
-  std::array<double, 16> r{};
-  for (int c = 0; c < 4; ++c) {
-    for (int row = 0; row < 4; ++row) {
-      double sum = 0.0;
-      for (int k = 0; k < 4; ++k)
-        sum += a[k * 4 + row] * b[c * 4 + k];
-      r[c * 4 + row] = sum;
-    }
-  }
-  return r;
-}
-
-glm::vec4 transformToClip(const std::array<double, 16>& m, const glm::vec3& p) {
-  double out[4];
-  for (int row = 0; row < 4; ++row) {
-    out[row] = m[row] * p.x + m[4 + row] * p.y + m[8 + row] * p.z + m[12 + row];
-  }
-  return {static_cast<float>(out[0]), static_cast<float>(out[1]), static_cast<float>(out[2]),
-          static_cast<float>(out[3])};
-}
-
 namespace {
-
-TriangleMesh normalizeBunny(TriangleMesh mesh) {
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const glm::vec3& p : mesh.positions) {
-    lo = glm::min(lo, glm::dvec3(p));
-    hi = glm::max(hi, glm::dvec3(p));
-  }
-  const double s = 1.0 / (hi.y - lo.y);
-  const glm::dvec3 t(-s * (lo.x + hi.x) / 2.0, -s * lo.y, -s * (lo.z + hi.z) / 2.0);
-  for (glm::vec3& p : mesh.positions)
-    p = glm::vec3(s * glm::dvec3(p) + t);
-  return mesh;
-}
 
 // Demo shading only (not a result of any technique): ambient + Lambert from Lc.
 std::vector<glm::vec4> vertexColors(const TriangleMesh& m, glm::dvec3 light, glm::dvec3 albedo) {
@@ -130,7 +54,7 @@ std::vector<glm::vec4> vertexColors(const TriangleMesh& m, glm::dvec3 light, glm
   return colors;
 }
 
-ClipMesh toClip(const TriangleMesh& m, const std::array<double, 16>& mvp,
+ClipMesh toClip(const TriangleMesh& m, const Mat4& mvp,
                 std::vector<glm::vec4> colors) {
   ClipMesh c;
   for (const glm::vec3& p : m.positions)
@@ -148,8 +72,8 @@ BunnyPlaneScene makeBunnyPlane(int width, int height) {
   scene.width = width;
   scene.height = height;
   const std::string dir = meshDirectory();
-  scene.bunny_world = normalizeBunny(readObj(dir + "/bunny.obj"));
-  scene.ground_world = readObj(dir + "/plane.obj");
+  scene.bunny_world = loadMesh(dir + "/bunny.drc");  // normalised by the generator
+  scene.ground_world = loadMesh(dir + "/plane.drc");
 
   const auto view = lookAt({0.0, 1.5, 3.5}, {0.0, 0.4, 0.0}, {0.0, 1.0, 0.0});
   const auto proj = perspective(45.0, static_cast<double>(width) / height, 0.1, 100.0);

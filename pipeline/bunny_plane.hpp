@@ -14,7 +14,8 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
-#include "pipeline/obj_mesh.hpp"
+#include "pipeline/camera.hpp"
+#include "pipeline/mesh.hpp"
 #include "raster/state.hpp"
 
 namespace pipeline {
@@ -42,16 +43,6 @@ struct BunnyPlaneScene {
 raster::PipelineState depthPrepassState(bool color_writes);
 raster::PipelineState zpassShadowVolumeState(bool color_writes);
 
-// Directory holding bunny.obj and plane.obj: $PENUMBRA_DATA_DIR/meshes if set,
-// else the repository's data/meshes.
-std::string meshDirectory();
-
 BunnyPlaneScene makeBunnyPlane(int width = 512, int height = 512);
-
-// Column-major 4x4 matrices in double, gluLookAt and gluPerspective semantics.
-std::array<double, 16> lookAt(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up);
-std::array<double, 16> perspective(double fovy_degrees, double aspect, double near, double far);
-std::array<double, 16> multiply(const std::array<double, 16>& a, const std::array<double, 16>& b);
-glm::vec4 transformToClip(const std::array<double, 16>& m, const glm::vec3& p);
 
 }  // namespace pipeline

@@ -7,7 +7,7 @@
 
 namespace pipeline {
 
-TriangleMesh readObj(const std::string& path) {
+TriangleMesh readObj(const std::string& path, std::vector<glm::dvec3>* exact_positions) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open");
   TriangleMesh mesh;
@@ -22,11 +22,12 @@ TriangleMesh readObj(const std::string& path) {
     std::string tag;
     if (!(s >> tag) || tag[0] == '#') continue;
     if (tag == "v") {
-      glm::vec3 p;
+      glm::dvec3 p;
       if (!(s >> p.x >> p.y >> p.z)) fail("expected three coordinates after 'v'");
       if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
         fail("non-finite vertex");
-      mesh.positions.push_back(p);
+      mesh.positions.emplace_back(p);
+      if (exact_positions != nullptr) exact_positions->push_back(p);
     } else if (tag == "f") {
       std::array<uint32_t, 3> tri{};
       for (int k = 0; k < 3; ++k) {

@@ -1,7 +1,8 @@
-// A minimal Wavefront OBJ reader for the meshes in data/meshes: `v x y z` and
-// triangular `f i j k` lines (1-based, optional /vt/vn parts ignored).
-// Scene loading through Draco replaces it in the scene issue; errors say the
-// file and line.
+// A minimal Wavefront OBJ reader that keeps the file's vertex and face order
+// (Draco's reader reorders): `v x y z` and triangular `f i j k` lines
+// (1-based, /vt/vn parts ignored). The scene generator reads the source
+// meshes in data/sources with it; scenes load meshes through Draco
+// (mesh_io.hpp). Errors say the file and line.
 #pragma once
 
 #include <array>
@@ -9,16 +10,13 @@
 #include <string>
 #include <vector>
 
-#include <glm/vec3.hpp>
+#include "pipeline/mesh.hpp"
 
 namespace pipeline {
 
-struct TriangleMesh {
-  std::vector<glm::vec3> positions;
-  std::vector<std::array<uint32_t, 3>> triangles;
-};
-
-// Throws std::runtime_error("FILE:LINE: what") on bad input.
-TriangleMesh readObj(const std::string& path);
+// Throws std::runtime_error("FILE:LINE: what") on bad input. The decimal
+// coordinates as doubles (before rounding to float) go to exact_positions
+// when given: SCENE.md normalises the bunny from them.
+TriangleMesh readObj(const std::string& path, std::vector<glm::dvec3>* exact_positions = nullptr);
 
 }  // namespace pipeline

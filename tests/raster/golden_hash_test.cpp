@@ -40,7 +40,7 @@ TEST(GoldenHash, BunnyPlanePassesAreTheSameBytesEverywhere) {
   std::printf("color %016llx depth %016llx stencil %016llx\n", (unsigned long long)color,
               (unsigned long long)depth, (unsigned long long)stencil);
   EXPECT_EQ(color, 0x63c98e9ae89ee2efull);
-  EXPECT_EQ(depth, 0xa6566bcc86c4f1ddull);
+  EXPECT_EQ(depth, 0xd75b310d8f4c472eull);  // bunny normalised from the decimals in double (data/README.md)
   EXPECT_EQ(stencil, 0xf5cacc196612fdb4ull);
 }
 

@@ -1,0 +1,70 @@
+#include "pipeline/camera.hpp"
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/deterministic_math.hpp"
+
+namespace pipeline {
+
+Mat4 lookAt(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up) {
+  const glm::dvec3 f = glm::normalize(target - eye);
+  const glm::dvec3 s = glm::normalize(glm::cross(f, up));
+  const glm::dvec3 u = glm::cross(s, f);
+  return {s.x,
+          u.x,
+          -f.x,
+          0,
+          s.y,
+          u.y,
+          -f.y,
+          0,
+          s.z,
+          u.z,
+          -f.z,
+          0,
+          -glm::dot(s, eye),
+          -glm::dot(u, eye),
+          glm::dot(f, eye),
+          1};
+}
+
+Mat4 perspective(double fovy_degrees, double aspect, double n, double f) {
+  const double cot = 1.0 / deterministicTan(fovy_degrees * kPi / 360.0);
+  Mat4 m{};
+  m[0] = cot / aspect;
+  m[5] = cot;
+  m[10] = (f + n) / (n - f);
+  m[11] = -1.0;
+  m[14] = 2.0 * f * n / (n - f);
+  return m;
+}
+
+Mat4 multiply(const Mat4& a, const Mat4& b) {
+  Mat4 r{};
+  for (int c = 0; c < 4; ++c) {
+    for (int row = 0; row < 4; ++row) {
+      double sum = 0.0;
+      for (int k = 0; k < 4; ++k)
+        sum += a[k * 4 + row] * b[c * 4 + k];
+      r[c * 4 + row] = sum;
+    }
+  }
+  return r;
+}
+
+glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p) {
+  double out[4];
+  for (int row = 0; row < 4; ++row) {
+    out[row] = m[row] * p.x + m[4 + row] * p.y + m[8 + row] * p.z + m[12 + row];
+  }
+  return {static_cast<float>(out[0]), static_cast<float>(out[1]), static_cast<float>(out[2]),
+          static_cast<float>(out[3])};
+}
+
+Mat4 viewProjection(const Camera& camera, int width, int height) {
+  return multiply(perspective(camera.fov_y_degrees, static_cast<double>(width) / height,
+                              camera.near, camera.far),
+                  lookAt(camera.eye, camera.target, camera.up));
+}
+
+}  // namespace pipeline

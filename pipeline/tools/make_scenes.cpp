@@ -1,0 +1,247 @@
+// penumbra_make_scenes: builds the shipped meshes (data/meshes/*.drc) and
+// scene files (data/scenes/*.json) from the sources in data/sources and the
+// procedural builders, deterministically: running it again gives the same
+// bytes (a test checks the committed files against a fresh run).
+//   penumbra_make_scenes SOURCES_DIR OUT_DIR
+#include <cstdio>
+#include <filesystem>
+#include <string>
+
+#include <glm/common.hpp>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/atomic_file.hpp"
+#include "pipeline/mesh_io.hpp"
+#include "pipeline/obj_mesh.hpp"
+#include "pipeline/procedural_meshes.hpp"
+
+namespace {
+
+using nlohmann::json;
+using pipeline::TriangleMesh;
+
+json vec(double x, double y, double z) { return json::array({x, y, z}); }
+
+// The SCENE.md camera and light, shared by most scenes.
+json defaultCamera() {
+  return {{"eye", vec(0, 1.5, 3.5)}, {"target", vec(0, 0.4, 0)}, {"up", vec(0, 1, 0)},
+          {"fov_y", 45.0},           {"near", 0.1},                {"far", 100.0}};
+}
+json sphereLight(double radius = 0.3) {
+  return {{"type", "sphere"}, {"center", vec(1.5, 3.0, 1.0)}, {"radius", radius},
+          {"color", vec(1, 1, 1)}, {"intensity", 1.0}};
+}
+json ground() {
+  return {{"name", "ground"},
+          {"mesh", "../meshes/plane.drc"},
+          {"material", {{"diffuse", vec(0.6, 0.65, 0.7)}}},
+          {"casts", false},
+          {"receives", true}};
+}
+json object(const std::string& name, const std::string& mesh, json transform, json diffuse,
+            bool casts = true, bool receives = true) {
+  return {{"name", name},
+          {"mesh", "../meshes/" + mesh + ".drc"},
+          {"transform", std::move(transform)},
+          {"material",
+           {{"diffuse", std::move(diffuse)}, {"specular", vec(0.3, 0.3, 0.3)}, {"shininess", 32}}},
+          {"casts", casts},
+          {"receives", receives}};
+}
+json scene(const std::string& name, const std::string& description, json objects,
+           json light = sphereLight()) {
+  return {{"name", name},
+          {"description", description},
+          {"resolution", {512, 512}},
+          {"camera", defaultCamera()},
+          {"ambient", vec(0.15, 0.15, 0.15)},
+          {"background", vec(0.0, 0.0, 0.0)},
+          {"lights", json::array({std::move(light)})},
+          {"objects", std::move(objects)}};
+}
+
+// dump(2), with arrays of numbers kept on one line ("[0.0, 1.5, 3.5]").
+std::string format(const json& j) {
+  const std::string pretty = j.dump(2);
+  std::string out;
+  for (size_t i = 0; i < pretty.size(); ++i) {
+    if (pretty[i] == '[') {
+      const size_t close = pretty.find(']', i);
+      const std::string inner = pretty.substr(i + 1, close - i - 1);
+      if (inner.find_first_not_of("0123456789.eE+-, \n") == std::string::npos) {
+        std::string flat;
+        bool space = false;
+        for (char c : inner) {
+          if (c == ' ' || c == '\n') {
+            space = !flat.empty();
+            continue;
+          }
+          if (space && flat.back() == ',') flat += ' ';
+          space = false;
+          flat += c;
+        }
+        out += "[" + flat + "]";
+        i = close;
+        continue;
+      }
+    }
+    out += pretty[i];
+  }
+  return out;
+}
+
+void writeJson(const std::string& path, const json& j) {
+  const std::string text = format(j) + "\n";
+  pipeline::writeFileAtomically(path, std::span<const char>(text.data(), text.size()));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: penumbra_make_scenes SOURCES_DIR OUT_DIR\n");
+    return 2;
+  }
+  const std::string sources = argv[1], out = argv[2];
+  try {
+    std::filesystem::create_directories(out + "/meshes");
+    std::filesystem::create_directories(out + "/scenes");
+    auto mesh = [&](const std::string& name, const TriangleMesh& m) {
+      pipeline::writeDracoMesh(out + "/meshes/" + name + ".drc", m);
+    };
+    // The bunny as SCENE.md's bunny_plane defines it: scaled to height 1 and
+    // centred on its bbox, computed in double from the file's decimals,
+    // rounded once to float.
+    std::vector<glm::dvec3> exact;
+    TriangleMesh bunny = pipeline::readObj(sources + "/bunny.obj", &exact);
+    glm::dvec3 lo(1e300), hi(-1e300);
+    for (const glm::dvec3& p : exact) {
+      lo = glm::min(lo, p);
+      hi = glm::max(hi, p);
+    }
+    const double s = 1.0 / (hi.y - lo.y);
+    const glm::dvec3 t(-s * (lo.x + hi.x) / 2.0, -s * lo.y, -s * (lo.z + hi.z) / 2.0);
+    for (size_t i = 0; i < exact.size(); ++i)
+      bunny.positions[i] = glm::vec3(s * exact[i] + t);
+    mesh("bunny", bunny);
+    mesh("plane", pipeline::readObj(sources + "/plane.obj"));
+    mesh("teapot", pipeline::weldExact(pipeline::readObj(sources + "/teapot.obj")));
+    mesh("cylinder", pipeline::makeCylinder(1.0, 1.0, 48));
+    mesh("sphere", pipeline::makeIcosphere(3));
+    mesh("box", pipeline::makeBox(1.0, 1.0, 1.0));
+    mesh("torus", pipeline::makeTorus(1.0, 0.3, 64, 24));
+    mesh("acute", pipeline::makeAcutePrism(8.0, 1.0, 0.02));
+    mesh("terrain", pipeline::makeTerrain(224, 10.0, 0.35, 6, 20021));
+
+    json def = scene("default",
+                     "SCENE.md bunny_plane: the Stanford bunny (height 1) on a 10x10 ground, "
+                     "spherical light of radius 0.3",
+                     json::array({{{"name", "bunny"},
+                                   {"mesh", "../meshes/bunny.drc"},
+                                   {"material", {{"diffuse", vec(0.9, 0.85, 0.8)},
+                                                 {"specular", vec(0.3, 0.3, 0.3)},
+                                                 {"shininess", 32}}},
+                                   {"casts", true},
+                                   {"receives", true}},
+                                  ground()}));
+    writeJson(out + "/scenes/default.json", def);
+
+    writeJson(out + "/scenes/cylinder.json",
+              scene("cylinder",
+                    "a capped cylinder floating over a plane: straight silhouette edges, a "
+                    "long umbra and two penumbra flanks",
+                    json::array({object("cylinder", "cylinder",
+                                        {{"scale", vec(0.25, 0.8, 0.25)},
+                                         {"translate", vec(0, 0.3, 0)}},
+                                        vec(0.8, 0.3, 0.3)),
+                                 ground()})));
+    writeJson(out + "/scenes/spheres_plate.json",
+              scene("spheres_plate",
+                    "three spheres and a thin flat plate casting onto a plane: curved "
+                    "silhouettes, and a caster thinner than the penumbra it makes",
+                    json::array({object("sphere_a", "sphere",
+                                        {{"scale", 0.2}, {"translate", vec(-0.6, 0.45, 0.2)}},
+                                        vec(0.3, 0.7, 0.3)),
+                                 object("sphere_b", "sphere",
+                                        {{"scale", 0.15}, {"translate", vec(0.0, 0.8, -0.2)}},
+                                        vec(0.3, 0.3, 0.8)),
+                                 object("sphere_c", "sphere",
+                                        {{"scale", 0.25}, {"translate", vec(0.6, 0.35, 0.0)}},
+                                        vec(0.8, 0.6, 0.2)),
+                                 object("plate", "box",
+                                        {{"scale", vec(0.35, 0.01, 0.35)},
+                                         {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 30.0}}},
+                                         {"translate", vec(0.0, 1.1, 0.3)}},
+                                        vec(0.7, 0.7, 0.7)),
+                                 ground()})));
+    json teapots = json::array();
+    const double tp_pos[4][2] = {{-0.7, -0.3}, {0.7, -0.3}, {-0.4, 0.6}, {0.5, 0.6}};
+    for (int i = 0; i < 4; ++i) {
+      json t = object("teapot" + std::to_string(i), "teapot",
+                      {{"scale", 0.03},
+                       {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 40.0 * i}}},
+                       {"translate", vec(tp_pos[i][0], 0.236, tp_pos[i][1])}},
+                      vec(0.75, 0.75, 0.8), false, true);
+      teapots.push_back(t);
+    }
+    teapots.push_back(object("caster", "sphere", {{"scale", 0.18}, {"translate", vec(0.2, 1.2, 0.2)}},
+                             vec(0.8, 0.3, 0.3)));
+    teapots.push_back(ground());
+    writeJson(out + "/scenes/teapots.json",
+              scene("teapots",
+                    "a complex receiver: four Utah teapots (open meshes, receivers only) "
+                    "under a sphere, shadows falling across curved, self-occluding surfaces",
+                    teapots));
+    writeJson(out + "/scenes/landscape.json",
+              scene("landscape",
+                    "a 100k-triangle fractal terrain as receiver under the bunny: many "
+                    "receiver triangles, and penumbrae over steep slopes",
+                    json::array({object("bunny", "bunny",
+                                        {{"scale", 0.8}, {"translate", vec(0.0, 0.6, 0.0)}},
+                                        vec(0.9, 0.85, 0.8)),
+                                 {{"name", "terrain"},
+                                  {"mesh", "../meshes/terrain.drc"},
+                                  {"material", {{"diffuse", vec(0.55, 0.6, 0.45)}}},
+                                  {"casts", false},
+                                  {"receives", true}}})));
+    writeJson(out + "/scenes/overlap.json",
+              scene("overlap",
+                    "two casters overlapping as seen from the light: penumbrae that add up "
+                    "where the occluders' shadows overlap",
+                    json::array({object("upper", "sphere",
+                                        {{"scale", 0.2}, {"translate", vec(0.45, 1.2, 0.3)}},
+                                        vec(0.3, 0.7, 0.3)),
+                                 object("lower", "box",
+                                        {{"scale", vec(0.25, 0.15, 0.25)},
+                                         {"translate", vec(0.05, 0.5, 0.05)}},
+                                        vec(0.3, 0.3, 0.8)),
+                                 ground()}),
+                    {{"type", "rect"},
+                     {"center", vec(1.5, 3.0, 1.0)},
+                     {"half_u", vec(0.3, 0.0, 0.0)},
+                     {"half_v", vec(0.0, 0.0, 0.3)},
+                     {"color", vec(1, 1, 1)},
+                     {"intensity", 1.0}}));
+    writeJson(out + "/scenes/torus.json",
+              scene("torus",
+                    "a torus over a plane: a lit hole inside the umbra, where penumbrae "
+                    "from opposite silhouettes meet",
+                    json::array({object("torus", "torus",
+                                        {{"scale", 0.4}, {"translate", vec(0.0, 0.5, 0.0)}},
+                                        vec(0.8, 0.6, 0.2)),
+                                 ground()})));
+    writeJson(out + "/scenes/acute.json",
+              scene("acute",
+                    "a thin triangle with an 8 degree apex: wedges around an acute "
+                    "silhouette vertex",
+                    json::array({object("acute", "acute",
+                                        {{"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 200.0}}},
+                                         {"translate", vec(0.4, 0.4, 0.2)}},
+                                        vec(0.8, 0.8, 0.8)),
+                                 ground()})));
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra_make_scenes: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
