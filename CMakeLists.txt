@@ -36,6 +36,11 @@ endif()
 # Warnings and sanitizers: this build's own targets only, never exported.
 add_library(penumbra_warnings INTERFACE)
 target_compile_options(penumbra_warnings INTERFACE -Wall -Wextra)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 at -O3 reports "literal" + std::string as overlapping memcpy
+  # (GCC bug 105329, fixed in 13): a false positive in libstdc++ itself.
+  target_compile_options(penumbra_warnings INTERFACE -Wno-restrict)
+endif()
 if(PENUMBRA_WERROR)
   target_compile_options(penumbra_warnings INTERFACE -Werror)
 endif()
@@ -44,6 +49,7 @@ if(PENUMBRA_SANITIZE)
   target_link_options(penumbra_warnings INTERFACE -fsanitize=address,undefined)
 endif()
 
+include(GNUInstallDirs)
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
 
@@ -53,7 +59,6 @@ add_subdirectory(pipeline)
 
 # The installed package: find_package(penumbra) gives penumbra::raster,
 # penumbra::shaders and penumbra::pipeline (examples/packing_test uses it).
-include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 install(TARGETS penumbra_flags penumbra_raster penumbra_shaders penumbra_pipeline
         EXPORT penumbraTargets

@@ -9,6 +9,7 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(penumbra_pipeline
   atomic_file.cpp
+  buffer_images.cpp
   bunny_plane.cpp
   camera.cpp
   data_dir.cpp
@@ -19,8 +20,15 @@ add_library(penumbra_pipeline
   mesh_io.cpp
   netpbm_image.cpp
   obj_mesh.cpp
+  pass_log.cpp
   procedural_meshes.cpp
-  scene.cpp)
+  render.cpp
+  scene.cpp
+  scene_geometry.cpp
+  techniques.cpp
+  techniques/hard_sv.cpp
+  techniques/no_shadows.cpp
+  trace_json.cpp)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)
 target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders nlohmann_json::nlohmann_json
@@ -31,6 +39,12 @@ target_compile_definitions(penumbra_pipeline PRIVATE
 
 add_executable(penumbra_make_scenes tools/make_scenes.cpp)
 target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
+
+# The program a user runs.
+find_package(CLI11 REQUIRED)
+add_executable(penumbra cli/main.cpp cli/demo_command.cpp cli/progress.cpp cli/render_command.cpp
+                        cli/scene_commands.cpp)
+target_link_libraries(penumbra PRIVATE penumbra_pipeline CLI11::CLI11)
 
 add_executable(penumbra_demo demo_main.cpp)
 target_link_libraries(penumbra_demo PRIVATE penumbra_pipeline)

@@ -15,13 +15,8 @@ void writeAtomically(const std::string& path,
   namespace fs = std::filesystem;
   static std::atomic<unsigned> counter{0};
   const fs::path target(path);
-  std::string name = ".";  // built by appending: GCC 12 -O3 misreports a chain of + (-Wrestrict)
-  name += target.stem().string();
-  name += ".tmp";
-  name += std::to_string(::getpid());
-  name += "_";
-  name += std::to_string(counter++);
-  name += target.extension().string();
+  const std::string name = "." + target.stem().string() + ".tmp" + std::to_string(::getpid()) +
+                           "_" + std::to_string(counter++) + target.extension().string();
   const fs::path temp = target.parent_path() / name;
   try {
     write(temp.string());

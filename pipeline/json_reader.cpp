@@ -37,9 +37,13 @@ size_t editDistance(std::string_view a, std::string_view b) {
 }  // namespace
 
 std::string nearestWord(std::string_view word, std::initializer_list<std::string_view> candidates) {
+  return nearestWord(word, std::vector<std::string>(candidates.begin(), candidates.end()));
+}
+
+std::string nearestWord(std::string_view word, const std::vector<std::string>& candidates) {
   std::string best;
   size_t best_d = std::max<size_t>(3, word.size() / 2) + 1;
-  for (std::string_view c : candidates) {
+  for (const std::string& c : candidates) {
     const size_t d = editDistance(word, c);
     if (d < best_d) {
       best_d = d;

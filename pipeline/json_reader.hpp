@@ -8,6 +8,7 @@
 #include <initializer_list>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <glm/vec3.hpp>
 #include <nlohmann/json.hpp>
@@ -48,5 +49,6 @@ nlohmann::json parseJson(const std::string& text, const std::string& where);
 
 // The candidate closest to `word` by edit distance ("" if none is close).
 std::string nearestWord(std::string_view word, std::initializer_list<std::string_view> candidates);
+std::string nearestWord(std::string_view word, const std::vector<std::string>& candidates);
 
 }  // namespace pipeline

@@ -6,6 +6,7 @@ add_library(penumbra_raster
   clip.cpp
   counters.cpp
   device.cpp
+  pixel_trace.cpp
   precision_model.cpp
   primitive_stage.cpp
   setup_triangle.cpp

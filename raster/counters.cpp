@@ -24,6 +24,14 @@ DrawCounters& DrawCounters::operator+=(const DrawCounters& o) {
   return *this;
 }
 
+std::vector<std::pair<const char*, uint64_t>> DrawCounters::fields() const {
+  std::vector<std::pair<const char*, uint64_t>> out;
+#define RASTER_FIELD(f) out.emplace_back(#f, f);
+  RASTER_COUNTER_FIELDS(RASTER_FIELD)
+#undef RASTER_FIELD
+  return out;
+}
+
 std::string DrawCounters::toString() const {
   std::ostringstream s;
 // NOLINTNEXTLINE(bugprone-macro-parentheses): f is a field name, not an expression

@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace raster {
 
@@ -40,6 +42,8 @@ struct DrawCounters {
   DrawCounters& operator+=(const DrawCounters& o);
   bool operator==(const DrawCounters&) const = default;
   std::string toString() const;  // "name=value" pairs, one per line
+  // (name, value) of every counter, in declaration order.
+  std::vector<std::pair<const char*, uint64_t>> fields() const;
 };
 
 }  // namespace raster

@@ -260,6 +260,8 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
   DrawContext& c = ctx_;
   c = DrawContext{};
   c.model = &config_.precision;
+  c.trace = config_.trace;
+  c.draw_index = draw_count_++;
   for (int k = 0; k < kMaxColorTargets; ++k) {
     TargetContext& tc = c.target[k];
     tc.surface = k < traits.color_targets ? fb.color[k] : nullptr;

@@ -36,6 +36,7 @@ struct DeviceConfig {
   int tile_size = kDefaultTileSize;             // power of two in [8, 256]
   bool counters = false;                        // fill DrawCounters (a separate inner loop)
   PrecisionModel precision = referenceModel();  // the arithmetic choices (precision_model.hpp)
+  PixelTrace* trace = nullptr;                  // record one pixel's history (pixel_trace.hpp)
 };
 
 class Device {
@@ -46,6 +47,8 @@ class Device {
   Device& operator=(const Device&) = delete;
 
   const DeviceConfig& config() const { return config_; }
+  int threads() const { return config_.threads; }  // resolved: never 0
+  int drawCount() const { return draw_count_; }    // draws so far (pixel history numbers them)
 
   // Indexed triangle list. The vertex program maps `const VIn&` to
   // VertexOutput<M> with M >= FS::traits.varyings.
@@ -110,12 +113,32 @@ class Device {
   DrawCounters counters_;
   std::vector<DrawCounters> tile_counters_;
   bool batching_ = false;
+  int draw_count_ = 0;
   std::vector<std::unique_ptr<RecordedDraw>> recorded_;
   std::vector<const void*> batch_written_;
   std::vector<const Texture*> batch_sampled_;
   int fb_width_ = 0, fb_height_ = 0;  // of the draw being prepared
   int batch_width_ = 0, batch_height_ = 0;
 };
+
+// One tile of a draw: the traced instantiation in the tile holding the
+// traced pixel, else the counting or the plain one.
+template <FragmentProgram FS>
+void runTile(const DrawContext& ctx, int tile, const FS& fs, bool count, DrawCounters& c) {
+  if (ctx.trace != nullptr) {
+    const int ts = ctx.bins->tileSize();
+    const int tx = ctx.trace->x(), ty = ctx.trace->y();
+    if (tx >= 0 && ty >= 0 && tile == (ty / ts) * ctx.bins->tilesX() + tx / ts) {
+      rasterizeTile<FS, true, true>(ctx, tile, fs, c);
+      return;
+    }
+  }
+  if (count) {
+    rasterizeTile<FS, true>(ctx, tile, fs, c);
+  } else {
+    rasterizeTile<FS, false>(ctx, tile, fs, c);
+  }
+}
 
 template <class VIn, class VS, FragmentProgram FS>
 DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
@@ -178,12 +201,7 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
     rec->counters = counters_;
     rec->program = std::make_shared<const FS>(fs);
     rec->run = [](const RecordedDraw& d, int tile, bool count, DrawCounters& c) {
-      const FS& program = *static_cast<const FS*>(d.program.get());
-      if (count) {
-        rasterizeTile<FS, true>(d.ctx, tile, program, c);
-      } else {
-        rasterizeTile<FS, false>(d.ctx, tile, program, c);
-      }
+      runTile(d.ctx, tile, *static_cast<const FS*>(d.program.get()), count, c);
     };
     record(std::move(rec), fb, sampled);
     return config_.counters ? counters_ : DrawCounters{};
@@ -203,11 +221,7 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
       tiles,
       [](void* user, int i) {
         const Job& j = *static_cast<const Job*>(user);
-        if (j.count) {
-          rasterizeTile<FS, true>(*j.ctx, (*j.tiles)[i], *j.fs, j.counters[i]);
-        } else {
-          rasterizeTile<FS, false>(*j.ctx, (*j.tiles)[i], *j.fs, j.counters[i]);
-        }
+        runTile(*j.ctx, (*j.tiles)[i], *j.fs, j.count, j.counters[i]);
       },
       &job);
 

@@ -13,6 +13,7 @@
 #include "raster/depth_stencil.hpp"
 #include "raster/fragment.hpp"
 #include "raster/limits.hpp"
+#include "raster/pixel_trace.hpp"
 #include "raster/setup_triangle.hpp"
 #include "raster/simd.hpp"
 #include "raster/state.hpp"
@@ -55,6 +56,9 @@ struct DrawContext {
   };
   bool block_path[2] = {};
   AffineStencilOp stencil_pass_op[2], stencil_zfail_op[2];
+
+  PixelTrace* trace = nullptr;  // the device's pixel history, if any
+  int draw_index = 0;           // this draw's number on its device
 };
 
 // Window depth of the sample with unbiased edge values e1, e2 (docs/precision.md,

@@ -71,6 +71,7 @@ void runPrimitiveStage(std::span<const float> vertices, int stride,
     for (int k = 1; k + 1 < n; ++k) {
       const WindowVertex tri[3] = {win[0], win[k], win[k + 1]};
       SetupTriangle s;
+      s.primitive = static_cast<uint32_t>(i / 3);
       const SetupResult r =
           setupTriangle(tri, area2 > 0, front, varying_count, t, batch.varyings, s);
       if (r == SetupResult::Degenerate) {

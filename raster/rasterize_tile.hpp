@@ -8,7 +8,9 @@
 #pragma once
 
 #include <bit>
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <type_traits>
 
 #include "raster/bin.hpp"
@@ -17,7 +19,10 @@
 #include "raster/draw_context.hpp"
 #include "raster/fixed_point.hpp"
 #include "raster/fragment.hpp"
+#include "raster/pixel_trace.hpp"
 #include "raster/simd.hpp"
+#include "raster/surface.hpp"
+#include "raster/texel.hpp"
 
 namespace raster {
 namespace detail {
@@ -51,10 +56,65 @@ inline bool hizRejects(CompareFunc f, uint32_t tri_min, uint32_t tri_max, uint32
   }
 }
 
+// Pixel history: target t at (x, y) after the merge, with the channels that
+// saturated, wrapped or overflowed (the unrounded blend result outside the
+// format's range), given its value before and the program's outputs.
+inline TracedTarget traceTarget(const TargetContext& t, int index, int x, int y,
+                                const glm::vec4& before, const int64_t (&before_int)[4],
+                                const glm::vec4& src, const glm::ivec4& isrc) {
+  TracedTarget out;
+  out.index = index;
+  out.format = t.surface->format();
+  out.before = before;
+  out.after = t.surface->texel(x, y);
+  const FormatInfo info = formatInfo(out.format);
+  const BlendState& b = t.blend;
+  for (int c = 0; c < info.channels; ++c) {
+    if (((t.write_mask >> c) & 1) == 0) {
+      out.flags[c] = '-';
+      continue;
+    }
+    const bool alpha = c == 3;
+    const BlendOp op = alpha ? b.alpha_op : b.color_op;
+    const BlendFactor sfac = alpha ? b.src_alpha : b.src_color;
+    const BlendFactor dfac = alpha ? b.dst_alpha : b.dst_color;
+    if (info.kind == ChannelKind::Sint || info.kind == ChannelKind::Uint) {
+      const int64_t ideal = b.enable ? blendInteger(op, isrc[c], sfac == BlendFactor::One,
+                                                    before_int[c], dfac == BlendFactor::One)
+                                     : int64_t{isrc[c]};
+      const int64_t lo = info.kind == ChannelKind::Sint ? -(int64_t{1} << (info.bits - 1)) : 0;
+      const int64_t hi = info.kind == ChannelKind::Sint ? (int64_t{1} << (info.bits - 1)) - 1
+                                                        : (int64_t{1} << info.bits) - 1;
+      if (ideal < lo || ideal > hi) {
+        out.flags[c] = t.model.integer_overflow == IntegerOverflow::Wrap ? 'w' : 's';
+      }
+      continue;
+    }
+    double ideal = src[c];
+    if (b.enable && op != BlendOp::Min && op != BlendOp::Max) {
+      const double s = double{src[c]} * blendFactor(sfac, c, src, before, t.constant);
+      const double d = double{before[c]} * blendFactor(dfac, c, src, before, t.constant);
+      ideal = op == BlendOp::Add ? s + d : op == BlendOp::Subtract ? s - d : d - s;
+    }
+    if (info.kind == ChannelKind::Unorm && (ideal < 0.0 || ideal > 1.0)) out.flags[c] = 's';
+    if (info.kind == ChannelKind::Half && std::fabs(ideal) > 65504.0) out.flags[c] = 'o';
+    if (info.kind == ChannelKind::Float && std::isinf(static_cast<float>(ideal)) &&
+        !std::isinf(src[c]) && !std::isinf(before[c])) {
+      out.flags[c] = 'o';
+    }
+  }
+  return out;
+}
+
+struct NoTrace {};
+
 }  // namespace detail
 
-template <FragmentProgram FS, bool kCount>
+// kTrace: record the history of ctx.trace's pixel (only the tile holding it
+// runs this instantiation; pixel_trace.hpp).
+template <FragmentProgram FS, bool kCount, bool kTrace = false>
 void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters& cnt) {
+  static_assert(!kTrace || kCount, "the traced instantiation also counts");
   constexpr FragmentTraits kTraits = FS::traits;
   constexpr int N = kTraits.varyings;
   constexpr int T = kTraits.color_targets;
@@ -159,6 +219,47 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           cnt.blocks_full += accept;
           cnt.fragments_rasterized += std::popcount(mask);
         }
+        alignas(32) float zs[64];  // filled below, after the whole-block rejections
+        alignas(32) uint32_t keys[64];
+        [[maybe_unused]] bool zs_ready = false;
+        // The traced pixel's bit when this block covers it, else -1.
+        [[maybe_unused]] int tbit = -1;
+        std::conditional_t<kTrace, std::optional<TracedFragment>, detail::NoTrace> tf;
+        [[maybe_unused]] auto traceStart = [&](int bit) {
+          if constexpr (kTrace) {
+            tf.emplace();
+            tf->pass = ctx.trace->pass();
+            tf->draw = ctx.draw_index;
+            tf->primitive = tri.primitive;
+            tf->front_facing = tri.front_facing;
+            tf->z = zs_ready ? zs[bit] : 0.0f;
+            if (ds != nullptr) {
+              const int px = ox + (bit & 7), py = oy + (bit >> 3);
+              tf->has_depth_stencil = true;
+              tf->depth_before = tf->depth_after = ds->depthRow(py)[px];
+              tf->stencil_before = tf->stencil_after = ds->stencilRow(py)[px];
+            }
+          }
+        };
+        [[maybe_unused]] auto traceFinish = [&](FragmentFate fate) {
+          if constexpr (kTrace) {
+            tf->fate = fate;
+            if (ds != nullptr) {
+              const int px = ox + (tbit & 7), py = oy + (tbit >> 3);
+              tf->depth_after = ds->depthRow(py)[px];
+              tf->stencil_after = ds->stencilRow(py)[px];
+            }
+            ctx.trace->record(std::move(*tf));
+            tf.reset();
+          }
+        };
+        if constexpr (kTrace) {
+          const int tx = ctx.trace->x(), ty = ctx.trace->y();
+          if ((tx >> kBlockShift) == bx && (ty >> kBlockShift) == by) {
+            const int b = (ty & 7) * 8 + (tx & 7);
+            if ((mask >> b) & 1) tbit = b;
+          }
+        }
 
         if (ctx.scissor) {
           const int sx0 = std::max(x0, ctx.scissor_x0), sx1 = std::min(x1, ctx.scissor_x1 - 1);
@@ -167,6 +268,13 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
                                     ? 0
                                     : detail::rectMask(sx0 - ox, sy0 - oy, sx1 - ox, sy1 - oy);
           if constexpr (kCount) cnt.fragments_scissor += std::popcount(mask & ~keep);
+          if constexpr (kTrace) {
+            if (tbit >= 0 && ((keep >> tbit) & 1) == 0) {
+              traceStart(tbit);
+              traceFinish(FragmentFate::Scissor);
+              tbit = -1;
+            }
+          }
           mask &= keep;
           if (mask == 0) continue;
         }
@@ -176,28 +284,39 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
                                         ds->blockMin(bx, by), ds->blockMax(bx, by))) {
             ++cnt.blocks_hiz_rejected;
             cnt.fragments_hiz += std::popcount(mask);
+            if constexpr (kTrace) {
+              if (tbit >= 0) {
+                traceStart(tbit);
+                traceFinish(FragmentFate::HiZ);
+              }
+            }
             continue;
           }
         }
         if (ctx.depth_bounds_test && (ds->blockMax(bx, by) < ctx.depth_bounds_min_key ||
                                       ds->blockMin(bx, by) > ctx.depth_bounds_max_key)) {
           if constexpr (kCount) cnt.fragments_depth_bounds += std::popcount(mask);
+          if constexpr (kTrace) {
+            if (tbit >= 0) {
+              traceStart(tbit);
+              traceFinish(FragmentFate::DepthBounds);
+            }
+          }
           continue;
         }
 
         // Depth of every covered row's samples, vectorized.
-        alignas(32) float zs[64];
-        alignas(32) uint32_t keys[64];
         unsigned row_mask = 0;
         for (int j = 0; j < 8; ++j)
           row_mask |= (((mask >> (8 * j)) & 0xffu) != 0 ? 1u : 0u) << j;
         interpolateBlockDepth(tri, e_origin[1], e_origin[2], step_x[1], step_y[1], step_x[2],
                               step_y[2], row_mask, ctx.min_depth, ctx.max_depth, ctx.depth_format,
                               zs, ctx.depth_test ? keys : nullptr);
+        zs_ready = true;
 
         if constexpr (std::is_same_v<FS, NullFragment>) {
           if (ctx.block_path[face] && ox + kBlockSize <= ds->width() &&
-              oy + kBlockSize <= ds->height()) {
+              oy + kBlockSize <= ds->height() && (!kTrace || tbit < 0)) {
             const uint64_t passed = detail::depthStencilBlock(ctx, face, *ds, ox, oy, mask, keys);
             if constexpr (kCount) {
               const int n_passed = std::popcount(passed);
@@ -228,7 +347,8 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
 
         // Colour-only draws (no depth, stencil or bounds test): shade and stage.
         if constexpr (T > 0 && N == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
-          if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test) {
+          if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test &&
+              (!kTrace || tbit < 0)) {
             for (uint64_t m = mask; m != 0; m &= m - 1) {
               const int bit = std::countr_zero(m);
               FragmentInput<0> in;
@@ -268,9 +388,16 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
             depth_px = ds->depthRow(y) + x;
             stencil_px = ds->stencilRow(y) + x;
           }
+          [[maybe_unused]] const bool traced = kTrace && bit == tbit;
+          if constexpr (kTrace) {
+            if (traced) traceStart(bit);
+          }
           if (ctx.depth_bounds_test &&
               (*depth_px < ctx.depth_bounds_min_key || *depth_px > ctx.depth_bounds_max_key)) {
             if constexpr (kCount) ++cnt.fragments_depth_bounds;
+            if constexpr (kTrace) {
+              if (traced) traceFinish(FragmentFate::DepthBounds);
+            }
             continue;
           }
 
@@ -309,9 +436,22 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
             }
             fs(in, out);
             if constexpr (kCount) ++cnt.fragments_shaded;
+            if constexpr (kTrace) {
+              if (traced) {
+                tf->shaded = true;
+                tf->outputs = T;
+                for (int t = 0; t < T; ++t) {
+                  tf->color[t] = out.color[t];
+                  tf->icolor[t] = out.icolor[t];
+                }
+              }
+            }
             if constexpr (kTraits.may_discard) {
               if (out.discard) {
                 if constexpr (kCount) ++cnt.fragments_discarded;
+                if constexpr (kTrace) {
+                  if (traced) traceFinish(FragmentFate::Discarded);
+                }
                 return false;
               }
             }
@@ -325,6 +465,12 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
               if constexpr (kCount) {
                 ++(fate == Fate::DepthFail ? cnt.fragments_early_depth
                                            : cnt.fragments_early_stencil);
+              }
+              if constexpr (kTrace) {
+                if (traced) {
+                  traceFinish(fate == Fate::DepthFail ? FragmentFate::EarlyDepth
+                                                      : FragmentFate::EarlyStencil);
+                }
               }
               continue;
             }
@@ -340,6 +486,13 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
               if constexpr (kCount) {
                 ++(fate == Fate::DepthFail ? cnt.fragments_late_depth : cnt.fragments_late_stencil);
               }
+              if constexpr (kTrace) {
+                if (traced) {
+                  tf->z = in.z;
+                  traceFinish(fate == Fate::DepthFail ? FragmentFate::LateDepth
+                                                      : FragmentFate::LateStencil);
+                }
+              }
               continue;
             }
           }
@@ -349,9 +502,46 @@ void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters&
           }
           if constexpr (T > 0) stage(bit, out);
           if constexpr (kCount) ++cnt.fragments_written;
+          if constexpr (kTrace) {
+            if (traced) {
+              tf->z = in.z;
+              tf->fate = FragmentFate::Written;
+              if constexpr (T == 0) traceFinish(FragmentFate::Written);
+            }
+          }
         }
         if (wrote_depth) ds->summarizeBlock(bx, by);
-        if constexpr (T > 0) merge();
+        if constexpr (T > 0) {
+          if constexpr (kTrace) {
+            if (tbit >= 0 && tf.has_value()) {
+              // The written fragment: each target before and after the merge.
+              const int px = ox + (tbit & 7), py = oy + (tbit >> 3);
+              glm::vec4 before[T];
+              int64_t before_int[T][4] = {};
+              for (int t = 0; t < T; ++t) {
+                if (ctx.target[t].surface == nullptr) continue;
+                before[t] = ctx.target[t].surface->texel(px, py);
+                const ColorFormat f = ctx.target[t].surface->format();
+                if (isIntegerFormat(f)) {
+                  const uint8_t* p =
+                      ctx.target[t].surface->row(py) + px * formatInfo(f).bytes_per_pixel;
+                  for (int c = 0; c < formatInfo(f).channels; ++c)
+                    before_int[t][c] = decodeInteger(f, p, c);
+                }
+              }
+              merge();
+              for (int t = 0; t < T; ++t) {
+                if (ctx.target[t].surface == nullptr) continue;
+                tf->targets.push_back(detail::traceTarget(ctx.target[t], t, px, py, before[t],
+                                                          before_int[t], tf->color[t],
+                                                          tf->icolor[t]));
+              }
+              traceFinish(FragmentFate::Written);
+              continue;
+            }
+          }
+          merge();
+        }
       }
     }
   }

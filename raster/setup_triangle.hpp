@@ -31,6 +31,7 @@ struct SetupTriangle {
   float inv_w[3];                  // 1 / w_clip per vertex
   uint32_t varyings;               // offset in the draw's varying arena (a0[N], a1-a0[N], a2-a0[N])
   bool front_facing;
+  uint32_t primitive;  // index of the input triangle in its draw (pixel history)
 };
 
 // Viewport, depth range and render area of one draw, derived once.

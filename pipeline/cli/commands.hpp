@@ -1,0 +1,36 @@
+// The subcommands of `penumbra` (main.cpp parses the command line with CLI11
+// and maps failures to exit codes: 0 success, 1 a failure while running,
+// 2 bad usage or bad input). Each command validates all of its input before
+// it writes anything.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace cli {
+
+struct CommonOptions {
+  std::string out_dir = "out";
+  std::string size;  // "WxH", empty = the scene's
+  int threads = 0;
+  bool quiet = false;
+};
+
+struct RenderArgs {
+  CommonOptions common;
+  std::string scene;
+  std::string technique = "hard-sv";
+  std::vector<std::string> sets;  // name=value or technique.name=value
+  std::string dump_dir;
+  std::string trace_pixel;  // "x,y"
+};
+
+int runRender(const RenderArgs& args);
+int runDemo(const CommonOptions& options);
+int runList();
+int runInfo(const std::string& scene);
+
+// "WxH" -> (w, h) in [1, kMaxSceneSize]; InputError otherwise.
+std::pair<int, int> parseSize(const std::string& text);
+
+}  // namespace cli

@@ -1,0 +1,75 @@
+// penumbra: the command-line program. Subcommands render, demo, list, info
+// (commands.hpp). Exit codes: 0 success, 1 a failure while running, 2 bad
+// usage or bad input, with one line on stderr saying what and where.
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+
+#include "pipeline/cli/commands.hpp"
+#include "pipeline/input_error.hpp"
+#include "raster/error.hpp"
+
+namespace {
+
+void addCommon(CLI::App* app, cli::CommonOptions& o) {
+  app->add_option("--out", o.out_dir, "output folder (created)")->capture_default_str();
+  app->add_option("--size", o.size, "image size WxH (default: the scene's)");
+  app->add_option("--threads", o.threads, "worker threads, 0 = all")
+      ->check(CLI::Range(0, 1024))
+      ->capture_default_str();
+  app->add_flag("--quiet,-q", o.quiet, "print nothing but errors");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"penumbra: a bit-exact software GPU for the shading passes of soft-shadow "
+               "algorithms"};
+  app.require_subcommand(1);
+  cli::RenderArgs render;
+  CLI::App* r = app.add_subcommand("render", "render a scene with one technique");
+  r->add_option("scene", render.scene, "scene file (.json)")->required();
+  r->add_option("--technique,-t", render.technique, "technique id (penumbra list)")
+      ->capture_default_str();
+  r->add_option("--set", render.sets, "technique parameter name=value (repeatable)");
+  r->add_option("--dump-passes", render.dump_dir, "write every pass's buffers to this folder");
+  r->add_option("--trace-pixel", render.trace_pixel, "record the history of pixel X,Y");
+  addCommon(r, render.common);
+
+  cli::CommonOptions demo;
+  CLI::App* d = app.add_subcommand("demo", "render the default scene with every technique");
+  addCommon(d, demo);
+
+  CLI::App* l = app.add_subcommand("list", "list techniques and their parameters");
+  std::string info_scene;
+  CLI::App* i = app.add_subcommand("info", "print what a scene contains");
+  i->add_option("scene", info_scene, "scene file (.json)")->required();
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "penumbra: %s (see penumbra --help)\n", e.what());
+    return 2;
+  }
+  try {
+    if (r->parsed()) return cli::runRender(render);
+    if (d->parsed()) return cli::runDemo(demo);
+    if (l->parsed()) return cli::runList();
+    if (i->parsed()) return cli::runInfo(info_scene);
+  } catch (const pipeline::InputError& e) {
+    std::fprintf(stderr, "penumbra: %s\n", e.what());
+    return 2;
+  } catch (const raster::InvalidArgument& e) {
+    std::fprintf(stderr, "penumbra: %s\n", e.what());
+    return 1;  // the program built an invalid draw: a failure while running, not bad input
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "penumbra: %s\n", e.what());
+    return 1;
+  }
+  return 1;
+}

@@ -1,0 +1,120 @@
+// penumbra render: one scene, one technique; writes lit.png, V.exr (one per
+// light), a V heat map and stats.json, and with --trace-pixel the pixel's
+// history as a table on stdout and trace.json.
+#include <cstdio>
+#include <filesystem>
+#include <optional>
+#include <regex>
+
+#include "pipeline/atomic_file.hpp"
+#include "pipeline/buffer_images.hpp"
+#include "pipeline/cli/commands.hpp"
+#include "pipeline/cli/progress.hpp"
+#include "pipeline/image_io.hpp"
+#include "pipeline/input_error.hpp"
+#include "pipeline/render.hpp"
+#include "pipeline/scene.hpp"
+#include "pipeline/trace_json.hpp"
+
+namespace cli {
+
+using pipeline::InputError;
+
+std::pair<int, int> parseSize(const std::string& text) {
+  std::smatch m;
+  static const std::regex kSize("([0-9]{1,6})x([0-9]{1,6})");
+  if (!std::regex_match(text, m, kSize)) {
+    throw InputError("--size " + text + ": expected WIDTHxHEIGHT, such as 512x512");
+  }
+  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
+  if (w < 1 || h < 1 || w > pipeline::kMaxSceneSize || h > pipeline::kMaxSceneSize) {
+    throw InputError("--size " + text + ": each side must be in [1, " +
+                     std::to_string(pipeline::kMaxSceneSize) + "]");
+  }
+  return {w, h};
+}
+
+namespace {
+
+std::pair<int, int> parsePixel(const std::string& text) {
+  std::smatch m;
+  static const std::regex kPixel("([0-9]{1,6}),([0-9]{1,6})");
+  if (!std::regex_match(text, m, kPixel)) {
+    throw InputError("--trace-pixel " + text + ": expected X,Y such as 200,310");
+  }
+  return {std::stoi(m[1]), std::stoi(m[2])};
+}
+
+void writeText(const std::string& path, const std::string& text) {
+  pipeline::writeFileAtomically(path, std::span<const char>(text.data(), text.size()));
+}
+
+}  // namespace
+
+int runRender(const RenderArgs& args) {
+  // Everything is validated before the first byte is written.
+  const pipeline::Scene scene = pipeline::loadScene(args.scene);
+  pipeline::RenderOptions options;
+  options.technique = args.technique;
+  options.threads = args.common.threads;
+  options.dump_dir = args.dump_dir;
+  if (!args.common.size.empty()) {
+    std::tie(options.width, options.height) = parseSize(args.common.size);
+  }
+  for (const std::string& s : args.sets) {
+    const size_t eq = s.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw InputError("--set " + s + ": expected name=value");
+    }
+    std::string name = s.substr(0, eq);
+    const size_t dot = name.find('.');
+    if (dot != std::string::npos) {
+      if (name.substr(0, dot) != args.technique) {
+        throw InputError("--set " + s + ": a parameter of " + name.substr(0, dot) +
+                         ", but the technique is " + args.technique);
+      }
+      name = name.substr(dot + 1);
+    }
+    options.overrides[name] = s.substr(eq + 1);
+  }
+  const int w = options.width > 0 ? options.width : scene.width;
+  const int h = options.height > 0 ? options.height : scene.height;
+  std::optional<raster::PixelTrace> trace;
+  if (!args.trace_pixel.empty()) {
+    const auto [x, y] = parsePixel(args.trace_pixel);
+    if (x >= w || y >= h) {
+      throw InputError("--trace-pixel " + args.trace_pixel + ": outside the " +
+                       std::to_string(w) + "x" + std::to_string(h) + " image");
+    }
+    trace.emplace(x, y);
+    options.trace = &*trace;
+  }
+  Progress progress("render " + args.technique, 0, args.common.quiet);
+  options.on_pass = [&](const std::string& pass) { progress.step(pass); };
+
+  const pipeline::RenderResult r = pipeline::render(scene, options);
+  progress.done();
+
+  const std::string& out = args.common.out_dir;
+  std::filesystem::create_directories(out);
+  pipeline::writePng(out + "/lit.png", pipeline::surfaceBytes(*r.lit));
+  for (size_t i = 0; i < r.visibility.size(); ++i) {
+    const std::string suffix = i == 0 ? "" : std::to_string(i);
+    const pipeline::ImageF v = pipeline::surfaceValues(*r.visibility[i]);
+    pipeline::writeExr(out + "/V" + suffix + ".exr", v);
+    pipeline::writePng(out + "/V" + suffix + "_heat.png", pipeline::heatMap(v, 0, 0.0f, 1.0f));
+  }
+  writeText(out + "/stats.json", pipeline::renderStats(scene, r).dump(2) + "\n");
+  if (trace) {
+    std::fputs(trace->table().c_str(), stdout);
+    writeText(out + "/trace.json", pipeline::traceJson(*trace).dump(2) + "\n");
+  }
+  if (!args.common.quiet) {
+    std::printf("%s: %s at %dx%d, %d threads, %.1f ms; wrote %s/lit.png, V.exr, stats.json\n",
+                scene.name.empty() ? scene.path.c_str() : scene.name.c_str(), r.technique.c_str(),
+                r.width, r.height, r.threads, r.seconds * 1e3, out.c_str());
+  }
+  return 0;
+}
+
+}  // namespace cli

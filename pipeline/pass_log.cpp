@@ -1,0 +1,73 @@
+#include "pipeline/pass_log.hpp"
+
+#include <cctype>
+#include <cstdio>
+#include <filesystem>
+#include <stdexcept>
+
+#include "pipeline/buffer_images.hpp"
+#include "pipeline/image_io.hpp"
+
+namespace pipeline {
+namespace {
+
+std::string slug(const std::string& s) {
+  std::string out;
+  for (char c : s)
+    out += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+  return out;
+}
+
+}  // namespace
+
+void PassLog::begin(const std::string& name) {
+  if (open_) throw std::logic_error("PassLog: pass '" + current_.name + "' is still open");
+  current_ = PassRecord{name, 0.0, 0, {}};
+  open_ = true;
+  if (on_begin) on_begin(name);
+  start_ = std::chrono::steady_clock::now();
+}
+
+void PassLog::add(const raster::DrawCounters& counters) {
+  current_.counters += counters;
+  ++current_.draws;
+}
+
+void PassLog::end(const std::vector<NamedBuffer>& buffers) {
+  if (!open_) throw std::logic_error("PassLog: end() without begin()");
+  current_.seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  open_ = false;
+  passes_.push_back(current_);
+  if (dump_dir_.empty()) return;
+  std::filesystem::create_directories(dump_dir_);
+  char prefix[16];
+  std::snprintf(prefix, sizeof prefix, "%02zu_", passes_.size());
+  const std::string base = dump_dir_ + "/" + prefix + slug(current_.name) + "_";
+  for (const NamedBuffer& b : buffers) {
+    const std::string name = base + slug(b.name);
+    if (b.color != nullptr) {
+      if (isEightBit(b.color->format())) {
+        writePng(name + ".png", surfaceBytes(*b.color));
+      } else {
+        writeExr(name + ".exr", surfaceValues(*b.color));
+      }
+      if (raster::isIntegerFormat(b.color->format())) {
+        writePng(name + ".bits.png", packedBitsView(*b.color, 0, 0, 16, 16));
+      }
+    }
+    if (b.depth_stencil != nullptr) {
+      writeExr(name + "_depth.exr", depthValues(*b.depth_stencil));
+      writePng(name + "_stencil.png", stencilBytes(*b.depth_stencil));
+    }
+  }
+}
+
+double PassLog::totalSeconds() const {
+  double t = 0.0;
+  for (const PassRecord& p : passes_)
+    t += p.seconds;
+  return t;
+}
+
+}  // namespace pipeline

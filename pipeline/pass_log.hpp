@@ -1,0 +1,55 @@
+// The record of a frame's passes: each pass's name, wall time, draw count and
+// summed DrawCounters (deterministic: they show what was skipped), and, with
+// a dump folder, every buffer a pass names written after it as
+// NN_pass_buffer.{png,exr} (8-bit targets and stencil as PNG, everything else
+// as EXR, integer targets also as a packed-bits view of their top-left 16x16).
+// Time is measured, never used for any result.
+#pragma once
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "raster/counters.hpp"
+#include "raster/surface.hpp"
+
+namespace pipeline {
+
+struct PassRecord {
+  std::string name;
+  double seconds = 0.0;
+  int draws = 0;
+  raster::DrawCounters counters;
+};
+
+struct NamedBuffer {
+  std::string name;
+  const raster::ColorSurface* color = nullptr;
+  const raster::DepthStencilSurface* depth_stencil = nullptr;  // writes depth and stencil
+};
+
+class PassLog {
+ public:
+  explicit PassLog(std::string dump_dir = "") : dump_dir_(std::move(dump_dir)) {}
+
+  // Called with the pass name as each pass begins (progress, pixel traces).
+  std::function<void(const std::string&)> on_begin;
+
+  void begin(const std::string& name);
+  void add(const raster::DrawCounters& counters);  // one draw's (or a batch's) counters
+  void end(const std::vector<NamedBuffer>& buffers = {});
+
+  const std::vector<PassRecord>& passes() const { return passes_; }
+  const std::string& current() const { return current_.name; }
+  double totalSeconds() const;
+
+ private:
+  std::string dump_dir_;
+  PassRecord current_;
+  bool open_ = false;
+  std::chrono::steady_clock::time_point start_;
+  std::vector<PassRecord> passes_;
+};
+
+}  // namespace pipeline
