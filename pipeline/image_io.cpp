@@ -19,6 +19,8 @@ void writeImage(const std::string& path, int w, int h, int channels, OIIO::TypeD
     auto out = OIIO::ImageOutput::create(temp);
     if (!out) throw std::runtime_error(path + ": no writer (" + OIIO::geterror() + ")");
     OIIO::ImageSpec spec(w, h, channels, type);
+    // The bytes are written as given: no (un)premultiplication by alpha.
+    spec.attribute("oiio:UnassociatedAlpha", 1);
     if (type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
     if (!out->open(temp, spec) || !out->write_image(type, data) || !out->close()) {
       throw std::runtime_error(path + ": " + out->geterror());
@@ -30,7 +32,9 @@ template <class Image>
 Image readImage(const std::string& path, OIIO::TypeDesc type) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such image file");
-  auto in = OIIO::ImageInput::open(path);
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // the stored values, not premultiplied
+  auto in = OIIO::ImageInput::open(path, &config);
   if (!in) throw InputError(path + ": unreadable image (" + OIIO::geterror() + ")");
   const OIIO::ImageSpec& spec = in->spec();
   Image image;

@@ -161,6 +161,11 @@ nlohmann::json parseJson(const std::string& text, const std::string& where) {
     if (colon != std::string::npos) what = what.substr(colon + 2);
     throw InputError(where + ":" + std::to_string(line) + ":" + std::to_string(column) +
                      ": malformed JSON: " + what);
+  } catch (const nlohmann::json::exception& e) {  // e.g. a number overflowing double
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");
+    if (bracket != std::string::npos) what = what.substr(bracket + 2);
+    throw InputError(where + ": malformed JSON: " + what);
   }
 }
 

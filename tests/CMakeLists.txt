@@ -16,6 +16,7 @@ add_executable(raster_tests
   raster/golden_hash_test.cpp
   raster/interpolation_test.cpp
   raster/packing_test.cpp
+  raster/pixel_trace_test.cpp
   raster/snapping_test.cpp
   raster/stencil_test.cpp
   raster/texture_test.cpp
@@ -26,3 +27,14 @@ gtest_discover_tests(raster_tests DISCOVERY_TIMEOUT 60)
 add_executable(llvmpipe_crosscheck_tests raster/llvmpipe_crosscheck_test.cpp raster/llvmpipe_blend_crosscheck_test.cpp)
 target_link_libraries(llvmpipe_crosscheck_tests PRIVATE penumbra_test_support GTest::gtest_main)
 gtest_discover_tests(llvmpipe_crosscheck_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
+
+add_executable(pipeline_tests
+  pipeline/cli_test.cpp
+  pipeline/image_io_test.cpp
+  pipeline/mesh_io_test.cpp
+  pipeline/render_test.cpp
+  pipeline/scene_test.cpp)
+target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)
+target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>")
+add_dependencies(pipeline_tests penumbra)
+gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)

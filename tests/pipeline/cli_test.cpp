@@ -1,0 +1,148 @@
+// The `penumbra` program as a user meets it: exit codes (0, 1, 2), one clear
+// line on stderr for bad input, nothing written when the input is bad, the
+// files a render writes, and the pixel history printed for --trace-pixel.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <algorithm>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "tests/pipeline/test_paths.hpp"
+
+#ifndef PENUMBRA_CLI
+#error "the build defines PENUMBRA_CLI, the path of the penumbra program"
+#endif
+
+namespace {
+
+using testing_support::dataPath;
+using testing_support::readText;
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run(const std::string& args, const std::string& dir) {
+  const std::string cmd = std::string(PENUMBRA_CLI) + " " + args + " > " + dir + "/stdout 2> " +
+                          dir + "/stderr";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(dir + "/stdout"),
+          readText(dir + "/stderr")};
+}
+
+size_t lines(const std::string& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+TEST(Cli, HelpOnEverySubcommandExitsZero) {
+  const std::string dir = testing_support::scratchDir();
+  for (const std::string sub : {"", "render ", "demo ", "list ", "info "}) {
+    const CliRun r = run(sub + "--help", dir);
+    EXPECT_EQ(r.code, 0) << sub;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub << r.out;
+  }
+}
+
+TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
+  const std::string dir = testing_support::scratchDir();
+  const CliRun r = run("render " + dataPath("scenes/default.json") + " --size 96x96 --threads 2 " +
+                        "--out " + dir + "/o --trace-pixel 40,60 --set hard-sv.mode=zpass",
+                    dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  for (const char* f : {"lit.png", "V.exr", "V_heat.png", "stats.json", "trace.json"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/o/" + f)) << f;
+  EXPECT_NE(r.out.find("pixel (40, 60):"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("depth prepass"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("shading"), std::string::npos) << r.out;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  const nlohmann::json trace = nlohmann::json::parse(readText(dir + "/o/trace.json"));
+  EXPECT_EQ(trace["pixel"], nlohmann::json({40, 60}));
+  EXPECT_GE(trace["fragments"].size(), 2u);
+}
+
+TEST(Cli, ListAndInfo) {
+  const std::string dir = testing_support::scratchDir();
+  CliRun r = run("list", dir);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("hard-sv"), std::string::npos);
+  EXPECT_NE(r.out.find("extrusion (number"), std::string::npos);
+  r = run("info " + dataPath("scenes/teapots.json"), dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("open; 64 boundary"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("total: 5250 triangles"), std::string::npos) << r.out;
+}
+
+// Each bad input: exit 2, one line on stderr containing `expect`, no output folder.
+void expectBadInput(const std::string& args, const std::string& expect) {
+  static int n = 0;
+  const std::string dir = testing_support::scratchDir(false) + "/bad" + std::to_string(n++);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const CliRun r = run(args + " --out " + dir + "/o", dir);
+  EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/o")) << args;
+}
+
+TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
+  const std::string dir = testing_support::scratchDir() + "/scenes";
+  std::filesystem::create_directories(dir);
+  const std::string scene = dataPath("scenes/default.json");
+  // Scenes written to files: malformed, unknown key, wrong type, negative radius.
+  const std::string good = readText(scene);
+  auto variant = [&](const std::string& name, const std::string& from, const std::string& to) {
+    std::string text = good;
+    const size_t p = text.find(from);
+    EXPECT_NE(p, std::string::npos) << from;
+    text.replace(p, from.size(), to);
+    const std::string path = dir + "/" + name + ".json";
+    testing_support::writeText(path, text);
+    return path;
+  };
+  // Mesh paths are relative to the scene file: ../meshes beside the scenes folder.
+  std::filesystem::create_directories(dir + "/../meshes");
+  for (const char* m : {"bunny.drc", "plane.drc"}) {
+    std::filesystem::copy_file(dataPath(std::string("meshes/") + m),
+                               dir + "/../meshes/" + m,
+                               std::filesystem::copy_options::overwrite_existing);
+  }
+  expectBadInput("render " + variant("malformed", "\"name\": \"default\",", "\"name\": \"default\""),
+                 "malformed.json:");
+  expectBadInput("render " + variant("typo", "\"radius\": 0.3", "\"radus\": 0.3"),
+                 "lights[0].radus: unknown key 'radus' (did you mean 'radius'?)");
+  expectBadInput("render " + variant("type", "\"radius\": 0.3", "\"radius\": [0.3]"),
+                 "lights[0].radius: expected a number, got an array");
+  expectBadInput("render " + variant("negative", "\"radius\": 0.3", "\"radius\": -0.3"),
+                 "lights[0].radius: must be in [0.0, 1e+30], got -0.3");
+  expectBadInput("render " + variant("zero", "[512, 512]", "[0, 512]"),
+                 "resolution[0]: must be an integer in [1, 8192], got 0");
+  expectBadInput("render " + variant("nomesh", "../meshes/bunny.drc", "../meshes/gone.drc"),
+                 "gone.drc: no such mesh file");
+  testing_support::writeText(dir + "/../meshes/cut.drc",
+                             readText(dataPath("meshes/bunny.drc")).substr(0, 500));
+  expectBadInput("render " + variant("cut", "../meshes/bunny.drc", "../meshes/cut.drc"),
+                 "cut.drc: ");
+  testing_support::writeText(dir + "/../meshes/junk.obj", "v 1 2 x\nf 9 9 9\n");
+  expectBadInput("render " + variant("junk", "../meshes/bunny.drc", "../meshes/junk.obj"),
+                 "junk.obj: ");
+  expectBadInput("render " + variant("nan", "\"receives\": true", "\"receives\": true, \"transform\": {\"translate\": [NaN, 0, 0]}"),
+                 "nan.json:");
+  // Command-line mistakes.
+  expectBadInput("render " + scene + " --size 0x10", "--size 0x10: each side must be in [1, 8192]");
+  expectBadInput("render " + scene + " --size 9000x9000", "--size 9000x9000: each side must be in");
+  expectBadInput("render " + scene + " --size big", "--size big: expected WIDTHxHEIGHT");
+  expectBadInput("render " + scene + " --technique wedge", "--technique wedge: unknown technique");
+  expectBadInput("render " + scene + " --set extrusoin=3", "did you mean 'extrusion'?");
+  expectBadInput("render " + scene + " --trace-pixel 600,3", "--trace-pixel 600,3: outside the 512x512 image");
+  expectBadInput("render /no/such.json", "/no/such.json: no such scene file");
+  expectBadInput("render", "scene is required");
+  expectBadInput("render " + scene + " --frobnicate", "frobnicate");
+  expectBadInput("render " + scene + " --threads -1", "--threads");
+  expectBadInput("bogus", "subcommand");
+}
+
+}  // namespace

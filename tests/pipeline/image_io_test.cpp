@@ -1,0 +1,122 @@
+// Images through OpenImageIO round-trip bit-exactly; writes are atomic; the
+// derived views (heat map, packed bits, contact sheet) have the documented
+// values at their edges.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstring>
+#include <filesystem>
+#include <stdexcept>
+
+#include "pipeline/atomic_file.hpp"
+#include "pipeline/buffer_images.hpp"
+#include "pipeline/image_io.hpp"
+#include "pipeline/input_error.hpp"
+#include "tests/pipeline/test_paths.hpp"
+#include "tests/support/random_triangles.hpp"
+
+namespace {
+
+TEST(ImageIo, PngRoundTripsEveryByte) {
+  const std::string dir = testing_support::scratchDir();
+  testing_support::Pcg32 rng(7);
+  for (int channels : {1, 3, 4}) {
+    pipeline::Image8 img{37, 23, channels, {}};
+    for (int i = 0; i < 37 * 23 * channels; ++i)
+      img.pixels.push_back(static_cast<uint8_t>(rng.next()));
+    const std::string path = dir + "/c" + std::to_string(channels) + ".png";
+    pipeline::writePng(path, img);
+    const pipeline::Image8 back = pipeline::readImage8(path);
+    EXPECT_EQ(back.width, 37);
+    EXPECT_EQ(back.height, 23);
+    EXPECT_EQ(back.channels, channels);
+    EXPECT_EQ(back.pixels, img.pixels);
+  }
+}
+
+TEST(ImageIo, ExrRoundTripsEveryFloatBit) {
+  const std::string dir = testing_support::scratchDir();
+  testing_support::Pcg32 rng(11);
+  pipeline::ImageF img{19, 7, 4, {}};
+  for (int i = 0; i < 19 * 7 * 4; ++i) {
+    // Any finite bit pattern, denormals and -0 included.
+    uint32_t bits = rng.next();
+    if (((bits >> 23) & 0xff) == 0xff) bits &= ~(1u << 30);
+    img.pixels.push_back(std::bit_cast<float>(bits));
+  }
+  img.pixels[0] = -0.0f;
+  img.pixels[1] = 1.0e-45f;
+  pipeline::writeExr(dir + "/v.exr", img);
+  const pipeline::ImageF back = pipeline::readImageF(dir + "/v.exr");
+  ASSERT_EQ(back.pixels.size(), img.pixels.size());
+  EXPECT_EQ(0, std::memcmp(back.pixels.data(), img.pixels.data(), img.pixels.size() * 4));
+}
+
+TEST(ImageIo, AFailedWriteLeavesTheOldFileAndNoTemporary) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string path = dir + "/keep.png";
+  pipeline::writePng(path, pipeline::Image8{2, 2, 1, {1, 2, 3, 4}});
+  EXPECT_THROW(pipeline::writeAtomically(path,
+                                         [](const std::string& temp) {
+                                           testing_support::writeText(temp, "half");
+                                           throw std::runtime_error("interrupted");
+                                         }),
+               std::runtime_error);
+  EXPECT_EQ(pipeline::readImage8(path).pixels, (std::vector<uint8_t>{1, 2, 3, 4}));
+  int files = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir))
+    ++files;
+  EXPECT_EQ(files, 1);
+}
+
+TEST(ImageIo, UnreadableImagesAreInputErrors) {
+  const std::string dir = testing_support::scratchDir();
+  testing_support::writeText(dir + "/bad.png", "not a png");
+  EXPECT_THROW(pipeline::readImage8(dir + "/bad.png"), pipeline::InputError);
+  EXPECT_THROW(pipeline::readImage8(dir + "/none.png"), pipeline::InputError);
+}
+
+TEST(BufferImages, HeatMapEndsAndMiddle) {
+  const pipeline::ImageF v{4, 1, 1, {0.0f, 0.5f, 1.0f, std::numeric_limits<float>::quiet_NaN()}};
+  const pipeline::Image8 h = pipeline::heatMap(v, 0, 0.0f, 1.0f);
+  EXPECT_EQ(std::vector<uint8_t>(h.pixels.begin(), h.pixels.begin() + 3),
+            (std::vector<uint8_t>{0, 0, 4}));  // ramp start
+  EXPECT_EQ(std::vector<uint8_t>(h.pixels.begin() + 3, h.pixels.begin() + 6),
+            (std::vector<uint8_t>{237, 105, 37}));  // control point 2 of 4
+  EXPECT_EQ(std::vector<uint8_t>(h.pixels.begin() + 6, h.pixels.begin() + 9),
+            (std::vector<uint8_t>{255, 255, 255}));
+  EXPECT_EQ(std::vector<uint8_t>(h.pixels.begin() + 9, h.pixels.end()),
+            (std::vector<uint8_t>{0, 255, 255}));  // NaN is cyan
+  const pipeline::Image8 s = pipeline::heatMap(pipeline::ImageF{1, 1, 1, {0.0f}}, 0, -1, 1, true);
+  EXPECT_EQ(s.pixels, (std::vector<uint8_t>{247, 247, 247}));  // zero error is white
+}
+
+TEST(BufferImages, PackedBitsShowEachBitMostSignificantFirst) {
+  raster::ColorSurface s(1, 1, raster::ColorFormat::R16_SINT);
+  s.clearInteger(0x4001);  // bits 14 and 0
+  const pipeline::Image8 b = pipeline::packedBitsView(s, 0, 0, 1, 1);
+  EXPECT_EQ(b.width, 16 * 3 + 2);
+  EXPECT_EQ(b.height, 3 + 2);
+  auto at = [&](int bit) { return b.pixels[static_cast<size_t>(2) * b.width + 1 + (15 - bit) * 3 + 1]; };
+  EXPECT_EQ(at(15), 24);
+  EXPECT_EQ(at(14), 255);
+  EXPECT_EQ(at(1), 24);
+  EXPECT_EQ(at(0), 255);
+  EXPECT_EQ(b.pixels[0], 128);  // grid line
+}
+
+TEST(BufferImages, ContactSheetPlacesImagesInRowsWithGaps) {
+  const pipeline::Image8 a{2, 2, 1, {200, 200, 200, 200}};
+  const pipeline::Image8 c{2, 2, 3, std::vector<uint8_t>(12, 9)};
+  const pipeline::Image8 sheet = pipeline::contactSheet({a, c, a}, 2, 1);
+  EXPECT_EQ(sheet.width, 2 * 2 + 3);
+  EXPECT_EQ(sheet.height, 2 * 2 + 3);
+  auto px = [&](int x, int y) { return sheet.pixels[(static_cast<size_t>(y) * sheet.width + x) * 3]; };
+  EXPECT_EQ(px(0, 0), 40);   // gap
+  EXPECT_EQ(px(1, 1), 200);  // first image, grey expanded
+  EXPECT_EQ(px(4, 1), 9);    // second image
+  EXPECT_EQ(px(1, 4), 200);  // third image, second row
+  EXPECT_EQ(px(4, 4), 40);   // empty cell
+}
+
+}  // namespace

@@ -1,0 +1,148 @@
+// The render driver: hard-sv on the default scene reproduces SCENE.md's
+// pass B stencil to the byte (the golden of GoldenHash), V is that stencil's
+// complement, the bytes do not depend on the thread count, and parameters
+// are validated with the nearest name suggested.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "pipeline/buffer_images.hpp"
+#include "pipeline/image_io.hpp"
+#include "pipeline/input_error.hpp"
+#include "pipeline/render.hpp"
+#include "pipeline/technique.hpp"
+#include "tests/pipeline/test_paths.hpp"
+
+namespace {
+
+uint64_t fnv1a(const void* data, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  const auto* p = static_cast<const uint8_t*>(data);
+  for (size_t i = 0; i < n; ++i)
+    h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+const pipeline::Scene& defaultScene() {
+  static const pipeline::Scene s =
+      pipeline::loadScene(testing_support::dataPath("scenes/default.json"));
+  return s;
+}
+
+std::string errorOf(const pipeline::RenderOptions& o, const pipeline::Scene& s = defaultScene()) {
+  try {
+    pipeline::render(s, o);
+  } catch (const pipeline::InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+TEST(Render, HardSvStencilIsSceneMdPassBAndVIsItsComplement) {
+  const std::string dir = testing_support::scratchDir();
+  pipeline::RenderOptions o;
+  o.technique = "hard-sv";
+  o.width = o.height = 256;
+  o.threads = 2;
+  o.dump_dir = dir;
+  const pipeline::RenderResult r = pipeline::render(defaultScene(), o);
+  ASSERT_EQ(r.passes.size(), 4u);
+  EXPECT_EQ(r.passes[0].name, "depth prepass");
+  EXPECT_EQ(r.passes[1].name, "shadow volumes");
+  EXPECT_EQ(r.passes[2].name, "visibility from stencil");
+  EXPECT_EQ(r.passes[3].name, "shading");
+  // The dumped stencil after the volumes: the GoldenHash test's stencil.
+  const pipeline::Image8 stencil = pipeline::readImage8(dir + "/02_shadow_volumes_stencil_stencil.png");
+  EXPECT_EQ(fnv1a(stencil.pixels.data(), stencil.pixels.size()), 0xf5cacc196612fdb4ull);
+  const pipeline::ImageF v = pipeline::surfaceValues(*r.visibility[0]);
+  size_t shadowed = 0;
+  for (size_t i = 0; i < v.pixels.size(); ++i) {
+    EXPECT_EQ(v.pixels[i], stencil.pixels[i] != 0 ? 0.0f : 1.0f);
+    shadowed += stencil.pixels[i] != 0;
+  }
+  EXPECT_GT(shadowed, 1000u);
+  EXPECT_GT(r.passes[1].counters.fragments_rasterized, 0u);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/04_shading_lit.png"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/03_visibility_from_stencil_v.exr"));
+}
+
+TEST(Render, SameBytesForOneAndAllThreads) {
+  pipeline::RenderOptions o;
+  o.width = o.height = 128;
+  o.threads = 1;
+  const pipeline::RenderResult a = pipeline::render(defaultScene(), o);
+  o.threads = 0;
+  const pipeline::RenderResult b = pipeline::render(defaultScene(), o);
+  EXPECT_TRUE(std::ranges::equal(a.lit->bytes(), b.lit->bytes()));
+  EXPECT_TRUE(std::ranges::equal(a.visibility[0]->bytes(), b.visibility[0]->bytes()));
+  for (size_t p = 0; p < a.passes.size(); ++p)
+    EXPECT_EQ(a.passes[p].counters, b.passes[p].counters) << a.passes[p].name;
+}
+
+TEST(Render, ShadowsOnlyDarken) {
+  pipeline::RenderOptions o;
+  o.width = o.height = 128;
+  o.technique = "none";
+  const pipeline::RenderResult lit = pipeline::render(defaultScene(), o);
+  for (float v : pipeline::surfaceValues(*lit.visibility[0]).pixels)
+    ASSERT_EQ(v, 1.0f);
+  o.technique = "hard-sv";
+  const pipeline::RenderResult shadowed = pipeline::render(defaultScene(), o);
+  size_t darker = 0;
+  for (size_t i = 0; i < lit.lit->bytes().size(); ++i) {
+    ASSERT_LE(shadowed.lit->bytes()[i], lit.lit->bytes()[i]);
+    darker += shadowed.lit->bytes()[i] < lit.lit->bytes()[i];
+  }
+  EXPECT_GT(darker, 100u);
+}
+
+TEST(Render, StatsNameEveryPassCounterAndBuffer) {
+  pipeline::RenderOptions o;
+  o.width = o.height = 64;
+  const pipeline::RenderResult r = pipeline::render(defaultScene(), o);
+  const nlohmann::json j = pipeline::renderStats(defaultScene(), r);
+  EXPECT_EQ(j["technique"], "hard-sv");
+  EXPECT_EQ(j["resolution"], nlohmann::json({64, 64}));
+  EXPECT_EQ(j["passes"].size(), 4u);
+  EXPECT_EQ(j["passes"][1]["counters"]["fragments_rasterized"],
+            r.passes[1].counters.fragments_rasterized);
+  EXPECT_EQ(j["buffer_bytes"], 64u * 64u * (5 + 4 + 4));
+  EXPECT_EQ(j["parameters"]["mode"], "zpass");
+}
+
+TEST(RenderBadInput, UnknownTechniqueAndParameters) {
+  pipeline::RenderOptions o;
+  o.technique = "hard-sw";
+  EXPECT_EQ(errorOf(o),
+            "--technique hard-sw: unknown technique (did you mean 'hard-sv'?); `penumbra list` "
+            "shows them");
+  o.technique = "hard-sv";
+  o.overrides = {{"extrusoin", "5"}};
+  EXPECT_EQ(errorOf(o), "--set extrusoin: unknown parameter of hard-sv (did you mean 'extrusion'?)");
+  o.overrides = {{"extrusion", "far"}};
+  EXPECT_EQ(errorOf(o), "--set: extrusion: expected a number, got a string");
+  o.overrides = {{"mode", "zfail"}};
+  EXPECT_EQ(errorOf(o), "--set: mode: 'zfail' is not one of zpass");
+  pipeline::Scene s = defaultScene();
+  s.parameters["hard-sv"] = {{"mod", "zpass"}};
+  o.overrides.clear();
+  EXPECT_EQ(errorOf(o, s), s.path + ": techniques.hard-sv.mod: unknown parameter of hard-sv (did "
+                                    "you mean 'mode'?)");
+  s.parameters = {{"wedge", nlohmann::json::object()}};
+  EXPECT_EQ(errorOf(o, s).find(s.path + ": techniques.wedge: unknown technique"), 0u);
+  o.width = 9000;
+  o.height = 10;
+  EXPECT_EQ(errorOf(o), "--size 9000x10: at most 8192 in each direction");
+}
+
+TEST(Techniques, ListedInOrderWithDocumentedParameters) {
+  const auto& all = pipeline::techniques();
+  ASSERT_GE(all.size(), 2u);
+  EXPECT_EQ(all[0]->info().id, "none");
+  EXPECT_EQ(all[1]->info().id, "hard-sv");
+  for (const auto& t : all)
+    for (const pipeline::ParamSpec& p : t->info().params)
+      EXPECT_FALSE(p.doc.empty()) << t->info().id << "." << p.name;
+}
+
+}  // namespace

@@ -1,0 +1,37 @@
+// Paths the pipeline tests use: the repository's data/, a fresh scratch
+// folder per test, and the built `penumbra` program.
+#pragma once
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "pipeline/data_dir.hpp"
+
+namespace testing_support {
+
+inline std::string dataPath(const std::string& rel) { return pipeline::dataDirectory() + "/" + rel; }
+
+// A folder named after the running test, under the system's temp dir;
+// emptied unless wipe is false.
+inline std::string scratchDir(bool wipe = true) {
+  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "penumbra_tests" /
+                                    (std::string(info->test_suite_name()) + "." + info->name());
+  if (wipe) std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+inline void writeText(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+inline std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+}  // namespace testing_support
