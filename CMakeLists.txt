@@ -52,6 +52,13 @@ endif()
 include(GNUInstallDirs)
 find_package(glm REQUIRED)
 find_package(TBB REQUIRED)
+find_package(draco REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+# OpenImageIO through pkg-config: Debian's CMake config for it names
+# /usr/include/opencv4, which exists only with libopencv-dev installed.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET GLOBAL OpenImageIO)
 
 add_subdirectory(raster)
 add_subdirectory(shaders_cpp)
@@ -67,6 +74,9 @@ install(TARGETS penumbra_flags penumbra_raster penumbra_shaders penumbra_pipelin
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra)
 install(DIRECTORY raster shaders_cpp pipeline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra
         FILES_MATCHING PATTERN "*.hpp")
+install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# Meshes and scenes (pipeline/data_dir.hpp finds them here once installed).
+install(DIRECTORY data/meshes data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/penumbra/data)
 install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
 configure_package_config_file(cmake/penumbraConfig.cmake.in ${PROJECT_BINARY_DIR}/penumbraConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)

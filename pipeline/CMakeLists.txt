@@ -1,12 +1,5 @@
 # pipeline: scenes and meshes, per-frame geometry, technique drivers, image
 # output and the programs a user runs.
-find_package(draco REQUIRED)
-# OpenImageIO through pkg-config: Debian's CMake config for it names
-# /usr/include/opencv4, which exists only with libopencv-dev installed.
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(OpenImageIO REQUIRED IMPORTED_TARGET OpenImageIO)
-find_package(nlohmann_json REQUIRED)
-
 add_library(penumbra_pipeline
   atomic_file.cpp
   buffer_images.cpp
@@ -18,7 +11,6 @@ add_library(penumbra_pipeline
   json_reader.cpp
   mesh.cpp
   mesh_io.cpp
-  netpbm_image.cpp
   obj_mesh.cpp
   pass_log.cpp
   procedural_meshes.cpp
@@ -41,10 +33,7 @@ add_executable(penumbra_make_scenes tools/make_scenes.cpp)
 target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 
 # The program a user runs.
-find_package(CLI11 REQUIRED)
 add_executable(penumbra cli/main.cpp cli/demo_command.cpp cli/progress.cpp cli/render_command.cpp
                         cli/scene_commands.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_pipeline CLI11::CLI11)
 
-add_executable(penumbra_demo demo_main.cpp)
-target_link_libraries(penumbra_demo PRIVATE penumbra_pipeline)

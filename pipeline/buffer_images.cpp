@@ -30,9 +30,8 @@ ImageF surfaceValues(const raster::ColorSurface& s) {
     for (int x = 0; x < s.width(); ++x) {
       const uint8_t* p = s.row(y) + x * bpp;
       for (int c = 0; c < info.channels; ++c) {
-        img.pixels.push_back(integer
-                                 ? static_cast<float>(raster::decodeInteger(s.format(), p, c))
-                                 : raster::decodeTexel(s.format(), p)[c]);
+        img.pixels.push_back(integer ? static_cast<float>(raster::decodeInteger(s.format(), p, c))
+                                     : raster::decodeTexel(s.format(), p)[c]);
       }
     }
   }

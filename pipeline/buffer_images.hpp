@@ -15,8 +15,8 @@
 namespace pipeline {
 
 bool isEightBit(raster::ColorFormat f);  // RGBA8_UNORM, R8_UNORM: stored bytes are the image
-Image8 surfaceBytes(const raster::ColorSurface& s);    // 8-bit formats only
-ImageF surfaceValues(const raster::ColorSurface& s);   // decoded texels, the format's channels
+Image8 surfaceBytes(const raster::ColorSurface& s);   // 8-bit formats only
+ImageF surfaceValues(const raster::ColorSurface& s);  // decoded texels, the format's channels
 ImageF depthValues(const raster::DepthStencilSurface& s);
 Image8 stencilBytes(const raster::DepthStencilSurface& s);
 

@@ -54,8 +54,7 @@ std::vector<glm::vec4> vertexColors(const TriangleMesh& m, glm::dvec3 light, glm
   return colors;
 }
 
-ClipMesh toClip(const TriangleMesh& m, const Mat4& mvp,
-                std::vector<glm::vec4> colors) {
+ClipMesh toClip(const TriangleMesh& m, const Mat4& mvp, std::vector<glm::vec4> colors) {
   ClipMesh c;
   for (const glm::vec3& p : m.positions)
     c.clip.push_back(transformToClip(mvp, p));

@@ -3,7 +3,9 @@
 // camera, light centre Lc, and the z-pass shadow-volume quads of its
 // silhouette. Everything is transformed to clip space on the CPU in double and
 // rounded once to float, so raster and a peer (llvmpipe) are fed identical
-// clip-space vertices. The scene issue replaces this with scene files.
+// clip-space vertices. The llvmpipe cross-checks and the bench use it as a
+// fixed reference; data/scenes/default.json is the same scene as a scene file
+// (Scene.DefaultIsSceneMdBunnyPlaneToTheBit).
 #pragma once
 
 #include <array>

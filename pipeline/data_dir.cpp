@@ -16,7 +16,11 @@ std::string dataDirectory() {
   return PENUMBRA_INSTALL_DATA_DIR;
 }
 
-std::string meshDirectory() { return dataDirectory() + "/meshes"; }
-std::string sceneDirectory() { return dataDirectory() + "/scenes"; }
+std::string meshDirectory() {
+  return dataDirectory() + "/meshes";
+}
+std::string sceneDirectory() {
+  return dataDirectory() + "/scenes";
+}
 
 }  // namespace pipeline

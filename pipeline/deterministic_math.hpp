@@ -55,6 +55,8 @@ inline SinCos deterministicSinCos(double x) {
   }
 }
 
-inline double degreesToRadians(double degrees) { return degrees * (kPi / 180.0); }
+inline double degreesToRadians(double degrees) {
+  return degrees * (kPi / 180.0);
+}
 
 }  // namespace pipeline

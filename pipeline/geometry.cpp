@@ -56,8 +56,7 @@ glm::vec3 extrudeFrom(const glm::vec3& v, const glm::dvec3& light, double distan
 }
 
 TriangleMesh shadowVolumeSides(const TriangleMesh& mesh, const EdgeAdjacency& adjacency,
-                               const glm::dvec3& light, double distance,
-                               size_t* silhouette_count) {
+                               const glm::dvec3& light, double distance, size_t* silhouette_count) {
   const std::vector<SilhouetteEdge> sil = silhouetteEdges(adjacency, trianglesFacing(mesh, light));
   if (silhouette_count != nullptr) *silhouette_count = sil.size();
   TriangleMesh quads;

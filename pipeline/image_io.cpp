@@ -66,9 +66,13 @@ void writeExr(const std::string& path, const ImageF& image) {
              image.pixels.data());
 }
 
-Image8 readImage8(const std::string& path) { return readImage<Image8>(path, OIIO::TypeDesc::UINT8); }
+Image8 readImage8(const std::string& path) {
+  return readImage<Image8>(path, OIIO::TypeDesc::UINT8);
+}
 
-ImageF readImageF(const std::string& path) { return readImage<ImageF>(path, OIIO::TypeDesc::FLOAT); }
+ImageF readImageF(const std::string& path) {
+  return readImage<ImageF>(path, OIIO::TypeDesc::FLOAT);
+}
 
 ImageRGBA readImageRGBA(const std::string& path) {
   const ImageF f = readImageF(path);

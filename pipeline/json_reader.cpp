@@ -108,8 +108,8 @@ double JsonReader::number(double lo, double hi) const {
   const double v = value_->get<double>();
   if (!std::isfinite(v)) fail("not finite");
   if (v < lo || v > hi) {
-    fail("must be in [" + nlohmann::json(lo).dump() + ", " + nlohmann::json(hi).dump() +
-         "], got " + value_->dump());
+    fail("must be in [" + nlohmann::json(lo).dump() + ", " + nlohmann::json(hi).dump() + "], got " +
+         value_->dump());
   }
   return v;
 }

@@ -47,7 +47,8 @@ std::vector<uint32_t> weldByPosition(const TriangleMesh& mesh) {
   };
   struct Hash {
     size_t operator()(const Key& k) const {
-      return (size_t{k.x} * 0x9E3779B1u) ^ (size_t{k.y} * 0x85EBCA77u) ^ (size_t{k.z} * 0xC2B2AE3Du);
+      return (size_t{k.x} * 0x9E3779B1u) ^ (size_t{k.y} * 0x85EBCA77u) ^
+             (size_t{k.z} * 0xC2B2AE3Du);
     }
   };
   // +0 and -0 are one position.

@@ -27,11 +27,11 @@ void validateMesh(const TriangleMesh& mesh, const std::string& where);
 // Edges of the mesh with its vertices welded by exact position (a mesh with
 // seams split for texture coordinates is still one surface).
 struct MeshTopology {
-  size_t vertices = 0;         // distinct positions
-  size_t edges = 0;            // distinct welded edges
-  size_t boundary_edges = 0;   // on one triangle only
-  size_t nonmanifold_edges = 0;  // on more than two triangles
-  size_t inconsistent_edges = 0;  // two triangles traversing it the same way
+  size_t vertices = 0;              // distinct positions
+  size_t edges = 0;                 // distinct welded edges
+  size_t boundary_edges = 0;        // on one triangle only
+  size_t nonmanifold_edges = 0;     // on more than two triangles
+  size_t inconsistent_edges = 0;    // two triangles traversing it the same way
   size_t degenerate_triangles = 0;  // two welded corners coincide
   bool closed() const { return boundary_edges == 0 && nonmanifold_edges == 0; }
   bool manifold() const { return nonmanifold_edges == 0 && inconsistent_edges == 0; }

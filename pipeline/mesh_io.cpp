@@ -3,6 +3,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <sstream>
 
 #include <draco/compression/decode.h>
 #include <draco/compression/encode.h>
@@ -48,6 +49,69 @@ TriangleMesh fromDraco(const draco::Mesh& dm, const std::string& where) {
   return mesh;
 }
 
+// Draco 1.5.5's OBJ reader trusts its input: a face index past the last
+// vertex, or a loosely written statement ("f+1 2 3"), reads out of bounds
+// (both found by tests/fuzz/mesh_fuzz.cpp). So an .obj file must first pass
+// this strict grammar, and only then goes to Draco: statements v (3 or 4
+// numbers), vt (1 to 3), vn (3), f (3 or more corners i, i/j, i//k, i/j/k,
+// 1-based or negative, referring to elements defined before), o, g, s,
+// usemtl, mtllib, and # comments; every number a whole token.
+void checkObjGrammar(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  int64_t counts[3] = {0, 0, 0};  // v, vt, vn
+  auto fail = [&](int line_no, const std::string& what) {
+    throw InputError(path + ":" + std::to_string(line_no) + ": " + what);
+  };
+  auto isNumber = [](const std::string& t) {
+    char* end = nullptr;
+    std::strtod(t.c_str(), &end);
+    return !t.empty() && *end == '\0';
+  };
+  for (int line_no = 1; std::getline(in, line); ++line_no) {
+    std::istringstream s(line);
+    std::string tag;
+    if (!(s >> tag) || tag[0] == '#') continue;
+    std::vector<std::string> args;
+    for (std::string t; s >> t;)
+      args.push_back(t);
+    if (tag == "v" || tag == "vt" || tag == "vn") {
+      const size_t lo = tag == "vt" ? 1 : 3, hi = tag == "v" ? 4 : 3;
+      if (args.size() < lo || args.size() > hi)
+        fail(line_no, "'" + tag + "' needs " + std::to_string(lo) +
+                          (lo == hi ? "" : " to " + std::to_string(hi)) + " numbers");
+      for (const std::string& a : args)
+        if (!isNumber(a)) fail(line_no, "'" + a + "' is not a number");
+      ++counts[tag == "v" ? 0 : tag == "vt" ? 1 : 2];
+    } else if (tag == "f") {
+      if (args.size() < 3) fail(line_no, "a face needs at least three corners");
+      for (const std::string& corner : args) {
+        size_t start = 0;
+        for (int k = 0; k < 3 && start <= corner.size(); ++k) {
+          const size_t slash = corner.find('/', start);
+          const std::string item = corner.substr(start, slash - start);
+          start = slash == std::string::npos ? corner.size() + 1 : slash + 1;
+          if (item.empty() && k > 0) continue;
+          char* end = nullptr;
+          const long long index = std::strtoll(item.c_str(), &end, 10);
+          if (item.empty() || *end != '\0' || index == 0 || index > counts[k] ||
+              -index > counts[k]) {
+            fail(line_no, "face index '" + item + "' is out of range (" +
+                              std::to_string(counts[k]) + " " +
+                              (k == 0   ? "vertices"
+                               : k == 1 ? "texture coordinates"
+                                        : "normals") +
+                              " so far)");
+          }
+        }
+        if (start <= corner.size()) fail(line_no, "malformed face corner '" + corner + "'");
+      }
+    } else if (tag != "o" && tag != "g" && tag != "s" && tag != "usemtl" && tag != "mtllib") {
+      fail(line_no, "unsupported OBJ statement '" + tag + "'");
+    }
+  }
+}
+
 }  // namespace
 
 TriangleMesh decodeDracoMesh(std::span<const char> bytes, const std::string& where) {
@@ -55,8 +119,9 @@ TriangleMesh decodeDracoMesh(std::span<const char> bytes, const std::string& whe
   buffer.Init(bytes.data(), bytes.size());
   const auto type = draco::Decoder::GetEncodedGeometryType(&buffer);
   if (!type.ok() || type.value() != draco::TRIANGULAR_MESH) {
-    throw InputError(where + ": not a Draco triangle mesh" +
-                     (type.ok() ? std::string() : std::string(" (") + type.status().error_msg() + ")"));
+    throw InputError(
+        where + ": not a Draco triangle mesh" +
+        (type.ok() ? std::string() : std::string(" (") + type.status().error_msg() + ")"));
   }
   draco::Decoder decoder;
   auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
@@ -81,6 +146,7 @@ TriangleMesh loadMesh(const std::string& path) {
   if (ext != ".obj" && ext != ".ply") {
     throw InputError(path + ": unknown mesh format '" + ext + "' (expected .drc, .obj or .ply)");
   }
+  if (ext == ".obj") checkObjGrammar(path);
   auto read = draco::ReadMeshFromFile(path);
   if (!read.ok()) throw InputError(path + ": " + read.status().error_msg_string());
   return fromDraco(*read.value(), path);

@@ -15,7 +15,9 @@ uint32_t add(TriangleMesh& m, glm::dvec3 p) {
   return static_cast<uint32_t>(m.positions.size() - 1);
 }
 
-SinCos angle(int i, int n) { return deterministicSinCos(2.0 * kPi * i / n); }
+SinCos angle(int i, int n) {
+  return deterministicSinCos(2.0 * kPi * i / n);
+}
 
 }  // namespace
 
@@ -49,9 +51,9 @@ TriangleMesh makeIcosphere(int subdivisions) {
   for (const glm::dvec3& p : v)
     pos.push_back(glm::normalize(p));
   std::vector<std::array<uint32_t, 3>> faces = {
-      {0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
+      {0, 11, 5},  {0, 5, 1},  {0, 1, 7},  {0, 7, 10}, {0, 10, 11}, {1, 5, 9}, {5, 11, 4},
       {11, 10, 2}, {10, 7, 6}, {7, 1, 8},  {3, 9, 4},  {3, 4, 2},   {3, 2, 6}, {3, 6, 8},
-      {3, 8, 9},  {4, 9, 5},  {2, 4, 11},  {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
+      {3, 8, 9},   {4, 9, 5},  {2, 4, 11}, {6, 2, 10}, {8, 6, 7},   {9, 8, 1}};
   for (int s = 0; s < subdivisions; ++s) {
     std::map<std::pair<uint32_t, uint32_t>, uint32_t> mid;
     auto midpoint = [&](uint32_t a, uint32_t b) {
@@ -126,7 +128,7 @@ TriangleMesh makeAcutePrism(double degrees, double length, double thickness) {
     add(m, {p.x, y0, p.z});
   for (const glm::dvec3& p : base)
     add(m, {p.x, y1, p.z});
-  m.triangles = {{0, 2, 1}, {3, 4, 5},                          // bottom, top
+  m.triangles = {{0, 2, 1}, {3, 4, 5},  // bottom, top
                  {0, 1, 4}, {0, 4, 3}, {1, 2, 5}, {1, 5, 4}, {2, 0, 3}, {2, 3, 5}};
   return m;
 }

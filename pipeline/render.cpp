@@ -15,7 +15,9 @@
 namespace pipeline {
 namespace {
 
-uint8_t unorm8(double v) { return static_cast<uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5); }
+uint8_t unorm8(double v) {
+  return static_cast<uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5);
+}
 
 // A material texture as the GPUs of the time held it: RGBA8, row 0 at the top.
 std::unique_ptr<raster::ColorSurface> textureSurface(const ImageRGBA& image) {
@@ -23,7 +25,8 @@ std::unique_ptr<raster::ColorSurface> textureSurface(const ImageRGBA& image) {
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       for (int c = 0; c < 4; ++c) {
-        s->row(y)[4 * x + c] = unorm8(image.rgba[(static_cast<size_t>(y) * image.width + x) * 4 + c]);
+        s->row(y)[4 * x + c] =
+            unorm8(image.rgba[(static_cast<size_t>(y) * image.width + x) * 4 + c]);
       }
     }
   }
@@ -88,8 +91,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   raster::DepthStencilSurface ds(w, h, raster::DepthFormat::D24_UNORM_S8_UINT);
   ds.clear(1.0f, 0);
   result.lit = std::make_unique<raster::ColorSurface>(w, h, raster::ColorFormat::RGBA8_UNORM);
-  result.lit->clear({unorm8(scene.background.r), unorm8(scene.background.g),
-                     unorm8(scene.background.b), 255});
+  result.lit->clear(
+      {unorm8(scene.background.r), unorm8(scene.background.g), unorm8(scene.background.b), 255});
   raster::Framebuffer depth_fb;
   depth_fb.depth_stencil = &ds;
 
@@ -155,10 +158,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 
   result.passes = log.passes();
   result.seconds = log.totalSeconds();
-  result.buffers.push_back({"depth_stencil", "D24_UNORM_S8_UINT", w, h,
-                            static_cast<size_t>(w) * h * (4 + 1)});
+  result.buffers.push_back(
+      {"depth_stencil", "D24_UNORM_S8_UINT", w, h, static_cast<size_t>(w) * h * (4 + 1)});
   for (size_t i = 0; i < result.visibility.size(); ++i) {
-    result.buffers.push_back({"V" + std::to_string(i), "R32F", w, h, static_cast<size_t>(w) * h * 4});
+    result.buffers.push_back(
+        {"V" + std::to_string(i), "R32F", w, h, static_cast<size_t>(w) * h * 4});
   }
   result.buffers.push_back({"lit", "RGBA8_UNORM", w, h, static_cast<size_t>(w) * h * 4});
   for (const auto& s : albedo_surfaces) {
@@ -184,15 +188,18 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
     nlohmann::json counters = nlohmann::json::object();
     for (const auto& [name, value] : p.counters.fields())
       counters[name] = value;
-    passes.push_back({{"name", p.name}, {"seconds", p.seconds}, {"draws", p.draws},
-                      {"counters", counters}});
+    passes.push_back(
+        {{"name", p.name}, {"seconds", p.seconds}, {"draws", p.draws}, {"counters", counters}});
   }
   j["passes"] = passes;
   nlohmann::json buffers = nlohmann::json::array();
   size_t total = 0;
   for (const BufferInfo& b : r.buffers) {
-    buffers.push_back({{"name", b.name}, {"format", b.format}, {"width", b.width},
-                       {"height", b.height}, {"bytes", b.bytes}});
+    buffers.push_back({{"name", b.name},
+                       {"format", b.format},
+                       {"width", b.width},
+                       {"height", b.height},
+                       {"bytes", b.bytes}});
     total += b.bytes;
   }
   j["buffers"] = buffers;

@@ -24,11 +24,11 @@ namespace pipeline {
 
 struct RenderOptions {
   std::string technique = "hard-sv";
-  int width = 0, height = 0;                      // 0: the scene's resolution
-  std::map<std::string, std::string> overrides;   // --set name=value
-  int threads = 0;                                // 0: all hardware threads
-  std::string dump_dir;                           // --dump-passes
-  raster::PixelTrace* trace = nullptr;            // --trace-pixel
+  int width = 0, height = 0;                        // 0: the scene's resolution
+  std::map<std::string, std::string> overrides;     // --set name=value
+  int threads = 0;                                  // 0: all hardware threads
+  std::string dump_dir;                             // --dump-passes
+  raster::PixelTrace* trace = nullptr;              // --trace-pixel
   std::function<void(const std::string&)> on_pass;  // called as each pass begins
 };
 
@@ -42,7 +42,7 @@ struct RenderResult {
   std::string technique;
   nlohmann::json params;
   int width = 0, height = 0, threads = 0;
-  std::unique_ptr<raster::ColorSurface> lit;                       // RGBA8
+  std::unique_ptr<raster::ColorSurface> lit;                      // RGBA8
   std::vector<std::unique_ptr<raster::ColorSurface>> visibility;  // R32F, one per light
   std::vector<PassRecord> passes;
   std::vector<BufferInfo> buffers;

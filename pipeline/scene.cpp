@@ -16,12 +16,14 @@
 namespace pipeline {
 
 bool Light::isPoint() const {
-  return type == LightType::Sphere ? radius == 0.0
-                                   : glm::dvec3(half_u) == glm::dvec3(0.0) &&
-                                         glm::dvec3(half_v) == glm::dvec3(0.0);
+  return type == LightType::Sphere
+             ? radius == 0.0
+             : glm::dvec3(half_u) == glm::dvec3(0.0) && glm::dvec3(half_v) == glm::dvec3(0.0);
 }
 
-glm::dvec3 Light::normal() const { return glm::normalize(glm::cross(half_u, half_v)); }
+glm::dvec3 Light::normal() const {
+  return glm::normalize(glm::cross(half_u, half_v));
+}
 
 glm::dvec3 Transform::apply(const glm::dvec3& p) const {
   return {m[0] * p.x + m[3] * p.y + m[6] * p.z + t.x, m[1] * p.x + m[4] * p.y + m[7] * p.z + t.y,
@@ -82,11 +84,10 @@ Transform readTransform(const JsonReader& j) {
     const SinCos sc = deterministicSinCos(degreesToRadians(r["degrees"].number(-3600, 3600)));
     const double c = sc.cos, s = sc.sin, C = 1.0 - c;
     // Rodrigues, column-major.
-    const std::array<double, 9> rot = {c + a.x * a.x * C,       a.y * a.x * C + a.z * s,
-                                       a.z * a.x * C - a.y * s, a.x * a.y * C - a.z * s,
-                                       c + a.y * a.y * C,       a.z * a.y * C + a.x * s,
-                                       a.x * a.z * C + a.y * s, a.y * a.z * C - a.x * s,
-                                       c + a.z * a.z * C};
+    const std::array<double, 9> rot = {
+        c + a.x * a.x * C,       a.y * a.x * C + a.z * s, a.z * a.x * C - a.y * s,
+        a.x * a.y * C - a.z * s, c + a.y * a.y * C,       a.z * a.y * C + a.x * s,
+        a.x * a.z * C + a.y * s, a.y * a.z * C - a.x * s, c + a.z * a.z * C};
     tf.m = mul3(rot, tf.m);
   }
   if (j.has("translate")) tf.t = j["translate"].vec3();
@@ -227,7 +228,8 @@ Scene parseScene(const std::string& text, const std::string& where, const std::s
     // World space: in double, rounded once to float (SCENE.md).
     for (glm::vec3& p : obj.mesh.positions)
       p = glm::vec3(obj.transform.apply(glm::dvec3(p)));
-    validateMesh(obj.mesh, where + ": " + o.path() + " (" + obj.mesh_path + " after its transform)");
+    validateMesh(obj.mesh,
+                 where + ": " + o.path() + " (" + obj.mesh_path + " after its transform)");
     obj.topology = analyzeTopology(obj.mesh);
     scene.objects.push_back(std::move(obj));
   }

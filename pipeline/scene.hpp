@@ -38,13 +38,13 @@ enum class LightType { Sphere, Rect };
 struct Light {
   LightType type = LightType::Sphere;
   glm::dvec3 center{0.0};
-  double radius = 0.0;                      // sphere; 0 = point light
-  glm::dvec3 half_u{0.0}, half_v{0.0};      // rect: centre +- half_u +- half_v
+  double radius = 0.0;                  // sphere; 0 = point light
+  glm::dvec3 half_u{0.0}, half_v{0.0};  // rect: centre +- half_u +- half_v
   glm::dvec3 color{1.0};
   double intensity = 1.0;
-  std::vector<ImageRGBA> emission;          // optional texture, or a sequence (animated)
+  std::vector<ImageRGBA> emission;  // optional texture, or a sequence (animated)
   bool isPoint() const;
-  glm::dvec3 normal() const;                // rect: normalize(half_u x half_v)
+  glm::dvec3 normal() const;  // rect: normalize(half_u x half_v)
 };
 
 struct Material {

@@ -32,8 +32,8 @@ void buildObject(const SceneObject& obj, const Mat4& mvp, ObjectGeometry& g) {
       const double sl = glm::length(smooth[weld[v]]);
       glm::dvec3 n = sl > 0.0 ? smooth[weld[v]] / sl : fn;
       if (glm::dot(n, fn) < kCreaseCos) n = fn;
-      g.corners.push_back({g.clip[v], m.positions[v], glm::vec3(n),
-                           m.uvs.empty() ? glm::vec2(0.0f) : m.uvs[v]});
+      g.corners.push_back(
+          {g.clip[v], m.positions[v], glm::vec3(n), m.uvs.empty() ? glm::vec2(0.0f) : m.uvs[v]});
     }
   }
   if (obj.casts) g.adjacency = buildEdgeAdjacency(m);

@@ -17,10 +17,10 @@
 namespace pipeline {
 
 struct ObjectGeometry {
-  std::vector<glm::vec4> clip;               // per vertex
-  std::vector<uint32_t> indices;             // triangle list
-  std::vector<shaders::LitVertex> corners;   // 3 per triangle, in triangle order
-  EdgeAdjacency adjacency;                   // casters only
+  std::vector<glm::vec4> clip;              // per vertex
+  std::vector<uint32_t> indices;            // triangle list
+  std::vector<shaders::LitVertex> corners;  // 3 per triangle, in triangle order
+  EdgeAdjacency adjacency;                  // casters only
 };
 
 struct SceneGeometry {

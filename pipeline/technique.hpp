@@ -66,8 +66,8 @@ struct VisibilityPass {
   const SceneGeometry& geometry;
   int light = 0;  // index into scene.lights
   raster::Device& device;
-  raster::Framebuffer framebuffer;      // depth_stencil = the prepass depth, stencil 0
-  raster::ColorSurface& visibility;     // R32F, cleared to 1
+  raster::Framebuffer framebuffer;   // depth_stencil = the prepass depth, stencil 0
+  raster::ColorSurface& visibility;  // R32F, cleared to 1
   const ParamValues& params;
   PassLog& log;
 };

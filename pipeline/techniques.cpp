@@ -33,11 +33,15 @@ std::string ParamSpec::describe() const {
   return name + " (" + kind + ", default " + default_value.dump() + "): " + doc;
 }
 
-int ParamValues::integer(const std::string& name) const { return values_.at(name).get<int>(); }
+int ParamValues::integer(const std::string& name) const {
+  return values_.at(name).get<int>();
+}
 double ParamValues::number(const std::string& name) const {
   return values_.at(name).get<double>();
 }
-bool ParamValues::boolean(const std::string& name) const { return values_.at(name).get<bool>(); }
+bool ParamValues::boolean(const std::string& name) const {
+  return values_.at(name).get<bool>();
+}
 std::string ParamValues::choice(const std::string& name) const {
   return values_.at(name).get<std::string>();
 }

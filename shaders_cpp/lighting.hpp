@@ -74,8 +74,8 @@ struct BlinnPhong {
     if (!in.front_facing) n = -n;
     glm::vec3 kd = diffuse;
     if (albedo != nullptr) {
-      kd *= glm::vec3(raster::sample(*albedo, albedo_sampler, *in.model, in.varyings[6],
-                                     in.varyings[7]));
+      kd *= glm::vec3(
+          raster::sample(*albedo, albedo_sampler, *in.model, in.varyings[6], in.varyings[7]));
     }
     const glm::vec3 e = glm::normalize(eye - p);
     glm::vec3 c = ambient * kd;

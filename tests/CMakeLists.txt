@@ -30,11 +30,18 @@ gtest_discover_tests(llvmpipe_crosscheck_tests DISCOVERY_TIMEOUT 60 PROPERTIES E
 
 add_executable(pipeline_tests
   pipeline/cli_test.cpp
+  pipeline/deterministic_math_test.cpp
+  pipeline/generator_test.cpp
   pipeline/image_io_test.cpp
   pipeline/mesh_io_test.cpp
   pipeline/render_test.cpp
   pipeline/scene_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)
-target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>")
-add_dependencies(pipeline_tests penumbra)
+target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>"
+                           PENUMBRA_MAKE_SCENES="$<TARGET_FILE:penumbra_make_scenes>")
+add_dependencies(pipeline_tests penumbra penumbra_make_scenes)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
+
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND NOT PENUMBRA_SANITIZE)
+  add_subdirectory(fuzz)
+endif()

@@ -43,7 +43,8 @@ int runDemo(const CommonOptions& options) {
     pipeline::writePng(dir + "/lit.png", lit.back());
     pipeline::writeExr(dir + "/V.exr", v);
     const std::string stats = pipeline::renderStats(scene, r).dump(2) + "\n";
-    pipeline::writeFileAtomically(dir + "/stats.json", std::span<const char>(stats.data(), stats.size()));
+    pipeline::writeFileAtomically(dir + "/stats.json",
+                                  std::span<const char>(stats.data(), stats.size()));
     char line[64];
     std::snprintf(line, sizeof line, "| %s | %.1f | ", id.c_str(), r.seconds * 1e3);
     table << line;
@@ -64,8 +65,8 @@ int runDemo(const CommonOptions& options) {
   for (const auto& t : all)
     legend << " " << t->info().id;
   legend << "; top row lit image, bottom row V (heat map, black 0 .. white 1)\n";
-  const std::string text = "# penumbra demo: " + scene.path + "\n\n" + legend.str() + "\n" +
-                           table.str();
+  const std::string text =
+      "# penumbra demo: " + scene.path + "\n\n" + legend.str() + "\n" + table.str();
   pipeline::writeFileAtomically(options.out_dir + "/times.md",
                                 std::span<const char>(text.data(), text.size()));
   if (!options.quiet) {

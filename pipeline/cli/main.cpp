@@ -24,8 +24,9 @@ void addCommon(CLI::App* app, cli::CommonOptions& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"penumbra: a bit-exact software GPU for the shading passes of soft-shadow "
-               "algorithms"};
+  CLI::App app{
+      "penumbra: a bit-exact software GPU for the shading passes of soft-shadow "
+      "algorithms"};
   app.require_subcommand(1);
   cli::RenderArgs render;
   CLI::App* r = app.add_subcommand("render", "render a scene with one technique");

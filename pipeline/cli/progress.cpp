@@ -13,7 +13,9 @@ Progress::Progress(std::string task, int total, bool quiet)
       tty_(::isatty(2) != 0),
       start_(std::chrono::steady_clock::now()) {}
 
-Progress::~Progress() { done(); }
+Progress::~Progress() {
+  done();
+}
 
 void Progress::step(const std::string& label) {
   ++current_;

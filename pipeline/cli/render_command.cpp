@@ -83,8 +83,8 @@ int runRender(const RenderArgs& args) {
   if (!args.trace_pixel.empty()) {
     const auto [x, y] = parsePixel(args.trace_pixel);
     if (x >= w || y >= h) {
-      throw InputError("--trace-pixel " + args.trace_pixel + ": outside the " +
-                       std::to_string(w) + "x" + std::to_string(h) + " image");
+      throw InputError("--trace-pixel " + args.trace_pixel + ": outside the " + std::to_string(w) +
+                       "x" + std::to_string(h) + " image");
     }
     trace.emplace(x, y);
     options.trace = &*trace;

@@ -45,8 +45,8 @@ int runInfo(const std::string& path) {
         "  %-12s %7zu triangles %7zu vertices  %s%s  %s; %zu boundary, %zu non-manifold, %zu "
         "inconsistent edges, %zu degenerate triangles%s\n",
         o.name.c_str(), o.mesh.triangles.size(), t.vertices, o.casts ? "casts" : "     ",
-        o.receives ? " receives" : "         ", t.closed() ? "closed" : "open",
-        t.boundary_edges, t.nonmanifold_edges, t.inconsistent_edges, t.degenerate_triangles,
+        o.receives ? " receives" : "         ", t.closed() ? "closed" : "open", t.boundary_edges,
+        t.nonmanifold_edges, t.inconsistent_edges, t.degenerate_triangles,
         o.opacity < 1.0 ? (", opacity " + std::to_string(o.opacity)).c_str() : "");
   }
   std::printf("  total: %zu triangles, %zu objects, %zu casters, %zu lights\n", s.triangleCount(),

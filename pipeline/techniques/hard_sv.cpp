@@ -11,9 +11,19 @@ const TechniqueInfo& HardShadowVolumes::info() const {
       "hard-sv",
       "stencil shadow volumes from the light centre (z-pass), V = 0 or 1",
       "baseline (Crow 1977, Heidmann 1991)",
-      {{"mode", ParamSpec::Type::Choice, "zpass", 0, 0, {"zpass"},
+      {{"mode",
+        ParamSpec::Type::Choice,
+        "zpass",
+        0,
+        0,
+        {"zpass"},
         "stencil counting: z-pass (the camera outside every volume)"},
-       {"extrusion", ParamSpec::Type::Float, 0.0, 0.0, 1e9, {},
+       {"extrusion",
+        ParamSpec::Type::Float,
+        0.0,
+        0.0,
+        1e9,
+        {},
         "distance the silhouette is extruded from the light; 0 = ten times the camera's far "
         "distance"}}};
   return kInfo;
@@ -21,9 +31,8 @@ const TechniqueInfo& HardShadowVolumes::info() const {
 
 void HardShadowVolumes::computeVisibility(VisibilityPass& pass) const {
   const glm::dvec3 light = pass.scene.lights[pass.light].center;
-  const double extrusion = pass.params.number("extrusion") > 0.0
-                               ? pass.params.number("extrusion")
-                               : 10.0 * pass.scene.camera.far;
+  const double extrusion = pass.params.number("extrusion") > 0.0 ? pass.params.number("extrusion")
+                                                                 : 10.0 * pass.scene.camera.far;
 
   pass.log.begin("shadow volumes");
   const raster::PipelineState volumes = zpassShadowVolumeState(false);

@@ -3,7 +3,8 @@
 namespace pipeline {
 
 const TechniqueInfo& NoShadows::info() const {
-  static const TechniqueInfo kInfo{"none", "no shadows (V = 1): the lighting alone", "baseline", {}};
+  static const TechniqueInfo kInfo{
+      "none", "no shadows (V = 1): the lighting alone", "baseline", {}};
   return kInfo;
 }
 

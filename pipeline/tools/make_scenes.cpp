@@ -20,16 +20,25 @@ namespace {
 using nlohmann::json;
 using pipeline::TriangleMesh;
 
-json vec(double x, double y, double z) { return json::array({x, y, z}); }
+json vec(double x, double y, double z) {
+  return json::array({x, y, z});
+}
 
 // The SCENE.md camera and light, shared by most scenes.
 json defaultCamera() {
-  return {{"eye", vec(0, 1.5, 3.5)}, {"target", vec(0, 0.4, 0)}, {"up", vec(0, 1, 0)},
-          {"fov_y", 45.0},           {"near", 0.1},                {"far", 100.0}};
+  return {{"eye", vec(0, 1.5, 3.5)},
+          {"target", vec(0, 0.4, 0)},
+          {"up", vec(0, 1, 0)},
+          {"fov_y", 45.0},
+          {"near", 0.1},
+          {"far", 100.0}};
 }
 json sphereLight(double radius = 0.3) {
-  return {{"type", "sphere"}, {"center", vec(1.5, 3.0, 1.0)}, {"radius", radius},
-          {"color", vec(1, 1, 1)}, {"intensity", 1.0}};
+  return {{"type", "sphere"},
+          {"center", vec(1.5, 3.0, 1.0)},
+          {"radius", radius},
+          {"color", vec(1, 1, 1)},
+          {"intensity", 1.0}};
 }
 json ground() {
   return {{"name", "ground"},
@@ -138,42 +147,43 @@ int main(int argc, char** argv) {
                      "spherical light of radius 0.3",
                      json::array({{{"name", "bunny"},
                                    {"mesh", "../meshes/bunny.drc"},
-                                   {"material", {{"diffuse", vec(0.9, 0.85, 0.8)},
-                                                 {"specular", vec(0.3, 0.3, 0.3)},
-                                                 {"shininess", 32}}},
+                                   {"material",
+                                    {{"diffuse", vec(0.9, 0.85, 0.8)},
+                                     {"specular", vec(0.3, 0.3, 0.3)},
+                                     {"shininess", 32}}},
                                    {"casts", true},
                                    {"receives", true}},
                                   ground()}));
     writeJson(out + "/scenes/default.json", def);
 
-    writeJson(out + "/scenes/cylinder.json",
-              scene("cylinder",
-                    "a capped cylinder floating over a plane: straight silhouette edges, a "
-                    "long umbra and two penumbra flanks",
-                    json::array({object("cylinder", "cylinder",
-                                        {{"scale", vec(0.25, 0.8, 0.25)},
-                                         {"translate", vec(0, 0.3, 0)}},
-                                        vec(0.8, 0.3, 0.3)),
-                                 ground()})));
-    writeJson(out + "/scenes/spheres_plate.json",
-              scene("spheres_plate",
-                    "three spheres and a thin flat plate casting onto a plane: curved "
-                    "silhouettes, and a caster thinner than the penumbra it makes",
-                    json::array({object("sphere_a", "sphere",
-                                        {{"scale", 0.2}, {"translate", vec(-0.6, 0.45, 0.2)}},
-                                        vec(0.3, 0.7, 0.3)),
-                                 object("sphere_b", "sphere",
-                                        {{"scale", 0.15}, {"translate", vec(0.0, 0.8, -0.2)}},
-                                        vec(0.3, 0.3, 0.8)),
-                                 object("sphere_c", "sphere",
-                                        {{"scale", 0.25}, {"translate", vec(0.6, 0.35, 0.0)}},
-                                        vec(0.8, 0.6, 0.2)),
-                                 object("plate", "box",
-                                        {{"scale", vec(0.35, 0.01, 0.35)},
-                                         {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 30.0}}},
-                                         {"translate", vec(0.0, 1.1, 0.3)}},
-                                        vec(0.7, 0.7, 0.7)),
-                                 ground()})));
+    writeJson(
+        out + "/scenes/cylinder.json",
+        scene("cylinder",
+              "a capped cylinder floating over a plane: straight silhouette edges, a "
+              "long umbra and two penumbra flanks",
+              json::array({object("cylinder", "cylinder",
+                                  {{"scale", vec(0.25, 0.8, 0.25)}, {"translate", vec(0, 0.3, 0)}},
+                                  vec(0.8, 0.3, 0.3)),
+                           ground()})));
+    writeJson(
+        out + "/scenes/spheres_plate.json",
+        scene(
+            "spheres_plate",
+            "three spheres and a thin flat plate casting onto a plane: curved "
+            "silhouettes, and a caster thinner than the penumbra it makes",
+            json::array(
+                {object("sphere_a", "sphere", {{"scale", 0.2}, {"translate", vec(-0.6, 0.45, 0.2)}},
+                        vec(0.3, 0.7, 0.3)),
+                 object("sphere_b", "sphere", {{"scale", 0.15}, {"translate", vec(0.0, 0.8, -0.2)}},
+                        vec(0.3, 0.3, 0.8)),
+                 object("sphere_c", "sphere", {{"scale", 0.25}, {"translate", vec(0.6, 0.35, 0.0)}},
+                        vec(0.8, 0.6, 0.2)),
+                 object("plate", "box",
+                        {{"scale", vec(0.35, 0.01, 0.35)},
+                         {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 30.0}}},
+                         {"translate", vec(0.0, 1.1, 0.3)}},
+                        vec(0.7, 0.7, 0.7)),
+                 ground()})));
     json teapots = json::array();
     const double tp_pos[4][2] = {{-0.7, -0.3}, {0.7, -0.3}, {-0.4, 0.6}, {0.5, 0.6}};
     for (int i = 0; i < 4; ++i) {
@@ -184,7 +194,8 @@ int main(int argc, char** argv) {
                       vec(0.75, 0.75, 0.8), false, true);
       teapots.push_back(t);
     }
-    teapots.push_back(object("caster", "sphere", {{"scale", 0.18}, {"translate", vec(0.2, 1.2, 0.2)}},
+    teapots.push_back(object("caster", "sphere",
+                             {{"scale", 0.18}, {"translate", vec(0.2, 1.2, 0.2)}},
                              vec(0.8, 0.3, 0.3)));
     teapots.push_back(ground());
     writeJson(out + "/scenes/teapots.json",
@@ -204,24 +215,24 @@ int main(int argc, char** argv) {
                                   {"material", {{"diffuse", vec(0.55, 0.6, 0.45)}}},
                                   {"casts", false},
                                   {"receives", true}}})));
-    writeJson(out + "/scenes/overlap.json",
-              scene("overlap",
-                    "two casters overlapping as seen from the light: penumbrae that add up "
-                    "where the occluders' shadows overlap",
-                    json::array({object("upper", "sphere",
-                                        {{"scale", 0.2}, {"translate", vec(0.45, 1.2, 0.3)}},
-                                        vec(0.3, 0.7, 0.3)),
-                                 object("lower", "box",
-                                        {{"scale", vec(0.25, 0.15, 0.25)},
-                                         {"translate", vec(0.05, 0.5, 0.05)}},
-                                        vec(0.3, 0.3, 0.8)),
-                                 ground()}),
-                    {{"type", "rect"},
-                     {"center", vec(1.5, 3.0, 1.0)},
-                     {"half_u", vec(0.3, 0.0, 0.0)},
-                     {"half_v", vec(0.0, 0.0, 0.3)},
-                     {"color", vec(1, 1, 1)},
-                     {"intensity", 1.0}}));
+    writeJson(
+        out + "/scenes/overlap.json",
+        scene("overlap",
+              "two casters overlapping as seen from the light: penumbrae that add up "
+              "where the occluders' shadows overlap",
+              json::array(
+                  {object("upper", "sphere", {{"scale", 0.2}, {"translate", vec(0.45, 1.2, 0.3)}},
+                          vec(0.3, 0.7, 0.3)),
+                   object("lower", "box",
+                          {{"scale", vec(0.25, 0.15, 0.25)}, {"translate", vec(0.05, 0.5, 0.05)}},
+                          vec(0.3, 0.3, 0.8)),
+                   ground()}),
+              {{"type", "rect"},
+               {"center", vec(1.5, 3.0, 1.0)},
+               {"half_u", vec(0.3, 0.0, 0.0)},
+               {"half_v", vec(0.0, 0.0, 0.3)},
+               {"color", vec(1, 1, 1)},
+               {"intensity", 1.0}}));
     writeJson(out + "/scenes/torus.json",
               scene("torus",
                     "a torus over a plane: a lit hole inside the umbra, where penumbrae "

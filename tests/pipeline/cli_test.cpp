@@ -5,8 +5,8 @@
 
 #include <sys/wait.h>
 
-#include <cstdlib>
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 
 #include <nlohmann/json.hpp>
@@ -28,14 +28,16 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args, const std::string& dir) {
-  const std::string cmd = std::string(PENUMBRA_CLI) + " " + args + " > " + dir + "/stdout 2> " +
-                          dir + "/stderr";
+  const std::string cmd =
+      std::string(PENUMBRA_CLI) + " " + args + " > " + dir + "/stdout 2> " + dir + "/stderr";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(dir + "/stdout"),
           readText(dir + "/stderr")};
 }
 
-size_t lines(const std::string& s) { return static_cast<size_t>(std::count(s.begin(), s.end(), '\n')); }
+size_t lines(const std::string& s) {
+  return static_cast<size_t>(std::count(s.begin(), s.end(), '\n'));
+}
 
 TEST(Cli, HelpOnEverySubcommandExitsZero) {
   const std::string dir = testing_support::scratchDir();
@@ -49,8 +51,8 @@ TEST(Cli, HelpOnEverySubcommandExitsZero) {
 TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   const std::string dir = testing_support::scratchDir();
   const CliRun r = run("render " + dataPath("scenes/default.json") + " --size 96x96 --threads 2 " +
-                        "--out " + dir + "/o --trace-pixel 40,60 --set hard-sv.mode=zpass",
-                    dir);
+                           "--out " + dir + "/o --trace-pixel 40,60 --set hard-sv.mode=zpass",
+                       dir);
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* f : {"lit.png", "V.exr", "V_heat.png", "stats.json", "trace.json"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/o/" + f)) << f;
@@ -106,12 +108,12 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
   // Mesh paths are relative to the scene file: ../meshes beside the scenes folder.
   std::filesystem::create_directories(dir + "/../meshes");
   for (const char* m : {"bunny.drc", "plane.drc"}) {
-    std::filesystem::copy_file(dataPath(std::string("meshes/") + m),
-                               dir + "/../meshes/" + m,
+    std::filesystem::copy_file(dataPath(std::string("meshes/") + m), dir + "/../meshes/" + m,
                                std::filesystem::copy_options::overwrite_existing);
   }
-  expectBadInput("render " + variant("malformed", "\"name\": \"default\",", "\"name\": \"default\""),
-                 "malformed.json:");
+  expectBadInput(
+      "render " + variant("malformed", "\"name\": \"default\",", "\"name\": \"default\""),
+      "malformed.json:");
   expectBadInput("render " + variant("typo", "\"radius\": 0.3", "\"radus\": 0.3"),
                  "lights[0].radus: unknown key 'radus' (did you mean 'radius'?)");
   expectBadInput("render " + variant("type", "\"radius\": 0.3", "\"radius\": [0.3]"),
@@ -128,16 +130,19 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
                  "cut.drc: ");
   testing_support::writeText(dir + "/../meshes/junk.obj", "v 1 2 x\nf 9 9 9\n");
   expectBadInput("render " + variant("junk", "../meshes/bunny.drc", "../meshes/junk.obj"),
-                 "junk.obj: ");
-  expectBadInput("render " + variant("nan", "\"receives\": true", "\"receives\": true, \"transform\": {\"translate\": [NaN, 0, 0]}"),
-                 "nan.json:");
+                 "junk.obj:1: 'x' is not a number");
+  expectBadInput(
+      "render " + variant("nan", "\"receives\": true",
+                          "\"receives\": true, \"transform\": {\"translate\": [NaN, 0, 0]}"),
+      "nan.json:");
   // Command-line mistakes.
   expectBadInput("render " + scene + " --size 0x10", "--size 0x10: each side must be in [1, 8192]");
   expectBadInput("render " + scene + " --size 9000x9000", "--size 9000x9000: each side must be in");
   expectBadInput("render " + scene + " --size big", "--size big: expected WIDTHxHEIGHT");
   expectBadInput("render " + scene + " --technique wedge", "--technique wedge: unknown technique");
   expectBadInput("render " + scene + " --set extrusoin=3", "did you mean 'extrusion'?");
-  expectBadInput("render " + scene + " --trace-pixel 600,3", "--trace-pixel 600,3: outside the 512x512 image");
+  expectBadInput("render " + scene + " --trace-pixel 600,3",
+                 "--trace-pixel 600,3: outside the 512x512 image");
   expectBadInput("render /no/such.json", "/no/such.json: no such scene file");
   expectBadInput("render", "scene is required");
   expectBadInput("render " + scene + " --frobnicate", "frobnicate");

@@ -97,7 +97,9 @@ TEST(BufferImages, PackedBitsShowEachBitMostSignificantFirst) {
   const pipeline::Image8 b = pipeline::packedBitsView(s, 0, 0, 1, 1);
   EXPECT_EQ(b.width, 16 * 3 + 2);
   EXPECT_EQ(b.height, 3 + 2);
-  auto at = [&](int bit) { return b.pixels[static_cast<size_t>(2) * b.width + 1 + (15 - bit) * 3 + 1]; };
+  auto at = [&](int bit) {
+    return b.pixels[static_cast<size_t>(2) * b.width + 1 + (15 - bit) * 3 + 1];
+  };
   EXPECT_EQ(at(15), 24);
   EXPECT_EQ(at(14), 255);
   EXPECT_EQ(at(1), 24);
@@ -111,7 +113,9 @@ TEST(BufferImages, ContactSheetPlacesImagesInRowsWithGaps) {
   const pipeline::Image8 sheet = pipeline::contactSheet({a, c, a}, 2, 1);
   EXPECT_EQ(sheet.width, 2 * 2 + 3);
   EXPECT_EQ(sheet.height, 2 * 2 + 3);
-  auto px = [&](int x, int y) { return sheet.pixels[(static_cast<size_t>(y) * sheet.width + x) * 3]; };
+  auto px = [&](int x, int y) {
+    return sheet.pixels[(static_cast<size_t>(y) * sheet.width + x) * 3];
+  };
   EXPECT_EQ(px(0, 0), 40);   // gap
   EXPECT_EQ(px(1, 1), 200);  // first image, grey expanded
   EXPECT_EQ(px(4, 1), 9);    // second image

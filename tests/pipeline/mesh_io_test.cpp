@@ -69,7 +69,8 @@ TEST(MeshIo, LosslessEncodingRoundTripsEveryBit) {
 
 TEST(MeshIo, ObjAndPlyThroughDracosReaders) {
   const std::string dir = testing_support::scratchDir();
-  testing_support::writeText(dir + "/quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
+  testing_support::writeText(dir + "/quad.obj",
+                             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3\nf 1 3 4\n");
   const TriangleMesh m = pipeline::loadMesh(dir + "/quad.obj");
   EXPECT_EQ(m.triangles.size(), 2u);
   EXPECT_EQ(pipeline::analyzeTopology(m).boundary_edges, 4u);
@@ -83,7 +84,9 @@ TEST(MeshIo, ObjAndPlyThroughDracosReaders) {
 
 TEST(MeshIo, BadFilesAreInputErrorsNamingTheFile) {
   const std::string dir = testing_support::scratchDir();
-  EXPECT_NE(errorOf([&] { pipeline::loadMesh(dir + "/missing.drc"); }).find("missing.drc: no such mesh file"),
+  EXPECT_NE(errorOf([&] {
+              pipeline::loadMesh(dir + "/missing.drc");
+            }).find("missing.drc: no such mesh file"),
             std::string::npos);
   // Truncated .drc.
   const std::string full = testing_support::readText(dataPath("meshes/bunny.drc"));
@@ -91,20 +94,33 @@ TEST(MeshIo, BadFilesAreInputErrorsNamingTheFile) {
   EXPECT_NE(errorOf([&] { pipeline::loadMesh(dir + "/truncated.drc"); }).find("truncated.drc: "),
             std::string::npos);
   testing_support::writeText(dir + "/garbage.drc", "this is not draco at all");
-  EXPECT_NE(errorOf([&] { pipeline::loadMesh(dir + "/garbage.drc"); })
-                .find("garbage.drc: not a Draco triangle mesh"),
+  EXPECT_NE(errorOf([&] {
+              pipeline::loadMesh(dir + "/garbage.drc");
+            }).find("garbage.drc: not a Draco triangle mesh"),
             std::string::npos);
   testing_support::writeText(dir + "/garbage.obj", "hello\nworld 1 2 3\n");
-  EXPECT_NE(errorOf([&] { pipeline::loadMesh(dir + "/garbage.obj"); }).find("garbage.obj: "),
-            std::string::npos);
+  EXPECT_EQ(errorOf([&] { pipeline::loadMesh(dir + "/garbage.obj"); }),
+            dir + "/garbage.obj:1: unsupported OBJ statement 'hello'");
+  // What Draco 1.5.5's OBJ reader would read out of bounds (found by fuzzing).
+  testing_support::writeText(dir + "/index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 4394141\n");
+  EXPECT_EQ(errorOf([&] { pipeline::loadMesh(dir + "/index.obj"); }),
+            dir + "/index.obj:4: face index '4394141' is out of range (3 vertices so far)");
+  testing_support::writeText(dir + "/loose.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf+1 2 3\n");
+  EXPECT_EQ(errorOf([&] { pipeline::loadMesh(dir + "/loose.obj"); }),
+            dir + "/loose.obj:4: unsupported OBJ statement 'f+1'");
+  testing_support::writeText(dir + "/slash.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1/1 2 3\n");
+  EXPECT_EQ(errorOf([&] { pipeline::loadMesh(dir + "/slash.obj"); }),
+            dir + "/slash.obj:4: face index '1' is out of range (0 texture coordinates so far)");
   testing_support::writeText(dir + "/mesh.stl", "solid");
-  EXPECT_NE(errorOf([&] { pipeline::loadMesh(dir + "/mesh.stl"); }).find("unknown mesh format '.stl'"),
-            std::string::npos);
+  EXPECT_NE(
+      errorOf([&] { pipeline::loadMesh(dir + "/mesh.stl"); }).find("unknown mesh format '.stl'"),
+      std::string::npos);
 }
 
 TEST(MeshIo, ValidationRefusesEmptyNonFiniteAndOutOfRange) {
   TriangleMesh m;
-  EXPECT_NE(errorOf([&] { pipeline::validateMesh(m, "m"); }).find("m: empty mesh"), std::string::npos);
+  EXPECT_NE(errorOf([&] { pipeline::validateMesh(m, "m"); }).find("m: empty mesh"),
+            std::string::npos);
   m = pipeline::makeBox(1, 1, 1);
   m.positions[2].y = std::numeric_limits<float>::quiet_NaN();
   EXPECT_NE(errorOf([&] { pipeline::validateMesh(m, "m"); }).find("vertex 2 has a non-finite"),

@@ -52,7 +52,8 @@ TEST(Render, HardSvStencilIsSceneMdPassBAndVIsItsComplement) {
   EXPECT_EQ(r.passes[2].name, "visibility from stencil");
   EXPECT_EQ(r.passes[3].name, "shading");
   // The dumped stencil after the volumes: the GoldenHash test's stencil.
-  const pipeline::Image8 stencil = pipeline::readImage8(dir + "/02_shadow_volumes_stencil_stencil.png");
+  const pipeline::Image8 stencil =
+      pipeline::readImage8(dir + "/02_shadow_volumes_stencil_stencil.png");
   EXPECT_EQ(fnv1a(stencil.pixels.data(), stencil.pixels.size()), 0xf5cacc196612fdb4ull);
   const pipeline::ImageF v = pipeline::surfaceValues(*r.visibility[0]);
   size_t shadowed = 0;
@@ -118,7 +119,8 @@ TEST(RenderBadInput, UnknownTechniqueAndParameters) {
             "shows them");
   o.technique = "hard-sv";
   o.overrides = {{"extrusoin", "5"}};
-  EXPECT_EQ(errorOf(o), "--set extrusoin: unknown parameter of hard-sv (did you mean 'extrusion'?)");
+  EXPECT_EQ(errorOf(o),
+            "--set extrusoin: unknown parameter of hard-sv (did you mean 'extrusion'?)");
   o.overrides = {{"extrusion", "far"}};
   EXPECT_EQ(errorOf(o), "--set: extrusion: expected a number, got a string");
   o.overrides = {{"mode", "zfail"}};
@@ -126,8 +128,9 @@ TEST(RenderBadInput, UnknownTechniqueAndParameters) {
   pipeline::Scene s = defaultScene();
   s.parameters["hard-sv"] = {{"mod", "zpass"}};
   o.overrides.clear();
-  EXPECT_EQ(errorOf(o, s), s.path + ": techniques.hard-sv.mod: unknown parameter of hard-sv (did "
-                                    "you mean 'mode'?)");
+  EXPECT_EQ(errorOf(o, s), s.path +
+                               ": techniques.hard-sv.mod: unknown parameter of hard-sv (did "
+                               "you mean 'mode'?)");
   s.parameters = {{"wedge", nlohmann::json::object()}};
   EXPECT_EQ(errorOf(o, s).find(s.path + ": techniques.wedge: unknown technique"), 0u);
   o.width = 9000;

@@ -49,8 +49,8 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(Scene, EveryShippedSceneLoads) {
-  const std::vector<std::string> names = {"default", "cylinder", "spheres_plate", "teapots",
-                                          "landscape", "overlap", "torus", "acute"};
+  const std::vector<std::string> names = {"default",   "cylinder", "spheres_plate", "teapots",
+                                          "landscape", "overlap",  "torus",         "acute"};
   for (const std::string& n : names) {
     const pipeline::Scene s = pipeline::loadScene(dataPath("scenes/" + n + ".json"));
     EXPECT_EQ(s.name, n);
@@ -133,14 +133,16 @@ TEST(SceneBadInput, WrongTypesAndRanges) {
 
 TEST(SceneBadInput, MissingKeysAndEmptyLists) {
   EXPECT_EQ(errorOf(sceneText("\"eye\": [0, 1.5, 3.5], ", "")), "s.json: camera.eye: missing");
-  EXPECT_EQ(errorOf(sceneText(R"("lights": [{"type": "sphere", "center": [1.5, 3, 1], "radius": 0.3}])",
-                              R"("lights": [])")),
-            "s.json: lights: a scene needs at least one light");
+  EXPECT_EQ(
+      errorOf(sceneText(R"("lights": [{"type": "sphere", "center": [1.5, 3, 1], "radius": 0.3}])",
+                        R"("lights": [])")),
+      "s.json: lights: a scene needs at least one light");
 }
 
 TEST(SceneBadInput, NanOrInfinityInATransform) {
   // JSON has no NaN: a literal NaN is malformed JSON, reported with its line.
-  const std::string nan = errorOf(sceneText("\"translate\": [0, 0, 0]", "\"translate\": [NaN, 0, 0]"));
+  const std::string nan =
+      errorOf(sceneText("\"translate\": [0, 0, 0]", "\"translate\": [NaN, 0, 0]"));
   EXPECT_NE(nan.find("s.json:8:"), std::string::npos) << nan;
   // 1e999 overflows double: refused by the parser.
   EXPECT_EQ(errorOf(sceneText("\"translate\": [0, 0, 0]", "\"translate\": [1e999, 0, 0]")),
@@ -151,7 +153,8 @@ TEST(SceneBadInput, NanOrInfinityInATransform) {
   std::string text = sceneText(pipeline::meshDirectory() + "/bunny.drc", dir + "/big.obj");
   text.replace(text.find("\"scale\": 1"), 10, "\"scale\": 1e9");
   const std::string e = errorOf(text);
-  EXPECT_NE(e.find("s.json: objects[0] (" + dir + "/big.obj after its transform): vertex 0 has a "
+  EXPECT_NE(e.find("s.json: objects[0] (" + dir +
+                   "/big.obj after its transform): vertex 0 has a "
                    "non-finite coordinate"),
             std::string::npos)
       << e;
@@ -159,7 +162,8 @@ TEST(SceneBadInput, NanOrInfinityInATransform) {
 
 TEST(SceneBadInput, MissingAndCorruptMeshFiles) {
   const std::string dir = testing_support::scratchDir();
-  std::string e = errorOf(sceneText(pipeline::meshDirectory() + "/plane.drc", dir + "/nothere.drc"));
+  std::string e =
+      errorOf(sceneText(pipeline::meshDirectory() + "/plane.drc", dir + "/nothere.drc"));
   EXPECT_EQ(e, dir + "/nothere.drc: no such mesh file");
   const std::string full = testing_support::readText(pipeline::meshDirectory() + "/bunny.drc");
   testing_support::writeText(dir + "/cut.drc", full.substr(0, 1000));
@@ -167,7 +171,7 @@ TEST(SceneBadInput, MissingAndCorruptMeshFiles) {
   EXPECT_EQ(e.rfind(dir + "/cut.drc: ", 0), 0u) << e;
   testing_support::writeText(dir + "/junk.obj", "v 1 2\nf 1 2 3\n");
   e = errorOf(sceneText(pipeline::meshDirectory() + "/bunny.drc", dir + "/junk.obj"));
-  EXPECT_EQ(e.rfind(dir + "/junk.obj: ", 0), 0u) << e;
+  EXPECT_EQ(e, dir + "/junk.obj:1: 'v' needs 3 to 4 numbers");
 }
 
 TEST(SceneBadInput, MissingSceneFile) {

@@ -12,7 +12,9 @@
 
 namespace testing_support {
 
-inline std::string dataPath(const std::string& rel) { return pipeline::dataDirectory() + "/" + rel; }
+inline std::string dataPath(const std::string& rel) {
+  return pipeline::dataDirectory() + "/" + rel;
+}
 
 // A folder named after the running test, under the system's temp dir;
 // emptied unless wipe is false.

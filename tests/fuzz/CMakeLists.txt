@@ -1,0 +1,42 @@
+# libFuzzer targets for the scene and mesh loaders (Clang only). The loaders'
+# sources are compiled into each target with coverage instrumentation; the
+# suite runs each for a short, fixed number of inputs from a seed corpus of
+# data/ (copied into the build, where new inputs may be added). Longer runs:
+#   build/tests/fuzz/fuzz_scene build/tests/fuzz/corpus_scene -max_total_time=600
+set(loader_sources
+  ${PROJECT_SOURCE_DIR}/pipeline/atomic_file.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/data_dir.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/image_io.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/json_reader.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/mesh.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/mesh_io.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/scene.cpp)
+set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
+
+foreach(name scene mesh)
+  add_executable(fuzz_${name} ${name}_fuzz.cpp ${loader_sources})
+  target_compile_options(fuzz_${name} PRIVATE ${fuzz_flags})
+  target_link_options(fuzz_${name} PRIVATE ${fuzz_flags})
+  target_compile_definitions(fuzz_${name} PRIVATE
+    PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+    PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra/data")
+  target_link_libraries(fuzz_${name} PRIVATE penumbra_raster nlohmann_json::nlohmann_json
+                        draco::draco PkgConfig::OpenImageIO)
+endforeach()
+
+file(GLOB scene_seeds ${PROJECT_SOURCE_DIR}/data/scenes/*.json)
+file(GLOB mesh_seeds ${PROJECT_SOURCE_DIR}/data/meshes/*.drc ${PROJECT_SOURCE_DIR}/data/sources/*.obj
+     ${CMAKE_CURRENT_SOURCE_DIR}/seeds/*)
+list(FILTER mesh_seeds EXCLUDE REGEX "terrain")  # 1.2 MB: too slow a seed for a smoke run
+file(COPY ${scene_seeds} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/corpus_scene)
+file(COPY ${mesh_seeds} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/corpus_mesh)
+
+# The smoke run: a fixed number of inputs, so it takes the same work every time.
+set(PENUMBRA_FUZZ_RUNS 3000 CACHE STRING "inputs per fuzz target in the test suite")
+foreach(name scene mesh)
+  add_test(NAME fuzz_${name}_smoke
+           COMMAND fuzz_${name} ${CMAKE_CURRENT_BINARY_DIR}/corpus_${name}
+                   -runs=${PENUMBRA_FUZZ_RUNS} -max_len=65536 -seed=1 -print_final_stats=1)
+  set_tests_properties(fuzz_${name}_smoke PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1"
+                       TIMEOUT 300)
+endforeach()
