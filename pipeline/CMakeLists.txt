@@ -36,4 +36,5 @@ target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 add_executable(penumbra cli/main.cpp cli/demo_command.cpp cli/progress.cpp cli/render_command.cpp
                         cli/scene_commands.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_pipeline CLI11::CLI11)
+target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
 

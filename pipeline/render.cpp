@@ -82,6 +82,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   const SceneGeometry geometry = buildSceneGeometry(scene, w, h);
   raster::Device device({.threads = options.threads, .counters = true, .trace = options.trace});
   result.threads = device.threads();
+  result.precision_model = raster::describe(device.config().precision);
   PassLog log(options.dump_dir);
   log.on_begin = [&](const std::string& name) {
     if (options.trace != nullptr) options.trace->setPass(name);
@@ -181,6 +182,7 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
   j["parameters"] = r.params;
   j["resolution"] = {r.width, r.height};
   j["threads"] = r.threads;
+  j["precision_model"] = r.precision_model;
   j["triangles"] = scene.triangleCount();
   j["total_seconds"] = r.seconds;
   nlohmann::json passes = nlohmann::json::array();

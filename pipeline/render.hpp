@@ -47,6 +47,7 @@ struct RenderResult {
   std::vector<PassRecord> passes;
   std::vector<BufferInfo> buffers;
   double seconds = 0.0;  // all passes
+  std::string precision_model;  // raster::describe() of the device's model
 };
 
 // Throws InputError for an unknown technique, bad parameters or size.

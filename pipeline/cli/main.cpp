@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
       "penumbra: a bit-exact software GPU for the shading passes of soft-shadow "
       "algorithms"};
   app.require_subcommand(1);
+  app.set_version_flag("--version", "penumbra " PENUMBRA_VERSION);
   cli::RenderArgs render;
   CLI::App* r = app.add_subcommand("render", "render a scene with one technique");
   r->add_option("scene", render.scene, "scene file (.json)")->required();
@@ -52,6 +53,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "penumbra: %s (see penumbra --help)\n", e.what());

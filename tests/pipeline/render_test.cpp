@@ -9,6 +9,7 @@
 #include "pipeline/buffer_images.hpp"
 #include "pipeline/image_io.hpp"
 #include "pipeline/input_error.hpp"
+#include "pipeline/mesh_io.hpp"
 #include "pipeline/render.hpp"
 #include "pipeline/technique.hpp"
 #include "tests/pipeline/test_paths.hpp"
@@ -146,6 +147,47 @@ TEST(Techniques, ListedInOrderWithDocumentedParameters) {
   for (const auto& t : all)
     for (const pipeline::ParamSpec& p : t->info().params)
       EXPECT_FALSE(p.doc.empty()) << t->info().id << "." << p.name;
+}
+
+}  // namespace
+
+namespace {
+
+// A textured quad facing the camera, lit head-on, with a red texture, and a
+// rect light whose emission is a two-frame texture sequence.
+TEST(Render, MaterialTextureModulatesDiffuseAndEmissionSequencesLoad) {
+  const std::string dir = testing_support::scratchDir();
+  pipeline::TriangleMesh quad;
+  quad.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  quad.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  quad.triangles = {{0, 1, 2}, {0, 2, 3}};
+  pipeline::writeDracoMesh(dir + "/quad.drc", quad);
+  pipeline::writePng(dir + "/red.png", pipeline::Image8{2, 2, 3, {255, 0, 0, 255, 0, 0, 255, 0, 0,
+                                                                  255, 0, 0}});
+  pipeline::writePng(dir + "/frame0.png", pipeline::Image8{1, 1, 1, {255}});
+  pipeline::writePng(dir + "/frame1.png", pipeline::Image8{1, 1, 1, {128}});
+  testing_support::writeText(dir + "/s.json", R"({
+    "resolution": [32, 32],
+    "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
+    "ambient": [0, 0, 0],
+    "lights": [{"type": "rect", "center": [0, 0, 5], "half_u": [0.5, 0, 0], "half_v": [0, 0.5, 0],
+                "emission": ["frame0.png", "frame1.png"]}],
+    "objects": [{"mesh": "quad.drc", "material": {"diffuse": [1, 1, 1], "texture": "red.png"}}]
+  })");
+  const pipeline::Scene s = pipeline::loadScene(dir + "/s.json");
+  ASSERT_EQ(s.lights[0].emission.size(), 2u);
+  EXPECT_EQ(s.lights[0].emission[1].rgba[0], 128 / 255.0f);
+  EXPECT_EQ(s.lights[0].normal(), glm::dvec3(0, 0, 1));
+  pipeline::RenderOptions o;
+  o.technique = "none";
+  const pipeline::RenderResult r = pipeline::render(s, o);
+  const uint8_t* centre = r.lit->row(16) + 16 * 4;
+  EXPECT_GT(centre[0], 200);  // red survives, lit nearly head-on
+  EXPECT_EQ(centre[1], 0);
+  EXPECT_EQ(centre[2], 0);
+  // The texture's memory is listed.
+  EXPECT_EQ(r.buffers.back().name, "texture");
+  EXPECT_EQ(r.buffers.back().bytes, 16u);
 }
 
 }  // namespace
