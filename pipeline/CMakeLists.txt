@@ -7,6 +7,8 @@ add_library(penumbra_pipeline
   camera.cpp
   data_dir.cpp
   geometry.cpp
+  golden.cpp
+  golden_manifest.cpp
   image_io.cpp
   json_reader.cpp
   mesh.cpp
@@ -33,7 +35,8 @@ add_executable(penumbra_make_scenes tools/make_scenes.cpp)
 target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 
 # The program a user runs.
-add_executable(penumbra cli/main.cpp cli/demo_command.cpp cli/progress.cpp cli/render_command.cpp
+add_executable(penumbra cli/main.cpp cli/demo_command.cpp cli/golden_command.cpp cli/progress.cpp
+                        cli/render_command.cpp
                         cli/scene_commands.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_pipeline CLI11::CLI11)
 target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")

@@ -32,6 +32,7 @@ add_executable(pipeline_tests
   pipeline/cli_test.cpp
   pipeline/deterministic_math_test.cpp
   pipeline/generator_test.cpp
+  pipeline/golden_test.cpp
   pipeline/image_io_test.cpp
   pipeline/mesh_io_test.cpp
   pipeline/render_test.cpp
@@ -45,3 +46,12 @@ gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND NOT PENUMBRA_SANITIZE)
   add_subdirectory(fuzz)
 endif()
+
+# penumbra's own goldens (data/golden): one hash for every compiler,
+# optimisation level and thread count. Each suite of scripts/test.sh runs
+# both; a mismatch leaves actual/expected/diff/heat images in golden-report-*.
+foreach(threads 1 0)
+  add_test(NAME golden_check_threads_${threads}
+           COMMAND penumbra golden check ${PROJECT_SOURCE_DIR}/data/golden --threads ${threads}
+                   --quiet --report ${CMAKE_BINARY_DIR}/golden-report-${threads})
+endforeach()

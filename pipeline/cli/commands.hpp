@@ -4,6 +4,7 @@
 // it writes anything.
 #pragma once
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -25,7 +26,17 @@ struct RenderArgs {
   std::string trace_pixel;  // "x,y"
 };
 
+struct GoldenArgs {
+  std::string dir;
+  std::vector<std::string> only;
+  bool all = false, force = false, quiet = false;
+  int threads = 0;
+  std::string report_dir = "golden-report";
+};
+
 int runRender(const RenderArgs& args);
+int runGoldenCheck(const GoldenArgs& args);
+int runGoldenUpdate(const GoldenArgs& args);
 int runDemo(const CommonOptions& options);
 int runList();
 int runInfo(const std::string& scene);

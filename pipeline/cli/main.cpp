@@ -1,5 +1,5 @@
-// penumbra: the command-line program. Subcommands render, demo, list, info
-// (commands.hpp). Exit codes: 0 success, 1 a failure while running, 2 bad
+// penumbra: the command-line program. Subcommands render, demo, list, info,
+// golden check / update (commands.hpp). Exit codes: 0 success, 1 a failure while running, 2 bad
 // usage or bad input, with one line on stderr saying what and where.
 #include <cstdio>
 #include <exception>
@@ -48,6 +48,27 @@ int main(int argc, char** argv) {
   CLI::App* i = app.add_subcommand("info", "print what a scene contains");
   i->add_option("scene", info_scene, "scene file (.json)")->required();
 
+  CLI::App* g = app.add_subcommand("golden", "check or update golden images");
+  g->require_subcommand(1);
+  cli::GoldenArgs check_args, update_args;
+  CLI::App* gc = g->add_subcommand("check", "render every golden case and compare to the bit");
+  gc->add_option("dir", check_args.dir, "golden folder (with manifest.json)")->required();
+  gc->add_option("--only", check_args.only, "only these cases (repeatable)");
+  gc->add_option("--threads", check_args.threads, "worker threads, 0 = all")
+      ->check(CLI::Range(0, 1024));
+  gc->add_option("--report", check_args.report_dir,
+                 "where actual/expected/diff/heat images of mismatches go")
+      ->capture_default_str();
+  gc->add_flag("--quiet,-q", check_args.quiet, "print only mismatches");
+  CLI::App* gu = g->add_subcommand("update", "rewrite the named golden cases");
+  gu->add_option("dir", update_args.dir, "golden folder (with manifest.json)")->required();
+  gu->add_option("--only", update_args.only, "cases to rewrite (repeatable)");
+  gu->add_flag("--all", update_args.all, "rewrite every case");
+  gu->add_flag("--force", update_args.force, "update even when CI=true");
+  gu->add_option("--threads", update_args.threads, "worker threads, 0 = all")
+      ->check(CLI::Range(0, 1024));
+  gu->add_flag("--quiet,-q", update_args.quiet, "print only changes");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -65,6 +86,8 @@ int main(int argc, char** argv) {
     if (d->parsed()) return cli::runDemo(demo);
     if (l->parsed()) return cli::runList();
     if (i->parsed()) return cli::runInfo(info_scene);
+    if (gc->parsed()) return cli::runGoldenCheck(check_args);
+    if (gu->parsed()) return cli::runGoldenUpdate(update_args);
   } catch (const pipeline::InputError& e) {
     std::fprintf(stderr, "penumbra: %s\n", e.what());
     return 2;

@@ -151,3 +151,75 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
+  const std::string dir = testing_support::scratchDir();
+  std::filesystem::copy(dataPath("golden"), dir + "/golden",
+                        std::filesystem::copy_options::recursive);
+  // Scene paths in the manifest are relative: give the copy its scenes and meshes.
+  std::filesystem::copy(dataPath("scenes"), dir + "/scenes",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy(dataPath("meshes"), dir + "/meshes",
+                        std::filesystem::copy_options::recursive);
+  CliRun r =
+      run("golden check " + dir + "/golden --only default.hard-sv --report " + dir + "/rep", dir);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ok       default.hard-sv"), std::string::npos) << r.out;
+  // Replace the golden's lit image by another case's: a mismatch, exit 1.
+  std::filesystem::copy_file(dir + "/golden/default.none/lit.png",
+                             dir + "/golden/default.hard-sv/lit.png",
+                             std::filesystem::copy_options::overwrite_existing);
+  std::string json = readText(dir + "/golden/default.hard-sv.json");
+  const std::string none = readText(dir + "/golden/default.none.json");
+  const auto hashOf = [](const std::string& j) {
+    const size_t p = j.find("\"hash\": \"");
+    return j.substr(p + 9, 16);
+  };
+  json.replace(json.find(hashOf(json)), 16, hashOf(none));
+  testing_support::writeText(dir + "/golden/default.hard-sv.json", json);
+  r = run("golden check " + dir + "/golden --only default.hard-sv --report " + dir + "/rep", dir);
+  EXPECT_EQ(r.code, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find("default.hard-sv/lit: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("pixels differ; first at ("), std::string::npos) << r.out;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/rep/default.hard-sv/lit.heat.png"));
+  EXPECT_NE(r.out.find("1 not matching"), std::string::npos) << r.out;
+}
+
+TEST(CliGolden, UpdateRewritesOnlyWhatIsNamedAndNotInCi) {
+  const std::string dir = testing_support::scratchDir();
+  std::filesystem::copy(dataPath("golden"), dir + "/golden",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy(dataPath("scenes"), dir + "/scenes",
+                        std::filesystem::copy_options::recursive);
+  std::filesystem::copy(dataPath("meshes"), dir + "/meshes",
+                        std::filesystem::copy_options::recursive);
+  CliRun r = run("golden update " + dir + "/golden", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("name the cases to rewrite with --only NAME, or --all"), std::string::npos);
+  r = run("golden update " + dir + "/golden --only default.hard_sv", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("no case default.hard_sv in"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("(did you mean default.hard-sv?)"), std::string::npos) << r.err;
+  r = run("golden update " + dir + "/golden --only default.none", dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("unchanged default.none"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("default.hard-sv"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir + "/golden/torus.none");
+  std::filesystem::remove(dir + "/golden/torus.none.json");
+  r = run("golden check " + dir + "/golden --only torus.none", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("torus.none: no golden"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/golden/torus.none.json"));  // not created
+  r = run("golden update " + dir + "/golden --only torus.none", dir);
+  EXPECT_EQ(r.code, 0);
+  EXPECT_NE(r.out.find("torus.none/lit: new -> "), std::string::npos) << r.out;
+  const std::string cmd = "CI=true " + std::string(PENUMBRA_CLI) + " golden update " + dir +
+                          "/golden --all > /dev/null 2> " + dir + "/err";
+  EXPECT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 2);
+  EXPECT_NE(readText(dir + "/err").find("refusing to rewrite goldens in CI (CI=true); use --force"),
+            std::string::npos);
+}
+
+}  // namespace

@@ -162,8 +162,8 @@ TEST(Render, MaterialTextureModulatesDiffuseAndEmissionSequencesLoad) {
   quad.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   quad.triangles = {{0, 1, 2}, {0, 2, 3}};
   pipeline::writeDracoMesh(dir + "/quad.drc", quad);
-  pipeline::writePng(dir + "/red.png", pipeline::Image8{2, 2, 3, {255, 0, 0, 255, 0, 0, 255, 0, 0,
-                                                                  255, 0, 0}});
+  pipeline::writePng(dir + "/red.png",
+                     pipeline::Image8{2, 2, 3, {255, 0, 0, 255, 0, 0, 255, 0, 0, 255, 0, 0}});
   pipeline::writePng(dir + "/frame0.png", pipeline::Image8{1, 1, 1, {255}});
   pipeline::writePng(dir + "/frame1.png", pipeline::Image8{1, 1, 1, {128}});
   testing_support::writeText(dir + "/s.json", R"({

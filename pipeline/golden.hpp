@@ -1,0 +1,73 @@
+// Golden images: the exact bytes of a frame's buffers, approved once and
+// compared to the bit on every machine, compiler and thread count.
+//
+// A golden NAME in folder DIR is DIR/NAME.json (per buffer: name, format,
+// size, channels, the precision model it was made under, and the FNV-1a-64
+// hash of all of these and the bytes) and DIR/NAME/ (per buffer BUFFER.png, a
+// preview, and for buffers that are not 8-bit, BUFFER.exr, the exact values).
+// checkGolden compares hashes and, on a mismatch, reads the stored values to
+// report the first differing pixel, the count of differing pixels and the
+// largest difference per channel, and writes actual, expected, diff and heat
+// map images. Goldens are only written by writeGolden (an explicit update).
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "raster/precision_model.hpp"
+#include "raster/surface.hpp"
+
+namespace pipeline {
+
+struct RenderResult;
+
+enum class ElementType : uint8_t { U8, U16, I16, F16, F32, U32 };
+
+struct GoldenBuffer {
+  std::string name;
+  std::string format;  // raster format name, or D24_KEY / D32F_KEY / S8
+  int width = 0, height = 0, channels = 0;
+  ElementType type = ElementType::U8;
+  std::string model;           // raster::describe() of the precision model
+  std::vector<uint8_t> bytes;  // row-major, row 0 at the top, little-endian elements
+
+  uint64_t hash() const;                          // over format, size, channels, model and bytes
+  double value(size_t pixel, int channel) const;  // decoded, for diffs
+};
+
+GoldenBuffer goldenBuffer(const std::string& name, const raster::ColorSurface& surface,
+                          const raster::PrecisionModel& model = raster::referenceModel());
+GoldenBuffer goldenDepth(const std::string& name, const raster::DepthStencilSurface& surface,
+                         const raster::PrecisionModel& model = raster::referenceModel());
+GoldenBuffer goldenStencil(const std::string& name, const raster::DepthStencilSurface& surface,
+                           const raster::PrecisionModel& model = raster::referenceModel());
+// A frame: its lit image ("lit") and every light's V ("V0", "V1", ...).
+std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame);
+
+struct GoldenCheck {
+  enum class Status { Match, Mismatch, Missing, Corrupt };
+  Status status = Status::Match;
+  std::vector<std::string> messages;  // one per problem, each naming NAME/BUFFER
+  std::string summary() const;        // the messages, one per line
+};
+
+// Compares `buffers` with DIR/NAME; on a mismatch writes
+// REPORT_DIR/NAME/BUFFER.{actual,expected,diff,heat}.png (report_dir "" =
+// write nothing). Never writes into dir.
+GoldenCheck checkGolden(const std::string& dir, const std::string& name,
+                        const std::vector<GoldenBuffer>& buffers, const std::string& report_dir);
+
+// Writes DIR/NAME.json and DIR/NAME/ (atomically per file; stale buffer
+// files of NAME removed). `recipe` is stored as is (how the frame is made).
+// Returns what changed, one line per buffer ("" when nothing did).
+std::string writeGolden(const std::string& dir, const std::string& name,
+                        const std::vector<GoldenBuffer>& buffers,
+                        const nlohmann::json& recipe = nullptr);
+
+// Updating goldens is refused when the environment says CI (CI=true) unless forced.
+bool goldenUpdateAllowed(bool force);
+
+}  // namespace pipeline
