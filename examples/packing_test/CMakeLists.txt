@@ -1,5 +1,6 @@
 # A consumer of the installed penumbra package: unit-tests a counter-packing
-# scheme against penumbra's emulated float32 blend unit. Built and run by
+# scheme against penumbra's emulated float32 blend unit, and pins two frames
+# with golden images (EXPECT_MATCHES_GOLDEN, goldens in golden/). Built and run by
 # scripts/test.sh against a fresh `cmake --install`, so the package cannot
 # silently break.
 cmake_minimum_required(VERSION 3.25)
@@ -15,3 +16,9 @@ enable_testing()
 add_executable(packing_test base64_counters_test.cpp)
 target_link_libraries(packing_test PRIVATE penumbra::shaders GTest::gtest_main)
 gtest_discover_tests(packing_test)
+
+add_executable(golden_frame_test golden_frame_test.cpp)
+target_link_libraries(golden_frame_test PRIVATE penumbra::pipeline GTest::gtest_main)
+target_compile_definitions(golden_frame_test PRIVATE
+                           PACKING_TEST_GOLDEN_DIR="${CMAKE_CURRENT_SOURCE_DIR}/golden")
+gtest_discover_tests(golden_frame_test)

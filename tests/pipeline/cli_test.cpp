@@ -28,8 +28,9 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args, const std::string& dir) {
-  const std::string cmd =
-      std::string(PENUMBRA_CLI) + " " + args + " > " + dir + "/stdout 2> " + dir + "/stderr";
+  // Without CI in the environment: the golden update test sets it itself.
+  const std::string cmd = "env -u CI " + std::string(PENUMBRA_CLI) + " " + args + " > " + dir +
+                          "/stdout 2> " + dir + "/stderr";
   const int status = std::system(cmd.c_str());
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, readText(dir + "/stdout"),
           readText(dir + "/stderr")};
