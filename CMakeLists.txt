@@ -55,6 +55,7 @@ find_package(TBB REQUIRED)
 find_package(draco REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(embree 3 REQUIRED)
 # OpenImageIO through pkg-config: Debian's CMake config for it names
 # /usr/include/opencv4, which exists only with libopencv-dev installed.
 find_package(PkgConfig REQUIRED)

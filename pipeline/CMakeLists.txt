@@ -11,14 +11,18 @@ add_library(penumbra_pipeline
   golden_manifest.cpp
   image_io.cpp
   json_reader.cpp
+  light_samples.cpp
   mesh.cpp
   mesh_io.cpp
+  metrics.cpp
   obj_mesh.cpp
   pass_log.cpp
   procedural_meshes.cpp
+  reference.cpp
   render.cpp
   scene.cpp
   scene_geometry.cpp
+  surface_points.cpp
   techniques.cpp
   techniques/hard_sv.cpp
   techniques/no_shadows.cpp
@@ -26,7 +30,7 @@ add_library(penumbra_pipeline
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)
 target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders nlohmann_json::nlohmann_json
-                      PRIVATE draco::draco PkgConfig::OpenImageIO)
+                      PRIVATE draco::draco PkgConfig::OpenImageIO embree)
 target_compile_definitions(penumbra_pipeline PRIVATE
   PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra/data")
@@ -36,7 +40,7 @@ target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 
 # The program a user runs.
 add_executable(penumbra cli/main.cpp cli/demo_command.cpp cli/golden_command.cpp cli/progress.cpp
-                        cli/render_command.cpp
+                        cli/reference_command.cpp cli/render_command.cpp
                         cli/scene_commands.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_pipeline CLI11::CLI11)
 target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")

@@ -1,5 +1,9 @@
 #include "pipeline/camera.hpp"
 
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
 #include <glm/geometric.hpp>
 
 #include "pipeline/deterministic_math.hpp"
@@ -59,6 +63,48 @@ glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p) {
   }
   return {static_cast<float>(out[0]), static_cast<float>(out[1]), static_cast<float>(out[2]),
           static_cast<float>(out[3])};
+}
+
+Mat4 inverse(const Mat4& m) {
+  // Augmented [A | I] in row-major working storage.
+  double a[4][8];
+  for (int r = 0; r < 4; ++r) {
+    for (int c = 0; c < 4; ++c) {
+      a[r][c] = m[c * 4 + r];
+      a[r][4 + c] = r == c ? 1.0 : 0.0;
+    }
+  }
+  for (int col = 0; col < 4; ++col) {
+    int pivot = col;
+    for (int r = col + 1; r < 4; ++r)
+      if (std::fabs(a[r][col]) > std::fabs(a[pivot][col])) pivot = r;
+    if (a[pivot][col] == 0.0) throw std::invalid_argument("inverse: singular matrix");
+    if (pivot != col)
+      for (int c = 0; c < 8; ++c)
+        std::swap(a[col][c], a[pivot][c]);
+    const double inv = 1.0 / a[col][col];
+    for (int c = 0; c < 8; ++c)
+      a[col][c] *= inv;
+    for (int r = 0; r < 4; ++r) {
+      if (r == col || a[r][col] == 0.0) continue;
+      const double f = a[r][col];
+      for (int c = 0; c < 8; ++c)
+        a[r][c] -= f * a[col][c];
+    }
+  }
+  Mat4 out{};
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c)
+      out[c * 4 + r] = a[r][4 + c];
+  return out;
+}
+
+glm::dvec3 unproject(const Mat4& inv, double x, double y, double depth, int width, int height) {
+  const double ndc[4] = {2.0 * x / width - 1.0, 1.0 - 2.0 * y / height, 2.0 * depth - 1.0, 1.0};
+  double out[4];
+  for (int r = 0; r < 4; ++r)
+    out[r] = inv[r] * ndc[0] + inv[4 + r] * ndc[1] + inv[8 + r] * ndc[2] + inv[12 + r] * ndc[3];
+  return {out[0] / out[3], out[1] / out[3], out[2] / out[3]};
 }
 
 Mat4 viewProjection(const Camera& camera, int width, int height) {

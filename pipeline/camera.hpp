@@ -20,6 +20,16 @@ Mat4 perspective(double fovy_degrees, double aspect, double near, double far);
 Mat4 multiply(const Mat4& a, const Mat4& b);
 glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p);
 
+// The inverse by Gauss-Jordan elimination with partial pivoting, in double
+// (the same operations on every machine); throws std::invalid_argument when
+// the matrix is singular.
+Mat4 inverse(const Mat4& m);
+
+// World position of window point (x, y) (top-left origin, pixels) at window
+// depth d in [0, 1] (GL depth range), through inverse(view_projection).
+glm::dvec3 unproject(const Mat4& inverse_vp, double x, double y, double depth, int width,
+                     int height);
+
 // perspective(fov, width / height, near, far) * lookAt(eye, target, up).
 Mat4 viewProjection(const Camera& camera, int width, int height);
 

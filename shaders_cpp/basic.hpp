@@ -41,3 +41,16 @@ struct InterpolatedColor {
 };
 
 }  // namespace shaders
+
+namespace shaders {
+
+// A constant integer into an integer target (object ids, counters).
+struct ConstantInteger {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  int value = 0;
+  void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<1>& out) const {
+    out.icolor[0] = glm::ivec4(value, 0, 0, 0);
+  }
+};
+
+}  // namespace shaders

@@ -35,6 +35,7 @@ add_executable(pipeline_tests
   pipeline/golden_test.cpp
   pipeline/image_io_test.cpp
   pipeline/mesh_io_test.cpp
+  pipeline/reference_test.cpp
   pipeline/render_test.cpp
   pipeline/scene_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,17 @@ struct GoldenArgs {
   std::string report_dir = "golden-report";
 };
 
+struct ReferenceArgs {
+  std::string scene, size, out_dir = "out", cache_dir;
+  int samples = 1024, threads = 0;
+  uint64_t seed = 1;
+  bool primary = false, quiet = false;
+};
+
 int runRender(const RenderArgs& args);
+int runReference(const ReferenceArgs& args);
+int runCompare(const std::string& a, const std::string& b, bool json);
+std::string defaultCacheDir();
 int runGoldenCheck(const GoldenArgs& args);
 int runGoldenUpdate(const GoldenArgs& args);
 int runDemo(const CommonOptions& options);

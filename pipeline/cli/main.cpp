@@ -48,6 +48,27 @@ int main(int argc, char** argv) {
   CLI::App* i = app.add_subcommand("info", "print what a scene contains");
   i->add_option("scene", info_scene, "scene file (.json)")->required();
 
+  cli::ReferenceArgs ref;
+  ref.cache_dir = cli::defaultCacheDir();
+  CLI::App* rf = app.add_subcommand("reference", "the Embree ground truth V of a scene");
+  rf->add_option("scene", ref.scene, "scene file (.json)")->required();
+  rf->add_option("--samples", ref.samples, "rays per pixel (a perfect square)")
+      ->capture_default_str();
+  rf->add_option("--seed", ref.seed, "sample seed")->capture_default_str();
+  rf->add_option("--size", ref.size, "image size WxH (default: the scene's)");
+  rf->add_flag("--primary", ref.primary, "surface points from camera rays, not the depth buffer");
+  rf->add_option("--cache", ref.cache_dir, "cache folder (\"\" = none)")->capture_default_str();
+  rf->add_option("--out", ref.out_dir, "output folder")->capture_default_str();
+  rf->add_option("--threads", ref.threads, "worker threads, 0 = all")->check(CLI::Range(0, 1024));
+  rf->add_flag("--quiet,-q", ref.quiet, "print nothing but errors");
+
+  std::string compare_a, compare_b;
+  bool compare_json = false;
+  CLI::App* cmp = app.add_subcommand("compare", "error metrics of image or buffer A against B");
+  cmp->add_option("a", compare_a, "image or buffer (.png, .exr)")->required();
+  cmp->add_option("b", compare_b, "the reference (.png, .exr)")->required();
+  cmp->add_flag("--json", compare_json, "print the metrics as JSON");
+
   CLI::App* g = app.add_subcommand("golden", "check or update golden images");
   g->require_subcommand(1);
   cli::GoldenArgs check_args, update_args;
@@ -86,6 +107,8 @@ int main(int argc, char** argv) {
     if (d->parsed()) return cli::runDemo(demo);
     if (l->parsed()) return cli::runList();
     if (i->parsed()) return cli::runInfo(info_scene);
+    if (rf->parsed()) return cli::runReference(ref);
+    if (cmp->parsed()) return cli::runCompare(compare_a, compare_b, compare_json);
     if (gc->parsed()) return cli::runGoldenCheck(check_args);
     if (gu->parsed()) return cli::runGoldenUpdate(update_args);
   } catch (const pipeline::InputError& e) {

@@ -31,6 +31,10 @@ void Progress::step(const std::string& label) {
                  std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), current_, total_,
                  label.c_str());
   } else {
+    const auto now = std::chrono::steady_clock::now();
+    const bool last = total_ > 0 && current_ == total_;
+    if (drawn_ && !last && now - last_line_ < std::chrono::seconds(1)) return;
+    last_line_ = now;
     std::fprintf(stderr, "%s: %d/%d %s\n", task_.c_str(), current_, total_, label.c_str());
   }
   std::fflush(stderr);

@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
-#include <regex>
 
 #include "pipeline/atomic_file.hpp"
 #include "pipeline/buffer_images.hpp"
@@ -20,13 +19,29 @@ namespace cli {
 
 using pipeline::InputError;
 
+namespace {
+
+// "AsepB" with A and B of 1 to 6 decimal digits; false otherwise.
+bool parseTwo(const std::string& text, char sep, int& a, int& b) {
+  const size_t p = text.find(sep);
+  auto digits = [](const std::string& s) {
+    return !s.empty() && s.size() <= 6 && s.find_first_not_of("0123456789") == std::string::npos;
+  };
+  if (p == std::string::npos || !digits(text.substr(0, p)) || !digits(text.substr(p + 1))) {
+    return false;
+  }
+  a = std::stoi(text.substr(0, p));
+  b = std::stoi(text.substr(p + 1));
+  return true;
+}
+
+}  // namespace
+
 std::pair<int, int> parseSize(const std::string& text) {
-  std::smatch m;
-  static const std::regex kSize("([0-9]{1,6})x([0-9]{1,6})");
-  if (!std::regex_match(text, m, kSize)) {
+  int w = 0, h = 0;
+  if (!parseTwo(text, 'x', w, h)) {
     throw InputError("--size " + text + ": expected WIDTHxHEIGHT, such as 512x512");
   }
-  const int w = std::stoi(m[1]), h = std::stoi(m[2]);
   if (w < 1 || h < 1 || w > pipeline::kMaxSceneSize || h > pipeline::kMaxSceneSize) {
     throw InputError("--size " + text + ": each side must be in [1, " +
                      std::to_string(pipeline::kMaxSceneSize) + "]");
@@ -37,12 +52,11 @@ std::pair<int, int> parseSize(const std::string& text) {
 namespace {
 
 std::pair<int, int> parsePixel(const std::string& text) {
-  std::smatch m;
-  static const std::regex kPixel("([0-9]{1,6}),([0-9]{1,6})");
-  if (!std::regex_match(text, m, kPixel)) {
+  int x = 0, y = 0;
+  if (!parseTwo(text, ',', x, y)) {
     throw InputError("--trace-pixel " + text + ": expected X,Y such as 200,310");
   }
-  return {std::stoi(m[1]), std::stoi(m[2])};
+  return {x, y};
 }
 
 void writeText(const std::string& path, const std::string& text) {

@@ -1,0 +1,111 @@
+// penumbra reference SCENE: the Embree ground truth V of a scene (light 0),
+// cached (reference.hpp), written as OUT/V_reference.exr and a heat map; and
+// penumbra compare A B: the error metrics of image or buffer A against B.
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "pipeline/buffer_images.hpp"
+#include "pipeline/cli/commands.hpp"
+#include "pipeline/cli/progress.hpp"
+#include "pipeline/image_io.hpp"
+#include "pipeline/input_error.hpp"
+#include "pipeline/metrics.hpp"
+#include "pipeline/reference.hpp"
+
+namespace cli {
+
+using pipeline::InputError;
+
+std::string defaultCacheDir() {
+  if (const char* d = std::getenv("PENUMBRA_CACHE_DIR")) return d;
+  if (const char* x = std::getenv("XDG_CACHE_HOME")) return std::string(x) + "/penumbra";
+  if (const char* h = std::getenv("HOME")) return std::string(h) + "/.cache/penumbra";
+  return "";
+}
+
+pipeline::Reference referenceFor(const pipeline::Scene& scene, int w, int h,
+                                 const ReferenceArgs& args) {
+  pipeline::ReferenceOptions o;
+  o.samples = args.samples;
+  o.seed = args.seed;
+  o.primary_rays = args.primary;
+  o.threads = args.threads;
+  o.cache_dir = args.cache_dir;
+  Progress progress("reference (" + std::to_string(args.samples) + " rays per pixel)", h,
+                    args.quiet);
+  o.progress = [&](int done, int total) {
+    (void)total;
+    progress.step("row " + std::to_string(done));
+  };
+  pipeline::Reference ref = pipeline::computeReference(scene, 0, w, h, o);
+  progress.done();
+  return ref;
+}
+
+int runReference(const ReferenceArgs& args) {
+  const pipeline::Scene scene = pipeline::loadScene(args.scene);
+  int w = scene.width, h = scene.height;
+  if (!args.size.empty()) std::tie(w, h) = parseSize(args.size);
+  const pipeline::Reference ref = referenceFor(scene, w, h, args);
+  std::filesystem::create_directories(args.out_dir);
+  const pipeline::ImageF v{w, h, 1, ref.visibility};
+  pipeline::writeExr(args.out_dir + "/V_reference.exr", v);
+  pipeline::writePng(args.out_dir + "/V_reference_heat.png", pipeline::heatMap(v, 0, 0.0f, 1.0f));
+  if (!args.quiet) {
+    std::printf("reference %s (%s): %dx%d, %d samples per pixel; wrote %s/V_reference.exr\n",
+                ref.key.c_str(), ref.from_cache ? "from the cache" : "computed", w, h,
+                args.samples, args.out_dir.c_str());
+  }
+  return 0;
+}
+
+namespace {
+
+void printStats(const char* name, const pipeline::ErrorStats& s) {
+  std::printf("%-10s %8zu px  rmse %.6f  mae %.6f  max %.6f  p99 %.6f  >1/255 %.4f  >1/32 %.4f\n",
+              name, s.pixels, s.rmse, s.mae, s.max_abs, s.p99, s.over_1_255, s.over_1_32);
+}
+
+}  // namespace
+
+int runCompare(const std::string& a_path, const std::string& b_path, bool json) {
+  const pipeline::ImageF a = pipeline::readImageF(a_path);
+  const pipeline::ImageF b = pipeline::readImageF(b_path);
+  if (a.width != b.width || a.height != b.height) {
+    throw InputError(a_path + ": " + std::to_string(a.width) + "x" + std::to_string(a.height) +
+                     ", but " + b_path + " is " + std::to_string(b.width) + "x" +
+                     std::to_string(b.height));
+  }
+  nlohmann::json out = {{"a", a_path}, {"b", b_path}};
+  const size_t n = static_cast<size_t>(a.width) * a.height;
+  if (a.channels == 1 && (b.channels == 1 || b.channels == 2)) {
+    // Visibility buffers; a reference cache file carries the receiver mask.
+    std::vector<float> va(n), vb(n);
+    std::vector<uint8_t> mask(n, 1);
+    for (size_t i = 0; i < n; ++i) {
+      va[i] = a.pixels[i];
+      vb[i] = b.pixels[i * b.channels];
+      if (b.channels == 2) mask[i] = b.pixels[2 * i + 1] != 0.0f;
+    }
+    const pipeline::VisibilityMetrics m = pipeline::compareVisibility(va, vb, mask);
+    out["visibility"] = m.json();
+    if (!json) {
+      printStats("receivers", m.receivers);
+      printStats("penumbra", m.penumbra);
+    }
+  } else {
+    const pipeline::Image8 a8 = pipeline::readImage8(a_path), b8 = pipeline::readImage8(b_path);
+    if (a8.channels != b8.channels) {
+      throw InputError(a_path + ": " + std::to_string(a8.channels) + " channels, " + b_path +
+                       " has " + std::to_string(b8.channels));
+    }
+    const double rmse = pipeline::rmse8(a8, b8);
+    out["rmse_8bit"] = rmse;
+    if (!json) std::printf("rmse %.4f (8-bit units)\n", rmse);
+  }
+  if (json) std::printf("%s\n", out.dump(2).c_str());
+  return 0;
+}
+
+}  // namespace cli
