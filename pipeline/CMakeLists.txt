@@ -24,8 +24,10 @@ add_library(penumbra_pipeline
   scene_geometry.cpp
   surface_points.cpp
   techniques.cpp
+  techniques/accum.cpp
   techniques/hard_sv.cpp
   techniques/no_shadows.cpp
+  techniques/shadow_maps.cpp
   trace_json.cpp)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)

@@ -42,8 +42,12 @@ ErrorStats stats(std::vector<double> errors) {
 }  // namespace
 
 nlohmann::json ErrorStats::json() const {
-  return {{"pixels", pixels}, {"rmse", rmse},       {"mae", mae},
-          {"max_abs", max_abs}, {"p99", p99},       {"share_over_1_255", over_1_255},
+  return {{"pixels", pixels},
+          {"rmse", rmse},
+          {"mae", mae},
+          {"max_abs", max_abs},
+          {"p99", p99},
+          {"share_over_1_255", over_1_255},
           {"share_over_1_32", over_1_32}};
 }
 

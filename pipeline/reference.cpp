@@ -10,9 +10,9 @@
 #include <stdexcept>
 
 #include <embree3/rtcore.h>
-#include <glm/geometric.hpp>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
+#include <glm/geometric.hpp>
 
 #include "pipeline/camera.hpp"
 #include "pipeline/image_io.hpp"
@@ -66,11 +66,13 @@ std::unique_ptr<EmbreeScene> buildEmbree(const Scene& scene, bool casters_only) 
     const SceneObject& obj = scene.objects[o];
     if (casters_only && !obj.casts) continue;
     RTCGeometry g = rtcNewGeometry(e->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), obj.mesh.positions.size()));
+    auto* v =
+        static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                    3 * sizeof(float), obj.mesh.positions.size()));
     std::memcpy(v, obj.mesh.positions.data(), obj.mesh.positions.size() * 3 * sizeof(float));
-    auto* idx = static_cast<uint32_t*>(rtcSetNewGeometryBuffer(
-        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t), obj.mesh.triangles.size()));
+    auto* idx = static_cast<uint32_t*>(
+        rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
+                                obj.mesh.triangles.size()));
     std::memcpy(idx, obj.mesh.triangles.data(), obj.mesh.triangles.size() * 3 * sizeof(uint32_t));
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(e->scene, g);

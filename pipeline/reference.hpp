@@ -26,7 +26,7 @@ struct ReferenceOptions {
   uint64_t seed = 1;
   bool primary_rays = false;  // P from camera rays instead of the depth buffer
   int threads = 0;
-  std::string cache_dir;                      // "" = no cache
+  std::string cache_dir;                              // "" = no cache
   std::function<void(int done, int total)> progress;  // rows
 };
 

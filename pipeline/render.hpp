@@ -46,7 +46,7 @@ struct RenderResult {
   std::vector<std::unique_ptr<raster::ColorSurface>> visibility;  // R32F, one per light
   std::vector<PassRecord> passes;
   std::vector<BufferInfo> buffers;
-  double seconds = 0.0;  // all passes
+  double seconds = 0.0;         // all passes
   std::string precision_model;  // raster::describe() of the device's model
 };
 

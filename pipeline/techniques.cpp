@@ -5,8 +5,10 @@
 #include "pipeline/input_error.hpp"
 #include "pipeline/json_reader.hpp"
 #include "pipeline/technique.hpp"
+#include "pipeline/techniques/accum.hpp"
 #include "pipeline/techniques/hard_sv.hpp"
 #include "pipeline/techniques/no_shadows.hpp"
+#include "pipeline/techniques/shadow_maps.hpp"
 
 namespace pipeline {
 
@@ -133,6 +135,9 @@ const std::vector<std::unique_ptr<Technique>>& techniques() {
     std::vector<std::unique_ptr<Technique>> v;
     v.push_back(std::make_unique<NoShadows>());
     v.push_back(std::make_unique<HardShadowVolumes>());
+    v.push_back(std::make_unique<ShadowMaps>(false));
+    v.push_back(std::make_unique<ShadowMaps>(true));
+    v.push_back(std::make_unique<Accumulation>());
     return v;
   }();
   return all;

@@ -29,6 +29,7 @@ target_link_libraries(llvmpipe_crosscheck_tests PRIVATE penumbra_test_support GT
 gtest_discover_tests(llvmpipe_crosscheck_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 
 add_executable(pipeline_tests
+  pipeline/baselines_test.cpp
   pipeline/cli_test.cpp
   pipeline/deterministic_math_test.cpp
   pipeline/generator_test.cpp

@@ -54,8 +54,8 @@ int runReference(const ReferenceArgs& args) {
   pipeline::writePng(args.out_dir + "/V_reference_heat.png", pipeline::heatMap(v, 0, 0.0f, 1.0f));
   if (!args.quiet) {
     std::printf("reference %s (%s): %dx%d, %d samples per pixel; wrote %s/V_reference.exr\n",
-                ref.key.c_str(), ref.from_cache ? "from the cache" : "computed", w, h,
-                args.samples, args.out_dir.c_str());
+                ref.key.c_str(), ref.from_cache ? "from the cache" : "computed", w, h, args.samples,
+                args.out_dir.c_str());
   }
   return 0;
 }

@@ -1,0 +1,141 @@
+#include "pipeline/techniques/accum.hpp"
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/bunny_plane.hpp"
+#include "pipeline/geometry.hpp"
+#include "pipeline/light_samples.hpp"
+#include "pipeline/techniques/shadow_maps.hpp"
+#include "shaders_cpp/basic.hpp"
+#include "shaders_cpp/copy.hpp"
+#include "shaders_cpp/shadow_map.hpp"
+
+namespace pipeline {
+
+const TechniqueInfo& Accumulation::info() const {
+  static const TechniqueInfo kInfo{
+      "accum",
+      "N hard shadows from samples on the light, accumulated (float32 or RGBA8)",
+      "baseline (Heckbert & Herf 1997)",
+      {{"samples",
+        ParamSpec::Type::Int,
+        16,
+        1,
+        1024,
+        {},
+        "N, the points on the light (a perfect square: stratified grid)"},
+       {"seed", ParamSpec::Type::Int, 1, 0, 1 << 30, {}, "seed of the sample jitter"},
+       {"method",
+        ParamSpec::Type::Choice,
+        "sv",
+        0,
+        0,
+        {"sv", "sm"},
+        "each hard shadow by shadow volumes (z-pass) or cube shadow maps"},
+       {"buffer",
+        ParamSpec::Type::Choice,
+        "float32",
+        0,
+        0,
+        {"float32", "rgba8"},
+        "the accumulation target"},
+       {"map_size", ParamSpec::Type::Int, 256, 16, 4096, {}, "method sm: texels per cube face"},
+       {"format", ParamSpec::Type::Choice, "D24", 0, 0, {"D24", "D32F"}, "method sm: depth format"},
+       {"constant_bias", ParamSpec::Type::Int, 16, 0, 1 << 20, {}, "method sm: constant bias"},
+       {"slope_bias", ParamSpec::Type::Float, 2.0, 0.0, 64.0, {}, "method sm: slope-scaled bias"},
+       {"near", ParamSpec::Type::Float, 0.02, 1e-6, 1e6, {}, "method sm: near plane"}}};
+  return kInfo;
+}
+
+void Accumulation::computeVisibility(VisibilityPass& pass) const {
+  const Light& light = pass.scene.lights[pass.light];
+  const int n = pass.params.integer("samples");
+  const std::vector<glm::dvec2> unit =
+      stratifiedSamples(n, static_cast<uint64_t>(pass.params.integer("seed")));
+  // The disk of a spherical light faces the centre of the receivers' bounds.
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const SceneObject& o : pass.scene.objects) {
+    if (!o.receives) continue;
+    for (const glm::vec3& p : o.mesh.positions) {
+      lo = glm::min(lo, glm::dvec3(p));
+      hi = glm::max(hi, glm::dvec3(p));
+    }
+  }
+  const glm::dvec3 facing = (lo + hi) * 0.5;
+  const bool rgba8 = pass.params.choice("buffer") == "rgba8";
+  const bool sm = pass.params.choice("method") == "sm";
+  raster::ColorSurface accum(pass.visibility.width(), pass.visibility.height(),
+                             rgba8 ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F);
+  accum.clearColor(glm::vec4(0.0f));
+  raster::Framebuffer accum_fb = pass.framebuffer;
+  accum_fb.color[0] = &accum;
+  raster::PipelineState add;
+  add.blend[0] = raster::BlendState::additive();
+  const float weight = 1.0f / static_cast<float>(n);
+  const std::vector<glm::vec4> screen = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
+                                         {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
+
+  pass.log.begin("accumulate " + std::to_string(n) + " hard shadows");
+  for (const glm::dvec2& u : unit) {
+    const glm::dvec3 point = lightSamplePoint(light, facing, u);
+    if (!sm) {
+      pass.framebuffer.depth_stencil->clearStencil(0);
+      const raster::PipelineState volumes = zpassShadowVolumeState(false);
+      std::vector<std::vector<glm::vec4>> clip(pass.scene.objects.size());
+      std::vector<std::vector<uint32_t>> idx(pass.scene.objects.size());
+      pass.device.beginBatch();
+      for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+        if (!pass.scene.objects[i].casts) continue;
+        const TriangleMesh sides =
+            shadowVolumeSides(pass.scene.objects[i].mesh, pass.geometry.objects[i].adjacency, point,
+                              10.0 * pass.scene.camera.far);
+        for (const glm::vec3& p : sides.positions)
+          clip[i].push_back(pass.geometry.toClip(p));
+        for (const auto& t : sides.triangles)
+          idx[i].insert(idx[i].end(), t.begin(), t.end());
+        pass.device.draw(pass.framebuffer, volumes, std::span<const glm::vec4>(clip[i]),
+                         std::span<const uint32_t>(idx[i]), shaders::ClipPositionVertex{},
+                         raster::NullFragment{});
+      }
+      // Lit where the count is 0: add 1/N.
+      raster::PipelineState lit = add;
+      lit.depth_stencil.stencil_test = true;
+      lit.depth_stencil.front.func = raster::CompareFunc::Equal;
+      lit.depth_stencil.back = lit.depth_stencil.front;
+      pass.device.draw(accum_fb, lit, std::span<const glm::vec4>(screen),
+                       shaders::ClipPositionVertex{}, shaders::ConstantColor{glm::vec4(weight)});
+      pass.log.add(pass.device.submitBatch());
+    } else {
+      const raster::DepthFormat format = pass.params.choice("format") == "D32F"
+                                             ? raster::DepthFormat::D32_FLOAT_S8_UINT
+                                             : raster::DepthFormat::D24_UNORM_S8_UINT;
+      const CubeShadowMaps maps =
+          renderCubeShadowMaps(pass, point, pass.params.integer("map_size"), format,
+                               pass.params.integer("constant_bias"),
+                               static_cast<float>(pass.params.number("slope_bias")));
+      std::vector<raster::Texture> textures;
+      for (const auto& face : maps.faces)
+        textures.push_back(raster::Texture::depth2D(*face));
+      shaders::CubeShadowLookup fs;
+      fs.light = glm::vec3(point);
+      fs.face_matrix = maps.matrices;
+      fs.size = maps.size;
+      for (int f = 0; f < 6; ++f)
+        fs.textures[f] = &textures[f];
+      // The lookup's V (0 or 1) times 1/N, added by the blend unit.
+      shaders::WeightedCubeShadowLookup weighted{fs, weight, fs.textures};
+      drawReceivers(pass, accum, add, weighted);
+    }
+  }
+  pass.log.end({{"accumulation", &accum, nullptr}});
+
+  pass.log.begin("resolve");
+  raster::Texture source = raster::Texture::tex2D(accum);
+  shaders::CopyTexel copy;
+  copy.source = &source;
+  copy.textures = {&source};
+  drawReceivers(pass, pass.visibility, raster::PipelineState{}, copy);  // receivers only
+  pass.log.end({{"V", &pass.visibility, nullptr}});
+}
+
+}  // namespace pipeline

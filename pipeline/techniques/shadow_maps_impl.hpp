@@ -1,0 +1,23 @@
+// drawReceivers: the template behind shadow_maps.hpp's declaration.
+#pragma once
+
+#include "shaders_cpp/lighting.hpp"
+
+namespace pipeline {
+
+template <class FS>
+void drawReceivers(VisibilityPass& pass, raster::ColorSurface& target, raster::PipelineState equal,
+                   const FS& fs) {
+  equal.depth_stencil.depth_test = true;
+  equal.depth_stencil.depth_func = raster::CompareFunc::Equal;
+  raster::Framebuffer fb = pass.framebuffer;
+  fb.color[0] = &target;
+  for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
+    if (!pass.scene.objects[o].receives) continue;
+    const auto& corners = pass.geometry.objects[o].corners;
+    pass.log.add(pass.device.draw(fb, equal, std::span<const shaders::LitVertex>(corners),
+                                  shaders::LitVertexProgram{}, fs));
+  }
+}
+
+}  // namespace pipeline
