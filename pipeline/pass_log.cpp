@@ -63,6 +63,24 @@ void PassLog::end(const std::vector<NamedBuffer>& buffers) {
   }
 }
 
+void PassLog::noteBuffer(const BufferInfo& b) {
+  for (const BufferInfo& e : buffers_)
+    if (e.name == b.name) return;
+  buffers_.push_back(b);
+}
+
+void PassLog::noteBuffer(const std::string& name, const raster::ColorSurface& s) {
+  noteBuffer({name, raster::formatInfo(s.format()).name, s.width(), s.height(),
+              s.bytes().size()});
+}
+
+void PassLog::noteBuffer(const std::string& name, const raster::DepthStencilSurface& s) {
+  noteBuffer({name,
+              s.format() == raster::DepthFormat::D24_UNORM_S8_UINT ? "D24_UNORM_S8_UINT"
+                                                                   : "D32_FLOAT_S8_UINT",
+              s.width(), s.height(), static_cast<size_t>(s.width()) * s.height() * 5});
+}
+
 double PassLog::totalSeconds() const {
   double t = 0.0;
   for (const PassRecord& p : passes_)

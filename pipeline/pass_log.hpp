@@ -23,6 +23,13 @@ struct PassRecord {
   raster::DrawCounters counters;
 };
 
+// A buffer a frame allocated, for the memory table of stats.json.
+struct BufferInfo {
+  std::string name, format;
+  int width = 0, height = 0;
+  size_t bytes = 0;
+};
+
 struct NamedBuffer {
   std::string name;
   const raster::ColorSurface* color = nullptr;
@@ -40,6 +47,13 @@ class PassLog {
   void add(const raster::DrawCounters& counters);  // one draw's (or a batch's) counters
   void end(const std::vector<NamedBuffer>& buffers = {});
 
+  // A technique's own surfaces (shadow maps, accumulation targets), counted
+  // once per name in the frame's memory table.
+  void noteBuffer(const BufferInfo& b);
+  void noteBuffer(const std::string& name, const raster::ColorSurface& s);
+  void noteBuffer(const std::string& name, const raster::DepthStencilSurface& s);
+  const std::vector<BufferInfo>& buffers() const { return buffers_; }
+
   const std::vector<PassRecord>& passes() const { return passes_; }
   const std::string& current() const { return current_.name; }
   double totalSeconds() const;
@@ -50,6 +64,7 @@ class PassLog {
   bool open_ = false;
   std::chrono::steady_clock::time_point start_;
   std::vector<PassRecord> passes_;
+  std::vector<BufferInfo> buffers_;
 };
 
 }  // namespace pipeline

@@ -166,6 +166,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
         {"V" + std::to_string(i), "R32F", w, h, static_cast<size_t>(w) * h * 4});
   }
   result.buffers.push_back({"lit", "RGBA8_UNORM", w, h, static_cast<size_t>(w) * h * 4});
+  for (const BufferInfo& b : log.buffers())
+    result.buffers.push_back(b);
   for (const auto& s : albedo_surfaces) {
     result.buffers.push_back({"texture", "RGBA8_UNORM", s->width(), s->height(),
                               static_cast<size_t>(s->width()) * s->height() * 4});

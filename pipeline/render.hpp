@@ -32,12 +32,6 @@ struct RenderOptions {
   std::function<void(const std::string&)> on_pass;  // called as each pass begins
 };
 
-struct BufferInfo {
-  std::string name, format;
-  int width = 0, height = 0;
-  size_t bytes = 0;
-};
-
 struct RenderResult {
   std::string technique;
   nlohmann::json params;

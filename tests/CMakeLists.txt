@@ -57,3 +57,8 @@ foreach(threads 1 0)
            COMMAND penumbra golden check ${PROJECT_SOURCE_DIR}/data/golden --threads ${threads}
                    --quiet --report ${CMAKE_BINARY_DIR}/golden-report-${threads})
 endforeach()
+
+# The bench sweep's smoke run (bench/sweep_smoke.json): tiny, every technique.
+add_test(NAME bench_sweep_smoke
+         COMMAND penumbra bench ${PROJECT_SOURCE_DIR}/bench/sweep_smoke.json --quiet
+                 --out ${CMAKE_BINARY_DIR}/bench-smoke --cache "")

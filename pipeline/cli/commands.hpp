@@ -42,7 +42,14 @@ struct ReferenceArgs {
   bool primary = false, quiet = false;
 };
 
+struct BenchArgs {
+  std::string sweep, out_dir = "out/bench", cache_dir;
+  int threads = -1;  // -1: the sweep file's
+  bool quiet = false;
+};
+
 int runRender(const RenderArgs& args);
+int runBench(const BenchArgs& args);
 int runReference(const ReferenceArgs& args);
 int runCompare(const std::string& a, const std::string& b, bool json);
 std::string defaultCacheDir();

@@ -69,6 +69,15 @@ int main(int argc, char** argv) {
   cmp->add_option("b", compare_b, "the reference (.png, .exr)")->required();
   cmp->add_flag("--json", compare_json, "print the metrics as JSON");
 
+  cli::BenchArgs bench;
+  bench.cache_dir = cli::defaultCacheDir();
+  CLI::App* b = app.add_subcommand("bench", "run time against error for a sweep of configurations");
+  b->add_option("sweep", bench.sweep, "sweep file (.json), e.g. bench/sweep_default.json")->required();
+  b->add_option("--out", bench.out_dir, "output folder")->capture_default_str();
+  b->add_option("--cache", bench.cache_dir, "reference cache folder")->capture_default_str();
+  b->add_option("--threads", bench.threads, "worker threads, 0 = all (default: the sweep's)");
+  b->add_flag("--quiet,-q", bench.quiet, "print nothing but errors");
+
   CLI::App* g = app.add_subcommand("golden", "check or update golden images");
   g->require_subcommand(1);
   cli::GoldenArgs check_args, update_args;
@@ -108,6 +117,7 @@ int main(int argc, char** argv) {
     if (l->parsed()) return cli::runList();
     if (i->parsed()) return cli::runInfo(info_scene);
     if (rf->parsed()) return cli::runReference(ref);
+    if (b->parsed()) return cli::runBench(bench);
     if (cmp->parsed()) return cli::runCompare(compare_a, compare_b, compare_json);
     if (gc->parsed()) return cli::runGoldenCheck(check_args);
     if (gu->parsed()) return cli::runGoldenUpdate(update_args);

@@ -67,6 +67,7 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   raster::ColorSurface accum(pass.visibility.width(), pass.visibility.height(),
                              rgba8 ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F);
   accum.clearColor(glm::vec4(0.0f));
+  pass.log.noteBuffer("accumulation", accum);
   raster::Framebuffer accum_fb = pass.framebuffer;
   accum_fb.color[0] = &accum;
   raster::PipelineState add;

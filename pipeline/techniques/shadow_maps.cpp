@@ -104,6 +104,7 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
                        shaders::ClipPositionVertex{}, raster::NullFragment{});
     }
     pass.log.add(pass.device.submitBatch());
+    pass.log.noteBuffer("shadow map face " + std::to_string(f), *ds);
     maps.faces.push_back(std::move(ds));
   }
   return maps;
