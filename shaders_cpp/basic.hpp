@@ -3,6 +3,8 @@
 // and the tests; the algorithms' own programs live in their own headers.
 #pragma once
 
+#include <vector>
+
 #include <glm/vec4.hpp>
 
 #include "raster/fragment.hpp"
@@ -43,6 +45,13 @@ struct InterpolatedColor {
 }  // namespace shaders
 
 namespace shaders {
+
+// Two triangles covering the whole viewport, in clip space at z = 0.
+inline const std::vector<glm::vec4>& fullScreenQuad() {
+  static const std::vector<glm::vec4> quad = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
+                                              {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
+  return quad;
+}
 
 // A constant integer into an integer target (object ids, counters).
 struct ConstantInteger {

@@ -5,6 +5,7 @@
 #include "pipeline/bunny_plane.hpp"
 #include "pipeline/geometry.hpp"
 #include "pipeline/light_samples.hpp"
+#include "pipeline/techniques/hard_sv.hpp"
 #include "pipeline/techniques/shadow_maps.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/copy.hpp"
@@ -73,56 +74,30 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   raster::PipelineState add;
   add.blend[0] = raster::BlendState::additive();
   const float weight = 1.0f / static_cast<float>(n);
-  const std::vector<glm::vec4> screen = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
-                                         {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
 
   pass.log.begin("accumulate " + std::to_string(n) + " hard shadows");
   for (const glm::dvec2& u : unit) {
     const glm::dvec3 point = lightSamplePoint(light, facing, u);
     if (!sm) {
       pass.framebuffer.depth_stencil->clearStencil(0);
-      const raster::PipelineState volumes = zpassShadowVolumeState(false);
-      std::vector<std::vector<glm::vec4>> clip(pass.scene.objects.size());
-      std::vector<std::vector<uint32_t>> idx(pass.scene.objects.size());
+      ShadowVolumeStorage storage;
       pass.device.beginBatch();
-      for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
-        if (!pass.scene.objects[i].casts) continue;
-        const TriangleMesh sides =
-            shadowVolumeSides(pass.scene.objects[i].mesh, pass.geometry.objects[i].adjacency, point,
-                              10.0 * pass.scene.camera.far);
-        for (const glm::vec3& p : sides.positions)
-          clip[i].push_back(pass.geometry.toClip(p));
-        for (const auto& t : sides.triangles)
-          idx[i].insert(idx[i].end(), t.begin(), t.end());
-        pass.device.draw(pass.framebuffer, volumes, std::span<const glm::vec4>(clip[i]),
-                         std::span<const uint32_t>(idx[i]), shaders::ClipPositionVertex{},
-                         raster::NullFragment{});
-      }
+      recordShadowVolumes(pass, point, 10.0 * pass.scene.camera.far, storage);
       // Lit where the count is 0: add 1/N.
       raster::PipelineState lit = add;
       lit.depth_stencil.stencil_test = true;
       lit.depth_stencil.front.func = raster::CompareFunc::Equal;
       lit.depth_stencil.back = lit.depth_stencil.front;
-      pass.device.draw(accum_fb, lit, std::span<const glm::vec4>(screen),
+      pass.device.draw(accum_fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
                        shaders::ClipPositionVertex{}, shaders::ConstantColor{glm::vec4(weight)});
       pass.log.add(pass.device.submitBatch());
     } else {
-      const raster::DepthFormat format = pass.params.choice("format") == "D32F"
-                                             ? raster::DepthFormat::D32_FLOAT_S8_UINT
-                                             : raster::DepthFormat::D24_UNORM_S8_UINT;
       const CubeShadowMaps maps =
-          renderCubeShadowMaps(pass, point, pass.params.integer("map_size"), format,
-                               pass.params.integer("constant_bias"),
+          renderCubeShadowMaps(pass, point, pass.params.integer("map_size"),
+                               depthFormatParam(pass.params), pass.params.integer("constant_bias"),
                                static_cast<float>(pass.params.number("slope_bias")));
       std::vector<raster::Texture> textures;
-      for (const auto& face : maps.faces)
-        textures.push_back(raster::Texture::depth2D(*face));
-      shaders::CubeShadowLookup fs;
-      fs.light = glm::vec3(point);
-      fs.face_matrix = maps.matrices;
-      fs.size = maps.size;
-      for (int f = 0; f < 6; ++f)
-        fs.textures[f] = &textures[f];
+      const shaders::CubeShadowLookup fs = cubeShadowLookup(maps, point, 1, textures);
       // The lookup's V (0 or 1) times 1/N, added by the blend unit.
       shaders::WeightedCubeShadowLookup weighted{fs, weight, fs.textures};
       drawReceivers(pass, accum, add, weighted);

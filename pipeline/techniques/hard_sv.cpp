@@ -29,29 +29,35 @@ const TechniqueInfo& HardShadowVolumes::info() const {
   return kInfo;
 }
 
+void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                         ShadowVolumeStorage& storage) {
+  const raster::PipelineState volumes = zpassShadowVolumeState(false);
+  storage.clip.assign(pass.scene.objects.size(), {});
+  storage.indices.assign(pass.scene.objects.size(), {});
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    const SceneObject& obj = pass.scene.objects[i];
+    if (!obj.casts) continue;
+    const TriangleMesh sides =
+        shadowVolumeSides(obj.mesh, pass.geometry.objects[i].adjacency, point, extrusion);
+    for (const glm::vec3& p : sides.positions)
+      storage.clip[i].push_back(pass.geometry.toClip(p));
+    for (const auto& t : sides.triangles)
+      storage.indices[i].insert(storage.indices[i].end(), t.begin(), t.end());
+    pass.device.draw(pass.framebuffer, volumes, std::span<const glm::vec4>(storage.clip[i]),
+                     std::span<const uint32_t>(storage.indices[i]), shaders::ClipPositionVertex{},
+                     raster::NullFragment{});
+  }
+}
+
 void HardShadowVolumes::computeVisibility(VisibilityPass& pass) const {
   const glm::dvec3 light = pass.scene.lights[pass.light].center;
   const double extrusion = pass.params.number("extrusion") > 0.0 ? pass.params.number("extrusion")
                                                                  : 10.0 * pass.scene.camera.far;
 
   pass.log.begin("shadow volumes");
-  const raster::PipelineState volumes = zpassShadowVolumeState(false);
-  std::vector<std::vector<glm::vec4>> clip(pass.scene.objects.size());
-  std::vector<std::vector<uint32_t>> indices(pass.scene.objects.size());
+  ShadowVolumeStorage storage;
   pass.device.beginBatch();
-  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
-    const SceneObject& obj = pass.scene.objects[i];
-    if (!obj.casts) continue;
-    const TriangleMesh sides =
-        shadowVolumeSides(obj.mesh, pass.geometry.objects[i].adjacency, light, extrusion);
-    for (const glm::vec3& p : sides.positions)
-      clip[i].push_back(pass.geometry.toClip(p));
-    for (const auto& t : sides.triangles)
-      indices[i].insert(indices[i].end(), t.begin(), t.end());
-    pass.device.draw(pass.framebuffer, volumes, std::span<const glm::vec4>(clip[i]),
-                     std::span<const uint32_t>(indices[i]), shaders::ClipPositionVertex{},
-                     raster::NullFragment{});
-  }
+  recordShadowVolumes(pass, light, extrusion, storage);
   pass.log.add(pass.device.submitBatch());
   pass.log.end({{"stencil", nullptr, pass.framebuffer.depth_stencil}});
 
@@ -62,9 +68,7 @@ void HardShadowVolumes::computeVisibility(VisibilityPass& pass) const {
   mark.depth_stencil.back = mark.depth_stencil.front;
   raster::Framebuffer fb = pass.framebuffer;
   fb.color[0] = &pass.visibility;
-  const std::vector<glm::vec4> screen = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
-                                         {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
-  pass.log.add(pass.device.draw(fb, mark, std::span<const glm::vec4>(screen),
+  pass.log.add(pass.device.draw(fb, mark, std::span<const glm::vec4>(shaders::fullScreenQuad()),
                                 shaders::ClipPositionVertex{},
                                 shaders::ConstantColor{glm::vec4(0.0f)}));
   pass.log.end({{"V", &pass.visibility, nullptr}});

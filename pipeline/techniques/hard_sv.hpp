@@ -10,6 +10,15 @@
 
 namespace pipeline {
 
+// The casters' z-pass volume sides from `point`, recorded into the device's
+// open batch; the clip-space vertices live in `storage` until submitBatch().
+struct ShadowVolumeStorage {
+  std::vector<std::vector<glm::vec4>> clip;
+  std::vector<std::vector<uint32_t>> indices;
+};
+void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                         ShadowVolumeStorage& storage);
+
 class HardShadowVolumes final : public Technique {
  public:
   const TechniqueInfo& info() const override;

@@ -110,12 +110,30 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
   return maps;
 }
 
+shaders::CubeShadowLookup cubeShadowLookup(const CubeShadowMaps& maps, const glm::dvec3& light,
+                                           int kernel, std::vector<raster::Texture>& textures) {
+  textures.clear();
+  for (const auto& face : maps.faces)
+    textures.push_back(raster::Texture::depth2D(*face));
+  shaders::CubeShadowLookup fs;
+  fs.light = glm::vec3(light);
+  fs.face_matrix = maps.matrices;
+  fs.size = maps.size;
+  fs.kernel = kernel;
+  for (int f = 0; f < 6; ++f)
+    fs.textures[f] = &textures[f];
+  return fs;
+}
+
+raster::DepthFormat depthFormatParam(const ParamValues& params) {
+  return params.choice("format") == "D32F" ? raster::DepthFormat::D32_FLOAT_S8_UINT
+                                           : raster::DepthFormat::D24_UNORM_S8_UINT;
+}
+
 void ShadowMaps::computeVisibility(VisibilityPass& pass) const {
   const glm::dvec3 light = pass.scene.lights[pass.light].center;
   const int size = pass.params.integer("map_size");
-  const raster::DepthFormat format = pass.params.choice("format") == "D32F"
-                                         ? raster::DepthFormat::D32_FLOAT_S8_UINT
-                                         : raster::DepthFormat::D24_UNORM_S8_UINT;
+  const raster::DepthFormat format = depthFormatParam(pass.params);
   pass.log.begin("shadow maps");
   const CubeShadowMaps maps =
       renderCubeShadowMaps(pass, light, size, format, pass.params.integer("constant_bias"),
@@ -127,15 +145,8 @@ void ShadowMaps::computeVisibility(VisibilityPass& pass) const {
 
   pass.log.begin(pcf_ ? "pcf lookup" : "shadow lookup");
   std::vector<raster::Texture> textures;
-  for (const auto& face : maps.faces)
-    textures.push_back(raster::Texture::depth2D(*face));
-  shaders::CubeShadowLookup fs;
-  fs.light = glm::vec3(light);
-  fs.face_matrix = maps.matrices;
-  fs.size = size;
-  fs.kernel = pcf_ ? pass.params.integer("kernel") | 1 : 1;
-  for (int f = 0; f < 6; ++f)
-    fs.textures[f] = &textures[f];
+  const shaders::CubeShadowLookup fs =
+      cubeShadowLookup(maps, light, pcf_ ? pass.params.integer("kernel") | 1 : 1, textures);
   drawReceivers(pass, pass.visibility, raster::PipelineState{}, fs);
   pass.log.end({{"V", &pass.visibility, nullptr}});
 }

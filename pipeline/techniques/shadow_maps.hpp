@@ -6,6 +6,7 @@
 #pragma once
 
 #include "pipeline/technique.hpp"
+#include "shaders_cpp/shadow_map.hpp"
 
 namespace pipeline {
 
@@ -29,6 +30,13 @@ struct CubeShadowMaps {
 CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light, int size,
                                     raster::DepthFormat format, int32_t constant_bias,
                                     float slope_bias);
+
+// The lookup program for `maps` around `light`; `textures` receives the
+// faces' depth textures (they must outlive the draws).
+shaders::CubeShadowLookup cubeShadowLookup(const CubeShadowMaps& maps, const glm::dvec3& light,
+                                           int kernel, std::vector<raster::Texture>& textures);
+// The `format` parameter (D24 or D32F) as a depth format.
+raster::DepthFormat depthFormatParam(const ParamValues& params);
 
 // Draws every receiving object with depth EQUAL against the camera's depth
 // (added to `state`) and `fs` writing into `target`.

@@ -15,11 +15,8 @@
 
 namespace {
 
-const pipeline::Scene& defaultScene() {
-  static const pipeline::Scene s =
-      pipeline::loadScene(testing_support::dataPath("scenes/default.json"));
-  return s;
-}
+using testing_support::defaultScene;
+using testing_support::fnv1a;
 
 std::vector<float> renderV(const std::string& technique,
                            const std::map<std::string, std::string>& set = {}, int size = 96) {

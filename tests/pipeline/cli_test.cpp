@@ -155,15 +155,16 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
 
 namespace {
 
+// data/golden, scenes and meshes under dir (the manifest's scene paths are relative).
+void copyGoldensWithTheirScenes(const std::string& dir) {
+  for (const char* sub : {"golden", "scenes", "meshes"}) {
+    std::filesystem::copy(dataPath(sub), dir + "/" + sub, std::filesystem::copy_options::recursive);
+  }
+}
+
 TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
   const std::string dir = testing_support::scratchDir();
-  std::filesystem::copy(dataPath("golden"), dir + "/golden",
-                        std::filesystem::copy_options::recursive);
-  // Scene paths in the manifest are relative: give the copy its scenes and meshes.
-  std::filesystem::copy(dataPath("scenes"), dir + "/scenes",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy(dataPath("meshes"), dir + "/meshes",
-                        std::filesystem::copy_options::recursive);
+  copyGoldensWithTheirScenes(dir);
   CliRun r =
       run("golden check " + dir + "/golden --only default.hard-sv --report " + dir + "/rep", dir);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
@@ -190,12 +191,7 @@ TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
 
 TEST(CliGolden, UpdateRewritesOnlyWhatIsNamedAndNotInCi) {
   const std::string dir = testing_support::scratchDir();
-  std::filesystem::copy(dataPath("golden"), dir + "/golden",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy(dataPath("scenes"), dir + "/scenes",
-                        std::filesystem::copy_options::recursive);
-  std::filesystem::copy(dataPath("meshes"), dir + "/meshes",
-                        std::filesystem::copy_options::recursive);
+  copyGoldensWithTheirScenes(dir);
   CliRun r = run("golden update " + dir + "/golden", dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("name the cases to rewrite with --only NAME, or --all"), std::string::npos);

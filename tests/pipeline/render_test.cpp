@@ -16,19 +16,8 @@
 
 namespace {
 
-uint64_t fnv1a(const void* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < n; ++i)
-    h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
-
-const pipeline::Scene& defaultScene() {
-  static const pipeline::Scene s =
-      pipeline::loadScene(testing_support::dataPath("scenes/default.json"));
-  return s;
-}
+using testing_support::defaultScene;
+using testing_support::fnv1a;
 
 std::string errorOf(const pipeline::RenderOptions& o, const pipeline::Scene& s = defaultScene()) {
   try {

@@ -1,7 +1,9 @@
-// Paths the pipeline tests use: the repository's data/, a fresh scratch
-// folder per test, and the built `penumbra` program.
+// What the pipeline tests share: paths into the repository's data/, a
+// scratch folder per test, small file helpers, the default scene loaded
+// once, and the FNV-1a hash the goldens use.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -9,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/data_dir.hpp"
+#include "pipeline/scene.hpp"
 
 namespace testing_support {
 
@@ -34,6 +37,19 @@ inline void writeText(const std::string& path, const std::string& text) {
 inline std::string readText(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+inline uint64_t fnv1a(const void* data, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  const auto* p = static_cast<const uint8_t*>(data);
+  for (size_t i = 0; i < n; ++i)
+    h = (h ^ p[i]) * 1099511628211ull;
+  return h;
+}
+
+inline const pipeline::Scene& defaultScene() {
+  static const pipeline::Scene s = pipeline::loadScene(dataPath("scenes/default.json"));
+  return s;
 }
 
 }  // namespace testing_support
