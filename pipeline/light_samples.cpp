@@ -9,7 +9,7 @@
 
 namespace pipeline {
 
-std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed) {
+std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter) {
   int k = 0;
   while ((k + 1) * (k + 1) <= n)
     ++k;
@@ -30,7 +30,7 @@ std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed) {
   out.reserve(n);
   for (int j = 0; j < k; ++j) {
     for (int i = 0; i < k; ++i) {
-      const double a = next(), b = next();
+      const double a = jitter ? next() : 0.5, b = jitter ? next() : 0.5;
       out.emplace_back((i + a) / k, (j + b) / k);
     }
   }

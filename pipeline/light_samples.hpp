@@ -21,8 +21,9 @@
 
 namespace pipeline {
 
-// Throws InputError unless n is a perfect square in [1, 65536].
-std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed);
+// Throws InputError unless n is a perfect square in [1, 65536]. Without
+// jitter every sample is its cell's centre (N = 1: the light's centre).
+std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter = true);
 
 // The point of the light for unit sample u, as seen from p (p matters for
 // spheres only: the disk faces p).

@@ -70,8 +70,7 @@ void PassLog::noteBuffer(const BufferInfo& b) {
 }
 
 void PassLog::noteBuffer(const std::string& name, const raster::ColorSurface& s) {
-  noteBuffer({name, raster::formatInfo(s.format()).name, s.width(), s.height(),
-              s.bytes().size()});
+  noteBuffer({name, raster::formatInfo(s.format()).name, s.width(), s.height(), s.bytes().size()});
 }
 
 void PassLog::noteBuffer(const std::string& name, const raster::DepthStencilSurface& s) {

@@ -115,7 +115,8 @@ float visibility(RTCScene occluders, const Light& light, const glm::dvec3& p,
 Reference computeReference(const Scene& scene, int light_index, int w, int h,
                            const ReferenceOptions& options) {
   const Light& light = scene.lights.at(static_cast<size_t>(light_index));
-  const std::vector<glm::dvec2> samples = stratifiedSamples(options.samples, options.seed);
+  const std::vector<glm::dvec2> samples =
+      stratifiedSamples(options.samples, options.seed, options.jitter);
   Reference ref;
   ref.width = w;
   ref.height = h;
@@ -132,6 +133,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   key.value(options.primary_rays);
   key.value(options.samples);
   key.value(options.seed);
+  key.value(options.jitter);
   key.value(w);
   key.value(h);
   key.value(light.type);

@@ -24,6 +24,7 @@ namespace pipeline {
 struct ReferenceOptions {
   int samples = 1024;  // a perfect square
   uint64_t seed = 1;
+  bool jitter = true;  // false: cell centres (samples = 1: the light's centre, a hard shadow)
   bool primary_rays = false;  // P from camera rays instead of the depth buffer
   int threads = 0;
   std::string cache_dir;                              // "" = no cache

@@ -58,7 +58,6 @@ foreach(threads 1 0)
                    --quiet --report ${CMAKE_BINARY_DIR}/golden-report-${threads})
 endforeach()
 
-# The bench sweep's smoke run (bench/sweep_smoke.json): tiny, every technique.
-add_test(NAME bench_sweep_smoke
-         COMMAND penumbra bench ${PROJECT_SOURCE_DIR}/bench/sweep_smoke.json --quiet
-                 --out ${CMAKE_BINARY_DIR}/bench-smoke --cache "")
+# The bench's smoke run: the built-in --quick sweep (figures not asserted).
+add_test(NAME bench_quick_smoke
+         COMMAND penumbra bench --quick --quiet --out ${CMAKE_BINARY_DIR}/bench-quick --cache "")

@@ -1,15 +1,23 @@
-// penumbra bench SWEEP: run time against error for every configuration of a
-// sweep file — scenes x sizes x technique configurations — in one table.
-// Per scene and size the Embree reference is computed once (cached); per
-// configuration, `warmup` untimed renders, then `runs` timed ones: the
-// median wall time in total and per pass; the error metrics of V against the
-// reference (receivers and penumbra), and the deterministic counters and
-// buffer memory of the last run. Writes OUT/bench.json and OUT/bench.md.
+// penumbra bench: run time against error for every configuration of a sweep
+// — scenes x sizes x technique configurations — in one table. Per scene and
+// size the Embree reference is computed once (cached); per configuration,
+// `warmup` untimed renders, then `runs` timed ones: the median wall time in
+// total and per pass, the error of V against the reference (receivers and
+// penumbra), and the deterministic counters and buffer memory of the last
+// run. A configuration with technique "reference" times the Embree
+// reference itself at its `samples` (seed 2, no cache), the row a user would
+// pick instead: every other row's time is also shown as a ratio against the
+// fastest reference row of equal or lower penumbra RMSE. Writes
+// OUT/results.json, results.csv and bench.md. `--shard i/n` runs the i-th of
+// n disjoint slices of the jobs; `--merge FILES` combines results.json files.
 //
 // Sweep file: {"scenes": ["../data/scenes/default.json", ...] (relative to
 // the sweep file), "sizes": [[512, 512]], "runs": 5, "warmup": 1,
 // "reference_samples": 1024, "threads": 0,
-// "configs": [{"technique": "pcf", "set": {"kernel": "3"}}, ...]}
+// "configs": [{"technique": "pcf", "set": {"kernel": "3"}},
+//             {"technique": "reference", "set": {"samples": 64}}, ...]}
+// --quick: a built-in sweep (default scene, 128 x 128) that finishes within
+// two minutes on the 2-core machine.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,8 +29,10 @@
 #include "pipeline/buffer_images.hpp"
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
+#include "pipeline/data_dir.hpp"
 #include "pipeline/input_error.hpp"
 #include "pipeline/json_reader.hpp"
+#include "pipeline/light_samples.hpp"
 #include "pipeline/metrics.hpp"
 #include "pipeline/reference.hpp"
 #include "pipeline/render.hpp"
@@ -32,6 +42,16 @@ namespace cli {
 using pipeline::InputError;
 
 namespace {
+
+constexpr const char* kQuickSweep = R"({
+  "scenes": ["default.json"], "sizes": [[128, 128]], "runs": 3, "warmup": 1,
+  "reference_samples": 256, "threads": 0,
+  "configs": [{"technique": "none"}, {"technique": "hard-sv"}, {"technique": "hard-sm"},
+              {"technique": "pcf", "set": {"kernel": 3}}, {"technique": "accum", "set": {"samples": 16}},
+              {"technique": "accum", "set": {"samples": 16, "buffer": "rgba8"}},
+              {"technique": "reference", "set": {"samples": 16}},
+              {"technique": "reference", "set": {"samples": 64}}]
+})";
 
 struct Config {
   std::string technique;
@@ -44,41 +64,39 @@ struct Config {
   }
 };
 
+struct Sweep {
+  std::vector<pipeline::Scene> scenes;
+  std::vector<std::pair<int, int>> sizes;
+  int runs = 5, warmup = 1, samples = 1024, threads = 0;
+  std::vector<Config> configs;
+};
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
-}  // namespace
-
-int runBench(const BenchArgs& args) {
-  std::ifstream in(args.sweep, std::ios::binary);
-  if (!in) throw InputError(args.sweep + ": no such sweep file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  const nlohmann::json doc = pipeline::parseJson(text.str(), args.sweep);
-  const pipeline::JsonReader root(doc, args.sweep);
+Sweep parseSweep(const std::string& text, const std::string& where, const std::string& base) {
+  const nlohmann::json doc = pipeline::parseJson(text, where);
+  const pipeline::JsonReader root(doc, where);
   root.keys({"description", "scenes", "sizes", "runs", "warmup", "reference_samples", "threads",
              "configs"});
-  const std::string base = std::filesystem::path(args.sweep).parent_path().string();
-  std::vector<pipeline::Scene> scenes;
+  Sweep s;
   const pipeline::JsonReader sj = root["scenes"];
   for (size_t i = 0; i < sj.size(); ++i)
-    scenes.push_back(pipeline::loadScene((std::filesystem::path(base) / sj[i].string()).string()));
-  std::vector<std::pair<int, int>> sizes;
+    s.scenes.push_back(
+        pipeline::loadScene((std::filesystem::path(base) / sj[i].string()).string()));
   const pipeline::JsonReader zj = root["sizes"];
   for (size_t i = 0; i < zj.size(); ++i) {
     if (zj[i].size() != 2) zj[i].fail("expected [width, height]");
-    sizes.emplace_back(zj[i][0].integer(1, pipeline::kMaxSceneSize),
-                       zj[i][1].integer(1, pipeline::kMaxSceneSize));
+    s.sizes.emplace_back(zj[i][0].integer(1, pipeline::kMaxSceneSize),
+                         zj[i][1].integer(1, pipeline::kMaxSceneSize));
   }
-  const int runs = root.has("runs") ? root["runs"].integer(1, 1000) : 5;
-  const int warmup = root.has("warmup") ? root["warmup"].integer(0, 100) : 1;
-  const int samples = root.has("reference_samples") ? root["reference_samples"].integer(1, 65536) : 1024;
-  const int threads = args.threads >= 0 ? args.threads
-                                        : (root.has("threads") ? root["threads"].integer(0, 1024) : 0);
-  std::vector<Config> configs;
+  if (root.has("runs")) s.runs = root["runs"].integer(1, 1000);
+  if (root.has("warmup")) s.warmup = root["warmup"].integer(0, 100);
+  if (root.has("reference_samples")) s.samples = root["reference_samples"].integer(1, 65536);
+  if (root.has("threads")) s.threads = root["threads"].integer(0, 1024);
   const pipeline::JsonReader cj = root["configs"];
   for (size_t i = 0; i < cj.size(); ++i) {
     cj[i].keys({"technique", "set"});
@@ -89,91 +107,244 @@ int runBench(const BenchArgs& args) {
       for (const auto& [k, v] : set.value().items())
         c.set[k] = v.is_string() ? v.get<std::string>() : v.dump();
     }
-    configs.push_back(c);
+    if (c.technique == "reference") {
+      for (const auto& [k, v] : c.set)
+        if (k != "samples") cj[i]["set"].fail("a reference row takes only `samples`");
+      if (!c.set.count("samples")) cj[i].fail("a reference row needs set.samples");
+      pipeline::stratifiedSamples(std::stoi(c.set.at("samples")), 2);  // a perfect square?
+    }
+    s.configs.push_back(c);
   }
-  // Validate every configuration before the long work starts.
-  for (const pipeline::Scene& s : scenes) {
-    for (const Config& c : configs) {
+  // Every technique configuration is validated before the long work starts.
+  for (const pipeline::Scene& scene : s.scenes) {
+    for (const Config& c : s.configs) {
+      if (c.technique == "reference") continue;
       pipeline::RenderOptions o;
       o.technique = c.technique;
       o.overrides = c.set;
       o.width = o.height = 8;
-      pipeline::render(s, o);
+      pipeline::render(scene, o);
     }
   }
+  return s;
+}
+
+// "i/n" with 0 <= i < n.
+std::pair<int, int> parseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  try {
+    if (slash != std::string::npos) {
+      const int i = std::stoi(text.substr(0, slash)), n = std::stoi(text.substr(slash + 1));
+      if (n >= 1 && i >= 0 && i < n) return {i, n};
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError("--shard " + text + ": expected i/n with 0 <= i < n, such as 0/4");
+}
+
+// Ratio of each technique row's time to the fastest reference row (same
+// scene and size) with equal or lower penumbra RMSE.
+void addRatios(nlohmann::json& results) {
+  for (nlohmann::json& r : results) {
+    if (r["technique"] == "reference") continue;
+    double best = -1.0;
+    for (const nlohmann::json& e : results) {
+      if (e["technique"] != "reference" || e["scene"] != r["scene"] || e["size"] != r["size"])
+        continue;
+      if (e["metrics"]["penumbra"]["rmse"].get<double>() >
+          r["metrics"]["penumbra"]["rmse"].get<double>())
+        continue;
+      const double t = e["median_ms"].get<double>();
+      if (best < 0.0 || t < best) best = t;
+    }
+    r["ratio_to_reference"] =
+        best > 0.0 ? nlohmann::json(r["median_ms"].get<double>() / best) : nlohmann::json(nullptr);
+  }
+}
+
+void writeOutputs(const nlohmann::json& results, const std::string& out_dir, bool quiet) {
+  std::ostringstream md, csv;
+  md << "| scene | size | configuration | median ms | x reference | penumbra RMSE | penumbra max |"
+        " receivers RMSE | > 1/32 | fragments shaded | buffer MB |\n"
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  csv << "scene,width,height,configuration,median_ms,ratio_to_reference,penumbra_rmse,"
+         "penumbra_max,receivers_rmse,receivers_over_1_32,fragments_shaded,buffer_bytes\n";
+  for (const nlohmann::json& r : results) {
+    const auto& pen = r["metrics"]["penumbra"];
+    const auto& rec = r["metrics"]["receivers"];
+    const std::string ratio = r.contains("ratio_to_reference") && !r["ratio_to_reference"].is_null()
+                                  ? std::to_string(r["ratio_to_reference"].get<double>())
+                                  : "";
+    char line[640];
+    std::snprintf(line, sizeof line,
+                  "| %s | %dx%d | %s | %.2f | %s | %.4f | %.4f | %.4f | %.4f | %llu | %.2f |\n",
+                  r["scene"].get<std::string>().c_str(), r["size"][0].get<int>(),
+                  r["size"][1].get<int>(), r["configuration"].get<std::string>().c_str(),
+                  r["median_ms"].get<double>(), ratio.empty() ? "-" : ratio.substr(0, 6).c_str(),
+                  pen["rmse"].get<double>(), pen["max_abs"].get<double>(),
+                  rec["rmse"].get<double>(), rec["share_over_1_32"].get<double>(),
+                  static_cast<unsigned long long>(r["fragments_shaded"].get<uint64_t>()),
+                  r["buffer_bytes"].get<double>() / 1048576.0);
+    md << line;
+    std::snprintf(line, sizeof line, "%s,%d,%d,\"%s\",%.6f,%s,%.8f,%.8f,%.8f,%.8f,%llu,%llu\n",
+                  r["scene"].get<std::string>().c_str(), r["size"][0].get<int>(),
+                  r["size"][1].get<int>(), r["configuration"].get<std::string>().c_str(),
+                  r["median_ms"].get<double>(), ratio.c_str(), pen["rmse"].get<double>(),
+                  pen["max_abs"].get<double>(), rec["rmse"].get<double>(),
+                  rec["share_over_1_32"].get<double>(),
+                  static_cast<unsigned long long>(r["fragments_shaded"].get<uint64_t>()),
+                  static_cast<unsigned long long>(r["buffer_bytes"].get<uint64_t>()));
+    csv << line;
+  }
+  std::filesystem::create_directories(out_dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    pipeline::writeFileAtomically(out_dir + "/" + name,
+                                  std::span<const char>(text.data(), text.size()));
+  };
+  write("results.json", nlohmann::json({{"results", results}}).dump(2) + "\n");
+  write("results.csv", csv.str());
+  write("bench.md", md.str());
+  if (!quiet) std::fputs(md.str().c_str(), stdout);
+}
+
+}  // namespace
+
+int runBench(const BenchArgs& args) {
+  if (!args.merge.empty()) {
+    nlohmann::json all = nlohmann::json::array();
+    for (const std::string& f : args.merge) {
+      std::ifstream in(f, std::ios::binary);
+      if (!in) throw InputError(f + ": no such results file");
+      std::ostringstream t;
+      t << in.rdbuf();
+      const nlohmann::json doc = pipeline::parseJson(t.str(), f);
+      if (!doc.is_object() || !doc.contains("results") || !doc["results"].is_array()) {
+        throw InputError(f + ": not a results.json of penumbra bench");
+      }
+      for (const nlohmann::json& r : doc["results"])
+        all.push_back(r);
+    }
+    addRatios(all);
+    writeOutputs(all, args.out_dir, args.quiet);
+    return 0;
+  }
+  Sweep sweep;
+  if (args.quick) {
+    sweep = parseSweep(kQuickSweep, "--quick", pipeline::sceneDirectory());
+  } else {
+    if (args.sweep.empty()) throw InputError("bench: give a sweep file, --quick or --merge");
+    std::ifstream in(args.sweep, std::ios::binary);
+    if (!in) throw InputError(args.sweep + ": no such sweep file");
+    std::ostringstream text;
+    text << in.rdbuf();
+    sweep = parseSweep(text.str(), args.sweep,
+                       std::filesystem::path(args.sweep).parent_path().string());
+  }
+  const int threads = args.threads >= 0 ? args.threads : sweep.threads;
+  const auto [shard, shards] = args.shard.empty() ? std::pair{0, 1} : parseShard(args.shard);
+
+  struct Job {
+    size_t scene, size, config;
+  };
+  std::vector<Job> jobs;
+  for (size_t s = 0; s < sweep.scenes.size(); ++s)
+    for (size_t z = 0; z < sweep.sizes.size(); ++z)
+      for (size_t c = 0; c < sweep.configs.size(); ++c)
+        jobs.push_back({s, z, c});
+  std::vector<Job> mine;
+  for (size_t j = 0; j < jobs.size(); ++j)
+    if (static_cast<int>(j % shards) == shard) mine.push_back(jobs[j]);
 
   nlohmann::json results = nlohmann::json::array();
-  std::ostringstream md;
-  md << "| scene | size | configuration | median ms | penumbra RMSE | penumbra max | receivers RMSE"
-        " | > 1/32 | fragments shaded | buffer MB |\n|---|---|---|---:|---:|---:|---:|---:|---:|---:|\n";
-  Progress progress("bench", static_cast<int>(scenes.size() * sizes.size() * configs.size()),
-                    args.quiet);
-  for (const pipeline::Scene& scene : scenes) {
-    for (const auto& [w, h] : sizes) {
+  Progress progress("bench", static_cast<int>(mine.size()), args.quiet);
+  std::map<std::pair<size_t, size_t>, pipeline::Reference> refs;
+  for (const Job& job : mine) {
+    const pipeline::Scene& scene = sweep.scenes[job.scene];
+    const auto [w, h] = sweep.sizes[job.size];
+    const Config& c = sweep.configs[job.config];
+    progress.step(scene.name + " " + c.label());
+    auto it = refs.find({job.scene, job.size});
+    if (it == refs.end()) {
       pipeline::ReferenceOptions ro;
-      ro.samples = samples;
+      ro.samples = sweep.samples;
       ro.threads = threads;
       ro.cache_dir = args.cache_dir;
-      const pipeline::Reference ref = pipeline::computeReference(scene, 0, w, h, ro);
-      for (const Config& c : configs) {
-        progress.step(scene.name + " " + c.label());
-        pipeline::RenderOptions o;
-        o.technique = c.technique;
-        o.overrides = c.set;
-        o.width = w;
-        o.height = h;
-        o.threads = threads;
-        for (int i = 0; i < warmup; ++i)
-          pipeline::render(scene, o);
-        std::vector<double> totals;
-        std::map<std::string, std::vector<double>> per_pass;
-        pipeline::RenderResult last;
-        for (int i = 0; i < runs; ++i) {
-          last = pipeline::render(scene, o);
-          totals.push_back(last.seconds);
-          for (const pipeline::PassRecord& p : last.passes)
-            per_pass[p.name].push_back(p.seconds);
-        }
-        const pipeline::VisibilityMetrics m = pipeline::compareVisibility(
-            pipeline::surfaceValues(*last.visibility[0]).pixels, ref.visibility, ref.receiver);
-        uint64_t shaded = 0;
-        for (const pipeline::PassRecord& p : last.passes)
-          shaded += p.counters.fragments_shaded;
-        size_t bytes = 0;
-        for (const pipeline::BufferInfo& b : last.buffers)
-          bytes += b.bytes;
-        nlohmann::json passes = nlohmann::json::object();
-        for (const auto& [name, t] : per_pass)
-          passes[name] = median(t) * 1e3;
-        results.push_back({{"scene", scene.name},
-                           {"size", {w, h}},
-                           {"technique", c.technique},
-                           {"parameters", last.params},
-                           {"median_ms", median(totals) * 1e3},
-                           {"pass_median_ms", passes},
-                           {"metrics", m.json()},
-                           {"fragments_shaded", shaded},
-                           {"buffer_bytes", bytes},
-                           {"threads", last.threads},
-                           {"runs", runs},
-                           {"reference", {{"samples", samples}, {"key", ref.key}}}});
-        char line[512];
-        std::snprintf(line, sizeof line,
-                      "| %s | %dx%d | %s | %.2f | %.4f | %.4f | %.4f | %.4f | %llu | %.2f |\n",
-                      scene.name.c_str(), w, h, c.label().c_str(), median(totals) * 1e3,
-                      m.penumbra.rmse, m.penumbra.max_abs, m.receivers.rmse, m.receivers.over_1_32,
-                      static_cast<unsigned long long>(shaded), bytes / 1048576.0);
-        md << line;
-      }
+      it = refs.emplace(std::pair{job.scene, job.size},
+                        pipeline::computeReference(scene, 0, w, h, ro))
+               .first;
     }
+    const pipeline::Reference& ref = it->second;
+    nlohmann::json row = {{"scene", scene.name},
+                          {"size", {w, h}},
+                          {"configuration", c.label()},
+                          {"technique", c.technique},
+                          {"runs", sweep.runs},
+                          {"reference", {{"samples", sweep.samples}, {"key", ref.key}}}};
+    std::vector<double> totals;
+    std::vector<float> v;
+    if (c.technique == "reference") {
+      pipeline::ReferenceOptions ro;
+      ro.samples = std::stoi(c.set.at("samples"));
+      ro.seed = 2;  // not the reference's own samples
+      ro.threads = threads;
+      pipeline::Reference r;
+      for (int i = 0; i < sweep.warmup + sweep.runs; ++i) {
+        const auto t0 = std::chrono::steady_clock::now();
+        r = pipeline::computeReference(scene, 0, w, h, ro);
+        const double t =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (i >= sweep.warmup) totals.push_back(t);
+      }
+      v = r.visibility;
+      row["parameters"] = {{"samples", ro.samples}, {"seed", 2}};
+      row["fragments_shaded"] = 0;
+      row["buffer_bytes"] = static_cast<uint64_t>(w) * h * 5;  // V and the mask
+      row["threads"] = threads;
+    } else {
+      pipeline::RenderOptions o;
+      o.technique = c.technique;
+      o.overrides = c.set;
+      o.width = w;
+      o.height = h;
+      o.threads = threads;
+      for (int i = 0; i < sweep.warmup; ++i)
+        pipeline::render(scene, o);
+      std::map<std::string, std::vector<double>> per_pass;
+      pipeline::RenderResult last;
+      for (int i = 0; i < sweep.runs; ++i) {
+        last = pipeline::render(scene, o);
+        totals.push_back(last.seconds);
+        for (const pipeline::PassRecord& p : last.passes)
+          per_pass[p.name].push_back(p.seconds);
+      }
+      v = pipeline::surfaceValues(*last.visibility[0]).pixels;
+      uint64_t shaded = 0, written = 0, tiles = 0;
+      for (const pipeline::PassRecord& p : last.passes) {
+        shaded += p.counters.fragments_shaded;
+        written += p.counters.fragments_written;
+        tiles += p.counters.tiles_touched;
+      }
+      size_t bytes = 0;
+      for (const pipeline::BufferInfo& b : last.buffers)
+        bytes += b.bytes;
+      nlohmann::json passes = nlohmann::json::object();
+      for (const auto& [name, t] : per_pass)
+        passes[name] = median(t) * 1e3;
+      row["parameters"] = last.params;
+      row["pass_median_ms"] = passes;
+      row["fragments_shaded"] = shaded;
+      row["fragments_written"] = written;
+      row["tiles_touched"] = tiles;
+      row["buffer_bytes"] = bytes;
+      row["threads"] = last.threads;
+    }
+    row["median_ms"] = median(totals) * 1e3;
+    row["metrics"] = pipeline::compareVisibility(v, ref.visibility, ref.receiver).json();
+    results.push_back(row);
   }
   progress.done();
-  std::filesystem::create_directories(args.out_dir);
-  const std::string json = nlohmann::json({{"sweep", args.sweep}, {"results", results}}).dump(2) + "\n";
-  pipeline::writeFileAtomically(args.out_dir + "/bench.json", std::span<const char>(json.data(), json.size()));
-  const std::string table = md.str();
-  pipeline::writeFileAtomically(args.out_dir + "/bench.md", std::span<const char>(table.data(), table.size()));
-  if (!args.quiet) std::fputs(table.c_str(), stdout);
+  addRatios(results);
+  writeOutputs(results, args.out_dir, args.quiet);
   return 0;
 }
 

@@ -43,9 +43,10 @@ struct ReferenceArgs {
 };
 
 struct BenchArgs {
-  std::string sweep, out_dir = "out/bench", cache_dir;
-  int threads = -1;  // -1: the sweep file's
-  bool quiet = false;
+  std::string sweep, out_dir = "out/bench", cache_dir, shard;
+  std::vector<std::string> merge;  // results.json files to combine
+  int threads = -1;                // -1: the sweep file's
+  bool quick = false, quiet = false;
 };
 
 int runRender(const RenderArgs& args);

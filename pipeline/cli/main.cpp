@@ -72,7 +72,10 @@ int main(int argc, char** argv) {
   cli::BenchArgs bench;
   bench.cache_dir = cli::defaultCacheDir();
   CLI::App* b = app.add_subcommand("bench", "run time against error for a sweep of configurations");
-  b->add_option("sweep", bench.sweep, "sweep file (.json), e.g. bench/sweep_default.json")->required();
+  b->add_option("sweep", bench.sweep, "sweep file (.json), e.g. bench/sweep_default.json");
+  b->add_flag("--quick", bench.quick, "the built-in quick sweep (default scene, 128x128)");
+  b->add_option("--shard", bench.shard, "run the i-th of n disjoint slices: i/n");
+  b->add_option("--merge", bench.merge, "combine these results.json files instead of running");
   b->add_option("--out", bench.out_dir, "output folder")->capture_default_str();
   b->add_option("--cache", bench.cache_dir, "reference cache folder")->capture_default_str();
   b->add_option("--threads", bench.threads, "worker threads, 0 = all (default: the sweep's)");

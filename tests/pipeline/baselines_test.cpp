@@ -5,7 +5,9 @@
 // than any hard shadow.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include "pipeline/buffer_images.hpp"
 #include "pipeline/metrics.hpp"
@@ -77,6 +79,49 @@ TEST(Baselines, AccumulationIsCloserToTheReferenceThanHardShadows) {
   EXPECT_LT(accum, 0.5 * sv);
   EXPECT_LT(accum, 0.5 * sm);
   EXPECT_LT(pcf, sm);
+}
+
+}  // namespace
+
+namespace {
+
+// Pixels of `v` whose 8-neighbourhood (in `edge`) holds a different value.
+bool nearEdge(const std::vector<float>& edge, int w, int h, int x, int y, int radius) {
+  const float c = edge[static_cast<size_t>(y) * w + x];
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx) {
+      const int xx = std::clamp(x + dx, 0, w - 1), yy = std::clamp(y + dy, 0, h - 1);
+      if (edge[static_cast<size_t>(yy) * w + xx] != c) return true;
+    }
+  return false;
+}
+
+TEST(Baselines, HardShadowsAgreeWithTheOneSampleReferenceExceptAtSilhouettes) {
+  constexpr int kSize = 128;
+  pipeline::ReferenceOptions ro;
+  ro.samples = 1;
+  ro.jitter = false;  // the light's centre
+  const pipeline::Reference ref = pipeline::computeReference(defaultScene(), 0, kSize, kSize, ro);
+  for (const auto& [technique, radius, max_share] :
+       {std::tuple{"hard-sv", 1, 0.003}, std::tuple{"hard-sm", 2, 0.01}}) {
+    const std::vector<float> v = renderV(technique, {}, kSize);
+    size_t receivers = 0, differ = 0, away = 0;
+    for (int y = 0; y < kSize; ++y) {
+      for (int x = 0; x < kSize; ++x) {
+        const size_t i = static_cast<size_t>(y) * kSize + x;
+        if (!ref.receiver[i]) continue;
+        ++receivers;
+        if (v[i] == ref.visibility[i]) continue;
+        ++differ;
+        away += !nearEdge(ref.visibility, kSize, kSize, x, y, radius);
+      }
+    }
+    // Differences only at shadow boundaries (within `radius` pixels of one),
+    // and few of those: sample positions and bias, not a different shadow.
+    EXPECT_EQ(away, 0u) << technique;
+    EXPECT_LT(static_cast<double>(differ) / receivers, max_share)
+        << technique << ": " << differ << " of " << receivers;
+  }
 }
 
 }  // namespace

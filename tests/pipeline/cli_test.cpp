@@ -220,3 +220,30 @@ TEST(CliGolden, UpdateRewritesOnlyWhatIsNamedAndNotInCi) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(CliBench, ShardsMergeIntoTheWholeSweep) {
+  const std::string dir = testing_support::scratchDir();
+  for (const char* shard : {"0/2", "1/2"}) {
+    const std::string out = dir + "/s" + std::string(shard).substr(0, 1);
+    const CliRun r = run(
+        std::string("bench --quick --quiet --cache \"\" --shard ") + shard + " --out " + out, dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+  }
+  const CliRun m = run(
+      "bench --merge " + dir + "/s0/results.json " + dir + "/s1/results.json --out " + dir + "/all",
+      dir);
+  ASSERT_EQ(m.code, 0) << m.err;
+  const nlohmann::json all = nlohmann::json::parse(readText(dir + "/all/results.json"));
+  ASSERT_EQ(all["results"].size(), 8u);  // every configuration of --quick once
+  const std::string csv = readText(dir + "/all/results.csv");
+  EXPECT_EQ(csv.rfind("scene,width,height,configuration,median_ms,ratio_to_reference", 0), 0u);
+  EXPECT_EQ(lines(csv), 9u);
+  EXPECT_NE(m.out.find("| default | 128x128 | reference samples=64 |"), std::string::npos) << m.out;
+  const CliRun bad = run("bench --quick --shard 2/2", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("--shard 2/2: expected i/n with 0 <= i < n"), std::string::npos);
+}
+
+}  // namespace
