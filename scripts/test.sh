@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Sets up and runs the whole test suite three times: GCC -O3 with warnings as
-# errors, Clang -O0 (the results must not depend on the compiler or the
-# optimiser), and GCC with AddressSanitizer + UndefinedBehaviorSanitizer;
-# and builds examples/packing_test against a fresh install of the package.
+# errors, Clang -O0 (plus short libFuzzer runs of the scene and mesh
+# loaders), and GCC -O1 with AddressSanitizer + UndefinedBehaviorSanitizer;
+# every suite checks data/golden with 1 thread and with all threads, so the
+# bytes cannot depend on compiler, optimiser or thread count. Then builds
+# examples/packing_test (packing and golden tests) against a fresh install.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -28,7 +30,8 @@ run_suite clang-O0 -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE
 # Mesa's llvmpipe keeps its JIT and screen alive until exit: leak reports
 # there are not ours, so leak detection covers penumbra's own suites only.
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
-  run_suite sanitize -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPENUMBRA_SANITIZE=ON
+  run_suite sanitize -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DPENUMBRA_SANITIZE=ON
 # The bench must keep building, although it is not run here.
 cmake -S . -B build-gcc-release -DPENUMBRA_BUILD_BENCH=ON > /dev/null
 cmake --build build-gcc-release -j"$jobs" --target bench_raster
