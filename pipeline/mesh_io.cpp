@@ -124,11 +124,18 @@ TriangleMesh decodeDracoMesh(std::span<const char> bytes, const std::string& whe
         (type.ok() ? std::string() : std::string(" (") + type.status().error_msg() + ")"));
   }
   draco::Decoder decoder;
-  auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
-  if (!decoded.ok()) {
-    throw InputError(where + ": corrupt Draco data (" + decoded.status().error_msg_string() + ")");
+  try {
+    auto decoded = decoder.DecodeMeshFromBuffer(&buffer);
+    if (!decoded.ok()) {
+      throw InputError(where + ": corrupt Draco data (" + decoded.status().error_msg_string() +
+                       ")");
+    }
+    return fromDraco(*decoded.value(), where);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {  // e.g. std::bad_alloc on a huge declared size
+    throw InputError(where + ": corrupt Draco data (" + e.what() + ")");
   }
-  return fromDraco(*decoded.value(), where);
 }
 
 TriangleMesh loadMesh(const std::string& path) {
@@ -147,9 +154,17 @@ TriangleMesh loadMesh(const std::string& path) {
     throw InputError(path + ": unknown mesh format '" + ext + "' (expected .drc, .obj or .ply)");
   }
   if (ext == ".obj") checkObjGrammar(path);
-  auto read = draco::ReadMeshFromFile(path);
-  if (!read.ok()) throw InputError(path + ": " + read.status().error_msg_string());
-  return fromDraco(*read.value(), path);
+  // Draco's PLY reader lets std::length_error escape on a huge element or
+  // list count (found by tests/fuzz/mesh_fuzz.cpp): bad input, not a crash.
+  try {
+    auto read = draco::ReadMeshFromFile(path);
+    if (!read.ok()) throw InputError(path + ": " + read.status().error_msg_string());
+    return fromDraco(*read.value(), path);
+  } catch (const InputError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw InputError(path + ": unreadable mesh (" + e.what() + ")");
+  }
 }
 
 std::vector<char> encodeDracoMeshLossless(const TriangleMesh& mesh) {

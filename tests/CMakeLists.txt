@@ -41,6 +41,7 @@ add_executable(pipeline_tests
   pipeline/scene_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>"
+                           PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            PENUMBRA_MAKE_SCENES="$<TARGET_FILE:penumbra_make_scenes>")
 add_dependencies(pipeline_tests penumbra penumbra_make_scenes)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)

@@ -31,12 +31,29 @@ list(FILTER mesh_seeds EXCLUDE REGEX "terrain")  # 1.2 MB: too slow a seed for a
 file(COPY ${scene_seeds} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/corpus_scene)
 file(COPY ${mesh_seeds} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/corpus_mesh)
 
-# The smoke run: a fixed number of inputs, so it takes the same work every time.
+# Inputs that once crashed a loader (tests/fuzz/regressions), replayed by the
+# mesh target and kept in its seed corpus.
+file(GLOB regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/*)
+file(COPY ${regressions} DESTINATION ${CMAKE_CURRENT_BINARY_DIR}/corpus_mesh)
+add_test(NAME fuzz_mesh_regressions COMMAND fuzz_mesh ${regressions})
+
+# The smoke run: a fixed number of inputs from the seed corpus with a fixed
+# seed. New inputs go to a scratch folder emptied before each run (the
+# first folder libFuzzer is given), so the seed corpus never changes and
+# every run does the same work.
 set(PENUMBRA_FUZZ_RUNS 3000 CACHE STRING "inputs per fuzz target in the test suite")
 foreach(name scene mesh)
+  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/new_${name})
+  add_test(NAME fuzz_${name}_scratch
+           COMMAND ${CMAKE_COMMAND} -E rm -rf ${scratch})
+  add_test(NAME fuzz_${name}_scratch_dir
+           COMMAND ${CMAKE_COMMAND} -E make_directory ${scratch})
+  set_tests_properties(fuzz_${name}_scratch PROPERTIES FIXTURES_SETUP fuzz_${name}_clean)
+  set_tests_properties(fuzz_${name}_scratch_dir PROPERTIES FIXTURES_SETUP fuzz_${name}_dir
+                       DEPENDS fuzz_${name}_scratch FIXTURES_REQUIRED fuzz_${name}_clean)
   add_test(NAME fuzz_${name}_smoke
-           COMMAND fuzz_${name} ${CMAKE_CURRENT_BINARY_DIR}/corpus_${name}
+           COMMAND fuzz_${name} ${scratch} ${CMAKE_CURRENT_BINARY_DIR}/corpus_${name}
                    -runs=${PENUMBRA_FUZZ_RUNS} -max_len=65536 -seed=1 -print_final_stats=1)
   set_tests_properties(fuzz_${name}_smoke PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1"
-                       TIMEOUT 300)
+                       TIMEOUT 300 FIXTURES_REQUIRED "fuzz_${name}_clean;fuzz_${name}_dir")
 endforeach()

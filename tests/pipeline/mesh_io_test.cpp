@@ -177,3 +177,22 @@ TEST(ProceduralMeshes, TeapotWeldedStaysOpenWith64BoundaryEdges) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(MeshIo, ExceptionsFromDracosReadersAreInputErrors) {
+  // A PLY header whose element count makes Draco's reader throw
+  // std::length_error (found by the mesh fuzzer; tests/fuzz/regressions).
+  const std::string path =
+      std::string(PENUMBRA_SOURCE_DIR) + "/tests/fuzz/regressions/ply_length_error.ply";
+  const std::string dir = testing_support::scratchDir();
+  std::filesystem::copy_file(path, dir + "/bad.ply");
+  try {
+    pipeline::loadMesh(dir + "/bad.ply");
+    FAIL() << "no error";
+  } catch (const pipeline::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(dir + "/bad.ply: ", 0), 0u) << e.what();
+  }
+}
+
+}  // namespace
