@@ -65,6 +65,15 @@ glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p) {
           static_cast<float>(out[3])};
 }
 
+glm::vec4 transformToClip(const Mat4& m, const glm::dvec4& p) {
+  double out[4];
+  for (int row = 0; row < 4; ++row) {
+    out[row] = m[row] * p.x + m[4 + row] * p.y + m[8 + row] * p.z + m[12 + row] * p.w;
+  }
+  return {static_cast<float>(out[0]), static_cast<float>(out[1]), static_cast<float>(out[2]),
+          static_cast<float>(out[3])};
+}
+
 Mat4 inverse(const Mat4& m) {
   // Augmented [A | I] in row-major working storage.
   double a[4][8];

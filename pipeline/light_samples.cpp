@@ -71,4 +71,26 @@ glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::
   return light.center + light.radius * r * (sc.cos * t + sc.sin * b);
 }
 
+glm::dvec3 receiversCentre(const Scene& scene) {
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const SceneObject& o : scene.objects) {
+    if (!o.receives) continue;
+    for (const glm::vec3& p : o.mesh.positions) {
+      lo = glm::min(lo, glm::dvec3(p));
+      hi = glm::max(hi, glm::dvec3(p));
+    }
+  }
+  return lo.x <= hi.x ? (lo + hi) * 0.5 : glm::dvec3(0.0);
+}
+
+std::vector<glm::dvec3> fixedLightSamples(const Scene& scene, const Light& light,
+                                          const std::vector<glm::dvec2>& unit) {
+  const glm::dvec3 facing = receiversCentre(scene);
+  std::vector<glm::dvec3> points;
+  points.reserve(unit.size());
+  for (const glm::dvec2& u : unit)
+    points.push_back(lightSamplePoint(light, facing, u));
+  return points;
+}
+
 }  // namespace pipeline

@@ -29,6 +29,18 @@ std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter = tr
 // spheres only: the disk faces p).
 glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::dvec2& u);
 
+// The centre of the receiving objects' bounds (world, double): the point a
+// fixed sample set's sphere disk faces.
+glm::dvec3 receiversCentre(const Scene& scene);
+
+// A fixed sample set: the same N world points for every receiver point. For
+// a sphere the disk faces receiversCentre(scene) instead of each P (for a
+// rect light the points never depend on P). This is the set accum draws its
+// hard shadows from and the reference traces with fixed_samples, so the two
+// can be compared sample for sample.
+std::vector<glm::dvec3> fixedLightSamples(const Scene& scene, const Light& light,
+                                          const std::vector<glm::dvec2>& unit);
+
 // An orthonormal frame (t, b) perpendicular to unit vector n, chosen without
 // branches on near-equal values (Duff et al. 2017).
 void orthonormalFrame(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b);

@@ -11,10 +11,20 @@
 namespace pipeline {
 namespace {
 
+// "shadow volumes (z-pass)" -> "shadow_volumes_z_pass": runs of anything
+// but letters and digits become one '_', none at the ends.
 std::string slug(const std::string& s) {
   std::string out;
-  for (char c : s)
-    out += std::isalnum(static_cast<unsigned char>(c)) ? static_cast<char>(std::tolower(c)) : '_';
+  bool gap = false;
+  for (char c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) {
+      gap = true;
+      continue;
+    }
+    if (gap && !out.empty()) out += '_';
+    gap = false;
+    out += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
   return out;
 }
 

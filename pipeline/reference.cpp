@@ -84,14 +84,15 @@ std::unique_ptr<EmbreeScene> buildEmbree(const Scene& scene, bool casters_only) 
   return e;
 }
 
-// Fraction of the light's samples visible from p.
+// Fraction of the light's samples visible from p: the points `fixed` when
+// given, otherwise the unit samples mapped to the light as seen from p.
 float visibility(RTCScene occluders, const Light& light, const glm::dvec3& p,
-                 const std::vector<glm::dvec2>& samples) {
+                 const std::vector<glm::dvec2>& samples, const std::vector<glm::dvec3>& fixed) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   int visible = 0;
-  for (const glm::dvec2& u : samples) {
-    const glm::dvec3 q = lightSamplePoint(light, p, u);
+  for (size_t s = 0; s < samples.size(); ++s) {
+    const glm::dvec3 q = fixed.empty() ? lightSamplePoint(light, p, samples[s]) : fixed[s];
     RTCRay ray{};
     ray.org_x = static_cast<float>(p.x);
     ray.org_y = static_cast<float>(p.y);
@@ -117,6 +118,8 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   const Light& light = scene.lights.at(static_cast<size_t>(light_index));
   const std::vector<glm::dvec2> samples =
       stratifiedSamples(options.samples, options.seed, options.jitter);
+  const std::vector<glm::dvec3> fixed =
+      options.fixed_samples ? fixedLightSamples(scene, light, samples) : std::vector<glm::dvec3>{};
   Reference ref;
   ref.width = w;
   ref.height = h;
@@ -134,6 +137,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   key.value(options.samples);
   key.value(options.seed);
   key.value(options.jitter);
+  key.value(options.fixed_samples);
   key.value(w);
   key.value(h);
   key.value(light.type);
@@ -208,7 +212,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
         }
         if (object[i] < 0) continue;
         ref.receiver[i] = scene.objects[static_cast<size_t>(object[i])].receives ? 1 : 0;
-        ref.visibility[i] = visibility(casters->scene, light, position[i], samples);
+        ref.visibility[i] = visibility(casters->scene, light, position[i], samples, fixed);
       }
       const int done = ++rows_done;
       if (options.progress) {

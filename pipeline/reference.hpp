@@ -25,6 +25,9 @@ struct ReferenceOptions {
   int samples = 1024;  // a perfect square
   uint64_t seed = 1;
   bool jitter = true;  // false: cell centres (samples = 1: the light's centre, a hard shadow)
+  // The same world points for every P (light_samples.hpp fixedLightSamples,
+  // what accum uses) instead of a sphere's disk facing each P.
+  bool fixed_samples = false;
   bool primary_rays = false;  // P from camera rays instead of the depth buffer
   int threads = 0;
   std::string cache_dir;                              // "" = no cache

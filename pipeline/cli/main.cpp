@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rf->add_option("--seed", ref.seed, "sample seed")->capture_default_str();
   rf->add_option("--size", ref.size, "image size WxH (default: the scene's)");
+  rf->add_flag("--fixed-samples", ref.fixed_samples,
+               "the same light points for every pixel (accum's samples, for same-sample "
+               "comparisons)");
   rf->add_flag("--primary", ref.primary, "surface points from camera rays, not the depth buffer");
   rf->add_option("--cache", ref.cache_dir, "cache folder (\"\" = none)")->capture_default_str();
   rf->add_option("--out", ref.out_dir, "output folder")->capture_default_str();

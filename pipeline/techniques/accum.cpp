@@ -2,7 +2,6 @@
 
 #include <glm/geometric.hpp>
 
-#include "pipeline/bunny_plane.hpp"
 #include "pipeline/geometry.hpp"
 #include "pipeline/light_samples.hpp"
 #include "pipeline/techniques/hard_sv.hpp"
@@ -14,37 +13,48 @@
 namespace pipeline {
 
 const TechniqueInfo& Accumulation::info() const {
-  static const TechniqueInfo kInfo{
-      "accum",
-      "N hard shadows from samples on the light, accumulated (float32 or RGBA8)",
-      "baseline (Heckbert & Herf 1997)",
-      {{"samples",
-        ParamSpec::Type::Int,
-        16,
-        1,
-        1024,
-        {},
-        "N, the points on the light (a perfect square: stratified grid)"},
-       {"seed", ParamSpec::Type::Int, 1, 0, 1 << 30, {}, "seed of the sample jitter"},
-       {"method",
-        ParamSpec::Type::Choice,
-        "sv",
-        0,
-        0,
-        {"sv", "sm"},
-        "each hard shadow by shadow volumes (z-pass) or cube shadow maps"},
-       {"buffer",
-        ParamSpec::Type::Choice,
-        "float32",
-        0,
-        0,
-        {"float32", "rgba8"},
-        "the accumulation target"},
-       {"map_size", ParamSpec::Type::Int, 256, 16, 4096, {}, "method sm: texels per cube face"},
-       {"format", ParamSpec::Type::Choice, "D24", 0, 0, {"D24", "D32F"}, "method sm: depth format"},
-       {"constant_bias", ParamSpec::Type::Int, 16, 0, 1 << 20, {}, "method sm: constant bias"},
-       {"slope_bias", ParamSpec::Type::Float, 2.0, 0.0, 64.0, {}, "method sm: slope-scaled bias"},
-       {"near", ParamSpec::Type::Float, 0.02, 1e-6, 1e6, {}, "method sm: near plane"}}};
+  static const TechniqueInfo kInfo = [] {
+    TechniqueInfo info{
+        "accum",
+        "N hard shadows from samples on the light, accumulated (float32 or RGBA8)",
+        "baseline (Heckbert & Herf 1997)",
+        {{"samples",
+          ParamSpec::Type::Int,
+          16,
+          1,
+          1024,
+          {},
+          "N, the points on the light (a perfect square: stratified grid)"},
+         {"seed", ParamSpec::Type::Int, 1, 0, 1 << 30, {}, "seed of the sample jitter"},
+         {"method",
+          ParamSpec::Type::Choice,
+          "sv",
+          0,
+          0,
+          {"sv", "sm"},
+          "each hard shadow by shadow volumes (z-pass) or cube shadow maps"},
+         {"buffer",
+          ParamSpec::Type::Choice,
+          "float32",
+          0,
+          0,
+          {"float32", "rgba8"},
+          "the accumulation target"},
+         {"map_size", ParamSpec::Type::Int, 256, 16, 4096, {}, "method sm: texels per cube face"},
+         {"format",
+          ParamSpec::Type::Choice,
+          "D24",
+          0,
+          0,
+          {"D24", "D32F"},
+          "method sm: depth format"},
+         {"constant_bias", ParamSpec::Type::Int, 16, 0, 1 << 20, {}, "method sm: constant bias"},
+         {"slope_bias", ParamSpec::Type::Float, 2.0, 0.0, 64.0, {}, "method sm: slope-scaled bias"},
+         {"near", ParamSpec::Type::Float, 0.02, 1e-6, 1e6, {}, "method sm: near plane"}}};
+    for (ParamSpec& p : shadowVolumeParams("method sv: "))
+      info.params.push_back(std::move(p));
+    return info;
+  }();
   return kInfo;
 }
 
@@ -53,16 +63,8 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   const int n = pass.params.integer("samples");
   const std::vector<glm::dvec2> unit =
       stratifiedSamples(n, static_cast<uint64_t>(pass.params.integer("seed")));
-  // The disk of a spherical light faces the centre of the receivers' bounds.
-  glm::dvec3 lo(1e300), hi(-1e300);
-  for (const SceneObject& o : pass.scene.objects) {
-    if (!o.receives) continue;
-    for (const glm::vec3& p : o.mesh.positions) {
-      lo = glm::min(lo, glm::dvec3(p));
-      hi = glm::max(hi, glm::dvec3(p));
-    }
-  }
-  const glm::dvec3 facing = (lo + hi) * 0.5;
+  // The same points for every pixel (the reference's fixed_samples set).
+  const std::vector<glm::dvec3> points = fixedLightSamples(pass.scene, light, unit);
   const bool rgba8 = pass.params.choice("buffer") == "rgba8";
   const bool sm = pass.params.choice("method") == "sm";
   raster::ColorSurface accum(pass.visibility.width(), pass.visibility.height(),
@@ -76,13 +78,13 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   const float weight = 1.0f / static_cast<float>(n);
 
   pass.log.begin("accumulate " + std::to_string(n) + " hard shadows");
-  for (const glm::dvec2& u : unit) {
-    const glm::dvec3 point = lightSamplePoint(light, facing, u);
+  for (const glm::dvec3& point : points) {
     if (!sm) {
       pass.framebuffer.depth_stencil->clearStencil(0);
       ShadowVolumeStorage storage;
       pass.device.beginBatch();
-      recordShadowVolumes(pass, point, 10.0 * pass.scene.camera.far, storage);
+      recordShadowVolumes(pass, point, pass.params.number("extrusion"),
+                          chooseVolumeCounting(pass, pass.params.choice("mode"), point), storage);
       // Lit where the count is 0: add 1/N.
       raster::PipelineState lit = add;
       lit.depth_stencil.stencil_test = true;

@@ -1,47 +1,85 @@
 #include "pipeline/techniques/hard_sv.hpp"
 
-#include "pipeline/bunny_plane.hpp"
 #include "pipeline/geometry.hpp"
 #include "shaders_cpp/basic.hpp"
 
 namespace pipeline {
 
+std::vector<ParamSpec> shadowVolumeParams(const std::string& doc_prefix) {
+  return {{"mode",
+           ParamSpec::Type::Choice,
+           "auto",
+           0,
+           0,
+           {"auto", "zpass", "zfail"},
+           doc_prefix + "stencil counting: z-pass, z-fail with caps, or auto (z-fail only when "
+                        "the eye is inside a shadow volume)"},
+          {"extrusion",
+           ParamSpec::Type::Float,
+           0.0,
+           0.0,
+           1e9,
+           {},
+           doc_prefix + "distance the silhouette is extruded from the light; 0 = to infinity "
+                        "(w = 0)"}};
+}
+
 const TechniqueInfo& HardShadowVolumes::info() const {
   static const TechniqueInfo kInfo{
-      "hard-sv",
-      "stencil shadow volumes from the light centre (z-pass), V = 0 or 1",
-      "baseline (Crow 1977, Heidmann 1991)",
-      {{"mode",
-        ParamSpec::Type::Choice,
-        "zpass",
-        0,
-        0,
-        {"zpass"},
-        "stencil counting: z-pass (the camera outside every volume)"},
-       {"extrusion",
-        ParamSpec::Type::Float,
-        0.0,
-        0.0,
-        1e9,
-        {},
-        "distance the silhouette is extruded from the light; 0 = ten times the camera's far "
-        "distance"}}};
+      "hard-sv", "stencil shadow volumes from the light centre (z-pass or z-fail), V = 0 or 1",
+      "baseline (Crow 1977, Heidmann 1991, Everitt & Kilgard 2002)", shadowVolumeParams("")};
   return kInfo;
 }
 
+VolumeCounting chooseVolumeCounting(const VisibilityPass& pass, const std::string& mode,
+                                    const glm::dvec3& point) {
+  if (mode == "zpass") return VolumeCounting::ZPass;
+  if (mode == "zfail") return VolumeCounting::ZFail;
+  for (const SceneObject& obj : pass.scene.objects) {
+    if (obj.casts && segmentHitsMesh(obj.mesh, pass.scene.camera.eye, point))
+      return VolumeCounting::ZFail;
+  }
+  return VolumeCounting::ZPass;
+}
+
+namespace {
+
+raster::PipelineState volumeState(VolumeCounting counting) {
+  raster::PipelineState s;
+  s.rasterizer.depth_clamp = true;  // nothing lost to the near or far plane
+  s.depth_stencil.depth_test = true;
+  s.depth_stencil.depth_write = false;
+  s.depth_stencil.depth_func = raster::CompareFunc::Less;
+  s.depth_stencil.stencil_test = true;
+  if (counting == VolumeCounting::ZPass) {
+    s.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
+    s.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
+  } else {
+    // A light cap coincides with the receiver it lies on: LESS fails there,
+    // so the cap counts as behind the point, which z-fail needs.
+    s.depth_stencil.front.depth_fail = raster::StencilOp::DecrWrap;
+    s.depth_stencil.back.depth_fail = raster::StencilOp::IncrWrap;
+  }
+  s.color_write_mask[0] = 0;
+  return s;
+}
+
+}  // namespace
+
 void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
-                         ShadowVolumeStorage& storage) {
-  const raster::PipelineState volumes = zpassShadowVolumeState(false);
+                         VolumeCounting counting, ShadowVolumeStorage& storage) {
+  const raster::PipelineState volumes = volumeState(counting);
   storage.clip.assign(pass.scene.objects.size(), {});
   storage.indices.assign(pass.scene.objects.size(), {});
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
     const SceneObject& obj = pass.scene.objects[i];
     if (!obj.casts) continue;
-    const TriangleMesh sides =
-        shadowVolumeSides(obj.mesh, pass.geometry.objects[i].adjacency, point, extrusion);
-    for (const glm::vec3& p : sides.positions)
-      storage.clip[i].push_back(pass.geometry.toClip(p));
-    for (const auto& t : sides.triangles)
+    const ShadowVolumeMesh volume =
+        shadowVolume(obj.mesh, pass.geometry.objects[i].adjacency, point, extrusion,
+                     counting == VolumeCounting::ZFail);
+    for (const glm::dvec4& p : volume.positions)
+      storage.clip[i].push_back(transformToClip(pass.geometry.view_projection, p));
+    for (const auto& t : volume.triangles)
       storage.indices[i].insert(storage.indices[i].end(), t.begin(), t.end());
     pass.device.draw(pass.framebuffer, volumes, std::span<const glm::vec4>(storage.clip[i]),
                      std::span<const uint32_t>(storage.indices[i]), shaders::ClipPositionVertex{},
@@ -51,13 +89,13 @@ void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double e
 
 void HardShadowVolumes::computeVisibility(VisibilityPass& pass) const {
   const glm::dvec3 light = pass.scene.lights[pass.light].center;
-  const double extrusion = pass.params.number("extrusion") > 0.0 ? pass.params.number("extrusion")
-                                                                 : 10.0 * pass.scene.camera.far;
+  const VolumeCounting counting = chooseVolumeCounting(pass, pass.params.choice("mode"), light);
 
-  pass.log.begin("shadow volumes");
+  pass.log.begin(counting == VolumeCounting::ZPass ? "shadow volumes (z-pass)"
+                                                   : "shadow volumes (z-fail)");
   ShadowVolumeStorage storage;
   pass.device.beginBatch();
-  recordShadowVolumes(pass, light, extrusion, storage);
+  recordShadowVolumes(pass, light, pass.params.number("extrusion"), counting, storage);
   pass.log.add(pass.device.submitBatch());
   pass.log.end({{"stencil", nullptr, pass.framebuffer.depth_stencil}});
 

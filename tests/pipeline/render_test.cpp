@@ -35,15 +35,18 @@ TEST(Render, HardSvStencilIsSceneMdPassBAndVIsItsComplement) {
   o.width = o.height = 256;
   o.threads = 2;
   o.dump_dir = dir;
+  // SCENE.md's extrusion (1000 from the light); depth clamp changes nothing
+  // here, for nothing of the volume is nearer than the near plane.
+  o.overrides = {{"extrusion", "1000"}};
   const pipeline::RenderResult r = pipeline::render(defaultScene(), o);
   ASSERT_EQ(r.passes.size(), 4u);
   EXPECT_EQ(r.passes[0].name, "depth prepass");
-  EXPECT_EQ(r.passes[1].name, "shadow volumes");
+  EXPECT_EQ(r.passes[1].name, "shadow volumes (z-pass)");
   EXPECT_EQ(r.passes[2].name, "visibility from stencil");
   EXPECT_EQ(r.passes[3].name, "shading");
   // The dumped stencil after the volumes: the GoldenHash test's stencil.
   const pipeline::Image8 stencil =
-      pipeline::readImage8(dir + "/02_shadow_volumes_stencil_stencil.png");
+      pipeline::readImage8(dir + "/02_shadow_volumes_z_pass_stencil_stencil.png");
   EXPECT_EQ(fnv1a(stencil.pixels.data(), stencil.pixels.size()), 0xf5cacc196612fdb4ull);
   const pipeline::ImageF v = pipeline::surfaceValues(*r.visibility[0]);
   size_t shadowed = 0;
@@ -98,7 +101,7 @@ TEST(Render, StatsNameEveryPassCounterAndBuffer) {
   EXPECT_EQ(j["passes"][1]["counters"]["fragments_rasterized"],
             r.passes[1].counters.fragments_rasterized);
   EXPECT_EQ(j["buffer_bytes"], 64u * 64u * (5 + 4 + 4));
-  EXPECT_EQ(j["parameters"]["mode"], "zpass");
+  EXPECT_EQ(j["parameters"]["mode"], "auto");
 }
 
 TEST(RenderBadInput, UnknownTechniqueAndParameters) {
@@ -113,8 +116,8 @@ TEST(RenderBadInput, UnknownTechniqueAndParameters) {
             "--set extrusoin: unknown parameter of hard-sv (did you mean 'extrusion'?)");
   o.overrides = {{"extrusion", "far"}};
   EXPECT_EQ(errorOf(o), "--set: extrusion: expected a number, got a string");
-  o.overrides = {{"mode", "zfail"}};
-  EXPECT_EQ(errorOf(o), "--set: mode: 'zfail' is not one of zpass");
+  o.overrides = {{"mode", "zfial"}};
+  EXPECT_EQ(errorOf(o), "--set: mode: 'zfial' is not one of auto, zpass, zfail");
   pipeline::Scene s = defaultScene();
   s.parameters["hard-sv"] = {{"mod", "zpass"}};
   o.overrides.clear();
