@@ -13,6 +13,7 @@
 
 #include "pipeline/atomic_file.hpp"
 #include "pipeline/buffer_images.hpp"
+#include "pipeline/fnv1a.hpp"
 #include "pipeline/image_io.hpp"
 #include "pipeline/render.hpp"
 #include "raster/convert.hpp"
@@ -53,13 +54,6 @@ ElementType elementType(raster::ColorFormat f) {
       return ElementType::F32;
   }
   return ElementType::U8;
-}
-
-uint64_t fnv1a(const void* data, size_t n, uint64_t h) {
-  const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < n; ++i)
-    h = (h ^ p[i]) * 1099511628211ull;
-  return h;
 }
 
 std::string hex(uint64_t h) {
@@ -244,8 +238,7 @@ nlohmann::json header(const GoldenBuffer& b) {
 }  // namespace
 
 uint64_t GoldenBuffer::hash() const {
-  uint64_t h = 1469598103934665603ull;
-  h = fnv1a(format.data(), format.size() + 1, h);
+  uint64_t h = fnv1a(format.data(), format.size() + 1);
   const int32_t dims[4] = {width, height, channels, static_cast<int32_t>(type)};
   h = fnv1a(dims, sizeof dims, h);
   h = fnv1a(model.data(), model.size() + 1, h);

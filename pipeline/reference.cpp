@@ -15,6 +15,7 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/camera.hpp"
+#include "pipeline/fnv1a.hpp"
 #include "pipeline/image_io.hpp"
 #include "pipeline/light_samples.hpp"
 #include "pipeline/surface_points.hpp"
@@ -23,19 +24,6 @@ namespace pipeline {
 namespace {
 
 constexpr int kCacheVersion = 1;  // bump when the computation changes
-
-struct Fnv {
-  uint64_t h = 1469598103934665603ull;
-  void add(const void* data, size_t n) {
-    const auto* p = static_cast<const uint8_t*>(data);
-    for (size_t i = 0; i < n; ++i)
-      h = (h ^ p[i]) * 1099511628211ull;
-  }
-  template <class T>
-  void value(const T& v) {
-    add(&v, sizeof v);
-  }
-};
 
 struct EmbreeScene {
   RTCDevice device = nullptr;
@@ -131,7 +119,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   std::vector<glm::dvec3> position(n);
   std::vector<int32_t> object(n, -1);
   std::unique_ptr<EmbreeScene> all;
-  Fnv key;
+  Fnv1a key;
   key.value(kCacheVersion);
   key.value(options.primary_rays);
   key.value(options.samples);

@@ -15,18 +15,16 @@
 namespace pipeline {
 namespace {
 
-uint8_t unorm8(double v) {
-  return static_cast<uint8_t>(std::clamp(v, 0.0, 1.0) * 255.0 + 0.5);
-}
-
-// A material texture as the GPUs of the time held it: RGBA8, row 0 at the top.
+// A material texture as the GPUs of the time held it: RGBA8, row 0 at the top,
+// each float converted by the device's own UNORM rule (precision.md §9).
 std::unique_ptr<raster::ColorSurface> textureSurface(const ImageRGBA& image) {
   auto s = std::make_unique<raster::ColorSurface>(image.width, image.height);
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       for (int c = 0; c < 4; ++c) {
-        s->row(y)[4 * x + c] =
-            unorm8(image.rgba[(static_cast<size_t>(y) * image.width + x) * 4 + c]);
+        s->row(y)[4 * x + c] = static_cast<uint8_t>(
+            raster::unormFromFloat(image.rgba[(static_cast<size_t>(y) * image.width + x) * 4 + c],
+                                   8, raster::referenceModel().unorm_rounding));
       }
     }
   }
@@ -92,8 +90,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   raster::DepthStencilSurface ds(w, h, raster::DepthFormat::D24_UNORM_S8_UINT);
   ds.clear(1.0f, 0);
   result.lit = std::make_unique<raster::ColorSurface>(w, h, raster::ColorFormat::RGBA8_UNORM);
-  result.lit->clear(
-      {unorm8(scene.background.r), unorm8(scene.background.g), unorm8(scene.background.b), 255});
+  result.lit->clearColor(glm::vec4(glm::vec3(scene.background), 1.0f));
   raster::Framebuffer depth_fb;
   depth_fb.depth_stencil = &ds;
 

@@ -63,3 +63,18 @@ endforeach()
 # The bench's smoke run: the built-in --quick sweep (figures not asserted).
 add_test(NAME bench_quick_smoke
          COMMAND penumbra bench --quick --quiet --out ${CMAKE_BINARY_DIR}/bench-quick --cache "")
+set_tests_properties(bench_quick_smoke PROPERTIES FIXTURES_SETUP bench_quick_results)
+
+# bench/plot.py: its Pareto front on hand-made points, then the smoke run's
+# plot (PNG and SVG) through Debian's matplotlib. The system python, where
+# apt put matplotlib, before any other on PATH.
+find_program(PENUMBRA_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(PENUMBRA_PYTHON3 NAMES python3)
+if(NOT PENUMBRA_PYTHON3)
+  message(FATAL_ERROR "python3 not found: the bench plot tests need it (scripts/setup.sh installs python3-matplotlib)")
+endif()
+add_test(NAME bench_plot_self_test COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/plot.py --self-test)
+add_test(NAME bench_plot_smoke
+         COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/plot.py
+                 ${CMAKE_BINARY_DIR}/bench-quick/results.csv)
+set_tests_properties(bench_plot_smoke PROPERTIES FIXTURES_REQUIRED bench_quick_results)

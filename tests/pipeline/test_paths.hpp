@@ -1,6 +1,6 @@
 // What the pipeline tests share: paths into the repository's data/, a
 // scratch folder per test, small file helpers, the default scene loaded
-// once, and the FNV-1a hash the goldens use.
+// once, and the FNV-1a hash the goldens use (pipeline/fnv1a.hpp).
 #pragma once
 
 #include <cstdint>
@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include "pipeline/data_dir.hpp"
+#include "pipeline/fnv1a.hpp"
 #include "pipeline/scene.hpp"
 
 namespace testing_support {
@@ -39,13 +40,7 @@ inline std::string readText(const std::string& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-inline uint64_t fnv1a(const void* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < n; ++i)
-    h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
+using pipeline::fnv1a;
 
 inline const pipeline::Scene& defaultScene() {
   static const pipeline::Scene s = pipeline::loadScene(dataPath("scenes/default.json"));

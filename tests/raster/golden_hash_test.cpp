@@ -7,16 +7,12 @@
 #include <cstdio>
 
 #include "pipeline/bunny_plane.hpp"
+#include "pipeline/fnv1a.hpp"
 #include "tests/support/render_helpers.hpp"
 
 namespace {
 
-uint64_t fnv1a(const void* data, size_t n, uint64_t h = 1469598103934665603ull) {
-  const auto* p = static_cast<const uint8_t*>(data);
-  for (size_t i = 0; i < n; ++i)
-    h = (h ^ p[i]) * 1099511628211ull;
-  return h;
-}
+using pipeline::fnv1a;
 
 TEST(GoldenHash, BunnyPlanePassesAreTheSameBytesEverywhere) {
   const pipeline::BunnyPlaneScene scene = pipeline::makeBunnyPlane(256, 256);
@@ -40,7 +36,9 @@ TEST(GoldenHash, BunnyPlanePassesAreTheSameBytesEverywhere) {
   std::printf("color %016llx depth %016llx stencil %016llx\n", (unsigned long long)color,
               (unsigned long long)depth, (unsigned long long)stencil);
   EXPECT_EQ(color, 0x63c98e9ae89ee2efull);
-  EXPECT_EQ(depth, 0xd75b310d8f4c472eull);  // bunny normalised from the decimals in double (data/README.md)
+  EXPECT_EQ(
+      depth,
+      0xd75b310d8f4c472eull);  // bunny normalised from the decimals in double (data/README.md)
   EXPECT_EQ(stencil, 0xf5cacc196612fdb4ull);
 }
 
