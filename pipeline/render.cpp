@@ -2,7 +2,6 @@
 
 #include <algorithm>
 
-#include "pipeline/bunny_plane.hpp"
 #include "pipeline/input_error.hpp"
 #include "pipeline/json_reader.hpp"
 #include "pipeline/scene_geometry.hpp"
@@ -95,13 +94,8 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   depth_fb.depth_stencil = &ds;
 
   log.begin("depth prepass");
-  const raster::PipelineState prepass = depthPrepassState(false);
   device.beginBatch();
-  for (const ObjectGeometry& g : geometry.objects) {
-    device.draw(depth_fb, prepass, std::span<const glm::vec4>(g.clip),
-                std::span<const uint32_t>(g.indices), shaders::ClipPositionVertex{},
-                raster::NullFragment{});
-  }
+  drawDepthPrepass(device, depth_fb, geometry);
   log.add(device.submitBatch());
   log.end({{"depth", nullptr, &ds}});
 

@@ -2,6 +2,9 @@
 
 #include <glm/geometric.hpp>
 
+#include "pipeline/bunny_plane.hpp"
+#include "shaders_cpp/basic.hpp"
+
 namespace pipeline {
 namespace {
 
@@ -50,6 +53,16 @@ SceneGeometry buildSceneGeometry(const Scene& scene, int width, int height) {
   for (size_t i = 0; i < scene.objects.size(); ++i)
     buildObject(scene.objects[i], g.view_projection, g.objects[i]);
   return g;
+}
+
+void drawDepthPrepass(raster::Device& device, const raster::Framebuffer& fb,
+                      const SceneGeometry& geometry) {
+  const raster::PipelineState prepass = depthPrepassState(false);
+  for (const ObjectGeometry& o : geometry.objects) {
+    device.draw(fb, prepass, std::span<const glm::vec4>(o.clip),
+                std::span<const uint32_t>(o.indices), shaders::ClipPositionVertex{},
+                raster::NullFragment{});
+  }
 }
 
 }  // namespace pipeline

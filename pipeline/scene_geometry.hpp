@@ -12,6 +12,7 @@
 #include "pipeline/camera.hpp"
 #include "pipeline/geometry.hpp"
 #include "pipeline/scene.hpp"
+#include "raster/device.hpp"
 #include "shaders_cpp/lighting.hpp"
 
 namespace pipeline {
@@ -31,5 +32,13 @@ struct SceneGeometry {
 };
 
 SceneGeometry buildSceneGeometry(const Scene& scene, int width, int height);
+
+// The depth prepass (SCENE.md pass A, colour writes off): every object, in
+// scene order, into fb's depth. The render driver and surfacePoints() both
+// draw it with this one function, so their depth bits are the same by
+// construction (Render.PrepassDepthIsTheReferencesSurfaceDepth). Inside a
+// batch when the device has one open.
+void drawDepthPrepass(raster::Device& device, const raster::Framebuffer& fb,
+                      const SceneGeometry& geometry);
 
 }  // namespace pipeline

@@ -2,7 +2,6 @@
 
 #include <cstring>
 
-#include "pipeline/bunny_plane.hpp"
 #include "pipeline/camera.hpp"
 #include "pipeline/scene_geometry.hpp"
 #include "raster/device.hpp"
@@ -19,12 +18,7 @@ SurfacePoints surfacePoints(const Scene& scene, int w, int h, int threads) {
   ids.clearInteger(0);
   raster::Framebuffer depth_fb;
   depth_fb.depth_stencil = &ds;
-  const raster::PipelineState prepass = depthPrepassState(false);
-  for (const ObjectGeometry& o : g.objects) {
-    device.draw(depth_fb, prepass, std::span<const glm::vec4>(o.clip),
-                std::span<const uint32_t>(o.indices), shaders::ClipPositionVertex{},
-                raster::NullFragment{});
-  }
+  drawDepthPrepass(device, depth_fb, g);
   raster::PipelineState equal;
   equal.depth_stencil.depth_test = true;
   equal.depth_stencil.depth_func = raster::CompareFunc::Equal;

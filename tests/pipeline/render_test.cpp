@@ -1,6 +1,7 @@
 // The render driver: hard-sv on the default scene reproduces SCENE.md's
 // pass B stencil to the byte (the golden of GoldenHash), V is that stencil's
-// complement, the bytes do not depend on the thread count, and parameters
+// complement, its prepass depth is the reference's surface depth, the bytes
+// do not depend on the thread count, and parameters
 // are validated with the nearest name suggested.
 #include <gtest/gtest.h>
 
@@ -11,7 +12,9 @@
 #include "pipeline/input_error.hpp"
 #include "pipeline/mesh_io.hpp"
 #include "pipeline/render.hpp"
+#include "pipeline/surface_points.hpp"
 #include "pipeline/technique.hpp"
+#include "raster/depth_stencil.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -58,6 +61,32 @@ TEST(Render, HardSvStencilIsSceneMdPassBAndVIsItsComplement) {
   EXPECT_GT(r.passes[1].counters.fragments_rasterized, 0u);
   EXPECT_TRUE(std::filesystem::exists(dir + "/04_shading_lit.png"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/03_visibility_from_stencil_v.exr"));
+}
+
+// The reference's surface points start where the frame's pixels are: the
+// frame's prepass depth (dumped) is surfacePoints()' depth to the bit, for
+// the teapots (several objects, one open) at a size that is not a tile multiple.
+TEST(Render, PrepassDepthIsTheReferencesSurfaceDepth) {
+  const std::string dir = testing_support::scratchDir();
+  const pipeline::Scene scene =
+      pipeline::loadScene(testing_support::dataPath("scenes/teapots.json"));
+  pipeline::RenderOptions o;
+  o.technique = "none";
+  o.width = 150;
+  o.height = 97;
+  o.dump_dir = dir;
+  pipeline::render(scene, o);
+  const pipeline::ImageF depth = pipeline::readImageF(dir + "/01_depth_prepass_depth_depth.exr");
+  const pipeline::SurfacePoints sp = pipeline::surfacePoints(scene, 150, 97, 1);
+  ASSERT_EQ(depth.pixels.size(), sp.depth_keys.size());
+  size_t covered = 0;
+  for (size_t i = 0; i < depth.pixels.size(); ++i) {
+    ASSERT_EQ(depth.pixels[i],
+              raster::depthFromKey(raster::DepthFormat::D24_UNORM_S8_UINT, sp.depth_keys[i]))
+        << i;
+    covered += sp.object[i] >= 0;
+  }
+  EXPECT_GT(covered, depth.pixels.size() / 4);
 }
 
 TEST(Render, SameBytesForOneAndAllThreads) {
