@@ -32,7 +32,7 @@ std::string slug(const std::string& s) {
 
 void PassLog::begin(const std::string& name) {
   if (open_) throw std::logic_error("PassLog: pass '" + current_.name + "' is still open");
-  current_ = PassRecord{name, 0.0, 0, {}};
+  current_ = PassRecord{name, 0.0, 0, {}, {}};
   open_ = true;
   if (on_begin) on_begin(name);
   start_ = std::chrono::steady_clock::now();
@@ -41,6 +41,16 @@ void PassLog::begin(const std::string& name) {
 void PassLog::add(const raster::DrawCounters& counters) {
   current_.counters += counters;
   ++current_.draws;
+}
+
+void PassLog::count(const std::string& name, uint64_t value) {
+  for (auto& [n, v] : current_.technique_counters) {
+    if (n == name) {
+      v += value;
+      return;
+    }
+  }
+  current_.technique_counters.emplace_back(name, value);
 }
 
 void PassLog::end(const std::vector<NamedBuffer>& buffers) {

@@ -21,6 +21,9 @@ struct PassRecord {
   double seconds = 0.0;
   int draws = 0;
   raster::DrawCounters counters;
+  // A technique's own deterministic counts (evaluations done and skipped...),
+  // in the order first counted.
+  std::vector<std::pair<std::string, uint64_t>> technique_counters;
 };
 
 // A buffer a frame allocated, for the memory table of stats.json.
@@ -44,7 +47,8 @@ class PassLog {
   std::function<void(const std::string&)> on_begin;
 
   void begin(const std::string& name);
-  void add(const raster::DrawCounters& counters);  // one draw's (or a batch's) counters
+  void add(const raster::DrawCounters& counters);       // one draw's (or a batch's) counters
+  void count(const std::string& name, uint64_t value);  // adds to the open pass's counter
   void end(const std::vector<NamedBuffer>& buffers = {});
 
   // A technique's own surfaces (shadow maps, accumulation targets), counted

@@ -77,7 +77,10 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   result.width = w;
   result.height = h;
   const SceneGeometry geometry = buildSceneGeometry(scene, w, h);
-  raster::Device device({.threads = options.threads, .counters = true, .trace = options.trace});
+  raster::Device device({.threads = options.threads,
+                         .counters = true,
+                         .precision = options.precision,
+                         .trace = options.trace});
   result.threads = device.threads();
   result.precision_model = raster::describe(device.config().precision);
   PassLog log(options.dump_dir);
@@ -183,8 +186,15 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
     nlohmann::json counters = nlohmann::json::object();
     for (const auto& [name, value] : p.counters.fields())
       counters[name] = value;
-    passes.push_back(
-        {{"name", p.name}, {"seconds", p.seconds}, {"draws", p.draws}, {"counters", counters}});
+    nlohmann::json pass = {
+        {"name", p.name}, {"seconds", p.seconds}, {"draws", p.draws}, {"counters", counters}};
+    if (!p.technique_counters.empty()) {
+      nlohmann::json own = nlohmann::json::object();
+      for (const auto& [name, value] : p.technique_counters)
+        own[name] = value;
+      pass["technique_counters"] = own;
+    }
+    passes.push_back(pass);
   }
   j["passes"] = passes;
   nlohmann::json buffers = nlohmann::json::array();

@@ -18,18 +18,20 @@
 #include "pipeline/pass_log.hpp"
 #include "pipeline/scene.hpp"
 #include "raster/pixel_trace.hpp"
+#include "raster/precision_model.hpp"
 #include "raster/surface.hpp"
 
 namespace pipeline {
 
 struct RenderOptions {
   std::string technique = "hard-sv";
-  int width = 0, height = 0;                        // 0: the scene's resolution
-  std::map<std::string, std::string> overrides;     // --set name=value
-  int threads = 0;                                  // 0: all hardware threads
-  std::string dump_dir;                             // --dump-passes
-  raster::PixelTrace* trace = nullptr;              // --trace-pixel
-  std::function<void(const std::string&)> on_pass;  // called as each pass begins
+  int width = 0, height = 0;                                    // 0: the scene's resolution
+  std::map<std::string, std::string> overrides;                 // --set name=value
+  int threads = 0;                                              // 0: all hardware threads
+  std::string dump_dir;                                         // --dump-passes
+  raster::PixelTrace* trace = nullptr;                          // --trace-pixel
+  raster::PrecisionModel precision = raster::referenceModel();  // the device's arithmetic
+  std::function<void(const std::string&)> on_pass;              // called as each pass begins
 };
 
 struct RenderResult {

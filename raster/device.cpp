@@ -312,8 +312,8 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     const StencilFaceState& f = c.stencil_face[face];
     const bool stencil_quiet = !c.stencil_test || f.write_mask == 0 ||
                                (f.fail == StencilOp::Keep && f.depth_fail == StencilOp::Keep);
-    c.hiz_reject[face] =
-        c.depth_test && !traits.writes_depth && isHizFunc(d.depth_func) && stencil_quiet;
+    c.hiz_reject[face] = c.depth_test && d.hierarchical_depth && !traits.writes_depth &&
+                         isHizFunc(d.depth_func) && stencil_quiet;
   }
 
   // The vectorized block path of NullFragment draws (rasterize_tile.hpp).

@@ -91,6 +91,10 @@ struct DepthStencilState {
   // EXT_depth_bounds_test: the *stored* depth must lie in [min, max].
   bool depth_bounds_test = false;
   float depth_bounds_min = 0.0f, depth_bounds_max = 1.0f;
+  // Hierarchical depth: reject a whole 8x8 block against its stored depth
+  // bounds where that cannot change a result (z-max culling, Morein 2000).
+  // Invisible in the output; off only to measure what it saves.
+  bool hierarchical_depth = true;
   bool operator==(const DepthStencilState&) const = default;
 };
 

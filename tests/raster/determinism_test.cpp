@@ -16,11 +16,12 @@ struct Result {
 };
 
 Result renderBunny(const pipeline::BunnyPlaneScene& scene, int threads, int tile,
-                   raster::DepthFormat format) {
+                   raster::DepthFormat format, bool hiz = true) {
   testing_support::Target t(scene.width, scene.height, format);
   raster::Device d({.threads = threads, .tile_size = tile, .counters = true});
-  const raster::PipelineState a = pipeline::depthPrepassState(true);
-  const raster::PipelineState b = pipeline::zpassShadowVolumeState(true);
+  raster::PipelineState a = pipeline::depthPrepassState(true);
+  raster::PipelineState b = pipeline::zpassShadowVolumeState(true);
+  a.depth_stencil.hierarchical_depth = b.depth_stencil.hierarchical_depth = hiz;
   Result r;
   for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
     std::vector<shaders::ColoredVertex> v;
@@ -54,6 +55,20 @@ TEST(Determinism, BuffersIdenticalForAnyThreadCountAndTileSize) {
       }
     }
   }
+}
+
+TEST(Determinism, HierarchicalDepthChangesNoByte) {
+  const pipeline::BunnyPlaneScene scene = pipeline::makeBunnyPlane(256, 256);
+  const Result on = renderBunny(scene, 2, 64, raster::DepthFormat::D24_UNORM_S8_UINT, true);
+  const Result off = renderBunny(scene, 2, 64, raster::DepthFormat::D24_UNORM_S8_UINT, false);
+  EXPECT_EQ(on.color, off.color);
+  EXPECT_EQ(on.depth, off.depth);
+  EXPECT_EQ(on.stencil, off.stencil);
+  // What it saves: the volumes' blocks behind the prepass depth.
+  EXPECT_GT(on.counters.fragments_hiz, 50000u);  // 82,224 when written
+  EXPECT_EQ(off.counters.fragments_hiz, 0u);
+  EXPECT_EQ(off.counters.fragments_early_depth,
+            on.counters.fragments_early_depth + on.counters.fragments_hiz);
 }
 
 TEST(Determinism, RandomTrianglesIdenticalAcrossTileSizes) {
