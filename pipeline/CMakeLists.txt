@@ -28,7 +28,9 @@ add_library(penumbra_pipeline
   techniques/hard_sv.cpp
   techniques/no_shadows.cpp
   techniques/shadow_maps.cpp
-  trace_json.cpp)
+  techniques/wedge02.cpp
+  trace_json.cpp
+  wedges.cpp)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)
 target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders nlohmann_json::nlohmann_json

@@ -39,7 +39,8 @@ add_executable(pipeline_tests
   pipeline/mesh_io_test.cpp
   pipeline/reference_test.cpp
   pipeline/render_test.cpp
-  pipeline/scene_test.cpp)
+  pipeline/scene_test.cpp
+  pipeline/wedge_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>"
                            PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

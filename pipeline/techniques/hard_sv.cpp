@@ -87,6 +87,20 @@ void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double e
   }
 }
 
+void markStencilShadowed(VisibilityPass& pass) {
+  pass.log.begin("visibility from stencil");
+  raster::PipelineState mark;
+  mark.depth_stencil.stencil_test = true;
+  mark.depth_stencil.front.func = raster::CompareFunc::NotEqual;  // ref 0
+  mark.depth_stencil.back = mark.depth_stencil.front;
+  raster::Framebuffer fb = pass.framebuffer;
+  fb.color[0] = &pass.visibility;
+  pass.log.add(pass.device.draw(fb, mark, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                shaders::ClipPositionVertex{},
+                                shaders::ConstantColor{glm::vec4(0.0f)}));
+  pass.log.end({{"V", &pass.visibility, nullptr}});
+}
+
 void HardShadowVolumes::computeVisibility(VisibilityPass& pass) const {
   const glm::dvec3 light = pass.scene.lights[pass.light].center;
   const VolumeCounting counting = chooseVolumeCounting(pass, pass.params.choice("mode"), light);
@@ -99,17 +113,7 @@ void HardShadowVolumes::computeVisibility(VisibilityPass& pass) const {
   pass.log.add(pass.device.submitBatch());
   pass.log.end({{"stencil", nullptr, pass.framebuffer.depth_stencil}});
 
-  pass.log.begin("visibility from stencil");
-  raster::PipelineState mark;
-  mark.depth_stencil.stencil_test = true;
-  mark.depth_stencil.front.func = raster::CompareFunc::NotEqual;  // ref 0
-  mark.depth_stencil.back = mark.depth_stencil.front;
-  raster::Framebuffer fb = pass.framebuffer;
-  fb.color[0] = &pass.visibility;
-  pass.log.add(pass.device.draw(fb, mark, std::span<const glm::vec4>(shaders::fullScreenQuad()),
-                                shaders::ClipPositionVertex{},
-                                shaders::ConstantColor{glm::vec4(0.0f)}));
-  pass.log.end({{"V", &pass.visibility, nullptr}});
+  markStencilShadowed(pass);
 }
 
 }  // namespace pipeline

@@ -32,6 +32,9 @@ struct ShadowVolumeStorage {
 void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
                          VolumeCounting counting, ShadowVolumeStorage& storage);
 
+// The pass "visibility from stencil": V = 0 wherever stencil != 0.
+void markStencilShadowed(VisibilityPass& pass);
+
 // The parameters every shadow-volume user shares, "mode" and "extrusion",
 // their docs starting with doc_prefix.
 std::vector<ParamSpec> shadowVolumeParams(const std::string& doc_prefix);

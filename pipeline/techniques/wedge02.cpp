@@ -1,0 +1,299 @@
+#include "pipeline/techniques/wedge02.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/camera.hpp"
+#include "pipeline/deterministic_math.hpp"
+#include "pipeline/techniques/hard_sv.hpp"
+#include "pipeline/techniques/shadow_maps.hpp"
+#include "pipeline/wedges.hpp"
+#include "shaders_cpp/basic.hpp"
+#include "shaders_cpp/copy.hpp"
+#include "shaders_cpp/penumbra_wedge.hpp"
+
+namespace pipeline {
+
+const TechniqueInfo& PenumbraWedges2002::info() const {
+  static const TechniqueInfo kInfo{
+      "wedge02",
+      "penumbra wedges into a signed 16-bit light-intensity buffer",
+      "Akenine-Moller & Assarsson, Approximate Soft Shadows on Arbitrary Surfaces using Penumbra "
+      "Wedges, EGWR 2002",
+      {{"k",
+        ParamSpec::Type::Int,
+        255,
+        1,
+        32767,
+        {},
+        "LI units for full light (the buffer's clear)"},
+       {"buffer",
+        ParamSpec::Type::Choice,
+        "r16",
+        0,
+        0,
+        {"r16", "float32"},
+        "LI buffer: R16_SINT, each fragment rounded (the paper's), or float32 unrounded (exact)"},
+       {"falloff",
+        ParamSpec::Type::Choice,
+        "linear",
+        0,
+        0,
+        {"linear", "smooth"},
+        "s as interpolated, or the sinusoid approximation 3s^2 - 2s^3"},
+       {"skip_shared_sides",
+        ParamSpec::Type::Bool,
+        true,
+        0,
+        0,
+        {},
+        "on a side plane shared with the next wedge use s = 0 (they cancel) instead of evaluating"},
+       {"umbra",
+        ParamSpec::Type::Choice,
+        "wedges",
+        0,
+        0,
+        {"wedges", "hard"},
+        "hard: LI starts from the hard shadow volume and each wedge adds its difference from its "
+        "quad; wedges: LI starts at k and the wedges carry the umbra too"},
+       {"sides",
+        ParamSpec::Type::Choice,
+        "paper",
+        0,
+        0,
+        {"paper", "light", "independent"},
+        "side planes: shared, the paper's (front/front and back/back lines); shared, through the "
+        "vertex and the light centre (holding the averaged quad normals); or one per wedge end"},
+       {"zmax_culling",
+        ParamSpec::Type::Bool,
+        true,
+        0,
+        0,
+        {},
+        "reject whole 8x8 blocks of wedge fragments behind the receivers (hierarchical depth)"},
+       {"parallel_degrees",
+        ParamSpec::Type::Float,
+        1.0,
+        0.0,
+        45.0,
+        {},
+        "drop silhouette edges within this angle of the direction to the light"}}};
+  return kInfo;
+}
+
+namespace {
+
+double sphereRadius(const Light& light) {
+  if (light.type == LightType::Sphere) return light.radius;
+  const double area = 4.0 * glm::length(glm::cross(light.half_u, light.half_v));
+  return std::sqrt(area / kPi);
+}
+
+shaders::WedgeConstants constantsOf(const PenumbraWedge& w) {
+  shaders::WedgeConstants c;
+  const WedgePlane* planes[4] = {&w.front, &w.back, &w.left, &w.right};
+  for (int i = 0; i < 4; ++i)
+    c.planes[i] = glm::vec4(glm::vec3(planes[i]->n), static_cast<float>(planes[i]->d));
+  c.left_dir = glm::vec3(w.left_dir);
+  c.right_dir = glm::vec3(w.right_dir);
+  c.edge_dir = glm::vec3(w.edge_dir);
+  // The paper's per-wedge reciprocals, from the float constants the program uses.
+  auto inv = [](const glm::vec4& p, const glm::vec3& d) {
+    const float cosine = p.x * d.x + p.y * d.y + p.z * d.z;
+    return cosine != 0.0f ? 1.0f / cosine : 0.0f;
+  };
+  c.inv_front_left = inv(c.planes[0], c.left_dir);
+  c.inv_back_left = inv(c.planes[1], c.left_dir);
+  c.inv_front_right = inv(c.planes[0], c.right_dir);
+  c.inv_back_right = inv(c.planes[1], c.right_dir);
+  c.inv_left_edge = inv(c.planes[2], c.edge_dir);
+  c.inv_right_edge = inv(c.planes[3], c.edge_dir);
+  c.quad = glm::vec4(glm::vec3(w.quad_normal), static_cast<float>(-glm::dot(w.quad_normal, w.e0)));
+  c.left_shared = w.left_shared;
+  c.right_shared = w.right_shared;
+  return c;
+}
+
+WedgeBounds sceneBounds(const Scene& scene, const glm::dvec3& light) {
+  WedgeBounds b{light, light};
+  auto grow = [&](const glm::dvec3& p) {
+    b.lo = glm::min(b.lo, p);
+    b.hi = glm::max(b.hi, p);
+  };
+  grow(scene.camera.eye);
+  for (const SceneObject& o : scene.objects)
+    for (const glm::vec3& p : o.mesh.positions)
+      grow(glm::dvec3(p));
+  const glm::dvec3 margin = 0.01 * (b.hi - b.lo) + glm::dvec3(1e-3);
+  return {b.lo - margin, b.hi + margin};
+}
+
+template <bool kInteger>
+void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedge>>& wedges,
+                const shaders::WedgeProgramSettings& settings, const raster::Texture& depth,
+                raster::ColorSurface& li) {
+  raster::PipelineState state;
+  state.rasterizer.cull = raster::CullMode::Back;
+  state.rasterizer.depth_clamp = true;
+  state.depth_stencil.depth_test = true;
+  state.depth_stencil.depth_write = false;
+  state.depth_stencil.depth_func = raster::CompareFunc::Less;
+  state.blend[0] = raster::BlendState::additive();
+  state.depth_stencil.hierarchical_depth = settings.zmax_culling;
+  raster::Framebuffer fb = pass.framebuffer;
+  fb.color[0] = &li;
+  size_t count = 0;
+  for (const auto& list : wedges)
+    count += list.size();
+  // Everything a batched draw refers to must stay put until submitBatch().
+  std::vector<shaders::WedgeConstants> constants;
+  std::vector<std::vector<glm::vec4>> clip;
+  std::vector<shaders::PenumbraWedgeProgram<kInteger>> programs;
+  const auto counts = std::make_unique<std::atomic<uint64_t>[]>(count * shaders::kWedgeCounts);
+  constants.reserve(count);
+  clip.reserve(count);
+  programs.reserve(count);
+  pass.device.beginBatch();
+  for (const auto& list : wedges) {
+    for (const PenumbraWedge& w : list) {
+      constants.push_back(constantsOf(w));
+      std::vector<glm::vec4>& c = clip.emplace_back();
+      c.reserve(w.triangles.size());
+      for (const glm::dvec3& p : w.triangles)
+        c.push_back(pass.geometry.toClip(glm::vec3(p)));
+      shaders::PenumbraWedgeProgram<kInteger>& fs = programs.emplace_back();
+      fs.wedge = &constants.back();
+      fs.counts = &counts[(programs.size() - 1) * shaders::kWedgeCounts];
+      fs.settings = &settings;
+      fs.depth = &depth;
+      fs.textures = {&depth};
+      pass.device.draw(fb, state, std::span<const glm::vec4>(c), shaders::ClipPositionVertex{}, fs);
+    }
+  }
+  pass.log.add(pass.device.submitBatch());
+  uint64_t totals[shaders::kWedgeCounts] = {};
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < shaders::kWedgeCounts; ++c)
+      totals[c] += counts[i * shaders::kWedgeCounts + c].load();
+  pass.log.count("wedges", count);
+  pass.log.count("eq3_evaluations", totals[shaders::kEvaluated]);
+  pass.log.count("front_back_constants", totals[shaders::kPlaneConstant]);
+  pass.log.count("shared_side_skips", totals[shaders::kSharedSkipped]);
+  pass.log.count("non_finite", totals[shaders::kNonFinite]);
+}
+
+}  // namespace
+
+void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
+  const Light& light = pass.scene.lights[pass.light];
+  const glm::dvec3 c = light.center;
+  const double r = sphereRadius(light);
+  if (r == 0.0) {  // hard shadows, as the paper notes for radius 0
+    pass.log.begin("shadow volumes (radius 0)");
+    ShadowVolumeStorage storage;
+    pass.device.beginBatch();
+    recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
+    pass.log.add(pass.device.submitBatch());
+    pass.log.end();
+    markStencilShadowed(pass);
+    return;
+  }
+
+  const int k = pass.params.integer("k");
+  const bool integer = pass.params.choice("buffer") == "r16";
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+
+  pass.log.begin("depth copy");
+  raster::ColorSurface depth_copy(w, h, raster::ColorFormat::R32F);
+  pass.log.noteBuffer("depth copy", depth_copy);
+  {
+    const raster::Texture source = raster::Texture::depth2D(*pass.framebuffer.depth_stencil);
+    shaders::CopyTexel copy;
+    copy.source = &source;
+    copy.textures = {&source};
+    raster::Framebuffer fb;
+    fb.color[0] = &depth_copy;
+    pass.log.add(pass.device.draw(fb, raster::PipelineState{},
+                                  std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                  shaders::ClipPositionVertex{}, copy));
+  }
+  pass.log.end();
+
+  pass.log.begin("penumbra wedges");
+  const WedgeBounds bounds = sceneBounds(pass.scene, c);
+  WedgeOptions options;
+  options.parallel_degrees = pass.params.number("parallel_degrees");
+  options.independent_sides = pass.params.choice("sides") == "independent";
+  options.paper_sides = pass.params.choice("sides") == "paper";
+  std::vector<std::vector<PenumbraWedge>> wedges;
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    wedges.push_back(buildPenumbraWedges(pass.scene.objects[i].mesh,
+                                         pass.geometry.objects[i].adjacency, c, r, bounds, options,
+                                         nullptr));
+  }
+  shaders::WedgeProgramSettings settings;
+  const Mat4 inv = inverse(pass.geometry.view_projection);
+  for (int i = 0; i < 16; ++i)
+    settings.inverse_vp[i] = static_cast<float>(inv[i]);
+  settings.eye = glm::vec3(pass.scene.camera.eye);
+  settings.width = w;
+  settings.height = h;
+  settings.k = static_cast<float>(k);
+  settings.smooth = pass.params.choice("falloff") == "smooth";
+  settings.skip_shared = pass.params.boolean("skip_shared_sides");
+  settings.zmax_culling = pass.params.boolean("zmax_culling");
+  settings.relative = pass.params.choice("umbra") == "hard";
+  raster::ColorSurface li(w, h,
+                          integer ? raster::ColorFormat::R16_SINT : raster::ColorFormat::R32F);
+  if (integer)
+    li.clearInteger(settings.relative ? 0 : k);
+  else
+    li.clearColor(glm::vec4(settings.relative ? 0.0f : static_cast<float>(k)));
+  pass.log.noteBuffer("light intensity", li);
+  if (settings.relative) {
+    pass.log.end();
+    pass.log.begin("hard shadow volumes (the umbra)");
+    ShadowVolumeStorage storage;
+    pass.device.beginBatch();
+    recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
+    pass.log.add(pass.device.submitBatch());
+    // LI = k where the count is 0.
+    raster::PipelineState lit;
+    lit.depth_stencil.stencil_test = true;
+    lit.depth_stencil.front.func = raster::CompareFunc::Equal;
+    lit.depth_stencil.back = lit.depth_stencil.front;
+    raster::Framebuffer fb = pass.framebuffer;
+    fb.color[0] = &li;
+    if (integer) {
+      pass.log.add(pass.device.draw(fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                    shaders::ClipPositionVertex{}, shaders::ConstantInteger{k}));
+    } else {
+      pass.log.add(pass.device.draw(fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                    shaders::ClipPositionVertex{},
+                                    shaders::ConstantColor{glm::vec4(static_cast<float>(k))}));
+    }
+    pass.log.end({{"LI", &li, nullptr}});
+    pass.log.begin("penumbra wedges (differences)");
+  }
+  const raster::Texture depth = raster::Texture::tex2D(depth_copy);
+  if (integer)
+    drawWedges<true>(pass, wedges, settings, depth, li);
+  else
+    drawWedges<false>(pass, wedges, settings, depth, li);
+  pass.log.end({{"LI", &li, nullptr}});
+
+  pass.log.begin("resolve");
+  const raster::Texture source = raster::Texture::tex2D(li);
+  shaders::LightIntensityResolve resolve;
+  resolve.source = &source;
+  resolve.k = static_cast<float>(k);
+  resolve.textures = {&source};
+  drawReceivers(pass, pass.visibility, raster::PipelineState{}, resolve);
+  pass.log.end({{"V", &pass.visibility, nullptr}});
+}
+
+}  // namespace pipeline

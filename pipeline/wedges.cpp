@@ -1,0 +1,309 @@
+#include "pipeline/wedges.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <map>
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/deterministic_math.hpp"
+
+namespace pipeline {
+namespace {
+
+using Polygon = std::vector<glm::dvec3>;
+
+WedgePlane planeThrough(const glm::dvec3& a, const glm::dvec3& b, const glm::dvec3& c) {
+  WedgePlane p;
+  p.n = glm::normalize(glm::cross(b - a, c - a));
+  p.d = -glm::dot(p.n, a);
+  return p;
+}
+
+WedgePlane planeWithNormal(const glm::dvec3& n, const glm::dvec3& through) {
+  WedgePlane p;
+  p.n = glm::normalize(n);
+  p.d = -glm::dot(p.n, through);
+  return p;
+}
+
+// Flips the plane so that `inside` has a negative distance.
+WedgePlane orientedAway(WedgePlane p, const glm::dvec3& inside) {
+  if (p.distance(inside) > 0.0) {
+    p.n = -p.n;
+    p.d = -p.d;
+  }
+  return p;
+}
+
+// A direction in the plane: v without its component along the normal.
+glm::dvec3 inPlane(const glm::dvec3& v, const glm::dvec3& n) {
+  return glm::normalize(v - glm::dot(v, n) * n);
+}
+
+// Monotonic in the angle of (x, y), without a transcendental.
+double pseudoAngle(double x, double y) {
+  const double s = std::abs(x) + std::abs(y);
+  if (s == 0.0) return 0.0;
+  const double t = y / s;  // in [-1, 1]
+  return x >= 0.0 ? (y >= 0.0 ? t : 4.0 + t) : 2.0 - t;
+}
+
+// The solid's faces clipped to the half-space distance <= 0; the cut is
+// closed with a cap face. An edge's intersection is computed from its
+// lexicographically smaller end, so the two faces sharing it get the same
+// point and the solid stays watertight.
+std::vector<Polygon> clipSolid(const std::vector<Polygon>& faces, const WedgePlane& plane) {
+  std::vector<Polygon> out;
+  std::vector<glm::dvec3> cut;
+  auto less = [](const glm::dvec3& a, const glm::dvec3& b) {
+    return a.x != b.x ? a.x < b.x : a.y != b.y ? a.y < b.y : a.z < b.z;
+  };
+  for (const Polygon& face : faces) {
+    Polygon kept;
+    const size_t n = face.size();
+    for (size_t i = 0; i < n; ++i) {
+      const glm::dvec3& a = face[i];
+      const glm::dvec3& b = face[(i + 1) % n];
+      const double da = plane.distance(a), db = plane.distance(b);
+      if (da <= 0.0) kept.push_back(a);
+      if (da == 0.0) cut.push_back(a);
+      if ((da < 0.0 && db > 0.0) || (da > 0.0 && db < 0.0)) {
+        const bool a_first = less(a, b);
+        const glm::dvec3& p = a_first ? a : b;
+        const glm::dvec3& q = a_first ? b : a;
+        const double dp = a_first ? da : db, dq = a_first ? db : da;
+        const glm::dvec3 x = p + (dp / (dp - dq)) * (q - p);
+        kept.push_back(x);
+        cut.push_back(x);
+      }
+    }
+    if (kept.size() >= 3) out.push_back(std::move(kept));
+  }
+  std::sort(cut.begin(), cut.end(), less);
+  cut.erase(std::unique(cut.begin(), cut.end()), cut.end());
+  if (cut.size() >= 3) {
+    glm::dvec3 centre(0.0);
+    for (const glm::dvec3& p : cut)
+      centre += p;
+    centre /= static_cast<double>(cut.size());
+    const glm::dvec3 u =
+        inPlane(std::abs(plane.n.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0), plane.n);
+    const glm::dvec3 v = glm::cross(plane.n, u);  // u x v = n: counter-clockwise seen from outside
+    std::sort(cut.begin(), cut.end(), [&](const glm::dvec3& a, const glm::dvec3& b) {
+      return pseudoAngle(glm::dot(a - centre, u), glm::dot(a - centre, v)) <
+             pseudoAngle(glm::dot(b - centre, u), glm::dot(b - centre, v));
+    });
+    out.push_back(std::move(cut));
+  }
+  return out;
+}
+
+std::vector<Polygon> boxFaces(const WedgeBounds& b) {
+  const glm::dvec3 l = b.lo, h = b.hi;
+  auto p = [&](int x, int y, int z) {
+    return glm::dvec3(x ? h.x : l.x, y ? h.y : l.y, z ? h.z : l.z);
+  };
+  return {
+      {p(0, 0, 0), p(0, 0, 1), p(0, 1, 1), p(0, 1, 0)},  // -x
+      {p(1, 0, 0), p(1, 1, 0), p(1, 1, 1), p(1, 0, 1)},  // +x
+      {p(0, 0, 0), p(1, 0, 0), p(1, 0, 1), p(0, 0, 1)},  // -y
+      {p(0, 1, 0), p(0, 1, 1), p(1, 1, 1), p(1, 1, 0)},  // +y
+      {p(0, 0, 0), p(0, 1, 0), p(1, 1, 0), p(1, 0, 0)},  // -z
+      {p(0, 0, 1), p(1, 0, 1), p(1, 1, 1), p(0, 1, 1)},  // +z
+  };
+}
+
+// The end of wedge w at vertex v with a plane of its own: spanned by v - c
+// and the quad normal, interpolation direction the quad normal.
+void ownSide(PenumbraWedge& w, bool left, const glm::dvec3& c) {
+  const glm::dvec3 v = left ? w.e0 : w.e1;
+  const glm::dvec3 mid = 0.5 * (w.e0 + w.e1);
+  const WedgePlane p = orientedAway(planeWithNormal(glm::cross(v - c, w.quad_normal), v), mid);
+  (left ? w.left : w.right) = p;
+  (left ? w.left_dir : w.right_dir) = inPlane(w.quad_normal, p.n);
+  (left ? w.left_shared : w.right_shared) = false;
+}
+
+// The side plane shared by `in` (ending at v) and `out` (starting there):
+// the paper's, spanned by the front planes' and the back planes' lines of
+// intersection, or (through_light) the plane through v and the light centre
+// that holds their averaged quad normal. False when it is degenerate or
+// both wedges lie on one side of it.
+bool sharedSide(PenumbraWedge& in, PenumbraWedge& out, const glm::dvec3& c, bool through_light) {
+  const glm::dvec3 v = in.e1;
+  constexpr double kTiny = 1e-9;
+  glm::dvec3 n;
+  if (through_light) {
+    n = glm::cross(v - c, in.quad_normal + out.quad_normal);
+  } else {
+    glm::dvec3 df = glm::cross(in.front.n, out.front.n);
+    glm::dvec3 db = glm::cross(in.back.n, out.back.n);
+    if (glm::length(df) < kTiny || glm::length(db) < kTiny) return false;
+    if (glm::dot(df, v - c) < 0.0) df = -df;
+    if (glm::dot(db, v - c) < 0.0) db = -db;
+    n = glm::cross(glm::normalize(df), glm::normalize(db));
+  }
+  if (glm::length(n) < kTiny) return false;
+  // A plane far from perpendicular to either edge would make a fan of the
+  // wedge (sharp turns of a zig-zag silhouette): each end keeps its own.
+  constexpr double kMinCos = 0.5;
+  const glm::dvec3 nn = glm::normalize(n);
+  if (std::abs(glm::dot(nn, in.edge_dir)) < kMinCos ||
+      std::abs(glm::dot(nn, out.edge_dir)) < kMinCos)
+    return false;
+  const WedgePlane p = orientedAway(planeWithNormal(n, v), 0.5 * (in.e0 + in.e1));
+  WedgePlane q = p;
+  q.n = -p.n;
+  q.d = -p.d;
+  if (q.distance(0.5 * (out.e0 + out.e1)) > 0.0) return false;  // a fold: both on one side
+  const glm::dvec3 dir = inPlane(in.quad_normal + out.quad_normal, p.n);
+  in.right = p;
+  in.right_dir = dir;
+  // Skipping s on a plane through the light would be wrong: the two wedges'
+  // faces do not meet exactly on it, so the values need not cancel.
+  in.right_shared = !through_light;
+  out.left = q;
+  out.left_dir = dir;
+  out.left_shared = !through_light;
+  return true;
+}
+
+}  // namespace
+
+bool insideWedge(const PenumbraWedge& w, const glm::dvec3& p, double eps) {
+  return w.front.distance(p) <= eps && w.back.distance(p) <= eps && w.left.distance(p) <= eps &&
+         w.right.distance(p) <= eps;
+}
+
+double wedgeLightIntensity(const PenumbraWedge& w, const glm::dvec3& p) {
+  auto along = [&](const WedgePlane& plane, const glm::dvec3& dir) {
+    return std::abs(plane.distance(p) / glm::dot(plane.n, dir));
+  };
+  auto ratio = [](double num, double den) { return den > 0.0 ? num / den : 0.5; };
+  const double sl =
+      ratio(along(w.back, w.left_dir), along(w.front, w.left_dir) + along(w.back, w.left_dir));
+  const double sr =
+      ratio(along(w.back, w.right_dir), along(w.front, w.right_dir) + along(w.back, w.right_dir));
+  const double tl = along(w.left, w.edge_dir), tr = along(w.right, w.edge_dir);
+  const double s = tl + tr > 0.0 ? (tr * sl + tl * sr) / (tr + tl) : 0.5 * (sl + sr);
+  return std::clamp(s, 0.0, 1.0);
+}
+
+std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
+                                               const EdgeAdjacency& adjacency, const glm::dvec3& c,
+                                               double r, const WedgeBounds& bounds,
+                                               const WedgeOptions& options, WedgeStats* stats) {
+  WedgeStats st;
+  const std::vector<SilhouetteEdge> sil = silhouetteEdges(adjacency, trianglesFacing(mesh, c));
+  st.silhouette_edges = sil.size();
+  const double sin_limit = deterministicSinCos(degreesToRadians(options.parallel_degrees)).sin;
+  std::vector<PenumbraWedge> wedges;
+  std::vector<std::pair<uint32_t, uint32_t>> ends;  // welded (from, to) per wedge
+  for (const SilhouetteEdge& e : sil) {
+    const glm::dvec3 e0(mesh.positions[e.from]), e1(mesh.positions[e.to]);
+    const glm::dvec3 u = glm::normalize(e1 - e0);
+    const glm::dvec3 to_edge = glm::normalize(e0 - c);
+    if (glm::length(glm::cross(u, to_edge)) < sin_limit) {
+      st.dropped_parallel += static_cast<size_t>(e.multiplicity);
+      continue;
+    }
+    PenumbraWedge w;
+    w.e0 = e0;
+    w.e1 = e1;
+    w.edge_dir = u;
+    // The quad (e1, e0, e0', e1') faces out of the volume (geometry.hpp).
+    w.quad_normal = glm::normalize(glm::cross(e0 - e1, e0 - c));
+    const glm::dvec3 mid = 0.5 * (e0 + e1);
+    const glm::dvec3 beyond = mid + (mid - c);  // on the quad, inside the wedge
+    w.front = orientedAway(planeThrough(e0, e1, c - r * w.quad_normal), beyond);
+    w.back = orientedAway(planeThrough(e0, e1, c + r * w.quad_normal), beyond);
+    for (int copy = 0; copy < e.multiplicity; ++copy) {
+      wedges.push_back(w);
+      ends.emplace_back(e.from, e.to);
+    }
+  }
+
+  // Pair each vertex's incoming wedges with its outgoing ones, in order.
+  std::map<uint32_t, std::vector<size_t>> incoming, outgoing;
+  for (size_t i = 0; i < wedges.size(); ++i) {
+    outgoing[ends[i].first].push_back(i);
+    incoming[ends[i].second].push_back(i);
+  }
+  struct Joint {
+    size_t in, out;
+  };
+  std::vector<Joint> joints;
+  for (const auto& [v, ins] : incoming) {
+    const auto it = outgoing.find(v);
+    if (it == outgoing.end()) continue;
+    const size_t pairs = std::min(ins.size(), it->second.size());
+    for (size_t k = 0; k < pairs; ++k) {
+      if (ins[k] != it->second[k]) joints.push_back({ins[k], it->second[k]});
+    }
+  }
+  // Side planes crossing beyond the edge: the far points of its ends (as far
+  // as the bounds reach) on the wrong side of the opposite side plane.
+  const double reach = glm::length(bounds.hi - bounds.lo);
+  auto crosses = [&](const PenumbraWedge& w) {
+    const glm::dvec3 far0 = w.e0 + reach * glm::normalize(w.e0 - c);
+    const glm::dvec3 far1 = w.e1 + reach * glm::normalize(w.e1 - c);
+    return w.right.distance(far0) > 0.0 || w.left.distance(far1) > 0.0;
+  };
+  auto build = [&](const std::vector<bool>& through_light) {
+    std::vector<bool> left_done(wedges.size(), false), right_done(wedges.size(), false);
+    st.shared_sides = st.own_sides = 0;
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const auto [a, b] = joints[j];
+      if (!options.independent_sides && sharedSide(wedges[a], wedges[b], c, through_light[j])) {
+        right_done[a] = left_done[b] = true;
+        ++st.shared_sides;
+      }
+    }
+    for (size_t i = 0; i < wedges.size(); ++i) {
+      if (!left_done[i]) ownSide(wedges[i], true, c), ++st.own_sides;
+      if (!right_done[i]) ownSide(wedges[i], false, c), ++st.own_sides;
+    }
+  };
+  // The paper's planes first; where a wedge's sides cross, both its joints
+  // take the plane through the light centre instead (those meet on the line
+  // c + t n, at the light, not beyond the edge), and the planes are rebuilt.
+  std::vector<bool> through_light(joints.size(), !options.paper_sides);
+  build(through_light);
+  std::vector<size_t> joint_of_left(wedges.size(), SIZE_MAX),
+      joint_of_right(wedges.size(), SIZE_MAX);
+  for (size_t j = 0; j < joints.size(); ++j) {
+    joint_of_right[joints[j].in] = j;
+    joint_of_left[joints[j].out] = j;
+  }
+  bool changed = false;
+  for (size_t i = 0; i < wedges.size(); ++i) {
+    if (!crosses(wedges[i])) continue;
+    for (const size_t j : {joint_of_left[i], joint_of_right[i]}) {
+      if (j != SIZE_MAX && !through_light[j]) through_light[j] = changed = true;
+    }
+  }
+  if (changed) build(through_light);
+  for (bool b : through_light)
+    st.light_sides += b;
+
+  // Solids: the bounds cut by the four planes.
+  for (PenumbraWedge& w : wedges) {
+    std::vector<Polygon> solid = boxFaces(bounds);
+    for (const WedgePlane* p : {&w.front, &w.back, &w.left, &w.right})
+      solid = clipSolid(solid, *p);
+    for (const Polygon& f : solid) {
+      for (size_t k = 1; k + 1 < f.size(); ++k)
+        w.triangles.insert(w.triangles.end(), {f[0], f[k], f[k + 1]});
+    }
+    w.sides_cross = crosses(w);
+    st.sides_cross += w.sides_cross;
+    st.triangles += w.triangles.size() / 3;
+  }
+  st.wedges = wedges.size();
+  if (stats != nullptr) *stats = st;
+  return wedges;
+}
+
+}  // namespace pipeline

@@ -1,0 +1,200 @@
+// The fragment program of a penumbra wedge (Akenine-Möller & Assarsson 2002,
+// section 4 and 4.2), in float as a programmable GPU would run it. Drawn on
+// the wedge's front faces with depth LESS against the receivers, so a
+// fragment exists only where the wedge starts in front of the receiver. Per
+// fragment: the eye ray through the pixel centre, clipped by the wedge's
+// four planes, gives the entry p_f and the exit p_b; p is the receiver point
+// (the pixel's depth, unprojected); p_i = p when p comes before p_b (p is
+// inside the wedge), else p_b; the program outputs k (s(p_i) - s(p_f)),
+// rounded to an integer for the R16_SINT light-intensity buffer (added by the
+// blend unit). s on the front plane is 1 and on the back plane 0 without
+// evaluation; on a side plane shared with the neighbouring wedge the
+// neighbour adds the same s with the opposite sign, so with skip_shared the
+// program uses 0 there instead of evaluating (section 5). Elsewhere s is
+// eq. 2-3 with the per-wedge reciprocals precomputed, optionally through
+// the smooth falloff s^2 (3 - 2 s) (Parker et al.).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+
+#include "raster/fragment.hpp"
+#include "raster/texture.hpp"
+
+namespace shaders {
+
+// One wedge's constants, in float.
+struct WedgeConstants {
+  enum Plane { kFront = 0, kBack = 1, kLeft = 2, kRight = 3 };
+  std::array<glm::vec4, 4> planes{};  // (n, d), n out of the wedge
+  glm::vec3 left_dir{0.0f}, right_dir{0.0f}, edge_dir{0.0f};
+  // 1 / dot(plane normal, direction): front and back along left_dir and
+  // right_dir, left and right along edge_dir.
+  float inv_front_left = 0, inv_back_left = 0, inv_front_right = 0, inv_back_right = 0;
+  float inv_left_edge = 0, inv_right_edge = 0;
+  bool left_shared = false, right_shared = false;
+  glm::vec4 quad{0.0f};  // the edge's shadow-volume quad plane, n out of the volume
+
+  float distance(int plane, const glm::vec3& p) const {
+    const glm::vec4& q = planes[plane];
+    return q.x * p.x + q.y * p.y + q.z * p.z + q.w;
+  }
+  // Eq. 2 and 3; 1/2 where a denominator is 0; clamped to [0, 1].
+  float intensity(const glm::vec3& p) const {
+    const float tlf = std::fabs(distance(kFront, p) * inv_front_left);
+    const float tlb = std::fabs(distance(kBack, p) * inv_back_left);
+    const float trf = std::fabs(distance(kFront, p) * inv_front_right);
+    const float trb = std::fabs(distance(kBack, p) * inv_back_right);
+    const float tl = std::fabs(distance(kLeft, p) * inv_left_edge);
+    const float tr = std::fabs(distance(kRight, p) * inv_right_edge);
+    const float sl = tlf + tlb > 0.0f ? tlb / (tlf + tlb) : 0.5f;
+    const float sr = trf + trb > 0.0f ? trb / (trf + trb) : 0.5f;
+    const float s = tl + tr > 0.0f ? (tr * sl + tl * sr) / (tr + tl) : 0.5f * (sl + sr);
+    return std::clamp(s, 0.0f, 1.0f);
+  }
+};
+
+struct WedgeProgramSettings {
+  std::array<float, 16> inverse_vp{};  // column-major, window NDC -> world
+  glm::vec3 eye{0.0f};
+  int width = 0, height = 0;
+  float k = 255.0f;
+  bool smooth = false;
+  bool skip_shared = true;
+  bool relative = true;  // LI starts from the hard shadow; wedges add their difference
+  bool zmax_culling = true;
+};
+
+// What the program did, per wedge (deterministic totals): eq. 3 evaluated,
+// a front/back plane's constant used, a shared side plane skipped.
+// a non-finite value replaced by 0 (none expected: a guard, counted).
+enum WedgeCount {
+  kEvaluated = 0,
+  kPlaneConstant = 1,
+  kSharedSkipped = 2,
+  kNonFinite = 3,
+  kWedgeCounts = 4
+};
+
+template <bool kInteger>
+struct PenumbraWedgeProgram {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const WedgeConstants* wedge = nullptr;
+  std::atomic<uint64_t>* counts = nullptr;  // kWedgeCounts of them, this wedge's
+  const WedgeProgramSettings* settings = nullptr;
+  const raster::Texture* depth = nullptr;  // R32F copy of the prepass depth (window depth)
+  std::array<const raster::Texture*, 1> textures{};
+
+  glm::vec3 unproject(float nx, float ny, float nz) const {
+    const std::array<float, 16>& m = settings->inverse_vp;
+    float c[4];
+    for (int r = 0; r < 4; ++r)
+      c[r] = m[r] * nx + m[4 + r] * ny + m[8 + r] * nz + m[12 + r];
+    return {c[0] / c[3], c[1] / c[3], c[2] / c[3]};
+  }
+
+  // s where the ray meets plane `plane` of the wedge, at point q.
+  float onPlane(int plane, const glm::vec3& q, std::array<uint32_t, kWedgeCounts>& n) const {
+    const WedgeConstants& w = *wedge;
+    if (plane == WedgeConstants::kFront || plane == WedgeConstants::kBack) {
+      ++n[kPlaneConstant];
+      return plane == WedgeConstants::kFront ? 1.0f : 0.0f;
+    }
+    const bool shared = plane == WedgeConstants::kLeft ? w.left_shared : w.right_shared;
+    if (shared && settings->skip_shared) {
+      ++n[kSharedSkipped];
+      return 0.0f;
+    }
+    ++n[kEvaluated];
+    return falloff(w.intensity(q));
+  }
+  float falloff(float s) const { return settings->smooth ? s * s * (3.0f - 2.0f * s) : s; }
+
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    const WedgeProgramSettings& st = *settings;
+    const float nx = (static_cast<float>(in.x) + 0.5f) / static_cast<float>(st.width) * 2.0f - 1.0f;
+    const float ny =
+        1.0f - (static_cast<float>(in.y) + 0.5f) / static_cast<float>(st.height) * 2.0f;
+    const glm::vec3 o = st.eye;
+    const glm::vec3 dir = unproject(nx, ny, 1.0f) - o;
+    float t_in = 0.0f, t_out = 3.0e38f;
+    int plane_in = -1, plane_out = -1;
+    bool outside = false;
+    for (int i = 0; i < 4; ++i) {
+      const glm::vec4& q = wedge->planes[i];
+      const float denom = q.x * dir.x + q.y * dir.y + q.z * dir.z;
+      const float num = wedge->distance(i, o);
+      if (denom < 0.0f) {
+        const float t = -num / denom;
+        if (t > t_in || plane_in < 0) t_in = t, plane_in = i;
+      } else if (denom > 0.0f) {
+        const float t = -num / denom;
+        if (t < t_out) t_out = t, plane_out = i;
+      } else if (num > 0.0f) {
+        outside = true;  // parallel to a plane, on its outer side
+      }
+    }
+    const float d = depth->fetch(in.x, in.y).r;
+    const glm::vec3 p = unproject(nx, ny, 2.0f * d - 1.0f);
+    const glm::vec3 op = p - o;
+    const float t_p = (op.x * dir.x + op.y * dir.y + op.z * dir.z) /
+                      (dir.x * dir.x + dir.y * dir.y + dir.z * dir.z);
+    float value = 0.0f;
+    std::array<uint32_t, kWedgeCounts> n{};
+    if (!outside && plane_in >= 0 && t_in < t_out && t_in < t_p) {
+      const float s_f = onPlane(plane_in, o + t_in * dir, n);
+      const bool p_inside = t_p < t_out || plane_out < 0;
+      n[kEvaluated] += p_inside;
+      const float s_i =
+          p_inside ? falloff(wedge->intensity(p)) : onPlane(plane_out, o + t_out * dir, n);
+      value = st.k * (s_i - s_f);
+      if (st.relative) {
+        // The hard volume already counted this edge's quad: +k where the
+        // segment p_f..p_i enters the volume through it, -k where it leaves.
+        const float t_i = t_p < t_out || plane_out < 0 ? t_p : t_out;
+        const float qd = wedge->quad.x * dir.x + wedge->quad.y * dir.y + wedge->quad.z * dir.z;
+        if (qd != 0.0f) {
+          const float t_q =
+              -(wedge->quad.x * o.x + wedge->quad.y * o.y + wedge->quad.z * o.z + wedge->quad.w) /
+              qd;
+          if (t_q > t_in && t_q < t_i) value += qd < 0.0f ? st.k : -st.k;
+        }
+      }
+    }
+    if (!std::isfinite(value)) {
+      value = 0.0f;
+      ++n[kNonFinite];
+    }
+    // Within R16_SINT's reach (the blend saturates or wraps from there),
+    // so the conversion below is defined.
+    value = std::clamp(value, -65536.0f, 65536.0f);
+    if (counts != nullptr) {
+      for (int i = 0; i < kWedgeCounts; ++i)
+        if (n[i] != 0) counts[i].fetch_add(n[i], std::memory_order_relaxed);
+    }
+    if constexpr (kInteger) {
+      out.icolor[0] = glm::ivec4(static_cast<int>(std::nearbyint(value)), 0, 0, 0);
+    } else {
+      out.color[0] = glm::vec4(value, 0.0f, 0.0f, 0.0f);
+    }
+  }
+};
+
+// V = clamp(LI, 0, k) / k from the light-intensity buffer (R16_SINT or R32F).
+struct LightIntensityResolve {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const raster::Texture* source = nullptr;
+  float k = 255.0f;
+  std::array<const raster::Texture*, 1> textures{};
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    const float li = std::clamp(source->fetch(in.x, in.y).r, 0.0f, k);
+    out.color[0] = glm::vec4(li / k);
+  }
+};
+
+}  // namespace shaders

@@ -1,0 +1,285 @@
+// pipeline/wedges and the wedge02 technique: each wedge's front and back
+// planes pass through its edge and through f = c - r n and b = c + r n; the
+// light intensity is 1 on the front plane, 0 on the back plane and the same
+// from both wedges on a shared side plane; the technique's V is finite and
+// in [0, 1] on the issue's scenes, the R16_SINT buffer is the float32 one up
+// to its per-fragment rounding, and the soft shadow is closer to the
+// reference than the hard one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/buffer_images.hpp"
+#include "pipeline/geometry.hpp"
+#include "pipeline/metrics.hpp"
+#include "pipeline/procedural_meshes.hpp"
+#include "pipeline/reference.hpp"
+#include "pipeline/render.hpp"
+#include "pipeline/wedges.hpp"
+#include "tests/pipeline/test_paths.hpp"
+
+namespace {
+
+// The unit box lit from above: its top face's four edges are the
+// silhouette, a closed loop with four shared side planes.
+std::vector<pipeline::PenumbraWedge> boxWedges(pipeline::WedgeStats* stats = nullptr) {
+  static const pipeline::TriangleMesh box = pipeline::makeBox(1.0, 1.0, 1.0);
+  const pipeline::WedgeBounds bounds{{-10, -10, -10}, {10, 12, 10}};
+  return pipeline::buildPenumbraWedges(box, pipeline::buildEdgeAdjacency(box), {0.3, 6.0, 0.2}, 0.5,
+                                       bounds, {}, stats);
+}
+
+TEST(Wedges, PlanesThroughTheEdgeAndTheLightsExtremes) {
+  pipeline::WedgeStats st;
+  const auto wedges = boxWedges(&st);
+  ASSERT_EQ(wedges.size(), 4u);
+  EXPECT_EQ(st.shared_sides, 4u);
+  EXPECT_EQ(st.own_sides, 0u);
+  EXPECT_EQ(st.sides_cross, 0u);
+  const glm::dvec3 c(0.3, 6.0, 0.2);
+  for (const auto& w : wedges) {
+    const glm::dvec3 f = c - 0.5 * w.quad_normal, b = c + 0.5 * w.quad_normal;
+    for (const glm::dvec3& p : {w.e0, w.e1}) {
+      EXPECT_NEAR(w.front.distance(p), 0.0, 1e-12);
+      EXPECT_NEAR(w.back.distance(p), 0.0, 1e-12);
+    }
+    EXPECT_NEAR(w.front.distance(f), 0.0, 1e-12);
+    EXPECT_NEAR(w.back.distance(b), 0.0, 1e-12);
+    // n is perpendicular to the quad (edge and light) and points out of the
+    // volume: away from the box's centre line.
+    EXPECT_NEAR(glm::dot(w.quad_normal, w.e1 - w.e0), 0.0, 1e-12);
+    EXPECT_NEAR(glm::dot(w.quad_normal, w.e0 - c), 0.0, 1e-12);
+    EXPECT_GT(glm::dot(w.quad_normal, 0.5 * (w.e0 + w.e1) - glm::dvec3(0, 1, 0)), 0.0);
+    // Beyond the edge on its quad: inside; the light: outside (the quadrant
+    // of the two planes away from it).
+    const glm::dvec3 mid = 0.5 * (w.e0 + w.e1);
+    EXPECT_TRUE(pipeline::insideWedge(w, mid + 0.5 * (mid - c)));
+    EXPECT_FALSE(pipeline::insideWedge(w, c));
+    EXPECT_FALSE(w.triangles.empty());
+  }
+}
+
+TEST(Wedges, IntensityIsOneOnFrontZeroOnBackAndContinuousAcrossSharedSides) {
+  const auto wedges = boxWedges();
+  const glm::dvec3 c(0.3, 6.0, 0.2);
+  for (const auto& w : wedges) {
+    const glm::dvec3 mid = 0.5 * (w.e0 + w.e1);
+    const glm::dvec3 x = mid + 0.8 * (mid - c);  // on the quad, inside
+    const double s_mid = pipeline::wedgeLightIntensity(w, x);
+    EXPECT_GT(s_mid, 0.2);
+    EXPECT_LT(s_mid, 0.8);
+    EXPECT_NEAR(pipeline::wedgeLightIntensity(w, x - w.front.distance(x) * w.front.n), 1.0, 1e-9);
+    EXPECT_NEAR(pipeline::wedgeLightIntensity(w, x - w.back.distance(x) * w.back.n), 0.0, 1e-9);
+  }
+  // Wedge i's right plane is wedge j's left plane at their common vertex:
+  // both give the same s there.
+  int shared = 0;
+  for (const auto& a : wedges) {
+    for (const auto& b : wedges) {
+      if (a.e1 != b.e0) continue;
+      EXPECT_NEAR(glm::dot(a.right.n, b.left.n), -1.0, 1e-12);
+      const glm::dvec3 v = a.e1;
+      glm::dvec3 x = v + 0.8 * (v - c);
+      x -= a.right.distance(x) * a.right.n;  // onto the shared plane
+      ASSERT_TRUE(pipeline::insideWedge(a, x, 1e-9));
+      ASSERT_TRUE(pipeline::insideWedge(b, x, 1e-9));
+      EXPECT_NEAR(pipeline::wedgeLightIntensity(a, x), pipeline::wedgeLightIntensity(b, x), 1e-9);
+      ++shared;
+    }
+  }
+  EXPECT_EQ(shared, 4);
+}
+
+std::vector<float> renderV(const pipeline::Scene& scene,
+                           const std::map<std::string, std::string>& set, int size) {
+  pipeline::RenderOptions o;
+  o.technique = "wedge02";
+  o.width = o.height = size;
+  o.overrides = set;
+  return pipeline::surfaceValues(*pipeline::render(scene, o).visibility[0]).pixels;
+}
+
+TEST(WedgeTechnique, FiniteAndInUnitRangeOnTheIssueScenes) {
+  for (const char* name : {"default", "cylinder", "overlap", "acute", "teapots"}) {
+    const pipeline::Scene s =
+        pipeline::loadScene(testing_support::dataPath(std::string("scenes/") + name + ".json"));
+    for (const char* umbra : {"wedges", "hard"}) {
+      const auto v = renderV(s, {{"umbra", umbra}}, 64);
+      size_t soft = 0;
+      for (float x : v) {
+        ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f) << name << " " << x;
+        soft += x > 0.0f && x < 1.0f;
+      }
+      EXPECT_GT(soft, 20u) << name << " " << umbra;
+    }
+  }
+}
+
+}  // namespace
+
+namespace {
+
+TEST(WedgeTechnique, SixteenBitBufferIsTheFloatOneUpToRounding) {
+  const pipeline::Scene& s = testing_support::defaultScene();
+  const auto r16 = renderV(s, {}, 96);
+  const auto f32 = renderV(s, {{"buffer", "float32"}}, 96);
+  double sum = 0.0, worst = 0.0;
+  for (size_t i = 0; i < r16.size(); ++i) {
+    const double d = std::abs(static_cast<double>(r16[i]) - f32[i]);
+    sum += d;
+    worst = std::max(worst, d);
+    // R16 V is a whole number of 1/255 steps.
+    ASSERT_EQ(r16[i] * 255.0f, std::round(r16[i] * 255.0f));
+  }
+  EXPECT_GT(worst, 0.0);  // the rounding is there
+  EXPECT_LT(sum / static_cast<double>(r16.size()), 1.0 / 255.0);
+}
+
+TEST(WedgeTechnique, SofterAndCloserToTheReferenceThanHardShadows) {
+  const pipeline::Scene s = pipeline::loadScene(testing_support::dataPath("scenes/cylinder.json"));
+  pipeline::ReferenceOptions ro;
+  ro.samples = 64;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, 96, 96, ro);
+  auto rmse = [&](const std::vector<float>& v) {
+    return pipeline::compareVisibility(v, ref.visibility, ref.receiver).penumbra.rmse;
+  };
+  pipeline::RenderOptions o;
+  o.technique = "hard-sv";
+  o.width = o.height = 96;
+  const double hard = rmse(pipeline::surfaceValues(*pipeline::render(s, o).visibility[0]).pixels);
+  for (const char* umbra : {"wedges", "hard"}) {
+    const double wedge = rmse(renderV(s, {{"umbra", umbra}}, 96));
+    EXPECT_LT(wedge, 0.6 * hard) << umbra << ": " << wedge << " against " << hard;
+  }
+}
+
+}  // namespace
+
+namespace {
+
+// Three plates stacked under the light: the eye ray to the ground below
+// them crosses three whole wedges, each adding -k to the LI buffer cleared
+// to k, so LI = -2k. R16_SINT holds -2k down to k = 16384 (-32768); at
+// k = 16385 the third add overflows: saturated it stays -32768 (V = 0, still
+// right), wrapped it becomes 32766 (V = 1: the umbra turns lit).
+pipeline::Scene stackedPlates() {
+  const std::string box = testing_support::dataPath("meshes/box.drc");
+  const std::string plane = testing_support::dataPath("meshes/plane.drc");
+  std::string objects;
+  for (const char* y : {"1.0", "1.5", "2.0"}) {
+    objects +=
+        R"({"mesh": ")" + box +
+        R"(", "receives": false, "transform": {"scale": [0.5, 0.02, 0.5], "translate": [0.0, )" +
+        y + R"(, 0.0]}},)";
+  }
+  return pipeline::parseScene(R"({
+    "camera": {"eye": [0.0, 3.0, 6.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0],
+               "fov_y": 40.0, "near": 0.1, "far": 50.0},
+    "lights": [{"type": "sphere", "center": [0.0, 4.0, 0.0], "radius": 0.2}],
+    "objects": [)" + objects + R"({"mesh": ")" +
+                                  plane + R"(", "casts": false}]})",
+                              "stacked_plates", "/");
+}
+
+struct Probe {
+  float v;
+  char last_flag;  // the last wedge fragment's blend flag on the LI buffer
+  int wedge_fragments;
+};
+
+Probe probe(int k, raster::IntegerOverflow overflow) {
+  const pipeline::Scene scene = stackedPlates();
+  raster::PixelTrace trace(32, 32);  // the image centre: the ground below the plates
+  pipeline::RenderOptions o;
+  o.technique = "wedge02";
+  o.width = o.height = 64;
+  o.overrides = {{"k", std::to_string(k)}};
+  o.precision.integer_overflow = overflow;
+  o.trace = &trace;
+  const pipeline::RenderResult r = pipeline::render(scene, o);
+  Probe p{pipeline::surfaceValues(*r.visibility[0]).pixels[32 * 64 + 32], '?', 0};
+  for (const raster::TracedFragment& f : trace.fragments()) {
+    if (f.pass != "penumbra wedges" || f.targets.empty()) continue;
+    ++p.wedge_fragments;
+    p.last_flag = f.targets[0].flags[0];
+  }
+  return p;
+}
+
+TEST(WedgePrecision, LightIntensityBufferOverflowsExactlyPastMinus32768) {
+  using raster::IntegerOverflow;
+  for (IntegerOverflow policy : {IntegerOverflow::Saturate, IntegerOverflow::Wrap}) {
+    const Probe fits = probe(16384, policy);  // 16384 - 3 * 16384 = -32768
+    EXPECT_EQ(fits.wedge_fragments, 3);
+    EXPECT_EQ(fits.v, 0.0f);
+    EXPECT_EQ(fits.last_flag, ' ');
+  }
+  const Probe saturated = probe(16385, IntegerOverflow::Saturate);
+  EXPECT_EQ(saturated.v, 0.0f);
+  EXPECT_EQ(saturated.last_flag, 's');
+  const Probe wrapped = probe(16385, IntegerOverflow::Wrap);
+  EXPECT_EQ(wrapped.v, 1.0f);  // -32770 wrapped to 32766, clamped to k
+  EXPECT_EQ(wrapped.last_flag, 'w');
+  // The default k = 255 is far from it.
+  EXPECT_EQ(probe(255, IntegerOverflow::Wrap).v, 0.0f);
+}
+
+}  // namespace
+
+namespace {
+
+std::string objectJson(const std::string& mesh, const std::string& transform,
+                       bool receives = true) {
+  return R"({"mesh": ")" + testing_support::dataPath("meshes/" + mesh) + R"(", "receives": )" +
+         (receives ? "true" : "false") + R"(, "transform": )" + transform + "}";
+}
+
+pipeline::Scene robustnessScene(const std::string& light, const std::string& objects) {
+  return pipeline::parseScene(R"({
+    "camera": {"eye": [0.0, 3.0, 5.0], "target": [0.0, 0.3, 0.0], "up": [0.0, 1.0, 0.0],
+               "fov_y": 50.0, "near": 0.05, "far": 50.0},
+    "lights": [)" + light + R"(], "objects": [)" +
+                                  objects + R"(]})",
+                              "robustness", "/");
+}
+
+TEST(WedgeTechnique, NoNanAndUnitRangeInDegenerateConfigurations) {
+  const std::string ground = objectJson("plane.drc", R"({"scale": 1.0})");
+  const std::vector<std::pair<const char*, pipeline::Scene>> cases = {
+      // A vertical edge of the plate points straight at the light: dropped.
+      {"edge parallel to the light",
+       robustnessScene(
+           R"({"type": "sphere", "center": [0.5, 3.0, 0.02], "radius": 0.3})",
+           objectJson("box.drc", R"({"scale": [0.5, 0.5, 0.02], "translate": [0, 0.8, 0]})") + "," +
+               ground)},
+      // The light sits in the torus's hole and overlaps its tube: edges cross the light.
+      {"edges crossing the light, light inside the caster's bounds",
+       robustnessScene(
+           R"({"type": "sphere", "center": [0.0, 0.6, 0.0], "radius": 0.45})",
+           objectJson("torus.drc", R"({"scale": 1.0, "translate": [0, 0.6, 0]})") + "," + ground)},
+      // The light in the plane of the plate's top face.
+      {"light in a face's plane",
+       robustnessScene(
+           R"({"type": "sphere", "center": [2.0, 1.02, 0.0], "radius": 0.3})",
+           objectJson("box.drc", R"({"scale": [0.5, 0.02, 0.5], "translate": [0, 1.0, 0]})") + "," +
+               ground)},
+      // A rect light: the sphere of equal area.
+      {"rect light",
+       robustnessScene(
+           R"({"type": "rect", "center": [0.3, 3.0, 0.0], "half_u": [0.3, 0.0, 0.0], "half_v": [0.0, 0.0, 0.2]})",
+           objectJson("box.drc", R"({"scale": 0.3, "translate": [0, 0.8, 0]})") + "," + ground)},
+  };
+  for (const auto& [what, scene] : cases) {
+    for (const char* umbra : {"wedges", "hard"}) {
+      for (const char* buffer : {"r16", "float32"}) {
+        for (const auto& x : renderV(scene, {{"umbra", umbra}, {"buffer", buffer}}, 48))
+          ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f)
+              << what << ", " << umbra << ", " << buffer;
+      }
+    }
+  }
+}
+
+}  // namespace
