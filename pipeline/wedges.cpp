@@ -146,12 +146,15 @@ bool sharedSide(PenumbraWedge& in, PenumbraWedge& out, const glm::dvec3& c, bool
     n = glm::cross(glm::normalize(df), glm::normalize(db));
   }
   if (glm::length(n) < kTiny) return false;
-  // A plane far from perpendicular to either edge would make a fan of the
-  // wedge (sharp turns of a zig-zag silhouette): each end keeps its own.
+  // A plane far from perpendicular to either edge as the light sees them
+  // (directions without their component along v - c) would make a fan of
+  // the wedge (sharp turns of a zig-zag silhouette): each end keeps its own.
   constexpr double kMinCos = 0.5;
   const glm::dvec3 nn = glm::normalize(n);
-  if (std::abs(glm::dot(nn, in.edge_dir)) < kMinCos ||
-      std::abs(glm::dot(nn, out.edge_dir)) < kMinCos)
+  const glm::dvec3 view = glm::normalize(v - c);
+  auto seen = [&](const glm::dvec3& u) { return glm::normalize(u - glm::dot(u, view) * view); };
+  if (std::abs(glm::dot(nn, seen(in.edge_dir))) < kMinCos ||
+      std::abs(glm::dot(nn, seen(out.edge_dir))) < kMinCos)
     return false;
   const WedgePlane p = orientedAway(planeWithNormal(n, v), 0.5 * (in.e0 + in.e1));
   WedgePlane q = p;
@@ -199,16 +202,63 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
   const std::vector<SilhouetteEdge> sil = silhouetteEdges(adjacency, trianglesFacing(mesh, c));
   st.silhouette_edges = sil.size();
   const double sin_limit = deterministicSinCos(degreesToRadians(options.parallel_degrees)).sin;
+  auto parallel = [&](uint32_t a, uint32_t b) {
+    // Symmetric in a and b: against the direction to the edge's midpoint.
+    const glm::dvec3 e0(mesh.positions[a]), e1(mesh.positions[b]);
+    const glm::dvec3 mid = 0.5 * (e0 + e1);
+    return glm::length(glm::cross(glm::normalize(e1 - e0), glm::normalize(mid - c))) < sin_limit;
+  };
+  // Edges nearly along the light direction are dropped; their two ends
+  // become one vertex, so the neighbours are shortened or lengthened to meet
+  // there and the loop stays closed. The kept end is the one nearer the
+  // light unless that turns a neighbour moved to it parallel too.
+  std::map<uint32_t, std::vector<uint32_t>> incident;  // vertex -> other ends of its edges
+  for (const SilhouetteEdge& e : sil) {
+    incident[e.from].push_back(e.to);
+    incident[e.to].push_back(e.from);
+  }
+  std::map<uint32_t, uint32_t> merged;
+  auto find = [&](uint32_t v) {
+    for (auto it = merged.find(v); it != merged.end() && it->second != v; it = merged.find(v))
+      v = it->second;
+    return v;
+  };
+  for (const SilhouetteEdge& e : sil) {
+    if (!parallel(e.from, e.to)) continue;
+    st.dropped_parallel += static_cast<size_t>(e.multiplicity);
+    if (!options.connect_parallel) continue;
+    const uint32_t a = find(e.from), b = find(e.to);
+    if (a == b) continue;
+    const double da = glm::length(glm::dvec3(mesh.positions[a]) - c);
+    const double db = glm::length(glm::dvec3(mesh.positions[b]) - c);
+    // Would the edges at `gone` stay clear of the light direction, moved to `kept`?
+    auto moves_well = [&](uint32_t kept, uint32_t gone) {
+      for (uint32_t other : incident[gone]) {
+        const uint32_t o = find(other);
+        if (o != kept && o != gone && parallel(kept, o)) return false;
+      }
+      return true;
+    };
+    bool keep_a = da < db || (da == db && a < b);
+    if (!moves_well(keep_a ? a : b, keep_a ? b : a) && moves_well(keep_a ? b : a, keep_a ? a : b))
+      keep_a = !keep_a;
+    merged[keep_a ? b : a] = keep_a ? a : b;
+    merged.emplace(keep_a ? a : b, keep_a ? a : b);
+  }
   std::vector<PenumbraWedge> wedges;
   std::vector<std::pair<uint32_t, uint32_t>> ends;  // welded (from, to) per wedge
   for (const SilhouetteEdge& e : sil) {
-    const glm::dvec3 e0(mesh.positions[e.from]), e1(mesh.positions[e.to]);
-    const glm::dvec3 u = glm::normalize(e1 - e0);
-    const glm::dvec3 to_edge = glm::normalize(e0 - c);
-    if (glm::length(glm::cross(u, to_edge)) < sin_limit) {
-      st.dropped_parallel += static_cast<size_t>(e.multiplicity);
-      continue;
+    if (parallel(e.from, e.to)) continue;
+    const uint32_t from = find(e.from), to = find(e.to);
+    if (from != e.from || to != e.to) {
+      if (from == to || parallel(from, to)) {
+        st.dropped_parallel += static_cast<size_t>(e.multiplicity);
+        continue;
+      }
+      st.connected += static_cast<size_t>(e.multiplicity);
     }
+    const glm::dvec3 e0(mesh.positions[from]), e1(mesh.positions[to]);
+    const glm::dvec3 u = glm::normalize(e1 - e0);
     PenumbraWedge w;
     w.e0 = e0;
     w.e1 = e1;
@@ -221,7 +271,7 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
     w.back = orientedAway(planeThrough(e0, e1, c + r * w.quad_normal), beyond);
     for (int copy = 0; copy < e.multiplicity; ++copy) {
       wedges.push_back(w);
-      ends.emplace_back(e.from, e.to);
+      ends.emplace_back(from, to);
     }
   }
 
@@ -243,6 +293,7 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
       if (ins[k] != it->second[k]) joints.push_back({ins[k], it->second[k]});
     }
   }
+  st.joints = joints.size();
   // Side planes crossing beyond the edge: the far points of its ends (as far
   // as the bounds reach) on the wrong side of the opposite side plane.
   const double reach = glm::length(bounds.hi - bounds.lo);

@@ -18,7 +18,9 @@
 // of the quad normals of the edges sharing it, projected into the plane and
 // normalised (shared, so the light intensity is C0 across the plane).
 // Edges within `parallel_degrees` of the direction to the light are dropped
-// (their planes are undefined) and counted. The wedge's solid is the four
+// (their planes are undefined) and counted; with connect_parallel their two
+// ends become one (the one nearer the light), so the neighbouring edges are
+// shortened or lengthened to meet there and the loop stays closed. The wedge's solid is the four
 // half-spaces clipped to `bounds` (which must hold the eye, the light and the
 // receivers, so every eye ray to a receiver point stays inside).
 // Where a wedge's side planes cross beyond the edge (short edges on a concave
@@ -67,6 +69,8 @@ struct WedgeStats {
   size_t silhouette_edges = 0;  // distinct, before multiplicity
   size_t wedges = 0;
   size_t dropped_parallel = 0;  // edges nearly parallel to the light direction
+  size_t joints = 0;            // vertices where an incoming wedge meets an outgoing one
+  size_t connected = 0;         // wedges whose edge was moved to meet across a dropped one
   size_t shared_sides = 0;      // side planes shared by two wedges (counted once)
   size_t own_sides = 0;         // ends with a plane of their own
   size_t light_sides = 0;       // shared planes through the light centre (crossing fixed)
@@ -77,6 +81,7 @@ struct WedgeStats {
 struct WedgeOptions {
   double parallel_degrees = 1.0;
   bool independent_sides = false;  // every end its own plane (through v and c, holding n)
+  bool connect_parallel = true;    // a dropped edge's neighbours meet at one of its ends
   bool paper_sides = true;         // the paper's shared planes first (else through the light)
 };
 

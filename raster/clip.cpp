@@ -30,6 +30,40 @@ float planeDistance(int plane, const float* v, const ClipPlanes& p) {
   }
 }
 
+// Clipping order: w > 0 first, so that the guard band planes clipped after
+// it bound |x|, |y| by G w with w > 0 (for w < 0 they bound nothing).
+constexpr int kClipOrder[kNumClipPlanes] = {6, 0, 1, 2, 3, 4, 5};
+
+// A cut point whose t rounded to 1 is the outside vertex itself, outside by
+// a hair (d(O) tiny against d(I)). On the guard band and w planes that
+// matters (x / w can blow up), so the point is put onto the plane there. On
+// near and far it does not (the window depth is clamped to the depth range
+// anyway) and the cut point stays as computed, so no depth bit changes.
+void ontoPlane(int plane, float* v, const ClipPlanes& p) {
+  float& x = v[0];
+  float& y = v[1];
+  float& w = v[3];
+  switch (plane) {
+    case 2:
+      x = std::max(x, p.x_min * w);
+      break;
+    case 3:
+      x = std::min(x, p.x_max * w);
+      break;
+    case 4:
+      y = std::max(y, p.y_min * w);
+      break;
+    case 5:
+      y = std::min(y, p.y_max * w);
+      break;
+    case 6:
+      w = std::max(w, kClipMinW);
+      break;
+    default:
+      break;
+  }
+}
+
 }  // namespace
 
 uint32_t clipOutcode(const float* v, const ClipPlanes& p) {
@@ -52,7 +86,8 @@ int clipTriangle(const float* const in[3], uint32_t planes_mask, int stride,
   int n = 3;
   float dist[kMaxClippedVertices];
 
-  for (int plane = 0; plane < kNumClipPlanes && n > 0; ++plane) {
+  for (int k = 0; k < kNumClipPlanes && n > 0; ++k) {
+    const int plane = kClipOrder[k];
     if (!(planes_mask & (1u << plane))) continue;
     for (int i = 0; i < n; ++i)
       dist[i] = planeDistance(plane, src + i * stride, planes);
@@ -70,6 +105,7 @@ int clipTriangle(const float* const in[3], uint32_t planes_mask, int stride,
         float* o = dst + (m++) * stride;
         for (int c = 0; c < stride; ++c)
           o[c] = vi[c] + t * (vo[c] - vi[c]);
+        ontoPlane(plane, o, planes);
       }
     }
     n = m;

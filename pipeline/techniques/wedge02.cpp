@@ -80,7 +80,15 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
         0.0,
         45.0,
         {},
-        "drop silhouette edges within this angle of the direction to the light"}}};
+        "drop silhouette edges within this angle of the direction to the light"},
+       {"connect_parallel",
+        ParamSpec::Type::Bool,
+        true,
+        0,
+        0,
+        {},
+        "join a dropped edge's neighbours at its end nearer the light (else their ends stay "
+        "open)"}}};
   return kInfo;
 }
 
@@ -228,6 +236,7 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   options.parallel_degrees = pass.params.number("parallel_degrees");
   options.independent_sides = pass.params.choice("sides") == "independent";
   options.paper_sides = pass.params.choice("sides") == "paper";
+  options.connect_parallel = pass.params.boolean("connect_parallel");
   std::vector<std::vector<PenumbraWedge>> wedges;
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
     if (!pass.scene.objects[i].casts) continue;

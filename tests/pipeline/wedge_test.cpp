@@ -61,6 +61,40 @@ TEST(Wedges, PlanesThroughTheEdgeAndTheLightsExtremes) {
   }
 }
 
+// A plate on edge lit from just outside its corner (0.5, y, 0.02): the top,
+// +x and +z faces face the light, and the silhouette is the six-edge outline
+// of the three, one of them the vertical edge at (0.5, y, -0.02), within
+// 1.4 degrees of the direction to the light: dropped, which breaks the loop
+// unless its neighbours are joined across it.
+TEST(Wedges, DroppedParallelEdgesAreBridged) {
+  const pipeline::TriangleMesh plate = [] {
+    pipeline::TriangleMesh m = pipeline::makeBox(0.5, 0.5, 0.02);
+    for (glm::vec3& p : m.positions)
+      p.y += 0.8f;
+    return m;
+  }();
+  const auto adj = pipeline::buildEdgeAdjacency(plate);
+  const glm::dvec3 light(0.52, 3.0, 0.04);
+  const pipeline::WedgeBounds bounds{{-10, -10, -10}, {10, 10, 10}};
+  pipeline::WedgeOptions options;
+  options.parallel_degrees = 3.0;
+  pipeline::WedgeStats open, bridged;
+  options.connect_parallel = false;
+  pipeline::buildPenumbraWedges(plate, adj, light, 0.2, bounds, options, &open);
+  options.connect_parallel = true;
+  pipeline::buildPenumbraWedges(plate, adj, light, 0.2, bounds, options, &bridged);
+  EXPECT_EQ(open.silhouette_edges, 6u);
+  EXPECT_EQ(open.dropped_parallel, 1u);
+  EXPECT_EQ(open.wedges, 5u);
+  EXPECT_EQ(open.joints, 4u);  // the loop is broken where it was
+  EXPECT_GE(open.own_sides, 2u);
+  EXPECT_EQ(open.connected, 0u);
+  EXPECT_EQ(bridged.dropped_parallel, 1u);
+  EXPECT_EQ(bridged.connected, 1u);  // the neighbour that moved to meet the other
+  EXPECT_EQ(bridged.wedges, 5u);
+  EXPECT_EQ(bridged.joints, 5u);  // closed again (a joint may still get own planes)
+}
+
 TEST(Wedges, IntensityIsOneOnFrontZeroOnBackAndContinuousAcrossSharedSides) {
   const auto wedges = boxWedges();
   const glm::dvec3 c(0.3, 6.0, 0.2);

@@ -121,3 +121,63 @@ TEST(Clip, GroundThroughTheEyePlaneIsWatertightAndMatchesRayCasting) {
 }
 
 }  // namespace
+
+namespace {
+
+// Under depth clamp only the guard band and w > 0 bound a triangle through
+// the eye plane. Whatever the triangle, every clipped vertex must land inside
+// the guard band (|x|, |y| <= G w with w > 0), so its window position stays
+// a few thousand pixels from the screen and snapping to 24.8 fixed point is
+// defined. Found by UBSan when wedge solids (which hold the eye) were
+// drawn: with d(O) tiny against d(I), a cut's t rounds to 1 in float and the
+// cut point is the outside vertex itself (here w = 0 with x = 4e-14), so it
+// reached the snap as x / 0. Cut points are now put onto their plane.
+TEST(Clip, TrianglesThroughTheEyePlaneStayInTheGuardBandUnderDepthClamp) {
+  raster::ClipPlanes p = planes();
+  p.depth_clamp = true;
+  uint64_t state = 12345;
+  auto next = [&] {
+    state = state * 6364136223846793005ull + 1442695040888963407ull;
+    return static_cast<float>(static_cast<double>(state >> 11) / 9007199254740992.0 * 2.0 - 1.0);
+  };
+  float out[raster::kMaxClippedVertices * 4];
+  int clipped = 0;
+  for (int n = 0; n < 20000; ++n) {
+    float v[3][4];
+    for (auto& vertex : v) {
+      for (int c = 0; c < 3; ++c)
+        vertex[c] = 4.0f * next();
+      vertex[3] = 2.0f * next();  // behind and in front of the eye
+    }
+    if (n % 4 == 0) v[n / 4 % 3][3] = 0.0f;  // a vertex exactly in the eye plane
+    const float* in[3] = {v[0], v[1], v[2]};
+    const uint32_t mask =
+        raster::clipOutcode(v[0], p) | raster::clipOutcode(v[1], p) | raster::clipOutcode(v[2], p);
+    const int k = raster::clipTriangle(in, mask, 4, p, out);
+    clipped += k > 0;
+    for (int i = 0; i < k; ++i) {
+      const float* q = out + 4 * i;
+      ASSERT_GT(q[3], 0.0f) << n;
+      ASSERT_LE(std::fabs(q[0] / q[3]), 2.0f * 256.0f) << n << ": x " << q[0] << " w " << q[3];
+      ASSERT_LE(std::fabs(q[1] / q[3]), 2.0f * 256.0f) << n << ": y " << q[1] << " w " << q[3];
+    }
+  }
+  EXPECT_GT(clipped, 5000);
+  // The case UBSan found: a vertex in the eye plane, a hair off the axis.
+  // Every cut against it has t = 1 in float (d(O) ~ 4e-14 against d(I) ~ 1).
+  const float a[4] = {4.31077801e-14f, 0.0f, -0.100100085f, 0.0f};
+  const float b[4] = {0.5f, 0.2f, 0.3f, 1.0f}, c[4] = {-0.3f, 0.4f, 0.2f, 1.2f};
+  const float* in[3] = {a, b, c};
+  const uint32_t mask =
+      raster::clipOutcode(a, p) | raster::clipOutcode(b, p) | raster::clipOutcode(c, p);
+  const int k = raster::clipTriangle(in, mask, 4, p, out);
+  ASSERT_GE(k, 3);
+  for (int i = 0; i < k; ++i) {
+    const float* q = out + 4 * i;
+    ASSERT_GT(q[3], 0.0f);
+    EXPECT_LE(std::fabs(q[0] / q[3]), 2.0f * 256.0f) << q[0] << " " << q[3];
+    EXPECT_LE(std::fabs(q[1] / q[3]), 2.0f * 256.0f) << q[1] << " " << q[3];
+  }
+}
+
+}  // namespace
