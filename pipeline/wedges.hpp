@@ -12,8 +12,9 @@
 //   of their back planes (or, with paper_sides off, the plane through v and
 //   c holding their averaged quad normals); an end with no partner, whose
 //   lines are degenerate, or whose shared plane would be within 60 degrees
-//   of parallel to an edge (a sharp turn of a zig-zag silhouette, where it
-//   would make a fan of the wedge) gets its own plane spanned by v - c and n.
+//   of parallel to an edge as the light sees it (a sharp turn of a zig-zag
+//   silhouette, where it would make a fan of the wedge) gets its own plane
+//   spanned by v - c and n.
 // Each side plane carries the interpolation direction of eq. 2: the average
 // of the quad normals of the edges sharing it, projected into the plane and
 // normalised (shared, so the light intensity is C0 across the plane).

@@ -35,7 +35,8 @@ float planeDistance(int plane, const float* v, const ClipPlanes& p) {
 constexpr int kClipOrder[kNumClipPlanes] = {6, 0, 1, 2, 3, 4, 5};
 
 // A cut point whose t rounded to 1 is the outside vertex itself, outside by
-// a hair (d(O) tiny against d(I)). On the guard band and w planes that
+// a hair (d(O) tiny against d(I)), and I + (O - I) can cancel a tiny w to
+// 0. On the guard band and w planes that
 // matters (x / w can blow up), so the point is put onto the plane there. On
 // near and far it does not (the window depth is clamped to the depth range
 // anyway) and the cut point stays as computed, so no depth bit changes.
@@ -43,6 +44,8 @@ void ontoPlane(int plane, float* v, const ClipPlanes& p) {
   float& x = v[0];
   float& y = v[1];
   float& w = v[3];
+  // w > 0 was clipped first; I + (O - I) can cancel a w of 1e-30 to 0.
+  if (plane >= 2) w = std::max(w, kClipMinW);
   switch (plane) {
     case 2:
       x = std::max(x, p.x_min * w);
@@ -55,9 +58,6 @@ void ontoPlane(int plane, float* v, const ClipPlanes& p) {
       break;
     case 5:
       y = std::min(y, p.y_max * w);
-      break;
-    case 6:
-      w = std::max(w, kClipMinW);
       break;
     default:
       break;
