@@ -5,6 +5,8 @@ add_library(penumbra_pipeline
   buffer_images.cpp
   bunny_plane.cpp
   camera.cpp
+  convex_solid.cpp
+  coverage_tables.cpp
   data_dir.cpp
   geometry.cpp
   golden.cpp
@@ -22,12 +24,14 @@ add_library(penumbra_pipeline
   render.cpp
   scene.cpp
   scene_geometry.cpp
+  ssv_wedges.cpp
   surface_points.cpp
   techniques.cpp
   techniques/accum.cpp
   techniques/hard_sv.cpp
   techniques/no_shadows.cpp
   techniques/shadow_maps.cpp
+  techniques/ssv03.cpp
   techniques/wedge02.cpp
   trace_json.cpp
   wedges.cpp)

@@ -3,6 +3,8 @@
 // correctly, so every machine and libc computes the same last bit.
 #pragma once
 
+#include <cmath>
+
 namespace pipeline {
 
 inline constexpr double kPi = 3.14159265358979323846;
@@ -57,6 +59,28 @@ inline SinCos deterministicSinCos(double x) {
 
 inline double degreesToRadians(double degrees) {
   return degrees * (kPi / 180.0);
+}
+
+// atan2(y, x) in (-pi, pi] from + - * / and sqrt: |y/x| or its reciprocal
+// brought into [0, 1], the angle halved three times by
+// atan(t) = 2 atan(t / (1 + sqrt(1 + t^2))) (t <= tan(pi/32) ~ 0.0985),
+// then the Taylor series to t^31 (below 1 ulp of a double there).
+// atan2(0, 0) = 0; atan2(+0, x < 0) = pi.
+inline double deterministicAtan2(double y, double x) {
+  const double ax = x < 0.0 ? -x : x, ay = y < 0.0 ? -y : y;
+  if (ax == 0.0 && ay == 0.0) return 0.0;
+  const bool swap = ay > ax;
+  double t = swap ? ax / ay : ay / ax;  // in [0, 1]
+  for (int i = 0; i < 3; ++i)
+    t = t / (1.0 + std::sqrt(1.0 + t * t));
+  const double t2 = t * t;
+  double s = 0.0;
+  for (int n = 15; n >= 0; --n)
+    s = 1.0 / (2.0 * n + 1.0) - t2 * s;
+  double a = 8.0 * t * s;  // atan(min / max) in [0, pi/4]
+  if (swap) a = kPi / 2.0 - a;
+  if (x < 0.0) a = kPi - a;
+  return y < 0.0 ? -a : a;
 }
 
 }  // namespace pipeline

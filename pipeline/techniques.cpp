@@ -9,6 +9,7 @@
 #include "pipeline/techniques/hard_sv.hpp"
 #include "pipeline/techniques/no_shadows.hpp"
 #include "pipeline/techniques/shadow_maps.hpp"
+#include "pipeline/techniques/ssv03.hpp"
 #include "pipeline/techniques/wedge02.hpp"
 
 namespace pipeline {
@@ -140,6 +141,7 @@ const std::vector<std::unique_ptr<Technique>>& techniques() {
     v.push_back(std::make_unique<ShadowMaps>(true));
     v.push_back(std::make_unique<Accumulation>());
     v.push_back(std::make_unique<PenumbraWedges2002>());
+    v.push_back(std::make_unique<SoftShadowVolumes2003>());
     return v;
   }();
   return all;

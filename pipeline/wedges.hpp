@@ -40,16 +40,12 @@
 
 #include <glm/vec3.hpp>
 
+#include "pipeline/convex_solid.hpp"
 #include "pipeline/geometry.hpp"
 #include "pipeline/mesh.hpp"
+#include "pipeline/scene.hpp"
 
 namespace pipeline {
-
-struct WedgePlane {
-  glm::dvec3 n{0.0};  // unit, out of the wedge
-  double d = 0.0;
-  double distance(const glm::dvec3& p) const { return n.x * p.x + n.y * p.y + n.z * p.z + d; }
-};
 
 struct PenumbraWedge {
   glm::dvec3 e0{0.0}, e1{0.0};  // the silhouette edge, from -> to as its volume quad
@@ -60,10 +56,6 @@ struct PenumbraWedge {
   bool left_shared = false, right_shared = false;
   bool sides_cross = false;
   std::vector<glm::dvec3> triangles;  // the solid's faces, CCW seen from outside, 3 per triangle
-};
-
-struct WedgeBounds {
-  glm::dvec3 lo{0.0}, hi{0.0};
 };
 
 struct WedgeStats {
@@ -91,6 +83,11 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
                                                const glm::dvec3& light_center, double light_radius,
                                                const WedgeBounds& bounds,
                                                const WedgeOptions& options, WedgeStats* stats);
+
+// The axis-aligned box of the scene's vertices, the eye and the light
+// centre, grown by 1% + 1e-3: every wedge solid is cut from it, so every eye
+// ray to a receiver stays inside.
+WedgeBounds wedgeBounds(const Scene& scene, const glm::dvec3& light);
 
 // Eq. 2 and 3 at a point inside the wedge, in double (the tests' and the
 // exact variant's yardstick): s_l = t_lb / (t_lf + t_lb) along left_dir,

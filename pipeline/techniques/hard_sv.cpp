@@ -66,9 +66,8 @@ raster::PipelineState volumeState(VolumeCounting counting) {
 
 }  // namespace
 
-void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
-                         VolumeCounting counting, ShadowVolumeStorage& storage) {
-  const raster::PipelineState volumes = volumeState(counting);
+void prepareShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                          VolumeCounting counting, ShadowVolumeStorage& storage) {
   storage.clip.assign(pass.scene.objects.size(), {});
   storage.indices.assign(pass.scene.objects.size(), {});
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
@@ -81,6 +80,15 @@ void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double e
       storage.clip[i].push_back(transformToClip(pass.geometry.view_projection, p));
     for (const auto& t : volume.triangles)
       storage.indices[i].insert(storage.indices[i].end(), t.begin(), t.end());
+  }
+}
+
+void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                         VolumeCounting counting, ShadowVolumeStorage& storage) {
+  const raster::PipelineState volumes = volumeState(counting);
+  prepareShadowVolumes(pass, point, extrusion, counting, storage);
+  for (size_t i = 0; i < storage.clip.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
     pass.device.draw(pass.framebuffer, volumes, std::span<const glm::vec4>(storage.clip[i]),
                      std::span<const uint32_t>(storage.indices[i]), shaders::ClipPositionVertex{},
                      raster::NullFragment{});

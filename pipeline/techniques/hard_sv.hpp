@@ -31,6 +31,10 @@ struct ShadowVolumeStorage {
 };
 void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
                          VolumeCounting counting, ShadowVolumeStorage& storage);
+// The volumes' clip-space triangles only, for a technique that draws them
+// with its own state (ssv03 counts them into colour targets).
+void prepareShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                          VolumeCounting counting, ShadowVolumeStorage& storage);
 
 // The pass "visibility from stencil": V = 0 wherever stencil != 0.
 void markStencilShadowed(VisibilityPass& pass);

@@ -125,20 +125,6 @@ shaders::WedgeConstants constantsOf(const PenumbraWedge& w) {
   return c;
 }
 
-WedgeBounds sceneBounds(const Scene& scene, const glm::dvec3& light) {
-  WedgeBounds b{light, light};
-  auto grow = [&](const glm::dvec3& p) {
-    b.lo = glm::min(b.lo, p);
-    b.hi = glm::max(b.hi, p);
-  };
-  grow(scene.camera.eye);
-  for (const SceneObject& o : scene.objects)
-    for (const glm::vec3& p : o.mesh.positions)
-      grow(glm::dvec3(p));
-  const glm::dvec3 margin = 0.01 * (b.hi - b.lo) + glm::dvec3(1e-3);
-  return {b.lo - margin, b.hi + margin};
-}
-
 template <bool kInteger>
 void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedge>>& wedges,
                 const shaders::WedgeProgramSettings& settings, const raster::Texture& depth,
@@ -231,7 +217,7 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   pass.log.end();
 
   pass.log.begin("penumbra wedges");
-  const WedgeBounds bounds = sceneBounds(pass.scene, c);
+  const WedgeBounds bounds = wedgeBounds(pass.scene, c);
   WedgeOptions options;
   options.parallel_degrees = pass.params.number("parallel_degrees");
   options.independent_sides = pass.params.choice("sides") == "independent";
