@@ -96,7 +96,12 @@ inline TracedTarget traceTarget(const TargetContext& t, int index, int x, int y,
       const double d = double{before[c]} * blendFactor(dfac, c, src, before, t.constant);
       ideal = op == BlendOp::Add ? s + d : op == BlendOp::Subtract ? s - d : d - s;
     }
-    if (info.kind == ChannelKind::Unorm && (ideal < 0.0 || ideal > 1.0)) out.flags[c] = 's';
+    // Saturated when the clamp moved the value by more than half a code:
+    // the decoded operands are floats, so a sum that lands exactly on 1
+    // (240/255 + 15/255) can come out a rounding above it.
+    const double half_code = 0.5 / static_cast<double>((uint64_t{1} << info.bits) - 1);
+    if (info.kind == ChannelKind::Unorm && (ideal < -half_code || ideal > 1.0 + half_code))
+      out.flags[c] = 's';
     if (info.kind == ChannelKind::Half && std::fabs(ideal) > 65504.0) out.flags[c] = 'o';
     if (info.kind == ChannelKind::Float && std::isinf(static_cast<float>(ideal)) &&
         !std::isinf(src[c]) && !std::isinf(before[c])) {

@@ -11,11 +11,13 @@
 //   Sphere: the disk of radius r facing p (the light seen from p); light
 //   space has p at the origin, the centre at z = 1 and the radius 1, where
 //   the light's cone is x^2 + y^2 = z^2; the edge is clipped to the cone's
-//   upper nappe (a quadratic), then divided by z.
+//   upper nappe (a quadratic) and to z <= 1, then divided by z.
 //   Rect: homogeneous coordinates (X, Y, W) with W the distance along the
 //   light's normal in units of p's distance to its plane, so the light is
 //   |X| <= W, |Y| <= W once X, Y are scaled by the half extents; the edge is
-//   clipped to those four planes (Liang-Barsky), then divided by W.
+//   clipped to those four planes and W <= 1 (Liang-Barsky), then divided by W.
+//   The z <= 1 and W <= 1 clips are ours: the paper rejects only points
+//   behind p, but an edge part beyond the light's plane hides none of it.
 // Templated on the scalar: float is what the fragment programs run, double
 // the tests' yardstick. The minor sector's area needs an angle: `Atan2` is
 // a callable (shaders::atan2Approx in float, deterministicAtan2 in double).
@@ -68,16 +70,19 @@ ProjectedEdge<T> projectToSphereLight(const glm::vec<3, T>& p, const glm::vec<3,
   const V3 a = toLight(e0);
   const V3 d = toLight(e1) - a;
   T lo = 0, hi = 1;
-  // The upper nappe: z >= 0 ...
+  // Between p and the light: 0 <= z <= 1 (the paper rejects z < 0 only; a
+  // part beyond the light's plane hides nothing of it) ...
   if (d.z > T(0)) {
     lo = std::max(lo, -a.z / d.z);
+    hi = std::min(hi, (T(1) - a.z) / d.z);
   } else if (d.z < T(0)) {
     hi = std::min(hi, -a.z / d.z);
-  } else if (a.z < T(0)) {
+    lo = std::max(lo, (T(1) - a.z) / d.z);
+  } else if (a.z < T(0) || a.z > T(1)) {
     return out;
   }
   if (!(lo < hi)) return out;
-  // ... and f(t) = x^2 + y^2 - z^2 = A t^2 + 2 B t + C <= 0; on the nappe
+  // ... and on the upper nappe: f(t) = x^2 + y^2 - z^2 = A t^2 + 2 B t + C <= 0; on the nappe
   // (convex) that is one interval of the segment.
   const T qa = d.x * d.x + d.y * d.y - d.z * d.z;
   const T qb = a.x * d.x + a.y * d.y - a.z * d.z;
@@ -152,10 +157,11 @@ ProjectedEdge<T> projectToRectLight(const glm::vec<3, T>& p, const glm::vec<3, T
   const V3 a = toClip(e0);
   const V3 d = toClip(e1) - a;
   T lo = 0, hi = 1;
-  // X - W <= 0, -X - W <= 0, Y - W <= 0, -Y - W <= 0.
-  const T g0[4] = {a.x - a.z, -a.x - a.z, a.y - a.z, -a.y - a.z};
-  const T dg[4] = {d.x - d.z, -d.x - d.z, d.y - d.z, -d.y - d.z};
-  for (int k = 0; k < 4; ++k) {
+  // X - W <= 0, -X - W <= 0, Y - W <= 0, -Y - W <= 0, and W <= 1 (between
+  // p and the light's plane).
+  const T g0[5] = {a.x - a.z, -a.x - a.z, a.y - a.z, -a.y - a.z, a.z - T(1)};
+  const T dg[5] = {d.x - d.z, -d.x - d.z, d.y - d.z, -d.y - d.z, d.z};
+  for (int k = 0; k < 5; ++k) {
     if (dg[k] > T(0)) {
       hi = std::min(hi, -g0[k] / dg[k]);
     } else if (dg[k] < T(0)) {

@@ -41,6 +41,7 @@ struct SsvLight {
 struct SsvTables {
   const raster::Texture* angle_cube = nullptr;  // atan2 as (angle + pi) / 2 pi, R16
   const raster::Texture* sector = nullptr;      // twice the minor sector's fraction
+  raster::SamplerState angle_sampler{raster::Filter::Bilinear};  // or Nearest (no seam)
   raster::SamplerState bilinear{raster::Filter::Bilinear};
 };
 
@@ -62,10 +63,11 @@ struct SsvHalfConstants {
 };
 
 enum SsvCount {
-  kSsvShaded = 0,   // fragments the program ran for
-  kSsvInside = 1,   // ... whose receiver point is inside the half (float plane test)
-  kSsvNonZero = 2,  // ... with a term above 0
-  kSsvCounts = 3
+  kSsvShaded = 0,     // fragments the program ran for
+  kSsvInside = 1,     // ... whose receiver point is inside the half (float plane test)
+  kSsvNonZero = 2,    // ... with a term above 0
+  kSsvNonFinite = 3,  // ... whose term was not a number (a guard: replaced by 0)
+  kSsvCounts = 4
 };
 
 struct SsvSettings {
@@ -92,10 +94,10 @@ inline float ssvEdgeTerm(const SsvSettings& st, const raster::PrecisionModel& mo
     return 0.0f;  // an end on the centre: the edge is radial, no area
   // The angles through the cube map (direction (x, y, 0)), then the sector
   // table at texel centres: s = (255 u + 1/2) / 256.
-  const float u0 = raster::sampleCube(*st.tables.angle_cube, st.tables.bilinear, model,
+  const float u0 = raster::sampleCube(*st.tables.angle_cube, st.tables.angle_sampler, model,
                                       glm::vec3(e.p0.x, e.p0.y, 0.0f))
                        .r;
-  const float u1 = raster::sampleCube(*st.tables.angle_cube, st.tables.bilinear, model,
+  const float u1 = raster::sampleCube(*st.tables.angle_cube, st.tables.angle_sampler, model,
                                       glm::vec3(e.p1.x, e.p1.y, 0.0f))
                        .r;
   const float s0 = (u0 * 255.0f + 0.5f) / 256.0f, s1 = (u1 * 255.0f + 0.5f) / 256.0f;
@@ -120,7 +122,10 @@ struct SsvEdgeProgram {
     float a = 0.0f;
     if (pos.w != 0.0f && (inside || !half->test_inside))
       a = ssvEdgeTerm(st, *in.model, p, half->e0, half->e1);
+    const bool finite = a >= 0.0f && a <= 1.0f;  // false for NaN
+    if (!finite) a = 0.0f;
     if (counts != nullptr) {
+      if (!finite) counts[kSsvNonFinite].fetch_add(1, std::memory_order_relaxed);
       counts[kSsvShaded].fetch_add(1, std::memory_order_relaxed);
       if (inside) counts[kSsvInside].fetch_add(1, std::memory_order_relaxed);
       if (a > 0.0f) counts[kSsvNonZero].fetch_add(1, std::memory_order_relaxed);

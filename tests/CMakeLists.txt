@@ -40,6 +40,8 @@ add_executable(pipeline_tests
   pipeline/reference_test.cpp
   pipeline/render_test.cpp
   pipeline/scene_test.cpp
+  pipeline/ssv03_precision_test.cpp
+  pipeline/ssv03_test.cpp
   pipeline/wedge_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>"

@@ -31,6 +31,14 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
         {"analytic", "lut"},
         "the edge's coverage in float32 (analytic) or through the paper's tables (atan2 cube map "
         "and sector table, sampled with the GPU's bilinear filtering)"},
+       {"angle_filter",
+        ParamSpec::Type::Choice,
+        "bilinear",
+        0,
+        0,
+        {"bilinear", "nearest"},
+        "lut: filtering of the atan2 cube map; bilinear blends across atan2's jump at angle pi "
+        "(the -X face's middle rows), nearest does not but rounds the angle to the texel"},
        {"target",
         ParamSpec::Type::Choice,
         "packed",
@@ -109,7 +117,7 @@ shaders::SsvLight programLight(const SoftShadowLight& l) {
 
 // The counters of the halves drawn for one light.
 struct HalfCounts {
-  uint64_t shaded = 0, inside = 0, nonzero = 0, halves = 0, eye_inside = 0;
+  uint64_t shaded = 0, inside = 0, nonzero = 0, non_finite = 0, halves = 0, eye_inside = 0;
 };
 
 // One light's V into `out` (R32F): hard volumes, wedge halves, resolve.
@@ -205,6 +213,8 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
       raster::Texture::tex2D(light.rect ? squareSectorTable() : sphereSectorTable());
   settings.tables.angle_cube = &angleCubeMap().texture;
   settings.tables.sector = &sector_texture;
+  if (pass.params.choice("angle_filter") == "nearest")
+    settings.tables.angle_sampler.filter = raster::Filter::Nearest;
   const bool culling = pass.params.boolean("culling");
 
   raster::PipelineState mark;  // front faces in front of the receiver: stencil 1
@@ -287,6 +297,7 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
     totals.shaded += counts[k * shaders::kSsvCounts + shaders::kSsvShaded].load();
     totals.inside += counts[k * shaders::kSsvCounts + shaders::kSsvInside].load();
     totals.nonzero += counts[k * shaders::kSsvCounts + shaders::kSsvNonZero].load();
+    totals.non_finite += counts[k * shaders::kSsvCounts + shaders::kSsvNonFinite].load();
   }
   totals.halves += halves;
   pass.log.count("wedges", wedges.size());
@@ -294,6 +305,7 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
   pass.log.count("half_fragments_shaded", totals.shaded);
   pass.log.count("half_fragments_inside", totals.inside);
   pass.log.count("half_fragments_nonzero", totals.nonzero);
+  pass.log.count("non_finite_terms", totals.non_finite);
   pass.log.count("edges_through_light", wedge_totals.through_light);
   pass.log.count("open_wedge_ends", wedge_totals.open_ends);
   pass.log.count("radial_edges_dropped", wedge_totals.dropped_radial);

@@ -44,4 +44,22 @@ TEST(DeterministicMath, TanMatchesOnTheFieldOfViewRange) {
   }
 }
 
+TEST(DeterministicMath, Atan2WithinTwoUlpOfPiAndExactAtTheAxes) {
+  using pipeline::deterministicAtan2;
+  EXPECT_EQ(deterministicAtan2(0.0, 0.0), 0.0);
+  EXPECT_EQ(deterministicAtan2(0.0, 1.0), 0.0);
+  EXPECT_EQ(deterministicAtan2(1.0, 0.0), kPi / 2);
+  EXPECT_EQ(deterministicAtan2(0.0, -1.0), kPi);
+  EXPECT_EQ(deterministicAtan2(-1.0, 0.0), -kPi / 2);
+  EXPECT_NEAR(deterministicAtan2(1.0, 1.0), kPi / 4, std::ldexp(1.0, -53));
+  EXPECT_NEAR(deterministicAtan2(-1.0, -1.0), -3 * kPi / 4, std::ldexp(1.0, -51));
+  for (int i = -2000; i <= 2000; ++i) {
+    const double y = std::sin(i * 0.00157) * (7.5 + i % 7),
+                 x = std::cos(i * 0.00157) * (7.5 + i % 7);
+    const double want = std::atan2(y, x);
+    // The folds pi/2 - a and pi - a cost an ulp of pi each: 2^-50 absolute.
+    EXPECT_LE(std::fabs(deterministicAtan2(y, x) - want), std::ldexp(1.0, -50));
+  }
+}
+
 }  // namespace

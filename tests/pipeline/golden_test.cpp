@@ -164,7 +164,12 @@ TEST(GoldenGtest, HelperPassesOnAMatchFailsOnAMismatchAndUpdatesOnRequest) {
 
 TEST(GoldenManifest, MatrixExpandsToEveryTechniqueOnEveryScene) {
   const auto cases = pipeline::loadGoldenManifest(testing_support::dataPath("golden"));
-  EXPECT_EQ(cases.size(), 8u * pipeline::techniques().size());
+  // The matrix, then the named cases (ssv03's variants).
+  size_t named = 0;
+  for (const pipeline::GoldenCase& c : cases)
+    named += c.name.find(".ssv03-") != std::string::npos;
+  EXPECT_EQ(named, 16u);
+  EXPECT_EQ(cases.size() - named, 8u * pipeline::techniques().size());
   EXPECT_EQ(cases[1].name, "default.hard-sv");
   EXPECT_EQ(cases[1].width, 128);
   EXPECT_TRUE(std::filesystem::exists(cases[1].scene)) << cases[1].scene;

@@ -152,4 +152,26 @@ TEST(PixelTrace, IntegerTargetsReportWrapAndSaturation) {
   }
 }
 
+// An RGBA8 sum that reaches 255 exactly loses nothing: no flag; one more
+// code saturates.
+TEST(PixelTrace, Unorm8SaturationIsFlaggedOnlyPast255) {
+  for (int start : {240, 241}) {
+    raster::PixelTrace trace(1, 1);
+    raster::Device d({.threads = 1, .trace = &trace});
+    raster::ColorSurface c(4, 4, raster::ColorFormat::RGBA8_UNORM);
+    c.clear({static_cast<uint8_t>(start), 0, 0, 0});
+    raster::Framebuffer fb;
+    fb.color[0] = &c;
+    raster::PipelineState add;
+    add.blend[0] = raster::BlendState::additive();
+    const auto q = rect(0, 0, 4, 4, 0.0f, 4, 4);
+    d.draw(fb, add, std::span<const glm::vec4>(q), shaders::ClipPositionVertex{},
+           shaders::ConstantColor{glm::vec4(15.0f / 255.0f, 0.0f, 0.0f, 0.0f)});
+    ASSERT_EQ(trace.fragments().size(), 1u);
+    const raster::TracedTarget& t = trace.fragments()[0].targets.at(0);
+    EXPECT_EQ(c.row(1)[4], 255);
+    EXPECT_EQ(t.flags[0], start == 240 ? ' ' : 's') << start;
+  }
+}
+
 }  // namespace

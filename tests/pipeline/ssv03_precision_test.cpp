@@ -1,0 +1,245 @@
+// ssv03's precision study and robustness. k identical plates over a ground
+// give k coincident wedges per edge: at a penumbra pixel outside the hard
+// shadow each adds the same digits to the outer target, so the packed
+// channels hold exactly k times the one-plate bytes, and V the exact
+// 1 - k v / max, until the largest digit d no longer fits: the first
+// saturating blend (pixel history flag 's') comes at k = floor(255 / d) + 1
+// (37 for the paper's 3 data bits with d = 7; 32 levels of any digits are
+// guaranteed by 5 carry bits). Then degenerate configurations.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "pipeline/buffer_images.hpp"
+#include "pipeline/image_io.hpp"
+#include "pipeline/render.hpp"
+#include "raster/pixel_trace.hpp"
+#include "tests/pipeline/test_paths.hpp"
+
+namespace {
+
+pipeline::Scene platesScene(int k) {
+  const std::string box = testing_support::dataPath("meshes/box.drc");
+  const std::string plane = testing_support::dataPath("meshes/plane.drc");
+  std::string objects;
+  for (int i = 0; i < k; ++i) {
+    objects +=
+        R"({"mesh": ")" + box +
+        R"(", "receives": false, "transform": {"scale": [0.5, 0.02, 0.5], "translate": [0.0, 1.0, 0.0]}},)";
+  }
+  return pipeline::parseScene(R"({
+    "camera": {"eye": [0.0, 3.0, 4.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0],
+               "fov_y": 50.0, "near": 0.1, "far": 50.0},
+    "lights": [{"type": "sphere", "center": [0.3, 3.0, 0.2], "radius": 0.5}],
+    "objects": [)" + objects + R"({"mesh": ")" +
+                                  plane + R"(", "casts": false}]})",
+                              "plates", "/");
+}
+
+constexpr int kSize = 48;
+
+struct Frame {
+  std::vector<float> v;
+  pipeline::Image8 hard_outer, inner, outer;            // after the hard pass; after the wedges
+  std::vector<raster::TracedFragment> wedge_fragments;  // at the traced pixel
+};
+
+pipeline::Image8 dumped(const std::string& dir, const std::string& pass,
+                        const std::string& buffer) {
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    const std::string name = e.path().filename().string();
+    if (name.find(pass) != std::string::npos && name.ends_with("_" + buffer + ".png"))
+      return pipeline::readImage8(e.path().string());
+  }
+  ADD_FAILURE() << "no dump of " << pass << " " << buffer << " in " << dir;
+  return {};
+}
+
+Frame renderPlates(int k, const std::map<std::string, std::string>& set, int tx, int ty) {
+  const std::string dir = testing_support::scratchDir() + "/k" + std::to_string(k);
+  std::filesystem::create_directories(dir);
+  raster::PixelTrace trace(tx, ty);
+  pipeline::RenderOptions o;
+  o.technique = "ssv03";
+  o.width = o.height = kSize;
+  o.overrides = set;
+  o.dump_dir = dir;
+  o.trace = &trace;
+  const pipeline::RenderResult r = pipeline::render(platesScene(k), o);
+  Frame f;
+  f.v = pipeline::surfaceValues(*r.visibility[0]).pixels;
+  f.hard_outer = dumped(dir, "hard_shadow_volumes", "outer");
+  f.inner = dumped(dir, "wedge_halves", "inner");
+  f.outer = dumped(dir, "wedge_halves", "outer");
+  for (const raster::TracedFragment& t : trace.fragments())
+    if (t.pass == "wedge halves" && !t.targets.empty()) f.wedge_fragments.push_back(t);
+  std::filesystem::remove_all(dir);
+  return f;
+}
+
+const uint8_t* px(const pipeline::Image8& im, int x, int y) {
+  return im.pixels.data() +
+         static_cast<size_t>(im.channels) * (static_cast<size_t>(y) * im.width + x);
+}
+
+void carryStudy(int carry_bits, int max_k) {
+  const int data_bits = 8 - carry_bits;
+  const std::map<std::string, std::string> set = {{"carry_bits", std::to_string(carry_bits)}};
+  const Frame one = renderPlates(1, set, 0, 0);
+  // A penumbra pixel outside the hard shadow reached by one wedge only (so
+  // k plates are k levels of overlap), with the largest digit there is.
+  std::vector<std::array<int, 3>> candidates;  // -digit, x, y
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x) {
+      const float v = one.v[static_cast<size_t>(y) * kSize + x];
+      if (!(v > 0.05f && v < 0.95f)) continue;
+      bool clean = true;
+      int d = 0;
+      for (int c = 0; c < 4; ++c) {
+        clean = clean && px(one.hard_outer, x, y)[c] == 0 && px(one.inner, x, y)[c] == 0;
+        d = std::max(d, static_cast<int>(px(one.outer, x, y)[c]));
+      }
+      if (clean && d > 0 && d < (1 << data_bits)) candidates.push_back({-d, x, y});
+    }
+  }
+  std::sort(candidates.begin(), candidates.end());
+  int bx = -1, by = -1, best = 0;
+  for (size_t i = 0; i < candidates.size() && i < 20 && bx < 0; ++i) {
+    const Frame traced = renderPlates(1, set, candidates[i][1], candidates[i][2]);
+    int writers = 0;
+    for (const raster::TracedFragment& t : traced.wedge_fragments)
+      writers += t.targets[0].after != t.targets[0].before;
+    if (writers == 1) bx = candidates[i][1], by = candidates[i][2], best = -candidates[i][0];
+  }
+  ASSERT_GE(bx, 0) << "no penumbra pixel outside the hard shadow with one wedge";
+  const int first_overflow = 255 / best + 1;
+  std::array<int, 4> bytes1{};
+  int64_t value1 = 0;
+  for (int c = 3; c >= 0; --c) {
+    bytes1[c] = px(one.outer, bx, by)[c];
+    value1 = value1 * (int64_t{1} << data_bits) + bytes1[c];
+  }
+  const float max = static_cast<float>((1 << (4 * data_bits)) - 1);
+  int saturated_at = -1;
+  for (int k = 1; k <= max_k; ++k) {
+    const Frame f = renderPlates(k, set, bx, by);
+    const uint8_t* got = px(f.outer, bx, by);
+    bool flagged = false;
+    for (const raster::TracedFragment& t : f.wedge_fragments)
+      for (char flag : t.targets[0].flags)
+        flagged = flagged || flag == 's';
+    if (flagged && saturated_at < 0) saturated_at = k;
+    for (int c = 0; c < 4; ++c)
+      ASSERT_EQ(got[c], std::min(255, k * bytes1[c])) << "k " << k << " channel " << c;
+    if (k < first_overflow) {
+      // Exact: V is 1 - k v / max as the resolve computes it.
+      const float expect =
+          std::clamp(1.0f + (0.0f - static_cast<float>(k * value1)) / max, 0.0f, 1.0f);
+      ASSERT_EQ(f.v[static_cast<size_t>(by) * kSize + bx], expect) << "k " << k;
+      ASSERT_FALSE(flagged) << "k " << k;
+    }
+  }
+  std::printf("carry_bits %d: pixel (%d, %d), one-plate outer bytes %d %d %d %d, largest %d, "
+              "first saturation at k = %d (predicted %d)\n",
+              carry_bits, bx, by, bytes1[0], bytes1[1], bytes1[2], bytes1[3], best, saturated_at,
+              first_overflow);
+  if (first_overflow <= max_k) {
+    EXPECT_EQ(saturated_at, first_overflow) << "largest digit " << best;
+  } else {
+    EXPECT_EQ(saturated_at, -1);
+  }
+}
+
+TEST(Ssv03Precision, PaperPackingIsExactUntilTheLargestDigitFillsItsChannel) {
+  carryStudy(5, 64);  // 3 data bits: the largest digit is 7, first overflow at 37
+}
+
+TEST(Ssv03Precision, FourCarryBitsOverflowSooner) {
+  carryStudy(4, 24);  // 4 data bits: digits up to 15, overflow from 255 / 15 + 1 = 18
+}
+
+// One plate: the packed V is the float32 one up to the split table's
+// quantisation (1023 steps, mapped onto the 12-bit value).
+TEST(Ssv03Precision, PackedIsTheFloatTargetToTwelveBits) {
+  pipeline::RenderOptions o;
+  o.technique = "ssv03";
+  o.width = o.height = 96;
+  const pipeline::Scene& s = testing_support::defaultScene();
+  const auto packed = pipeline::surfaceValues(*pipeline::render(s, o).visibility[0]).pixels;
+  o.overrides = {{"target", "float32"}};
+  const auto exact = pipeline::surfaceValues(*pipeline::render(s, o).visibility[0]).pixels;
+  double sum = 0.0, worst = 0.0;
+  for (size_t i = 0; i < packed.size(); ++i) {
+    const double d = std::abs(static_cast<double>(packed[i]) - exact[i]);
+    sum += d;
+    worst = std::max(worst, d);
+  }
+  EXPECT_GT(worst, 0.0);
+  EXPECT_LT(sum / static_cast<double>(packed.size()), 1e-4);
+  EXPECT_LT(worst, 0.02);  // a few wedges' roundings of 1/2046 each
+}
+
+std::string objectJson(const std::string& mesh, const std::string& transform) {
+  return R"({"mesh": ")" + testing_support::dataPath("meshes/" + mesh) + R"(", "transform": )" +
+         transform + "}";
+}
+
+pipeline::Scene sceneWith(const std::string& light, const std::string& objects) {
+  return pipeline::parseScene(R"({
+    "camera": {"eye": [0.0, 3.0, 5.0], "target": [0.0, 0.3, 0.0], "up": [0.0, 1.0, 0.0],
+               "fov_y": 50.0, "near": 0.05, "far": 50.0},
+    "lights": [)" + light + R"(], "objects": [)" +
+                                  objects + R"(]})",
+                              "robustness", "/");
+}
+
+TEST(Ssv03Technique, NoNanAndUnitRangeInDegenerateConfigurations) {
+  const std::string ground = objectJson("plane.drc", R"({"scale": 1.0})");
+  const std::vector<std::pair<const char*, pipeline::Scene>> cases = {
+      {"edge parallel to the light",
+       sceneWith(R"({"type": "sphere", "center": [0.5, 3.0, 0.02], "radius": 0.3})",
+                 objectJson("box.drc", R"({"scale": [0.5, 0.5, 0.02], "translate": [0, 0.8, 0]})") +
+                     "," + ground)},
+      {"edges crossing the light, light inside the caster's bounds",
+       sceneWith(
+           R"({"type": "sphere", "center": [0.0, 0.6, 0.0], "radius": 0.45})",
+           objectJson("torus.drc", R"({"scale": 1.0, "translate": [0, 0.6, 0]})") + "," + ground)},
+      {"rect light through a caster",
+       sceneWith(
+           R"({"type": "rect", "center": [0.0, 0.8, 0.0], "half_u": [0.8, 0.0, 0.0], "half_v": [0.0, 0.0, 0.2]})",
+           objectJson("box.drc", R"({"scale": 0.3, "translate": [0, 0.8, 0]})") + "," + ground)},
+      {"light in a face's plane",
+       sceneWith(R"({"type": "sphere", "center": [2.0, 1.02, 0.0], "radius": 0.3})",
+                 objectJson("box.drc", R"({"scale": [0.5, 0.02, 0.5], "translate": [0, 1.0, 0]})") +
+                     "," + ground)},
+      // The light touches the ground, a plate stands on it: the wedge of its
+      // bottom edge has the ground as a plane.
+      {"receiver coplanar with a wedge plane",
+       sceneWith(R"({"type": "sphere", "center": [1.5, 0.3, 0.0], "radius": 0.3})",
+                 objectJson("box.drc", R"({"scale": [0.02, 0.4, 0.5], "translate": [0, 0.4, 0]})") +
+                     "," + ground)},
+  };
+  const std::vector<std::map<std::string, std::string>> variants = {
+      {}, {{"program", "lut"}}, {{"target", "float32"}}, {{"culling", "false"}}};
+  for (const auto& [what, scene] : cases) {
+    for (const auto& set : variants) {
+      pipeline::RenderOptions o;
+      o.technique = "ssv03";
+      o.width = o.height = 48;
+      o.overrides = set;
+      const pipeline::RenderResult r = pipeline::render(scene, o);
+      for (float x : pipeline::surfaceValues(*r.visibility[0]).pixels)
+        ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f) << what;
+      for (const pipeline::PassRecord& p : r.passes)
+        for (const auto& [n, v] : p.technique_counters)
+          if (n == "non_finite_terms") {
+            EXPECT_EQ(v, 0u) << what;
+          }
+    }
+  }
+}
+
+}  // namespace
