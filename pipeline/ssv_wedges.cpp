@@ -1,6 +1,7 @@
 #include "pipeline/ssv_wedges.hpp"
 
 #include <cmath>
+#include <map>
 #include <optional>
 
 #include <glm/geometric.hpp>
@@ -100,13 +101,48 @@ std::vector<SoftShadowWedge> buildSoftShadowWedges(const TriangleMesh& mesh,
                                                    const WedgeBounds& bounds, const glm::dvec3& eye,
                                                    const SoftShadowWedgeOptions& options,
                                                    SoftShadowWedgeStats* stats) {
+  return buildSoftShadowWedges(mesh,
+                               silhouetteEdges(adjacency, trianglesFacing(mesh, light.center)),
+                               light, bounds, eye, options, stats);
+}
+
+std::vector<std::vector<SilhouetteEdge>> silhouetteLoops(const std::vector<SilhouetteEdge>& edges) {
+  std::map<uint32_t, uint32_t> parent;
+  auto find = [&](uint32_t v) {
+    while (parent[v] != v)
+      v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (const SilhouetteEdge& e : edges) {
+    parent.emplace(e.from, e.from);
+    parent.emplace(e.to, e.to);
+  }
+  for (const SilhouetteEdge& e : edges) {
+    const uint32_t a = find(e.from), b = find(e.to);
+    if (a != b) parent[std::max(a, b)] = std::min(a, b);
+  }
+  std::vector<std::vector<SilhouetteEdge>> loops;
+  std::map<uint32_t, size_t> loop_of;
+  for (const SilhouetteEdge& e : edges) {
+    const auto [it, fresh] = loop_of.emplace(find(e.from), loops.size());
+    if (fresh) loops.emplace_back();
+    loops[it->second].push_back(e);
+  }
+  return loops;
+}
+
+std::vector<SoftShadowWedge> buildSoftShadowWedges(const TriangleMesh& mesh,
+                                                   const std::vector<SilhouetteEdge>& sil,
+                                                   const SoftShadowLight& light,
+                                                   const WedgeBounds& bounds, const glm::dvec3& eye,
+                                                   const SoftShadowWedgeOptions& options,
+                                                   SoftShadowWedgeStats* stats) {
   SoftShadowWedgeStats st;
   const glm::dvec3 c = light.center;
   const bool rect = light.rect && options.tight_rect;
   const double r =
       light.rect ? glm::length(light.half_u + light.half_v) : light.radius;  // bounding sphere
   const std::array<glm::dvec3, 4> corners = light.corners();
-  const std::vector<SilhouetteEdge> sil = silhouetteEdges(adjacency, trianglesFacing(mesh, c));
   st.silhouette_edges = sil.size();
   std::vector<SoftShadowWedge> wedges;
   for (const SilhouetteEdge& e : sil) {

@@ -79,11 +79,26 @@ struct SoftShadowWedgeOptions {
   bool tight_rect = true;
 };
 
+// The wedges of the mesh's silhouette from the light centre ...
 std::vector<SoftShadowWedge> buildSoftShadowWedges(const TriangleMesh& mesh,
                                                    const EdgeAdjacency& adjacency,
                                                    const SoftShadowLight& light,
                                                    const WedgeBounds& bounds, const glm::dvec3& eye,
                                                    const SoftShadowWedgeOptions& options,
                                                    SoftShadowWedgeStats* stats);
+// ... or of the given silhouette edges (one loop of it, say).
+std::vector<SoftShadowWedge> buildSoftShadowWedges(const TriangleMesh& mesh,
+                                                   const std::vector<SilhouetteEdge>& edges,
+                                                   const SoftShadowLight& light,
+                                                   const WedgeBounds& bounds, const glm::dvec3& eye,
+                                                   const SoftShadowWedgeOptions& options,
+                                                   SoftShadowWedgeStats* stats);
+
+// The silhouette split into its loops (the paper's section 5.1): edges that
+// share a vertex belong to one loop (every silhouette vertex joins an even
+// number of silhouette edges, so a component is a closed loop, or several
+// loops through one vertex, which stay together). Loops in the order of
+// their first edge; edges in their given order.
+std::vector<std::vector<SilhouetteEdge>> silhouetteLoops(const std::vector<SilhouetteEdge>& edges);
 
 }  // namespace pipeline

@@ -10,8 +10,10 @@
 //     centres), whose digits a packed target accumulates with carries;
 //   float: a itself, into an R32F target.
 // The resolve recombines V = 1 + (inner - outer) / max, clamped to [0, 1],
-// after the hard shadow from c added max to the outer target wherever the
-// stencil count was not 0.
+// the hard volumes from c having added max to the outer target for each
+// face entering a volume in front of the receiver and to the inner target
+// for each face leaving one; or, with the overlap approximation, each
+// silhouette loop's covered share is merged into a running total.
 #pragma once
 
 #include <array>
@@ -147,26 +149,64 @@ struct WorldPosition {
   }
 };
 
-// V = clamp(1 + (inner - outer) / max, 0, 1); packed targets decoded as
-// sum over channels of byte_i 2^(data_bits i) (exact in float below 2^24).
-struct SsvResolve {
-  static constexpr raster::FragmentTraits traits{.color_targets = 1};
-  const raster::Texture* inner = nullptr;
-  const raster::Texture* outer = nullptr;
+// The value a target pair holds: packed bytes as sum byte_i 2^(data_bits i)
+// (exact in float below 2^24), over max; float32 as it is.
+struct SsvDecode {
   bool packed = true;
   int channels = 4, data_bits = 3;
-  std::array<const raster::Texture*, 2> textures{};
-  float decode(const glm::vec4& t) const {
+  float max() const {
+    return packed ? static_cast<float>((1 << (channels * data_bits)) - 1) : 1.0f;
+  }
+  float value(const glm::vec4& t) const {
     if (!packed) return t.r;
     float v = 0.0f;
     for (int i = channels - 1; i >= 0; --i)
       v = v * static_cast<float>(1 << data_bits) + std::nearbyint(t[i] * 255.0f);
     return v;
   }
+};
+
+// V = clamp(1 + (inner - outer) / max, 0, 1).
+struct SsvResolve {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const raster::Texture* inner = nullptr;
+  const raster::Texture* outer = nullptr;
+  SsvDecode decode;
+  std::array<const raster::Texture*, 2> textures{};
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    const float max = packed ? static_cast<float>((1 << (channels * data_bits)) - 1) : 1.0f;
-    const float a = decode(inner->fetch(in.x, in.y)), s = decode(outer->fetch(in.x, in.y));
-    out.color[0] = glm::vec4(std::clamp(1.0f + (a - s) / max, 0.0f, 1.0f));
+    const float a = decode.value(inner->fetch(in.x, in.y));
+    const float s = decode.value(outer->fetch(in.x, in.y));
+    out.color[0] = glm::vec4(std::clamp(1.0f + (a - s) / decode.max(), 0.0f, 1.0f));
+  }
+};
+
+// The overlap approximation (section 5.1): one loop's covered share
+// c = clamp((outer - inner) / max, 0, 1) merged into the running total T as
+// max(T, c) + min(T, c) / 2 (clamped to 1).
+struct SsvMergeLoop {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const raster::Texture* inner = nullptr;
+  const raster::Texture* outer = nullptr;
+  const raster::Texture* total = nullptr;  // R32F
+  SsvDecode decode;
+  std::array<const raster::Texture*, 3> textures{};
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    const float a = decode.value(inner->fetch(in.x, in.y));
+    const float s = decode.value(outer->fetch(in.x, in.y));
+    const float c = std::clamp((s - a) / decode.max(), 0.0f, 1.0f);
+    const float t = total->fetch(in.x, in.y).r;
+    const float merged = std::max(t, c) + 0.5f * std::min(t, c);
+    out.color[0] = glm::vec4(std::min(merged, 1.0f), 0.0f, 0.0f, 0.0f);
+  }
+};
+
+// V = 1 - T.
+struct SsvOneMinusTotal {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const raster::Texture* total = nullptr;
+  std::array<const raster::Texture*, 1> textures{};
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    out.color[0] = glm::vec4(1.0f - total->fetch(in.x, in.y).r);
   }
 };
 

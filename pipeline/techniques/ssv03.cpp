@@ -84,6 +84,15 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
         0,
         {"half", "float"},
         "the receivers' world positions as RGBA16F (the paper's) or RGBA32F"},
+       {"overlap",
+        ParamSpec::Type::Choice,
+        "sum",
+        0,
+        0,
+        {"sum", "approximate"},
+        "sum: every loop's cover adds up (the basic algorithm); approximate: each silhouette loop "
+        "drawn alone and merged as max(a, b) + min(a, b) / 2 (the paper's section 5.1; loop "
+        "volumes counted z-pass)"},
        {"split",
         ParamSpec::Type::Int,
         1,
@@ -95,11 +104,6 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
 }
 
 namespace {
-
-struct Targets {
-  raster::ColorSurface inner, outer;
-  Targets(int w, int h, raster::ColorFormat f) : inner(w, h, f), outer(w, h, f) {}
-};
 
 shaders::SsvLight programLight(const SoftShadowLight& l) {
   shaders::SsvLight p;
@@ -115,108 +119,115 @@ shaders::SsvLight programLight(const SoftShadowLight& l) {
   return p;
 }
 
-// The counters of the halves drawn for one light.
-struct HalfCounts {
-  uint64_t shaded = 0, inside = 0, nonzero = 0, non_finite = 0, halves = 0, eye_inside = 0;
+// What one light's passes share: its target pair, the split table, the
+// program's settings and the pipeline states of the hard and wedge draws.
+// Textures point at surfaces held here, so it stays where it is built.
+class LightPasses {
+ public:
+  LightPasses(VisibilityPass& pass, const SoftShadowLight& light, const raster::Texture& positions)
+      : pass_(pass),
+        packed_(pass.params.choice("target") == "packed"),
+        inner_(pass.visibility.width(), pass.visibility.height(), format()),
+        outer_(pass.visibility.width(), pass.visibility.height(), format()),
+        split_(splitTable(packed_ ? pass.params.integer("channels") : 1,
+                          packed_ ? 8 - pass.params.integer("carry_bits") : 1)),
+        split_texture_(raster::Texture::tex1D(split_)),
+        sector_texture_(
+            raster::Texture::tex2D(light.rect ? squareSectorTable() : sphereSectorTable())),
+        inner_texture_(raster::Texture::tex2D(inner_)),
+        outer_texture_(raster::Texture::tex2D(outer_)) {
+    decode_.packed = packed_;
+    decode_.channels = pass.params.integer("channels");
+    decode_.data_bits = 8 - pass.params.integer("carry_bits");
+    settings_.light = programLight(light);
+    settings_.lut = pass.params.choice("program") == "lut";
+    settings_.packed = packed_;
+    settings_.positions = &positions;
+    settings_.split = &split_texture_;
+    settings_.tables.angle_cube = &angleCubeMap().texture;
+    settings_.tables.sector = &sector_texture_;
+    if (pass.params.choice("angle_filter") == "nearest")
+      settings_.tables.angle_sampler.filter = raster::Filter::Nearest;
+    culling_ = pass.params.boolean("culling");
+    options_.tight_rect = pass.params.choice("wedges") == "tight";
+    clearTargets();
+  }
+
+  raster::ColorSurface& inner() { return inner_; }
+  raster::ColorSurface& outer() { return outer_; }
+  const SoftShadowWedgeOptions& wedgeOptions() const { return options_; }
+  void clearTargets() {
+    inner_.clearColor(glm::vec4(0.0f));
+    outer_.clearColor(glm::vec4(0.0f));
+  }
+
+  // The hard volumes' faces counted into the targets (see below).
+  void drawHardCounts(const ShadowVolumeStorage& storage, VolumeCounting counting);
+  // Both halves of every wedge, culled or not, the program adding the terms.
+  void drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges, SoftShadowWedgeStats& stats);
+  // V = 1 + (inner - outer) / max on the receivers.
+  void resolve(raster::ColorSurface& out);
+  // total_out = max(total_in, c) + min(total_in, c) / 2, c this loop's cover.
+  void mergeLoop(const raster::Texture& total_in, raster::ColorSurface& total_out);
+  // The counters of every wedge half drawn so far, into the open pass.
+  void countInto(PassLog& log) const;
+
+ private:
+  raster::ColorFormat format() const {
+    return packed_ ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F;
+  }
+
+  VisibilityPass& pass_;
+  bool packed_;
+  raster::ColorSurface inner_, outer_, split_;
+  raster::Texture split_texture_, sector_texture_, inner_texture_, outer_texture_;
+  shaders::SsvDecode decode_;
+  shaders::SsvSettings settings_;
+  SoftShadowWedgeOptions options_;
+  bool culling_ = true;
+  uint64_t wedges_ = 0, shaded_ = 0, inside_ = 0, nonzero_ = 0, non_finite_ = 0, eye_inside_ = 0;
+  SoftShadowWedgeStats stats_;
 };
 
-// One light's V into `out` (R32F): hard volumes, wedge halves, resolve.
-void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
-                        const raster::Texture& positions, raster::ColorSurface& out) {
-  HalfCounts totals;
-  SoftShadowWedgeStats wedge_totals;
-  const int w = pass.visibility.width(), h = pass.visibility.height();
-  const bool packed = pass.params.choice("target") == "packed";
-  const int channels = pass.params.integer("channels");
-  const int data_bits = 8 - pass.params.integer("carry_bits");
-  if (packed && channels * data_bits > 24)
-    throw InputError(
-        "ssv03: channels x (8 - carry_bits) must be at most 24 bits (float32's exact "
-        "integers), got " +
-        std::to_string(channels * data_bits));
-  Targets targets(w, h, packed ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F);
-  targets.inner.clearColor(glm::vec4(0.0f));
-  targets.outer.clearColor(glm::vec4(0.0f));
-  const raster::ColorSurface split = splitTable(packed ? channels : 1, packed ? data_bits : 1);
-  const raster::Texture split_texture = raster::Texture::tex1D(split);
-
-  // The hard shadow from c as the paper's V-buffer counts it: every volume
-  // face that counts (z-pass: in front of the receiver; z-fail: behind it)
-  // adds the whole light (max) to the outer target where it enters the
-  // volume and to the inner target where it leaves, so V starts at
-  // 1 - (the signed count) and the overlap of several loops adds up.
-  pass.log.begin("hard shadow volumes (the umbra)");
-  pass.framebuffer.depth_stencil->clearStencil(0);
-  {
-    const VolumeCounting counting = chooseVolumeCounting(pass, "auto", light.center);
-    ShadowVolumeStorage storage;
-    prepareShadowVolumes(pass, light.center, 0.0, counting, storage);
-    const glm::vec4 full =
-        packed ? split_texture.fetch(1023, 0) : glm::vec4(1.0f, 0.0f, 0.0f, 0.0f);
-    raster::PipelineState faces;
-    faces.rasterizer.depth_clamp = true;
-    faces.depth_stencil.depth_test = true;
-    faces.depth_stencil.depth_write = false;
-    // z-fail's faces count where LESS fails: GREATER_EQUAL passes exactly there.
-    faces.depth_stencil.depth_func = counting == VolumeCounting::ZPass
-                                         ? raster::CompareFunc::Less
-                                         : raster::CompareFunc::GreaterEqual;
-    faces.blend[0] = raster::BlendState::additive();
-    pass.device.beginBatch();
-    for (int side = 0; side < 2; ++side) {
-      // z-pass: front faces enter (outer), back faces leave (inner); z-fail
-      // counts the back faces behind the receiver as entering.
-      const bool front = (side == 0) == (counting == VolumeCounting::ZPass);
-      faces.rasterizer.cull = front ? raster::CullMode::Back : raster::CullMode::Front;
-      raster::Framebuffer fb = pass.framebuffer;
-      fb.color[0] = side == 0 ? &targets.outer : &targets.inner;
-      for (size_t i = 0; i < storage.clip.size(); ++i) {
-        if (!pass.scene.objects[i].casts) continue;
-        pass.device.draw(fb, faces, std::span<const glm::vec4>(storage.clip[i]),
-                         std::span<const uint32_t>(storage.indices[i]),
-                         shaders::ClipPositionVertex{}, shaders::ConstantColor{full});
-      }
+// The hard shadow from c as the paper's V-buffer counts it: every volume
+// face that counts (z-pass: in front of the receiver; z-fail: behind it)
+// adds the whole light (max) to the outer target where it enters the volume
+// and to the inner target where it leaves, so V starts at 1 - (the signed
+// count) and the overlap of several loops adds up.
+void LightPasses::drawHardCounts(const ShadowVolumeStorage& storage, VolumeCounting counting) {
+  const glm::vec4 full = packed_ ? split_texture_.fetch(1023, 0) : glm::vec4(1, 0, 0, 0);
+  raster::PipelineState faces;
+  faces.rasterizer.depth_clamp = true;
+  faces.depth_stencil.depth_test = true;
+  faces.depth_stencil.depth_write = false;
+  // z-fail's faces count where LESS fails: GREATER_EQUAL passes exactly there.
+  faces.depth_stencil.depth_func = counting == VolumeCounting::ZPass
+                                       ? raster::CompareFunc::Less
+                                       : raster::CompareFunc::GreaterEqual;
+  faces.blend[0] = raster::BlendState::additive();
+  pass_.device.beginBatch();
+  for (int side = 0; side < 2; ++side) {
+    // z-pass: front faces enter (outer), back faces leave (inner); z-fail
+    // counts the back faces behind the receiver as entering.
+    const bool front = (side == 0) == (counting == VolumeCounting::ZPass);
+    faces.rasterizer.cull = front ? raster::CullMode::Back : raster::CullMode::Front;
+    raster::Framebuffer fb = pass_.framebuffer;
+    fb.color[0] = side == 0 ? &outer_ : &inner_;
+    for (size_t i = 0; i < storage.clip.size(); ++i) {
+      if (storage.clip[i].empty()) continue;
+      pass_.device.draw(fb, faces, std::span<const glm::vec4>(storage.clip[i]),
+                        std::span<const uint32_t>(storage.indices[i]),
+                        shaders::ClipPositionVertex{}, shaders::ConstantColor{full});
     }
-    pass.log.add(pass.device.submitBatch());
   }
-  pass.log.end({{"inner", &targets.inner, nullptr}, {"outer", &targets.outer, nullptr}});
+  pass_.log.add(pass_.device.submitBatch());
+}
 
-  pass.log.begin("wedge halves");
-  const WedgeBounds bounds = wedgeBounds(pass.scene, light.center);
-  SoftShadowWedgeOptions options;
-  options.tight_rect = pass.params.choice("wedges") == "tight";
-  std::vector<SoftShadowWedge> wedges;
-  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
-    if (!pass.scene.objects[i].casts) continue;
-    SoftShadowWedgeStats st;
-    std::vector<SoftShadowWedge> more =
-        buildSoftShadowWedges(pass.scene.objects[i].mesh, pass.geometry.objects[i].adjacency, light,
-                              bounds, pass.scene.camera.eye, options, &st);
-    wedges.insert(wedges.end(), std::make_move_iterator(more.begin()),
-                  std::make_move_iterator(more.end()));
-    wedge_totals.silhouette_edges += st.silhouette_edges;
-    wedge_totals.wedges += st.wedges;
-    wedge_totals.dropped_radial += st.dropped_radial;
-    wedge_totals.moved_ends += st.moved_ends;
-    wedge_totals.through_light += st.through_light;
-    wedge_totals.open_ends += st.open_ends;
-    wedge_totals.triangles += st.triangles;
-  }
-
-  shaders::SsvSettings settings;
-  settings.light = programLight(light);
-  settings.lut = pass.params.choice("program") == "lut";
-  settings.packed = packed;
-  settings.positions = &positions;
-  settings.split = &split_texture;
-  const raster::Texture sector_texture =
-      raster::Texture::tex2D(light.rect ? squareSectorTable() : sphereSectorTable());
-  settings.tables.angle_cube = &angleCubeMap().texture;
-  settings.tables.sector = &sector_texture;
-  if (pass.params.choice("angle_filter") == "nearest")
-    settings.tables.angle_sampler.filter = raster::Filter::Nearest;
-  const bool culling = pass.params.boolean("culling");
-
+void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
+                                  SoftShadowWedgeStats& stats) {
+  stats_.through_light += stats.through_light;
+  stats_.open_ends += stats.open_ends;
+  stats_.dropped_radial += stats.dropped_radial;
   raster::PipelineState mark;  // front faces in front of the receiver: stencil 1
   mark.rasterizer.cull = raster::CullMode::Back;
   mark.rasterizer.depth_clamp = true;
@@ -251,13 +262,13 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
   unculled.depth_stencil.depth_func = raster::CompareFunc::Less;
   unculled.blend[0] = raster::BlendState::additive();
 
+  pass_.framebuffer.depth_stencil->clearStencil(0);  // the culling's marks start at 0
   const size_t halves = wedges.size() * 2;
   std::vector<shaders::SsvHalfConstants> constants(halves);
   std::vector<std::vector<glm::vec4>> clip(halves);
   std::vector<shaders::SsvEdgeProgram> programs(halves);
   const auto counts = std::make_unique<std::atomic<uint64_t>[]>(halves * shaders::kSsvCounts);
-  raster::Framebuffer stencil_only = pass.framebuffer;
-  pass.device.beginBatch();
+  pass_.device.beginBatch();
   for (size_t i = 0; i < wedges.size(); ++i) {
     for (int half = 0; half < 2; ++half) {
       const size_t k = 2 * i + half;
@@ -269,59 +280,174 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
       c.plane_count = static_cast<int>(std::min<size_t>(planes.size(), shaders::kMaxHalfPlanes));
       for (int p = 0; p < c.plane_count; ++p)
         c.planes[p] = glm::vec4(glm::vec3(planes[p].n), static_cast<float>(planes[p].d));
-      c.test_inside = !culling || wedge.eye_inside[half];
-      totals.eye_inside += wedge.eye_inside[half];
+      c.test_inside = !culling_ || wedge.eye_inside[half];
+      eye_inside_ += wedge.eye_inside[half];
       for (const glm::dvec3& q : wedge.halves[half])
-        clip[k].push_back(pass.geometry.toClip(glm::vec3(q)));
+        clip[k].push_back(pass_.geometry.toClip(glm::vec3(q)));
       shaders::SsvEdgeProgram& fs = programs[k];
-      fs.settings = &settings;
+      fs.settings = &settings_;
       fs.half = &c;
       fs.counts = &counts[k * shaders::kSsvCounts];
-      fs.textures = {&positions, &split_texture, settings.tables.angle_cube, &sector_texture};
-      raster::Framebuffer target = pass.framebuffer;
-      target.color[0] = half == 0 ? &targets.inner : &targets.outer;
+      fs.textures = {settings_.positions, &split_texture_, settings_.tables.angle_cube,
+                     &sector_texture_};
+      raster::Framebuffer target = pass_.framebuffer;
+      target.color[0] = half == 0 ? &inner_ : &outer_;
       const std::span<const glm::vec4> tris(clip[k]);
-      if (!culling) {
-        pass.device.draw(target, unculled, tris, shaders::ClipPositionVertex{}, fs);
+      if (!culling_) {
+        pass_.device.draw(target, unculled, tris, shaders::ClipPositionVertex{}, fs);
       } else if (wedge.eye_inside[half]) {
-        pass.device.draw(target, shade_eye_inside, tris, shaders::ClipPositionVertex{}, fs);
+        pass_.device.draw(target, shade_eye_inside, tris, shaders::ClipPositionVertex{}, fs);
       } else {
-        pass.device.draw(stencil_only, mark, tris, shaders::ClipPositionVertex{},
-                         raster::NullFragment{});
-        pass.device.draw(target, shade, tris, shaders::ClipPositionVertex{}, fs);
+        pass_.device.draw(pass_.framebuffer, mark, tris, shaders::ClipPositionVertex{},
+                          raster::NullFragment{});
+        pass_.device.draw(target, shade, tris, shaders::ClipPositionVertex{}, fs);
       }
     }
   }
-  pass.log.add(pass.device.submitBatch());
+  pass_.log.add(pass_.device.submitBatch());
   for (size_t k = 0; k < halves; ++k) {
-    totals.shaded += counts[k * shaders::kSsvCounts + shaders::kSsvShaded].load();
-    totals.inside += counts[k * shaders::kSsvCounts + shaders::kSsvInside].load();
-    totals.nonzero += counts[k * shaders::kSsvCounts + shaders::kSsvNonZero].load();
-    totals.non_finite += counts[k * shaders::kSsvCounts + shaders::kSsvNonFinite].load();
+    shaded_ += counts[k * shaders::kSsvCounts + shaders::kSsvShaded].load();
+    inside_ += counts[k * shaders::kSsvCounts + shaders::kSsvInside].load();
+    nonzero_ += counts[k * shaders::kSsvCounts + shaders::kSsvNonZero].load();
+    non_finite_ += counts[k * shaders::kSsvCounts + shaders::kSsvNonFinite].load();
   }
-  totals.halves += halves;
-  pass.log.count("wedges", wedges.size());
-  pass.log.count("halves_with_the_eye_inside", totals.eye_inside);
-  pass.log.count("half_fragments_shaded", totals.shaded);
-  pass.log.count("half_fragments_inside", totals.inside);
-  pass.log.count("half_fragments_nonzero", totals.nonzero);
-  pass.log.count("non_finite_terms", totals.non_finite);
-  pass.log.count("edges_through_light", wedge_totals.through_light);
-  pass.log.count("open_wedge_ends", wedge_totals.open_ends);
-  pass.log.count("radial_edges_dropped", wedge_totals.dropped_radial);
-  pass.log.end({{"inner", &targets.inner, nullptr}, {"outer", &targets.outer, nullptr}});
+  wedges_ += wedges.size();
+}
 
+void LightPasses::countInto(PassLog& log) const {
+  log.count("wedges", wedges_);
+  log.count("halves_with_the_eye_inside", eye_inside_);
+  log.count("half_fragments_shaded", shaded_);
+  log.count("half_fragments_inside", inside_);
+  log.count("half_fragments_nonzero", nonzero_);
+  log.count("non_finite_terms", non_finite_);
+  log.count("edges_through_light", stats_.through_light);
+  log.count("open_wedge_ends", stats_.open_ends);
+  log.count("radial_edges_dropped", stats_.dropped_radial);
+}
+
+void LightPasses::resolve(raster::ColorSurface& out) {
+  shaders::SsvResolve fs;
+  fs.inner = &inner_texture_;
+  fs.outer = &outer_texture_;
+  fs.decode = decode_;
+  fs.textures = {&inner_texture_, &outer_texture_};
+  drawReceivers(pass_, out, raster::PipelineState{}, fs);
+}
+
+void LightPasses::mergeLoop(const raster::Texture& total_in, raster::ColorSurface& total_out) {
+  shaders::SsvMergeLoop fs;
+  fs.inner = &inner_texture_;
+  fs.outer = &outer_texture_;
+  fs.total = &total_in;
+  fs.decode = decode_;
+  fs.textures = {&inner_texture_, &outer_texture_, &total_in};
+  drawReceivers(pass_, total_out, raster::PipelineState{}, fs);
+}
+
+std::vector<SoftShadowWedge> castersWedges(VisibilityPass& pass, const SoftShadowLight& light,
+                                           const SoftShadowWedgeOptions& options,
+                                           SoftShadowWedgeStats& stats) {
+  const WedgeBounds bounds = wedgeBounds(pass.scene, light.center);
+  std::vector<SoftShadowWedge> wedges;
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    SoftShadowWedgeStats st;
+    std::vector<SoftShadowWedge> more =
+        buildSoftShadowWedges(pass.scene.objects[i].mesh, pass.geometry.objects[i].adjacency, light,
+                              bounds, pass.scene.camera.eye, options, &st);
+    wedges.insert(wedges.end(), std::make_move_iterator(more.begin()),
+                  std::make_move_iterator(more.end()));
+    stats.through_light += st.through_light;
+    stats.open_ends += st.open_ends;
+    stats.dropped_radial += st.dropped_radial;
+  }
+  return wedges;
+}
+
+// One loop's volume sides at infinity, as geometry.hpp's shadowVolume builds
+// them ((e1, e0, e0', e1'), out of the volume), for z-pass counting.
+void loopVolume(VisibilityPass& pass, const TriangleMesh& mesh,
+                const std::vector<SilhouetteEdge>& loop, const glm::dvec3& c,
+                ShadowVolumeStorage& storage) {
+  storage.clip.assign(1, {});
+  storage.indices.assign(1, {});
+  auto& clip = storage.clip[0];
+  auto& idx = storage.indices[0];
+  for (const SilhouetteEdge& e : loop) {
+    const glm::dvec3 a(mesh.positions[e.from]), b(mesh.positions[e.to]);
+    for (int copy = 0; copy < e.multiplicity; ++copy) {
+      const auto base = static_cast<uint32_t>(clip.size());
+      for (const glm::dvec4& p :
+           {glm::dvec4(b, 1.0), glm::dvec4(a, 1.0), glm::dvec4(a - c, 0.0), glm::dvec4(b - c, 0.0)})
+        clip.push_back(transformToClip(pass.geometry.view_projection, p));
+      idx.insert(idx.end(), {base, base + 1, base + 2, base, base + 2, base + 3});
+    }
+  }
+}
+
+// One light's V into `out` (R32F).
+void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
+                        const raster::Texture& positions, raster::ColorSurface& out) {
+  LightPasses lp(pass, light, positions);
+  if (pass.params.choice("overlap") == "sum") {
+    pass.log.begin("hard shadow volumes (the umbra)");
+    {
+      const VolumeCounting counting = chooseVolumeCounting(pass, "auto", light.center);
+      ShadowVolumeStorage storage;
+      prepareShadowVolumes(pass, light.center, 0.0, counting, storage);
+      lp.drawHardCounts(storage, counting);
+    }
+    pass.log.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
+    pass.log.begin("wedge halves");
+    SoftShadowWedgeStats stats;
+    lp.drawWedgeHalves(castersWedges(pass, light, lp.wedgeOptions(), stats), stats);
+    lp.countInto(pass.log);
+    pass.log.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
+    pass.log.begin("resolve");
+    lp.resolve(out);
+    pass.log.end({{"V", &out, nullptr}});
+    return;
+  }
+  // The overlap approximation: each silhouette loop's hard volume (z-pass)
+  // and wedges alone, its cover merged into the total, the targets cleared.
+  pass.log.begin("silhouette loops (overlap approximation)");
+  const int w = out.width(), h = out.height();
+  raster::ColorSurface totals[2] = {raster::ColorSurface(w, h, raster::ColorFormat::R32F),
+                                    raster::ColorSurface(w, h, raster::ColorFormat::R32F)};
+  totals[0].clearColor(glm::vec4(0.0f));
+  const raster::Texture total_textures[2] = {raster::Texture::tex2D(totals[0]),
+                                             raster::Texture::tex2D(totals[1])};
+  const WedgeBounds bounds = wedgeBounds(pass.scene, light.center);
+  int current = 0;
+  uint64_t loops = 0;
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    const TriangleMesh& mesh = pass.scene.objects[i].mesh;
+    const std::vector<SilhouetteEdge> sil =
+        silhouetteEdges(pass.geometry.objects[i].adjacency, trianglesFacing(mesh, light.center));
+    for (const std::vector<SilhouetteEdge>& loop : silhouetteLoops(sil)) {
+      ShadowVolumeStorage storage;
+      loopVolume(pass, mesh, loop, light.center, storage);
+      lp.drawHardCounts(storage, VolumeCounting::ZPass);
+      SoftShadowWedgeStats stats;
+      lp.drawWedgeHalves(buildSoftShadowWedges(mesh, loop, light, bounds, pass.scene.camera.eye,
+                                               lp.wedgeOptions(), &stats),
+                         stats);
+      lp.mergeLoop(total_textures[current], totals[1 - current]);
+      current = 1 - current;
+      lp.clearTargets();
+      ++loops;
+    }
+  }
+  lp.countInto(pass.log);
+  pass.log.count("silhouette_loops", loops);
+  pass.log.end({{"total", &totals[current], nullptr}});
   pass.log.begin("resolve");
-  const raster::Texture inner = raster::Texture::tex2D(targets.inner);
-  const raster::Texture outer = raster::Texture::tex2D(targets.outer);
-  shaders::SsvResolve resolve;
-  resolve.inner = &inner;
-  resolve.outer = &outer;
-  resolve.packed = packed;
-  resolve.channels = channels;
-  resolve.data_bits = data_bits;
-  resolve.textures = {&inner, &outer};
-  drawReceivers(pass, out, raster::PipelineState{}, resolve);
+  shaders::SsvOneMinusTotal fs;
+  fs.total = &total_textures[current];
+  fs.textures = {&total_textures[current]};
+  drawReceivers(pass, out, raster::PipelineState{}, fs);
   pass.log.end({{"V", &out, nullptr}});
 }
 
@@ -345,6 +471,12 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
   if (n > 1 && !rect)
     throw InputError("ssv03: split needs a rect light (light " + std::to_string(pass.light) +
                      " is a sphere)");
+  const int bits = pass.params.integer("channels") * (8 - pass.params.integer("carry_bits"));
+  if (pass.params.choice("target") == "packed" && bits > 24)
+    throw InputError(
+        "ssv03: channels x (8 - carry_bits) must be at most 24 bits (float32's "
+        "exact integers), got " +
+        std::to_string(bits));
   const int w = pass.visibility.width(), h = pass.visibility.height();
 
   pass.log.begin("receiver positions");

@@ -168,7 +168,7 @@ TEST(GoldenManifest, MatrixExpandsToEveryTechniqueOnEveryScene) {
   size_t named = 0;
   for (const pipeline::GoldenCase& c : cases)
     named += c.name.find(".ssv03-") != std::string::npos;
-  EXPECT_EQ(named, 16u);
+  EXPECT_EQ(named, 18u);
   EXPECT_EQ(cases.size() - named, 8u * pipeline::techniques().size());
   EXPECT_EQ(cases[1].name, "default.hard-sv");
   EXPECT_EQ(cases[1].width, 128);

@@ -453,4 +453,45 @@ TEST(Ssv03Technique, SplittingTheRectLightConvergesToTheReference) {
                pipeline::InputError);  // a sphere light
 }
 
+TEST(SsvWedges, SilhouetteLoopsAreTheEdgeGraphsComponents) {
+  using E = pipeline::SilhouetteEdge;
+  // Two squares, the second drawn as two triangles sharing vertex 10
+  // (a bow tie: one component).
+  const std::vector<E> edges = {{0, 1, 1},   {1, 2, 1},   {2, 3, 1},   {3, 0, 1},   {10, 11, 1},
+                                {11, 12, 1}, {12, 10, 1}, {10, 13, 2}, {13, 14, 1}, {14, 10, 1}};
+  const auto loops = pipeline::silhouetteLoops(edges);
+  ASSERT_EQ(loops.size(), 2u);
+  EXPECT_EQ(loops[0].size(), 4u);
+  EXPECT_EQ(loops[1].size(), 6u);
+  EXPECT_EQ(loops[1][3].multiplicity, 2);
+  // The default scene's bunny silhouette from its light.
+  const pipeline::Scene& s = testing_support::defaultScene();
+  const auto& bunny = s.objects[0].mesh;
+  const auto sil = pipeline::silhouetteEdges(pipeline::buildEdgeAdjacency(bunny),
+                                             pipeline::trianglesFacing(bunny, s.lights[0].center));
+  size_t total = 0;
+  for (const auto& loop : pipeline::silhouetteLoops(sil))
+    total += loop.size();
+  EXPECT_EQ(total, sil.size());
+}
+
+// With one silhouette loop the approximation is the sum, bit for bit; on
+// the scene made for it (two casters overlapping as the light sees them)
+// it is closer to the reference.
+TEST(Ssv03Technique, OverlapApproximationMergesLoops) {
+  const pipeline::Scene cylinder = shippedScene("cylinder");
+  pipeline::RenderResult r;
+  const auto merged = renderV(cylinder, {{"overlap", "approximate"}}, 64, &r);
+  EXPECT_EQ(counter(r, "silhouette_loops"), 1u);
+  EXPECT_EQ(merged, renderV(cylinder, {}, 64));
+  const pipeline::Scene s = shippedScene("overlap");
+  pipeline::ReferenceOptions ro;
+  ro.samples = 64;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, 96, 96, ro);
+  const double sum = penumbraError(renderV(s, {}, 96), ref).rmse;
+  const double approx = penumbraError(renderV(s, {{"overlap", "approximate"}}, 96, &r), ref).rmse;
+  EXPECT_EQ(counter(r, "silhouette_loops"), 2u);
+  EXPECT_LT(approx, 0.85 * sum) << approx << " vs " << sum;
+}
+
 }  // namespace
