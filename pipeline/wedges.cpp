@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <map>
 
 #include <glm/geometric.hpp>
@@ -250,6 +251,21 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
   st.wedges = wedges.size();
   if (stats != nullptr) *stats = st;
   return wedges;
+}
+
+WedgeBounds receiverBounds(const Scene& scene) {
+  WedgeBounds b{glm::dvec3(std::numeric_limits<double>::max()),
+                glm::dvec3(std::numeric_limits<double>::lowest())};
+  for (const SceneObject& o : scene.objects) {
+    if (!o.receives) continue;
+    for (const glm::vec3& p : o.mesh.positions) {
+      b.lo = glm::min(b.lo, glm::dvec3(p));
+      b.hi = glm::max(b.hi, glm::dvec3(p));
+    }
+  }
+  if (b.lo.x > b.hi.x) return {glm::dvec3(0.0), glm::dvec3(0.0)};
+  const glm::dvec3 margin = 0.01 * (b.hi - b.lo) + glm::dvec3(1e-3);
+  return {b.lo - margin, b.hi + margin};
 }
 
 WedgeBounds wedgeBounds(const Scene& scene, const glm::dvec3& light) {

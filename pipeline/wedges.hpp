@@ -88,6 +88,9 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
 // centre, grown by 1% + 1e-3: every wedge solid is cut from it, so every eye
 // ray to a receiver stays inside.
 WedgeBounds wedgeBounds(const Scene& scene, const glm::dvec3& light);
+// The receiving objects' box, grown the same way: all a wedge has to cover
+// when its program only reads receiver points (ssv03).
+WedgeBounds receiverBounds(const Scene& scene);
 
 // Eq. 2 and 3 at a point inside the wedge, in double (the tests' and the
 // exact variant's yardstick): s_l = t_lb / (t_lf + t_lb) along left_dir,

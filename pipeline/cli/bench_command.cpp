@@ -49,6 +49,7 @@ constexpr const char* kQuickSweep = R"({
   "configs": [{"technique": "none"}, {"technique": "hard-sv"}, {"technique": "hard-sm"},
               {"technique": "pcf", "set": {"kernel": 3}}, {"technique": "accum", "set": {"samples": 16}},
               {"technique": "accum", "set": {"samples": 16, "buffer": "rgba8"}},
+              {"technique": "wedge02"}, {"technique": "ssv03"},
               {"technique": "reference", "set": {"samples": 16}},
               {"technique": "reference", "set": {"samples": 64}}]
 })";

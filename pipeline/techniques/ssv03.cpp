@@ -77,6 +77,14 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
         0,
         {"tight", "sphere"},
         "rect lights: wedges from the light's pyramids, or from the sphere through its corners"},
+       {"bounds",
+        ParamSpec::Type::Choice,
+        "receivers",
+        0,
+        0,
+        {"receivers", "scene"},
+        "the box the wedge halves are cut from: the receivers' (all the program reads) or the "
+        "whole scene's with the eye and the light (as wedge02)"},
        {"positions",
         ParamSpec::Type::Choice,
         "half",
@@ -150,12 +158,15 @@ class LightPasses {
       settings_.tables.angle_sampler.filter = raster::Filter::Nearest;
     culling_ = pass.params.boolean("culling");
     options_.tight_rect = pass.params.choice("wedges") == "tight";
+    bounds_ = pass.params.choice("bounds") == "receivers" ? receiverBounds(pass.scene)
+                                                          : wedgeBounds(pass.scene, light.center);
     clearTargets();
   }
 
   raster::ColorSurface& inner() { return inner_; }
   raster::ColorSurface& outer() { return outer_; }
   const SoftShadowWedgeOptions& wedgeOptions() const { return options_; }
+  const WedgeBounds& bounds() const { return bounds_; }
   void clearTargets() {
     inner_.clearColor(glm::vec4(0.0f));
     outer_.clearColor(glm::vec4(0.0f));
@@ -184,6 +195,7 @@ class LightPasses {
   shaders::SsvDecode decode_;
   shaders::SsvSettings settings_;
   SoftShadowWedgeOptions options_;
+  WedgeBounds bounds_;
   bool culling_ = true;
   uint64_t wedges_ = 0, shaded_ = 0, inside_ = 0, nonzero_ = 0, non_finite_ = 0, eye_inside_ = 0;
   SoftShadowWedgeStats stats_;
@@ -347,8 +359,7 @@ void LightPasses::mergeLoop(const raster::Texture& total_in, raster::ColorSurfac
 
 std::vector<SoftShadowWedge> castersWedges(VisibilityPass& pass, const SoftShadowLight& light,
                                            const SoftShadowWedgeOptions& options,
-                                           SoftShadowWedgeStats& stats) {
-  const WedgeBounds bounds = wedgeBounds(pass.scene, light.center);
+                                           const WedgeBounds& bounds, SoftShadowWedgeStats& stats) {
   std::vector<SoftShadowWedge> wedges;
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
     if (!pass.scene.objects[i].casts) continue;
@@ -401,7 +412,7 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
     pass.log.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
     pass.log.begin("wedge halves");
     SoftShadowWedgeStats stats;
-    lp.drawWedgeHalves(castersWedges(pass, light, lp.wedgeOptions(), stats), stats);
+    lp.drawWedgeHalves(castersWedges(pass, light, lp.wedgeOptions(), lp.bounds(), stats), stats);
     lp.countInto(pass.log);
     pass.log.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
     pass.log.begin("resolve");
@@ -418,7 +429,7 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
   totals[0].clearColor(glm::vec4(0.0f));
   const raster::Texture total_textures[2] = {raster::Texture::tex2D(totals[0]),
                                              raster::Texture::tex2D(totals[1])};
-  const WedgeBounds bounds = wedgeBounds(pass.scene, light.center);
+  const WedgeBounds& bounds = lp.bounds();
   int current = 0;
   uint64_t loops = 0;
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
