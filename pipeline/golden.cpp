@@ -22,11 +22,12 @@
 namespace pipeline {
 namespace {
 
-constexpr const char* kTypeNames[] = {"u8", "u16", "i16", "f16", "f32", "u32"};
+constexpr const char* kTypeNames[] = {"u8", "u16", "i16", "f16", "f32", "u32", "i8"};
 
 int elementBytes(ElementType t) {
   switch (t) {
     case ElementType::U8:
+    case ElementType::I8:
       return 1;
     case ElementType::U16:
     case ElementType::I16:
@@ -45,7 +46,7 @@ ElementType elementType(raster::ColorFormat f) {
     case raster::ChannelKind::Unorm:
       return info.bits == 8 ? ElementType::U8 : ElementType::U16;
     case raster::ChannelKind::Sint:
-      return ElementType::I16;
+      return info.bits == 8 ? ElementType::I8 : ElementType::I16;
     case raster::ChannelKind::Uint:
       return ElementType::U32;
     case raster::ChannelKind::Half:
@@ -67,7 +68,7 @@ std::string dataFile(const GoldenBuffer& b) {
 }
 
 // The values as an image: U8 as bytes (exact PNG); U16 as 16-bit PNG; the
-// rest as EXR: float (exact for f16, f32 and i16) or uint (u32).
+// rest as EXR: float (exact for f16, f32, i16 and i8) or uint (u32).
 void writeData(const std::string& path, const GoldenBuffer& b) {
   OIIO::TypeDesc type = OIIO::TypeDesc::FLOAT;
   std::vector<float> floats;
@@ -127,6 +128,8 @@ bool readData(const std::string& path, GoldenBuffer& b) {
     } else if (b.type == ElementType::I16) {
       const int16_t v = static_cast<int16_t>(f[i]);
       std::memcpy(p, &v, 2);
+    } else if (b.type == ElementType::I8) {
+      *p = static_cast<uint8_t>(static_cast<int8_t>(f[i]));
     } else {  // F16: every half is a float, so this is exact
       const uint16_t h = raster::halfFromFloat(f[i], raster::HalfRounding::NearestEven);
       std::memcpy(p, &h, 2);
@@ -260,6 +263,8 @@ double GoldenBuffer::value(size_t pixel, int channel) const {
       std::memcpy(&v, p, 2);
       return v;
     }
+    case ElementType::I8:
+      return static_cast<int8_t>(*p);
     case ElementType::F16: {
       uint16_t v;
       std::memcpy(&v, p, 2);

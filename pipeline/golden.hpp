@@ -24,7 +24,7 @@ namespace pipeline {
 
 struct RenderResult;
 
-enum class ElementType : uint8_t { U8, U16, I16, F16, F32, U32 };
+enum class ElementType : uint8_t { U8, U16, I16, F16, F32, U32, I8 };
 
 struct GoldenBuffer {
   std::string name;

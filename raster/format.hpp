@@ -17,8 +17,9 @@ enum class ColorFormat : uint8_t {
   R32F,
   RGBA32F,
   R32_UINT,
+  R8_SINT,  // the 8-bit (stencil-width) light-intensity buffer the 2002 paper mentions
 };
-inline constexpr int kColorFormatCount = 9;
+inline constexpr int kColorFormatCount = 10;
 
 enum class ChannelKind : uint8_t { Unorm, Sint, Uint, Half, Float };
 
@@ -48,6 +49,8 @@ constexpr FormatInfo formatInfo(ColorFormat f) {
       return {ChannelKind::Float, 1, 32, 4, "R32F"};
     case ColorFormat::RGBA32F:
       return {ChannelKind::Float, 4, 32, 16, "RGBA32F"};
+    case ColorFormat::R8_SINT:
+      return {ChannelKind::Sint, 1, 8, 1, "R8_SINT"};
     case ColorFormat::R32_UINT:
       return {ChannelKind::Uint, 1, 32, 4, "R32_UINT"};
   }

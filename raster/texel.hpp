@@ -42,7 +42,8 @@ inline glm::vec4 decodeTexel(ColorFormat f, const uint8_t* p) {
         v[c] = detail::loadAs<float>(p + 4 * c);
         break;
       case ChannelKind::Sint:
-        v[c] = static_cast<float>(detail::loadAs<int16_t>(p + 2 * c));
+        v[c] = fi.bits == 8 ? static_cast<float>(static_cast<int8_t>(p[c]))
+                            : static_cast<float>(detail::loadAs<int16_t>(p + 2 * c));
         break;
       case ChannelKind::Uint:
         v[c] = static_cast<float>(detail::loadAs<uint32_t>(p + 4 * c));
@@ -55,6 +56,7 @@ inline glm::vec4 decodeTexel(ColorFormat f, const uint8_t* p) {
 // Integer view of integer formats (others: 0); R32_UINT's bits as int64.
 inline int64_t decodeInteger(ColorFormat f, const uint8_t* p, int c) {
   if (f == ColorFormat::R16_SINT) return c == 0 ? detail::loadAs<int16_t>(p) : (c == 3 ? 1 : 0);
+  if (f == ColorFormat::R8_SINT) return c == 0 ? static_cast<int8_t>(p[0]) : (c == 3 ? 1 : 0);
   if (f == ColorFormat::R32_UINT) return c == 0 ? detail::loadAs<uint32_t>(p) : (c == 3 ? 1 : 0);
   return 0;
 }
@@ -85,9 +87,12 @@ inline void encodeChannel(ColorFormat f, uint8_t* p, int c, float v, const Preci
 }
 
 // Writes an integer format's single channel: R16_SINT into [-32768, 32767],
-// R32_UINT into [0, 2^32 - 1], by the model's overflow policy.
+// R8_SINT into [-128, 127], R32_UINT into [0, 2^32 - 1], by the model's
+// overflow policy.
 inline void encodeInteger(ColorFormat f, uint8_t* p, int64_t v, IntegerOverflow policy) {
-  if (f == ColorFormat::R16_SINT) {
+  if (f == ColorFormat::R8_SINT) {
+    p[0] = static_cast<uint8_t>(static_cast<int8_t>(integerOverflow(v, -128, 127, policy)));
+  } else if (f == ColorFormat::R16_SINT) {
     detail::storeAs<int16_t>(p, static_cast<int16_t>(integerOverflow(v, -32768, 32767, policy)));
   } else if (f == ColorFormat::R32_UINT) {
     detail::storeAs<uint32_t>(p,

@@ -8,6 +8,7 @@
 
 #include "pipeline/camera.hpp"
 #include "pipeline/deterministic_math.hpp"
+#include "pipeline/input_error.hpp"
 #include "pipeline/techniques/hard_sv.hpp"
 #include "pipeline/techniques/shadow_maps.hpp"
 #include "pipeline/wedges.hpp"
@@ -35,8 +36,9 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
         "r16",
         0,
         0,
-        {"r16", "float32"},
-        "LI buffer: R16_SINT, each fragment rounded (the paper's), or float32 unrounded (exact)"},
+        {"r16", "r8", "float32"},
+        "LI buffer: R16_SINT, each fragment rounded (the paper's); R8_SINT, the 8-bit "
+        "stencil-width buffer the paper mentions (k <= 127); or float32 unrounded (exact)"},
        {"falloff",
         ParamSpec::Type::Choice,
         "linear",
@@ -197,7 +199,11 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   }
 
   const int k = pass.params.integer("k");
-  const bool integer = pass.params.choice("buffer") == "r16";
+  const std::string buffer = pass.params.choice("buffer");
+  const bool integer = buffer != "float32";
+  if (buffer == "r8" && k > 127)
+    throw InputError("wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got " +
+                     std::to_string(k) + ")");
   const int w = pass.visibility.width(), h = pass.visibility.height();
 
   pass.log.begin("depth copy");
@@ -243,7 +249,9 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   settings.zmax_culling = pass.params.boolean("zmax_culling");
   settings.relative = pass.params.choice("umbra") == "hard";
   raster::ColorSurface li(w, h,
-                          integer ? raster::ColorFormat::R16_SINT : raster::ColorFormat::R32F);
+                          buffer == "r16"  ? raster::ColorFormat::R16_SINT
+                          : buffer == "r8" ? raster::ColorFormat::R8_SINT
+                                           : raster::ColorFormat::R32F);
   if (integer)
     li.clearInteger(settings.relative ? 0 : k);
   else

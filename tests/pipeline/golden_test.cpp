@@ -31,9 +31,11 @@ std::vector<GoldenBuffer> sampleBuffers() {
   counts.clearInteger(4000000000);
   raster::ColorSurface half(2, 2, raster::ColorFormat::RGBA16F);
   half.clearColor(glm::vec4(0.1f, -2.0f, 65504.0f, 1.0f));
-  return {pipeline::goldenBuffer("lit", rgba), pipeline::goldenBuffer("V", v),
-          pipeline::goldenBuffer("li", li), pipeline::goldenBuffer("counts", counts),
-          pipeline::goldenBuffer("half", half)};
+  raster::ColorSurface li8(3, 2, raster::ColorFormat::R8_SINT);
+  li8.clearInteger(-77);
+  return {pipeline::goldenBuffer("lit", rgba),  pipeline::goldenBuffer("V", v),
+          pipeline::goldenBuffer("li", li),     pipeline::goldenBuffer("counts", counts),
+          pipeline::goldenBuffer("half", half), pipeline::goldenBuffer("li8", li8)};
 }
 
 TEST(Golden, WrittenGoldenMatchesAndEveryFormatRoundTrips) {
@@ -45,8 +47,9 @@ TEST(Golden, WrittenGoldenMatchesAndEveryFormatRoundTrips) {
   EXPECT_EQ(c.status, GoldenCheck::Status::Match) << c.summary();
   EXPECT_FALSE(std::filesystem::exists(dir + "/report"));
   EXPECT_EQ(pipeline::writeGolden(dir, "sample", buffers), "");  // nothing changed
-  for (const char* f : {"sample.json", "sample/lit.png", "sample/V.exr", "sample/V.png",
-                        "sample/li.exr", "sample/counts.exr", "sample/half.exr"}) {
+  for (const char* f :
+       {"sample.json", "sample/lit.png", "sample/V.exr", "sample/V.png", "sample/li.exr",
+        "sample/counts.exr", "sample/half.exr", "sample/li8.exr"}) {
     EXPECT_TRUE(std::filesystem::exists(dir + "/" + f)) << f;
   }
 }

@@ -13,6 +13,7 @@
 
 #include "pipeline/buffer_images.hpp"
 #include "pipeline/geometry.hpp"
+#include "pipeline/input_error.hpp"
 #include "pipeline/metrics.hpp"
 #include "pipeline/procedural_meshes.hpp"
 #include "pipeline/reference.hpp"
@@ -223,13 +224,13 @@ struct Probe {
   int wedge_fragments;
 };
 
-Probe probe(int k, raster::IntegerOverflow overflow) {
+Probe probe(int k, raster::IntegerOverflow overflow, const std::string& buffer = "r16") {
   const pipeline::Scene scene = stackedPlates();
   raster::PixelTrace trace(32, 32);  // the image centre: the ground below the plates
   pipeline::RenderOptions o;
   o.technique = "wedge02";
   o.width = o.height = 64;
-  o.overrides = {{"k", std::to_string(k)}};
+  o.overrides = {{"k", std::to_string(k)}, {"buffer", buffer}};
   o.precision.integer_overflow = overflow;
   o.trace = &trace;
   const pipeline::RenderResult r = pipeline::render(scene, o);
@@ -258,6 +259,45 @@ TEST(WedgePrecision, LightIntensityBufferOverflowsExactlyPastMinus32768) {
   EXPECT_EQ(wrapped.last_flag, 'w');
   // The default k = 255 is far from it.
   EXPECT_EQ(probe(255, IntegerOverflow::Wrap).v, 0.0f);
+}
+
+// The 8-bit buffer: k - 3k = -128 fits down to k = 64; at k = 65 the third
+// add saturates at -128 or wraps to 126 (V = 126/65 clamped: lit).
+TEST(WedgePrecision, EightBitBufferOverflowsExactlyPastMinus128) {
+  using raster::IntegerOverflow;
+  for (IntegerOverflow policy : {IntegerOverflow::Saturate, IntegerOverflow::Wrap}) {
+    const Probe fits = probe(64, policy, "r8");
+    EXPECT_EQ(fits.wedge_fragments, 3);
+    EXPECT_EQ(fits.v, 0.0f);
+    EXPECT_EQ(fits.last_flag, ' ');
+  }
+  const Probe saturated = probe(65, IntegerOverflow::Saturate, "r8");
+  EXPECT_EQ(saturated.v, 0.0f);
+  EXPECT_EQ(saturated.last_flag, 's');
+  const Probe wrapped = probe(65, IntegerOverflow::Wrap, "r8");
+  EXPECT_EQ(wrapped.v, 1.0f);
+  EXPECT_EQ(wrapped.last_flag, 'w');
+  // k = 128 does not fit the clear.
+  EXPECT_THROW(probe(128, IntegerOverflow::Saturate, "r8"), pipeline::InputError);
+}
+
+// The 8-bit buffer is the 16-bit one while no partial sum leaves
+// [-128, 127]: on the default scene at k = 32 (up to four wedges deep); at
+// k = 127 (the most it can clear to) sums past -128 saturate, and pixels of
+// the umbra come out lit or the reverse.
+TEST(WedgeTechnique, EightBitBufferIsTheSixteenBitOneUntilItOverflows) {
+  const pipeline::Scene& s = testing_support::defaultScene();
+  auto differing = [&](int k) {
+    const std::string ks = std::to_string(k);
+    const auto r8 = renderV(s, {{"buffer", "r8"}, {"k", ks}}, 96);
+    const auto r16 = renderV(s, {{"buffer", "r16"}, {"k", ks}}, 96);
+    size_t n = 0;
+    for (size_t i = 0; i < r8.size(); ++i)
+      n += r8[i] != r16[i];
+    return n;
+  };
+  EXPECT_EQ(differing(32), 0u);
+  EXPECT_GT(differing(127), 50u);
 }
 
 }  // namespace

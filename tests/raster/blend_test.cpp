@@ -142,6 +142,17 @@ TEST(Blend, IntegerTargetsSaturateOrWrap) {
   drawOnce(li, blendState(BlendOp::Subtract, BlendFactor::One, BlendFactor::One),
            Solid{glm::vec4(0.0f), glm::ivec4(-300)});
   EXPECT_EQ(li.texel(0, 0).r, 32468.0f);  // Subtract: src - dst = -300 - (-32768) = 32468
+  // R8_SINT: [-128, 127], the same policies.
+  raster::ColorSurface li8(8, 8, ColorFormat::R8_SINT);
+  li8.clearInteger(-100);
+  drawOnce(li8, add, Solid{glm::vec4(0.0f), glm::ivec4(-28)});
+  EXPECT_EQ(li8.texel(0, 0).r, -128.0f);  // exactly the bottom
+  drawOnce(li8, add, Solid{glm::vec4(0.0f), glm::ivec4(-1)});
+  EXPECT_EQ(li8.texel(0, 0).r, -128.0f);  // saturated
+  drawOnce(li8, add, Solid{glm::vec4(0.0f), glm::ivec4(-1)}, wrap);
+  EXPECT_EQ(li8.texel(0, 0).r, 127.0f);  // wrapped
+  li8.clearInteger(300);
+  EXPECT_EQ(li8.texel(0, 0).r, 127.0f);  // a clear saturates to the range
   raster::ColorSurface u(8, 8, ColorFormat::R32_UINT);
   u.clearInteger(4294967295ll);
   drawOnce(u, add, Solid{glm::vec4(0.0f), glm::ivec4(1)}, wrap);
