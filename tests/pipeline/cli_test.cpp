@@ -236,10 +236,10 @@ TEST(CliBench, ShardsMergeIntoTheWholeSweep) {
       dir);
   ASSERT_EQ(m.code, 0) << m.err;
   const nlohmann::json all = nlohmann::json::parse(readText(dir + "/all/results.json"));
-  ASSERT_EQ(all["results"].size(), 8u);  // every configuration of --quick once
+  ASSERT_EQ(all["results"].size(), 10u);  // every configuration of --quick once
   const std::string csv = readText(dir + "/all/results.csv");
   EXPECT_EQ(csv.rfind("scene,width,height,configuration,median_ms,ratio_to_reference", 0), 0u);
-  EXPECT_EQ(lines(csv), 9u);
+  EXPECT_EQ(lines(csv), 11u);
   EXPECT_NE(m.out.find("| default | 128x128 | reference samples=64 |"), std::string::npos) << m.out;
   const CliRun bad = run("bench --quick --shard 2/2", dir);
   EXPECT_EQ(bad.code, 2);
