@@ -3,7 +3,9 @@
 // the wedge's front faces with depth LESS against the receivers, so a
 // fragment exists only where the wedge starts in front of the receiver. Per
 // fragment: the eye ray through the pixel centre, clipped by the wedge's
-// four planes, gives the entry p_f and the exit p_b; p is the receiver point
+// four planes, gives the entry p_f and the exit p_b (a wedge holding the eye
+// is drawn by its back faces and counts as entered through its front plane:
+// the LI buffer's start takes the eye as lit); p is the receiver point
 // (the pixel's depth, unprojected); p_i = p when p comes before p_b (p is
 // inside the wedge), else p_b; the program outputs k (s(p_i) - s(p_f)),
 // rounded to an integer for the R16_SINT light-intensity buffer (added by the
@@ -38,6 +40,9 @@ struct WedgeConstants {
   float inv_front_left = 0, inv_back_left = 0, inv_front_right = 0, inv_back_right = 0;
   float inv_left_edge = 0, inv_right_edge = 0;
   bool left_shared = false, right_shared = false;
+  // The eye is inside the wedge: drawn by its back faces, entered through
+  // the front plane as far as the LI buffer's start is concerned.
+  bool eye_inside = false;
   glm::vec4 quad{0.0f};  // the edge's shadow-volume quad plane, n out of the volume
 
   float distance(int plane, const glm::vec3& p) const {
@@ -146,6 +151,14 @@ struct PenumbraWedgeProgram {
                       (dir.x * dir.x + dir.y * dir.y + dir.z * dir.z);
     float value = 0.0f;
     std::array<uint32_t, kWedgeCounts> n{};
+    if (wedge->eye_inside) {
+      // The LI buffer's start (k, or the hard count) takes the eye as lit
+      // by this edge, so the ray counts as entering through the front
+      // plane: s_f = 1, and the eye's own s is not subtracted.
+      t_in = 0.0f;
+      plane_in = WedgeConstants::kFront;
+      outside = false;
+    }
     if (!outside && plane_in >= 0 && t_in < t_out && t_in < t_p) {
       const float s_f = onPlane(plane_in, o + t_in * dir, n);
       const bool p_inside = t_p < t_out || plane_out < 0;
@@ -158,7 +171,14 @@ struct PenumbraWedgeProgram {
         // segment p_f..p_i enters the volume through it, -k where it leaves.
         const float t_i = t_p < t_out || plane_out < 0 ? t_p : t_out;
         const float qd = wedge->quad.x * dir.x + wedge->quad.y * dir.y + wedge->quad.z * dir.z;
-        if (qd != 0.0f) {
+        if (wedge->eye_inside) {
+          // No entry on the lit side to start from: +k where p_i itself is
+          // inside the volume (the hard count has this edge there).
+          const glm::vec3 pi = o + t_i * dir;
+          const float side =
+              wedge->quad.x * pi.x + wedge->quad.y * pi.y + wedge->quad.z * pi.z + wedge->quad.w;
+          if (side < 0.0f) value += st.k;
+        } else if (qd != 0.0f) {
           const float t_q =
               -(wedge->quad.x * o.x + wedge->quad.y * o.y + wedge->quad.z * o.z + wedge->quad.w) /
               qd;

@@ -130,7 +130,9 @@ shaders::WedgeConstants constantsOf(const PenumbraWedge& w) {
 template <bool kInteger>
 void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedge>>& wedges,
                 const shaders::WedgeProgramSettings& settings, const raster::Texture& depth,
-                raster::ColorSurface& li) {
+                const WedgeBounds& bounds, raster::ColorSurface& li) {
+  const glm::dvec3 eye = pass.scene.camera.eye;
+  uint64_t eye_inside = 0;
   raster::PipelineState state;
   state.rasterizer.cull = raster::CullMode::Back;
   state.rasterizer.depth_clamp = true;
@@ -139,6 +141,11 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
   state.depth_stencil.depth_func = raster::CompareFunc::Less;
   state.blend[0] = raster::BlendState::additive();
   state.depth_stencil.hierarchical_depth = settings.zmax_culling;
+  // A wedge holding the eye has no front face before the receivers: its
+  // back faces cover every pixel whose ray runs through it.
+  raster::PipelineState inside = state;
+  inside.rasterizer.cull = raster::CullMode::Front;
+  inside.depth_stencil.depth_test = false;
   raster::Framebuffer fb = pass.framebuffer;
   fb.color[0] = &li;
   size_t count = 0;
@@ -156,6 +163,7 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
   for (const auto& list : wedges) {
     for (const PenumbraWedge& w : list) {
       constants.push_back(constantsOf(w));
+      constants.back().eye_inside = insideWedge(w, eye, 1e-9 * glm::length(bounds.hi - bounds.lo));
       std::vector<glm::vec4>& c = clip.emplace_back();
       c.reserve(w.triangles.size());
       for (const glm::dvec3& p : w.triangles)
@@ -166,7 +174,9 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
       fs.settings = &settings;
       fs.depth = &depth;
       fs.textures = {&depth};
-      pass.device.draw(fb, state, std::span<const glm::vec4>(c), shaders::ClipPositionVertex{}, fs);
+      eye_inside += constants.back().eye_inside;
+      pass.device.draw(fb, constants.back().eye_inside ? inside : state,
+                       std::span<const glm::vec4>(c), shaders::ClipPositionVertex{}, fs);
     }
   }
   pass.log.add(pass.device.submitBatch());
@@ -175,6 +185,7 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
     for (int c = 0; c < shaders::kWedgeCounts; ++c)
       totals[c] += counts[i * shaders::kWedgeCounts + c].load();
   pass.log.count("wedges", count);
+  pass.log.count("wedges_with_the_eye_inside", eye_inside);
   pass.log.count("eq3_evaluations", totals[shaders::kEvaluated]);
   pass.log.count("front_back_constants", totals[shaders::kPlaneConstant]);
   pass.log.count("shared_side_skips", totals[shaders::kSharedSkipped]);
@@ -284,9 +295,9 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   }
   const raster::Texture depth = raster::Texture::tex2D(depth_copy);
   if (integer)
-    drawWedges<true>(pass, wedges, settings, depth, li);
+    drawWedges<true>(pass, wedges, settings, depth, bounds, li);
   else
-    drawWedges<false>(pass, wedges, settings, depth, li);
+    drawWedges<false>(pass, wedges, settings, depth, bounds, li);
   pass.log.end({{"LI", &li, nullptr}});
 
   pass.log.begin("resolve");

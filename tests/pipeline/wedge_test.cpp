@@ -356,4 +356,50 @@ TEST(WedgeTechnique, NoNanAndUnitRangeInDegenerateConfigurations) {
   }
 }
 
+// The eye inside the penumbra wedge of a plate's edge, looking at the
+// ground's penumbra beyond it: the wedge has no front face in front of the
+// receivers. wedge02 draws it by its back faces (entered through the front
+// plane, as the LI buffer's start assumes), ssv03 draws that half with its
+// program testing the half's planes; without either, the edge's penumbra is
+// lost (hard-sv's error).
+TEST(SoftTechniques, EyeInsideAWedge) {
+  const pipeline::Scene scene = pipeline::parseScene(
+      R"({"camera": {"eye": [0.6, 0.6, 0.0], "target": [1.6, 0.0, 0.3], "up": [0.0, 1.0, 0.0],
+                     "fov_y": 70.0, "near": 0.05, "far": 50.0},
+          "lights": [{"type": "sphere", "center": [0.0, 3.0, 0.0], "radius": 0.5}],
+          "objects": [{"mesh": ")" +
+          testing_support::dataPath("meshes/box.drc") +
+          R"(", "receives": false, "transform": {"scale": [0.5, 0.02, 0.5], "translate": [0, 1.0, 0]}},
+                      {"mesh": ")" +
+          testing_support::dataPath("meshes/plane.drc") + R"(", "casts": false}]})",
+      "eye_in_wedge", "/");
+  pipeline::ReferenceOptions ro;
+  ro.samples = 64;
+  const pipeline::Reference ref = pipeline::computeReference(scene, 0, 64, 64, ro);
+  auto error = [&](const char* technique, const std::map<std::string, std::string>& set,
+                   uint64_t* eye_inside = nullptr) {
+    pipeline::RenderOptions o;
+    o.technique = technique;
+    o.width = o.height = 64;
+    o.overrides = set;
+    const pipeline::RenderResult r = pipeline::render(scene, o);
+    for (const pipeline::PassRecord& p : r.passes)
+      for (const auto& [n, v] : p.technique_counters)
+        if (eye_inside != nullptr && n.find("eye_inside") != std::string::npos) *eye_inside += v;
+    return pipeline::compareVisibility(pipeline::surfaceValues(*r.visibility[0]).pixels,
+                                       ref.visibility, ref.receiver)
+        .penumbra.rmse;
+  };
+  const double hard = error("hard-sv", {});
+  ASSERT_GT(hard, 0.1);
+  for (const char* umbra : {"wedges", "hard"}) {
+    uint64_t inside = 0;
+    EXPECT_LT(error("wedge02", {{"umbra", umbra}}, &inside), 0.3 * hard) << umbra;
+    EXPECT_EQ(inside, 1u) << umbra;
+  }
+  uint64_t inside = 0;
+  EXPECT_LT(error("ssv03", {}, &inside), 0.1 * hard);
+  EXPECT_EQ(inside, 1u);
+}
+
 }  // namespace
