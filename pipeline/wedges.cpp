@@ -16,9 +16,17 @@ namespace {
 
 // The end of wedge w at vertex v with a plane of its own: spanned by v - c
 // and the quad normal, interpolation direction the quad normal.
+// A point of w's edge away from the end at `left` or the right one: the
+// midpoint, or for the zero-length edges of the extra wedges at an acute
+// vertex, a step along the edge direction.
+glm::dvec3 edgeInterior(const PenumbraWedge& w, bool from_left) {
+  if (w.e0 != w.e1) return 0.5 * (w.e0 + w.e1);
+  return from_left ? w.e0 + w.edge_dir : w.e1 - w.edge_dir;
+}
+
 void ownSide(PenumbraWedge& w, bool left, const glm::dvec3& c) {
   const glm::dvec3 v = left ? w.e0 : w.e1;
-  const glm::dvec3 mid = 0.5 * (w.e0 + w.e1);
+  const glm::dvec3 mid = edgeInterior(w, left);
   const WedgePlane p = orientedAway(planeWithNormal(glm::cross(v - c, w.quad_normal), v), mid);
   (left ? w.left : w.right) = p;
   (left ? w.left_dir : w.right_dir) = inPlane(w.quad_normal, p.n);
@@ -55,11 +63,11 @@ bool sharedSide(PenumbraWedge& in, PenumbraWedge& out, const glm::dvec3& c, bool
   if (std::abs(glm::dot(nn, seen(in.edge_dir))) < kMinCos ||
       std::abs(glm::dot(nn, seen(out.edge_dir))) < kMinCos)
     return false;
-  const WedgePlane p = orientedAway(planeWithNormal(n, v), 0.5 * (in.e0 + in.e1));
+  const WedgePlane p = orientedAway(planeWithNormal(n, v), edgeInterior(in, false));
   WedgePlane q = p;
   q.n = -p.n;
   q.d = -p.d;
-  if (q.distance(0.5 * (out.e0 + out.e1)) > 0.0) return false;  // a fold: both on one side
+  if (q.distance(edgeInterior(out, true)) > 0.0) return false;  // a fold: both on one side
   const glm::dvec3 dir = inPlane(in.quad_normal + out.quad_normal, p.n);
   in.right = p;
   in.right_dir = dir;
@@ -191,6 +199,50 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
     for (size_t k = 0; k < pairs; ++k) {
       if (ins[k] != it->second[k]) joints.push_back({ins[k], it->second[k]});
     }
+  }
+  // Extra wedges at acute vertices (the paper's Figure 7): m wedges with a
+  // zero-length edge at v, their quad normals turned from the incoming
+  // edge's to the outgoing one's about the axis v - c in equal steps, each
+  // edge direction cross(n, v - c); the joint becomes a chain of m + 1.
+  if (options.acute_wedges > 0) {
+    const double cos_limit = deterministicSinCos(degreesToRadians(options.acute_degrees)).cos;
+    std::vector<Joint> chained;
+    for (const Joint& j : joints) {
+      const PenumbraWedge a = wedges[j.in], b = wedges[j.out];
+      const glm::dvec3 v = a.e1;
+      const glm::dvec3 axis = glm::normalize(v - c);
+      auto seen = [&](const glm::dvec3& u) {
+        const glm::dvec3 p = u - glm::dot(u, axis) * axis;
+        return glm::length(p) > 1e-12 ? glm::normalize(p) : glm::dvec3(0.0);
+      };
+      // The silhouette's interior angle at v as the light sees it.
+      const double cos_turn = glm::dot(seen(-a.edge_dir), seen(b.edge_dir));
+      if (!(cos_turn > cos_limit)) {
+        chained.push_back(j);
+        continue;
+      }
+      ++st.acute_vertices;
+      const glm::dvec3 x = a.quad_normal, y = glm::cross(axis, x);
+      const double phi = deterministicAtan2(glm::dot(b.quad_normal, y), glm::dot(b.quad_normal, x));
+      size_t prev = j.in;
+      for (int k = 1; k <= options.acute_wedges; ++k) {
+        const SinCos sc = deterministicSinCos(phi * k / (options.acute_wedges + 1));
+        PenumbraWedge w;
+        w.e0 = w.e1 = v;
+        w.quad_normal = glm::normalize(sc.cos * x + sc.sin * y);
+        w.edge_dir = glm::normalize(glm::cross(w.quad_normal, v - c));
+        const glm::dvec3 beyond = v + (v - c);
+        w.front = orientedAway(planeThrough(v, v + w.edge_dir, c - r * w.quad_normal), beyond);
+        w.back = orientedAway(planeThrough(v, v + w.edge_dir, c + r * w.quad_normal), beyond);
+        wedges.push_back(w);
+        ends.emplace_back(ends[j.in].second, ends[j.in].second);
+        chained.push_back({prev, wedges.size() - 1});
+        prev = wedges.size() - 1;
+        ++st.extra_wedges;
+      }
+      chained.push_back({prev, j.out});
+    }
+    joints = std::move(chained);
   }
   st.joints = joints.size();
   // Side planes crossing beyond the edge: the far points of its ends (as far

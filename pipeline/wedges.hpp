@@ -68,6 +68,8 @@ struct WedgeStats {
   size_t own_sides = 0;         // ends with a plane of their own
   size_t light_sides = 0;       // shared planes through the light centre (crossing fixed)
   size_t sides_cross = 0;       // wedges cut short where their side planes meet
+  size_t acute_vertices = 0;    // joints that got extra wedges
+  size_t extra_wedges = 0;
   size_t triangles = 0;
 };
 
@@ -76,6 +78,10 @@ struct WedgeOptions {
   bool independent_sides = false;  // every end its own plane (through v and c, holding n)
   bool connect_parallel = true;    // a dropped edge's neighbours meet at one of its ends
   bool paper_sides = true;         // the paper's shared planes first (else through the light)
+  // Extra wedges at each joint whose interior angle, as the light sees it,
+  // is below acute_degrees (0: none).
+  int acute_wedges = 0;
+  double acute_degrees = 60.0;
 };
 
 std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,

@@ -83,6 +83,21 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
         45.0,
         {},
         "drop silhouette edges within this angle of the direction to the light"},
+       {"acute_wedges",
+        ParamSpec::Type::Int,
+        0,
+        0,
+        16,
+        {},
+        "extra wedges at each silhouette vertex sharper than acute_degrees (the paper's Figure 7; "
+        "0: none)"},
+       {"acute_degrees",
+        ParamSpec::Type::Float,
+        60.0,
+        1.0,
+        179.0,
+        {},
+        "a silhouette vertex is acute below this interior angle, as the light sees it"},
        {"connect_parallel",
         ParamSpec::Type::Bool,
         true,
@@ -240,13 +255,21 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   options.independent_sides = pass.params.choice("sides") == "independent";
   options.paper_sides = pass.params.choice("sides") == "paper";
   options.connect_parallel = pass.params.boolean("connect_parallel");
+  options.acute_wedges = pass.params.integer("acute_wedges");
+  options.acute_degrees = pass.params.number("acute_degrees");
   std::vector<std::vector<PenumbraWedge>> wedges;
+  uint64_t acute = 0, extra = 0;
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
     if (!pass.scene.objects[i].casts) continue;
+    WedgeStats st;
     wedges.push_back(buildPenumbraWedges(pass.scene.objects[i].mesh,
                                          pass.geometry.objects[i].adjacency, c, r, bounds, options,
-                                         nullptr));
+                                         &st));
+    acute += st.acute_vertices;
+    extra += st.extra_wedges;
   }
+  pass.log.count("acute_vertices", acute);
+  pass.log.count("extra_wedges", extra);
   shaders::WedgeProgramSettings settings;
   const Mat4 inv = inverse(pass.geometry.view_projection);
   for (int i = 0; i < 16; ++i)

@@ -356,6 +356,27 @@ TEST(WedgeTechnique, NoNanAndUnitRangeInDegenerateConfigurations) {
   }
 }
 
+// The acute scene's 8-degree apex: seen from the light its turn is split
+// over the short edges of the prism's thickness, so at 100 degrees two
+// joints qualify; two extra wedges each lower the penumbra error there.
+TEST(WedgeTechnique, ExtraWedgesAtAcuteVerticesLowerTheError) {
+  const pipeline::Scene s = pipeline::loadScene(testing_support::dataPath("scenes/acute.json"));
+  pipeline::ReferenceOptions ro;
+  ro.samples = 256;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, 96, 96, ro);
+  auto rmse = [&](const std::map<std::string, std::string>& set) {
+    const auto v = renderV(s, set, 96);
+    for (float x : v)
+      EXPECT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f);
+    return pipeline::compareVisibility(v, ref.visibility, ref.receiver).penumbra.rmse;
+  };
+  const double plain = rmse({});
+  const double extra = rmse({{"acute_wedges", "2"}, {"acute_degrees", "100"}});
+  EXPECT_LT(extra, 0.95 * plain) << extra << " vs " << plain;
+  // Many wedges at every joint stay finite and in range.
+  rmse({{"acute_wedges", "16"}, {"acute_degrees", "179"}});
+}
+
 // The eye inside the penumbra wedge of a plate's edge, looking at the
 // ground's penumbra beyond it: the wedge has no front face in front of the
 // receivers. wedge02 draws it by its back faces (entered through the front
