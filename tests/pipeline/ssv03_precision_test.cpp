@@ -17,6 +17,7 @@
 #include "pipeline/image_io.hpp"
 #include "pipeline/render.hpp"
 #include "raster/pixel_trace.hpp"
+#include "tests/pipeline/degenerate_scenes.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -142,10 +143,11 @@ void carryStudy(int carry_bits, int max_k) {
       ASSERT_FALSE(flagged) << "k " << k;
     }
   }
-  std::printf("carry_bits %d: pixel (%d, %d), one-plate outer bytes %d %d %d %d, largest %d, "
-              "first saturation at k = %d (predicted %d)\n",
-              carry_bits, bx, by, bytes1[0], bytes1[1], bytes1[2], bytes1[3], best, saturated_at,
-              first_overflow);
+  std::printf(
+      "carry_bits %d: pixel (%d, %d), one-plate outer bytes %d %d %d %d, largest %d, "
+      "first saturation at k = %d (predicted %d)\n",
+      carry_bits, bx, by, bytes1[0], bytes1[1], bytes1[2], bytes1[3], best, saturated_at,
+      first_overflow);
   if (first_overflow <= max_k) {
     EXPECT_EQ(saturated_at, first_overflow) << "largest digit " << best;
   } else {
@@ -182,46 +184,8 @@ TEST(Ssv03Precision, PackedIsTheFloatTargetToTwelveBits) {
   EXPECT_LT(worst, 0.02);  // a few wedges' roundings of 1/2046 each
 }
 
-std::string objectJson(const std::string& mesh, const std::string& transform) {
-  return R"({"mesh": ")" + testing_support::dataPath("meshes/" + mesh) + R"(", "transform": )" +
-         transform + "}";
-}
-
-pipeline::Scene sceneWith(const std::string& light, const std::string& objects) {
-  return pipeline::parseScene(R"({
-    "camera": {"eye": [0.0, 3.0, 5.0], "target": [0.0, 0.3, 0.0], "up": [0.0, 1.0, 0.0],
-               "fov_y": 50.0, "near": 0.05, "far": 50.0},
-    "lights": [)" + light + R"(], "objects": [)" +
-                                  objects + R"(]})",
-                              "robustness", "/");
-}
-
 TEST(Ssv03Technique, NoNanAndUnitRangeInDegenerateConfigurations) {
-  const std::string ground = objectJson("plane.drc", R"({"scale": 1.0})");
-  const std::vector<std::pair<const char*, pipeline::Scene>> cases = {
-      {"edge parallel to the light",
-       sceneWith(R"({"type": "sphere", "center": [0.5, 3.0, 0.02], "radius": 0.3})",
-                 objectJson("box.drc", R"({"scale": [0.5, 0.5, 0.02], "translate": [0, 0.8, 0]})") +
-                     "," + ground)},
-      {"edges crossing the light, light inside the caster's bounds",
-       sceneWith(
-           R"({"type": "sphere", "center": [0.0, 0.6, 0.0], "radius": 0.45})",
-           objectJson("torus.drc", R"({"scale": 1.0, "translate": [0, 0.6, 0]})") + "," + ground)},
-      {"rect light through a caster",
-       sceneWith(
-           R"({"type": "rect", "center": [0.0, 0.8, 0.0], "half_u": [0.8, 0.0, 0.0], "half_v": [0.0, 0.0, 0.2]})",
-           objectJson("box.drc", R"({"scale": 0.3, "translate": [0, 0.8, 0]})") + "," + ground)},
-      {"light in a face's plane",
-       sceneWith(R"({"type": "sphere", "center": [2.0, 1.02, 0.0], "radius": 0.3})",
-                 objectJson("box.drc", R"({"scale": [0.5, 0.02, 0.5], "translate": [0, 1.0, 0]})") +
-                     "," + ground)},
-      // The light touches the ground, a plate stands on it: the wedge of its
-      // bottom edge has the ground as a plane.
-      {"receiver coplanar with a wedge plane",
-       sceneWith(R"({"type": "sphere", "center": [1.5, 0.3, 0.0], "radius": 0.3})",
-                 objectJson("box.drc", R"({"scale": [0.02, 0.4, 0.5], "translate": [0, 0.4, 0]})") +
-                     "," + ground)},
-  };
+  const auto cases = testing_support::degenerateScenes();
   const std::vector<std::map<std::string, std::string>> variants = {
       {}, {{"program", "lut"}}, {{"target", "float32"}}, {{"culling", "false"}}};
   for (const auto& [what, scene] : cases) {

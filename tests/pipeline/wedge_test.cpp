@@ -19,6 +19,7 @@
 #include "pipeline/reference.hpp"
 #include "pipeline/render.hpp"
 #include "pipeline/wedges.hpp"
+#include "tests/pipeline/degenerate_scenes.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -304,47 +305,8 @@ TEST(WedgeTechnique, EightBitBufferIsTheSixteenBitOneUntilItOverflows) {
 
 namespace {
 
-std::string objectJson(const std::string& mesh, const std::string& transform,
-                       bool receives = true) {
-  return R"({"mesh": ")" + testing_support::dataPath("meshes/" + mesh) + R"(", "receives": )" +
-         (receives ? "true" : "false") + R"(, "transform": )" + transform + "}";
-}
-
-pipeline::Scene robustnessScene(const std::string& light, const std::string& objects) {
-  return pipeline::parseScene(R"({
-    "camera": {"eye": [0.0, 3.0, 5.0], "target": [0.0, 0.3, 0.0], "up": [0.0, 1.0, 0.0],
-               "fov_y": 50.0, "near": 0.05, "far": 50.0},
-    "lights": [)" + light + R"(], "objects": [)" +
-                                  objects + R"(]})",
-                              "robustness", "/");
-}
-
 TEST(WedgeTechnique, NoNanAndUnitRangeInDegenerateConfigurations) {
-  const std::string ground = objectJson("plane.drc", R"({"scale": 1.0})");
-  const std::vector<std::pair<const char*, pipeline::Scene>> cases = {
-      // A vertical edge of the plate points straight at the light: dropped.
-      {"edge parallel to the light",
-       robustnessScene(
-           R"({"type": "sphere", "center": [0.5, 3.0, 0.02], "radius": 0.3})",
-           objectJson("box.drc", R"({"scale": [0.5, 0.5, 0.02], "translate": [0, 0.8, 0]})") + "," +
-               ground)},
-      // The light sits in the torus's hole and overlaps its tube: edges cross the light.
-      {"edges crossing the light, light inside the caster's bounds",
-       robustnessScene(
-           R"({"type": "sphere", "center": [0.0, 0.6, 0.0], "radius": 0.45})",
-           objectJson("torus.drc", R"({"scale": 1.0, "translate": [0, 0.6, 0]})") + "," + ground)},
-      // The light in the plane of the plate's top face.
-      {"light in a face's plane",
-       robustnessScene(
-           R"({"type": "sphere", "center": [2.0, 1.02, 0.0], "radius": 0.3})",
-           objectJson("box.drc", R"({"scale": [0.5, 0.02, 0.5], "translate": [0, 1.0, 0]})") + "," +
-               ground)},
-      // A rect light: the sphere of equal area.
-      {"rect light",
-       robustnessScene(
-           R"({"type": "rect", "center": [0.3, 3.0, 0.0], "half_u": [0.3, 0.0, 0.0], "half_v": [0.0, 0.0, 0.2]})",
-           objectJson("box.drc", R"({"scale": 0.3, "translate": [0, 0.8, 0]})") + "," + ground)},
-  };
+  const auto cases = testing_support::degenerateScenes();
   for (const auto& [what, scene] : cases) {
     for (const char* umbra : {"wedges", "hard"}) {
       for (const char* buffer : {"r16", "float32"}) {
