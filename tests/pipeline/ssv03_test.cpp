@@ -162,7 +162,8 @@ TEST(EdgeCoverage, HardVisibilityMinusSignedTermsIsTheVisibleShare) {
   for (const bool rect : {false, true}) {
     const dvec3 hu(0.5, 0, 0), hv(0, 0, 0.4);
     const double r = 0.5;
-    for (double x = -1.6; x <= 1.6; x += 0.2) {
+    for (int i = -8; i <= 8; ++i) {
+      const double x = 0.2 * i;
       const dvec3 p(x, 0.0, 0.3 * x);
       // The centre hidden iff the segment p-c crosses the quad.
       const bool hidden =
