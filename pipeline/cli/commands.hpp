@@ -24,7 +24,9 @@ struct RenderArgs {
   std::string technique = "hard-sv";
   std::vector<std::string> sets;  // name=value or technique.name=value
   std::string dump_dir;
-  std::string trace_pixel;  // "x,y"
+  std::string trace_pixel;       // "x,y"
+  std::string precision;         // a preset model's name, "" = the reference model
+  std::string integer_overflow;  // "saturate" or "wrap", "" = the model's
 };
 
 struct GoldenArgs {

@@ -37,6 +37,10 @@ int main(int argc, char** argv) {
   r->add_option("--set", render.sets, "technique parameter name=value (repeatable)");
   r->add_option("--dump-passes", render.dump_dir, "write every pass's buffers to this folder");
   r->add_option("--trace-pixel", render.trace_pixel, "record the history of pixel X,Y");
+  r->add_option("--precision", render.precision,
+                "the device's precision model: reference (default), d3d11 or llvmpipe");
+  r->add_option("--integer-overflow", render.integer_overflow,
+                "integer targets past their range: saturate (the models' default) or wrap");
   addCommon(r, render.common);
 
   cli::CommonOptions demo;

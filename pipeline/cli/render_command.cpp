@@ -14,6 +14,7 @@
 #include "pipeline/render.hpp"
 #include "pipeline/scene.hpp"
 #include "pipeline/trace_json.hpp"
+#include "raster/precision_model.hpp"
 
 namespace cli {
 
@@ -90,6 +91,20 @@ int runRender(const RenderArgs& args) {
       name = name.substr(dot + 1);
     }
     options.overrides[name] = s.substr(eq + 1);
+  }
+  if (!args.precision.empty()) {
+    const std::optional<raster::PrecisionModel> model = raster::presetModel(args.precision);
+    if (!model) {
+      throw InputError("--precision " + args.precision + ": expected reference, d3d11 or llvmpipe");
+    }
+    options.precision = *model;
+  }
+  if (args.integer_overflow == "wrap") {
+    options.precision.integer_overflow = raster::IntegerOverflow::Wrap;
+  } else if (args.integer_overflow == "saturate") {
+    options.precision.integer_overflow = raster::IntegerOverflow::Saturate;
+  } else if (!args.integer_overflow.empty()) {
+    throw InputError("--integer-overflow " + args.integer_overflow + ": expected saturate or wrap");
   }
   const int w = options.width > 0 ? options.width : scene.width;
   const int h = options.height > 0 ? options.height : scene.height;

@@ -64,6 +64,16 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   const nlohmann::json trace = nlohmann::json::parse(readText(dir + "/o/trace.json"));
   EXPECT_EQ(trace["pixel"], nlohmann::json({40, 60}));
   EXPECT_GE(trace["fragments"].size(), 2u);
+  // The device's precision model from the command line, recorded in stats.json.
+  const CliRun m =
+      run("render " + dataPath("scenes/default.json") +
+              " --size 32x32 --precision llvmpipe --integer-overflow wrap --out " + dir + "/m",
+          dir);
+  ASSERT_EQ(m.code, 0) << m.err;
+  const nlohmann::json stats = nlohmann::json::parse(readText(dir + "/m/stats.json"));
+  EXPECT_EQ(stats["precision_model"],
+            "unorm_rounding=nearest_even half_rounding=nearest_even denormals=flush "
+            "unorm8_blend=integer integer_overflow=wrap subtexel_bits=8");
 }
 
 TEST(Cli, ListAndInfo) {
@@ -144,6 +154,16 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
   expectBadInput("render " + scene + " --set extrusoin=3", "did you mean 'extrusion'?");
   expectBadInput("render " + scene + " --trace-pixel 600,3",
                  "--trace-pixel 600,3: outside the 512x512 image");
+  expectBadInput("render " + scene + " --precision gpu",
+                 "--precision gpu: expected reference, d3d11 or llvmpipe");
+  expectBadInput("render " + scene + " --integer-overflow clamp",
+                 "--integer-overflow clamp: expected saturate or wrap");
+  expectBadInput("render " + scene + " --technique ssv03 --set split=2",
+                 "ssv03: split needs a rect light (light 0 is a sphere)");
+  expectBadInput("render " + scene + " --technique ssv03 --set carry_bits=1",
+                 "ssv03: channels x (8 - carry_bits) must be at most 24 bits");
+  expectBadInput("render " + scene + " --technique wedge02 --set buffer=r8",
+                 "wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got 255)");
   expectBadInput("render /no/such.json", "/no/such.json: no such scene file");
   expectBadInput("render", "scene is required");
   expectBadInput("render " + scene + " --frobnicate", "frobnicate");
