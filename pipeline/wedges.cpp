@@ -14,16 +14,16 @@
 namespace pipeline {
 namespace {
 
-// The end of wedge w at vertex v with a plane of its own: spanned by v - c
-// and the quad normal, interpolation direction the quad normal.
-// A point of w's edge away from the end at `left` or the right one: the
-// midpoint, or for the zero-length edges of the extra wedges at an acute
-// vertex, a step along the edge direction.
+// A point of w's edge away from its left end (from_left) or its right one:
+// the midpoint, or for the zero-length edges of the extra wedges at an
+// acute vertex, a step along the edge direction.
 glm::dvec3 edgeInterior(const PenumbraWedge& w, bool from_left) {
   if (w.e0 != w.e1) return 0.5 * (w.e0 + w.e1);
   return from_left ? w.e0 + w.edge_dir : w.e1 - w.edge_dir;
 }
 
+// The end of wedge w at vertex v with a plane of its own: spanned by v - c
+// and the quad normal, interpolation direction the quad normal.
 void ownSide(PenumbraWedge& w, bool left, const glm::dvec3& c) {
   const glm::dvec3 v = left ? w.e0 : w.e1;
   const glm::dvec3 mid = edgeInterior(w, left);
