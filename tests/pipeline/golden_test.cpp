@@ -172,7 +172,7 @@ TEST(GoldenManifest, MatrixExpandsToEveryTechniqueOnEveryScene) {
   for (const pipeline::GoldenCase& c : cases)
     named += c.name.find(".ssv03-") != std::string::npos ||
              c.name.find(".wedge02-") != std::string::npos;
-  EXPECT_EQ(named, 28u);
+  EXPECT_EQ(named, 42u);
   EXPECT_EQ(cases.size() - named, 8u * pipeline::techniques().size());
   EXPECT_EQ(cases[1].name, "default.hard-sv");
   EXPECT_EQ(cases[1].width, 128);
