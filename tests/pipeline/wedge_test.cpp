@@ -3,8 +3,10 @@
 // light intensity is 1 on the front plane, 0 on the back plane and the same
 // from both wedges on a shared side plane; the technique's V is finite and
 // in [0, 1] on the scenes, the R16_SINT buffer is the float32 one up
-// to its per-fragment rounding, and the soft shadow is closer to the
-// reference than the hard one.
+// to its per-fragment rounding, the R8_SINT one is the R16 one until a sum
+// passes -128, the soft shadow is closer to the reference than the hard
+// one, extra wedges at acute vertices lower the error, and a wedge holding
+// the eye is still counted (wedge02 and ssv03).
 #include <gtest/gtest.h>
 
 #include <cmath>
