@@ -72,7 +72,6 @@ struct WedgeProgramSettings {
   bool smooth = false;
   bool skip_shared = true;
   bool relative = true;  // LI starts from the hard shadow; wedges add their difference
-  bool zmax_culling = true;
 };
 
 // What the program did, per wedge (deterministic totals): eq. 3 evaluated,

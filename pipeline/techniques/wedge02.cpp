@@ -155,7 +155,7 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
   state.depth_stencil.depth_write = false;
   state.depth_stencil.depth_func = raster::CompareFunc::Less;
   state.blend[0] = raster::BlendState::additive();
-  state.depth_stencil.hierarchical_depth = settings.zmax_culling;
+  state.depth_stencil.hierarchical_depth = pass.params.boolean("zmax_culling");
   // A wedge holding the eye has no front face before the receivers: its
   // back faces cover every pixel whose ray runs through it.
   raster::PipelineState inside = state;
@@ -280,7 +280,6 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   settings.k = static_cast<float>(k);
   settings.smooth = pass.params.choice("falloff") == "smooth";
   settings.skip_shared = pass.params.boolean("skip_shared_sides");
-  settings.zmax_culling = pass.params.boolean("zmax_culling");
   settings.relative = pass.params.choice("umbra") == "hard";
   raster::ColorSurface li(w, h,
                           buffer == "r16"  ? raster::ColorFormat::R16_SINT
