@@ -56,22 +56,19 @@ Mat4 multiply(const Mat4& a, const Mat4& b) {
   return r;
 }
 
-glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p) {
-  double out[4];
-  for (int row = 0; row < 4; ++row) {
-    out[row] = m[row] * p.x + m[4 + row] * p.y + m[8 + row] * p.z + m[12 + row];
-  }
-  return {static_cast<float>(out[0]), static_cast<float>(out[1]), static_cast<float>(out[2]),
-          static_cast<float>(out[3])};
+glm::dvec4 clipCoordinates(const Mat4& m, const glm::dvec4& p) {
+  glm::dvec4 out;
+  for (int row = 0; row < 4; ++row)
+    out[row] = m[row] * p.x + m[4 + row] * p.y + m[8 + row] * p.z + m[12 + row] * p.w;
+  return out;
 }
 
 glm::vec4 transformToClip(const Mat4& m, const glm::dvec4& p) {
-  double out[4];
-  for (int row = 0; row < 4; ++row) {
-    out[row] = m[row] * p.x + m[4 + row] * p.y + m[8 + row] * p.z + m[12 + row] * p.w;
-  }
-  return {static_cast<float>(out[0]), static_cast<float>(out[1]), static_cast<float>(out[2]),
-          static_cast<float>(out[3])};
+  return glm::vec4(clipCoordinates(m, p));
+}
+
+glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p) {
+  return transformToClip(m, glm::dvec4(glm::dvec3(p), 1.0));  // m[12 + row] * 1 is exact
 }
 
 Mat4 inverse(const Mat4& m) {

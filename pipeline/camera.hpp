@@ -18,9 +18,11 @@ using Mat4 = std::array<double, 16>;  // column-major
 Mat4 lookAt(glm::dvec3 eye, glm::dvec3 target, glm::dvec3 up);
 Mat4 perspective(double fovy_degrees, double aspect, double near, double far);
 Mat4 multiply(const Mat4& a, const Mat4& b);
-glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p);
-// Homogeneous p (w = 0: a point at infinity); for w = 1 exactly the above.
+// m p in double, for homogeneous p (w = 0: a point at infinity) ...
+glm::dvec4 clipCoordinates(const Mat4& m, const glm::dvec4& p);
+// ... rounded to float; a vec3 is the point (p, 1), the same bits.
 glm::vec4 transformToClip(const Mat4& m, const glm::dvec4& p);
+glm::vec4 transformToClip(const Mat4& m, const glm::vec3& p);
 
 // The inverse by Gauss-Jordan elimination with partial pivoting, in double
 // (the same operations on every machine); throws std::invalid_argument when

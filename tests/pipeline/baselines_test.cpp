@@ -211,13 +211,6 @@ TEST(Baselines, EyeInsideAShadowVolumeNeedsZFail) {
 
 namespace {
 
-glm::dvec4 clipOf(const pipeline::Mat4& m, const glm::dvec4& p) {
-  glm::dvec4 out;
-  for (int row = 0; row < 4; ++row)
-    out[row] = m[row] * p.x + m[4 + row] * p.y + m[8 + row] * p.z + m[12 + row] * p.w;
-  return out;
-}
-
 // Marks every pixel within one pixel (its 3 x 3 neighbourhood) of the
 // screen-space image of the clip-space segment c0-c1 (clipped to w > 0).
 void markSegment(glm::dvec4 c0, glm::dvec4 c1, int size, std::vector<uint8_t>& mask) {
@@ -274,9 +267,10 @@ std::vector<uint8_t> nearVolumeEdges(const pipeline::Scene& scene,
       for (size_t q = 0; q < v.side_triangles; q += 2) {
         // Quad (b, a, a_inf, b_inf) as triangles (0, 1, 2), (0, 2, 3).
         const auto& t = v.triangles[q];
-        const glm::dvec4 b = clipOf(vp, v.positions[t[0]]), a = clipOf(vp, v.positions[t[1]]);
-        const glm::dvec4 a_inf = clipOf(vp, v.positions[t[2]]);
-        const glm::dvec4 b_inf = clipOf(vp, v.positions[v.triangles[q + 1][2]]);
+        const glm::dvec4 b = pipeline::clipCoordinates(vp, v.positions[t[0]]),
+                         a = pipeline::clipCoordinates(vp, v.positions[t[1]]);
+        const glm::dvec4 a_inf = pipeline::clipCoordinates(vp, v.positions[t[2]]);
+        const glm::dvec4 b_inf = pipeline::clipCoordinates(vp, v.positions[v.triangles[q + 1][2]]);
         markSegment(a, b, size, mask);
         markSegment(a, a_inf, size, mask);
         markSegment(b, b_inf, size, mask);
