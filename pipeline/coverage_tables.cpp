@@ -25,6 +25,22 @@ double tableAngle(int i) {
   return -kPi + 2.0 * kPi * i / (kSectorSize - 1);
 }
 
+// Texel (i, j) = value(theta_i, theta_j) in an R16_UNORM or R8_UNORM table.
+raster::ColorSurface sectorTable(raster::ColorFormat format, double (*value)(double, double)) {
+  raster::ColorSurface s(kSectorSize, kSectorSize, format);
+  for (int j = 0; j < kSectorSize; ++j) {
+    for (int i = 0; i < kSectorSize; ++i) {
+      const double v = value(tableAngle(i), tableAngle(j));
+      if (format == raster::ColorFormat::R16_UNORM) {
+        put16(s, i, j, v);
+      } else {
+        put8(s, i, j, v);
+      }
+    }
+  }
+  return s;
+}
+
 }  // namespace
 
 double sphereSectorValue(double a, double b) {
@@ -65,24 +81,14 @@ const AngleCubeMap& angleCubeMap() {
 }
 
 const raster::ColorSurface& sphereSectorTable() {
-  static const raster::ColorSurface kTable = [] {
-    raster::ColorSurface s(kSectorSize, kSectorSize, raster::ColorFormat::R16_UNORM);
-    for (int j = 0; j < kSectorSize; ++j)
-      for (int i = 0; i < kSectorSize; ++i)
-        put16(s, i, j, sphereSectorValue(tableAngle(i), tableAngle(j)));
-    return s;
-  }();
+  static const raster::ColorSurface kTable =
+      sectorTable(raster::ColorFormat::R16_UNORM, sphereSectorValue);
   return kTable;
 }
 
 const raster::ColorSurface& squareSectorTable() {
-  static const raster::ColorSurface kTable = [] {
-    raster::ColorSurface s(kSectorSize, kSectorSize, raster::ColorFormat::R8_UNORM);
-    for (int j = 0; j < kSectorSize; ++j)
-      for (int i = 0; i < kSectorSize; ++i)
-        put8(s, i, j, squareSectorValue(tableAngle(i), tableAngle(j)));
-    return s;
-  }();
+  static const raster::ColorSurface kTable =
+      sectorTable(raster::ColorFormat::R8_UNORM, squareSectorValue);
   return kTable;
 }
 

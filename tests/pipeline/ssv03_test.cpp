@@ -55,11 +55,10 @@ bool segmentMeetsTriangle(const dvec3& a, const dvec3& b, const dvec3& p, const 
   return u >= 0 && v >= 0 && u + v <= 1 && t >= 0 && t <= 1;
 }
 
-// Points of the light on a fine grid with their area weights: the disk of
-// radius r facing p (polar grid), or the rect.
+// Points of the light on a fine grid, each for the same area: the disk of
+// radius r facing p (the square grid's cells inside it), or the rect.
 struct LightGrid {
   std::vector<dvec3> points;
-  std::vector<double> weights;
 };
 LightGrid diskGrid(const dvec3& p, const dvec3& c, double r, int n) {
   LightGrid g;
@@ -71,7 +70,6 @@ LightGrid diskGrid(const dvec3& p, const dvec3& c, double r, int n) {
       const double x = (2.0 * (i + 0.5) / n - 1.0) * r, y = (2.0 * (j + 0.5) / n - 1.0) * r;
       if (x * x + y * y > r * r) continue;
       g.points.push_back(c + x * t + y * b);
-      g.weights.push_back(1.0);
     }
   }
   return g;
@@ -79,10 +77,8 @@ LightGrid diskGrid(const dvec3& p, const dvec3& c, double r, int n) {
 LightGrid rectGrid(const dvec3& c, const dvec3& hu, const dvec3& hv, int n) {
   LightGrid g;
   for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < n; ++j)
       g.points.push_back(c + (2.0 * (i + 0.5) / n - 1.0) * hu + (2.0 * (j + 0.5) / n - 1.0) * hv);
-      g.weights.push_back(1.0);
-    }
   return g;
 }
 
@@ -91,52 +87,60 @@ LightGrid rectGrid(const dvec3& c, const dvec3& hu, const dvec3& hv, int n) {
 // the edge as p sees it.
 double bruteForceTerm(const LightGrid& g, const dvec3& p, const dvec3& c, const dvec3& e0,
                       const dvec3& e1) {
-  double in = 0.0, all = 0.0;
-  for (size_t i = 0; i < g.points.size(); ++i) {
-    all += g.weights[i];
-    if (segmentMeetsTriangle(e0, e1, p, c, g.points[i])) in += g.weights[i];
-  }
-  return in / all;
+  size_t in = 0;
+  for (const dvec3& q : g.points)
+    in += segmentMeetsTriangle(e0, e1, p, c, q);
+  return static_cast<double>(in) / static_cast<double>(g.points.size());
+}
+
+// A receiver point on the ground and an edge of length 1.2 between it and
+// the light centre c (30% to 110% of the way, so some edges lie beyond the
+// light's plane), offset sideways by up to `spread`.
+struct RandomEdge {
+  dvec3 p, e0, e1;
+};
+template <class Rng>
+RandomEdge randomEdge(Rng& rng, const dvec3& c, double spread) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  double x[8];
+  for (double& v : x)
+    v = u(rng);  // drawn in order: argument evaluation order is unspecified
+  RandomEdge e;
+  e.p = dvec3(2.0 * x[0], 0.0, 2.0 * x[1]);
+  const dvec3 mid =
+      e.p + (0.3 + 0.4 * (x[2] + 1.0)) * (c - e.p) + dvec3(spread * x[3], 0, spread * x[4]);
+  const dvec3 dir = glm::normalize(dvec3(x[5], 0.2 * x[6], x[7]));
+  e.e0 = mid - 0.6 * dir;
+  e.e1 = mid + 0.6 * dir;
+  return e;
 }
 
 TEST(EdgeCoverage, DiskTermIsTheShareOfTheLightBeyondTheEdge) {
   std::mt19937_64 rng(3);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const dvec3 c(0.0, 4.0, 0.0);
   const double r = 0.5;
-  int checked = 0, nonzero = 0;
+  int nonzero = 0;
   for (int n = 0; n < 60; ++n) {
-    const dvec3 p(2.0 * u(rng), 0.0, 2.0 * u(rng));
-    const dvec3 mid =
-        p + (0.3 + 0.4 * (u(rng) + 1.0)) * (c - p) + dvec3(0.3 * u(rng), 0, 0.3 * u(rng));
-    const dvec3 dir = glm::normalize(dvec3(u(rng), 0.2 * u(rng), u(rng)));
-    const dvec3 e0 = mid - 0.6 * dir, e1 = mid + 0.6 * dir;
-    const double term =
-        shaders::diskBeyondFraction(shaders::projectToSphereLight(p, c, r, e0, e1), exactAtan2);
-    const double brute = bruteForceTerm(diskGrid(p, c, r, 300), p, c, e0, e1);
+    const RandomEdge e = randomEdge(rng, c, 0.3);
+    const double term = shaders::diskBeyondFraction(
+        shaders::projectToSphereLight(e.p, c, r, e.e0, e.e1), exactAtan2);
+    const double brute = bruteForceTerm(diskGrid(e.p, c, r, 300), e.p, c, e.e0, e.e1);
     EXPECT_NEAR(term, brute, 4e-3) << n;
-    ++checked;
     nonzero += term > 0.01;
   }
   EXPECT_GT(nonzero, 15);
-  EXPECT_EQ(checked, 60);
 }
 
 TEST(EdgeCoverage, RectTermIsTheShareOfTheLightBeyondTheEdge) {
   std::mt19937_64 rng(5);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
   const dvec3 c(0.2, 4.0, -0.1), hu(0.6, 0.0, 0.0), hv(0.0, 0.1, 0.3);  // tilted, 0.6 x ~0.32
   const dvec3 un = glm::normalize(hu), vn = glm::normalize(hv);
   int nonzero = 0;
   for (int n = 0; n < 60; ++n) {
-    const dvec3 p(2.0 * u(rng), 0.0, 2.0 * u(rng));
-    const dvec3 mid =
-        p + (0.3 + 0.4 * (u(rng) + 1.0)) * (c - p) + dvec3(0.4 * u(rng), 0, 0.4 * u(rng));
-    const dvec3 dir = glm::normalize(dvec3(u(rng), 0.2 * u(rng), u(rng)));
-    const dvec3 e0 = mid - 0.6 * dir, e1 = mid + 0.6 * dir;
+    const RandomEdge e = randomEdge(rng, c, 0.4);
     const double term = shaders::squareBeyondFraction(
-        shaders::projectToRectLight(p, c, un, vn, glm::length(hu), glm::length(hv), e0, e1));
-    const double brute = bruteForceTerm(rectGrid(c, hu, hv, 300), p, c, e0, e1);
+        shaders::projectToRectLight(e.p, c, un, vn, glm::length(hu), glm::length(hv), e.e0, e.e1));
+    const double brute = bruteForceTerm(rectGrid(c, hu, hv, 300), e.p, c, e.e0, e.e1);
     EXPECT_NEAR(term, brute, 4e-3) << n;
     nonzero += term > 0.01;
   }
