@@ -13,6 +13,7 @@ add_library(penumbra_pipeline
   golden_manifest.cpp
   image_io.cpp
   json_reader.cpp
+  light_emission.cpp
   light_samples.cpp
   mesh.cpp
   mesh_io.cpp

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstring>
 
+#include <oneapi/tbb/parallel_for.h>
+
 #include "pipeline/deterministic_math.hpp"
 #include "shaders_cpp/edge_coverage.hpp"
 
@@ -103,6 +105,26 @@ raster::ColorSurface splitTable(int channels, int data_bits) {
     for (int c = 0; c < 4; ++c)
       t[c] = c < channels ? static_cast<uint8_t>((value >> (data_bits * c)) & mask) : 0;
   }
+  return s;
+}
+
+double coverageLatticeCoordinate(int i) {
+  return (2.0 * i - (kCoverageLattice - 1)) / (kCoverageLattice - 1);
+}
+
+raster::ColorSurface coverageTable4D(const shaders::EmissionGrid<double>& grid) {
+  constexpr int n = kCoverageLattice, ends = n * n;
+  raster::ColorSurface s(n * n, n * n, raster::ColorFormat::R8_UNORM);
+  // Entry (k0, k1), k = j n + i, computed once for k0 <= k1 and mirrored.
+  tbb::parallel_for(0, ends, [&](int k0) {
+    const glm::dvec2 p0(coverageLatticeCoordinate(k0 % n), coverageLatticeCoordinate(k0 / n));
+    for (int k1 = k0; k1 < ends; ++k1) {
+      const glm::dvec2 p1(coverageLatticeCoordinate(k1 % n), coverageLatticeCoordinate(k1 / n));
+      const double v = shaders::emissionBeyondSegment(grid, p0, p1);
+      put8(s, (k0 % n) * n + k1 % n, (k0 / n) * n + k1 / n, v);
+      put8(s, (k1 % n) * n + k0 % n, (k1 / n) * n + k0 / n, v);
+    }
+  });
   return s;
 }
 

@@ -12,7 +12,12 @@
 //     every aspect);
 //   the split table: 1024 x 1 RGBA8, entry i the digits of
 //     round(i max / 1023), max = 2^(channels data_bits) - 1, data_bits per
-//     channel, R the least significant.
+//     channel, R the least significant;
+//   a textured rect light's 4D coverage table (the paper's 1 MB
+//     single-colour table): 32^4 R8_UNORM texels as a 1024 x 1024 atlas of
+//     32 x 32 tiles, tile (i0, j0) for an edge end p0 at the lattice point
+//     (-1 + 2 i0 / 31, -1 + 2 j0 / 31), texel (i1, j1) in it for p1, holding
+//     the light's emission beyond the segment p0 p1 (textured_coverage.hpp).
 #pragma once
 
 #include <array>
@@ -20,6 +25,7 @@
 
 #include "raster/surface.hpp"
 #include "raster/texture.hpp"
+#include "shaders_cpp/textured_coverage.hpp"
 
 namespace pipeline {
 
@@ -40,5 +46,11 @@ double sphereSectorValue(double theta_a, double theta_b);
 double squareSectorValue(double theta_a, double theta_b);
 
 raster::ColorSurface splitTable(int channels, int data_bits);
+
+inline constexpr int kCoverageLattice = 32;
+double coverageLatticeCoordinate(int i);  // -1 + 2 i / 31
+// Built in parallel (entries are independent: the same bytes for any thread
+// count); symmetric in the two ends.
+raster::ColorSurface coverageTable4D(const shaders::EmissionGrid<double>& grid);
 
 }  // namespace pipeline

@@ -17,6 +17,7 @@
 #include "pipeline/camera.hpp"
 #include "pipeline/fnv1a.hpp"
 #include "pipeline/image_io.hpp"
+#include "pipeline/light_emission.hpp"
 #include "pipeline/light_samples.hpp"
 #include "pipeline/surface_points.hpp"
 
@@ -73,12 +74,15 @@ std::unique_ptr<EmbreeScene> buildEmbree(const Scene& scene, bool casters_only) 
 }
 
 // Fraction of the light's samples visible from p: the points `fixed` when
-// given, otherwise the unit samples mapped to the light as seen from p.
+// given, otherwise the unit samples mapped to the light as seen from p;
+// with `weights` (a textured light) the fraction of their summed weight.
 float visibility(RTCScene occluders, const Light& light, const glm::dvec3& p,
-                 const std::vector<glm::dvec2>& samples, const std::vector<glm::dvec3>& fixed) {
+                 const std::vector<glm::dvec2>& samples, const std::vector<glm::dvec3>& fixed,
+                 const std::vector<double>& weights) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   int visible = 0;
+  double visible_weight = 0.0, total_weight = 0.0;
   for (size_t s = 0; s < samples.size(); ++s) {
     const glm::dvec3 q = fixed.empty() ? lightSamplePoint(light, p, samples[s]) : fixed[s];
     RTCRay ray{};
@@ -93,9 +97,17 @@ float visibility(RTCScene occluders, const Light& light, const glm::dvec3& p,
     ray.tnear = 1e-4f;
     ray.tfar = 1.0f - 1e-4f;
     ray.mask = 0xffffffffu;
+    if (!weights.empty()) {
+      total_weight += weights[s];
+      if (weights[s] == 0.0) continue;  // a black texel: its ray cannot change V
+    }
     rtcOccluded1(occluders, &ctx, &ray);
-    visible += ray.tfar >= 0.0f;  // occluded rays come back with tfar = -inf
+    const bool lit = ray.tfar >= 0.0f;  // occluded rays come back with tfar = -inf
+    visible += lit;
+    if (lit && !weights.empty()) visible_weight += weights[s];
   }
+  if (!weights.empty())  // no sample on an emitting texel: nothing to shadow
+    return total_weight > 0.0 ? static_cast<float>(visible_weight / total_weight) : 1.0f;
   return static_cast<float>(visible) / static_cast<float>(samples.size());
 }
 
@@ -108,6 +120,13 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
       stratifiedSamples(options.samples, options.seed, options.jitter);
   const std::vector<glm::dvec3> fixed =
       options.fixed_samples ? fixedLightSamples(scene, light, samples) : std::vector<glm::dvec3>{};
+  // A textured rect light: each sample weighted by the emission under it.
+  std::vector<double> weights;
+  if (hasEmission(light)) {
+    const shaders::EmissionGrid<double> grid = emissionGrid(light);
+    for (const glm::dvec2& u : samples)
+      weights.push_back(emissionDensity(grid, 2.0 * u - 1.0));
+  }
   Reference ref;
   ref.width = w;
   ref.height = h;
@@ -133,6 +152,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   key.value(light.radius);
   key.value(light.half_u);
   key.value(light.half_v);
+  if (!weights.empty()) key.add(weights.data(), weights.size() * sizeof(double));
   for (const SceneObject& o : scene.objects) {
     key.value(o.casts);
     key.value(o.receives);
@@ -200,7 +220,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
         }
         if (object[i] < 0) continue;
         ref.receiver[i] = scene.objects[static_cast<size_t>(object[i])].receives ? 1 : 0;
-        ref.visibility[i] = visibility(casters->scene, light, position[i], samples, fixed);
+        ref.visibility[i] = visibility(casters->scene, light, position[i], samples, fixed, weights);
       }
       const int done = ++rows_done;
       if (options.progress) {

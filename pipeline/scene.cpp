@@ -11,6 +11,7 @@
 #include "pipeline/image_io.hpp"
 #include "pipeline/input_error.hpp"
 #include "pipeline/json_reader.hpp"
+#include "pipeline/light_emission.hpp"
 #include "pipeline/mesh_io.hpp"
 
 namespace pipeline {
@@ -147,6 +148,25 @@ Light readLight(const JsonReader& j, const std::string& base_dir) {
       if (e.size() == 0) e.fail("an empty texture sequence");
       for (size_t i = 0; i < e.size(); ++i)
         light.emission.push_back(readImageRGBA(resolve(base_dir, e[i].string())));
+    }
+    if (light.type != LightType::Rect || light.isPoint())
+      e.fail(
+          "an emission texture needs a rect light with an area (its texels map to the "
+          "rectangle)");
+    for (const ImageRGBA& image : light.emission) {
+      double total = 0.0;
+      for (int y = 0; y < image.height; ++y) {
+        for (int x = 0; x < image.width; ++x) {
+          const float* t = &image.rgba[(static_cast<size_t>(y) * image.width + x) * 4];
+          if (!(std::isfinite(t[0]) && std::isfinite(t[1]) && std::isfinite(t[2]) && t[0] >= 0.0f &&
+                t[1] >= 0.0f && t[2] >= 0.0f))
+            e.fail(image.path + ": texel (" + std::to_string(x) + ", " + std::to_string(y) +
+                   ") is negative or not finite");
+          total += emissionLuminance(image, x, y);
+        }
+      }
+      if (!(total > 0.0))
+        e.fail(image.path + " is black everywhere (the light would emit nothing)");
     }
   }
   return light;

@@ -9,6 +9,8 @@
 //     1024-entry RGBA8 split table at round(1023 a) (nearest, texel
 //     centres), whose digits a packed target accumulates with carries;
 //   float: a itself, into an R32F target.
+// A textured rect light's term is its emission beyond the edge instead of
+// its area (textured_coverage.hpp, or the 4D table for `lut`).
 // The resolve recombines V = 1 + (inner - outer) / max, clamped to [0, 1],
 // the hard volumes from c having added max to the outer target for each
 // face entering a volume in front of the receiver and to the inner target
@@ -27,6 +29,7 @@
 #include "raster/texture.hpp"
 #include "shaders_cpp/edge_coverage.hpp"
 #include "shaders_cpp/gpu_math.hpp"
+#include "shaders_cpp/textured_coverage.hpp"
 
 namespace shaders {
 
@@ -79,7 +82,24 @@ struct SsvSettings {
   const raster::Texture* positions = nullptr;  // world xyz, w = 1 on receivers, 0 elsewhere
   const raster::Texture* split = nullptr;      // 1024 x 1 RGBA8
   SsvTables tables;
+  // A textured rect light: its emission (analytic) or 4D coverage table
+  // (lut, a rectangle texture over coverage_tables.hpp's atlas).
+  const EmissionGrid<float>* emission = nullptr;
+  const raster::Texture* coverage4d = nullptr;
 };
+
+// The 4D table's lookup: p0 to the nearest lattice point picks the tile
+// (computed, as a shader would), p1 bilinear inside it at texel centres, so
+// no filter reaches a neighbouring tile; one texture load.
+inline float coverage4DLookup(const raster::Texture& table, const raster::PrecisionModel& model,
+                              const glm::vec2& p0, const glm::vec2& p1) {
+  constexpr float half_span = 15.5f;  // (32 - 1) / 2: [-1, 1] to lattice [0, 31]
+  const float i0 = std::clamp(std::nearbyint((p0.x + 1.0f) * half_span), 0.0f, 31.0f);
+  const float j0 = std::clamp(std::nearbyint((p0.y + 1.0f) * half_span), 0.0f, 31.0f);
+  const float x = i0 * 32.0f + 0.5f + std::clamp((p1.x + 1.0f) * half_span, 0.0f, 31.0f);
+  const float y = j0 * 32.0f + 0.5f + std::clamp((p1.y + 1.0f) * half_span, 0.0f, 31.0f);
+  return raster::sample(table, raster::SamplerState{raster::Filter::Bilinear}, model, x, y).r;
+}
 
 // The edge term in float, analytic or through the tables.
 inline float ssvEdgeTerm(const SsvSettings& st, const raster::PrecisionModel& model,
@@ -89,6 +109,10 @@ inline float ssvEdgeTerm(const SsvSettings& st, const raster::PrecisionModel& mo
       l.rect ? projectToRectLight(p, l.center, l.u, l.v, l.half_u, l.half_v, e0, e1)
              : projectToSphereLight(p, l.center, l.radius, e0, e1);
   if (!e.visible) return 0.0f;
+  if (st.emission != nullptr) {
+    if (!st.lut) return texturedSquareBeyondFraction(*st.emission, e);
+    return coverage4DLookup(*st.coverage4d, model, e.p0, e.p1);
+  }
   if (!st.lut) {
     return l.rect ? squareBeyondFraction(e) : diskBeyondFraction(e, atan2Approx);
   }
@@ -114,7 +138,7 @@ struct SsvEdgeProgram {
   const SsvSettings* settings = nullptr;
   const SsvHalfConstants* half = nullptr;
   std::atomic<uint64_t>* counts = nullptr;  // kSsvCounts, this half's
-  std::array<const raster::Texture*, 4> textures{};
+  std::array<const raster::Texture*, 5> textures{};
 
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const SsvSettings& st = *settings;

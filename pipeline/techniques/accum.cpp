@@ -3,6 +3,7 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/geometry.hpp"
+#include "pipeline/light_emission.hpp"
 #include "pipeline/light_samples.hpp"
 #include "pipeline/techniques/hard_sv.hpp"
 #include "pipeline/techniques/shadow_maps.hpp"
@@ -75,10 +76,30 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   accum_fb.color[0] = &accum;
   raster::PipelineState add;
   add.blend[0] = raster::BlendState::additive();
-  const float weight = 1.0f / static_cast<float>(n);
+  // 1/N each, or for a textured light each sample's share of the emission
+  // under the samples (a sample on a black texel is skipped and counted).
+  std::vector<float> weights(points.size(), 1.0f / static_cast<float>(n));
+  if (hasEmission(light)) {
+    const shaders::EmissionGrid<double> grid = emissionGrid(light);
+    std::vector<double> w;
+    double total = 0.0;
+    for (const glm::dvec2& u : unit) {
+      w.push_back(emissionDensity(grid, 2.0 * u - 1.0));
+      total += w.back();
+    }
+    for (size_t i = 0; i < w.size(); ++i)
+      weights[i] = total > 0.0 ? static_cast<float>(w[i] / total) : 0.0f;
+  }
+  uint64_t skipped = 0;
 
   pass.log.begin("accumulate " + std::to_string(n) + " hard shadows");
-  for (const glm::dvec3& point : points) {
+  for (size_t sample = 0; sample < points.size(); ++sample) {
+    const glm::dvec3& point = points[sample];
+    const float weight = weights[sample];
+    if (weight == 0.0f) {
+      ++skipped;
+      continue;
+    }
     if (!sm) {
       pass.framebuffer.depth_stencil->clearStencil(0);
       ShadowVolumeStorage storage;
@@ -105,6 +126,7 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
       drawReceivers(pass, accum, add, weighted);
     }
   }
+  pass.log.count("dark_samples_skipped", skipped);
   pass.log.end({{"accumulation", &accum, nullptr}});
 
   pass.log.begin("resolve");

@@ -7,6 +7,7 @@
 
 #include "pipeline/coverage_tables.hpp"
 #include "pipeline/input_error.hpp"
+#include "pipeline/light_emission.hpp"
 #include "pipeline/ssv_wedges.hpp"
 #include "pipeline/techniques/hard_sv.hpp"
 #include "pipeline/techniques/shadow_maps.hpp"
@@ -132,7 +133,9 @@ shaders::SsvLight programLight(const SoftShadowLight& l) {
 // Textures point at surfaces held here, so it stays where it is built.
 class LightPasses {
  public:
-  LightPasses(VisibilityPass& pass, const SoftShadowLight& light, const raster::Texture& positions)
+  // `emission`: a textured light's grid over this (part of the) light, or null.
+  LightPasses(VisibilityPass& pass, const SoftShadowLight& light, const raster::Texture& positions,
+              const shaders::EmissionGrid<double>* emission)
       : pass_(pass),
         packed_(pass.params.choice("target") == "packed"),
         inner_(pass.visibility.width(), pass.visibility.height(), format()),
@@ -156,6 +159,15 @@ class LightPasses {
     settings_.tables.sector = &sector_texture_;
     if (pass.params.choice("angle_filter") == "nearest")
       settings_.tables.angle_sampler.filter = raster::Filter::Nearest;
+    if (emission != nullptr) {
+      emission_ = toFloat(*emission);
+      settings_.emission = &emission_;
+      if (settings_.lut) {
+        coverage4d_ = std::make_unique<raster::ColorSurface>(coverageTable4D(*emission));
+        coverage4d_texture_ = raster::Texture::rectangle(*coverage4d_);
+        settings_.coverage4d = &coverage4d_texture_;
+      }
+    }
     culling_ = pass.params.boolean("culling");
     options_.tight_rect = pass.params.choice("wedges") == "tight";
     bounds_ = pass.params.choice("bounds") == "receivers" ? receiverBounds(pass.scene)
@@ -194,6 +206,9 @@ class LightPasses {
   raster::Texture split_texture_, sector_texture_, inner_texture_, outer_texture_;
   shaders::SsvDecode decode_;
   shaders::SsvSettings settings_;
+  shaders::EmissionGrid<float> emission_;
+  std::unique_ptr<raster::ColorSurface> coverage4d_;
+  raster::Texture coverage4d_texture_;
   SoftShadowWedgeOptions options_;
   WedgeBounds bounds_;
   bool culling_ = true;
@@ -301,7 +316,7 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
       fs.half = &c;
       fs.counts = &counts[k * shaders::kSsvCounts];
       fs.textures = {settings_.positions, &split_texture_, settings_.tables.angle_cube,
-                     &sector_texture_};
+                     &sector_texture_, settings_.coverage4d};
       raster::Framebuffer target = pass_.framebuffer;
       target.color[0] = half == 0 ? &inner_ : &outer_;
       const std::span<const glm::vec4> tris(clip[k]);
@@ -399,8 +414,9 @@ void loopVolume(VisibilityPass& pass, const TriangleMesh& mesh,
 
 // One light's V into `out` (R32F).
 void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
-                        const raster::Texture& positions, raster::ColorSurface& out) {
-  LightPasses lp(pass, light, positions);
+                        const raster::Texture& positions,
+                        const shaders::EmissionGrid<double>* emission, raster::ColorSurface& out) {
+  LightPasses lp(pass, light, positions, emission);
   if (pass.params.choice("overlap") == "sum") {
     pass.log.begin("hard shadow volumes (the umbra)");
     {
@@ -509,21 +525,39 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
                (2.0 * j + 1.0 - n) / n * scene_light.half_v;
     return l;
   };
+  const bool textured = hasEmission(scene_light);
+  const shaders::EmissionGrid<double> grid =
+      textured ? emissionGrid(scene_light) : shaders::EmissionGrid<double>{};
   if (n == 1) {
-    softShadowsOfLight(pass, lightAt(0, 0), position_texture, pass.visibility);
+    softShadowsOfLight(pass, lightAt(0, 0), position_texture, textured ? &grid : nullptr,
+                       pass.visibility);
   } else {
     raster::ColorSurface sum(w, h, raster::ColorFormat::R32F);
     sum.clearColor(glm::vec4(0.0f));
     raster::ColorSurface part(w, h, raster::ColorFormat::R32F);
+    uint64_t dark = 0;
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {
+        // Each part weighted by its share of the emission (1 / n^2 untextured);
+        // a part of a textured light that emits nothing is skipped.
+        double share = 1.0 / (n * n);
+        shaders::EmissionGrid<double> part_grid;
+        if (textured) {
+          part_grid = emissionSubGrid(grid, (2.0 * i - n) / n, (2.0 * i + 2 - n) / n,
+                                      (2.0 * j - n) / n, (2.0 * j + 2 - n) / n, share);
+          if (share == 0.0) {
+            ++dark;
+            continue;
+          }
+        }
         part.clearColor(glm::vec4(0.0f));
-        softShadowsOfLight(pass, lightAt(i, j), position_texture, part);
+        softShadowsOfLight(pass, lightAt(i, j), position_texture, textured ? &part_grid : nullptr,
+                           part);
         pass.log.begin("sum of the split lights");
         const raster::Texture source = raster::Texture::tex2D(part);
         shaders::CopyTexel add;
         add.source = &source;
-        add.scale = 1.0f / static_cast<float>(n * n);
+        add.scale = static_cast<float>(share);
         add.textures = {&source};
         raster::PipelineState blend;
         blend.blend[0] = raster::BlendState::additive();
@@ -532,6 +566,7 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
       }
     }
     pass.log.begin("visibility");
+    pass.log.count("dark_split_lights_skipped", dark);
     const raster::Texture source = raster::Texture::tex2D(sum);
     shaders::CopyTexel copy;
     copy.source = &source;

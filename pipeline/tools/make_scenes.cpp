@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/atomic_file.hpp"
+#include "pipeline/image_io.hpp"
 #include "pipeline/mesh_io.hpp"
 #include "pipeline/obj_mesh.hpp"
 #include "pipeline/procedural_meshes.hpp"
@@ -215,24 +216,49 @@ int main(int argc, char** argv) {
                                   {"material", {{"diffuse", vec(0.55, 0.6, 0.45)}}},
                                   {"casts", false},
                                   {"receives", true}}})));
-    writeJson(
-        out + "/scenes/overlap.json",
-        scene("overlap",
-              "two casters overlapping as seen from the light: penumbrae that add up "
-              "where the occluders' shadows overlap",
-              json::array(
-                  {object("upper", "sphere", {{"scale", 0.2}, {"translate", vec(0.45, 1.2, 0.3)}},
-                          vec(0.3, 0.7, 0.3)),
-                   object("lower", "box",
-                          {{"scale", vec(0.25, 0.15, 0.25)}, {"translate", vec(0.05, 0.5, 0.05)}},
-                          vec(0.3, 0.3, 0.8)),
-                   ground()}),
-              {{"type", "rect"},
-               {"center", vec(1.5, 3.0, 1.0)},
-               {"half_u", vec(0.3, 0.0, 0.0)},
-               {"half_v", vec(0.0, 0.0, 0.3)},
-               {"color", vec(1, 1, 1)},
-               {"intensity", 1.0}}));
+    const json overlap_objects =
+        json::array({object("upper", "sphere", {{"scale", 0.2}, {"translate", vec(0.45, 1.2, 0.3)}},
+                            vec(0.3, 0.7, 0.3)),
+                     object("lower", "box",
+                            {{"scale", vec(0.25, 0.15, 0.25)}, {"translate", vec(0.05, 0.5, 0.05)}},
+                            vec(0.3, 0.3, 0.8)),
+                     ground()});
+    const json rect_light = {{"type", "rect"},
+                             {"center", vec(1.5, 3.0, 1.0)},
+                             {"half_u", vec(0.3, 0.0, 0.0)},
+                             {"half_v", vec(0.0, 0.0, 0.3)},
+                             {"color", vec(1, 1, 1)},
+                             {"intensity", 1.0}};
+    writeJson(out + "/scenes/overlap.json",
+              scene("overlap",
+                    "two casters overlapping as seen from the light: penumbrae that add up "
+                    "where the occluders' shadows overlap",
+                    overlap_objects, rect_light));
+    // Two strip lights on one rectangle (16 x 16 texels): a bright warm
+    // strip over columns 0-4, nothing over 5-10, a dim cool strip over
+    // 11-15 that is brighter in its top half (t > 0), so that s, t and the
+    // dark middle are all visible in the penumbrae.
+    pipeline::Image8 strips{16, 16, 3, std::vector<uint8_t>(16 * 16 * 3, 0)};
+    for (int y = 0; y < 16; ++y) {
+      for (int x = 0; x < 16; ++x) {
+        uint8_t* t = &strips.pixels[(y * 16 + x) * 3];
+        if (x <= 4) {
+          t[0] = 255, t[1] = 230, t[2] = 200;
+        } else if (x >= 11) {
+          const int level = y < 8 ? 128 : 48;
+          t[0] = static_cast<uint8_t>(level * 3 / 4), t[1] = static_cast<uint8_t>(level * 7 / 8),
+          t[2] = static_cast<uint8_t>(level);
+        }
+      }
+    }
+    pipeline::writePng(out + "/scenes/textured_emission.png", strips);
+    json textured_light = rect_light;
+    textured_light["emission"] = "textured_emission.png";
+    writeJson(out + "/scenes/textured.json",
+              scene("textured",
+                    "overlap's casters under a textured rect light (two strips of unequal "
+                    "brightness, dark between): penumbrae weighted by the emission",
+                    overlap_objects, textured_light));
     writeJson(out + "/scenes/torus.json",
               scene("torus",
                     "a torus over a plane: a lit hole inside the umbra, where penumbrae "

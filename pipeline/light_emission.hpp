@@ -1,0 +1,43 @@
+// A rect light's emission image as the weights of its area: what the
+// reference, accum and ssv03 integrate the light's visibility against.
+// The image is piecewise constant (nearest texels) over the light in its
+// own coordinates (s, t) in [-1, 1]^2, the point centre + s half_u + t
+// half_v: column 0 at s = -1, the image's top row at t = +1. A texel's
+// weight is the Rec. 709 luminance of its stored values (no colour-space
+// conversion): the light stays one colour (`color` x `intensity`), the image
+// says how that power is spread over the rectangle, so a uniform image is
+// the same light as none. An animated light (a sequence) uses frame 0.
+// Everything is in double; the fragment program gets a float copy.
+#pragma once
+
+#include <glm/vec2.hpp>
+
+#include "pipeline/scene.hpp"
+#include "shaders_cpp/textured_coverage.hpp"
+
+namespace pipeline {
+
+bool hasEmission(const Light& light);
+
+// The luminance weights of a texel (stored values; finite, >= 0 as the
+// scene loader checks).
+double emissionLuminance(const ImageRGBA& image, int x, int y);
+
+// The grid of frame 0, its density integrating to 1 over the square.
+// InputError when every texel is black (the light emits nothing).
+shaders::EmissionGrid<double> emissionGrid(const Light& light);
+
+// The density at (s, t), for the sample-based techniques; texel edges
+// belong to the texel on their right / above (the last one holds s = 1).
+double emissionDensity(const shaders::EmissionGrid<double>& grid, const glm::dvec2& st);
+
+// The part of the grid over [s0, s1] x [t0, t1] as a grid of its own (the
+// square mapped to that rectangle), and that part's share of the light's
+// emission. A part that emits nothing comes back with share 0 and a uniform
+// density (never used).
+shaders::EmissionGrid<double> emissionSubGrid(const shaders::EmissionGrid<double>& grid, double s0,
+                                              double s1, double t0, double t1, double& share);
+
+shaders::EmissionGrid<float> toFloat(const shaders::EmissionGrid<double>& grid);
+
+}  // namespace pipeline
