@@ -42,6 +42,7 @@ add_executable(pipeline_tests
   pipeline/scene_test.cpp
   pipeline/ssv03_precision_test.cpp
   pipeline/ssv03_test.cpp
+  pipeline/textured_light_test.cpp
   pipeline/wedge_test.cpp)
 target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>"

@@ -167,12 +167,11 @@ TEST(GoldenGtest, HelperPassesOnAMatchFailsOnAMismatchAndUpdatesOnRequest) {
 
 TEST(GoldenManifest, MatrixExpandsToEveryTechniqueOnEveryScene) {
   const auto cases = pipeline::loadGoldenManifest(testing_support::dataPath("golden"));
-  // The matrix, then the named cases (wedge02's and ssv03's variants).
+  // The matrix (SCENE.TECHNIQUE), then the named cases (SCENE.TECHNIQUE-VARIANT).
   size_t named = 0;
   for (const pipeline::GoldenCase& c : cases)
-    named += c.name.find(".ssv03-") != std::string::npos ||
-             c.name.find(".wedge02-") != std::string::npos;
-  EXPECT_EQ(named, 42u);
+    named += c.name.substr(c.name.find('.') + 1) != c.technique;
+  EXPECT_EQ(named, 46u);
   EXPECT_EQ(cases.size() - named, 8u * pipeline::techniques().size());
   EXPECT_EQ(cases[1].name, "default.hard-sv");
   EXPECT_EQ(cases[1].width, 128);

@@ -29,6 +29,7 @@
 #include "pipeline/ssv_wedges.hpp"
 #include "shaders_cpp/edge_coverage.hpp"
 #include "shaders_cpp/gpu_math.hpp"
+#include "tests/pipeline/segment_triangle.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -38,21 +39,6 @@ using glm::dvec3;
 
 double exactAtan2(double y, double x) {
   return pipeline::deterministicAtan2(y, x);
-}
-
-// Whether segment (a, b) meets triangle (p, q, r) (Möller-Trumbore in double).
-bool segmentMeetsTriangle(const dvec3& a, const dvec3& b, const dvec3& p, const dvec3& q,
-                          const dvec3& r) {
-  const dvec3 d = b - a, e1 = q - p, e2 = r - p;
-  const dvec3 h = glm::cross(d, e2);
-  const double det = glm::dot(e1, h);
-  if (std::abs(det) < 1e-300) return false;
-  const dvec3 s = a - p;
-  const double u = glm::dot(s, h) / det;
-  const dvec3 qv = glm::cross(s, e1);
-  const double v = glm::dot(d, qv) / det;
-  const double t = glm::dot(e2, qv) / det;
-  return u >= 0 && v >= 0 && u + v <= 1 && t >= 0 && t <= 1;
 }
 
 // Points of the light on a fine grid, each for the same area: the disk of
@@ -89,7 +75,7 @@ double bruteForceTerm(const LightGrid& g, const dvec3& p, const dvec3& c, const 
                       const dvec3& e1) {
   size_t in = 0;
   for (const dvec3& q : g.points)
-    in += segmentMeetsTriangle(e0, e1, p, c, q);
+    in += testing_support::segmentMeetsTriangle(e0, e1, p, c, q);
   return static_cast<double>(in) / static_cast<double>(g.points.size());
 }
 
@@ -171,10 +157,10 @@ TEST(EdgeCoverage, HardVisibilityMinusSignedTermsIsTheVisibleShare) {
       const dvec3 p(x, 0.0, 0.3 * x);
       // The centre hidden iff the segment p-c crosses the quad.
       const bool hidden =
-          segmentMeetsTriangle(p, c, dvec3(quad.positions[0]), dvec3(quad.positions[2]),
-                               dvec3(quad.positions[1])) ||
-          segmentMeetsTriangle(p, c, dvec3(quad.positions[0]), dvec3(quad.positions[3]),
-                               dvec3(quad.positions[2]));
+          testing_support::segmentMeetsTriangle(
+              p, c, dvec3(quad.positions[0]), dvec3(quad.positions[2]), dvec3(quad.positions[1])) ||
+          testing_support::segmentMeetsTriangle(p, c, dvec3(quad.positions[0]),
+                                                dvec3(quad.positions[3]), dvec3(quad.positions[2]));
       double v = hidden ? 0.0 : 1.0;
       for (const auto& e : sil) {
         const dvec3 e0(quad.positions[e.from]), e1(quad.positions[e.to]);
@@ -191,10 +177,11 @@ TEST(EdgeCoverage, HardVisibilityMinusSignedTermsIsTheVisibleShare) {
       double lit = 0.0;
       for (const dvec3& q : g.points) {
         const bool blocked =
-            segmentMeetsTriangle(p, q, dvec3(quad.positions[0]), dvec3(quad.positions[2]),
-                                 dvec3(quad.positions[1])) ||
-            segmentMeetsTriangle(p, q, dvec3(quad.positions[0]), dvec3(quad.positions[3]),
-                                 dvec3(quad.positions[2]));
+            testing_support::segmentMeetsTriangle(p, q, dvec3(quad.positions[0]),
+                                                  dvec3(quad.positions[2]),
+                                                  dvec3(quad.positions[1])) ||
+            testing_support::segmentMeetsTriangle(
+                p, q, dvec3(quad.positions[0]), dvec3(quad.positions[3]), dvec3(quad.positions[2]));
         lit += blocked ? 0.0 : 1.0;
       }
       EXPECT_NEAR(v, lit / static_cast<double>(g.points.size()), 5e-3)
