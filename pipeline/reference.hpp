@@ -3,7 +3,9 @@
 // stratified samples on the light (light_samples.hpp; for a sphere, the disk
 // facing P). Occluders are the scene's casters. P is the rasterized surface
 // point (surface_points.hpp) or, in primary mode, the first hit of a camera
-// ray through the pixel centre; pixels without a surface have V = 1.
+// ray through the pixel centre; pixels without a surface have V = 1. A
+// textured rect light weighs each sample by the emission under it
+// (light_emission.hpp): V is the visible share of the summed weights.
 //
 // Reproducible: the device is created with a pinned ISA (SSE4.2: no FMA, the
 // same arithmetic on every x86-64 machine) and the scene with

@@ -5,7 +5,9 @@
 // 1/N per lit sample into either a float32 target or, as the accumulation
 // buffers of the time, an RGBA8 target (buffer rgba8: 1/N is stored as
 // round(255/N)/255 and the sum saturates, so that quantization is
-// reproduced). A last pass copies the sum into V.
+// reproduced). A textured rect light weighs each sample by its share of the
+// emission under the samples instead of 1/N (light_emission.hpp); samples on
+// black texels are skipped and counted. A last pass copies the sum into V.
 #pragma once
 
 #include "pipeline/technique.hpp"

@@ -31,7 +31,8 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
         0,
         {"analytic", "lut"},
         "the edge's coverage in float32 (analytic) or through the paper's tables (atan2 cube map "
-        "and sector table, sampled with the GPU's bilinear filtering)"},
+        "and sector table, sampled with the GPU's bilinear filtering; a textured rect light: the "
+        "32^4 8-bit 4D coverage table)"},
        {"angle_filter",
         ParamSpec::Type::Choice,
         "bilinear",
@@ -108,7 +109,8 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
         1,
         4,
         {},
-        "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2)"}}};
+        "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2; "
+        "textured: weighted by each part's emission, dark parts skipped)"}}};
   return kInfo;
 }
 

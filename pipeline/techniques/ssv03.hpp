@@ -17,7 +17,10 @@
 // them) or float32; V = 1 + (inner - outer) / max on the receivers. With
 // `overlap=approximate` each silhouette loop runs alone and the loops'
 // covers merge as max + min / 2 (section 5.1); a rect light can be split
-// into n x n smaller ones (`split`, section 5.2; V averaged).
+// into n x n smaller ones (`split`, section 5.2; V averaged). A textured
+// rect light's term is its emission beyond the edge (exact, or the paper's
+// 4D coverage table for `lut`); split parts are weighted by their share of
+// the emission and the parts that emit nothing are skipped.
 #pragma once
 
 #include "pipeline/technique.hpp"
