@@ -196,12 +196,13 @@ T diskBeyondFraction(const ProjectedEdge<T>& e, Atan2 atan2) {
   return std::clamp(f, T(0), T(0.5));
 }
 
-// The unit square's area between the rays from the origin through a and b
-// (the minor sector, counter-clockwise from a to b when a x b >= 0), over
-// the square's area 4. Exact polygon arithmetic: the rays' exits on the
-// boundary and the corners strictly inside the sector.
+// The unit square's boundary between the rays from the origin through a and
+// b (the minor sector, counter-clockwise from a to b when a x b >= 0): the
+// rays' exits and the corners strictly inside the sector, in
+// counter-clockwise order; 0 points when an end is the origin. Swaps a and
+// b into that order.
 template <class T>
-T squareSectorFraction(glm::vec<2, T> a, glm::vec<2, T> b) {
+int squareSectorBoundary(glm::vec<2, T>& a, glm::vec<2, T>& b, glm::vec<2, T> (&out)[4]) {
   using V2 = glm::vec<2, T>;
   if (cross2(a, b) < T(0)) std::swap(a, b);
   auto exit = [](const V2& q) {
@@ -209,21 +210,28 @@ T squareSectorFraction(glm::vec<2, T> a, glm::vec<2, T> b) {
     return m > T(0) ? q / m : q;
   };
   const V2 b0 = exit(a), b1 = exit(b);
-  if (b0 == V2(0) || b1 == V2(0)) return T(0);
+  if (b0 == V2(0) || b1 == V2(0)) return 0;
   const V2 corners[4] = {V2(1, 1), V2(-1, 1), V2(-1, -1), V2(1, -1)};
-  V2 inside[2];
   int n = 0;
+  out[n++] = b0;
   for (const V2& k : corners) {
-    if (n < 2 && cross2(b0, k) > T(0) && cross2(k, b1) > T(0)) inside[n++] = k;
+    if (n < 3 && cross2(b0, k) > T(0) && cross2(k, b1) > T(0)) out[n++] = k;
   }
-  if (n == 2 && cross2(inside[0], inside[1]) < T(0)) std::swap(inside[0], inside[1]);
+  if (n == 3 && cross2(out[1], out[2]) < T(0)) std::swap(out[1], out[2]);
+  out[n++] = b1;
+  return n;
+}
+
+// The unit square's area in the minor sector between the rays from the
+// origin through a and b, over the square's area 4: exact polygon
+// arithmetic (shoelace from the origin over the sector's boundary).
+template <class T>
+T squareSectorFraction(glm::vec<2, T> a, glm::vec<2, T> b) {
+  glm::vec<2, T> boundary[4];
+  const int n = squareSectorBoundary(a, b, boundary);
   T twice = T(0);
-  V2 prev = b0;
-  for (int i = 0; i < n; ++i) {
-    twice += cross2(prev, inside[i]);
-    prev = inside[i];
-  }
-  twice += cross2(prev, b1);
+  for (int i = 0; i + 1 < n; ++i)
+    twice += cross2(boundary[i], boundary[i + 1]);
   return std::clamp(twice / T(8), T(0), T(0.5));
 }
 

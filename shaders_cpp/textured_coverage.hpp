@@ -78,28 +78,14 @@ T emissionLineIntegral(const EmissionGrid<T>& g, glm::vec<2, T> a, glm::vec<2, T
 // inside the sector, exit(b), b, counter-clockwise.
 template <class T>
 T emissionBeyondSegment(const EmissionGrid<T>& g, glm::vec<2, T> a, glm::vec<2, T> b) {
-  using V2 = glm::vec<2, T>;
-  if (cross2(a, b) < T(0)) std::swap(a, b);
-  auto exit = [](const V2& q) {
-    const T m = std::max(std::fabs(q.x), std::fabs(q.y));
-    return m > T(0) ? q / m : q;
-  };
-  const V2 b0 = exit(a), b1 = exit(b);
-  if (b0 == V2(0) || b1 == V2(0)) return T(0);  // an end on the centre: radial
-  V2 poly[7];
+  glm::vec<2, T> boundary[4];
+  const int m = squareSectorBoundary(a, b, boundary);
+  if (m == 0) return T(0);  // an end on the centre: radial
+  glm::vec<2, T> poly[6];
   int n = 0;
   poly[n++] = a;
-  poly[n++] = b0;
-  const V2 corners[4] = {V2(1, 1), V2(-1, 1), V2(-1, -1), V2(1, -1)};
-  V2 inside[2];
-  int m = 0;
-  for (const V2& k : corners) {
-    if (m < 2 && cross2(b0, k) > T(0) && cross2(k, b1) > T(0)) inside[m++] = k;
-  }
-  if (m == 2 && cross2(inside[0], inside[1]) < T(0)) std::swap(inside[0], inside[1]);
   for (int k = 0; k < m; ++k)
-    poly[n++] = inside[k];
-  poly[n++] = b1;
+    poly[n++] = boundary[k];
   poly[n++] = b;
   T sum = T(0);
   for (int k = 0; k < n; ++k)

@@ -8,6 +8,7 @@ set(loader_sources
   ${PROJECT_SOURCE_DIR}/pipeline/data_dir.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/image_io.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/json_reader.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/light_emission.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/mesh.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/mesh_io.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/scene.cpp)

@@ -29,6 +29,7 @@
 #include "pipeline/ssv_wedges.hpp"
 #include "shaders_cpp/edge_coverage.hpp"
 #include "shaders_cpp/gpu_math.hpp"
+#include "tests/pipeline/render_helpers.hpp"
 #include "tests/pipeline/segment_triangle.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
@@ -310,23 +311,10 @@ TEST(SsvWedges, EncloseEveryPointWithATerm) {
 std::vector<float> renderV(const pipeline::Scene& scene,
                            const std::map<std::string, std::string>& set, int size,
                            pipeline::RenderResult* keep = nullptr) {
-  pipeline::RenderOptions o;
-  o.technique = "ssv03";
-  o.width = o.height = size;
-  o.overrides = set;
-  pipeline::RenderResult r = pipeline::render(scene, o);
-  std::vector<float> v = pipeline::surfaceValues(*r.visibility[0]).pixels;
-  if (keep != nullptr) *keep = std::move(r);
-  return v;
+  return testing_support::renderTechniqueV(scene, "ssv03", set, size, keep);
 }
 
-uint64_t counter(const pipeline::RenderResult& r, const std::string& name) {
-  uint64_t total = 0;
-  for (const pipeline::PassRecord& p : r.passes)
-    for (const auto& [n, v] : p.technique_counters)
-      if (n == name) total += v;
-  return total;
-}
+using testing_support::techniqueCounter;
 
 uint64_t passFragments(const pipeline::RenderResult& r, const std::string& pass) {
   uint64_t total = 0;
@@ -418,11 +406,11 @@ TEST(Ssv03Technique, CullingShadesOnlyReceiversInsideTheHalves) {
   pipeline::RenderResult on_r, off_r;
   const auto on = renderV(s, {{"positions", "float"}}, 96, &on_r);
   const auto off = renderV(s, {{"positions", "float"}, {"culling", "false"}}, 96, &off_r);
-  const uint64_t shaded = counter(on_r, "half_fragments_shaded");
-  const uint64_t inside = counter(on_r, "half_fragments_inside");
+  const uint64_t shaded = techniqueCounter(on_r, "half_fragments_shaded");
+  const uint64_t inside = techniqueCounter(on_r, "half_fragments_inside");
   ASSERT_GT(inside, 1000u);
   EXPECT_LE(static_cast<double>(shaded), 1.02 * static_cast<double>(inside));
-  EXPECT_GT(counter(off_r, "half_fragments_shaded"), 3 * shaded);
+  EXPECT_GT(techniqueCounter(off_r, "half_fragments_shaded"), 3 * shaded);
   // Only receivers within rounding of a half's planes can be classified
   // differently by the rasterizer and by the program's plane test.
   double sum = 0.0;
@@ -474,7 +462,7 @@ TEST(Ssv03Technique, OverlapApproximationMergesLoops) {
   const pipeline::Scene cylinder = shippedScene("cylinder");
   pipeline::RenderResult r;
   const auto merged = renderV(cylinder, {{"overlap", "approximate"}}, 64, &r);
-  EXPECT_EQ(counter(r, "silhouette_loops"), 1u);
+  EXPECT_EQ(techniqueCounter(r, "silhouette_loops"), 1u);
   EXPECT_EQ(merged, renderV(cylinder, {}, 64));
   const pipeline::Scene s = shippedScene("overlap");
   pipeline::ReferenceOptions ro;
@@ -482,7 +470,7 @@ TEST(Ssv03Technique, OverlapApproximationMergesLoops) {
   const pipeline::Reference ref = pipeline::computeReference(s, 0, 96, 96, ro);
   const double sum = penumbraError(renderV(s, {}, 96), ref).rmse;
   const double approx = penumbraError(renderV(s, {{"overlap", "approximate"}}, 96, &r), ref).rmse;
-  EXPECT_EQ(counter(r, "silhouette_loops"), 2u);
+  EXPECT_EQ(techniqueCounter(r, "silhouette_loops"), 2u);
   EXPECT_LT(approx, 0.85 * sum) << approx << " vs " << sum;
 }
 

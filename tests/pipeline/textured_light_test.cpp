@@ -22,6 +22,7 @@
 #include "pipeline/render.hpp"
 #include "shaders_cpp/soft_shadow_volume.hpp"
 #include "shaders_cpp/textured_coverage.hpp"
+#include "tests/pipeline/render_helpers.hpp"
 #include "tests/pipeline/segment_triangle.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
@@ -301,26 +302,8 @@ TEST(TexturedLight, ReferenceWeighsEachSampleByItsTexel) {
   }
 }
 
-std::vector<float> renderV(const pipeline::Scene& s, const std::string& technique,
-                           const std::map<std::string, std::string>& set, int size,
-                           pipeline::RenderResult* keep = nullptr) {
-  pipeline::RenderOptions o;
-  o.technique = technique;
-  o.width = o.height = size;
-  o.overrides = set;
-  pipeline::RenderResult r = pipeline::render(s, o);
-  std::vector<float> v = pipeline::surfaceValues(*r.visibility[0]).pixels;
-  if (keep != nullptr) *keep = std::move(r);
-  return v;
-}
-
-uint64_t counter(const pipeline::RenderResult& r, const std::string& name) {
-  uint64_t total = 0;
-  for (const pipeline::PassRecord& p : r.passes)
-    for (const auto& [n, v] : p.technique_counters)
-      if (n == name) total += v;
-  return total;
-}
+using testing_support::renderTechniqueV;
+using testing_support::techniqueCounter;
 
 // Against the textured reference every variant is closer with the texture
 // than the same variant ignoring it (at 64^2 the overlap's sum dominates
@@ -343,22 +326,23 @@ TEST(TexturedLight, Ssv03AndAccumFollowTheTexturedReference) {
       {"accum", {{"samples", "64"}}}};
   for (const auto& [technique, set] : variants) {
     pipeline::RenderResult r;
-    const std::vector<float> v = renderV(s, technique, set, kSize, &r);
+    const std::vector<float> v = renderTechniqueV(s, technique, set, kSize, &r);
     for (float x : v)
       ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f) << technique;
-    const double e = rmse(v, ref), e_ignoring = rmse(renderV(plain, technique, set, kSize), ref);
+    const double e = rmse(v, ref),
+                 e_ignoring = rmse(renderTechniqueV(plain, technique, set, kSize), ref);
     EXPECT_LT(e, 0.75 * e_ignoring)
         << technique << " " << set.size() << ": " << e << " vs " << e_ignoring;
     if (technique == "accum") {  // the dark middle's samples are not drawn
-      EXPECT_GT(counter(r, "dark_samples_skipped"), 16u);
-      EXPECT_LT(counter(r, "dark_samples_skipped"), 32u);
+      EXPECT_GT(techniqueCounter(r, "dark_samples_skipped"), 16u);
+      EXPECT_LT(techniqueCounter(r, "dark_samples_skipped"), 32u);
     }
   }
   // Splitting 3 x 3: the middle column of parts lies on the dark texels.
   pipeline::RenderResult r3;
-  const double e3 = rmse(renderV(s, "ssv03", {{"split", "3"}}, kSize, &r3), ref);
-  EXPECT_EQ(counter(r3, "dark_split_lights_skipped"), 3u);
-  EXPECT_LT(e3, rmse(renderV(s, "ssv03", {}, kSize), ref));
+  const double e3 = rmse(renderTechniqueV(s, "ssv03", {{"split", "3"}}, kSize, &r3), ref);
+  EXPECT_EQ(techniqueCounter(r3, "dark_split_lights_skipped"), 3u);
+  EXPECT_LT(e3, rmse(renderTechniqueV(s, "ssv03", {}, kSize), ref));
 }
 
 TEST(TexturedLight, SceneLoaderRejectsEmissionItCannotUse) {
