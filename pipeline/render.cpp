@@ -180,6 +180,13 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
   j["threads"] = r.threads;
   j["precision_model"] = r.precision_model;
   j["triangles"] = scene.triangleCount();
+  // Per light with an emission image: whether this technique's V follows it.
+  nlohmann::json emission = nlohmann::json::array();
+  for (const Light& l : scene.lights)
+    emission.push_back(l.emission.empty()                    ? "none"
+                       : t != nullptr && t->weighsEmission() ? "weighted"
+                                                             : "ignored");
+  j["light_emission"] = emission;
   j["total_seconds"] = r.seconds;
   nlohmann::json passes = nlohmann::json::array();
   for (const PassRecord& p : r.passes) {

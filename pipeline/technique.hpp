@@ -77,6 +77,9 @@ class Technique {
   virtual ~Technique() = default;
   virtual const TechniqueInfo& info() const = 0;
   virtual void computeVisibility(VisibilityPass& pass) const = 0;
+  // Whether V follows a textured rect light's emission (light_emission.hpp);
+  // the others see only the light's shape. stats.json says which.
+  virtual bool weighsEmission() const { return false; }
 };
 
 // Every technique that exists, in a fixed order.

@@ -18,6 +18,7 @@ class Accumulation final : public Technique {
  public:
   const TechniqueInfo& info() const override;
   void computeVisibility(VisibilityPass& pass) const override;
+  bool weighsEmission() const override { return true; }
 };
 
 }  // namespace pipeline

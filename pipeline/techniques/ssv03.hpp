@@ -31,6 +31,7 @@ class SoftShadowVolumes2003 final : public Technique {
  public:
   const TechniqueInfo& info() const override;
   void computeVisibility(VisibilityPass& pass) const override;
+  bool weighsEmission() const override { return true; }
 };
 
 }  // namespace pipeline

@@ -131,6 +131,7 @@ TEST(Render, StatsNameEveryPassCounterAndBuffer) {
             r.passes[1].counters.fragments_rasterized);
   EXPECT_EQ(j["buffer_bytes"], 64u * 64u * (5 + 4 + 4));
   EXPECT_EQ(j["parameters"]["mode"], "auto");
+  EXPECT_EQ(j["light_emission"], nlohmann::json({"none"}));
 }
 
 TEST(RenderBadInput, UnknownTechniqueAndParameters) {

@@ -345,6 +345,22 @@ TEST(TexturedLight, Ssv03AndAccumFollowTheTexturedReference) {
   EXPECT_LT(e3, rmse(renderTechniqueV(s, "ssv03", {}, kSize), ref));
 }
 
+TEST(TexturedLight, StatsSayWhichTechniquesFollowTheEmission) {
+  const pipeline::Scene s = pipeline::loadScene(testing_support::dataPath("scenes/textured.json"));
+  for (const auto& [technique, says] :
+       std::vector<std::pair<std::string, std::string>>{{"ssv03", "weighted"},
+                                                        {"accum", "weighted"},
+                                                        {"hard-sv", "ignored"},
+                                                        {"wedge02", "ignored"}}) {
+    pipeline::RenderOptions o;
+    o.technique = technique;
+    o.width = o.height = 16;
+    EXPECT_EQ(pipeline::renderStats(s, pipeline::render(s, o))["light_emission"],
+              nlohmann::json({says}))
+        << technique;
+  }
+}
+
 TEST(TexturedLight, SceneLoaderRejectsEmissionItCannotUse) {
   const std::string dir = testing_support::scratchDir();
   pipeline::writePng(dir + "/black.png", pipeline::Image8{2, 2, 1, {0, 0, 0, 0}});
