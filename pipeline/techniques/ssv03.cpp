@@ -167,6 +167,7 @@ class LightPasses {
       if (settings_.lut) {
         coverage4d_ = std::make_unique<raster::ColorSurface>(coverageTable4D(*emission));
         coverage4d_texture_ = raster::Texture::rectangle(*coverage4d_);
+        pass.log.noteBuffer("4D coverage table", *coverage4d_);
         settings_.coverage4d = &coverage4d_texture_;
       }
     }
