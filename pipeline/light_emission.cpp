@@ -45,6 +45,11 @@ double emissionLuminance(const ImageRGBA& image, int x, int y) {
   return 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2];
 }
 
+double emissionWeight(const Light& light, const ImageRGBA& image, int x, int y) {
+  if (light.emission_channel < 0) return emissionLuminance(image, x, y);
+  return image.rgba[(static_cast<size_t>(y) * image.width + x) * 4 + light.emission_channel];
+}
+
 shaders::EmissionGrid<double> emissionGrid(const Light& light) {
   const ImageRGBA& image = light.emission.at(0);
   shaders::EmissionGrid<double> g;
@@ -56,7 +61,7 @@ shaders::EmissionGrid<double> emissionGrid(const Light& light) {
   double total = 0.0;
   for (int j = 0; j < g.rows; ++j) {
     for (int i = 0; i < g.columns; ++i) {
-      const double y = emissionLuminance(image, i, g.rows - 1 - j);  // the image's top is t = 1
+      const double y = emissionWeight(light, image, i, g.rows - 1 - j);  // the top is t = 1
       g.density[static_cast<size_t>(j) * g.columns + i] = y;
       total += y;
     }

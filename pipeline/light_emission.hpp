@@ -6,7 +6,11 @@
 // weight is the Rec. 709 luminance of its stored values (no colour-space
 // conversion): the light stays one colour (`color` x `intensity`), the image
 // says how that power is spread over the rectangle, so a uniform image is
-// the same light as none. An animated light (a sequence) uses frame 0.
+// the same light as none. With `"emission_channels": "rgb"` the loader
+// turns the light into three, one per channel (colour that channel of
+// `color` x the image's mean in it over its mean luminance), each weighed by
+// its channel: V per channel, the paper's 3 MB table as three 1 MB ones.
+// An animated light (a sequence) uses frame 0.
 // Everything is in double; the fragment program gets a float copy.
 #pragma once
 
@@ -19,9 +23,11 @@ namespace pipeline {
 
 bool hasEmission(const Light& light);
 
-// The luminance weights of a texel (stored values; finite, >= 0 as the
-// scene loader checks).
+// The luminance weight of a texel (stored values; finite, >= 0 as the
+// scene loader checks), and the weight the light uses: the luminance or its
+// emission_channel's value.
 double emissionLuminance(const ImageRGBA& image, int x, int y);
+double emissionWeight(const Light& light, const ImageRGBA& image, int x, int y);
 
 // The grid of frame 0, its density integrating to 1 over the square.
 // InputError when every texel is black (the light emits nothing).

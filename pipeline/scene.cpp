@@ -116,16 +116,18 @@ std::string readText(const std::string& path) {
   return s.str();
 }
 
-Light readLight(const JsonReader& j, const std::string& base_dir) {
+// One light, or with an RGB emission one per channel that emits.
+std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
   j.expectObject();
   Light light;
   const std::string type = j["type"].string();
   if (type == "sphere") {
-    j.keys({"type", "center", "radius", "color", "intensity", "emission"});
+    j.keys({"type", "center", "radius", "color", "intensity", "emission", "emission_channels"});
     light.type = LightType::Sphere;
     light.radius = j["radius"].number(0.0, kBig);
   } else if (type == "rect") {
-    j.keys({"type", "center", "half_u", "half_v", "color", "intensity", "emission"});
+    j.keys({"type", "center", "half_u", "half_v", "color", "intensity", "emission",
+            "emission_channels"});
     light.type = LightType::Rect;
     light.half_u = j["half_u"].vec3();
     light.half_v = j["half_v"].vec3();
@@ -169,7 +171,36 @@ Light readLight(const JsonReader& j, const std::string& base_dir) {
         e.fail(image.path + " is black everywhere (the light would emit nothing)");
     }
   }
-  return light;
+  std::string channels = "luminance";
+  if (j.has("emission_channels")) {
+    channels = j["emission_channels"].string();
+    if (channels != "luminance" && channels != "rgb")
+      j["emission_channels"].fail("'" + channels + "' is neither 'luminance' nor 'rgb'");
+    if (light.emission.empty()) j["emission_channels"].fail("there is no emission");
+  }
+  if (channels == "luminance") return {light};
+  // Frame 0's mean per channel over its mean luminance: the channel lights'
+  // tint, so that a uniform white image is the light without one.
+  const ImageRGBA& frame = light.emission[0];
+  glm::dvec3 sum(0.0);
+  double luminance = 0.0;
+  for (int y = 0; y < frame.height; ++y) {
+    for (int x = 0; x < frame.width; ++x) {
+      const float* t = &frame.rgba[(static_cast<size_t>(y) * frame.width + x) * 4];
+      sum += glm::dvec3(t[0], t[1], t[2]);
+      luminance += emissionLuminance(frame, x, y);
+    }
+  }
+  std::vector<Light> per_channel;
+  for (int c = 0; c < 3; ++c) {
+    if (!(sum[c] > 0.0)) continue;  // a channel without emission: no light
+    Light l = light;
+    l.emission_channel = c;
+    l.color = glm::dvec3(0.0);
+    l.color[c] = light.color[c] * sum[c] / luminance;
+    per_channel.push_back(std::move(l));
+  }
+  return per_channel;
 }
 
 Material readMaterial(const JsonReader& j, const std::string& base_dir) {
@@ -222,8 +253,10 @@ Scene parseScene(const std::string& text, const std::string& where, const std::s
 
   const JsonReader lights = root["lights"];
   if (lights.size() == 0) lights.fail("a scene needs at least one light");
-  for (size_t i = 0; i < lights.size(); ++i)
-    scene.lights.push_back(readLight(lights[i], base_dir));
+  for (size_t i = 0; i < lights.size(); ++i) {
+    for (Light& l : readLight(lights[i], base_dir))
+      scene.lights.push_back(std::move(l));
+  }
 
   const JsonReader objects = root["objects"];
   if (objects.size() == 0) objects.fail("a scene needs at least one object");

@@ -43,6 +43,9 @@ struct Light {
   glm::dvec3 color{1.0};
   double intensity = 1.0;
   std::vector<ImageRGBA> emission;  // optional texture, or a sequence (animated)
+  // Which of the emission's values weigh the light: -1 its luminance, or
+  // channel 0-2 of it for one of the three lights an RGB emission becomes.
+  int emission_channel = -1;
   bool isPoint() const;
   glm::dvec3 normal() const;  // rect: normalize(half_u x half_v)
 };

@@ -39,7 +39,7 @@ struct GoldenArgs {
 
 struct ReferenceArgs {
   std::string scene, size, out_dir = "out", cache_dir;
-  int samples = 1024, threads = 0;
+  int samples = 1024, threads = 0, light = 0;
   uint64_t seed = 1;
   bool primary = false, fixed_samples = false, quiet = false;
 };

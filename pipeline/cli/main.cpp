@@ -60,6 +60,9 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   rf->add_option("--seed", ref.seed, "sample seed")->capture_default_str();
   rf->add_option("--size", ref.size, "image size WxH (default: the scene's)");
+  rf->add_option("--light", ref.light,
+                 "which light (an RGB emission is one light per channel: `penumbra info`)")
+      ->capture_default_str();
   rf->add_flag("--fixed-samples", ref.fixed_samples,
                "the same light points for every pixel (accum's samples, for same-sample "
                "comparisons)");

@@ -1,5 +1,7 @@
-// penumbra reference SCENE: the Embree ground truth V of a scene (light 0),
-// cached (reference.hpp), written as OUT/V_reference.exr and a heat map; and
+// penumbra reference SCENE: the Embree ground truth V of a scene's light
+// (--light, 0 by default), cached (reference.hpp), written as
+// OUT/V_reference.exr (light N > 0: VN_reference.exr, as render's VN.exr)
+// and a heat map; and
 // penumbra compare A B: the error metrics of image or buffer A against B.
 #include <cstdio>
 #include <cstdlib>
@@ -39,7 +41,11 @@ pipeline::Reference referenceFor(const pipeline::Scene& scene, int w, int h,
     (void)total;
     progress.step("row " + std::to_string(done));
   };
-  pipeline::Reference ref = pipeline::computeReference(scene, 0, w, h, o);
+  if (args.light < 0 || static_cast<size_t>(args.light) >= scene.lights.size())
+    throw InputError("--light " + std::to_string(args.light) + ": the scene has " +
+                     std::to_string(scene.lights.size()) + " light(s), 0 to " +
+                     std::to_string(scene.lights.size() - 1));
+  pipeline::Reference ref = pipeline::computeReference(scene, args.light, w, h, o);
   progress.done();
   return ref;
 }
@@ -51,12 +57,14 @@ int runReference(const ReferenceArgs& args) {
   const pipeline::Reference ref = referenceFor(scene, w, h, args);
   std::filesystem::create_directories(args.out_dir);
   const pipeline::ImageF v{w, h, 1, ref.visibility};
-  pipeline::writeExr(args.out_dir + "/V_reference.exr", v);
-  pipeline::writePng(args.out_dir + "/V_reference_heat.png", pipeline::heatMap(v, 0, 0.0f, 1.0f));
+  const std::string name = args.light == 0 ? "V" : "V" + std::to_string(args.light);
+  pipeline::writeExr(args.out_dir + "/" + name + "_reference.exr", v);
+  pipeline::writePng(args.out_dir + "/" + name + "_reference_heat.png",
+                     pipeline::heatMap(v, 0, 0.0f, 1.0f));
   if (!args.quiet) {
-    std::printf("reference %s (%s): %dx%d, %d samples per pixel; wrote %s/V_reference.exr\n",
+    std::printf("reference %s (%s): %dx%d, %d samples per pixel; wrote %s/%s_reference.exr\n",
                 ref.key.c_str(), ref.from_cache ? "from the cache" : "computed", w, h, args.samples,
-                args.out_dir.c_str());
+                args.out_dir.c_str(), name.c_str());
   }
   return 0;
 }

@@ -35,7 +35,15 @@ int runInfo(const std::string& path) {
                   l.center.x, l.center.y, l.center.z, l.half_u.x, l.half_u.y, l.half_u.z,
                   l.half_v.x, l.half_v.y, l.half_v.z, l.isPoint() ? " (a point light)" : "");
     }
-    if (!l.emission.empty()) std::printf("    emission: %zu texture(s)\n", l.emission.size());
+    if (!l.emission.empty()) {
+      std::printf("    emission: %zu texture(s), weighed by %s; colour (%g, %g, %g)\n",
+                  l.emission.size(),
+                  l.emission_channel < 0    ? "luminance"
+                  : l.emission_channel == 0 ? "red"
+                  : l.emission_channel == 1 ? "green"
+                                            : "blue",
+                  l.color.r, l.color.g, l.color.b);
+    }
   }
   size_t casters = 0;
   for (const pipeline::SceneObject& o : s.objects) {

@@ -259,6 +259,12 @@ int main(int argc, char** argv) {
                     "overlap's casters under a textured rect light (two strips of unequal "
                     "brightness, dark between): penumbrae weighted by the emission",
                     overlap_objects, textured_light));
+    textured_light["emission_channels"] = "rgb";
+    writeJson(out + "/scenes/textured_rgb.json",
+              scene("textured_rgb",
+                    "textured's light weighed per colour channel: three lights, one per "
+                    "channel (the warm strip reddens, the cool strip blues the penumbrae)",
+                    overlap_objects, textured_light));
     writeJson(out + "/scenes/torus.json",
               scene("torus",
                     "a torus over a plane: a lit hole inside the umbra, where penumbrae "

@@ -49,9 +49,9 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(Scene, EveryShippedSceneLoads) {
-  const std::vector<std::string> names = {"default", "cylinder",  "spheres_plate",
-                                          "teapots", "landscape", "overlap",
-                                          "torus",   "acute",     "textured"};
+  const std::vector<std::string> names = {"default",   "cylinder",    "spheres_plate", "teapots",
+                                          "landscape", "overlap",     "torus",         "acute",
+                                          "textured",  "textured_rgb"};
   for (const std::string& n : names) {
     const pipeline::Scene s = pipeline::loadScene(dataPath("scenes/" + n + ".json"));
     EXPECT_EQ(s.name, n);

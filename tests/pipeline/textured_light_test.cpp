@@ -253,20 +253,22 @@ TEST(CoverageTable4D, LatticeEntriesAreTheTermRoundedAndTheLookupReadsThem) {
 // The scene of the reference test: a ground at z = 0, a rect light at z = 5
 // (the emission's left texel over x < 0), and a caster just below the light
 // over x < 0, so every ground point sees only (most of) the light's x > 0 half.
-std::string halfShadowScene(const std::string& dir, const std::vector<uint8_t>& texels) {
+std::string halfShadowScene(const std::string& dir, const std::vector<uint8_t>& texels,
+                            bool rgb = false) {
   pipeline::TriangleMesh ground, plate;
   ground.positions = {{-3, -3, 0}, {3, -3, 0}, {3, 3, 0}, {-3, 3, 0}};
   ground.triangles = {{0, 1, 2}, {0, 2, 3}};
   plate.positions = {{-3, -3, 4.9f}, {0, -3, 4.9f}, {0, 3, 4.9f}, {-3, 3, 4.9f}};
-  plate.triangles = {{0, 2, 1}, {0, 3, 2}};
+  plate.triangles = {{0, 1, 2}, {0, 2, 3}};  // facing the light: its outline is the silhouette
   pipeline::writeDracoMesh(dir + "/ground.drc", ground);
   pipeline::writeDracoMesh(dir + "/plate.drc", plate);
-  pipeline::writePng(dir + "/emission.png", pipeline::Image8{2, 1, 1, texels});
-  testing_support::writeText(dir + "/s.json", R"({
+  pipeline::writePng(dir + "/emission.png", pipeline::Image8{2, 1, rgb ? 3 : 1, texels});
+  testing_support::writeText(dir + "/s.json", std::string(R"({
     "resolution": [24, 24],
     "camera": {"eye": [0, 0, 3], "target": [0, 0, 0]},
     "lights": [{"type": "rect", "center": [0, 0, 5], "half_u": [0.5, 0, 0], "half_v": [0, 0.5, 0],
-                "emission": "emission.png"}],
+                "emission": "emission.png")") + (rgb ? R"(, "emission_channels": "rgb")" : "") +
+                                                  R"(}],
     "objects": [{"mesh": "ground.drc", "casts": false},
                 {"mesh": "plate.drc", "receives": false}]
   })");
@@ -300,6 +302,55 @@ TEST(TexturedLight, ReferenceWeighsEachSampleByItsTexel) {
     }
     EXPECT_EQ(receivers, 24u * 24u);
   }
+}
+
+// An RGB emission is one light per channel that emits, each weighed by its
+// channel: a red left texel and a blue right one under the plate over
+// x < 0 leave the red light hidden and the blue one seen, in the reference
+// and in ssv03, and the lights keep the image's luminance.
+TEST(TexturedLight, RgbEmissionIsOneLightPerChannel) {
+  const std::string dir = testing_support::scratchDir();
+  const pipeline::Scene s = pipeline::loadScene(halfShadowScene(dir, {255, 0, 0, 0, 0, 255}, true));
+  ASSERT_EQ(s.lights.size(), 2u);  // no green anywhere: no green light
+  EXPECT_EQ(s.lights[0].emission_channel, 0);
+  EXPECT_EQ(s.lights[1].emission_channel, 2);
+  // colour = color x the channel's mean over the mean luminance: 0.5 / (0.2848 / 2).
+  EXPECT_DOUBLE_EQ(s.lights[0].color.r, 1.0 / (0.2126 + 0.0722));
+  EXPECT_EQ(s.lights[0].color.g, 0.0);
+  EXPECT_EQ(s.lights[0].color.b, 0.0);
+  EXPECT_DOUBLE_EQ(s.lights[1].color.b, 1.0 / (0.2126 + 0.0722));
+  EXPECT_DOUBLE_EQ(0.2126 * s.lights[0].color.r + 0.0722 * s.lights[1].color.b, 1.0);
+  pipeline::ReferenceOptions ro;
+  ro.samples = 256;
+  const pipeline::Reference red = pipeline::computeReference(s, 0, 24, 24, ro);
+  const pipeline::Reference blue = pipeline::computeReference(s, 1, 24, 24, ro);
+  pipeline::RenderOptions o;
+  o.technique = "ssv03";
+  o.width = o.height = 24;
+  const pipeline::RenderResult r = pipeline::render(s, o);
+  ASSERT_EQ(r.visibility.size(), 2u);
+  const std::vector<float> ssv_red = pipeline::surfaceValues(*r.visibility[0]).pixels;
+  const std::vector<float> ssv_blue = pipeline::surfaceValues(*r.visibility[1]).pixels;
+  for (size_t i = 0; i < red.visibility.size(); ++i) {
+    EXPECT_LT(red.visibility[i], 0.13f) << i;
+    EXPECT_GT(blue.visibility[i], 0.87f) << i;
+    EXPECT_LT(ssv_red[i], 0.13f) << i;
+    EXPECT_GT(ssv_blue[i], 0.87f) << i;
+  }
+  // The key's checks.
+  auto error = [&](const std::string& extra) {
+    std::string text = testing_support::readText(dir + "/s.json");
+    text.replace(text.find(R"(, "emission_channels": "rgb")"), 28, extra);
+    try {
+      pipeline::parseScene(text, "s.json", dir);
+    } catch (const pipeline::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error(R"(, "emission_channels": "hsv")"),
+            "s.json: lights[0].emission_channels: 'hsv' is neither 'luminance' nor 'rgb'");
+  EXPECT_EQ(error(""), "(no error)");
 }
 
 using testing_support::renderTechniqueV;
