@@ -144,6 +144,10 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
   if (j.has("intensity")) light.intensity = j["intensity"].number(0.0, kBig);
   if (j.has("emission")) {
     const JsonReader e = j["emission"];
+    if (light.type != LightType::Rect || light.isPoint())
+      e.fail(
+          "an emission texture needs a rect light with an area (its texels map to the "
+          "rectangle)");
     if (e.value().is_string()) {
       light.emission.push_back(readImageRGBA(resolve(base_dir, e.string())));
     } else {
@@ -151,10 +155,6 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
       for (size_t i = 0; i < e.size(); ++i)
         light.emission.push_back(readImageRGBA(resolve(base_dir, e[i].string())));
     }
-    if (light.type != LightType::Rect || light.isPoint())
-      e.fail(
-          "an emission texture needs a rect light with an area (its texels map to the "
-          "rectangle)");
     for (const ImageRGBA& image : light.emission) {
       double total = 0.0;
       for (int y = 0; y < image.height; ++y) {

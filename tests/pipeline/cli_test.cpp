@@ -96,7 +96,7 @@ void expectBadInput(const std::string& args, const std::string& expect) {
   std::filesystem::create_directories(dir);
   const CliRun r = run(args + " --out " + dir + "/o", dir);
   EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
-  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_EQ(lines(r.err), 1u) << args << "\n" << r.err;
   EXPECT_NE(r.err.find(expect), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir + "/o")) << args;
 }
@@ -164,6 +164,11 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
                  "ssv03: channels x (8 - carry_bits) must be at most 24 bits");
   expectBadInput("render " + scene + " --technique wedge02 --set buffer=r8",
                  "wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got 255)");
+  expectBadInput("reference " + scene + " --light 1 --size 8x8",
+                 "--light 1: the scene has 1 light(s), 0 to 0");
+  expectBadInput("render " + variant("sphere_emission", "\"radius\": 0.3",
+                                     "\"radius\": 0.3, \"emission\": \"../meshes/plane.drc\""),
+                 "lights[0].emission: ");
   expectBadInput("render /no/such.json", "/no/such.json: no such scene file");
   expectBadInput("render", "scene is required");
   expectBadInput("render " + scene + " --frobnicate", "frobnicate");
