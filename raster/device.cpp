@@ -5,6 +5,7 @@
 #include <oneapi/tbb/partitioner.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <string>
@@ -103,11 +104,17 @@ void Device::record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
   }
   batch_width_ = fb_width_;
   batch_height_ = fb_height_;
-  for (ColorSurface* c : fb.color) {
-    if (c != nullptr) batch_written_.push_back(c);
-  }
-  if (fb.depth_stencil != nullptr) batch_written_.push_back(fb.depth_stencil);
-  batch_sampled_.insert(batch_sampled_.end(), sampled.begin(), sampled.end());
+  // Kept as sets: a batch of many draws into the same targets with the same
+  // textures (a wedge per silhouette edge) checks each new draw against the
+  // few distinct surfaces, not against every earlier draw's.
+  auto add = [](auto& set, auto* p) {
+    if (p != nullptr && std::find(set.begin(), set.end(), p) == set.end()) set.push_back(p);
+  };
+  for (ColorSurface* c : fb.color)
+    add(batch_written_, static_cast<const void*>(c));
+  add(batch_written_, static_cast<const void*>(fb.depth_stencil));
+  for (const Texture* t : sampled)
+    add(batch_sampled_, t);
   recorded_.push_back(std::move(draw));
 }
 

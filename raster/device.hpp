@@ -115,9 +115,9 @@ class Device {
   bool batching_ = false;
   int draw_count_ = 0;
   std::vector<std::unique_ptr<RecordedDraw>> recorded_;
-  std::vector<const void*> batch_written_;
-  std::vector<const Texture*> batch_sampled_;
-  int fb_width_ = 0, fb_height_ = 0;  // of the draw being prepared
+  std::vector<const void*> batch_written_;     // distinct surfaces the batch renders into
+  std::vector<const Texture*> batch_sampled_;  // distinct textures its programs sample
+  int fb_width_ = 0, fb_height_ = 0;           // of the draw being prepared
   int batch_width_ = 0, batch_height_ = 0;
 };
 

@@ -187,6 +187,17 @@ TEST(Determinism, BatchRefusesDependenciesBetweenItsDraws) {
          shaders::ClipPositionVertex{}, SampleFirst{{&tex_a}});
   EXPECT_EQ(b.row(31)[0], 255);
   EXPECT_THROW(d.submitBatch(), raster::InvalidArgument);
+  // Rendering into what an earlier draw of the batch samples: refused, also
+  // after many draws into the same target with the same texture (the batch
+  // keeps each surface and texture once).
+  d.beginBatch();
+  for (int i = 0; i < 100; ++i)
+    d.draw(to_b, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+           shaders::ClipPositionVertex{}, SampleFirst{{&tex_a}});
+  EXPECT_THROW(d.draw(to_a, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+                      shaders::ClipPositionVertex{}, shaders::ConstantColor{}),
+               raster::InvalidArgument);
+  d.submitBatch();
 }
 
 }  // namespace
