@@ -80,6 +80,23 @@ double emissionDensity(const shaders::EmissionGrid<double>& g, const glm::dvec2&
   return g.cell(shaders::startCell(g.xs, st.x, 1.0), shaders::startCell(g.ys, st.y, 1.0));
 }
 
+std::vector<double> emissionSampleWeights(const Light& light, const std::vector<glm::dvec2>& unit) {
+  if (!hasEmission(light)) return {};
+  const shaders::EmissionGrid<double> grid = emissionGrid(light);
+  std::vector<double> w;
+  double total = 0.0;
+  for (const glm::dvec2& u : unit) {
+    w.push_back(emissionDensity(grid, 2.0 * u - 1.0));
+    total += w.back();
+  }
+  if (!(total > 0.0))
+    throw InputError(light.emission[0].path + ": none of the " + std::to_string(unit.size()) +
+                     " light samples lies on an emitting texel; use more samples");
+  for (double& x : w)
+    x /= total;
+  return w;
+}
+
 shaders::EmissionGrid<double> emissionSubGrid(const shaders::EmissionGrid<double>& g, double s0,
                                               double s1, double t0, double t1, double& share) {
   const std::vector<double> xs = boundsWithin(g.xs, s0, s1), ys = boundsWithin(g.ys, t0, t1);

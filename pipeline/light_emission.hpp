@@ -14,6 +14,8 @@
 // Everything is in double; the fragment program gets a float copy.
 #pragma once
 
+#include <vector>
+
 #include <glm/vec2.hpp>
 
 #include "pipeline/scene.hpp"
@@ -36,6 +38,12 @@ shaders::EmissionGrid<double> emissionGrid(const Light& light);
 // The density at (s, t), for the sample-based techniques; texel edges
 // belong to the texel on their right / above (the last one holds s = 1).
 double emissionDensity(const shaders::EmissionGrid<double>& grid, const glm::dvec2& st);
+
+// The weights of unit samples u on the light (the density at 2u - 1),
+// normalised to sum to 1: what the reference and accum weigh their samples
+// by. Empty without an emission; InputError when no sample lies on an
+// emitting texel (too few samples for the image).
+std::vector<double> emissionSampleWeights(const Light& light, const std::vector<glm::dvec2>& unit);
 
 // The part of the grid over [s0, s1] x [t0, t1] as a grid of its own (the
 // square mapped to that rectangle), and that part's share of the light's

@@ -82,7 +82,7 @@ float visibility(RTCScene occluders, const Light& light, const glm::dvec3& p,
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   int visible = 0;
-  double visible_weight = 0.0, total_weight = 0.0;
+  double visible_weight = 0.0;
   for (size_t s = 0; s < samples.size(); ++s) {
     const glm::dvec3 q = fixed.empty() ? lightSamplePoint(light, p, samples[s]) : fixed[s];
     RTCRay ray{};
@@ -97,17 +97,13 @@ float visibility(RTCScene occluders, const Light& light, const glm::dvec3& p,
     ray.tnear = 1e-4f;
     ray.tfar = 1.0f - 1e-4f;
     ray.mask = 0xffffffffu;
-    if (!weights.empty()) {
-      total_weight += weights[s];
-      if (weights[s] == 0.0) continue;  // a black texel: its ray cannot change V
-    }
+    if (!weights.empty() && weights[s] == 0.0) continue;  // a black texel: no ray
     rtcOccluded1(occluders, &ctx, &ray);
     const bool lit = ray.tfar >= 0.0f;  // occluded rays come back with tfar = -inf
     visible += lit;
     if (lit && !weights.empty()) visible_weight += weights[s];
   }
-  if (!weights.empty())  // no sample on an emitting texel: nothing to shadow
-    return total_weight > 0.0 ? static_cast<float>(visible_weight / total_weight) : 1.0f;
+  if (!weights.empty()) return static_cast<float>(visible_weight);  // they sum to 1
   return static_cast<float>(visible) / static_cast<float>(samples.size());
 }
 
@@ -121,12 +117,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   const std::vector<glm::dvec3> fixed =
       options.fixed_samples ? fixedLightSamples(scene, light, samples) : std::vector<glm::dvec3>{};
   // A textured rect light: each sample weighted by the emission under it.
-  std::vector<double> weights;
-  if (hasEmission(light)) {
-    const shaders::EmissionGrid<double> grid = emissionGrid(light);
-    for (const glm::dvec2& u : samples)
-      weights.push_back(emissionDensity(grid, 2.0 * u - 1.0));
-  }
+  const std::vector<double> weights = emissionSampleWeights(light, samples);
   Reference ref;
   ref.width = w;
   ref.height = h;

@@ -142,6 +142,8 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
   light.center = j["center"].vec3();
   if (j.has("color")) light.color = readColor(j["color"]);
   if (j.has("intensity")) light.intensity = j["intensity"].number(0.0, kBig);
+  glm::dvec3 frame0_rgb(0.0);  // frame 0's sums, for the channel lights' tint
+  double frame0_luminance = 0.0;
   if (j.has("emission")) {
     const JsonReader e = j["emission"];
     if (light.type != LightType::Rect || light.isPoint())
@@ -157,6 +159,7 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
     }
     for (const ImageRGBA& image : light.emission) {
       double total = 0.0;
+      glm::dvec3 rgb(0.0);
       for (int y = 0; y < image.height; ++y) {
         for (int x = 0; x < image.width; ++x) {
           const float* t = &image.rgba[(static_cast<size_t>(y) * image.width + x) * 4];
@@ -165,10 +168,15 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
             e.fail(image.path + ": texel (" + std::to_string(x) + ", " + std::to_string(y) +
                    ") is negative or not finite");
           total += emissionLuminance(image, x, y);
+          rgb += glm::dvec3(t[0], t[1], t[2]);
         }
       }
       if (!(total > 0.0))
         e.fail(image.path + " is black everywhere (the light would emit nothing)");
+      if (&image == &light.emission[0]) {
+        frame0_rgb = rgb;
+        frame0_luminance = total;
+      }
     }
   }
   std::string channels = "luminance";
@@ -181,23 +189,13 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
   if (channels == "luminance") return {light};
   // Frame 0's mean per channel over its mean luminance: the channel lights'
   // tint, so that a uniform white image is the light without one.
-  const ImageRGBA& frame = light.emission[0];
-  glm::dvec3 sum(0.0);
-  double luminance = 0.0;
-  for (int y = 0; y < frame.height; ++y) {
-    for (int x = 0; x < frame.width; ++x) {
-      const float* t = &frame.rgba[(static_cast<size_t>(y) * frame.width + x) * 4];
-      sum += glm::dvec3(t[0], t[1], t[2]);
-      luminance += emissionLuminance(frame, x, y);
-    }
-  }
   std::vector<Light> per_channel;
   for (int c = 0; c < 3; ++c) {
-    if (!(sum[c] > 0.0)) continue;  // a channel without emission: no light
+    if (!(frame0_rgb[c] > 0.0)) continue;  // a channel without emission: no light
     Light l = light;
     l.emission_channel = c;
     l.color = glm::dvec3(0.0);
-    l.color[c] = light.color[c] * sum[c] / luminance;
+    l.color[c] = light.color[c] * frame0_rgb[c] / frame0_luminance;
     per_channel.push_back(std::move(l));
   }
   return per_channel;

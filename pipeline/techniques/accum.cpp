@@ -79,17 +79,9 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   // 1/N each, or for a textured light each sample's share of the emission
   // under the samples (a sample on a black texel is skipped and counted).
   std::vector<float> weights(points.size(), 1.0f / static_cast<float>(n));
-  if (hasEmission(light)) {
-    const shaders::EmissionGrid<double> grid = emissionGrid(light);
-    std::vector<double> w;
-    double total = 0.0;
-    for (const glm::dvec2& u : unit) {
-      w.push_back(emissionDensity(grid, 2.0 * u - 1.0));
-      total += w.back();
-    }
-    for (size_t i = 0; i < w.size(); ++i)
-      weights[i] = total > 0.0 ? static_cast<float>(w[i] / total) : 0.0f;
-  }
+  const std::vector<double> emitted = emissionSampleWeights(light, unit);
+  for (size_t i = 0; i < emitted.size(); ++i)
+    weights[i] = static_cast<float>(emitted[i]);
   uint64_t skipped = 0;
 
   pass.log.begin("accumulate " + std::to_string(n) + " hard shadows");
