@@ -2,7 +2,8 @@ cmake_minimum_required(VERSION 3.25)
 project(penumbra VERSION 0.1.0 LANGUAGES CXX)
 
 # penumbra: a bit-exact software GPU for the shading passes of soft-shadow
-# algorithms. Libraries: raster <- shaders_cpp <- pipeline; tests and bench on top.
+# algorithms. Libraries: raster <- shaders_cpp <- pipeline <- reference (Embree);
+# tests and bench on top.
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -66,10 +67,17 @@ add_subdirectory(shaders_cpp)
 add_subdirectory(pipeline)
 
 # The installed package: find_package(penumbra) gives penumbra::raster,
-# penumbra::shaders and penumbra::pipeline (examples/packing_test uses it).
+# penumbra::shaders and penumbra::pipeline (examples/packing_test uses it);
+# find_package(penumbra COMPONENTS reference) adds penumbra::reference, the
+# only target that needs Embree, from an export set of its own.
 include(CMakePackageConfigHelpers)
 install(TARGETS penumbra_flags penumbra_raster penumbra_shaders penumbra_pipeline
         EXPORT penumbraTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra)
+install(TARGETS penumbra_reference
+        EXPORT penumbraReferenceTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra)
@@ -79,6 +87,7 @@ install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # Meshes and scenes (pipeline/data_dir.hpp finds them here once installed).
 install(DIRECTORY data/meshes data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/penumbra/data)
 install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
+install(EXPORT penumbraReferenceTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
 configure_package_config_file(cmake/penumbraConfig.cmake.in ${PROJECT_BINARY_DIR}/penumbraConfig.cmake
                               INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/penumbraConfigVersion.cmake

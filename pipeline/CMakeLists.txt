@@ -1,48 +1,60 @@
-# pipeline: scenes and meshes, per-frame geometry, technique drivers, image
-# output and the programs a user runs.
+# pipeline: scenes and meshes, per-frame geometry, the technique drivers,
+# golden images, image output (penumbra::pipeline, no Embree), the Embree
+# reference and error metrics (penumbra::reference), and the programs a user
+# runs. Each folder is one room; docs/architecture.md says where a file goes.
 add_library(penumbra_pipeline
-  atomic_file.cpp
-  buffer_images.cpp
-  bunny_plane.cpp
-  camera.cpp
-  convex_solid.cpp
-  coverage_tables.cpp
-  data_dir.cpp
-  geometry.cpp
-  golden.cpp
-  golden_manifest.cpp
-  image_io.cpp
-  json_reader.cpp
-  light_emission.cpp
-  light_samples.cpp
-  mesh.cpp
-  mesh_io.cpp
-  metrics.cpp
-  obj_mesh.cpp
-  pass_log.cpp
-  procedural_meshes.cpp
-  reference.cpp
-  render.cpp
-  scene.cpp
-  scene_geometry.cpp
-  ssv_wedges.cpp
-  surface_points.cpp
-  techniques.cpp
-  techniques/accum.cpp
-  techniques/hard_sv.cpp
-  techniques/no_shadows.cpp
-  techniques/shadow_maps.cpp
-  techniques/ssv03.cpp
-  techniques/wedge02.cpp
-  trace_json.cpp
-  wedges.cpp)
+  scene/bunny_plane.cpp
+  scene/camera.cpp
+  scene/data_dir.cpp
+  scene/json_reader.cpp
+  scene/scene.cpp
+  mesh/mesh.cpp
+  mesh/mesh_io.cpp
+  mesh/obj_mesh.cpp
+  mesh/procedural_meshes.cpp
+  geometry/convex_solid.cpp
+  geometry/light_emission.cpp
+  geometry/light_samples.cpp
+  geometry/silhouettes.cpp
+  frame/pass_log.cpp
+  frame/render.cpp
+  frame/scene_geometry.cpp
+  frame/technique.cpp
+  passes/cube_shadow_maps.cpp
+  passes/shadow_volumes.cpp
+  techniques/registry.cpp
+  techniques/none/none.cpp
+  techniques/hard_sv/hard_sv.cpp
+  techniques/hard_sm/hard_sm.cpp
+  techniques/accum/accum.cpp
+  techniques/wedge02/penumbra_wedges.cpp
+  techniques/wedge02/wedge02.cpp
+  techniques/ssv03/coverage_tables.cpp
+  techniques/ssv03/ssv03.cpp
+  techniques/ssv03/ssv_wedges.cpp
+  golden/golden.cpp
+  golden/golden_manifest.cpp
+  io/atomic_file.cpp
+  io/buffer_images.cpp
+  io/image_io.cpp
+  io/trace_json.cpp)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)
 target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders nlohmann_json::nlohmann_json
-                      PRIVATE draco::draco PkgConfig::OpenImageIO embree)
+                      PRIVATE draco::draco PkgConfig::OpenImageIO)
 target_compile_definitions(penumbra_pipeline PRIVATE
   PENUMBRA_SOURCE_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   PENUMBRA_INSTALL_DATA_DIR="${CMAKE_INSTALL_FULL_DATADIR}/penumbra/data")
+
+# The ground truth and the error metrics: the one library that links Embree.
+add_library(penumbra_reference
+  reference/metrics.cpp
+  reference/reference.cpp
+  reference/surface_points.cpp)
+add_library(penumbra::reference ALIAS penumbra_reference)
+set_target_properties(penumbra_reference PROPERTIES EXPORT_NAME reference)
+target_link_libraries(penumbra_reference PUBLIC penumbra_pipeline
+                      PRIVATE PkgConfig::OpenImageIO embree)
 
 add_executable(penumbra_make_scenes tools/make_scenes.cpp)
 target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
@@ -51,6 +63,5 @@ target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 add_executable(penumbra cli/main.cpp cli/bench_command.cpp cli/demo_command.cpp cli/golden_command.cpp cli/progress.cpp
                         cli/reference_command.cpp cli/render_command.cpp
                         cli/scene_commands.cpp)
-target_link_libraries(penumbra PRIVATE penumbra_pipeline CLI11::CLI11)
+target_link_libraries(penumbra PRIVATE penumbra_reference CLI11::CLI11)
 target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")
-

@@ -26,6 +26,10 @@ cmake --install build-gcc-release --prefix "$PWD/build-install" > /dev/null
 cmake -S examples/packing_test -B build-packing-test -DCMAKE_PREFIX_PATH="$PWD/build-install" > /dev/null
 cmake --build build-packing-test -j"$jobs"
 (cd build-packing-test && ctest --output-on-failure)
+# A consumer of penumbra::pipeline alone links no Embree (penumbra::reference does).
+if ldd build-packing-test/golden_frame_test | grep -q libembree; then
+  echo "installed package: a consumer of penumbra::pipeline links Embree"; exit 1
+fi
 run_suite clang-O0 -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g"
 # Mesa's llvmpipe keeps its JIT and screen alive until exit: leak reports
 # there are not ours, so leak detection covers penumbra's own suites only.

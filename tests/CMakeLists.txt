@@ -44,7 +44,7 @@ add_executable(pipeline_tests
   pipeline/ssv03_test.cpp
   pipeline/textured_light_test.cpp
   pipeline/wedge_test.cpp)
-target_link_libraries(pipeline_tests PRIVATE penumbra_pipeline penumbra_test_support GTest::gtest_main)
+target_link_libraries(pipeline_tests PRIVATE penumbra_reference penumbra_test_support GTest::gtest_main)
 target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:penumbra>"
                            PENUMBRA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                            PENUMBRA_MAKE_SCENES="$<TARGET_FILE:penumbra_make_scenes>")

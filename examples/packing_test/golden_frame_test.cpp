@@ -9,10 +9,10 @@
 #include <span>
 #include <vector>
 
-#include "pipeline/data_dir.hpp"
-#include "pipeline/golden_gtest.hpp"
-#include "pipeline/render.hpp"
-#include "pipeline/scene.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/golden/golden_gtest.hpp"
+#include "pipeline/scene/data_dir.hpp"
+#include "pipeline/scene/scene.hpp"
 #include "raster/device.hpp"
 
 namespace {

@@ -25,17 +25,17 @@
 #include <fstream>
 #include <sstream>
 
-#include "pipeline/atomic_file.hpp"
-#include "pipeline/buffer_images.hpp"
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
-#include "pipeline/data_dir.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/json_reader.hpp"
-#include "pipeline/light_samples.hpp"
-#include "pipeline/metrics.hpp"
-#include "pipeline/reference.hpp"
-#include "pipeline/render.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/geometry/light_samples.hpp"
+#include "pipeline/io/atomic_file.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/reference.hpp"
+#include "pipeline/scene/data_dir.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/scene/json_reader.hpp"
 
 namespace cli {
 

@@ -7,14 +7,14 @@
 #include <filesystem>
 #include <sstream>
 
-#include "pipeline/atomic_file.hpp"
-#include "pipeline/buffer_images.hpp"
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
-#include "pipeline/data_dir.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/render.hpp"
-#include "pipeline/technique.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/frame/technique.hpp"
+#include "pipeline/io/atomic_file.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/scene/data_dir.hpp"
 
 namespace cli {
 

@@ -6,9 +6,9 @@
 #include <cstdio>
 
 #include "pipeline/cli/commands.hpp"
-#include "pipeline/golden_manifest.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/json_reader.hpp"
+#include "pipeline/golden/golden_manifest.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/scene/json_reader.hpp"
 
 namespace cli {
 

@@ -7,7 +7,7 @@
 #include <CLI/CLI.hpp>
 
 #include "pipeline/cli/commands.hpp"
-#include "pipeline/input_error.hpp"
+#include "pipeline/scene/input_error.hpp"
 #include "raster/error.hpp"
 
 namespace {

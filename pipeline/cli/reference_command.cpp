@@ -7,13 +7,13 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "pipeline/buffer_images.hpp"
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/metrics.hpp"
-#include "pipeline/reference.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/reference.hpp"
+#include "pipeline/scene/input_error.hpp"
 
 namespace cli {
 

@@ -5,15 +5,15 @@
 #include <filesystem>
 #include <optional>
 
-#include "pipeline/atomic_file.hpp"
-#include "pipeline/buffer_images.hpp"
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/render.hpp"
-#include "pipeline/scene.hpp"
-#include "pipeline/trace_json.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/io/atomic_file.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/io/trace_json.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/scene/scene.hpp"
 #include "raster/precision_model.hpp"
 
 namespace cli {

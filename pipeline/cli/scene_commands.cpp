@@ -4,8 +4,8 @@
 #include <cstdio>
 
 #include "pipeline/cli/commands.hpp"
-#include "pipeline/scene.hpp"
-#include "pipeline/technique.hpp"
+#include "pipeline/frame/technique.hpp"
+#include "pipeline/scene/scene.hpp"
 
 namespace cli {
 

@@ -10,11 +10,11 @@
 #include <glm/common.hpp>
 #include <nlohmann/json.hpp>
 
-#include "pipeline/atomic_file.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/mesh_io.hpp"
-#include "pipeline/obj_mesh.hpp"
-#include "pipeline/procedural_meshes.hpp"
+#include "pipeline/io/atomic_file.hpp"
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/mesh/mesh_io.hpp"
+#include "pipeline/mesh/obj_mesh.hpp"
+#include "pipeline/mesh/procedural_meshes.hpp"
 
 namespace {
 

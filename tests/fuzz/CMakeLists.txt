@@ -4,14 +4,14 @@
 # data/ (copied into the build, where new inputs may be added). Longer runs:
 #   build/tests/fuzz/fuzz_scene build/tests/fuzz/corpus_scene -max_total_time=600
 set(loader_sources
-  ${PROJECT_SOURCE_DIR}/pipeline/atomic_file.cpp
-  ${PROJECT_SOURCE_DIR}/pipeline/data_dir.cpp
-  ${PROJECT_SOURCE_DIR}/pipeline/image_io.cpp
-  ${PROJECT_SOURCE_DIR}/pipeline/json_reader.cpp
-  ${PROJECT_SOURCE_DIR}/pipeline/light_emission.cpp
-  ${PROJECT_SOURCE_DIR}/pipeline/mesh.cpp
-  ${PROJECT_SOURCE_DIR}/pipeline/mesh_io.cpp
-  ${PROJECT_SOURCE_DIR}/pipeline/scene.cpp)
+  ${PROJECT_SOURCE_DIR}/pipeline/io/atomic_file.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/scene/data_dir.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/io/image_io.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/scene/json_reader.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/geometry/light_emission.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/mesh/mesh.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/mesh/mesh_io.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/scene/scene.cpp)
 set(fuzz_flags -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined)
 
 foreach(name scene mesh)

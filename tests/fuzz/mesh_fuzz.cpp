@@ -11,8 +11,8 @@
 
 #include <unistd.h>
 
-#include "pipeline/input_error.hpp"
-#include "pipeline/mesh_io.hpp"
+#include "pipeline/mesh/mesh_io.hpp"
+#include "pipeline/scene/input_error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const char* bytes = reinterpret_cast<const char*>(data);

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "pipeline/data_dir.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/scene.hpp"
+#include "pipeline/scene/data_dir.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/scene/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

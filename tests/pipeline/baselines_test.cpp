@@ -13,13 +13,13 @@
 
 #include <glm/geometric.hpp>
 
-#include "pipeline/buffer_images.hpp"
-#include "pipeline/camera.hpp"
-#include "pipeline/geometry.hpp"
-#include "pipeline/light_samples.hpp"
-#include "pipeline/metrics.hpp"
-#include "pipeline/reference.hpp"
-#include "pipeline/render.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/geometry/light_samples.hpp"
+#include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/reference.hpp"
+#include "pipeline/scene/camera.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {

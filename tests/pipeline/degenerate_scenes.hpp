@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "pipeline/scene.hpp"
+#include "pipeline/scene/scene.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace testing_support {

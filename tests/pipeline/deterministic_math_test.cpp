@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "pipeline/deterministic_math.hpp"
+#include "pipeline/geometry/deterministic_math.hpp"
 
 namespace {
 

@@ -9,9 +9,9 @@
 #include <set>
 #include <tuple>
 
-#include "pipeline/geometry.hpp"
-#include "pipeline/light_samples.hpp"
-#include "pipeline/procedural_meshes.hpp"
+#include "pipeline/geometry/light_samples.hpp"
+#include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/mesh/procedural_meshes.hpp"
 
 namespace {
 

@@ -9,10 +9,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "pipeline/golden.hpp"
-#include "pipeline/golden_gtest.hpp"
-#include "pipeline/golden_manifest.hpp"
-#include "pipeline/technique.hpp"
+#include "pipeline/frame/technique.hpp"
+#include "pipeline/golden/golden.hpp"
+#include "pipeline/golden/golden_gtest.hpp"
+#include "pipeline/golden/golden_manifest.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {

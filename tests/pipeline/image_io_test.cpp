@@ -8,10 +8,10 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "pipeline/atomic_file.hpp"
-#include "pipeline/buffer_images.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/input_error.hpp"
+#include "pipeline/io/atomic_file.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/scene/input_error.hpp"
 #include "tests/pipeline/test_paths.hpp"
 #include "tests/support/random_triangles.hpp"
 

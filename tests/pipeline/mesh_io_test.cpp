@@ -5,10 +5,10 @@
 #include <cstring>
 #include <filesystem>
 
-#include "pipeline/input_error.hpp"
-#include "pipeline/mesh_io.hpp"
-#include "pipeline/obj_mesh.hpp"
-#include "pipeline/procedural_meshes.hpp"
+#include "pipeline/mesh/mesh_io.hpp"
+#include "pipeline/mesh/obj_mesh.hpp"
+#include "pipeline/mesh/procedural_meshes.hpp"
+#include "pipeline/scene/input_error.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {

@@ -9,10 +9,10 @@
 
 #include <glm/geometric.hpp>
 
-#include "pipeline/input_error.hpp"
-#include "pipeline/light_samples.hpp"
-#include "pipeline/metrics.hpp"
-#include "pipeline/reference.hpp"
+#include "pipeline/geometry/light_samples.hpp"
+#include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/reference.hpp"
+#include "pipeline/scene/input_error.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {

@@ -7,13 +7,13 @@
 
 #include <filesystem>
 
-#include "pipeline/buffer_images.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/mesh_io.hpp"
-#include "pipeline/render.hpp"
-#include "pipeline/surface_points.hpp"
-#include "pipeline/technique.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/frame/technique.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/mesh/mesh_io.hpp"
+#include "pipeline/reference/surface_points.hpp"
+#include "pipeline/scene/input_error.hpp"
 #include "raster/depth_stencil.hpp"
 #include "tests/pipeline/test_paths.hpp"
 

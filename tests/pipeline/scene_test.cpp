@@ -6,9 +6,9 @@
 #include <cstring>
 #include <filesystem>
 
-#include "pipeline/bunny_plane.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/scene.hpp"
+#include "pipeline/scene/bunny_plane.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/scene/scene.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {

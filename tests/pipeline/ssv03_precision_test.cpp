@@ -13,9 +13,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "pipeline/buffer_images.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/render.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/image_io.hpp"
 #include "raster/pixel_trace.hpp"
 #include "tests/pipeline/degenerate_scenes.hpp"
 #include "tests/pipeline/test_paths.hpp"

@@ -10,9 +10,9 @@
 
 #include <gtest/gtest.h>
 
-#include "pipeline/data_dir.hpp"
-#include "pipeline/fnv1a.hpp"
-#include "pipeline/scene.hpp"
+#include "pipeline/golden/fnv1a.hpp"
+#include "pipeline/scene/data_dir.hpp"
+#include "pipeline/scene/scene.hpp"
 
 namespace testing_support {
 

@@ -11,19 +11,19 @@
 
 #include <glm/geometric.hpp>
 
-#include "pipeline/buffer_images.hpp"
-#include "pipeline/coverage_tables.hpp"
-#include "pipeline/image_io.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/light_emission.hpp"
-#include "pipeline/mesh_io.hpp"
-#include "pipeline/metrics.hpp"
-#include "pipeline/reference.hpp"
-#include "pipeline/render.hpp"
-#include "shaders_cpp/soft_shadow_volume.hpp"
-#include "shaders_cpp/textured_coverage.hpp"
-#include "tests/pipeline/render_helpers.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/geometry/light_emission.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/mesh/mesh_io.hpp"
+#include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/reference.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/techniques/ssv03/coverage_tables.hpp"
+#include "shaders_cpp/ssv03/soft_shadow_volume.hpp"
+#include "shaders_cpp/ssv03/textured_coverage.hpp"
 #include "tests/pipeline/segment_triangle.hpp"
+#include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {

@@ -13,14 +13,14 @@
 
 #include <glm/geometric.hpp>
 
-#include "pipeline/buffer_images.hpp"
-#include "pipeline/geometry.hpp"
-#include "pipeline/input_error.hpp"
-#include "pipeline/metrics.hpp"
-#include "pipeline/procedural_meshes.hpp"
-#include "pipeline/reference.hpp"
-#include "pipeline/render.hpp"
-#include "pipeline/wedges.hpp"
+#include "pipeline/frame/render.hpp"
+#include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/io/buffer_images.hpp"
+#include "pipeline/mesh/procedural_meshes.hpp"
+#include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/reference.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/techniques/wedge02/penumbra_wedges.hpp"
 #include "tests/pipeline/degenerate_scenes.hpp"
 #include "tests/pipeline/test_paths.hpp"
 

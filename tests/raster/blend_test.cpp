@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "raster/texel.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

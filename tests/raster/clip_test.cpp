@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "raster/clip.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

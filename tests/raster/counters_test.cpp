@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 
 #include "raster/depth_stencil.hpp"
 #include "raster/fixed_point.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

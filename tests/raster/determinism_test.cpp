@@ -2,9 +2,9 @@
 // and identical counters for 1, 2 and 7 threads and tile sizes 8, 64 and 256.
 #include <gtest/gtest.h>
 
-#include "pipeline/bunny_plane.hpp"
+#include "pipeline/scene/bunny_plane.hpp"
 #include "raster/texture.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

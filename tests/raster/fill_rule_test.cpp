@@ -2,7 +2,7 @@
 // edges, with samples at pixel centres (docs/precision.md, "Fill rule").
 #include <gtest/gtest.h>
 
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

@@ -6,9 +6,9 @@
 
 #include <cstdio>
 
-#include "pipeline/bunny_plane.hpp"
-#include "pipeline/fnv1a.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "pipeline/golden/fnv1a.hpp"
+#include "pipeline/scene/bunny_plane.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "raster/fixed_point.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

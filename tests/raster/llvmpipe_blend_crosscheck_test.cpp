@@ -9,7 +9,7 @@
 #include <cstring>
 
 #include "tests/support/osmesa_peer.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

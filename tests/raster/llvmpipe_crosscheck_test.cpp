@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "pipeline/bunny_plane.hpp"
+#include "pipeline/scene/bunny_plane.hpp"
 #include "raster/device.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "tests/support/osmesa_peer.hpp"

@@ -6,7 +6,7 @@
 #include "raster/device.hpp"
 #include "raster/pixel_trace.hpp"
 #include "shaders_cpp/basic.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "raster/texture.hpp"
-#include "tests/support/render_helpers.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
 

@@ -1,0 +1,48 @@
+// Sample sets on the area lights, shared by the Embree reference and by the
+// techniques that sample the light (accum, and later dcs08), so that "same
+// samples" comparisons are possible: N points of the unit square, stratified
+// on a sqrt(N) x sqrt(N) grid (N a perfect square) with one jittered point per
+// cell from a fixed seed, mapped to the light:
+//   sphere: the disk of the light's radius centred at its centre and
+//     perpendicular to P - centre (the definition the seed papers use),
+//     through Shirley and Chiu's concentric map (area-preserving);
+//   rect: centre + (2u - 1) half_u + (2v - 1) half_v.
+// All in double with deterministic_math.hpp, so the points are the same on
+// every machine.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "pipeline/scene/scene.hpp"
+
+namespace pipeline {
+
+// Throws InputError unless n is a perfect square in [1, 65536]. Without
+// jitter every sample is its cell's centre (N = 1: the light's centre).
+std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter = true);
+
+// The point of the light for unit sample u, as seen from p (p matters for
+// spheres only: the disk faces p).
+glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::dvec2& u);
+
+// The centre of the receiving objects' bounds (world, double): the point a
+// fixed sample set's sphere disk faces.
+glm::dvec3 receiversCentre(const Scene& scene);
+
+// A fixed sample set: the same N world points for every receiver point. For
+// a sphere the disk faces receiversCentre(scene) instead of each P (for a
+// rect light the points never depend on P). This is the set accum draws its
+// hard shadows from and the reference traces with fixed_samples, so the two
+// can be compared sample for sample.
+std::vector<glm::dvec3> fixedLightSamples(const Scene& scene, const Light& light,
+                                          const std::vector<glm::dvec2>& unit);
+
+// An orthonormal frame (t, b) perpendicular to unit vector n, chosen without
+// branches on near-equal values (Duff et al. 2017).
+void orthonormalFrame(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b);
+
+}  // namespace pipeline

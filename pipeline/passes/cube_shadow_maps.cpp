@@ -1,0 +1,113 @@
+#include "pipeline/passes/cube_shadow_maps.hpp"
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/scene/camera.hpp"
+#include "shaders_cpp/basic.hpp"
+
+namespace pipeline {
+
+namespace {
+
+// Faces +X, -X, +Y, -Y, +Z, -Z: direction and up (GL's cube-map frames).
+constexpr double kFaceDir[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                   {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+constexpr double kFaceUp[6][3] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1},
+                                  {0, 0, -1}, {0, -1, 0}, {0, -1, 0}};
+
+}  // namespace
+
+std::vector<ParamSpec> cubeShadowMapParams() {
+  return {
+      {"map_size", ParamSpec::Type::Int, 512, 16, 4096, {}, "texels per side of each cube face"},
+      {"format", ParamSpec::Type::Choice, "D24", 0, 0, {"D24", "D32F"}, "depth format of the maps"},
+      {"constant_bias",
+       ParamSpec::Type::Int,
+       16,
+       0,
+       1 << 20,
+       {},
+       "D3D11 constant depth bias, in units of the format's resolution"},
+      {"slope_bias",
+       ParamSpec::Type::Float,
+       2.0,
+       0.0,
+       64.0,
+       {},
+       "D3D11 slope-scaled depth bias (times the depth slope)"},
+      {"near",
+       ParamSpec::Type::Float,
+       0.02,
+       1e-6,
+       1e6,
+       {},
+       "near plane of the maps' projections (world units)"}};
+}
+
+CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light, int size,
+                                    raster::DepthFormat format, int32_t constant_bias,
+                                    float slope_bias) {
+  // Far plane past every vertex of the scene.
+  double far = 0.0;
+  for (const SceneObject& o : pass.scene.objects)
+    for (const glm::vec3& p : o.mesh.positions)
+      far = std::max(far, glm::length(glm::dvec3(p) - light));
+  far = far * 1.01 + 1e-3;
+  CubeShadowMaps maps;
+  maps.size = size;
+  raster::PipelineState st;
+  st.depth_stencil.depth_test = true;
+  st.depth_stencil.depth_write = true;
+  st.rasterizer.depth_bias = constant_bias;
+  st.rasterizer.slope_scaled_depth_bias = slope_bias;
+  const double near = pass.params.number("near");
+  for (int f = 0; f < 6; ++f) {
+    const glm::dvec3 dir(kFaceDir[f][0], kFaceDir[f][1], kFaceDir[f][2]);
+    const glm::dvec3 up(kFaceUp[f][0], kFaceUp[f][1], kFaceUp[f][2]);
+    const Mat4 vp = multiply(perspective(90.0, 1.0, near, far), lookAt(light, light + dir, up));
+    for (int k = 0; k < 16; ++k)
+      maps.matrices[f][k] = static_cast<float>(vp[k]);
+    auto ds = std::make_unique<raster::DepthStencilSurface>(size, size, format);
+    ds->clear(1.0f, 0);
+    raster::Framebuffer fb;
+    fb.depth_stencil = ds.get();
+    std::vector<std::vector<glm::vec4>> clip(pass.scene.objects.size());
+    pass.device.beginBatch();
+    for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
+      if (!pass.scene.objects[o].casts) continue;
+      for (const glm::vec3& p : pass.scene.objects[o].mesh.positions)
+        clip[o].push_back(transformToClip(vp, p));
+      pass.device.draw(fb, st, std::span<const glm::vec4>(clip[o]),
+                       std::span<const uint32_t>(pass.geometry.objects[o].indices),
+                       shaders::ClipPositionVertex{}, raster::NullFragment{});
+    }
+    pass.log.add(pass.device.submitBatch());
+    pass.log.noteBuffer("shadow map face " + std::to_string(f), *ds);
+    maps.faces.push_back(std::move(ds));
+  }
+  return maps;
+}
+
+shaders::CubeShadowLookup cubeShadowLookup(const CubeShadowMaps& maps, const glm::dvec3& light,
+                                           int kernel, std::vector<raster::Texture>& textures) {
+  textures.clear();
+  for (const auto& face : maps.faces)
+    textures.push_back(raster::Texture::depth2D(*face));
+  shaders::CubeShadowLookup fs;
+  fs.light = glm::vec3(light);
+  fs.face_matrix = maps.matrices;
+  fs.size = maps.size;
+  fs.kernel = kernel;
+  for (int f = 0; f < 6; ++f)
+    fs.textures[f] = &textures[f];
+  return fs;
+}
+
+raster::DepthFormat depthFormatParam(const ParamValues& params) {
+  return params.choice("format") == "D32F" ? raster::DepthFormat::D32_FLOAT_S8_UINT
+                                           : raster::DepthFormat::D24_UNORM_S8_UINT;
+}
+
+}  // namespace pipeline

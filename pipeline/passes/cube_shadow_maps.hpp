@@ -1,0 +1,39 @@
+// Cube shadow maps around a point, the passes several techniques share: six
+// 90-degree faces (every direction covered, no fitting to fail) rendered from
+// the casters with slope-scaled depth bias into D24 or D32F, and the lookup
+// program that compares against them (shaders_cpp/shadow_map.hpp). Used by
+// hard-sm, pcf and accum.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "pipeline/frame/technique.hpp"
+#include "shaders_cpp/shadow_map.hpp"
+
+namespace pipeline {
+
+// The parameters every cube-shadow-map user shares: map_size, format,
+// constant_bias, slope_bias, near.
+std::vector<ParamSpec> cubeShadowMapParams();
+
+// The six faces' depth maps from point `light` into `maps` (created here),
+// and the faces' view-projection matrices. Shared with accum.
+struct CubeShadowMaps {
+  std::vector<std::unique_ptr<raster::DepthStencilSurface>> faces;
+  std::array<std::array<float, 16>, 6> matrices{};
+  int size = 0;
+};
+CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light, int size,
+                                    raster::DepthFormat format, int32_t constant_bias,
+                                    float slope_bias);
+
+// The lookup program for `maps` around `light`; `textures` receives the
+// faces' depth textures (they must outlive the draws).
+shaders::CubeShadowLookup cubeShadowLookup(const CubeShadowMaps& maps, const glm::dvec3& light,
+                                           int kernel, std::vector<raster::Texture>& textures);
+// The `format` parameter (D24 or D32F) as a depth format.
+raster::DepthFormat depthFormatParam(const ParamValues& params);
+
+}  // namespace pipeline

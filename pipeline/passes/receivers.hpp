@@ -1,0 +1,28 @@
+// The receiver pass: every receiving object drawn with depth EQUAL against
+// the camera's depth, so a per-receiver program runs exactly once on each
+// pixel the prepass kept. Every technique that writes V per receiver uses it.
+#pragma once
+
+#include "pipeline/frame/technique.hpp"
+#include "shaders_cpp/lighting.hpp"
+
+namespace pipeline {
+
+// Draws every receiving object with depth EQUAL against the camera's depth
+// (added to `state`) and `fs` writing into `target`.
+template <class FS>
+void drawReceivers(VisibilityPass& pass, raster::ColorSurface& target, raster::PipelineState equal,
+                   const FS& fs) {
+  equal.depth_stencil.depth_test = true;
+  equal.depth_stencil.depth_func = raster::CompareFunc::Equal;
+  raster::Framebuffer fb = pass.framebuffer;
+  fb.color[0] = &target;
+  for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
+    if (!pass.scene.objects[o].receives) continue;
+    const auto& corners = pass.geometry.objects[o].corners;
+    pass.log.add(pass.device.draw(fb, equal, std::span<const shaders::LitVertex>(corners),
+                                  shaders::LitVertexProgram{}, fs));
+  }
+}
+
+}  // namespace pipeline

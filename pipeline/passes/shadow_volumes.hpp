@@ -1,0 +1,46 @@
+// Shadow volumes from a point, the passes several techniques share: the
+// casters' volumes (silhouettes.hpp: robust signed side counts, extruded to
+// infinity with w = 0 unless a finite distance is asked for) drawn with the
+// camera's depth, depth writes off, depth clamp on, and two-sided stencil:
+// z-pass (INCR_WRAP front / DECR_WRAP back where the depth test passes) or
+// z-fail with both caps (INCR_WRAP back / DECR_WRAP front where it fails);
+// `auto` picks z-fail exactly when the eye is inside a volume (the segment
+// eye-light meets a caster). Used by hard-sv, accum, wedge02 and ssv03.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "pipeline/frame/technique.hpp"
+
+namespace pipeline {
+
+enum class VolumeCounting { ZPass, ZFail };
+
+// The counting `mode` ("auto", "zpass", "zfail") resolves to for a point light
+// at `point`.
+VolumeCounting chooseVolumeCounting(const VisibilityPass& pass, const std::string& mode,
+                                    const glm::dvec3& point);
+
+// The casters' volumes from `point` (sides, and caps for z-fail), recorded
+// into the device's open batch; extrusion 0 = to infinity. The clip-space
+// vertices live in `storage` until submitBatch().
+struct ShadowVolumeStorage {
+  std::vector<std::vector<glm::vec4>> clip;
+  std::vector<std::vector<uint32_t>> indices;
+};
+void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                         VolumeCounting counting, ShadowVolumeStorage& storage);
+// The volumes' clip-space triangles only, for a technique that draws them
+// with its own state (ssv03 counts them into colour targets).
+void prepareShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                          VolumeCounting counting, ShadowVolumeStorage& storage);
+
+// The pass "visibility from stencil": V = 0 wherever stencil != 0.
+void markStencilShadowed(VisibilityPass& pass);
+
+// The parameters every shadow-volume user shares, "mode" and "extrusion",
+// their docs starting with doc_prefix.
+std::vector<ParamSpec> shadowVolumeParams(const std::string& doc_prefix);
+
+}  // namespace pipeline

@@ -1,0 +1,96 @@
+#include "pipeline/reference/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include "pipeline/io/buffer_images.hpp"
+
+namespace pipeline {
+namespace {
+
+ErrorStats stats(std::vector<double> errors) {
+  ErrorStats s;
+  s.pixels = errors.size();
+  if (errors.empty()) return s;
+  double sum = 0, sum2 = 0;
+  size_t over255 = 0, over32 = 0;
+  for (double e : errors) {
+    const double a = std::fabs(e);
+    sum += a;
+    sum2 += e * e;
+    s.max_abs = std::max(s.max_abs, a);
+    over255 += a > 1.0 / 255.0;
+    over32 += a > 1.0 / 32.0;
+  }
+  const double n = static_cast<double>(errors.size());
+  s.mae = sum / n;
+  s.rmse = std::sqrt(sum2 / n);
+  s.over_1_255 = static_cast<double>(over255) / n;
+  s.over_1_32 = static_cast<double>(over32) / n;
+  for (double& e : errors)
+    e = std::fabs(e);
+  const size_t rank = static_cast<size_t>(std::ceil(0.99 * n));  // 1-based
+  std::nth_element(errors.begin(), errors.begin() + (rank - 1), errors.end());
+  s.p99 = errors[rank - 1];
+  return s;
+}
+
+}  // namespace
+
+nlohmann::json ErrorStats::json() const {
+  return {{"pixels", pixels},
+          {"rmse", rmse},
+          {"mae", mae},
+          {"max_abs", max_abs},
+          {"p99", p99},
+          {"share_over_1_255", over_1_255},
+          {"share_over_1_32", over_1_32}};
+}
+
+nlohmann::json VisibilityMetrics::json() const {
+  return {{"receivers", receivers.json()}, {"penumbra", penumbra.json()}};
+}
+
+VisibilityMetrics compareVisibility(const std::vector<float>& v, const std::vector<float>& ref,
+                                    const std::vector<uint8_t>& mask) {
+  if (v.size() != ref.size() || mask.size() != ref.size()) {
+    throw std::invalid_argument("compareVisibility: buffers of different sizes");
+  }
+  std::vector<double> all, pen;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (mask[i] == 0) continue;
+    const double e = static_cast<double>(v[i]) - static_cast<double>(ref[i]);
+    all.push_back(e);
+    if (ref[i] > 0.0f && ref[i] < 1.0f) pen.push_back(e);
+  }
+  return {stats(std::move(all)), stats(std::move(pen))};
+}
+
+double rmse8(const Image8& a, const Image8& b) {
+  if (a.width != b.width || a.height != b.height || a.channels != b.channels) {
+    throw std::invalid_argument("rmse8: images of different sizes");
+  }
+  const OIIO::ImageSpec spec(a.width, a.height, a.channels, OIIO::TypeDesc::UINT8);
+  const OIIO::ImageBuf A(spec, const_cast<uint8_t*>(a.pixels.data()));
+  const OIIO::ImageBuf B(spec, const_cast<uint8_t*>(b.pixels.data()));
+  const OIIO::ImageBufAlgo::CompareResults r = OIIO::ImageBufAlgo::compare(A, B, 0.0f, 0.0f);
+  return r.rms_error * 255.0;
+}
+
+Image8 signedErrorMap(const std::vector<float>& v, const std::vector<float>& ref,
+                      const std::vector<uint8_t>& mask, int width, int height) {
+  ImageF diff{width, height, 1, std::vector<float>(v.size())};
+  for (size_t i = 0; i < v.size(); ++i)
+    diff.pixels[i] = v[i] - ref[i];
+  Image8 out = heatMap(diff, 0, -1.0f, 1.0f, true);
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (mask[i] == 0) out.pixels[3 * i] = out.pixels[3 * i + 1] = out.pixels[3 * i + 2] = 96;
+  }
+  return out;
+}
+
+}  // namespace pipeline

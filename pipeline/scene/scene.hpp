@@ -1,0 +1,100 @@
+// A scene as penumbra renders it: camera, resolution, lights, objects with
+// their meshes already transformed to world space, and per-technique
+// parameters. Loaded from a JSON scene file (docs/scenes.md gives the format)
+// by loadScene, which validates everything: any problem is an InputError
+// naming the file and the JSON path (`lights[0].radius`), and an unknown key
+// names the nearest valid one.
+#pragma once
+
+#include <array>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+#include <nlohmann/json.hpp>
+
+#include "pipeline/mesh/mesh.hpp"
+
+namespace pipeline {
+
+inline constexpr int kMaxSceneSize = 8192;  // width and height, as raster::kMaxSurfaceSize
+
+struct Camera {
+  glm::dvec3 eye{0.0, 0.0, 1.0}, target{0.0}, up{0.0, 1.0, 0.0};
+  double fov_y_degrees = 45.0;  // gluPerspective semantics
+  double near = 0.1, far = 100.0;
+};
+
+// An RGB image read with OpenImageIO (light emission, material textures).
+struct ImageRGBA {
+  std::string path;
+  int width = 0, height = 0;
+  std::vector<float> rgba;  // row 0 at the top, 4 floats per texel
+};
+
+enum class LightType { Sphere, Rect };
+
+struct Light {
+  LightType type = LightType::Sphere;
+  glm::dvec3 center{0.0};
+  double radius = 0.0;                  // sphere; 0 = point light
+  glm::dvec3 half_u{0.0}, half_v{0.0};  // rect: centre +- half_u +- half_v
+  glm::dvec3 color{1.0};
+  double intensity = 1.0;
+  std::vector<ImageRGBA> emission;  // optional texture, or a sequence (animated)
+  // Which of the emission's values weigh the light: -1 its luminance, or
+  // channel 0-2 of it for one of the three lights an RGB emission becomes.
+  int emission_channel = -1;
+  bool isPoint() const;
+  glm::dvec3 normal() const;  // rect: normalize(half_u x half_v)
+};
+
+struct Material {
+  glm::dvec3 diffuse{0.8};
+  glm::dvec3 specular{0.0};
+  int shininess = 32;  // Blinn-Phong exponent, an integer in [0, 4096]
+  std::string texture_path;
+  ImageRGBA texture;  // loaded when texture_path is set; modulates diffuse
+};
+
+// Affine object-to-world transform, column-major 3x4 in double:
+// p' = M p + t, applied in double and rounded once to float.
+struct Transform {
+  std::array<double, 9> m{1, 0, 0, 0, 1, 0, 0, 0, 1};
+  glm::dvec3 t{0.0};
+  glm::dvec3 apply(const glm::dvec3& p) const;
+};
+
+struct SceneObject {
+  std::string name;
+  std::string mesh_path;  // as resolved (relative to the scene file)
+  Transform transform;
+  Material material;
+  bool casts = true, receives = true;
+  double opacity = 1.0;  // < 1: a semi-opaque occluder
+  TriangleMesh mesh;     // world space
+  MeshTopology topology;
+};
+
+struct Scene {
+  std::string path;  // the scene file ("" when parsed from a string)
+  std::string name, description;
+  int width = 512, height = 512;
+  Camera camera;
+  glm::dvec3 ambient{0.1};
+  glm::dvec3 background{0.0};
+  std::vector<Light> lights;
+  std::vector<SceneObject> objects;
+  // Technique id -> parameter name -> value, as written; each technique
+  // validates its own (technique.hpp).
+  std::map<std::string, nlohmann::json> parameters;
+
+  size_t triangleCount() const;
+};
+
+// Meshes and images are resolved relative to base_dir.
+Scene loadScene(const std::string& path);
+Scene parseScene(const std::string& text, const std::string& where, const std::string& base_dir);
+
+}  // namespace pipeline

@@ -1,0 +1,335 @@
+#include "pipeline/techniques/wedge02/wedge02.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <memory>
+
+#include <glm/geometric.hpp>
+
+#include "pipeline/geometry/deterministic_math.hpp"
+#include "pipeline/passes/receivers.hpp"
+#include "pipeline/passes/shadow_volumes.hpp"
+#include "pipeline/scene/camera.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/techniques/wedge02/penumbra_wedges.hpp"
+#include "shaders_cpp/basic.hpp"
+#include "shaders_cpp/copy.hpp"
+#include "shaders_cpp/wedge02/penumbra_wedge.hpp"
+
+namespace pipeline {
+
+const TechniqueInfo& PenumbraWedges2002::info() const {
+  static const TechniqueInfo kInfo{
+      "wedge02",
+      "penumbra wedges into a signed 16-bit light-intensity buffer",
+      "Akenine-Moller & Assarsson, Approximate Soft Shadows on Arbitrary Surfaces using Penumbra "
+      "Wedges, EGWR 2002",
+      {{"k",
+        ParamSpec::Type::Int,
+        255,
+        1,
+        32767,
+        {},
+        "LI units for full light (the buffer's clear)"},
+       {"buffer",
+        ParamSpec::Type::Choice,
+        "r16",
+        0,
+        0,
+        {"r16", "r8", "float32"},
+        "LI buffer: R16_SINT, each fragment rounded (the paper's); R8_SINT, the 8-bit "
+        "stencil-width buffer the paper mentions (k <= 127); or float32 unrounded (exact)"},
+       {"falloff",
+        ParamSpec::Type::Choice,
+        "linear",
+        0,
+        0,
+        {"linear", "smooth"},
+        "s as interpolated, or the sinusoid approximation 3s^2 - 2s^3"},
+       {"skip_shared_sides",
+        ParamSpec::Type::Bool,
+        true,
+        0,
+        0,
+        {},
+        "on a side plane shared with the next wedge use s = 0 (they cancel) instead of evaluating"},
+       {"umbra",
+        ParamSpec::Type::Choice,
+        "wedges",
+        0,
+        0,
+        {"wedges", "hard"},
+        "hard: LI starts from the hard shadow volume and each wedge adds its difference from its "
+        "quad; wedges: LI starts at k and the wedges carry the umbra too"},
+       {"sides",
+        ParamSpec::Type::Choice,
+        "paper",
+        0,
+        0,
+        {"paper", "light", "independent"},
+        "side planes: shared, the paper's (front/front and back/back lines); shared, through the "
+        "vertex and the light centre (holding the averaged quad normals); or one per wedge end"},
+       {"zmax_culling",
+        ParamSpec::Type::Bool,
+        true,
+        0,
+        0,
+        {},
+        "reject whole 8x8 blocks of wedge fragments behind the receivers (hierarchical depth)"},
+       {"parallel_degrees",
+        ParamSpec::Type::Float,
+        1.0,
+        0.0,
+        45.0,
+        {},
+        "drop silhouette edges within this angle of the direction to the light"},
+       {"acute_wedges",
+        ParamSpec::Type::Int,
+        0,
+        0,
+        16,
+        {},
+        "extra wedges at each silhouette vertex sharper than acute_degrees (the paper's Figure 7; "
+        "0: none)"},
+       {"acute_degrees",
+        ParamSpec::Type::Float,
+        60.0,
+        1.0,
+        179.0,
+        {},
+        "a silhouette vertex is acute below this interior angle, as the light sees it"},
+       {"connect_parallel",
+        ParamSpec::Type::Bool,
+        true,
+        0,
+        0,
+        {},
+        "join a dropped edge's neighbours at its end nearer the light (else their ends stay "
+        "open)"}}};
+  return kInfo;
+}
+
+namespace {
+
+double sphereRadius(const Light& light) {
+  if (light.type == LightType::Sphere) return light.radius;
+  const double area = 4.0 * glm::length(glm::cross(light.half_u, light.half_v));
+  return std::sqrt(area / kPi);
+}
+
+shaders::WedgeConstants constantsOf(const PenumbraWedge& w) {
+  shaders::WedgeConstants c;
+  const WedgePlane* planes[4] = {&w.front, &w.back, &w.left, &w.right};
+  for (int i = 0; i < 4; ++i)
+    c.planes[i] = glm::vec4(glm::vec3(planes[i]->n), static_cast<float>(planes[i]->d));
+  c.left_dir = glm::vec3(w.left_dir);
+  c.right_dir = glm::vec3(w.right_dir);
+  c.edge_dir = glm::vec3(w.edge_dir);
+  // The paper's per-wedge reciprocals, from the float constants the program uses.
+  auto inv = [](const glm::vec4& p, const glm::vec3& d) {
+    const float cosine = p.x * d.x + p.y * d.y + p.z * d.z;
+    return cosine != 0.0f ? 1.0f / cosine : 0.0f;
+  };
+  c.inv_front_left = inv(c.planes[0], c.left_dir);
+  c.inv_back_left = inv(c.planes[1], c.left_dir);
+  c.inv_front_right = inv(c.planes[0], c.right_dir);
+  c.inv_back_right = inv(c.planes[1], c.right_dir);
+  c.inv_left_edge = inv(c.planes[2], c.edge_dir);
+  c.inv_right_edge = inv(c.planes[3], c.edge_dir);
+  c.quad = glm::vec4(glm::vec3(w.quad_normal), static_cast<float>(-glm::dot(w.quad_normal, w.e0)));
+  c.left_shared = w.left_shared;
+  c.right_shared = w.right_shared;
+  return c;
+}
+
+template <bool kInteger>
+void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedge>>& wedges,
+                const shaders::WedgeProgramSettings& settings, const raster::Texture& depth,
+                const WedgeBounds& bounds, raster::ColorSurface& li) {
+  const glm::dvec3 eye = pass.scene.camera.eye;
+  uint64_t eye_inside = 0;
+  raster::PipelineState state;
+  state.rasterizer.cull = raster::CullMode::Back;
+  state.rasterizer.depth_clamp = true;
+  state.depth_stencil.depth_test = true;
+  state.depth_stencil.depth_write = false;
+  state.depth_stencil.depth_func = raster::CompareFunc::Less;
+  state.blend[0] = raster::BlendState::additive();
+  state.depth_stencil.hierarchical_depth = pass.params.boolean("zmax_culling");
+  // A wedge holding the eye has no front face before the receivers: its
+  // back faces cover every pixel whose ray runs through it.
+  raster::PipelineState inside = state;
+  inside.rasterizer.cull = raster::CullMode::Front;
+  inside.depth_stencil.depth_test = false;
+  raster::Framebuffer fb = pass.framebuffer;
+  fb.color[0] = &li;
+  size_t count = 0;
+  for (const auto& list : wedges)
+    count += list.size();
+  // Everything a batched draw refers to must stay put until submitBatch().
+  std::vector<shaders::WedgeConstants> constants;
+  std::vector<std::vector<glm::vec4>> clip;
+  std::vector<shaders::PenumbraWedgeProgram<kInteger>> programs;
+  const auto counts = std::make_unique<std::atomic<uint64_t>[]>(count * shaders::kWedgeCounts);
+  constants.reserve(count);
+  clip.reserve(count);
+  programs.reserve(count);
+  pass.device.beginBatch();
+  for (const auto& list : wedges) {
+    for (const PenumbraWedge& w : list) {
+      constants.push_back(constantsOf(w));
+      constants.back().eye_inside = insideWedge(w, eye, 1e-9 * glm::length(bounds.hi - bounds.lo));
+      std::vector<glm::vec4>& c = clip.emplace_back();
+      c.reserve(w.triangles.size());
+      for (const glm::dvec3& p : w.triangles)
+        c.push_back(pass.geometry.toClip(glm::vec3(p)));
+      shaders::PenumbraWedgeProgram<kInteger>& fs = programs.emplace_back();
+      fs.wedge = &constants.back();
+      fs.counts = &counts[(programs.size() - 1) * shaders::kWedgeCounts];
+      fs.settings = &settings;
+      fs.depth = &depth;
+      fs.textures = {&depth};
+      eye_inside += constants.back().eye_inside;
+      pass.device.draw(fb, constants.back().eye_inside ? inside : state,
+                       std::span<const glm::vec4>(c), shaders::ClipPositionVertex{}, fs);
+    }
+  }
+  pass.log.add(pass.device.submitBatch());
+  uint64_t totals[shaders::kWedgeCounts] = {};
+  for (size_t i = 0; i < count; ++i)
+    for (int c = 0; c < shaders::kWedgeCounts; ++c)
+      totals[c] += counts[i * shaders::kWedgeCounts + c].load();
+  pass.log.count("wedges", count);
+  pass.log.count("wedges_with_the_eye_inside", eye_inside);
+  pass.log.count("eq3_evaluations", totals[shaders::kEvaluated]);
+  pass.log.count("front_back_constants", totals[shaders::kPlaneConstant]);
+  pass.log.count("shared_side_skips", totals[shaders::kSharedSkipped]);
+  pass.log.count("non_finite", totals[shaders::kNonFinite]);
+}
+
+}  // namespace
+
+void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
+  const Light& light = pass.scene.lights[pass.light];
+  const glm::dvec3 c = light.center;
+  const double r = sphereRadius(light);
+  if (r == 0.0) {  // hard shadows, as the paper notes for radius 0
+    pass.log.begin("shadow volumes (radius 0)");
+    ShadowVolumeStorage storage;
+    pass.device.beginBatch();
+    recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
+    pass.log.add(pass.device.submitBatch());
+    pass.log.end();
+    markStencilShadowed(pass);
+    return;
+  }
+
+  const int k = pass.params.integer("k");
+  const std::string buffer = pass.params.choice("buffer");
+  const bool integer = buffer != "float32";
+  if (buffer == "r8" && k > 127)
+    throw InputError("wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got " +
+                     std::to_string(k) + ")");
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+
+  pass.log.begin("depth copy");
+  raster::ColorSurface depth_copy(w, h, raster::ColorFormat::R32F);
+  pass.log.noteBuffer("depth copy", depth_copy);
+  {
+    const raster::Texture source = raster::Texture::depth2D(*pass.framebuffer.depth_stencil);
+    shaders::CopyTexel copy;
+    copy.source = &source;
+    copy.textures = {&source};
+    raster::Framebuffer fb;
+    fb.color[0] = &depth_copy;
+    pass.log.add(pass.device.draw(fb, raster::PipelineState{},
+                                  std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                  shaders::ClipPositionVertex{}, copy));
+  }
+  pass.log.end();
+
+  pass.log.begin("penumbra wedges");
+  const WedgeBounds bounds = wedgeBounds(pass.scene, c);
+  WedgeOptions options;
+  options.parallel_degrees = pass.params.number("parallel_degrees");
+  options.independent_sides = pass.params.choice("sides") == "independent";
+  options.paper_sides = pass.params.choice("sides") == "paper";
+  options.connect_parallel = pass.params.boolean("connect_parallel");
+  options.acute_wedges = pass.params.integer("acute_wedges");
+  options.acute_degrees = pass.params.number("acute_degrees");
+  std::vector<std::vector<PenumbraWedge>> wedges;
+  uint64_t acute = 0, extra = 0;
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    WedgeStats st;
+    wedges.push_back(buildPenumbraWedges(pass.scene.objects[i].mesh,
+                                         pass.geometry.objects[i].adjacency, c, r, bounds, options,
+                                         &st));
+    acute += st.acute_vertices;
+    extra += st.extra_wedges;
+  }
+  pass.log.count("acute_vertices", acute);
+  pass.log.count("extra_wedges", extra);
+  shaders::WedgeProgramSettings settings;
+  const Mat4 inv = inverse(pass.geometry.view_projection);
+  for (int i = 0; i < 16; ++i)
+    settings.inverse_vp[i] = static_cast<float>(inv[i]);
+  settings.eye = glm::vec3(pass.scene.camera.eye);
+  settings.width = w;
+  settings.height = h;
+  settings.k = static_cast<float>(k);
+  settings.smooth = pass.params.choice("falloff") == "smooth";
+  settings.skip_shared = pass.params.boolean("skip_shared_sides");
+  settings.relative = pass.params.choice("umbra") == "hard";
+  raster::ColorSurface li(w, h,
+                          buffer == "r16"  ? raster::ColorFormat::R16_SINT
+                          : buffer == "r8" ? raster::ColorFormat::R8_SINT
+                                           : raster::ColorFormat::R32F);
+  if (integer)
+    li.clearInteger(settings.relative ? 0 : k);
+  else
+    li.clearColor(glm::vec4(settings.relative ? 0.0f : static_cast<float>(k)));
+  pass.log.noteBuffer("light intensity", li);
+  if (settings.relative) {
+    pass.log.end();
+    pass.log.begin("hard shadow volumes (the umbra)");
+    ShadowVolumeStorage storage;
+    pass.device.beginBatch();
+    recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
+    pass.log.add(pass.device.submitBatch());
+    // LI = k where the count is 0.
+    raster::PipelineState lit;
+    lit.depth_stencil.stencil_test = true;
+    lit.depth_stencil.front.func = raster::CompareFunc::Equal;
+    lit.depth_stencil.back = lit.depth_stencil.front;
+    raster::Framebuffer fb = pass.framebuffer;
+    fb.color[0] = &li;
+    if (integer) {
+      pass.log.add(pass.device.draw(fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                    shaders::ClipPositionVertex{}, shaders::ConstantInteger{k}));
+    } else {
+      pass.log.add(pass.device.draw(fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                    shaders::ClipPositionVertex{},
+                                    shaders::ConstantColor{glm::vec4(static_cast<float>(k))}));
+    }
+    pass.log.end({{"LI", &li, nullptr}});
+    pass.log.begin("penumbra wedges (differences)");
+  }
+  const raster::Texture depth = raster::Texture::tex2D(depth_copy);
+  if (integer)
+    drawWedges<true>(pass, wedges, settings, depth, bounds, li);
+  else
+    drawWedges<false>(pass, wedges, settings, depth, bounds, li);
+  pass.log.end({{"LI", &li, nullptr}});
+
+  pass.log.begin("resolve");
+  const raster::Texture source = raster::Texture::tex2D(li);
+  shaders::LightIntensityResolve resolve;
+  resolve.source = &source;
+  resolve.k = static_cast<float>(k);
+  resolve.textures = {&source};
+  drawReceivers(pass, pass.visibility, raster::PipelineState{}, resolve);
+  pass.log.end({{"V", &pass.visibility, nullptr}});
+}
+
+}  // namespace pipeline
