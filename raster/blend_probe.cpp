@@ -24,12 +24,6 @@ void BlendProbe::setBlend(const BlendState& blend, const glm::vec4& constant) {
   target_.constant = constant;
 }
 
-void BlendProbe::setWriteMask(uint8_t rgba_bits) {
-  if (rgba_bits > 0xf) throw InvalidArgument("BlendProbe: write mask has bits beyond RGBA");
-  state_.color_write_mask[0] = rgba_bits;
-  target_.write_mask = rgba_bits;
-}
-
 void BlendProbe::checkPixel(int x, int y) const {
   if (x < 0 || y < 0 || x >= surface_.width() || y >= surface_.height()) {
     throw InvalidArgument("BlendProbe: pixel (" + std::to_string(x) + ", " + std::to_string(y) +

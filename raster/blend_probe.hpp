@@ -21,7 +21,6 @@ class BlendProbe {
   BlendProbe(ColorFormat format, int width, int height, PrecisionModel model = referenceModel());
 
   void setBlend(const BlendState& blend, const glm::vec4& constant = glm::vec4(0.0f));
-  void setWriteMask(uint8_t rgba_bits);
 
   // One fragment of value v (integer formats: iv) merged into pixel (x, y).
   void blend(int x, int y, const glm::vec4& v);

@@ -48,7 +48,6 @@ class Device {
 
   const DeviceConfig& config() const { return config_; }
   int threads() const { return config_.threads; }  // resolved: never 0
-  int drawCount() const { return draw_count_; }    // draws so far (pixel history numbers them)
 
   // Indexed triangle list. The vertex program maps `const VIn&` to
   // VertexOutput<M> with M >= FS::traits.varyings.
@@ -68,7 +67,6 @@ class Device {
   // Surfaces, textures and the programs' data must outlive submitBatch().
   void beginBatch();
   DrawCounters submitBatch();
-  bool batching() const { return batching_; }
 
   // Non-indexed triangle list: vertices 3k, 3k+1, 3k+2 form triangle k.
   template <class VIn, class VS, FragmentProgram FS>
@@ -149,8 +147,11 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
   static_assert(std::tuple_size_v<decltype(VOut::varyings)> >= N,
                 "the vertex program yields fewer varyings than the fragment program reads");
   std::vector<const Texture*> sampled;
-  if constexpr (requires { fs.textures; }) {
-    for (const auto* tex : fs.textures) {
+  static_assert(
+      !requires { fs.textures; },
+      "a program lists what it samples in sampledTextures(), not a textures member");
+  if constexpr (requires { fs.sampledTextures(); }) {
+    for (const Texture* tex : fs.sampledTextures()) {
       if (tex == nullptr) continue;
       sampled.push_back(tex);
       for (int t = 0; t < kMaxColorTargets; ++t) {

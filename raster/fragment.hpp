@@ -28,9 +28,11 @@ struct VertexOutput {
 
 struct PrecisionModel;
 
-// A program that samples textures lists them in a public member `textures`
-// (a range of const Texture*): the draw refuses to render into any surface
-// one of them reads (a pass that reads and writes one surface must ping-pong).
+// A program that samples textures returns them from `sampledTextures() const`
+// (a range of const Texture*, nulls skipped), built from the named members it
+// samples through, so the list cannot fall out of step with them: the draw
+// refuses to render into any surface one of them reads (a pass that reads
+// and writes one surface must ping-pong).
 template <int N>
 struct FragmentInput {
   const PrecisionModel* model = nullptr;  // the device's, for sampling (texture.hpp)

@@ -60,8 +60,6 @@ class DepthStencilSurface {
   int width() const { return width_; }
   int height() const { return height_; }
   DepthFormat format() const { return format_; }
-  int blocksX() const { return blocks_x_; }
-  int blocksY() const { return blocks_y_; }
 
   // depth is clamped to [0, 1] and converted by the format's rule.
   void clear(float depth, uint8_t stencil);

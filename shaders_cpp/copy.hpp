@@ -14,7 +14,7 @@ struct CopyTexel {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const raster::Texture* source = nullptr;
   float scale = 1.0f;
-  std::array<const raster::Texture*, 1> textures{};
+  auto sampledTextures() const { return std::array{source}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     out.color[0] = glm::vec4(source->fetch(in.x, in.y).r * scale);
   }

@@ -66,7 +66,12 @@ struct BlinnPhong {
   const raster::Texture* albedo = nullptr;  // material texture, sampled at uv
   raster::SamplerState albedo_sampler{raster::Filter::Bilinear, raster::Wrap::Repeat,
                                       raster::Wrap::Repeat};
-  std::array<const raster::Texture*, kMaxLights + 1> textures{};  // for the draw's hazard check
+  std::array<const raster::Texture*, kMaxLights + 1> sampledTextures() const {
+    std::array<const raster::Texture*, kMaxLights + 1> all{};
+    std::copy(visibility.begin(), visibility.end(), all.begin());
+    all[kMaxLights] = albedo;
+    return all;
+  }
 
   void operator()(const raster::FragmentInput<8>& in, raster::FragmentOutput<1>& out) const {
     const glm::vec3 p(in.varyings[0], in.varyings[1], in.varyings[2]);

@@ -34,9 +34,10 @@ struct CubeShadowLookup {
 
   glm::vec3 light{0.0f};
   std::array<std::array<float, 16>, 6> face_matrix{};  // column-major view-projection
-  std::array<const raster::Texture*, 6> textures{};    // the faces' depth maps
+  std::array<const raster::Texture*, 6> faces{};       // the faces' depth maps
   int size = 0;                                        // texels per side
   int kernel = 1;                                      // k x k taps (odd)
+  const std::array<const raster::Texture*, 6>& sampledTextures() const { return faces; }
 
   void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
     const glm::vec3 p(in.varyings[0], in.varyings[1], in.varyings[2]);
@@ -55,7 +56,7 @@ struct CubeShadowLookup {
     for (int dj = -h; dj <= h; ++dj) {
       for (int di = -h; di <= h; ++di) {
         const int i = std::clamp(i0 + di, 0, size - 1), j = std::clamp(j0 + dj, 0, size - 1);
-        lit += depth <= textures[f]->fetch(i, j).r;
+        lit += depth <= faces[f]->fetch(i, j).r;
       }
     }
     out.color[0] = glm::vec4(static_cast<float>(lit) / static_cast<float>(kernel * kernel));
@@ -67,7 +68,7 @@ struct WeightedCubeShadowLookup {
   static constexpr raster::FragmentTraits traits = CubeShadowLookup::traits;
   CubeShadowLookup lookup;
   float weight = 1.0f;
-  std::array<const raster::Texture*, 6> textures{};
+  const std::array<const raster::Texture*, 6>& sampledTextures() const { return lookup.faces; }
   void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
     lookup(in, out);
     out.color[0] *= weight;

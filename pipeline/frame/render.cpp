@@ -16,14 +16,15 @@ namespace {
 
 // A material texture as the GPUs of the time held it: RGBA8, row 0 at the top,
 // each float converted by the device's own UNORM rule (precision.md §9).
-std::unique_ptr<raster::ColorSurface> textureSurface(const ImageRGBA& image) {
+std::unique_ptr<raster::ColorSurface> textureSurface(const ImageRGBA& image,
+                                                     const raster::PrecisionModel& model) {
   auto s = std::make_unique<raster::ColorSurface>(image.width, image.height);
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       for (int c = 0; c < 4; ++c) {
         s->row(y)[4 * x + c] = static_cast<uint8_t>(
             raster::unormFromFloat(image.rgba[(static_cast<size_t>(y) * image.width + x) * 4 + c],
-                                   8, raster::referenceModel().unorm_rounding));
+                                   8, model.unorm_rounding));
       }
     }
   }
@@ -136,14 +137,12 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
       fs.lights[i] = {glm::vec3(scene.lights[i].center),
                       glm::vec3(scene.lights[i].color * scene.lights[i].intensity)};
       if (obj.receives) fs.visibility[i] = &v_textures[i];
-      fs.textures[i] = fs.visibility[i];
     }
     if (!obj.material.texture_path.empty()) {
-      albedo_surfaces.push_back(textureSurface(obj.material.texture));
+      albedo_surfaces.push_back(textureSurface(obj.material.texture, device.config().precision));
       albedo_textures.push_back(
           std::make_unique<raster::Texture>(raster::Texture::tex2D(*albedo_surfaces.back())));
       fs.albedo = albedo_textures.back().get();
-      fs.textures[shaders::kMaxLights] = fs.albedo;
     }
     const auto& corners = geometry.objects[o].corners;
     log.add(device.draw(lit_fb, shade, std::span<const shaders::LitVertex>(corners),

@@ -170,15 +170,4 @@ bool segmentHitsMesh(const TriangleMesh& mesh, const glm::dvec3& eye, const glm:
   return false;
 }
 
-TriangleMesh shadowVolumeSides(const TriangleMesh& mesh, const EdgeAdjacency& adjacency,
-                               const glm::dvec3& light, double distance, size_t* silhouette_count) {
-  const ShadowVolumeMesh volume = shadowVolume(mesh, adjacency, light, distance, false);
-  if (silhouette_count != nullptr) *silhouette_count = volume.silhouette_edges;
-  TriangleMesh quads;
-  for (const glm::dvec4& p : volume.positions)
-    quads.positions.emplace_back(p);  // w = 1: exactly the floats put in
-  quads.triangles = volume.triangles;
-  return quads;
-}
-
 }  // namespace pipeline

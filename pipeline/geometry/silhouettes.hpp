@@ -85,11 +85,4 @@ ShadowVolumeMesh shadowVolume(const TriangleMesh& mesh, const EdgeAdjacency& adj
 // within a relative 1e-7 of a triangle (its edges, its ends) counts as a hit.
 bool segmentHitsMesh(const TriangleMesh& mesh, const glm::dvec3& eye, const glm::dvec3& light);
 
-// Side quads of the z-pass shadow volume of `mesh` from a point light,
-// extruded a finite distance: two triangles (q0, q1, q2), (q0, q2, q3) per
-// quad, `multiplicity` copies each (shadowVolume without caps, in 3D).
-TriangleMesh shadowVolumeSides(const TriangleMesh& mesh, const EdgeAdjacency& adjacency,
-                               const glm::dvec3& light, double distance,
-                               size_t* silhouette_count = nullptr);
-
 }  // namespace pipeline

@@ -297,33 +297,6 @@ GoldenBuffer goldenBuffer(const std::string& name, const raster::ColorSurface& s
           {s.bytes().begin(), s.bytes().end()}};
 }
 
-GoldenBuffer goldenDepth(const std::string& name, const raster::DepthStencilSurface& s,
-                         const raster::PrecisionModel& model) {
-  GoldenBuffer b{name,
-                 s.format() == raster::DepthFormat::D24_UNORM_S8_UINT ? "D24_KEY" : "D32F_KEY",
-                 s.width(),
-                 s.height(),
-                 1,
-                 ElementType::U32,
-                 raster::describe(model),
-                 {}};
-  b.bytes.resize(s.depthKeys().size_bytes());
-  std::memcpy(b.bytes.data(), s.depthKeys().data(), b.bytes.size());
-  return b;
-}
-
-GoldenBuffer goldenStencil(const std::string& name, const raster::DepthStencilSurface& s,
-                           const raster::PrecisionModel& model) {
-  return {name,
-          "S8",
-          s.width(),
-          s.height(),
-          1,
-          ElementType::U8,
-          raster::describe(model),
-          {s.stencil().begin(), s.stencil().end()}};
-}
-
 std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame) {
   std::vector<GoldenBuffer> out{goldenBuffer("lit", *frame.lit)};
   for (size_t i = 0; i < frame.visibility.size(); ++i)

@@ -40,10 +40,6 @@ struct GoldenBuffer {
 
 GoldenBuffer goldenBuffer(const std::string& name, const raster::ColorSurface& surface,
                           const raster::PrecisionModel& model = raster::referenceModel());
-GoldenBuffer goldenDepth(const std::string& name, const raster::DepthStencilSurface& surface,
-                         const raster::PrecisionModel& model = raster::referenceModel());
-GoldenBuffer goldenStencil(const std::string& name, const raster::DepthStencilSurface& surface,
-                           const raster::PrecisionModel& model = raster::referenceModel());
 // A frame: its lit image ("lit") and every light's V ("V0", "V1", ...).
 std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame);
 

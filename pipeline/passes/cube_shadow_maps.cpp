@@ -101,7 +101,7 @@ shaders::CubeShadowLookup cubeShadowLookup(const CubeShadowMaps& maps, const glm
   fs.size = maps.size;
   fs.kernel = kernel;
   for (int f = 0; f < 6; ++f)
-    fs.textures[f] = &textures[f];
+    fs.faces[f] = &textures[f];
   return fs;
 }
 

@@ -81,16 +81,4 @@ double rmse8(const Image8& a, const Image8& b) {
   return r.rms_error * 255.0;
 }
 
-Image8 signedErrorMap(const std::vector<float>& v, const std::vector<float>& ref,
-                      const std::vector<uint8_t>& mask, int width, int height) {
-  ImageF diff{width, height, 1, std::vector<float>(v.size())};
-  for (size_t i = 0; i < v.size(); ++i)
-    diff.pixels[i] = v[i] - ref[i];
-  Image8 out = heatMap(diff, 0, -1.0f, 1.0f, true);
-  for (size_t i = 0; i < v.size(); ++i) {
-    if (mask[i] == 0) out.pixels[3 * i] = out.pixels[3 * i + 1] = out.pixels[3 * i + 2] = 96;
-  }
-  return out;
-}
-
 }  // namespace pipeline

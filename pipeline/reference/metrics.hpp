@@ -36,9 +36,4 @@ VisibilityMetrics compareVisibility(const std::vector<float>& v, const std::vect
 // RMSE of two 8-bit images of one size and channel count, in 8-bit units.
 double rmse8(const Image8& a, const Image8& b);
 
-// (v - ref) per pixel as a signed heat map over [-1, 1] (blue: too dark,
-// red: too bright, white: exact); masked-out pixels grey.
-Image8 signedErrorMap(const std::vector<float>& v, const std::vector<float>& ref,
-                      const std::vector<uint8_t>& mask, int width, int height);
-
 }  // namespace pipeline

@@ -138,7 +138,10 @@ struct SsvEdgeProgram {
   const SsvSettings* settings = nullptr;
   const SsvHalfConstants* half = nullptr;
   std::atomic<uint64_t>* counts = nullptr;  // kSsvCounts, this half's
-  std::array<const raster::Texture*, 5> textures{};
+  auto sampledTextures() const {
+    return std::array{settings->positions, settings->split, settings->tables.angle_cube,
+                      settings->tables.sector, settings->coverage4d};
+  }
 
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const SsvSettings& st = *settings;
@@ -196,7 +199,7 @@ struct SsvResolve {
   const raster::Texture* inner = nullptr;
   const raster::Texture* outer = nullptr;
   SsvDecode decode;
-  std::array<const raster::Texture*, 2> textures{};
+  auto sampledTextures() const { return std::array{inner, outer}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const float a = decode.value(inner->fetch(in.x, in.y));
     const float s = decode.value(outer->fetch(in.x, in.y));
@@ -213,7 +216,7 @@ struct SsvMergeLoop {
   const raster::Texture* outer = nullptr;
   const raster::Texture* total = nullptr;  // R32F
   SsvDecode decode;
-  std::array<const raster::Texture*, 3> textures{};
+  auto sampledTextures() const { return std::array{inner, outer, total}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const float a = decode.value(inner->fetch(in.x, in.y));
     const float s = decode.value(outer->fetch(in.x, in.y));
@@ -228,7 +231,7 @@ struct SsvMergeLoop {
 struct SsvOneMinusTotal {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const raster::Texture* total = nullptr;
-  std::array<const raster::Texture*, 1> textures{};
+  auto sampledTextures() const { return std::array{total}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     out.color[0] = glm::vec4(1.0f - total->fetch(in.x, in.y).r);
   }

@@ -92,7 +92,7 @@ struct PenumbraWedgeProgram {
   std::atomic<uint64_t>* counts = nullptr;  // kWedgeCounts of them, this wedge's
   const WedgeProgramSettings* settings = nullptr;
   const raster::Texture* depth = nullptr;  // R32F copy of the prepass depth (window depth)
-  std::array<const raster::Texture*, 1> textures{};
+  auto sampledTextures() const { return std::array{depth}; }
 
   glm::vec3 unproject(float nx, float ny, float nz) const {
     const std::array<float, 16>& m = settings->inverse_vp;
@@ -209,7 +209,7 @@ struct LightIntensityResolve {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const raster::Texture* source = nullptr;
   float k = 255.0f;
-  std::array<const raster::Texture*, 1> textures{};
+  auto sampledTextures() const { return std::array{source}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const float li = std::clamp(source->fetch(in.x, in.y).r, 0.0f, k);
     out.color[0] = glm::vec4(li / k);

@@ -155,9 +155,10 @@ TEST(Determinism, BatchEqualsImmediateDraws) {
 
 struct SampleFirst {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
-  std::array<const raster::Texture*, 1> textures{};
+  const raster::Texture* source = nullptr;
+  auto sampledTextures() const { return std::array{source}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    out.color[0] = textures[0]->fetch(in.x, in.y);
+    out.color[0] = source->fetch(in.x, in.y);
   }
 };
 

@@ -98,15 +98,17 @@ TEST(Texture, CubeFaceSelectionAtTheFaceDiagonals) {
 // Doubles what it fetches from the bound texture at its own pixel.
 struct DoubleFetch {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
-  std::array<const raster::Texture*, 1> textures{};
+  const raster::Texture* source = nullptr;
+  auto sampledTextures() const { return std::array{source}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    out.color[0] = 2.0f * textures[0]->fetch(in.x, in.y);
+    out.color[0] = 2.0f * source->fetch(in.x, in.y);
   }
 };
 
 struct DepthReader {
   static constexpr raster::FragmentTraits traits{};
-  std::array<const raster::Texture*, 1> textures{};
+  const raster::Texture* source = nullptr;
+  auto sampledTextures() const { return std::array{source}; }
   void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<0>&) const {}
 };
 

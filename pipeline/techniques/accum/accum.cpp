@@ -115,7 +115,7 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
       std::vector<raster::Texture> textures;
       const shaders::CubeShadowLookup fs = cubeShadowLookup(maps, point, 1, textures);
       // The lookup's V (0 or 1) times 1/N, added by the blend unit.
-      shaders::WeightedCubeShadowLookup weighted{fs, weight, fs.textures};
+      shaders::WeightedCubeShadowLookup weighted{fs, weight};
       drawReceivers(pass, accum, add, weighted);
     }
   }
@@ -126,7 +126,6 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   raster::Texture source = raster::Texture::tex2D(accum);
   shaders::CopyTexel copy;
   copy.source = &source;
-  copy.textures = {&source};
   drawReceivers(pass, pass.visibility, raster::PipelineState{}, copy);  // receivers only
   pass.log.end({{"V", &pass.visibility, nullptr}});
 }

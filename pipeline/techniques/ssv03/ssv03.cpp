@@ -135,6 +135,8 @@ shaders::SsvLight programLight(const SoftShadowLight& l) {
 // Textures point at surfaces held here, so it stays where it is built.
 class LightPasses {
  public:
+  LightPasses(const LightPasses&) = delete;  // its textures point into itself
+  LightPasses& operator=(const LightPasses&) = delete;
   // `emission`: a textured light's grid over this (part of the) light, or null.
   LightPasses(VisibilityPass& pass, const SoftShadowLight& light, const raster::Texture& positions,
               const shaders::EmissionGrid<double>* emission)
@@ -318,8 +320,6 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
       fs.settings = &settings_;
       fs.half = &c;
       fs.counts = &counts[k * shaders::kSsvCounts];
-      fs.textures = {settings_.positions, &split_texture_, settings_.tables.angle_cube,
-                     &sector_texture_, settings_.coverage4d};
       raster::Framebuffer target = pass_.framebuffer;
       target.color[0] = half == 0 ? &inner_ : &outer_;
       const std::span<const glm::vec4> tris(clip[k]);
@@ -361,7 +361,6 @@ void LightPasses::resolve(raster::ColorSurface& out) {
   fs.inner = &inner_texture_;
   fs.outer = &outer_texture_;
   fs.decode = decode_;
-  fs.textures = {&inner_texture_, &outer_texture_};
   drawReceivers(pass_, out, raster::PipelineState{}, fs);
 }
 
@@ -371,7 +370,6 @@ void LightPasses::mergeLoop(const raster::Texture& total_in, raster::ColorSurfac
   fs.outer = &outer_texture_;
   fs.total = &total_in;
   fs.decode = decode_;
-  fs.textures = {&inner_texture_, &outer_texture_, &total_in};
   drawReceivers(pass_, total_out, raster::PipelineState{}, fs);
 }
 
@@ -476,7 +474,6 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
   pass.log.begin("resolve");
   shaders::SsvOneMinusTotal fs;
   fs.total = &total_textures[current];
-  fs.textures = {&total_textures[current]};
   drawReceivers(pass, out, raster::PipelineState{}, fs);
   pass.log.end({{"V", &out, nullptr}});
 }
@@ -561,7 +558,6 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
         shaders::CopyTexel add;
         add.source = &source;
         add.scale = static_cast<float>(share);
-        add.textures = {&source};
         raster::PipelineState blend;
         blend.blend[0] = raster::BlendState::additive();
         drawReceivers(pass, sum, blend, add);
@@ -573,7 +569,6 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
     const raster::Texture source = raster::Texture::tex2D(sum);
     shaders::CopyTexel copy;
     copy.source = &source;
-    copy.textures = {&source};
     drawReceivers(pass, pass.visibility, raster::PipelineState{}, copy);
     pass.log.end({{"V", &pass.visibility, nullptr}});
   }

@@ -188,7 +188,6 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
       fs.counts = &counts[(programs.size() - 1) * shaders::kWedgeCounts];
       fs.settings = &settings;
       fs.depth = &depth;
-      fs.textures = {&depth};
       eye_inside += constants.back().eye_inside;
       pass.device.draw(fb, constants.back().eye_inside ? inside : state,
                        std::span<const glm::vec4>(c), shaders::ClipPositionVertex{}, fs);
@@ -239,7 +238,6 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
     const raster::Texture source = raster::Texture::depth2D(*pass.framebuffer.depth_stencil);
     shaders::CopyTexel copy;
     copy.source = &source;
-    copy.textures = {&source};
     raster::Framebuffer fb;
     fb.color[0] = &depth_copy;
     pass.log.add(pass.device.draw(fb, raster::PipelineState{},
@@ -327,7 +325,6 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   shaders::LightIntensityResolve resolve;
   resolve.source = &source;
   resolve.k = static_cast<float>(k);
-  resolve.textures = {&source};
   drawReceivers(pass, pass.visibility, raster::PipelineState{}, resolve);
   pass.log.end({{"V", &pass.visibility, nullptr}});
 }
