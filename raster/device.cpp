@@ -9,6 +9,8 @@
 #include <bit>
 #include <cmath>
 #include <string>
+#include <tuple>
+#include <utility>
 
 namespace raster {
 
@@ -183,9 +185,14 @@ void Device::runTilesParallel(const std::vector<int>& tiles, void (*fn)(void*, i
   });
 }
 
-void Device::prepare(const Framebuffer& fb, const PipelineState& state,
-                     const FragmentTraits& traits, std::span<const uint32_t> indices,
-                     size_t vertex_count) {
+namespace {
+
+// The checks a draw's inputs pass before anything runs: state, indices,
+// one size for every bound surface (returned), a target for every written
+// output.
+std::pair<int, int> validateDraw(const Framebuffer& fb, const PipelineState& state,
+                                 const FragmentTraits& traits, std::span<const uint32_t> indices,
+                                 size_t vertex_count) {
   validateState(state);
   if (indices.size() % 3 != 0) {
     throw InvalidArgument("draw: index count " + std::to_string(indices.size()) +
@@ -198,7 +205,6 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
                             std::to_string(vertex_count) + " vertices)");
     }
   }
-  // All bound surfaces must have one size.
   int width = 0, height = 0;
   auto bindSize = [&](int w, int h, const std::string& what) {
     if (width == 0) {
@@ -218,20 +224,23 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     bindSize(fb.depth_stencil->width(), fb.depth_stencil->height(), "depth-stencil target");
   }
   if (width == 0) throw InvalidArgument("draw: no render target is bound");
-  fb_width_ = width;
-  fb_height_ = height;
   for (int t = 0; t < traits.color_targets; ++t) {
     if (fb.color[t] == nullptr && state.color_write_mask[t] != 0) {
       throw InvalidArgument("draw: the fragment program writes color target " + std::to_string(t) +
                             " but none is bound");
     }
   }
+  return {width, height};
+}
 
+// Viewport and rasterizer state as the primitive stage's window transform.
+WindowTransform windowTransform(const Framebuffer& fb, const PipelineState& state, int width,
+                                int height) {
   const Viewport& vp = state.viewport;
   const int vw = vp.width == 0 ? width : vp.width;
   const int vh = vp.height == 0 ? height : vp.height;
   const bool zero_to_one = state.rasterizer.clip_depth == ClipDepth::ZeroToOne;
-  WindowTransform& t = transform_;
+  WindowTransform t{};
   t.sx = 0.5f * static_cast<float>(vw);
   t.tx = static_cast<float>(vp.x) + t.sx;
   t.sy = -0.5f * static_cast<float>(vh);
@@ -251,24 +260,26 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
   t.depth_bias = state.rasterizer.depth_bias;
   t.slope_scaled_depth_bias = state.rasterizer.slope_scaled_depth_bias;
   t.depth_bias_clamp = state.rasterizer.depth_bias_clamp;
+  return t;
+}
 
-  // Guard band in NDC: window x in [-G, G] <=> ndc in [(-G - tx)/sx, (G - tx)/sx].
+// The guard band in NDC: window x in [-G, G] <=> ndc in [(-G - tx)/sx, (G - tx)/sx].
+ClipPlanes clipPlanes(const WindowTransform& t, const RasterizerState& r) {
   const float g = static_cast<float>(kGuardBandPixels);
-  planes_.x_min = (-g - t.tx) / t.sx;
-  planes_.x_max = (g - t.tx) / t.sx;
-  planes_.y_min = (g - t.ty) / t.sy;  // sy < 0 flips the order
-  planes_.y_max = (-g - t.ty) / t.sy;
-  planes_.clip_depth = state.rasterizer.clip_depth;
-  planes_.depth_clamp = state.rasterizer.depth_clamp;
+  ClipPlanes p{};
+  p.x_min = (-g - t.tx) / t.sx;
+  p.x_max = (g - t.tx) / t.sx;
+  p.y_min = (g - t.ty) / t.sy;  // sy < 0 flips the order
+  p.y_max = (-g - t.ty) / t.sy;
+  p.clip_depth = r.clip_depth;
+  p.depth_clamp = r.depth_clamp;
+  return p;
+}
 
-  bins_.reset(width, height, config_.tile_size);
-  batch_.clear();
-
-  DrawContext& c = ctx_;
-  c = DrawContext{};
-  c.model = &config_.precision;
-  c.trace = config_.trace;
-  c.draw_index = draw_count_++;
+// Each colour target's surface, mask, blend and model; integer targets
+// refuse blend factors other than One and Zero.
+void bindTargets(DrawContext& c, const Framebuffer& fb, const PipelineState& state,
+                 const FragmentTraits& traits, const PrecisionModel& model) {
   for (int k = 0; k < kMaxColorTargets; ++k) {
     TargetContext& tc = c.target[k];
     tc.surface = k < traits.color_targets ? fb.color[k] : nullptr;
@@ -276,7 +287,7 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
     tc.blend = state.blend[k];
     tc.constant = glm::vec4(state.blend_constant[0], state.blend_constant[1],
                             state.blend_constant[2], state.blend_constant[3]);
-    tc.model = config_.precision;
+    tc.model = model;
     if (tc.surface != nullptr && isIntegerFormat(tc.surface->format())) {
       c.integer_targets = true;
       if (!integerBlendSupported(tc.blend)) {
@@ -286,11 +297,16 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
       }
     }
   }
+}
+
+// Depth, stencil, depth bounds and scissor as the tile stage reads them.
+// Without a depth-stencil surface the tests pass and nothing is written (GL).
+void bindDepthStencil(DrawContext& c, const Framebuffer& fb, const PipelineState& state,
+                      const WindowTransform& t) {
   const DepthStencilState& d = state.depth_stencil;
   DepthStencilSurface* ds = fb.depth_stencil;
   c.depth_stencil = ds;
   c.depth_format = t.depth_format;
-  // Without a depth-stencil surface the tests pass and nothing is written (GL).
   c.depth_test = ds != nullptr && d.depth_test;
   c.depth_write = c.depth_test && d.depth_write;
   c.depth_func = d.depth_func;
@@ -310,7 +326,39 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
   c.scissor_y1 = r.scissor.y + r.scissor.height;
   c.min_depth = t.min_depth;
   c.max_depth = t.max_depth;
+}
 
+// A stencil op in the affine form the block path applies (draw_context.hpp),
+// where it has one.
+bool affineStencilOp(StencilOp op, uint8_t ref, DrawContext::AffineStencilOp& out) {
+  switch (op) {
+    case StencilOp::Keep:
+      out = {0xff, 0, 0};
+      return true;
+    case StencilOp::Zero:
+      out = {0, 0, 0};
+      return true;
+    case StencilOp::Replace:
+      out = {0, ref, 0};
+      return true;
+    case StencilOp::Invert:
+      out = {0xff, 0xff, 0};
+      return true;
+    case StencilOp::IncrWrap:
+      out = {0xff, 0, 1};
+      return true;
+    case StencilOp::DecrWrap:
+      out = {0xff, 0, 0xff};
+      return true;
+    default:
+      return false;
+  }
+}
+
+// Which paths the tile stage may take: early tests, hierarchical-depth
+// rejection per face, and the vectorized block path of NullFragment draws
+// (rasterize_tile.hpp).
+void chooseFastPaths(DrawContext& c, const DepthStencilState& d, const FragmentTraits& traits) {
   const bool stencil_effects =
       c.stencil_test && (faceModifiesStencil(d.front) || faceModifiesStencil(d.back));
   c.early_tests =
@@ -321,42 +369,34 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
                                (f.fail == StencilOp::Keep && f.depth_fail == StencilOp::Keep);
     c.hiz_reject[face] = c.depth_test && d.hierarchical_depth && !traits.writes_depth &&
                          isHizFunc(d.depth_func) && stencil_quiet;
-  }
-
-  // The vectorized block path of NullFragment draws (rasterize_tile.hpp).
-  auto affine = [](StencilOp op, uint8_t ref, DrawContext::AffineStencilOp& out) {
-    switch (op) {
-      case StencilOp::Keep:
-        out = {0xff, 0, 0};
-        return true;
-      case StencilOp::Zero:
-        out = {0, 0, 0};
-        return true;
-      case StencilOp::Replace:
-        out = {0, ref, 0};
-        return true;
-      case StencilOp::Invert:
-        out = {0xff, 0xff, 0};
-        return true;
-      case StencilOp::IncrWrap:
-        out = {0xff, 0, 1};
-        return true;
-      case StencilOp::DecrWrap:
-        out = {0xff, 0, 0xff};
-        return true;
-      default:
-        return false;
-    }
-  };
-  for (int face = 0; face < 2; ++face) {
-    const StencilFaceState& f = c.stencil_face[face];
-    bool ok = c.early_tests && !c.depth_bounds_test;
+    bool block = c.early_tests && !c.depth_bounds_test;
     if (c.stencil_test) {
-      ok = ok && f.func == CompareFunc::Always && affine(f.pass, f.ref, c.stencil_pass_op[face]) &&
-           affine(f.depth_fail, f.ref, c.stencil_zfail_op[face]);
+      block = block && f.func == CompareFunc::Always &&
+              affineStencilOp(f.pass, f.ref, c.stencil_pass_op[face]) &&
+              affineStencilOp(f.depth_fail, f.ref, c.stencil_zfail_op[face]);
     }
-    c.block_path[face] = ok && ds != nullptr;
+    c.block_path[face] = block && c.depth_stencil != nullptr;
   }
+}
+
+}  // namespace
+
+void Device::prepare(const Framebuffer& fb, const PipelineState& state,
+                     const FragmentTraits& traits, std::span<const uint32_t> indices,
+                     size_t vertex_count) {
+  std::tie(fb_width_, fb_height_) = validateDraw(fb, state, traits, indices, vertex_count);
+  transform_ = windowTransform(fb, state, fb_width_, fb_height_);
+  planes_ = clipPlanes(transform_, state.rasterizer);
+  bins_.reset(fb_width_, fb_height_, config_.tile_size);
+  batch_.clear();
+
+  ctx_ = DrawContext{};
+  ctx_.model = &config_.precision;
+  ctx_.trace = config_.trace;
+  ctx_.draw_index = draw_count_++;
+  bindTargets(ctx_, fb, state, traits, config_.precision);
+  bindDepthStencil(ctx_, fb, state, transform_);
+  chooseFastPaths(ctx_, state.depth_stencil, traits);
 }
 
 }  // namespace raster

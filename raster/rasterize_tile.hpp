@@ -1,117 +1,306 @@
 // The tile rasterizer: one worker, one tile, its bin's triangles in
-// submission order. Per triangle and 8x8 block: a 64-bit coverage mask from
-// the integer edge functions (blocks trivially accepted or rejected at their
-// corners), scissor, hierarchical depth and depth-bounds rejection of the
-// whole block, then per sample the early or late depth/stencil tests around
-// the fragment program, and the writes. Instantiated per fragment program and
-// per counting mode; nothing here is virtual.
+// submission order. Per triangle and 8x8 block: the coverage mask
+// (block_coverage.hpp), the whole-block rejections (scissor, hierarchical
+// depth, depth bounds), then the block's shading: the vectorized
+// depth/stencil path of NullFragment draws, the colour-only path, or per
+// sample the early or late depth/stencil tests around the fragment program;
+// the outputs are staged per block and merged into each target once.
+// Instantiated per fragment program, counting mode and trace policy
+// (tile_trace.hpp); nothing here is virtual.
 #pragma once
 
 #include <bit>
-#include <cmath>
 #include <cstdint>
-#include <optional>
 #include <type_traits>
 
 #include "raster/bin.hpp"
+#include "raster/blend_target.hpp"
+#include "raster/block_coverage.hpp"
 #include "raster/counters.hpp"
 #include "raster/depth_stencil_block.hpp"
 #include "raster/draw_context.hpp"
-#include "raster/fixed_point.hpp"
 #include "raster/fragment.hpp"
-#include "raster/pixel_trace.hpp"
-#include "raster/simd.hpp"
 #include "raster/surface.hpp"
-#include "raster/texel.hpp"
+#include "raster/tile_trace.hpp"
 
 namespace raster {
 namespace detail {
 
-// Bits of the pixels [x0, x1] x [y0, y1] (block-relative, inclusive).
-inline uint64_t rectMask(int x0, int y0, int x1, int y1) {
-  const uint64_t row = ((uint64_t{1} << (x1 - x0 + 1)) - 1) << x0;
-  uint64_t m = 0;
-  for (int y = y0; y <= y1; ++y)
-    m |= row << (8 * y);
-  return m;
-}
+// Outputs staged per block, then merged into each target once (blend_target.hpp).
+template <int T>
+struct StagedBlock {
+  glm::vec4 color[T > 0 ? T : 1][64];
+  glm::ivec4 icolor[T > 0 ? T : 1][64];
+  uint64_t mask = 0;
 
-inline bool hizRejects(CompareFunc f, uint32_t tri_min, uint32_t tri_max, uint32_t blk_min,
-                       uint32_t blk_max) {
-  switch (f) {
-    case CompareFunc::Never:
-      return true;
-    case CompareFunc::Less:
-      return tri_min >= blk_max;
-    case CompareFunc::LessEqual:
-      return tri_min > blk_max;
-    case CompareFunc::Greater:
-      return tri_max <= blk_min;
-    case CompareFunc::GreaterEqual:
-      return tri_max < blk_min;
-    case CompareFunc::Equal:
-      return tri_max < blk_min || tri_min > blk_max;
-    default:
+  void stage(const DrawContext& ctx, int bit, const FragmentOutput<T>& out) {
+    for (int t = 0; t < T; ++t) {
+      color[t][bit] = out.color[t];
+      if (ctx.integer_targets) icolor[t][bit] = out.icolor[t];
+    }
+    mask |= uint64_t{1} << bit;
+  }
+  void merge(const DrawContext& ctx, int ox, int oy) {
+    for (int t = 0; t < T; ++t)
+      writeTargetBlock(ctx.target[t], ox, oy, mask, color[t], icolor[t]);
+  }
+};
+
+// The whole-block rejections after coverage: scissor, then (counting) the
+// hierarchical depth test, then depth bounds against the block's stored
+// range. False when nothing of the block is left.
+template <bool kCount, class Trace>
+bool blockSurvivesRejection(const DrawContext& ctx, const TriangleWalk& w, BlockPart& b,
+                            DrawCounters& cnt, Trace& trace) {
+  if (ctx.scissor) {
+    const int sx0 = std::max(b.x0, ctx.scissor_x0), sx1 = std::min(b.x1, ctx.scissor_x1 - 1);
+    const int sy0 = std::max(b.y0, ctx.scissor_y0), sy1 = std::min(b.y1, ctx.scissor_y1 - 1);
+    const uint64_t keep =
+        (sx0 > sx1 || sy0 > sy1) ? 0 : rectMask(sx0 - b.ox, sy0 - b.oy, sx1 - b.ox, sy1 - b.oy);
+    if constexpr (kCount) cnt.fragments_scissor += std::popcount(b.mask & ~keep);
+    trace.dropOutside(keep, FragmentFate::Scissor);
+    b.mask &= keep;
+    if (b.mask == 0) return false;
+  }
+  if constexpr (kCount) {
+    // Counting: the test the plain path makes before coverage, after the
+    // coverage it must count.
+    if (hizRejectsBlock(ctx, w, b)) {
+      ++cnt.blocks_hiz_rejected;
+      cnt.fragments_hiz += std::popcount(b.mask);
+      trace.rejectBlock(FragmentFate::HiZ);
       return false;
+    }
+  }
+  const DepthStencilSurface* ds = ctx.depth_stencil;
+  if (ctx.depth_bounds_test && (ds->blockMax(b.bx, b.by) < ctx.depth_bounds_min_key ||
+                                ds->blockMin(b.bx, b.by) > ctx.depth_bounds_max_key)) {
+    if constexpr (kCount) cnt.fragments_depth_bounds += std::popcount(b.mask);
+    trace.rejectBlock(FragmentFate::DepthBounds);
+    return false;
+  }
+  return true;
+}
+
+// The depth of every covered row's samples (and their keys when the draw
+// tests depth), vectorized.
+inline void blockDepth(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
+                       const BlockPart& b, float* zs, uint32_t* keys) {
+  unsigned row_mask = 0;
+  for (int j = 0; j < 8; ++j)
+    row_mask |= (((b.mask >> (8 * j)) & 0xffu) != 0 ? 1u : 0u) << j;
+  interpolateBlockDepth(tri, b.e_origin[1], b.e_origin[2], w.step_x[1], w.step_y[1], w.step_x[2],
+                        w.step_y[2], row_mask, ctx.min_depth, ctx.max_depth, ctx.depth_format, zs,
+                        ctx.depth_test ? keys : nullptr);
+}
+
+// A NullFragment draw whose stencil ops are affine and whose block lies
+// inside the surface: every sample's tests at once (depth_stencil_block.hpp).
+// False when the block must take the per-sample path.
+template <bool kCount>
+bool nullBlockPath(const DrawContext& ctx, const TriangleWalk& w, const BlockPart& b,
+                   const uint32_t* keys, DrawCounters& cnt) {
+  if (!ctx.block_path[w.face]) return false;  // implies a depth-stencil surface
+  DepthStencilSurface& ds = *ctx.depth_stencil;
+  if (b.ox + kBlockSize > ds.width() || b.oy + kBlockSize > ds.height()) return false;
+  const uint64_t passed = depthStencilBlock(ctx, w.face, ds, b.ox, b.oy, b.mask, keys);
+  if constexpr (kCount) {
+    const int n_passed = std::popcount(passed);
+    cnt.fragments_early_depth += std::popcount(b.mask) - n_passed;
+    cnt.fragments_shaded += n_passed;
+    cnt.fragments_written += n_passed;
+  }
+  return true;
+}
+
+// Colour-only draws (no depth, stencil or bounds test, no varyings): shade
+// every covered sample and stage its outputs.
+template <FragmentProgram FS, bool kCount>
+void shadeColourOnly(const DrawContext& ctx, const SetupTriangle& tri, const BlockPart& b,
+                     const float* zs, const FS& fs, StagedBlock<FS::traits.color_targets>& staged,
+                     DrawCounters& cnt) {
+  constexpr int T = FS::traits.color_targets;
+  for (uint64_t m = b.mask; m != 0; m &= m - 1) {
+    const int bit = std::countr_zero(m);
+    FragmentInput<0> in;
+    in.model = ctx.model;
+    in.x = b.ox + (bit & 7);
+    in.y = b.oy + (bit >> 3);
+    in.z = zs[bit];
+    in.front_facing = tri.front_facing;
+    FragmentOutput<T> out;
+    fs(in, out);
+    staged.stage(ctx, bit, out);
+  }
+  if constexpr (kCount) {
+    cnt.fragments_shaded += std::popcount(b.mask);
+    cnt.fragments_written += std::popcount(b.mask);
   }
 }
 
-// Pixel history: target t at (x, y) after the merge, with the channels that
-// saturated, wrapped or overflowed (the unrounded blend result outside the
-// format's range), given its value before and the program's outputs.
-inline TracedTarget traceTarget(const TargetContext& t, int index, int x, int y,
-                                const glm::vec4& before, const int64_t (&before_int)[4],
-                                const glm::vec4& src, const glm::ivec4& isrc) {
-  TracedTarget out;
-  out.index = index;
-  out.format = t.surface->format();
-  out.before = before;
-  out.after = t.surface->texel(x, y);
-  const FormatInfo info = formatInfo(out.format);
-  const BlendState& b = t.blend;
-  for (int c = 0; c < info.channels; ++c) {
-    if (((t.write_mask >> c) & 1) == 0) {
-      out.flags[c] = '-';
-      continue;
+enum class TestFate { Pass, StencilFail, DepthFail };
+
+// Stencil then depth for one sample, with their side effects on the
+// stencil buffer.
+inline TestFate depthStencilTests(const DrawContext& ctx, const StencilFaceState& sf, uint32_t key,
+                                  const uint32_t* depth_px, uint8_t* stencil_px) {
+  if (ctx.stencil_test) {
+    const uint8_t s = *stencil_px;
+    if (!stencilTest(sf, s)) {
+      *stencil_px = applyStencilOp(sf.fail, s, sf.ref, sf.write_mask);
+      return TestFate::StencilFail;
     }
-    const bool alpha = c == 3;
-    const BlendOp op = alpha ? b.alpha_op : b.color_op;
-    const BlendFactor sfac = alpha ? b.src_alpha : b.src_color;
-    const BlendFactor dfac = alpha ? b.dst_alpha : b.dst_color;
-    if (info.kind == ChannelKind::Sint || info.kind == ChannelKind::Uint) {
-      const int64_t ideal = b.enable ? blendInteger(op, isrc[c], sfac == BlendFactor::One,
-                                                    before_int[c], dfac == BlendFactor::One)
-                                     : int64_t{isrc[c]};
-      const int64_t lo = info.kind == ChannelKind::Sint ? -(int64_t{1} << (info.bits - 1)) : 0;
-      const int64_t hi = info.kind == ChannelKind::Sint ? (int64_t{1} << (info.bits - 1)) - 1
-                                                        : (int64_t{1} << info.bits) - 1;
-      if (ideal < lo || ideal > hi) {
-        out.flags[c] = t.model.integer_overflow == IntegerOverflow::Wrap ? 'w' : 's';
+  }
+  if (ctx.depth_test && !compare(ctx.depth_func, key, *depth_px)) {
+    if (ctx.stencil_test)
+      *stencil_px = applyStencilOp(sf.depth_fail, *stencil_px, sf.ref, sf.write_mask);
+    return TestFate::DepthFail;
+  }
+  if (ctx.stencil_test) *stencil_px = applyStencilOp(sf.pass, *stencil_px, sf.ref, sf.write_mask);
+  return TestFate::Pass;
+}
+
+inline FragmentFate traceFate(TestFate fate, bool early) {
+  if (fate == TestFate::DepthFail)
+    return early ? FragmentFate::EarlyDepth : FragmentFate::LateDepth;
+  return early ? FragmentFate::EarlyStencil : FragmentFate::LateStencil;
+}
+
+// One sample through the program and the tests, early or late as the draw
+// allows; true when it passed (its depth is written, its outputs in `out`).
+template <FragmentProgram FS, bool kCount, class Trace>
+bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
+                 const BlockPart& b, int bit, const float* zs, const uint32_t* keys, const FS& fs,
+                 FragmentOutput<FS::traits.color_targets>& out, DrawCounters& cnt, Trace& trace) {
+  constexpr FragmentTraits kTraits = FS::traits;
+  constexpr int N = kTraits.varyings;
+  const int i = bit & 7, j = bit >> 3;
+  const int x = b.ox + i, y = b.oy + j;
+  DepthStencilSurface* ds = ctx.depth_stencil;
+  uint32_t* depth_px = ds != nullptr ? ds->depthRow(y) + x : nullptr;
+  uint8_t* stencil_px = ds != nullptr ? ds->stencilRow(y) + x : nullptr;
+  const bool traced = trace.is(bit);
+  if (traced) trace.start();
+  if (ctx.depth_bounds_test &&
+      (*depth_px < ctx.depth_bounds_min_key || *depth_px > ctx.depth_bounds_max_key)) {
+    if constexpr (kCount) ++cnt.fragments_depth_bounds;
+    if (traced) trace.finish(FragmentFate::DepthBounds);
+    return false;
+  }
+
+  FragmentInput<N> in;
+  in.model = ctx.model;
+  in.x = x;
+  in.y = y;
+  in.front_facing = tri.front_facing;
+  in.z = zs[bit];
+  uint32_t key = ctx.depth_test ? keys[bit] : 0;
+  auto shade = [&]() -> bool {
+    if constexpr (N > 0) {
+      int64_t e[3];  // unbiased edge values: only varyings need them
+      for (int k = 0; k < 3; ++k)
+        e[k] = b.e_origin[k] + w.step_x[k] * i + w.step_y[k] * j;
+      interpolateVaryings<N>(tri, ctx.varyings, e[0], e[1], e[2], in.varyings);
+    }
+    fs(in, out);
+    if constexpr (kCount) ++cnt.fragments_shaded;
+    if (traced) trace.shaded(out);
+    if constexpr (kTraits.may_discard) {
+      if (out.discard) {
+        if constexpr (kCount) ++cnt.fragments_discarded;
+        if (traced) trace.finish(FragmentFate::Discarded);
+        return false;
       }
-      continue;
     }
-    double ideal = src[c];
-    if (b.enable && op != BlendOp::Min && op != BlendOp::Max) {
-      const double s = double{src[c]} * blendFactor(sfac, c, src, before, t.constant);
-      const double d = double{before[c]} * blendFactor(dfac, c, src, before, t.constant);
-      ideal = op == BlendOp::Add ? s + d : op == BlendOp::Subtract ? s - d : d - s;
+    return true;
+  };
+
+  const StencilFaceState& sf = ctx.stencil_face[w.face];
+  if (ctx.early_tests) {
+    const TestFate fate = depthStencilTests(ctx, sf, key, depth_px, stencil_px);
+    if (fate != TestFate::Pass) {
+      if constexpr (kCount)
+        ++(fate == TestFate::DepthFail ? cnt.fragments_early_depth : cnt.fragments_early_stencil);
+      if (traced) trace.finish(traceFate(fate, true));
+      return false;
     }
-    // Saturated when the clamp moved the value by more than half a code:
-    // the decoded operands are floats, so a sum that lands exactly on 1
-    // (240/255 + 15/255) can come out a rounding above it.
-    const double half_code = 0.5 / static_cast<double>((uint64_t{1} << info.bits) - 1);
-    if (info.kind == ChannelKind::Unorm && (ideal < -half_code || ideal > 1.0 + half_code))
-      out.flags[c] = 's';
-    if (info.kind == ChannelKind::Half && std::fabs(ideal) > 65504.0) out.flags[c] = 'o';
-    if (info.kind == ChannelKind::Float && std::isinf(static_cast<float>(ideal)) &&
-        !std::isinf(src[c]) && !std::isinf(before[c])) {
-      out.flags[c] = 'o';
+    if (!shade()) return false;
+  } else {
+    if (!shade()) return false;
+    if constexpr (kTraits.writes_depth) {
+      in.z = clampDepth(out.depth, ctx.min_depth, ctx.max_depth);
+      if (ctx.depth_test) key = depthKey(ctx.depth_format, in.z);
+    }
+    const TestFate fate = depthStencilTests(ctx, sf, key, depth_px, stencil_px);
+    if (fate != TestFate::Pass) {
+      if constexpr (kCount)
+        ++(fate == TestFate::DepthFail ? cnt.fragments_late_depth : cnt.fragments_late_stencil);
+      if (traced) {
+        trace.passed(in.z);  // the depth it was tested at
+        trace.finish(traceFate(fate, false));
+      }
+      return false;
     }
   }
-  return out;
+  if (ctx.depth_write) *depth_px = key;
+  if constexpr (kCount) ++cnt.fragments_written;
+  if (traced) {
+    trace.passed(in.z);
+    if constexpr (kTraits.color_targets == 0) trace.finish(FragmentFate::Written);
+  }
+  return true;
 }
 
-struct NoTrace {};
+// Every covered sample of the block in bit order, then the block's merge.
+template <FragmentProgram FS, bool kCount, class Trace>
+void shadeSamples(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
+                  const BlockPart& b, const float* zs, const uint32_t* keys, const FS& fs,
+                  StagedBlock<FS::traits.color_targets>& staged, DrawCounters& cnt, Trace& trace) {
+  constexpr int T = FS::traits.color_targets;
+  bool wrote_depth = false;
+  for (uint64_t m = b.mask; m != 0; m &= m - 1) {
+    const int bit = std::countr_zero(m);
+    FragmentOutput<T> out;
+    if (!shadeSample<FS, kCount>(ctx, tri, w, b, bit, zs, keys, fs, out, cnt, trace)) continue;
+    wrote_depth |= ctx.depth_write;
+    if constexpr (T > 0) staged.stage(ctx, bit, out);
+  }
+  if (wrote_depth) ctx.depth_stencil->summarizeBlock(b.bx, b.by);
+}
+
+// One block of a triangle after its coverage: rejections, depth, then the
+// first shading path that applies, and the merge.
+template <FragmentProgram FS, bool kCount, class Trace>
+void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
+                BlockPart& b, const FS& fs, DrawCounters& cnt, Trace& trace) {
+  constexpr FragmentTraits kTraits = FS::traits;
+  constexpr int T = kTraits.color_targets;
+  if (!blockSurvivesRejection<kCount>(ctx, w, b, cnt, trace)) return;
+  alignas(32) float zs[64];
+  alignas(32) uint32_t keys[64];
+  blockDepth(ctx, tri, w, b, zs, keys);
+  trace.depthReady(zs);
+
+  if constexpr (std::is_same_v<FS, NullFragment>) {
+    if (!trace.active() && nullBlockPath<kCount>(ctx, w, b, keys, cnt)) return;
+  }
+  StagedBlock<T> staged;
+  if constexpr (T > 0 && kTraits.varyings == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
+    if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test && !trace.active()) {
+      shadeColourOnly<FS, kCount>(ctx, tri, b, zs, fs, staged, cnt);
+      staged.merge(ctx, b.ox, b.oy);
+      return;
+    }
+  }
+  shadeSamples<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, trace);
+  if constexpr (T > 0) {
+    if (trace.pending()) {
+      trace.mergeTraced(T, [&] { staged.merge(ctx, b.ox, b.oy); });
+    } else {
+      staged.merge(ctx, b.ox, b.oy);
+    }
+  }
+}
 
 }  // namespace detail
 
@@ -120,433 +309,32 @@ struct NoTrace {};
 template <FragmentProgram FS, bool kCount, bool kTrace = false>
 void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters& cnt) {
   static_assert(!kTrace || kCount, "the traced instantiation also counts");
-  constexpr FragmentTraits kTraits = FS::traits;
-  constexpr int N = kTraits.varyings;
-  constexpr int T = kTraits.color_targets;
-
+  using Trace = std::conditional_t<kTrace, detail::BlockTrace, detail::NoTrace>;
   const TileBins& bins = *ctx.bins;
   const int ts = bins.tileSize();
   const int tile_x0 = (tile % bins.tilesX()) * ts, tile_y0 = (tile / bins.tilesX()) * ts;
-  DepthStencilSurface* ds = ctx.depth_stencil;
-
   for (uint32_t index : bins.bin(tile)) {
     const SetupTriangle& tri = ctx.triangles[index];
-    const int rx0 = std::max(tri.min_x, tile_x0), rx1 = std::min(tri.max_x, tile_x0 + ts - 1);
-    const int ry0 = std::max(tri.min_y, tile_y0), ry1 = std::min(tri.max_y, tile_y0 + ts - 1);
-    if (rx0 > rx1 || ry0 > ry1) continue;
-
-    const int face = tri.front_facing ? 1 : 0;
-    const StencilFaceState& sf = ctx.stencil_face[face];
-    const bool hiz = ctx.hiz_reject[face];
-    uint32_t tri_min_key = 0, tri_max_key = 0;
-    if (hiz) {
-      tri_min_key =
-          depthKey(ctx.depth_format, clampDepth(tri.zmin + tri.bias, ctx.min_depth, ctx.max_depth));
-      tri_max_key =
-          depthKey(ctx.depth_format, clampDepth(tri.zmax + tri.bias, ctx.min_depth, ctx.max_depth));
-    }
-    const int64_t step_x[3] = {tri.edge[0].a * kSubPixelOne, tri.edge[1].a * kSubPixelOne,
-                               tri.edge[2].a * kSubPixelOne};
-    const int64_t step_y[3] = {tri.edge[0].b * kSubPixelOne, tri.edge[1].b * kSubPixelOne,
-                               tri.edge[2].b * kSubPixelOne};
-
-    // Per-triangle constants of the block walk.
-    const int bx0 = rx0 >> kBlockShift, bx1 = rx1 >> kBlockShift;
-    int64_t block_step_x[3], block_max_offset[3], block_min_offset[3];
-    for (int k = 0; k < 3; ++k) {
-      block_step_x[k] = step_x[k] * kBlockSize;
-      const int64_t ax = step_x[k] * (kBlockSize - 1), ay = step_y[k] * (kBlockSize - 1);
-      block_max_offset[k] = std::max<int64_t>(ax, 0) + std::max<int64_t>(ay, 0);
-      block_min_offset[k] = std::min<int64_t>(ax, 0) + std::min<int64_t>(ay, 0);
-    }
-
-    for (int by = ry0 >> kBlockShift; by <= (ry1 >> kBlockShift); ++by) {
+    detail::TriangleWalk w;
+    if (!detail::startWalk(ctx, tri, tile_x0, tile_y0, ts, w)) continue;
+    for (int by = w.by0; by <= w.by1; ++by) {
       int64_t e_row[3];
-      for (int k = 0; k < 3; ++k) {
-        const EdgeFunction& e = tri.edge[k];
-        e_row[k] = e.a * pixelCenterFixed(bx0 << kBlockShift) +
-                   e.b * pixelCenterFixed(by << kBlockShift) + e.c;
-      }
-      for (int bx = bx0; bx <= bx1; ++bx) {
-        const int ox = bx << kBlockShift, oy = by << kBlockShift;
-        const int x0 = std::max(rx0, ox), x1 = std::min(rx1, ox + kBlockSize - 1);
-        const int y0 = std::max(ry0, oy), y1 = std::min(ry1, oy + kBlockSize - 1);
-
-        // Unbiased edge values at the block origin's sample (stepped from the
-        // row's first block); the extremes of each edge over the block's part
-        // of the bounding box lie at its corners.
-        int64_t e_origin[3];
-        bool reject = false, accept = true;
-        const bool whole = x1 - x0 == kBlockSize - 1 && y1 - y0 == kBlockSize - 1;
-        const int i0 = x0 - ox, i1 = x1 - ox, j0 = y0 - oy, j1 = y1 - oy;
-        for (int k = 0; k < 3; ++k) {
-          e_origin[k] = e_row[k] + block_step_x[k] * (bx - bx0);
-          const int64_t base = e_origin[k] + tri.edge[k].bias;
-          if (whole) {
-            reject |= base + block_max_offset[k] < 0;
-            accept &= base + block_min_offset[k] >= 0;
-          } else {
-            const int64_t ax0 = step_x[k] * i0, ax1 = step_x[k] * i1;
-            const int64_t by0 = step_y[k] * j0, by1 = step_y[k] * j1;
-            reject |= base + std::max(ax0, ax1) + std::max(by0, by1) < 0;
-            accept &= base + std::min(ax0, ax1) + std::min(by0, by1) >= 0;
-          }
-        }
-        if (reject) continue;
+      detail::rowEdges(tri, w, by, e_row);
+      for (int bx = w.bx0; bx <= w.bx1; ++bx) {
+        detail::BlockPart b;
+        if (!detail::blockEdges(tri, w, e_row, bx, by, b)) continue;
+        // Not counting: an invisible block need not know its coverage.
         if constexpr (!kCount) {
-          // Not counting: an invisible block need not know its coverage.
-          if (hiz && detail::hizRejects(ctx.depth_func, tri_min_key, tri_max_key,
-                                        ds->blockMin(bx, by), ds->blockMax(bx, by))) {
-            continue;
-          }
+          if (detail::hizRejectsBlock(ctx, w, b)) continue;
         }
-        uint64_t mask;
-        if (accept) {
-          mask = detail::rectMask(x0 - ox, y0 - oy, x1 - ox, y1 - oy);
-        } else {
-          mask = 0;
-          for (int y = y0; y <= y1; ++y) {
-            const int j = y - oy;
-            int64_t e[3];
-            for (int k = 0; k < 3; ++k) {
-              e[k] = e_origin[k] + tri.edge[k].bias + step_y[k] * j + step_x[k] * (x0 - ox);
-            }
-            for (int x = x0; x <= x1; ++x) {
-              if ((e[0] | e[1] | e[2]) >= 0) mask |= uint64_t{1} << (j * 8 + (x - ox));
-              for (int k = 0; k < 3; ++k)
-                e[k] += step_x[k];
-            }
-          }
-          if (mask == 0) continue;
-        }
+        if (!detail::blockCoverage(tri, w, b)) continue;
         if constexpr (kCount) {
           ++cnt.blocks_touched;
-          cnt.blocks_full += accept;
-          cnt.fragments_rasterized += std::popcount(mask);
+          cnt.blocks_full += b.accept;
+          cnt.fragments_rasterized += std::popcount(b.mask);
         }
-        alignas(32) float zs[64];  // filled below, after the whole-block rejections
-        alignas(32) uint32_t keys[64];
-        [[maybe_unused]] bool zs_ready = false;
-        // The traced pixel's bit when this block covers it, else -1.
-        [[maybe_unused]] int tbit = -1;
-        std::conditional_t<kTrace, std::optional<TracedFragment>, detail::NoTrace> tf;
-        [[maybe_unused]] auto traceStart = [&](int bit) {
-          if constexpr (kTrace) {
-            tf.emplace();
-            tf->pass = ctx.trace->pass();
-            tf->draw = ctx.draw_index;
-            tf->primitive = tri.primitive;
-            tf->front_facing = tri.front_facing;
-            tf->z = zs_ready ? zs[bit] : 0.0f;
-            if (ds != nullptr) {
-              const int px = ox + (bit & 7), py = oy + (bit >> 3);
-              tf->has_depth_stencil = true;
-              tf->depth_before = tf->depth_after = ds->depthRow(py)[px];
-              tf->stencil_before = tf->stencil_after = ds->stencilRow(py)[px];
-            }
-          }
-        };
-        [[maybe_unused]] auto traceFinish = [&](FragmentFate fate) {
-          if constexpr (kTrace) {
-            tf->fate = fate;
-            if (ds != nullptr) {
-              const int px = ox + (tbit & 7), py = oy + (tbit >> 3);
-              tf->depth_after = ds->depthRow(py)[px];
-              tf->stencil_after = ds->stencilRow(py)[px];
-            }
-            ctx.trace->record(std::move(*tf));
-            tf.reset();
-          }
-        };
-        if constexpr (kTrace) {
-          const int tx = ctx.trace->x(), ty = ctx.trace->y();
-          if ((tx >> kBlockShift) == bx && (ty >> kBlockShift) == by) {
-            const int b = (ty & 7) * 8 + (tx & 7);
-            if ((mask >> b) & 1) tbit = b;
-          }
-        }
-
-        if (ctx.scissor) {
-          const int sx0 = std::max(x0, ctx.scissor_x0), sx1 = std::min(x1, ctx.scissor_x1 - 1);
-          const int sy0 = std::max(y0, ctx.scissor_y0), sy1 = std::min(y1, ctx.scissor_y1 - 1);
-          const uint64_t keep = (sx0 > sx1 || sy0 > sy1)
-                                    ? 0
-                                    : detail::rectMask(sx0 - ox, sy0 - oy, sx1 - ox, sy1 - oy);
-          if constexpr (kCount) cnt.fragments_scissor += std::popcount(mask & ~keep);
-          if constexpr (kTrace) {
-            if (tbit >= 0 && ((keep >> tbit) & 1) == 0) {
-              traceStart(tbit);
-              traceFinish(FragmentFate::Scissor);
-              tbit = -1;
-            }
-          }
-          mask &= keep;
-          if (mask == 0) continue;
-        }
-        if constexpr (kCount) {
-          // Counting: the same test as above, after the coverage it must count.
-          if (hiz && detail::hizRejects(ctx.depth_func, tri_min_key, tri_max_key,
-                                        ds->blockMin(bx, by), ds->blockMax(bx, by))) {
-            ++cnt.blocks_hiz_rejected;
-            cnt.fragments_hiz += std::popcount(mask);
-            if constexpr (kTrace) {
-              if (tbit >= 0) {
-                traceStart(tbit);
-                traceFinish(FragmentFate::HiZ);
-              }
-            }
-            continue;
-          }
-        }
-        if (ctx.depth_bounds_test && (ds->blockMax(bx, by) < ctx.depth_bounds_min_key ||
-                                      ds->blockMin(bx, by) > ctx.depth_bounds_max_key)) {
-          if constexpr (kCount) cnt.fragments_depth_bounds += std::popcount(mask);
-          if constexpr (kTrace) {
-            if (tbit >= 0) {
-              traceStart(tbit);
-              traceFinish(FragmentFate::DepthBounds);
-            }
-          }
-          continue;
-        }
-
-        // Depth of every covered row's samples, vectorized.
-        unsigned row_mask = 0;
-        for (int j = 0; j < 8; ++j)
-          row_mask |= (((mask >> (8 * j)) & 0xffu) != 0 ? 1u : 0u) << j;
-        interpolateBlockDepth(tri, e_origin[1], e_origin[2], step_x[1], step_y[1], step_x[2],
-                              step_y[2], row_mask, ctx.min_depth, ctx.max_depth, ctx.depth_format,
-                              zs, ctx.depth_test ? keys : nullptr);
-        zs_ready = true;
-
-        if constexpr (std::is_same_v<FS, NullFragment>) {
-          if (ctx.block_path[face] && ox + kBlockSize <= ds->width() &&
-              oy + kBlockSize <= ds->height() && (!kTrace || tbit < 0)) {
-            const uint64_t passed = detail::depthStencilBlock(ctx, face, *ds, ox, oy, mask, keys);
-            if constexpr (kCount) {
-              const int n_passed = std::popcount(passed);
-              cnt.fragments_early_depth += std::popcount(mask) - n_passed;
-              cnt.fragments_shaded += n_passed;
-              cnt.fragments_written += n_passed;
-            }
-            continue;
-          }
-        }
-
-        // Outputs staged per block, then merged into each target once (blend_target.hpp).
-        [[maybe_unused]] glm::vec4 staged[T > 0 ? T : 1][64];
-        [[maybe_unused]] glm::ivec4 staged_int[T > 0 ? T : 1][64];
-        [[maybe_unused]] uint64_t staged_mask = 0;
-        [[maybe_unused]] auto stage = [&](int bit, const FragmentOutput<T>& out) {
-          for (int t = 0; t < T; ++t) {
-            staged[t][bit] = out.color[t];
-            if (ctx.integer_targets) staged_int[t][bit] = out.icolor[t];
-          }
-          staged_mask |= uint64_t{1} << bit;
-        };
-        [[maybe_unused]] auto merge = [&] {
-          for (int t = 0; t < T; ++t) {
-            writeTargetBlock(ctx.target[t], ox, oy, staged_mask, staged[t], staged_int[t]);
-          }
-        };
-
-        // Colour-only draws (no depth, stencil or bounds test): shade and stage.
-        if constexpr (T > 0 && N == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
-          if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test &&
-              (!kTrace || tbit < 0)) {
-            for (uint64_t m = mask; m != 0; m &= m - 1) {
-              const int bit = std::countr_zero(m);
-              FragmentInput<0> in;
-              in.model = ctx.model;
-              in.x = ox + (bit & 7);
-              in.y = oy + (bit >> 3);
-              in.z = zs[bit];
-              in.front_facing = tri.front_facing;
-              FragmentOutput<T> out;
-              fs(in, out);
-              stage(bit, out);
-            }
-            if constexpr (kCount) {
-              cnt.fragments_shaded += std::popcount(mask);
-              cnt.fragments_written += std::popcount(mask);
-            }
-            merge();
-            continue;
-          }
-        }
-
-        bool wrote_depth = false;
-        while (mask != 0) {
-          const int bit = std::countr_zero(mask);
-          mask &= mask - 1;
-          const int i = bit & 7, j = bit >> 3;
-          const int x = ox + i, y = oy + j;
-          [[maybe_unused]] int64_t e[3];  // unbiased edge values: only varyings need them
-          if constexpr (N > 0) {
-            for (int k = 0; k < 3; ++k)
-              e[k] = e_origin[k] + step_x[k] * i + step_y[k] * j;
-          }
-
-          uint32_t* depth_px = nullptr;
-          uint8_t* stencil_px = nullptr;
-          if (ds != nullptr) {
-            depth_px = ds->depthRow(y) + x;
-            stencil_px = ds->stencilRow(y) + x;
-          }
-          [[maybe_unused]] const bool traced = kTrace && bit == tbit;
-          if constexpr (kTrace) {
-            if (traced) traceStart(bit);
-          }
-          if (ctx.depth_bounds_test &&
-              (*depth_px < ctx.depth_bounds_min_key || *depth_px > ctx.depth_bounds_max_key)) {
-            if constexpr (kCount) ++cnt.fragments_depth_bounds;
-            if constexpr (kTrace) {
-              if (traced) traceFinish(FragmentFate::DepthBounds);
-            }
-            continue;
-          }
-
-          FragmentInput<N> in;
-          in.model = ctx.model;
-          in.x = x;
-          in.y = y;
-          in.front_facing = tri.front_facing;
-          in.z = zs[bit];
-          uint32_t key = ctx.depth_test ? keys[bit] : 0;
-
-          // Stencil then depth, with their side effects on the stencil buffer.
-          enum class Fate { Pass, StencilFail, DepthFail };
-          auto depthStencil = [&]() -> Fate {
-            if (ctx.stencil_test) {
-              const uint8_t s = *stencil_px;
-              if (!stencilTest(sf, s)) {
-                *stencil_px = applyStencilOp(sf.fail, s, sf.ref, sf.write_mask);
-                return Fate::StencilFail;
-              }
-            }
-            if (ctx.depth_test && !compare(ctx.depth_func, key, *depth_px)) {
-              if (ctx.stencil_test) {
-                *stencil_px = applyStencilOp(sf.depth_fail, *stencil_px, sf.ref, sf.write_mask);
-              }
-              return Fate::DepthFail;
-            }
-            if (ctx.stencil_test) {
-              *stencil_px = applyStencilOp(sf.pass, *stencil_px, sf.ref, sf.write_mask);
-            }
-            return Fate::Pass;
-          };
-          auto shade = [&](FragmentOutput<T>& out) -> bool {
-            if constexpr (N > 0) {
-              interpolateVaryings<N>(tri, ctx.varyings, e[0], e[1], e[2], in.varyings);
-            }
-            fs(in, out);
-            if constexpr (kCount) ++cnt.fragments_shaded;
-            if constexpr (kTrace) {
-              if (traced) {
-                tf->shaded = true;
-                tf->outputs = T;
-                for (int t = 0; t < T; ++t) {
-                  tf->color[t] = out.color[t];
-                  tf->icolor[t] = out.icolor[t];
-                }
-              }
-            }
-            if constexpr (kTraits.may_discard) {
-              if (out.discard) {
-                if constexpr (kCount) ++cnt.fragments_discarded;
-                if constexpr (kTrace) {
-                  if (traced) traceFinish(FragmentFate::Discarded);
-                }
-                return false;
-              }
-            }
-            return true;
-          };
-
-          FragmentOutput<T> out;
-          if (ctx.early_tests) {
-            const Fate fate = depthStencil();
-            if (fate != Fate::Pass) {
-              if constexpr (kCount) {
-                ++(fate == Fate::DepthFail ? cnt.fragments_early_depth
-                                           : cnt.fragments_early_stencil);
-              }
-              if constexpr (kTrace) {
-                if (traced) {
-                  traceFinish(fate == Fate::DepthFail ? FragmentFate::EarlyDepth
-                                                      : FragmentFate::EarlyStencil);
-                }
-              }
-              continue;
-            }
-            if (!shade(out)) continue;
-          } else {
-            if (!shade(out)) continue;
-            if constexpr (kTraits.writes_depth) {
-              in.z = clampDepth(out.depth, ctx.min_depth, ctx.max_depth);
-              if (ctx.depth_test) key = depthKey(ctx.depth_format, in.z);
-            }
-            const Fate fate = depthStencil();
-            if (fate != Fate::Pass) {
-              if constexpr (kCount) {
-                ++(fate == Fate::DepthFail ? cnt.fragments_late_depth : cnt.fragments_late_stencil);
-              }
-              if constexpr (kTrace) {
-                if (traced) {
-                  tf->z = in.z;
-                  traceFinish(fate == Fate::DepthFail ? FragmentFate::LateDepth
-                                                      : FragmentFate::LateStencil);
-                }
-              }
-              continue;
-            }
-          }
-          if (ctx.depth_write) {
-            *depth_px = key;
-            wrote_depth = true;
-          }
-          if constexpr (T > 0) stage(bit, out);
-          if constexpr (kCount) ++cnt.fragments_written;
-          if constexpr (kTrace) {
-            if (traced) {
-              tf->z = in.z;
-              tf->fate = FragmentFate::Written;
-              if constexpr (T == 0) traceFinish(FragmentFate::Written);
-            }
-          }
-        }
-        if (wrote_depth) ds->summarizeBlock(bx, by);
-        if constexpr (T > 0) {
-          if constexpr (kTrace) {
-            if (tbit >= 0 && tf.has_value()) {
-              // The written fragment: each target before and after the merge.
-              const int px = ox + (tbit & 7), py = oy + (tbit >> 3);
-              glm::vec4 before[T];
-              int64_t before_int[T][4] = {};
-              for (int t = 0; t < T; ++t) {
-                if (ctx.target[t].surface == nullptr) continue;
-                before[t] = ctx.target[t].surface->texel(px, py);
-                const ColorFormat f = ctx.target[t].surface->format();
-                if (isIntegerFormat(f)) {
-                  const uint8_t* p =
-                      ctx.target[t].surface->row(py) + px * formatInfo(f).bytes_per_pixel;
-                  for (int c = 0; c < formatInfo(f).channels; ++c)
-                    before_int[t][c] = decodeInteger(f, p, c);
-                }
-              }
-              merge();
-              for (int t = 0; t < T; ++t) {
-                if (ctx.target[t].surface == nullptr) continue;
-                tf->targets.push_back(detail::traceTarget(ctx.target[t], t, px, py, before[t],
-                                                          before_int[t], tf->color[t],
-                                                          tf->icolor[t]));
-              }
-              traceFinish(FragmentFate::Written);
-              continue;
-            }
-          }
-          merge();
-        }
+        Trace trace(ctx, tri, b);
+        detail::shadeBlock<FS, kCount>(ctx, tri, w, b, fs, cnt, trace);
       }
     }
   }
