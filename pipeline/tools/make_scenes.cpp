@@ -105,71 +105,65 @@ void writeJson(const std::string& path, const json& j) {
   pipeline::writeFileAtomically(path, std::span<const char>(text.data(), text.size()));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  if (argc != 3) {
-    std::fprintf(stderr, "usage: penumbra_make_scenes SOURCES_DIR OUT_DIR\n");
-    return 2;
+// The meshes: the bunny as SCENE.md's bunny_plane defines it, the plane and
+// the welded teapot from their sources, and the procedural shapes.
+void writeMeshes(const std::string& sources, const std::string& out) {
+  auto mesh = [&](const std::string& name, const TriangleMesh& m) {
+    pipeline::writeDracoMesh(out + "/meshes/" + name + ".drc", m);
+  };
+  // The bunny as SCENE.md's bunny_plane defines it: scaled to height 1 and
+  // centred on its bbox, computed in double from the file's decimals,
+  // rounded once to float.
+  std::vector<glm::dvec3> exact;
+  TriangleMesh bunny = pipeline::readObj(sources + "/bunny.obj", &exact);
+  glm::dvec3 lo(1e300), hi(-1e300);
+  for (const glm::dvec3& p : exact) {
+    lo = glm::min(lo, p);
+    hi = glm::max(hi, p);
   }
-  const std::string sources = argv[1], out = argv[2];
-  try {
-    std::filesystem::create_directories(out + "/meshes");
-    std::filesystem::create_directories(out + "/scenes");
-    auto mesh = [&](const std::string& name, const TriangleMesh& m) {
-      pipeline::writeDracoMesh(out + "/meshes/" + name + ".drc", m);
-    };
-    // The bunny as SCENE.md's bunny_plane defines it: scaled to height 1 and
-    // centred on its bbox, computed in double from the file's decimals,
-    // rounded once to float.
-    std::vector<glm::dvec3> exact;
-    TriangleMesh bunny = pipeline::readObj(sources + "/bunny.obj", &exact);
-    glm::dvec3 lo(1e300), hi(-1e300);
-    for (const glm::dvec3& p : exact) {
-      lo = glm::min(lo, p);
-      hi = glm::max(hi, p);
-    }
-    const double s = 1.0 / (hi.y - lo.y);
-    const glm::dvec3 t(-s * (lo.x + hi.x) / 2.0, -s * lo.y, -s * (lo.z + hi.z) / 2.0);
-    for (size_t i = 0; i < exact.size(); ++i)
-      bunny.positions[i] = glm::vec3(s * exact[i] + t);
-    mesh("bunny", bunny);
-    mesh("plane", pipeline::readObj(sources + "/plane.obj"));
-    mesh("teapot", pipeline::weldExact(pipeline::readObj(sources + "/teapot.obj")));
-    mesh("cylinder", pipeline::makeCylinder(1.0, 1.0, 48));
-    mesh("sphere", pipeline::makeIcosphere(3));
-    mesh("box", pipeline::makeBox(1.0, 1.0, 1.0));
-    mesh("torus", pipeline::makeTorus(1.0, 0.3, 64, 24));
-    mesh("acute", pipeline::makeAcutePrism(8.0, 1.0, 0.02));
-    mesh("terrain", pipeline::makeTerrain(224, 10.0, 0.35, 6, 20021));
+  const double s = 1.0 / (hi.y - lo.y);
+  const glm::dvec3 t(-s * (lo.x + hi.x) / 2.0, -s * lo.y, -s * (lo.z + hi.z) / 2.0);
+  for (size_t i = 0; i < exact.size(); ++i)
+    bunny.positions[i] = glm::vec3(s * exact[i] + t);
+  mesh("bunny", bunny);
+  mesh("plane", pipeline::readObj(sources + "/plane.obj"));
+  mesh("teapot", pipeline::weldExact(pipeline::readObj(sources + "/teapot.obj")));
+  mesh("cylinder", pipeline::makeCylinder(1.0, 1.0, 48));
+  mesh("sphere", pipeline::makeIcosphere(3));
+  mesh("box", pipeline::makeBox(1.0, 1.0, 1.0));
+  mesh("torus", pipeline::makeTorus(1.0, 0.3, 64, 24));
+  mesh("acute", pipeline::makeAcutePrism(8.0, 1.0, 0.02));
+  mesh("terrain", pipeline::makeTerrain(224, 10.0, 0.35, 6, 20021));
+}
 
-    json def = scene("default",
-                     "SCENE.md bunny_plane: the Stanford bunny (height 1) on a 10x10 ground, "
-                     "spherical light of radius 0.3",
-                     json::array({{{"name", "bunny"},
-                                   {"mesh", "../meshes/bunny.drc"},
-                                   {"material",
-                                    {{"diffuse", vec(0.9, 0.85, 0.8)},
-                                     {"specular", vec(0.3, 0.3, 0.3)},
-                                     {"shininess", 32}}},
-                                   {"casts", true},
-                                   {"receives", true}},
-                                  ground()}));
-    writeJson(out + "/scenes/default.json", def);
+// The bunny scene and the scenes of simple shapes over the ground.
+void writeShapeScenes(const std::string& out) {
+  json def = scene("default",
+                   "SCENE.md bunny_plane: the Stanford bunny (height 1) on a 10x10 ground, "
+                   "spherical light of radius 0.3",
+                   json::array({{{"name", "bunny"},
+                                 {"mesh", "../meshes/bunny.drc"},
+                                 {"material",
+                                  {{"diffuse", vec(0.9, 0.85, 0.8)},
+                                   {"specular", vec(0.3, 0.3, 0.3)},
+                                   {"shininess", 32}}},
+                                 {"casts", true},
+                                 {"receives", true}},
+                                ground()}));
+  writeJson(out + "/scenes/default.json", def);
 
-    writeJson(
-        out + "/scenes/cylinder.json",
-        scene("cylinder",
-              "a capped cylinder floating over a plane: straight silhouette edges, a "
-              "long umbra and two penumbra flanks",
-              json::array({object("cylinder", "cylinder",
-                                  {{"scale", vec(0.25, 0.8, 0.25)}, {"translate", vec(0, 0.3, 0)}},
-                                  vec(0.8, 0.3, 0.3)),
-                           ground()})));
-    writeJson(
-        out + "/scenes/spheres_plate.json",
-        scene(
-            "spheres_plate",
+  writeJson(
+      out + "/scenes/cylinder.json",
+      scene("cylinder",
+            "a capped cylinder floating over a plane: straight silhouette edges, a "
+            "long umbra and two penumbra flanks",
+            json::array({object("cylinder", "cylinder",
+                                {{"scale", vec(0.25, 0.8, 0.25)}, {"translate", vec(0, 0.3, 0)}},
+                                vec(0.8, 0.3, 0.3)),
+                         ground()})));
+  writeJson(
+      out + "/scenes/spheres_plate.json",
+      scene("spheres_plate",
             "three spheres and a thin flat plate casting onto a plane: curved "
             "silhouettes, and a caster thinner than the penumbra it makes",
             json::array(
@@ -185,103 +179,128 @@ int main(int argc, char** argv) {
                          {"translate", vec(0.0, 1.1, 0.3)}},
                         vec(0.7, 0.7, 0.7)),
                  ground()})));
-    json teapots = json::array();
-    const double tp_pos[4][2] = {{-0.7, -0.3}, {0.7, -0.3}, {-0.4, 0.6}, {0.5, 0.6}};
-    for (int i = 0; i < 4; ++i) {
-      json t = object("teapot" + std::to_string(i), "teapot",
-                      {{"scale", 0.03},
-                       {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 40.0 * i}}},
-                       {"translate", vec(tp_pos[i][0], 0.236, tp_pos[i][1])}},
-                      vec(0.75, 0.75, 0.8), false, true);
-      teapots.push_back(t);
-    }
-    teapots.push_back(object("caster", "sphere",
-                             {{"scale", 0.18}, {"translate", vec(0.2, 1.2, 0.2)}},
-                             vec(0.8, 0.3, 0.3)));
-    teapots.push_back(ground());
-    writeJson(out + "/scenes/teapots.json",
-              scene("teapots",
-                    "a complex receiver: four Utah teapots (open meshes, receivers only) "
-                    "under a sphere, shadows falling across curved, self-occluding surfaces",
-                    teapots));
-    writeJson(out + "/scenes/landscape.json",
-              scene("landscape",
-                    "a 100k-triangle fractal terrain as receiver under the bunny: many "
-                    "receiver triangles, and penumbrae over steep slopes",
-                    json::array({object("bunny", "bunny",
-                                        {{"scale", 0.8}, {"translate", vec(0.0, 0.6, 0.0)}},
-                                        vec(0.9, 0.85, 0.8)),
-                                 {{"name", "terrain"},
-                                  {"mesh", "../meshes/terrain.drc"},
-                                  {"material", {{"diffuse", vec(0.55, 0.6, 0.45)}}},
-                                  {"casts", false},
-                                  {"receives", true}}})));
-    const json overlap_objects =
-        json::array({object("upper", "sphere", {{"scale", 0.2}, {"translate", vec(0.45, 1.2, 0.3)}},
-                            vec(0.3, 0.7, 0.3)),
-                     object("lower", "box",
-                            {{"scale", vec(0.25, 0.15, 0.25)}, {"translate", vec(0.05, 0.5, 0.05)}},
-                            vec(0.3, 0.3, 0.8)),
-                     ground()});
-    const json rect_light = {{"type", "rect"},
-                             {"center", vec(1.5, 3.0, 1.0)},
-                             {"half_u", vec(0.3, 0.0, 0.0)},
-                             {"half_v", vec(0.0, 0.0, 0.3)},
-                             {"color", vec(1, 1, 1)},
-                             {"intensity", 1.0}};
-    writeJson(out + "/scenes/overlap.json",
-              scene("overlap",
-                    "two casters overlapping as seen from the light: penumbrae that add up "
-                    "where the occluders' shadows overlap",
-                    overlap_objects, rect_light));
-    // Two strip lights on one rectangle (16 x 16 texels): a bright warm
-    // strip over columns 0-4, nothing over 5-10, a dim cool strip over
-    // 11-15 that is brighter in its top half (t > 0), so that s, t and the
-    // dark middle are all visible in the penumbrae.
-    pipeline::Image8 strips{16, 16, 3, std::vector<uint8_t>(16 * 16 * 3, 0)};
-    for (int y = 0; y < 16; ++y) {
-      for (int x = 0; x < 16; ++x) {
-        uint8_t* t = &strips.pixels[(y * 16 + x) * 3];
-        if (x <= 4) {
-          t[0] = 255, t[1] = 230, t[2] = 200;
-        } else if (x >= 11) {
-          const int level = y < 8 ? 128 : 48;
-          t[0] = static_cast<uint8_t>(level * 3 / 4), t[1] = static_cast<uint8_t>(level * 7 / 8),
-          t[2] = static_cast<uint8_t>(level);
-        }
+  writeJson(out + "/scenes/torus.json",
+            scene("torus",
+                  "a torus over a plane: a lit hole inside the umbra, where penumbrae "
+                  "from opposite silhouettes meet",
+                  json::array(
+                      {object("torus", "torus", {{"scale", 0.4}, {"translate", vec(0.0, 0.5, 0.0)}},
+                              vec(0.8, 0.6, 0.2)),
+                       ground()})));
+  writeJson(out + "/scenes/acute.json",
+            scene("acute",
+                  "a thin triangle with an 8 degree apex: wedges around an acute "
+                  "silhouette vertex",
+                  json::array({object("acute", "acute",
+                                      {{"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 200.0}}},
+                                       {"translate", vec(0.4, 0.4, 0.2)}},
+                                      vec(0.8, 0.8, 0.8)),
+                               ground()})));
+}
+
+// Scenes of many or large receivers: teapots, landscape.
+void writeReceiverScenes(const std::string& out) {
+  json teapots = json::array();
+  const double tp_pos[4][2] = {{-0.7, -0.3}, {0.7, -0.3}, {-0.4, 0.6}, {0.5, 0.6}};
+  for (int i = 0; i < 4; ++i) {
+    json t = object("teapot" + std::to_string(i), "teapot",
+                    {{"scale", 0.03},
+                     {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 40.0 * i}}},
+                     {"translate", vec(tp_pos[i][0], 0.236, tp_pos[i][1])}},
+                    vec(0.75, 0.75, 0.8), false, true);
+    teapots.push_back(t);
+  }
+  teapots.push_back(object("caster", "sphere", {{"scale", 0.18}, {"translate", vec(0.2, 1.2, 0.2)}},
+                           vec(0.8, 0.3, 0.3)));
+  teapots.push_back(ground());
+  writeJson(out + "/scenes/teapots.json",
+            scene("teapots",
+                  "a complex receiver: four Utah teapots (open meshes, receivers only) "
+                  "under a sphere, shadows falling across curved, self-occluding surfaces",
+                  teapots));
+  writeJson(out + "/scenes/landscape.json",
+            scene("landscape",
+                  "a 100k-triangle fractal terrain as receiver under the bunny: many "
+                  "receiver triangles, and penumbrae over steep slopes",
+                  json::array(
+                      {object("bunny", "bunny", {{"scale", 0.8}, {"translate", vec(0.0, 0.6, 0.0)}},
+                              vec(0.9, 0.85, 0.8)),
+                       {{"name", "terrain"},
+                        {"mesh", "../meshes/terrain.drc"},
+                        {"material", {{"diffuse", vec(0.55, 0.6, 0.45)}}},
+                        {"casts", false},
+                        {"receives", true}}})));
+}
+
+// The rect-light scenes: overlap, and the same casters under a textured
+// light (by luminance and per RGB channel).
+void writeRectLightScenes(const std::string& out) {
+  const json overlap_objects =
+      json::array({object("upper", "sphere", {{"scale", 0.2}, {"translate", vec(0.45, 1.2, 0.3)}},
+                          vec(0.3, 0.7, 0.3)),
+                   object("lower", "box",
+                          {{"scale", vec(0.25, 0.15, 0.25)}, {"translate", vec(0.05, 0.5, 0.05)}},
+                          vec(0.3, 0.3, 0.8)),
+                   ground()});
+  const json rect_light = {{"type", "rect"},
+                           {"center", vec(1.5, 3.0, 1.0)},
+                           {"half_u", vec(0.3, 0.0, 0.0)},
+                           {"half_v", vec(0.0, 0.0, 0.3)},
+                           {"color", vec(1, 1, 1)},
+                           {"intensity", 1.0}};
+  writeJson(out + "/scenes/overlap.json",
+            scene("overlap",
+                  "two casters overlapping as seen from the light: penumbrae that add up "
+                  "where the occluders' shadows overlap",
+                  overlap_objects, rect_light));
+  // Two strip lights on one rectangle (16 x 16 texels): a bright warm
+  // strip over columns 0-4, nothing over 5-10, a dim cool strip over
+  // 11-15 that is brighter in its top half (t > 0), so that s, t and the
+  // dark middle are all visible in the penumbrae.
+  pipeline::Image8 strips{16, 16, 3, std::vector<uint8_t>(16 * 16 * 3, 0)};
+  for (int y = 0; y < 16; ++y) {
+    for (int x = 0; x < 16; ++x) {
+      uint8_t* t = &strips.pixels[(y * 16 + x) * 3];
+      if (x <= 4) {
+        t[0] = 255, t[1] = 230, t[2] = 200;
+      } else if (x >= 11) {
+        const int level = y < 8 ? 128 : 48;
+        t[0] = static_cast<uint8_t>(level * 3 / 4), t[1] = static_cast<uint8_t>(level * 7 / 8),
+        t[2] = static_cast<uint8_t>(level);
       }
     }
-    pipeline::writePng(out + "/scenes/textured_emission.png", strips);
-    json textured_light = rect_light;
-    textured_light["emission"] = "textured_emission.png";
-    writeJson(out + "/scenes/textured.json",
-              scene("textured",
-                    "overlap's casters under a textured rect light (two strips of unequal "
-                    "brightness, dark between): penumbrae weighted by the emission",
-                    overlap_objects, textured_light));
-    textured_light["emission_channels"] = "rgb";
-    writeJson(out + "/scenes/textured_rgb.json",
-              scene("textured_rgb",
-                    "textured's light weighed per colour channel: three lights, one per "
-                    "channel (the warm strip reddens, the cool strip blues the penumbrae)",
-                    overlap_objects, textured_light));
-    writeJson(out + "/scenes/torus.json",
-              scene("torus",
-                    "a torus over a plane: a lit hole inside the umbra, where penumbrae "
-                    "from opposite silhouettes meet",
-                    json::array({object("torus", "torus",
-                                        {{"scale", 0.4}, {"translate", vec(0.0, 0.5, 0.0)}},
-                                        vec(0.8, 0.6, 0.2)),
-                                 ground()})));
-    writeJson(out + "/scenes/acute.json",
-              scene("acute",
-                    "a thin triangle with an 8 degree apex: wedges around an acute "
-                    "silhouette vertex",
-                    json::array({object("acute", "acute",
-                                        {{"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 200.0}}},
-                                         {"translate", vec(0.4, 0.4, 0.2)}},
-                                        vec(0.8, 0.8, 0.8)),
-                                 ground()})));
+  }
+  pipeline::writePng(out + "/scenes/textured_emission.png", strips);
+  json textured_light = rect_light;
+  textured_light["emission"] = "textured_emission.png";
+  writeJson(out + "/scenes/textured.json",
+            scene("textured",
+                  "overlap's casters under a textured rect light (two strips of unequal "
+                  "brightness, dark between): penumbrae weighted by the emission",
+                  overlap_objects, textured_light));
+  textured_light["emission_channels"] = "rgb";
+  writeJson(out + "/scenes/textured_rgb.json",
+            scene("textured_rgb",
+                  "textured's light weighed per colour channel: three lights, one per "
+                  "channel (the warm strip reddens, the cool strip blues the penumbrae)",
+                  overlap_objects, textured_light));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 3) {
+    std::fprintf(stderr, "usage: penumbra_make_scenes SOURCES_DIR OUT_DIR\n");
+    return 2;
+  }
+  const std::string sources = argv[1], out = argv[2];
+  try {
+    std::filesystem::create_directories(out + "/meshes");
+    std::filesystem::create_directories(out + "/scenes");
+    writeMeshes(sources, out);
+    writeShapeScenes(out);
+    writeReceiverScenes(out);
+    writeRectLightScenes(out);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra_make_scenes: %s\n", e.what());
     return 1;

@@ -101,47 +101,56 @@ double wedgeLightIntensity(const PenumbraWedge& w, const glm::dvec3& p) {
   return std::clamp(s, 0.0, 1.0);
 }
 
-std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
-                                               const EdgeAdjacency& adjacency, const glm::dvec3& c,
-                                               double r, const WedgeBounds& bounds,
-                                               const WedgeOptions& options, WedgeStats* stats) {
-  WedgeStats st;
-  const std::vector<SilhouetteEdge> sil = silhouetteEdges(adjacency, trianglesFacing(mesh, c));
-  st.silhouette_edges = sil.size();
-  const double sin_limit = deterministicSinCos(degreesToRadians(options.parallel_degrees)).sin;
-  auto parallel = [&](uint32_t a, uint32_t b) {
-    // Symmetric in a and b: against the direction to the edge's midpoint.
+namespace {
+
+// Whether edge (a, b) lies nearly along the light direction. Symmetric in a
+// and b: against the direction to the edge's midpoint.
+struct ParallelToLight {
+  const TriangleMesh& mesh;
+  glm::dvec3 c;
+  double sin_limit;
+  bool operator()(uint32_t a, uint32_t b) const {
     const glm::dvec3 e0(mesh.positions[a]), e1(mesh.positions[b]);
     const glm::dvec3 mid = 0.5 * (e0 + e1);
     return glm::length(glm::cross(glm::normalize(e1 - e0), glm::normalize(mid - c))) < sin_limit;
-  };
-  // Edges nearly along the light direction are dropped; their two ends
-  // become one vertex, so the neighbours are shortened or lengthened to meet
-  // there and the loop stays closed. The kept end is the one nearer the
-  // light unless that turns a neighbour moved to it parallel too.
+  }
+};
+
+// Vertices welded where a dropped parallel edge joined them.
+struct EdgeWelds {
+  std::map<uint32_t, uint32_t> merged;
+  uint32_t find(uint32_t v) const {
+    for (auto it = merged.find(v); it != merged.end() && it->second != v; it = merged.find(v))
+      v = it->second;
+    return v;
+  }
+};
+
+// Edges nearly along the light direction are dropped; their two ends
+// become one vertex, so the neighbours are shortened or lengthened to meet
+// there and the loop stays closed. The kept end is the one nearer the
+// light unless that turns a neighbour moved to it parallel too.
+EdgeWelds weldParallelEdges(const TriangleMesh& mesh, const std::vector<SilhouetteEdge>& sil,
+                            const glm::dvec3& c, const ParallelToLight& parallel,
+                            const WedgeOptions& options, WedgeStats& st) {
   std::map<uint32_t, std::vector<uint32_t>> incident;  // vertex -> other ends of its edges
   for (const SilhouetteEdge& e : sil) {
     incident[e.from].push_back(e.to);
     incident[e.to].push_back(e.from);
   }
-  std::map<uint32_t, uint32_t> merged;
-  auto find = [&](uint32_t v) {
-    for (auto it = merged.find(v); it != merged.end() && it->second != v; it = merged.find(v))
-      v = it->second;
-    return v;
-  };
+  EdgeWelds welds;
   for (const SilhouetteEdge& e : sil) {
     if (!parallel(e.from, e.to)) continue;
     st.dropped_parallel += static_cast<size_t>(e.multiplicity);
     if (!options.connect_parallel) continue;
-    const uint32_t a = find(e.from), b = find(e.to);
+    const uint32_t a = welds.find(e.from), b = welds.find(e.to);
     if (a == b) continue;
     const double da = glm::length(glm::dvec3(mesh.positions[a]) - c);
     const double db = glm::length(glm::dvec3(mesh.positions[b]) - c);
     // Would the edges at `gone` stay clear of the light direction, moved to `kept`?
     auto moves_well = [&](uint32_t kept, uint32_t gone) {
       for (uint32_t other : incident[gone]) {
-        const uint32_t o = find(other);
+        const uint32_t o = welds.find(other);
         if (o != kept && o != gone && parallel(kept, o)) return false;
       }
       return true;
@@ -149,14 +158,21 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
     bool keep_a = da < db || (da == db && a < b);
     if (!moves_well(keep_a ? a : b, keep_a ? b : a) && moves_well(keep_a ? b : a, keep_a ? a : b))
       keep_a = !keep_a;
-    merged[keep_a ? b : a] = keep_a ? a : b;
-    merged.emplace(keep_a ? a : b, keep_a ? a : b);
+    welds.merged[keep_a ? b : a] = keep_a ? a : b;
+    welds.merged.emplace(keep_a ? a : b, keep_a ? a : b);
   }
-  std::vector<PenumbraWedge> wedges;
-  std::vector<std::pair<uint32_t, uint32_t>> ends;  // welded (from, to) per wedge
+  return welds;
+}
+
+// One wedge per kept silhouette edge (multiplicity copies), between its
+// welded ends: front and back planes through the edge tangent to the light.
+void edgeWedges(const TriangleMesh& mesh, const std::vector<SilhouetteEdge>& sil,
+                const glm::dvec3& c, double r, const EdgeWelds& welds,
+                const ParallelToLight& parallel, WedgeStats& st, std::vector<PenumbraWedge>& wedges,
+                std::vector<std::pair<uint32_t, uint32_t>>& ends) {
   for (const SilhouetteEdge& e : sil) {
     if (parallel(e.from, e.to)) continue;
-    const uint32_t from = find(e.from), to = find(e.to);
+    const uint32_t from = welds.find(e.from), to = welds.find(e.to);
     if (from != e.from || to != e.to) {
       if (from == to || parallel(from, to)) {
         st.dropped_parallel += static_cast<size_t>(e.multiplicity);
@@ -170,7 +186,7 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
     w.e0 = e0;
     w.e1 = e1;
     w.edge_dir = u;
-    // The quad (e1, e0, e0', e1') faces out of the volume (geometry.hpp).
+    // The quad (e1, e0, e0', e1') faces out of the volume (silhouettes.hpp).
     w.quad_normal = glm::normalize(glm::cross(e0 - e1, e0 - c));
     const glm::dvec3 mid = 0.5 * (e0 + e1);
     const glm::dvec3 beyond = mid + (mid - c);  // on the quad, inside the wedge
@@ -181,16 +197,19 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
       ends.emplace_back(from, to);
     }
   }
+}
 
-  // Pair each vertex's incoming wedges with its outgoing ones, in order.
+struct Joint {
+  size_t in, out;  // the wedge ending at the vertex, the one starting there
+};
+
+// Pairs each vertex's incoming wedges with its outgoing ones, in order.
+std::vector<Joint> pairJoints(const std::vector<std::pair<uint32_t, uint32_t>>& ends) {
   std::map<uint32_t, std::vector<size_t>> incoming, outgoing;
-  for (size_t i = 0; i < wedges.size(); ++i) {
+  for (size_t i = 0; i < ends.size(); ++i) {
     outgoing[ends[i].first].push_back(i);
     incoming[ends[i].second].push_back(i);
   }
-  struct Joint {
-    size_t in, out;
-  };
   std::vector<Joint> joints;
   for (const auto& [v, ins] : incoming) {
     const auto it = outgoing.find(v);
@@ -200,59 +219,73 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
       if (ins[k] != it->second[k]) joints.push_back({ins[k], it->second[k]});
     }
   }
-  // Extra wedges at acute vertices (the paper's Figure 7): m wedges with a
-  // zero-length edge at v, their quad normals turned from the incoming
-  // edge's to the outgoing one's about the axis v - c in equal steps, each
-  // edge direction cross(n, v - c); the joint becomes a chain of m + 1.
-  if (options.acute_wedges > 0) {
-    const double cos_limit = deterministicSinCos(degreesToRadians(options.acute_degrees)).cos;
-    std::vector<Joint> chained;
-    for (const Joint& j : joints) {
-      const PenumbraWedge a = wedges[j.in], b = wedges[j.out];
-      const glm::dvec3 v = a.e1;
-      const glm::dvec3 axis = glm::normalize(v - c);
-      auto seen = [&](const glm::dvec3& u) {
-        const glm::dvec3 p = u - glm::dot(u, axis) * axis;
-        return glm::length(p) > 1e-12 ? glm::normalize(p) : glm::dvec3(0.0);
-      };
-      // The silhouette's interior angle at v as the light sees it.
-      const double cos_turn = glm::dot(seen(-a.edge_dir), seen(b.edge_dir));
-      if (!(cos_turn > cos_limit)) {
-        chained.push_back(j);
-        continue;
-      }
-      ++st.acute_vertices;
-      const glm::dvec3 x = a.quad_normal, y = glm::cross(axis, x);
-      const double phi = deterministicAtan2(glm::dot(b.quad_normal, y), glm::dot(b.quad_normal, x));
-      size_t prev = j.in;
-      for (int k = 1; k <= options.acute_wedges; ++k) {
-        const SinCos sc = deterministicSinCos(phi * k / (options.acute_wedges + 1));
-        PenumbraWedge w;
-        w.e0 = w.e1 = v;
-        w.quad_normal = glm::normalize(sc.cos * x + sc.sin * y);
-        w.edge_dir = glm::normalize(glm::cross(w.quad_normal, v - c));
-        const glm::dvec3 beyond = v + (v - c);
-        w.front = orientedAway(planeThrough(v, v + w.edge_dir, c - r * w.quad_normal), beyond);
-        w.back = orientedAway(planeThrough(v, v + w.edge_dir, c + r * w.quad_normal), beyond);
-        wedges.push_back(w);
-        ends.emplace_back(ends[j.in].second, ends[j.in].second);
-        chained.push_back({prev, wedges.size() - 1});
-        prev = wedges.size() - 1;
-        ++st.extra_wedges;
-      }
-      chained.push_back({prev, j.out});
+  return joints;
+}
+
+// Extra wedges at acute vertices (the paper's Figure 7): m wedges with a
+// zero-length edge at v, their quad normals turned from the incoming
+// edge's to the outgoing one's about the axis v - c in equal steps, each
+// edge direction cross(n, v - c); the joint becomes a chain of m + 1.
+std::vector<Joint> chainAcuteVertices(const std::vector<Joint>& joints, const glm::dvec3& c,
+                                      double r, const WedgeOptions& options, WedgeStats& st,
+                                      std::vector<PenumbraWedge>& wedges,
+                                      std::vector<std::pair<uint32_t, uint32_t>>& ends) {
+  const double cos_limit = deterministicSinCos(degreesToRadians(options.acute_degrees)).cos;
+  std::vector<Joint> chained;
+  for (const Joint& j : joints) {
+    const PenumbraWedge a = wedges[j.in], b = wedges[j.out];
+    const glm::dvec3 v = a.e1;
+    const glm::dvec3 axis = glm::normalize(v - c);
+    auto seen = [&](const glm::dvec3& u) {
+      const glm::dvec3 p = u - glm::dot(u, axis) * axis;
+      return glm::length(p) > 1e-12 ? glm::normalize(p) : glm::dvec3(0.0);
+    };
+    // The silhouette's interior angle at v as the light sees it.
+    const double cos_turn = glm::dot(seen(-a.edge_dir), seen(b.edge_dir));
+    if (!(cos_turn > cos_limit)) {
+      chained.push_back(j);
+      continue;
     }
-    joints = std::move(chained);
+    ++st.acute_vertices;
+    const glm::dvec3 x = a.quad_normal, y = glm::cross(axis, x);
+    const double phi = deterministicAtan2(glm::dot(b.quad_normal, y), glm::dot(b.quad_normal, x));
+    size_t prev = j.in;
+    for (int k = 1; k <= options.acute_wedges; ++k) {
+      const SinCos sc = deterministicSinCos(phi * k / (options.acute_wedges + 1));
+      PenumbraWedge w;
+      w.e0 = w.e1 = v;
+      w.quad_normal = glm::normalize(sc.cos * x + sc.sin * y);
+      w.edge_dir = glm::normalize(glm::cross(w.quad_normal, v - c));
+      const glm::dvec3 beyond = v + (v - c);
+      w.front = orientedAway(planeThrough(v, v + w.edge_dir, c - r * w.quad_normal), beyond);
+      w.back = orientedAway(planeThrough(v, v + w.edge_dir, c + r * w.quad_normal), beyond);
+      wedges.push_back(w);
+      ends.emplace_back(ends[j.in].second, ends[j.in].second);
+      chained.push_back({prev, wedges.size() - 1});
+      prev = wedges.size() - 1;
+      ++st.extra_wedges;
+    }
+    chained.push_back({prev, j.out});
   }
-  st.joints = joints.size();
-  // Side planes crossing beyond the edge: the far points of its ends (as far
-  // as the bounds reach) on the wrong side of the opposite side plane.
-  const double reach = glm::length(bounds.hi - bounds.lo);
-  auto crosses = [&](const PenumbraWedge& w) {
-    const glm::dvec3 far0 = w.e0 + reach * glm::normalize(w.e0 - c);
-    const glm::dvec3 far1 = w.e1 + reach * glm::normalize(w.e1 - c);
-    return w.right.distance(far0) > 0.0 || w.left.distance(far1) > 0.0;
-  };
+  return chained;
+}
+
+// Side planes crossing beyond the edge: the far points of its ends (as far
+// as the bounds reach) on the wrong side of the opposite side plane.
+bool sidesCross(const PenumbraWedge& w, const glm::dvec3& c, double reach) {
+  const glm::dvec3 far0 = w.e0 + reach * glm::normalize(w.e0 - c);
+  const glm::dvec3 far1 = w.e1 + reach * glm::normalize(w.e1 - c);
+  return w.right.distance(far0) > 0.0 || w.left.distance(far1) > 0.0;
+}
+
+// The side planes: shared at each joint where sharedSide allows, each
+// wedge's own elsewhere. The paper's planes first; where a wedge's sides
+// cross, both its joints take the plane through the light centre instead
+// (those meet on the line c + t n, at the light, not beyond the edge), and
+// the planes are rebuilt.
+void buildSidePlanes(std::vector<PenumbraWedge>& wedges, const std::vector<Joint>& joints,
+                     const glm::dvec3& c, double reach, const WedgeOptions& options,
+                     WedgeStats& st) {
   auto build = [&](const std::vector<bool>& through_light) {
     std::vector<bool> left_done(wedges.size(), false), right_done(wedges.size(), false);
     st.shared_sides = st.own_sides = 0;
@@ -268,9 +301,6 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
       if (!right_done[i]) ownSide(wedges[i], false, c), ++st.own_sides;
     }
   };
-  // The paper's planes first; where a wedge's sides cross, both its joints
-  // take the plane through the light centre instead (those meet on the line
-  // c + t n, at the light, not beyond the edge), and the planes are rebuilt.
   std::vector<bool> through_light(joints.size(), !options.paper_sides);
   build(through_light);
   std::vector<size_t> joint_of_left(wedges.size(), SIZE_MAX),
@@ -281,7 +311,7 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
   }
   bool changed = false;
   for (size_t i = 0; i < wedges.size(); ++i) {
-    if (!crosses(wedges[i])) continue;
+    if (!sidesCross(wedges[i], c, reach)) continue;
     for (const size_t j : {joint_of_left[i], joint_of_right[i]}) {
       if (j != SIZE_MAX && !through_light[j]) through_light[j] = changed = true;
     }
@@ -289,17 +319,44 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
   if (changed) build(through_light);
   for (bool b : through_light)
     st.light_sides += b;
+}
 
-  // Solids: the bounds cut by the four planes.
+// Solids: the bounds cut by each wedge's four planes.
+void cutSolids(std::vector<PenumbraWedge>& wedges, const WedgeBounds& bounds, const glm::dvec3& c,
+               double reach, WedgeStats& st) {
   for (PenumbraWedge& w : wedges) {
     std::vector<Polygon> solid = boxFaces(bounds);
     for (const WedgePlane* p : {&w.front, &w.back, &w.left, &w.right})
       solid = clipSolid(solid, *p);
     triangulate(solid, w.triangles);
-    w.sides_cross = crosses(w);
+    w.sides_cross = sidesCross(w, c, reach);
     st.sides_cross += w.sides_cross;
     st.triangles += w.triangles.size() / 3;
   }
+}
+
+}  // namespace
+
+std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
+                                               const EdgeAdjacency& adjacency, const glm::dvec3& c,
+                                               double r, const WedgeBounds& bounds,
+                                               const WedgeOptions& options, WedgeStats* stats) {
+  WedgeStats st;
+  const std::vector<SilhouetteEdge> sil = silhouetteEdges(adjacency, trianglesFacing(mesh, c));
+  st.silhouette_edges = sil.size();
+  const ParallelToLight parallel{
+      mesh, c, deterministicSinCos(degreesToRadians(options.parallel_degrees)).sin};
+  const EdgeWelds welds = weldParallelEdges(mesh, sil, c, parallel, options, st);
+  std::vector<PenumbraWedge> wedges;
+  std::vector<std::pair<uint32_t, uint32_t>> ends;  // welded (from, to) per wedge
+  edgeWedges(mesh, sil, c, r, welds, parallel, st, wedges, ends);
+  std::vector<Joint> joints = pairJoints(ends);
+  if (options.acute_wedges > 0)
+    joints = chainAcuteVertices(joints, c, r, options, st, wedges, ends);
+  st.joints = joints.size();
+  const double reach = glm::length(bounds.hi - bounds.lo);
+  buildSidePlanes(wedges, joints, c, reach, options, st);
+  cutSolids(wedges, bounds, c, reach, st);
   st.wedges = wedges.size();
   if (stats != nullptr) *stats = st;
   return wedges;
