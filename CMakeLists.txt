@@ -84,7 +84,7 @@ install(TARGETS penumbra_reference
 install(DIRECTORY raster shaders_cpp pipeline DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/penumbra
         FILES_MATCHING PATTERN "*.hpp")
 install(TARGETS penumbra RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# Meshes and scenes (pipeline/data_dir.hpp finds them here once installed).
+# Meshes and scenes (pipeline/scene/data_dir.hpp finds them here once installed).
 install(DIRECTORY data/meshes data/scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/penumbra/data)
 install(EXPORT penumbraTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)
 install(EXPORT penumbraReferenceTargets NAMESPACE penumbra:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/penumbra)

@@ -16,6 +16,7 @@ add_library(penumbra_pipeline
   geometry/light_emission.cpp
   geometry/light_samples.cpp
   geometry/silhouettes.cpp
+  geometry/wedge_bounds.cpp
   frame/pass_log.cpp
   frame/render.cpp
   frame/scene_geometry.cpp

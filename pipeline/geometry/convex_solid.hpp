@@ -1,5 +1,5 @@
 // Convex solids as face lists, cut by planes on the CPU in double: the box
-// of the scene clipped by a wedge's half-spaces (wedges.hpp, ssv_wedges.hpp).
+// of the scene clipped by a wedge's half-spaces (penumbra_wedges.hpp, ssv_wedges.hpp).
 // Cuts are watertight: a cut point is computed from the edge's
 // lexicographically smaller end, so both faces sharing an edge get the same
 // point, and the cut is closed with a cap sorted without transcendentals.

@@ -1,6 +1,6 @@
 // What the pipeline tests share: paths into the repository's data/, a
 // scratch folder per test, small file helpers, the default scene loaded
-// once, and the FNV-1a hash the goldens use (pipeline/fnv1a.hpp).
+// once, and the FNV-1a hash the goldens use (pipeline/golden/fnv1a.hpp).
 #pragma once
 
 #include <cstdint>

@@ -6,12 +6,12 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/geometry/light_emission.hpp"
+#include "pipeline/geometry/wedge_bounds.hpp"
 #include "pipeline/passes/receivers.hpp"
 #include "pipeline/passes/shadow_volumes.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/techniques/ssv03/coverage_tables.hpp"
 #include "pipeline/techniques/ssv03/ssv_wedges.hpp"
-#include "pipeline/techniques/wedge02/penumbra_wedges.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/copy.hpp"
 #include "shaders_cpp/ssv03/soft_shadow_volume.hpp"
@@ -392,7 +392,7 @@ std::vector<SoftShadowWedge> castersWedges(VisibilityPass& pass, const SoftShado
   return wedges;
 }
 
-// One loop's volume sides at infinity, as geometry.hpp's shadowVolume builds
+// One loop's volume sides at infinity, as silhouettes.hpp's shadowVolume builds
 // them ((e1, e0, e0', e1'), out of the volume), for z-pass counting.
 void loopVolume(VisibilityPass& pass, const TriangleMesh& mesh,
                 const std::vector<SilhouetteEdge>& loop, const glm::dvec3& c,

@@ -11,7 +11,7 @@
 // stencil 1 where they lie in front of the receiver, its back faces run the
 // program where stencil is 1 and they lie behind it, and clear it again) so
 // only receivers inside the half are shaded; the program
-// (shaders_cpp/soft_shadow_volume.hpp) adds the edge's term, analytic in
+// (shaders_cpp/ssv03/soft_shadow_volume.hpp) adds the edge's term, analytic in
 // float or through the paper's tables; the targets are the paper's
 // carry-packed RGBA8 (channels x (8 - carry_bits) data bits, carries above
 // them) or float32; V = 1 + (inner - outer) / max on the receivers. With

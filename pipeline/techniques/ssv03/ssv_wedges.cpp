@@ -155,7 +155,7 @@ std::vector<SoftShadowWedge> buildSoftShadowWedges(const TriangleMesh& mesh,
       st.dropped_radial += static_cast<size_t>(e.multiplicity);
       continue;
     }
-    const glm::dvec3 q = glm::normalize(qn);  // out of the volume (geometry.hpp's quad)
+    const glm::dvec3 q = glm::normalize(qn);  // out of the volume (silhouettes.hpp's quad)
     w.quad = planeWithNormal(q, w.e0);
     // The far end moved towards c to the near end's distance.
     glm::dvec3 a = w.e0, b = w.e1;

@@ -1,6 +1,6 @@
 // The wedges of the optimized soft shadow volume algorithm (Assarsson et al.
 // 2003, section 4.1), built on the CPU in double. One wedge per silhouette
-// edge as seen from the light centre c (geometry.hpp's signed counts; count
+// edge as seen from the light centre c (silhouettes.hpp's signed counts; count
 // k gives k wedges). Unlike the 2002 wedges these are independent bounding
 // volumes: the fragment program's per-edge term is exact and vanishes
 // outside the edge's penumbra, so a wedge only has to enclose that penumbra

@@ -1,6 +1,6 @@
 // Penumbra wedges (Akenine-Möller & Assarsson 2002, section 4.1), built on
 // the CPU in double. One wedge per silhouette edge as seen from the light
-// centre c (geometry.hpp's robust signed counts; an edge of count k gives k
+// centre c (silhouettes.hpp's robust signed counts; an edge of count k gives k
 // wedges), bounded by four planes whose normals point out of the wedge:
 //   front through the edge and f = c - r n, back through the edge and
 //   b = c + r n (n: the unit normal of the edge's shadow-volume quad, out of
@@ -89,14 +89,6 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
                                                const glm::dvec3& light_center, double light_radius,
                                                const WedgeBounds& bounds,
                                                const WedgeOptions& options, WedgeStats* stats);
-
-// The axis-aligned box of the scene's vertices, the eye and the light
-// centre, grown by 1% + 1e-3: every wedge solid is cut from it, so every eye
-// ray to a receiver stays inside.
-WedgeBounds wedgeBounds(const Scene& scene, const glm::dvec3& light);
-// The receiving objects' box, grown the same way: all a wedge has to cover
-// when its program only reads receiver points (ssv03).
-WedgeBounds receiverBounds(const Scene& scene);
 
 // Eq. 2 and 3 at a point inside the wedge, in double (the tests' and the
 // exact variant's yardstick): s_l = t_lb / (t_lf + t_lb) along left_dir,

@@ -7,6 +7,7 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/geometry/deterministic_math.hpp"
+#include "pipeline/geometry/wedge_bounds.hpp"
 #include "pipeline/passes/receivers.hpp"
 #include "pipeline/passes/shadow_volumes.hpp"
 #include "pipeline/scene/camera.hpp"

@@ -1,10 +1,10 @@
 // `wedge02`: penumbra wedges (Akenine-Möller & Assarsson, EGWR 2002). The
 // light is a sphere (a rect light is taken as the sphere of equal area:
 // r = sqrt(4 |half_u x half_v| / pi)). Passes: the prepass depth copied to
-// an R32F texture; every caster's wedges (wedges.hpp) drawn front faces only
+// an R32F texture; every caster's wedges (penumbra_wedges.hpp) drawn front faces only
 // with depth LESS, writes off, depth clamp, into the light-intensity (LI)
 // buffer cleared to k, each fragment adding k (s(p_i) - s(p_f))
-// (shaders_cpp/penumbra_wedge.hpp): R16_SINT rounded per fragment with
+// (shaders_cpp/wedge02/penumbra_wedge.hpp): R16_SINT rounded per fragment with
 // saturating blends as the paper's signed 16-bit buffer, or float32
 // unrounded (the exact variant); then V = clamp(LI, 0, k) / k on the
 // receivers. As in the paper, the wedges carry the umbra too: a ray that
