@@ -176,7 +176,7 @@ TEST(Determinism, BatchRefusesDependenciesBetweenItsDraws) {
          shaders::ClipPositionVertex{}, shaders::ConstantColor{});
   // Sampling what an earlier draw of the batch renders: refused.
   EXPECT_THROW(d.draw(to_b, raster::PipelineState{}, std::span<const glm::vec4>(quad),
-                      shaders::ClipPositionVertex{}, SampleFirst{{&tex_a}}),
+                      shaders::ClipPositionVertex{}, SampleFirst{&tex_a}),
                raster::InvalidArgument);
   // Another size in one batch: refused.
   EXPECT_THROW(d.draw(to_small, raster::PipelineState{}, std::span<const glm::vec4>(quad),
@@ -185,7 +185,7 @@ TEST(Determinism, BatchRefusesDependenciesBetweenItsDraws) {
   d.submitBatch();
   // After the submit the same sampling draw is fine.
   d.draw(to_b, raster::PipelineState{}, std::span<const glm::vec4>(quad),
-         shaders::ClipPositionVertex{}, SampleFirst{{&tex_a}});
+         shaders::ClipPositionVertex{}, SampleFirst{&tex_a});
   EXPECT_EQ(b.row(31)[0], 255);
   EXPECT_THROW(d.submitBatch(), raster::InvalidArgument);
   // Rendering into what an earlier draw of the batch samples: refused, also
@@ -194,7 +194,7 @@ TEST(Determinism, BatchRefusesDependenciesBetweenItsDraws) {
   d.beginBatch();
   for (int i = 0; i < 100; ++i)
     d.draw(to_b, raster::PipelineState{}, std::span<const glm::vec4>(quad),
-           shaders::ClipPositionVertex{}, SampleFirst{{&tex_a}});
+           shaders::ClipPositionVertex{}, SampleFirst{&tex_a});
   EXPECT_THROW(d.draw(to_a, raster::PipelineState{}, std::span<const glm::vec4>(quad),
                       shaders::ClipPositionVertex{}, shaders::ConstantColor{}),
                raster::InvalidArgument);

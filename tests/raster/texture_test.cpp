@@ -131,20 +131,20 @@ TEST(Texture, RenderToTextureAndTheReadWriteHazard) {
   raster::Framebuffer to_b;
   to_b.color[0] = &b;
   d.draw(to_b, raster::PipelineState{}, std::span<const glm::vec4>(quad),
-         shaders::ClipPositionVertex{}, DoubleFetch{{&tex_a}});
+         shaders::ClipPositionVertex{}, DoubleFetch{&tex_a});
   EXPECT_EQ(b.texel(7, 9).r, 3.0f);
   // The depth the first pass wrote, sampled as a texture: window z of NDC 0.
   const raster::Texture depth = raster::Texture::depth2D(ds);
   EXPECT_EQ(raster::sample(depth, SamplerState{}, raster::referenceModel(), 0.5f, 0.5f).r, 0.5f);
   // Sampling a surface the draw renders into is refused.
   EXPECT_THROW(d.draw(to_a, raster::PipelineState{}, std::span<const glm::vec4>(quad),
-                      shaders::ClipPositionVertex{}, DoubleFetch{{&tex_a}}),
+                      shaders::ClipPositionVertex{}, DoubleFetch{&tex_a}),
                raster::InvalidArgument);
   raster::Framebuffer into_depth;
   into_depth.color[0] = &b;
   into_depth.depth_stencil = &ds;
   EXPECT_THROW(d.draw(into_depth, raster::PipelineState{}, std::span<const glm::vec4>(quad),
-                      shaders::ClipPositionVertex{}, DepthReader{{&depth}}),
+                      shaders::ClipPositionVertex{}, DepthReader{&depth}),
                raster::InvalidArgument);
 }
 
