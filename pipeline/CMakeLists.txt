@@ -22,6 +22,7 @@ add_library(penumbra_pipeline
   frame/scene_geometry.cpp
   frame/technique.cpp
   passes/cube_shadow_maps.cpp
+  passes/pass_states.cpp
   passes/shadow_volumes.cpp
   techniques/registry.cpp
   techniques/none/none.cpp

@@ -120,6 +120,13 @@ void Device::record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
   recorded_.push_back(std::move(draw));
 }
 
+void Device::discardBatch() noexcept {
+  batching_ = false;
+  recorded_.clear();
+  batch_written_.clear();
+  batch_sampled_.clear();
+}
+
 DrawCounters Device::submitBatch() {
   if (!batching_) throw InvalidArgument("submitBatch: no batch is open");
   batching_ = false;

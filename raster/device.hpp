@@ -67,6 +67,8 @@ class Device {
   // Surfaces, textures and the programs' data must outlive submitBatch().
   void beginBatch();
   DrawCounters submitBatch();
+  // Drops the open batch's recorded draws unrun (BatchScope, on an exception).
+  void discardBatch() noexcept;
 
   // Non-indexed triangle list: vertices 3k, 3k+1, 3k+2 form triangle k.
   template <class VIn, class VS, FragmentProgram FS>
@@ -117,6 +119,28 @@ class Device {
   std::vector<const Texture*> batch_sampled_;  // distinct textures its programs sample
   int fb_width_ = 0, fb_height_ = 0;           // of the draw being prepared
   int batch_width_ = 0, batch_height_ = 0;
+};
+
+// A batch for the length of a scope, so beginBatch and submitBatch cannot
+// fall out of step: begun here, run by submit(); a scope left without
+// submit() (an exception on the way out) discards the recorded draws, so the
+// device is never left inside a batch.
+class BatchScope {
+ public:
+  explicit BatchScope(Device& device) : device_(device) { device_.beginBatch(); }
+  ~BatchScope() {
+    if (!submitted_) device_.discardBatch();
+  }
+  BatchScope(const BatchScope&) = delete;
+  BatchScope& operator=(const BatchScope&) = delete;
+  DrawCounters submit() {
+    submitted_ = true;
+    return device_.submitBatch();
+  }
+
+ private:
+  Device& device_;
+  bool submitted_ = false;
 };
 
 // One tile of a draw: the traced instantiation in the tile holding the

@@ -59,7 +59,7 @@ void PassLog::end(const std::vector<NamedBuffer>& buffers) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
   open_ = false;
   passes_.push_back(current_);
-  if (dump_dir_.empty()) return;
+  if (dump_dir_.empty() || buffers.empty()) return;
   std::filesystem::create_directories(dump_dir_);
   char prefix[16];
   std::snprintf(prefix, sizeof prefix, "%02zu_", passes_.size());

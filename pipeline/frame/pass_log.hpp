@@ -7,6 +7,7 @@
 #pragma once
 
 #include <chrono>
+#include <exception>
 #include <functional>
 #include <string>
 #include <vector>
@@ -50,6 +51,8 @@ class PassLog {
   void add(const raster::DrawCounters& counters);       // one draw's (or a batch's) counters
   void count(const std::string& name, uint64_t value);  // adds to the open pass's counter
   void end(const std::vector<NamedBuffer>& buffers = {});
+  // Drops the open pass unrecorded (PassScope, on an exception).
+  void abandon() noexcept { open_ = false; }
 
   // A technique's own surfaces (shadow maps, accumulation targets), counted
   // once per name in the frame's memory table.
@@ -69,6 +72,37 @@ class PassLog {
   std::chrono::steady_clock::time_point start_;
   std::vector<PassRecord> passes_;
   std::vector<BufferInfo> buffers_;
+};
+
+// One pass of the log for the length of a scope, so begin and end cannot
+// fall out of step: begun here; end(buffers) closes it with the buffers to
+// dump; a scope left without end() closes it with none, or, when an
+// exception is leaving it, drops the unfinished record.
+class PassScope {
+ public:
+  PassScope(PassLog& log, const std::string& name)
+      : log_(log), exceptions_(std::uncaught_exceptions()) {
+    log_.begin(name);
+  }
+  ~PassScope() {
+    if (ended_) return;
+    if (std::uncaught_exceptions() > exceptions_) {
+      log_.abandon();
+    } else {
+      log_.end();  // no buffers: writes nothing, so it cannot throw here
+    }
+  }
+  PassScope(const PassScope&) = delete;
+  PassScope& operator=(const PassScope&) = delete;
+  void end(const std::vector<NamedBuffer>& buffers = {}) {
+    ended_ = true;
+    log_.end(buffers);
+  }
+
+ private:
+  PassLog& log_;
+  int exceptions_;
+  bool ended_ = false;
 };
 
 }  // namespace pipeline

@@ -97,11 +97,13 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   raster::Framebuffer depth_fb;
   depth_fb.depth_stencil = &ds;
 
-  log.begin("depth prepass");
-  device.beginBatch();
-  drawDepthPrepass(device, depth_fb, geometry);
-  log.add(device.submitBatch());
-  log.end({{"depth", nullptr, &ds}});
+  {
+    PassScope prepass(log, "depth prepass");
+    raster::BatchScope batch(device);
+    drawDepthPrepass(device, depth_fb, geometry);
+    log.add(batch.submit());
+    prepass.end({{"depth", nullptr, &ds}});
+  }
 
   for (size_t i = 0; i < scene.lights.size(); ++i) {
     auto v = std::make_unique<raster::ColorSurface>(w, h, raster::ColorFormat::R32F);
@@ -112,7 +114,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     result.visibility.push_back(std::move(v));
   }
 
-  log.begin("shading");
+  PassScope shading(log, "shading");
   std::vector<raster::Texture> v_textures;
   for (const auto& v : result.visibility)
     v_textures.push_back(raster::Texture::tex2D(*v));
@@ -148,7 +150,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     log.add(device.draw(lit_fb, shade, std::span<const shaders::LitVertex>(corners),
                         shaders::LitVertexProgram{}, fs));
   }
-  log.end({{"lit", result.lit.get(), nullptr}});
+  shading.end({{"lit", result.lit.get(), nullptr}});
 
   result.passes = log.passes();
   result.seconds = log.totalSeconds();

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <stdexcept>
 
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/scene/input_error.hpp"
@@ -30,6 +31,51 @@ std::string ParamSpec::describe() const {
   }
   return name + " (" + kind + ", default " + default_value.dump() + "): " + doc;
 }
+
+namespace param {
+
+namespace {
+
+// A declaration whose default breaks its own range is a programming error,
+// caught when the table is built (at the first `penumbra list`).
+ParamSpec checkedSpec(ParamSpec p) {
+  bool ok = true;
+  if (p.type == ParamSpec::Type::Int || p.type == ParamSpec::Type::Float) {
+    const double v = p.default_value.get<double>();
+    ok = p.min <= v && v <= p.max;
+  } else if (p.type == ParamSpec::Type::Choice) {
+    ok = std::find(p.choices.begin(), p.choices.end(), p.default_value.get<std::string>()) !=
+         p.choices.end();
+  }
+  if (!ok) throw std::logic_error("parameter " + p.name + ": its default is not a valid value");
+  return p;
+}
+
+}  // namespace
+
+ParamSpec integer(std::string name, int min, int max, int default_value, std::string doc) {
+  return checkedSpec({std::move(name),
+                      ParamSpec::Type::Int,
+                      default_value,
+                      double(min),
+                      double(max),
+                      {},
+                      std::move(doc)});
+}
+ParamSpec number(std::string name, double min, double max, double default_value, std::string doc) {
+  return checkedSpec(
+      {std::move(name), ParamSpec::Type::Float, default_value, min, max, {}, std::move(doc)});
+}
+ParamSpec flag(std::string name, bool default_value, std::string doc) {
+  return {std::move(name), ParamSpec::Type::Bool, default_value, 0, 0, {}, std::move(doc)};
+}
+ParamSpec choice(std::string name, std::vector<std::string> choices, std::string default_value,
+                 std::string doc) {
+  return checkedSpec({std::move(name), ParamSpec::Type::Choice, std::move(default_value), 0, 0,
+                      std::move(choices), std::move(doc)});
+}
+
+}  // namespace param
 
 int ParamValues::integer(const std::string& name) const {
   return values_.at(name).get<int>();

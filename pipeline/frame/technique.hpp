@@ -32,6 +32,16 @@ struct ParamSpec {
   std::string describe() const;  // "name (int in [1, 64], default 16): doc"
 };
 
+// Parameter declarations, by kind: a technique's table reads as a list of
+// these (the default must lie in the range or among the choices).
+namespace param {
+ParamSpec integer(std::string name, int min, int max, int default_value, std::string doc);
+ParamSpec number(std::string name, double min, double max, double default_value, std::string doc);
+ParamSpec flag(std::string name, bool default_value, std::string doc);
+ParamSpec choice(std::string name, std::vector<std::string> choices, std::string default_value,
+                 std::string doc);
+}  // namespace param
+
 struct TechniqueInfo {
   std::string id;
   std::string title;

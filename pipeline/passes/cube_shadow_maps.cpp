@@ -21,34 +21,17 @@ constexpr double kFaceUp[6][3] = {{0, -1, 0}, {0, -1, 0}, {0, 0, 1},
 
 std::vector<ParamSpec> cubeShadowMapParams() {
   return {
-      {"map_size", ParamSpec::Type::Int, 512, 16, 4096, {}, "texels per side of each cube face"},
-      {"format", ParamSpec::Type::Choice, "D24", 0, 0, {"D24", "D32F"}, "depth format of the maps"},
-      {"constant_bias",
-       ParamSpec::Type::Int,
-       16,
-       0,
-       1 << 20,
-       {},
-       "D3D11 constant depth bias, in units of the format's resolution"},
-      {"slope_bias",
-       ParamSpec::Type::Float,
-       2.0,
-       0.0,
-       64.0,
-       {},
-       "D3D11 slope-scaled depth bias (times the depth slope)"},
-      {"near",
-       ParamSpec::Type::Float,
-       0.02,
-       1e-6,
-       1e6,
-       {},
-       "near plane of the maps' projections (world units)"}};
+      param::integer("map_size", 16, 4096, 512, "texels per side of each cube face"),
+      param::choice("format", {"D24", "D32F"}, "D24", "depth format of the maps"),
+      param::integer("constant_bias", 0, 1 << 20, 16,
+                     "D3D11 constant depth bias, in units of the format's resolution"),
+      param::number("slope_bias", 0.0, 64.0, 2.0,
+                    "D3D11 slope-scaled depth bias (times the depth slope)"),
+      param::number("near", 1e-6, 1e6, 0.02, "near plane of the maps' projections (world units)")};
 }
 
-CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light, int size,
-                                    raster::DepthFormat format, int32_t constant_bias,
-                                    float slope_bias) {
+CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,
+                                    const CubeShadowMapOptions& options) {
   // Far plane past every vertex of the scene.
   double far = 0.0;
   for (const SceneObject& o : pass.scene.objects)
@@ -56,25 +39,26 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
       far = std::max(far, glm::length(glm::dvec3(p) - light));
   far = far * 1.01 + 1e-3;
   CubeShadowMaps maps;
-  maps.size = size;
+  maps.size = options.size;
   raster::PipelineState st;
   st.depth_stencil.depth_test = true;
   st.depth_stencil.depth_write = true;
-  st.rasterizer.depth_bias = constant_bias;
-  st.rasterizer.slope_scaled_depth_bias = slope_bias;
-  const double near = pass.params.number("near");
+  st.rasterizer.depth_bias = options.constant_bias;
+  st.rasterizer.slope_scaled_depth_bias = options.slope_bias;
+  const double near = options.near;
   for (int f = 0; f < 6; ++f) {
     const glm::dvec3 dir(kFaceDir[f][0], kFaceDir[f][1], kFaceDir[f][2]);
     const glm::dvec3 up(kFaceUp[f][0], kFaceUp[f][1], kFaceUp[f][2]);
     const Mat4 vp = multiply(perspective(90.0, 1.0, near, far), lookAt(light, light + dir, up));
     for (int k = 0; k < 16; ++k)
       maps.matrices[f][k] = static_cast<float>(vp[k]);
-    auto ds = std::make_unique<raster::DepthStencilSurface>(size, size, format);
+    auto ds =
+        std::make_unique<raster::DepthStencilSurface>(options.size, options.size, options.format);
     ds->clear(1.0f, 0);
     raster::Framebuffer fb;
     fb.depth_stencil = ds.get();
     std::vector<std::vector<glm::vec4>> clip(pass.scene.objects.size());
-    pass.device.beginBatch();
+    raster::BatchScope batch(pass.device);
     for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
       if (!pass.scene.objects[o].casts) continue;
       for (const glm::vec3& p : pass.scene.objects[o].mesh.positions)
@@ -83,7 +67,7 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
                        std::span<const uint32_t>(pass.geometry.objects[o].indices),
                        shaders::ClipPositionVertex{}, raster::NullFragment{});
     }
-    pass.log.add(pass.device.submitBatch());
+    pass.log.add(batch.submit());
     pass.log.noteBuffer("shadow map face " + std::to_string(f), *ds);
     maps.faces.push_back(std::move(ds));
   }
@@ -105,9 +89,15 @@ shaders::CubeShadowLookup cubeShadowLookup(const CubeShadowMaps& maps, const glm
   return fs;
 }
 
-raster::DepthFormat depthFormatParam(const ParamValues& params) {
-  return params.choice("format") == "D32F" ? raster::DepthFormat::D32_FLOAT_S8_UINT
-                                           : raster::DepthFormat::D24_UNORM_S8_UINT;
+CubeShadowMapOptions CubeShadowMapOptions::parse(const ParamValues& params) {
+  CubeShadowMapOptions o;
+  o.size = params.integer("map_size");
+  o.format = params.choice("format") == "D32F" ? raster::DepthFormat::D32_FLOAT_S8_UINT
+                                               : raster::DepthFormat::D24_UNORM_S8_UINT;
+  o.constant_bias = params.integer("constant_bias");
+  o.slope_bias = static_cast<float>(params.number("slope_bias"));
+  o.near = params.number("near");
+  return o;
 }
 
 }  // namespace pipeline

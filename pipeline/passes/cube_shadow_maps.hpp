@@ -15,8 +15,16 @@
 namespace pipeline {
 
 // The parameters every cube-shadow-map user shares: map_size, format,
-// constant_bias, slope_bias, near.
+// constant_bias, slope_bias, near; and their values parsed.
 std::vector<ParamSpec> cubeShadowMapParams();
+struct CubeShadowMapOptions {
+  int size = 512;  // texels per face side
+  raster::DepthFormat format = raster::DepthFormat::D24_UNORM_S8_UINT;
+  int32_t constant_bias = 16;
+  float slope_bias = 2.0f;
+  double near = 0.02;  // the faces' near plane (world units)
+  static CubeShadowMapOptions parse(const ParamValues& params);
+};
 
 // The six faces' depth maps from point `light` into `maps` (created here),
 // and the faces' view-projection matrices. Shared with accum.
@@ -25,15 +33,12 @@ struct CubeShadowMaps {
   std::array<std::array<float, 16>, 6> matrices{};
   int size = 0;
 };
-CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light, int size,
-                                    raster::DepthFormat format, int32_t constant_bias,
-                                    float slope_bias);
+CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,
+                                    const CubeShadowMapOptions& options);
 
 // The lookup program for `maps` around `light`; `textures` receives the
 // faces' depth textures (they must outlive the draws).
 shaders::CubeShadowLookup cubeShadowLookup(const CubeShadowMaps& maps, const glm::dvec3& light,
                                            int kernel, std::vector<raster::Texture>& textures);
-// The `format` parameter (D24 or D32F) as a depth format.
-raster::DepthFormat depthFormatParam(const ParamValues& params);
 
 }  // namespace pipeline

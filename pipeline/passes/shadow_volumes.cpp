@@ -1,27 +1,20 @@
 #include "pipeline/passes/shadow_volumes.hpp"
 
 #include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/passes/pass_states.hpp"
 #include "shaders_cpp/basic.hpp"
 
 namespace pipeline {
 
 std::vector<ParamSpec> shadowVolumeParams(const std::string& doc_prefix) {
-  return {{"mode",
-           ParamSpec::Type::Choice,
-           "auto",
-           0,
-           0,
-           {"auto", "zpass", "zfail"},
-           doc_prefix + "stencil counting: z-pass, z-fail with caps, or auto (z-fail only when "
-                        "the eye is inside a shadow volume)"},
-          {"extrusion",
-           ParamSpec::Type::Float,
-           0.0,
-           0.0,
-           1e9,
-           {},
-           doc_prefix + "distance the silhouette is extruded from the light; 0 = to infinity "
-                        "(w = 0)"}};
+  return {param::choice("mode", {"auto", "zpass", "zfail"}, "auto",
+                        doc_prefix +
+                            "stencil counting: z-pass, z-fail with caps, or auto (z-fail only when "
+                            "the eye is inside a shadow volume)"),
+          param::number("extrusion", 0.0, 1e9, 0.0,
+                        doc_prefix +
+                            "distance the silhouette is extruded from the light; 0 = to infinity "
+                            "(w = 0)")};
 }
 
 VolumeCounting chooseVolumeCounting(const VisibilityPass& pass, const std::string& mode,
@@ -34,30 +27,6 @@ VolumeCounting chooseVolumeCounting(const VisibilityPass& pass, const std::strin
   }
   return VolumeCounting::ZPass;
 }
-
-namespace {
-
-raster::PipelineState volumeState(VolumeCounting counting) {
-  raster::PipelineState s;
-  s.rasterizer.depth_clamp = true;  // nothing lost to the near or far plane
-  s.depth_stencil.depth_test = true;
-  s.depth_stencil.depth_write = false;
-  s.depth_stencil.depth_func = raster::CompareFunc::Less;
-  s.depth_stencil.stencil_test = true;
-  if (counting == VolumeCounting::ZPass) {
-    s.depth_stencil.front.pass = raster::StencilOp::IncrWrap;
-    s.depth_stencil.back.pass = raster::StencilOp::DecrWrap;
-  } else {
-    // A light cap coincides with the receiver it lies on: LESS fails there,
-    // so the cap counts as behind the point, which z-fail needs.
-    s.depth_stencil.front.depth_fail = raster::StencilOp::DecrWrap;
-    s.depth_stencil.back.depth_fail = raster::StencilOp::IncrWrap;
-  }
-  s.color_write_mask[0] = 0;
-  return s;
-}
-
-}  // namespace
 
 void prepareShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
                           VolumeCounting counting, ShadowVolumeStorage& storage) {
@@ -78,7 +47,8 @@ void prepareShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double 
 
 void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
                          VolumeCounting counting, ShadowVolumeStorage& storage) {
-  const raster::PipelineState volumes = volumeState(counting);
+  const raster::PipelineState volumes =
+      stencilVolumeCountingPass(counting == VolumeCounting::ZPass);
   prepareShadowVolumes(pass, point, extrusion, counting, storage);
   for (size_t i = 0; i < storage.clip.size(); ++i) {
     if (!pass.scene.objects[i].casts) continue;
@@ -89,17 +59,38 @@ void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double e
 }
 
 void markStencilShadowed(VisibilityPass& pass) {
-  pass.log.begin("visibility from stencil");
-  raster::PipelineState mark;
-  mark.depth_stencil.stencil_test = true;
-  mark.depth_stencil.front.func = raster::CompareFunc::NotEqual;  // ref 0
-  mark.depth_stencil.back = mark.depth_stencil.front;
+  PassScope scope(pass.log, "visibility from stencil");
   raster::Framebuffer fb = pass.framebuffer;
   fb.color[0] = &pass.visibility;
-  pass.log.add(pass.device.draw(fb, mark, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+  pass.log.add(pass.device.draw(fb, stencilSelectPass(raster::CompareFunc::NotEqual),
+                                std::span<const glm::vec4>(shaders::fullScreenQuad()),
                                 shaders::ClipPositionVertex{},
                                 shaders::ConstantColor{glm::vec4(0.0f)}));
-  pass.log.end({{"V", &pass.visibility, nullptr}});
+  scope.end({{"V", &pass.visibility, nullptr}});
+}
+
+void hardShadowVolumes(VisibilityPass& pass, const std::string& pass_name, const glm::dvec3& point,
+                       double extrusion, VolumeCounting counting, bool dump_stencil) {
+  PassScope scope(pass.log, pass_name);
+  ShadowVolumeStorage storage;
+  raster::BatchScope batch(pass.device);
+  recordShadowVolumes(pass, point, extrusion, counting, storage);
+  pass.log.add(batch.submit());
+  if (dump_stencil) {
+    scope.end({{"stencil", nullptr, pass.framebuffer.depth_stencil}});
+  } else {
+    scope.end();
+  }
+  markStencilShadowed(pass);
+}
+
+void pointLightFallback(VisibilityPass& pass, const std::string& pass_name) {
+  const glm::dvec3 c = pass.scene.lights[pass.light].center;
+  hardShadowVolumes(pass, pass_name, c, 0.0, chooseVolumeCounting(pass, "auto", c), false);
+}
+
+ShadowVolumeOptions ShadowVolumeOptions::parse(const ParamValues& params) {
+  return {params.choice("mode"), params.number("extrusion")};
 }
 
 }  // namespace pipeline

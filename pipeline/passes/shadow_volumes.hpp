@@ -39,8 +39,22 @@ void prepareShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double 
 // The pass "visibility from stencil": V = 0 wherever stencil != 0.
 void markStencilShadowed(VisibilityPass& pass);
 
+// Hard shadows from a point, as one pass named `pass_name` (the volumes into
+// the stencil, one batch; its stencil dumped when `dump_stencil`), then
+// markStencilShadowed. hard-sv's whole technique.
+void hardShadowVolumes(VisibilityPass& pass, const std::string& pass_name, const glm::dvec3& point,
+                       double extrusion, VolumeCounting counting, bool dump_stencil);
+// The soft techniques' answer to a light of no extent: hard shadows from its
+// centre, counting chosen automatically, volumes to infinity.
+void pointLightFallback(VisibilityPass& pass, const std::string& pass_name);
+
 // The parameters every shadow-volume user shares, "mode" and "extrusion",
-// their docs starting with doc_prefix.
+// their docs starting with doc_prefix, and their values parsed.
 std::vector<ParamSpec> shadowVolumeParams(const std::string& doc_prefix);
+struct ShadowVolumeOptions {
+  std::string mode = "auto";  // auto, zpass, zfail (chooseVolumeCounting)
+  double extrusion = 0.0;     // 0: to infinity
+  static ShadowVolumeOptions parse(const ParamValues& params);
+};
 
 }  // namespace pipeline

@@ -6,6 +6,7 @@
 #include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/geometry/silhouettes.hpp"
 #include "pipeline/passes/cube_shadow_maps.hpp"
+#include "pipeline/passes/pass_states.hpp"
 #include "pipeline/passes/receivers.hpp"
 #include "pipeline/passes/shadow_volumes.hpp"
 #include "shaders_cpp/basic.hpp"
@@ -20,39 +21,17 @@ const TechniqueInfo& Accumulation::info() const {
         "accum",
         "N hard shadows from samples on the light, accumulated (float32 or RGBA8)",
         "baseline (Heckbert & Herf 1997)",
-        {{"samples",
-          ParamSpec::Type::Int,
-          16,
-          1,
-          1024,
-          {},
-          "N, the points on the light (a perfect square: stratified grid)"},
-         {"seed", ParamSpec::Type::Int, 1, 0, 1 << 30, {}, "seed of the sample jitter"},
-         {"method",
-          ParamSpec::Type::Choice,
-          "sv",
-          0,
-          0,
-          {"sv", "sm"},
-          "each hard shadow by shadow volumes (z-pass) or cube shadow maps"},
-         {"buffer",
-          ParamSpec::Type::Choice,
-          "float32",
-          0,
-          0,
-          {"float32", "rgba8"},
-          "the accumulation target"},
-         {"map_size", ParamSpec::Type::Int, 256, 16, 4096, {}, "method sm: texels per cube face"},
-         {"format",
-          ParamSpec::Type::Choice,
-          "D24",
-          0,
-          0,
-          {"D24", "D32F"},
-          "method sm: depth format"},
-         {"constant_bias", ParamSpec::Type::Int, 16, 0, 1 << 20, {}, "method sm: constant bias"},
-         {"slope_bias", ParamSpec::Type::Float, 2.0, 0.0, 64.0, {}, "method sm: slope-scaled bias"},
-         {"near", ParamSpec::Type::Float, 0.02, 1e-6, 1e6, {}, "method sm: near plane"}}};
+        {param::integer("samples", 1, 1024, 16,
+                        "N, the points on the light (a perfect square: stratified grid)"),
+         param::integer("seed", 0, 1 << 30, 1, "seed of the sample jitter"),
+         param::choice("method", {"sv", "sm"}, "sv",
+                       "each hard shadow by shadow volumes (z-pass) or cube shadow maps"),
+         param::choice("buffer", {"float32", "rgba8"}, "float32", "the accumulation target"),
+         param::integer("map_size", 16, 4096, 256, "method sm: texels per cube face"),
+         param::choice("format", {"D24", "D32F"}, "D24", "method sm: depth format"),
+         param::integer("constant_bias", 0, 1 << 20, 16, "method sm: constant bias"),
+         param::number("slope_bias", 0.0, 64.0, 2.0, "method sm: slope-scaled bias"),
+         param::number("near", 1e-6, 1e6, 0.02, "method sm: near plane")}};
     for (ParamSpec& p : shadowVolumeParams("method sv: "))
       info.params.push_back(std::move(p));
     return info;
@@ -60,23 +39,64 @@ const TechniqueInfo& Accumulation::info() const {
   return kInfo;
 }
 
+namespace {
+
+struct AccumOptions {
+  int samples = 16;
+  uint64_t seed = 1;
+  bool rgba8 = false;        // the accumulation target: RGBA8 (else R32F)
+  bool shadow_maps = false;  // each hard shadow by cube shadow maps (else volumes)
+  ShadowVolumeOptions volumes;
+  CubeShadowMapOptions maps;
+  static AccumOptions parse(const ParamValues& p) {
+    return {p.integer("samples"),          static_cast<uint64_t>(p.integer("seed")),
+            p.choice("buffer") == "rgba8", p.choice("method") == "sm",
+            ShadowVolumeOptions::parse(p), CubeShadowMapOptions::parse(p)};
+  }
+};
+
+// One sample's hard shadow by shadow volumes: lit where the count is 0,
+// `weight` added there.
+void addVolumeSample(VisibilityPass& pass, const glm::dvec3& point, float weight,
+                     const ShadowVolumeOptions& volumes, const raster::Framebuffer& accum_fb) {
+  pass.framebuffer.depth_stencil->clearStencil(0);
+  ShadowVolumeStorage storage;
+  raster::BatchScope batch(pass.device);
+  recordShadowVolumes(pass, point, volumes.extrusion,
+                      chooseVolumeCounting(pass, volumes.mode, point), storage);
+  raster::PipelineState lit = stencilSelectPass(raster::CompareFunc::Equal);
+  lit.blend[0] = raster::BlendState::additive();
+  pass.device.draw(accum_fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                   shaders::ClipPositionVertex{}, shaders::ConstantColor{glm::vec4(weight)});
+  pass.log.add(batch.submit());
+}
+
+// One sample's hard shadow by cube shadow maps: the lookup's V (0 or 1)
+// times `weight`, added by the blend unit.
+void addShadowMapSample(VisibilityPass& pass, const glm::dvec3& point, float weight,
+                        const CubeShadowMapOptions& maps_options, raster::ColorSurface& accum) {
+  const CubeShadowMaps maps = renderCubeShadowMaps(pass, point, maps_options);
+  std::vector<raster::Texture> textures;
+  const shaders::CubeShadowLookup fs = cubeShadowLookup(maps, point, 1, textures);
+  drawReceivers(pass, accum, additiveColorPass(), shaders::WeightedCubeShadowLookup{fs, weight});
+}
+
+}  // namespace
+
 void Accumulation::computeVisibility(VisibilityPass& pass) const {
+  const AccumOptions options = AccumOptions::parse(pass.params);
   const Light& light = pass.scene.lights[pass.light];
-  const int n = pass.params.integer("samples");
-  const std::vector<glm::dvec2> unit =
-      stratifiedSamples(n, static_cast<uint64_t>(pass.params.integer("seed")));
+  const int n = options.samples;
+  const std::vector<glm::dvec2> unit = stratifiedSamples(n, options.seed);
   // The same points for every pixel (the reference's fixed_samples set).
   const std::vector<glm::dvec3> points = fixedLightSamples(pass.scene, light, unit);
-  const bool rgba8 = pass.params.choice("buffer") == "rgba8";
-  const bool sm = pass.params.choice("method") == "sm";
-  raster::ColorSurface accum(pass.visibility.width(), pass.visibility.height(),
-                             rgba8 ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F);
+  raster::ColorSurface accum(
+      pass.visibility.width(), pass.visibility.height(),
+      options.rgba8 ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F);
   accum.clearColor(glm::vec4(0.0f));
   pass.log.noteBuffer("accumulation", accum);
   raster::Framebuffer accum_fb = pass.framebuffer;
   accum_fb.color[0] = &accum;
-  raster::PipelineState add;
-  add.blend[0] = raster::BlendState::additive();
   // 1/N each, or for a textured light each sample's share of the emission
   // under the samples (a sample on a black texel is skipped and counted).
   std::vector<float> weights(points.size(), 1.0f / static_cast<float>(n));
@@ -85,49 +105,25 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
     weights[i] = static_cast<float>(emitted[i]);
   uint64_t skipped = 0;
 
-  pass.log.begin("accumulate " + std::to_string(n) + " hard shadows");
+  PassScope accumulate(pass.log, "accumulate " + std::to_string(n) + " hard shadows");
   for (size_t sample = 0; sample < points.size(); ++sample) {
-    const glm::dvec3& point = points[sample];
-    const float weight = weights[sample];
-    if (weight == 0.0f) {
+    if (weights[sample] == 0.0f) {
       ++skipped;
-      continue;
-    }
-    if (!sm) {
-      pass.framebuffer.depth_stencil->clearStencil(0);
-      ShadowVolumeStorage storage;
-      pass.device.beginBatch();
-      recordShadowVolumes(pass, point, pass.params.number("extrusion"),
-                          chooseVolumeCounting(pass, pass.params.choice("mode"), point), storage);
-      // Lit where the count is 0: add 1/N.
-      raster::PipelineState lit = add;
-      lit.depth_stencil.stencil_test = true;
-      lit.depth_stencil.front.func = raster::CompareFunc::Equal;
-      lit.depth_stencil.back = lit.depth_stencil.front;
-      pass.device.draw(accum_fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
-                       shaders::ClipPositionVertex{}, shaders::ConstantColor{glm::vec4(weight)});
-      pass.log.add(pass.device.submitBatch());
+    } else if (options.shadow_maps) {
+      addShadowMapSample(pass, points[sample], weights[sample], options.maps, accum);
     } else {
-      const CubeShadowMaps maps =
-          renderCubeShadowMaps(pass, point, pass.params.integer("map_size"),
-                               depthFormatParam(pass.params), pass.params.integer("constant_bias"),
-                               static_cast<float>(pass.params.number("slope_bias")));
-      std::vector<raster::Texture> textures;
-      const shaders::CubeShadowLookup fs = cubeShadowLookup(maps, point, 1, textures);
-      // The lookup's V (0 or 1) times 1/N, added by the blend unit.
-      shaders::WeightedCubeShadowLookup weighted{fs, weight};
-      drawReceivers(pass, accum, add, weighted);
+      addVolumeSample(pass, points[sample], weights[sample], options.volumes, accum_fb);
     }
   }
   pass.log.count("dark_samples_skipped", skipped);
-  pass.log.end({{"accumulation", &accum, nullptr}});
+  accumulate.end({{"accumulation", &accum, nullptr}});
 
-  pass.log.begin("resolve");
-  raster::Texture source = raster::Texture::tex2D(accum);
+  PassScope resolve(pass.log, "resolve");
+  const raster::Texture source = raster::Texture::tex2D(accum);
   shaders::CopyTexel copy;
   copy.source = &source;
   drawReceivers(pass, pass.visibility, raster::PipelineState{}, copy);  // receivers only
-  pass.log.end({{"V", &pass.visibility, nullptr}});
+  resolve.end({{"V", &pass.visibility, nullptr}});
 }
 
 }  // namespace pipeline

@@ -12,18 +12,13 @@ const TechniqueInfo& HardShadowVolumes::info() const {
 }
 
 void HardShadowVolumes::computeVisibility(VisibilityPass& pass) const {
+  const ShadowVolumeOptions options = ShadowVolumeOptions::parse(pass.params);
   const glm::dvec3 light = pass.scene.lights[pass.light].center;
-  const VolumeCounting counting = chooseVolumeCounting(pass, pass.params.choice("mode"), light);
-
-  pass.log.begin(counting == VolumeCounting::ZPass ? "shadow volumes (z-pass)"
-                                                   : "shadow volumes (z-fail)");
-  ShadowVolumeStorage storage;
-  pass.device.beginBatch();
-  recordShadowVolumes(pass, light, pass.params.number("extrusion"), counting, storage);
-  pass.log.add(pass.device.submitBatch());
-  pass.log.end({{"stencil", nullptr, pass.framebuffer.depth_stencil}});
-
-  markStencilShadowed(pass);
+  const VolumeCounting counting = chooseVolumeCounting(pass, options.mode, light);
+  hardShadowVolumes(
+      pass,
+      counting == VolumeCounting::ZPass ? "shadow volumes (z-pass)" : "shadow volumes (z-fail)",
+      light, options.extrusion, counting, true);
 }
 
 }  // namespace pipeline

@@ -7,6 +7,7 @@
 
 #include "pipeline/geometry/light_emission.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
+#include "pipeline/passes/pass_states.hpp"
 #include "pipeline/passes/receivers.hpp"
 #include "pipeline/passes/shadow_volumes.hpp"
 #include "pipeline/scene/input_error.hpp"
@@ -24,93 +25,50 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
       "optimized soft shadow volumes into carry-packed 8-bit targets",
       "Assarsson, Dougherty, Mounier & Akenine-Moller, An Optimized Soft Shadow Volume Algorithm "
       "with Real-Time Performance, Graphics Hardware 2003",
-      {{"program",
-        ParamSpec::Type::Choice,
-        "analytic",
-        0,
-        0,
-        {"analytic", "lut"},
-        "the edge's coverage in float32 (analytic) or through the paper's tables (atan2 cube map "
-        "and sector table, sampled with the GPU's bilinear filtering; a textured rect light: the "
-        "32^4 8-bit 4D coverage table)"},
-       {"angle_filter",
-        ParamSpec::Type::Choice,
-        "bilinear",
-        0,
-        0,
-        {"bilinear", "nearest"},
-        "lut: filtering of the atan2 cube map; bilinear blends across atan2's jump at angle pi "
-        "(the -X face's middle rows), nearest does not but rounds the angle to the texel"},
-       {"target",
-        ParamSpec::Type::Choice,
-        "packed",
-        0,
-        0,
-        {"packed", "float32"},
-        "V-buffer targets: two RGBA8 with carry bits above the data bits (the paper's), or R32F"},
-       {"channels",
-        ParamSpec::Type::Int,
-        4,
-        1,
-        4,
-        {},
-        "packed: channels the value is split over (R least significant)"},
-       {"carry_bits",
-        ParamSpec::Type::Int,
-        5,
-        1,
-        7,
-        {},
-        "packed: bits reserved for carries in each 8-bit channel (the data bits are the rest: the "
-        "paper's 5 + 3 over 4 channels is a 12-bit value; its older scheme is channels=1 "
-        "carry_bits=2)"},
-       {"culling",
-        ParamSpec::Type::Bool,
-        true,
-        0,
-        0,
-        {},
-        "the paper's two-pass stencil culling per wedge half (else front faces with depth LESS "
-        "and the program tests the half's planes)"},
-       {"wedges",
-        ParamSpec::Type::Choice,
-        "tight",
-        0,
-        0,
-        {"tight", "sphere"},
-        "rect lights: wedges from the light's pyramids, or from the sphere through its corners"},
-       {"bounds",
-        ParamSpec::Type::Choice,
-        "receivers",
-        0,
-        0,
-        {"receivers", "scene"},
-        "the box the wedge halves are cut from: the receivers' (all the program reads) or the "
-        "whole scene's with the eye and the light (as wedge02)"},
-       {"positions",
-        ParamSpec::Type::Choice,
-        "half",
-        0,
-        0,
-        {"half", "float"},
-        "the receivers' world positions as RGBA16F (the paper's) or RGBA32F"},
-       {"overlap",
-        ParamSpec::Type::Choice,
-        "sum",
-        0,
-        0,
-        {"sum", "approximate"},
-        "sum: every loop's cover adds up (the basic algorithm); approximate: each silhouette loop "
-        "drawn alone and merged as max(a, b) + min(a, b) / 2 (the paper's section 5.1; loop "
-        "volumes counted z-pass)"},
-       {"split",
-        ParamSpec::Type::Int,
-        1,
-        1,
-        4,
-        {},
-        "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2; "
-        "textured: weighted by each part's emission, dark parts skipped)"}}};
+      {param::choice("program", {"analytic", "lut"}, "analytic",
+                     "the edge's coverage in float32 (analytic) or through the paper's tables "
+                     "(atan2 cube map "
+                     "and sector table, sampled with the GPU's bilinear filtering; a textured rect "
+                     "light: the "
+                     "32^4 8-bit 4D coverage table)"),
+       param::choice(
+           "angle_filter", {"bilinear", "nearest"}, "bilinear",
+           "lut: filtering of the atan2 cube map; bilinear blends across atan2's jump at angle pi "
+           "(the -X face's middle rows), nearest does not but rounds the angle to the texel"),
+       param::choice("target", {"packed", "float32"}, "packed",
+                     "V-buffer targets: two RGBA8 with carry bits above the data bits (the "
+                     "paper's), or R32F"),
+       param::integer("channels", 1, 4, 4,
+                      "packed: channels the value is split over (R least significant)"),
+       param::integer(
+           "carry_bits", 1, 7, 5,
+           "packed: bits reserved for carries in each 8-bit channel (the data bits are the rest: "
+           "the "
+           "paper's 5 + 3 over 4 channels is a 12-bit value; its older scheme is channels=1 "
+           "carry_bits=2)"),
+       param::flag(
+           "culling", true,
+           "the paper's two-pass stencil culling per wedge half (else front faces with depth LESS "
+           "and the program tests the half's planes)"),
+       param::choice(
+           "wedges", {"tight", "sphere"}, "tight",
+           "rect lights: wedges from the light's pyramids, or from the sphere through its corners"),
+       param::choice(
+           "bounds", {"receivers", "scene"}, "receivers",
+           "the box the wedge halves are cut from: the receivers' (all the program reads) or the "
+           "whole scene's with the eye and the light (as wedge02)"),
+       param::choice("positions", {"half", "float"}, "half",
+                     "the receivers' world positions as RGBA16F (the paper's) or RGBA32F"),
+       param::choice(
+           "overlap", {"sum", "approximate"}, "sum",
+           "sum: every loop's cover adds up (the basic algorithm); approximate: each silhouette "
+           "loop "
+           "drawn alone and merged as max(a, b) + min(a, b) / 2 (the paper's section 5.1; loop "
+           "volumes counted z-pass)"),
+       param::integer(
+           "split", 1, 4, 1,
+           "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2; "
+           "textured: weighted by each part's emission, dark parts skipped)")}};
   return kInfo;
 }
 
@@ -130,6 +88,48 @@ shaders::SsvLight programLight(const SoftShadowLight& l) {
   return p;
 }
 
+// Part (i, j) of the light split into n x n (n = 1: the light itself).
+SoftShadowLight splitPart(const Light& light, int n, int i, int j) {
+  SoftShadowLight l;
+  l.rect = light.type == LightType::Rect;
+  l.radius = light.radius;
+  l.half_u = light.half_u / static_cast<double>(n);
+  l.half_v = light.half_v / static_cast<double>(n);
+  l.center = light.center + (2.0 * i + 1.0 - n) / n * light.half_u +
+             (2.0 * j + 1.0 - n) / n * light.half_v;
+  return l;
+}
+
+// The parameters, parsed once.
+struct Ssv03Options {
+  bool lut = false;             // program=lut: the paper's tables
+  bool nearest_angles = false;  // angle_filter=nearest
+  bool packed = true;           // target=packed (else R32F)
+  int channels = 4, carry_bits = 5;
+  bool culling = true;
+  bool tight_rect = true;       // wedges=tight
+  bool receiver_bounds = true;  // bounds=receivers
+  bool half_positions = true;   // positions=half (RGBA16F)
+  bool approximate_overlap = false;
+  int split = 1;
+  static Ssv03Options parse(const ParamValues& p) {
+    Ssv03Options o;
+    o.lut = p.choice("program") == "lut";
+    o.nearest_angles = p.choice("angle_filter") == "nearest";
+    o.packed = p.choice("target") == "packed";
+    o.channels = p.integer("channels");
+    o.carry_bits = p.integer("carry_bits");
+    o.culling = p.boolean("culling");
+    o.tight_rect = p.choice("wedges") == "tight";
+    o.receiver_bounds = p.choice("bounds") == "receivers";
+    o.half_positions = p.choice("positions") == "half";
+    o.approximate_overlap = p.choice("overlap") == "approximate";
+    o.split = p.integer("split");
+    return o;
+  }
+  int dataBits() const { return 8 - carry_bits; }
+};
+
 // What one light's passes share: its target pair, the split table, the
 // program's settings and the pipeline states of the hard and wedge draws.
 // Textures point at surfaces held here, so it stays where it is built.
@@ -138,31 +138,29 @@ class LightPasses {
   LightPasses(const LightPasses&) = delete;  // its textures point into itself
   LightPasses& operator=(const LightPasses&) = delete;
   // `emission`: a textured light's grid over this (part of the) light, or null.
-  LightPasses(VisibilityPass& pass, const SoftShadowLight& light, const raster::Texture& positions,
-              const shaders::EmissionGrid<double>* emission)
+  LightPasses(VisibilityPass& pass, const Ssv03Options& o, const SoftShadowLight& light,
+              const raster::Texture& positions, const shaders::EmissionGrid<double>* emission)
       : pass_(pass),
-        packed_(pass.params.choice("target") == "packed"),
+        packed_(o.packed),
         inner_(pass.visibility.width(), pass.visibility.height(), format()),
         outer_(pass.visibility.width(), pass.visibility.height(), format()),
-        split_(splitTable(packed_ ? pass.params.integer("channels") : 1,
-                          packed_ ? 8 - pass.params.integer("carry_bits") : 1)),
+        split_(splitTable(packed_ ? o.channels : 1, packed_ ? o.dataBits() : 1)),
         split_texture_(raster::Texture::tex1D(split_)),
         sector_texture_(
             raster::Texture::tex2D(light.rect ? squareSectorTable() : sphereSectorTable())),
         inner_texture_(raster::Texture::tex2D(inner_)),
         outer_texture_(raster::Texture::tex2D(outer_)) {
     decode_.packed = packed_;
-    decode_.channels = pass.params.integer("channels");
-    decode_.data_bits = 8 - pass.params.integer("carry_bits");
+    decode_.channels = o.channels;
+    decode_.data_bits = o.dataBits();
     settings_.light = programLight(light);
-    settings_.lut = pass.params.choice("program") == "lut";
+    settings_.lut = o.lut;
     settings_.packed = packed_;
     settings_.positions = &positions;
     settings_.split = &split_texture_;
     settings_.tables.angle_cube = &angleCubeMap().texture;
     settings_.tables.sector = &sector_texture_;
-    if (pass.params.choice("angle_filter") == "nearest")
-      settings_.tables.angle_sampler.filter = raster::Filter::Nearest;
+    if (o.nearest_angles) settings_.tables.angle_sampler.filter = raster::Filter::Nearest;
     if (emission != nullptr) {
       emission_ = toFloat(*emission);
       settings_.emission = &emission_;
@@ -173,10 +171,10 @@ class LightPasses {
         settings_.coverage4d = &coverage4d_texture_;
       }
     }
-    culling_ = pass.params.boolean("culling");
-    options_.tight_rect = pass.params.choice("wedges") == "tight";
-    bounds_ = pass.params.choice("bounds") == "receivers" ? receiverBounds(pass.scene)
-                                                          : wedgeBounds(pass.scene, light.center);
+    culling_ = o.culling;
+    options_.tight_rect = o.tight_rect;
+    bounds_ =
+        o.receiver_bounds ? receiverBounds(pass.scene) : wedgeBounds(pass.scene, light.center);
     clearTargets();
   }
 
@@ -228,16 +226,12 @@ class LightPasses {
 // count) and the overlap of several loops adds up.
 void LightPasses::drawHardCounts(const ShadowVolumeStorage& storage, VolumeCounting counting) {
   const glm::vec4 full = packed_ ? split_texture_.fetch(1023, 0) : glm::vec4(1, 0, 0, 0);
-  raster::PipelineState faces;
-  faces.rasterizer.depth_clamp = true;
-  faces.depth_stencil.depth_test = true;
-  faces.depth_stencil.depth_write = false;
   // z-fail's faces count where LESS fails: GREATER_EQUAL passes exactly there.
-  faces.depth_stencil.depth_func = counting == VolumeCounting::ZPass
-                                       ? raster::CompareFunc::Less
-                                       : raster::CompareFunc::GreaterEqual;
-  faces.blend[0] = raster::BlendState::additive();
-  pass_.device.beginBatch();
+  raster::PipelineState faces =
+      additiveFacesPass(counting == VolumeCounting::ZPass ? raster::CompareFunc::Less
+                                                          : raster::CompareFunc::GreaterEqual,
+                        raster::CullMode::None);
+  raster::BatchScope batch(pass_.device);
   for (int side = 0; side < 2; ++side) {
     // z-pass: front faces enter (outer), back faces leave (inner); z-fail
     // counts the back faces behind the receiver as entering.
@@ -252,7 +246,7 @@ void LightPasses::drawHardCounts(const ShadowVolumeStorage& storage, VolumeCount
                         shaders::ClipPositionVertex{}, shaders::ConstantColor{full});
     }
   }
-  pass_.log.add(pass_.device.submitBatch());
+  pass_.log.add(batch.submit());
 }
 
 void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
@@ -260,39 +254,13 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
   stats_.through_light += stats.through_light;
   stats_.open_ends += stats.open_ends;
   stats_.dropped_radial += stats.dropped_radial;
-  raster::PipelineState mark;  // front faces in front of the receiver: stencil 1
-  mark.rasterizer.cull = raster::CullMode::Back;
-  mark.rasterizer.depth_clamp = true;
-  mark.depth_stencil.depth_test = true;
-  mark.depth_stencil.depth_write = false;
-  mark.depth_stencil.depth_func = raster::CompareFunc::Less;
-  mark.depth_stencil.stencil_test = true;
-  mark.depth_stencil.front.pass = raster::StencilOp::Replace;
-  mark.depth_stencil.front.ref = 1;
-  mark.depth_stencil.back = mark.depth_stencil.front;
-  mark.color_write_mask[0] = 0;
-  raster::PipelineState shade;  // back faces behind the receiver where stencil is 1
-  shade.rasterizer.cull = raster::CullMode::Front;
-  shade.rasterizer.depth_clamp = true;
-  shade.depth_stencil.depth_test = true;
-  shade.depth_stencil.depth_write = false;
-  shade.depth_stencil.depth_func = raster::CompareFunc::Greater;
-  shade.depth_stencil.stencil_test = true;
-  shade.depth_stencil.front.func = raster::CompareFunc::Equal;
-  shade.depth_stencil.front.ref = 1;
-  shade.depth_stencil.front.pass = raster::StencilOp::Zero;
-  shade.depth_stencil.front.depth_fail = raster::StencilOp::Zero;
-  shade.depth_stencil.back = shade.depth_stencil.front;
-  shade.blend[0] = raster::BlendState::additive();
+  const raster::PipelineState mark = stencilMarkPass();
+  const raster::PipelineState shade = stencilMarkedShadePass();
   raster::PipelineState shade_eye_inside = shade;  // no front faces to mark
   shade_eye_inside.depth_stencil.stencil_test = false;
-  raster::PipelineState unculled;  // front faces in front of the receiver, planes in the program
-  unculled.rasterizer.cull = raster::CullMode::Back;
-  unculled.rasterizer.depth_clamp = true;
-  unculled.depth_stencil.depth_test = true;
-  unculled.depth_stencil.depth_write = false;
-  unculled.depth_stencil.depth_func = raster::CompareFunc::Less;
-  unculled.blend[0] = raster::BlendState::additive();
+  // Front faces in front of the receiver, the half's planes tested in the program.
+  const raster::PipelineState unculled =
+      additiveFacesPass(raster::CompareFunc::Less, raster::CullMode::Back);
 
   pass_.framebuffer.depth_stencil->clearStencil(0);  // the culling's marks start at 0
   const size_t halves = wedges.size() * 2;
@@ -300,7 +268,7 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
   std::vector<std::vector<glm::vec4>> clip(halves);
   std::vector<shaders::SsvEdgeProgram> programs(halves);
   const auto counts = std::make_unique<std::atomic<uint64_t>[]>(halves * shaders::kSsvCounts);
-  pass_.device.beginBatch();
+  raster::BatchScope batch(pass_.device);
   for (size_t i = 0; i < wedges.size(); ++i) {
     for (int half = 0; half < 2; ++half) {
       const size_t k = 2 * i + half;
@@ -334,7 +302,7 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
       }
     }
   }
-  pass_.log.add(pass_.device.submitBatch());
+  pass_.log.add(batch.submit());
   for (size_t k = 0; k < halves; ++k) {
     shaded_ += counts[k * shaders::kSsvCounts + shaders::kSsvShaded].load();
     inside_ += counts[k * shaders::kSsvCounts + shaders::kSsvInside].load();
@@ -413,33 +381,35 @@ void loopVolume(VisibilityPass& pass, const TriangleMesh& mesh,
   }
 }
 
-// One light's V into `out` (R32F).
-void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
-                        const raster::Texture& positions,
-                        const shaders::EmissionGrid<double>* emission, raster::ColorSurface& out) {
-  LightPasses lp(pass, light, positions, emission);
-  if (pass.params.choice("overlap") == "sum") {
-    pass.log.begin("hard shadow volumes (the umbra)");
-    {
-      const VolumeCounting counting = chooseVolumeCounting(pass, "auto", light.center);
-      ShadowVolumeStorage storage;
-      prepareShadowVolumes(pass, light.center, 0.0, counting, storage);
-      lp.drawHardCounts(storage, counting);
-    }
-    pass.log.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
-    pass.log.begin("wedge halves");
+// The basic algorithm: the hard volumes' counts, every wedge half adding its
+// term, V resolved from the target pair.
+void summedOverlap(VisibilityPass& pass, const SoftShadowLight& light, LightPasses& lp,
+                   raster::ColorSurface& out) {
+  {
+    PassScope umbra(pass.log, "hard shadow volumes (the umbra)");
+    const VolumeCounting counting = chooseVolumeCounting(pass, "auto", light.center);
+    ShadowVolumeStorage storage;
+    prepareShadowVolumes(pass, light.center, 0.0, counting, storage);
+    lp.drawHardCounts(storage, counting);
+    umbra.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
+  }
+  {
+    PassScope halves(pass.log, "wedge halves");
     SoftShadowWedgeStats stats;
     lp.drawWedgeHalves(castersWedges(pass, light, lp.wedgeOptions(), lp.bounds(), stats), stats);
     lp.countInto(pass.log);
-    pass.log.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
-    pass.log.begin("resolve");
-    lp.resolve(out);
-    pass.log.end({{"V", &out, nullptr}});
-    return;
+    halves.end({{"inner", &lp.inner(), nullptr}, {"outer", &lp.outer(), nullptr}});
   }
-  // The overlap approximation: each silhouette loop's hard volume (z-pass)
-  // and wedges alone, its cover merged into the total, the targets cleared.
-  pass.log.begin("silhouette loops (overlap approximation)");
+  PassScope resolve(pass.log, "resolve");
+  lp.resolve(out);
+  resolve.end({{"V", &out, nullptr}});
+}
+
+// The overlap approximation: each silhouette loop's hard volume (z-pass)
+// and wedges alone, its cover merged into the total, the targets cleared.
+void approximateOverlap(VisibilityPass& pass, const SoftShadowLight& light, LightPasses& lp,
+                        raster::ColorSurface& out) {
+  PassScope loops_pass(pass.log, "silhouette loops (overlap approximation)");
   const int w = out.width(), h = out.height();
   raster::ColorSurface totals[2] = {raster::ColorSurface(w, h, raster::ColorFormat::R32F),
                                     raster::ColorSurface(w, h, raster::ColorFormat::R32F)};
@@ -470,12 +440,75 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
   }
   lp.countInto(pass.log);
   pass.log.count("silhouette_loops", loops);
-  pass.log.end({{"total", &totals[current], nullptr}});
-  pass.log.begin("resolve");
+  loops_pass.end({{"total", &totals[current], nullptr}});
+  PassScope resolve(pass.log, "resolve");
   shaders::SsvOneMinusTotal fs;
   fs.total = &total_textures[current];
   drawReceivers(pass, out, raster::PipelineState{}, fs);
-  pass.log.end({{"V", &out, nullptr}});
+  resolve.end({{"V", &out, nullptr}});
+}
+
+// One light's V into `out` (R32F).
+void softShadowsOfLight(VisibilityPass& pass, const Ssv03Options& o, const SoftShadowLight& light,
+                        const raster::Texture& positions,
+                        const shaders::EmissionGrid<double>* emission, raster::ColorSurface& out) {
+  LightPasses lp(pass, o, light, positions, emission);
+  if (o.approximate_overlap) {
+    approximateOverlap(pass, light, lp, out);
+  } else {
+    summedOverlap(pass, light, lp, out);
+  }
+}
+
+// The receivers' world positions, the one thing the edge program reads per pixel.
+void receiverPositions(VisibilityPass& pass, raster::ColorSurface& positions) {
+  PassScope scope(pass.log, "receiver positions");
+  positions.clearColor(glm::vec4(0.0f));
+  drawReceivers(pass, positions, raster::PipelineState{}, shaders::WorldPosition{});
+  scope.end({{"positions", &positions, nullptr}});
+}
+
+// Light splitting (section 5.2): n x n parts, each one's V weighted by its
+// share of the emission (1 / n^2 untextured) and summed; a part of a
+// textured light that emits nothing is skipped and counted.
+void splitLight(VisibilityPass& pass, const Ssv03Options& o, const Light& scene_light,
+                const raster::Texture& positions, const shaders::EmissionGrid<double>* grid) {
+  const int n = o.split;
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+  raster::ColorSurface sum(w, h, raster::ColorFormat::R32F);
+  sum.clearColor(glm::vec4(0.0f));
+  raster::ColorSurface part(w, h, raster::ColorFormat::R32F);
+  uint64_t dark = 0;
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      double share = 1.0 / (n * n);
+      shaders::EmissionGrid<double> part_grid;
+      if (grid != nullptr) {
+        part_grid = emissionSubGrid(*grid, (2.0 * i - n) / n, (2.0 * i + 2 - n) / n,
+                                    (2.0 * j - n) / n, (2.0 * j + 2 - n) / n, share);
+        if (share == 0.0) {
+          ++dark;
+          continue;
+        }
+      }
+      part.clearColor(glm::vec4(0.0f));
+      softShadowsOfLight(pass, o, splitPart(scene_light, n, i, j), positions,
+                         grid != nullptr ? &part_grid : nullptr, part);
+      PassScope scope(pass.log, "sum of the split lights");
+      const raster::Texture source = raster::Texture::tex2D(part);
+      shaders::CopyTexel add;
+      add.source = &source;
+      add.scale = static_cast<float>(share);
+      drawReceivers(pass, sum, additiveColorPass(), add);
+    }
+  }
+  PassScope scope(pass.log, "visibility");
+  pass.log.count("dark_split_lights_skipped", dark);
+  const raster::Texture source = raster::Texture::tex2D(sum);
+  shaders::CopyTexel copy;
+  copy.source = &source;
+  drawReceivers(pass, pass.visibility, raster::PipelineState{}, copy);
+  scope.end({{"V", &pass.visibility, nullptr}});
 }
 
 }  // namespace
@@ -483,94 +516,34 @@ void softShadowsOfLight(VisibilityPass& pass, const SoftShadowLight& light,
 void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
   const Light& scene_light = pass.scene.lights[pass.light];
   if (scene_light.isPoint()) {  // hard shadows, as for the wedges
-    pass.log.begin("shadow volumes (point light)");
-    ShadowVolumeStorage storage;
-    pass.device.beginBatch();
-    recordShadowVolumes(pass, scene_light.center, 0.0,
-                        chooseVolumeCounting(pass, "auto", scene_light.center), storage);
-    pass.log.add(pass.device.submitBatch());
-    pass.log.end();
-    markStencilShadowed(pass);
+    pointLightFallback(pass, "shadow volumes (point light)");
     return;
   }
-  const int n = pass.params.integer("split");
-  const bool rect = scene_light.type == LightType::Rect;
-  if (n > 1 && !rect)
+  const Ssv03Options o = Ssv03Options::parse(pass.params);
+  if (o.split > 1 && scene_light.type != LightType::Rect)
     throw InputError("ssv03: split needs a rect light (light " + std::to_string(pass.light) +
                      " is a sphere)");
-  const int bits = pass.params.integer("channels") * (8 - pass.params.integer("carry_bits"));
-  if (pass.params.choice("target") == "packed" && bits > 24)
+  const int bits = o.channels * o.dataBits();
+  if (o.packed && bits > 24)
     throw InputError(
         "ssv03: channels x (8 - carry_bits) must be at most 24 bits (float32's "
         "exact integers), got " +
         std::to_string(bits));
-  const int w = pass.visibility.width(), h = pass.visibility.height();
 
-  pass.log.begin("receiver positions");
-  const bool half = pass.params.choice("positions") == "half";
   raster::ColorSurface positions(
-      w, h, half ? raster::ColorFormat::RGBA16F : raster::ColorFormat::RGBA32F);
-  positions.clearColor(glm::vec4(0.0f));
-  drawReceivers(pass, positions, raster::PipelineState{}, shaders::WorldPosition{});
-  pass.log.end({{"positions", &positions, nullptr}});
+      pass.visibility.width(), pass.visibility.height(),
+      o.half_positions ? raster::ColorFormat::RGBA16F : raster::ColorFormat::RGBA32F);
+  receiverPositions(pass, positions);
   const raster::Texture position_texture = raster::Texture::tex2D(positions);
 
-  auto lightAt = [&](int i, int j) {
-    SoftShadowLight l;
-    l.rect = rect;
-    l.radius = scene_light.radius;
-    l.half_u = scene_light.half_u / static_cast<double>(n);
-    l.half_v = scene_light.half_v / static_cast<double>(n);
-    l.center = scene_light.center + (2.0 * i + 1.0 - n) / n * scene_light.half_u +
-               (2.0 * j + 1.0 - n) / n * scene_light.half_v;
-    return l;
-  };
   const bool textured = hasEmission(scene_light);
   const shaders::EmissionGrid<double> grid =
       textured ? emissionGrid(scene_light) : shaders::EmissionGrid<double>{};
-  if (n == 1) {
-    softShadowsOfLight(pass, lightAt(0, 0), position_texture, textured ? &grid : nullptr,
-                       pass.visibility);
+  if (o.split == 1) {
+    softShadowsOfLight(pass, o, splitPart(scene_light, 1, 0, 0), position_texture,
+                       textured ? &grid : nullptr, pass.visibility);
   } else {
-    raster::ColorSurface sum(w, h, raster::ColorFormat::R32F);
-    sum.clearColor(glm::vec4(0.0f));
-    raster::ColorSurface part(w, h, raster::ColorFormat::R32F);
-    uint64_t dark = 0;
-    for (int j = 0; j < n; ++j) {
-      for (int i = 0; i < n; ++i) {
-        // Each part weighted by its share of the emission (1 / n^2 untextured);
-        // a part of a textured light that emits nothing is skipped.
-        double share = 1.0 / (n * n);
-        shaders::EmissionGrid<double> part_grid;
-        if (textured) {
-          part_grid = emissionSubGrid(grid, (2.0 * i - n) / n, (2.0 * i + 2 - n) / n,
-                                      (2.0 * j - n) / n, (2.0 * j + 2 - n) / n, share);
-          if (share == 0.0) {
-            ++dark;
-            continue;
-          }
-        }
-        part.clearColor(glm::vec4(0.0f));
-        softShadowsOfLight(pass, lightAt(i, j), position_texture, textured ? &part_grid : nullptr,
-                           part);
-        pass.log.begin("sum of the split lights");
-        const raster::Texture source = raster::Texture::tex2D(part);
-        shaders::CopyTexel add;
-        add.source = &source;
-        add.scale = static_cast<float>(share);
-        raster::PipelineState blend;
-        blend.blend[0] = raster::BlendState::additive();
-        drawReceivers(pass, sum, blend, add);
-        pass.log.end();
-      }
-    }
-    pass.log.begin("visibility");
-    pass.log.count("dark_split_lights_skipped", dark);
-    const raster::Texture source = raster::Texture::tex2D(sum);
-    shaders::CopyTexel copy;
-    copy.source = &source;
-    drawReceivers(pass, pass.visibility, raster::PipelineState{}, copy);
-    pass.log.end({{"V", &pass.visibility, nullptr}});
+    splitLight(pass, o, scene_light, position_texture, textured ? &grid : nullptr);
   }
 }
 

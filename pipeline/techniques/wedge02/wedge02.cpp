@@ -3,11 +3,13 @@
 #include <atomic>
 #include <cmath>
 #include <memory>
+#include <optional>
 
 #include <glm/geometric.hpp>
 
 #include "pipeline/geometry/deterministic_math.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
+#include "pipeline/passes/pass_states.hpp"
 #include "pipeline/passes/receivers.hpp"
 #include "pipeline/passes/shadow_volumes.hpp"
 #include "pipeline/scene/camera.hpp"
@@ -25,88 +27,41 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
       "penumbra wedges into a signed 16-bit light-intensity buffer",
       "Akenine-Moller & Assarsson, Approximate Soft Shadows on Arbitrary Surfaces using Penumbra "
       "Wedges, EGWR 2002",
-      {{"k",
-        ParamSpec::Type::Int,
-        255,
-        1,
-        32767,
-        {},
-        "LI units for full light (the buffer's clear)"},
-       {"buffer",
-        ParamSpec::Type::Choice,
-        "r16",
-        0,
-        0,
-        {"r16", "r8", "float32"},
-        "LI buffer: R16_SINT, each fragment rounded (the paper's); R8_SINT, the 8-bit "
-        "stencil-width buffer the paper mentions (k <= 127); or float32 unrounded (exact)"},
-       {"falloff",
-        ParamSpec::Type::Choice,
-        "linear",
-        0,
-        0,
-        {"linear", "smooth"},
-        "s as interpolated, or the sinusoid approximation 3s^2 - 2s^3"},
-       {"skip_shared_sides",
-        ParamSpec::Type::Bool,
-        true,
-        0,
-        0,
-        {},
-        "on a side plane shared with the next wedge use s = 0 (they cancel) instead of evaluating"},
-       {"umbra",
-        ParamSpec::Type::Choice,
-        "wedges",
-        0,
-        0,
-        {"wedges", "hard"},
-        "hard: LI starts from the hard shadow volume and each wedge adds its difference from its "
-        "quad; wedges: LI starts at k and the wedges carry the umbra too"},
-       {"sides",
-        ParamSpec::Type::Choice,
-        "paper",
-        0,
-        0,
-        {"paper", "light", "independent"},
-        "side planes: shared, the paper's (front/front and back/back lines); shared, through the "
-        "vertex and the light centre (holding the averaged quad normals); or one per wedge end"},
-       {"zmax_culling",
-        ParamSpec::Type::Bool,
-        true,
-        0,
-        0,
-        {},
-        "reject whole 8x8 blocks of wedge fragments behind the receivers (hierarchical depth)"},
-       {"parallel_degrees",
-        ParamSpec::Type::Float,
-        1.0,
-        0.0,
-        45.0,
-        {},
-        "drop silhouette edges within this angle of the direction to the light"},
-       {"acute_wedges",
-        ParamSpec::Type::Int,
-        0,
-        0,
-        16,
-        {},
-        "extra wedges at each silhouette vertex sharper than acute_degrees (the paper's Figure 7; "
-        "0: none)"},
-       {"acute_degrees",
-        ParamSpec::Type::Float,
-        60.0,
-        1.0,
-        179.0,
-        {},
-        "a silhouette vertex is acute below this interior angle, as the light sees it"},
-       {"connect_parallel",
-        ParamSpec::Type::Bool,
-        true,
-        0,
-        0,
-        {},
-        "join a dropped edge's neighbours at its end nearer the light (else their ends stay "
-        "open)"}}};
+      {param::integer("k", 1, 32767, 255, "LI units for full light (the buffer's clear)"),
+       param::choice(
+           "buffer", {"r16", "r8", "float32"}, "r16",
+           "LI buffer: R16_SINT, each fragment rounded (the paper's); R8_SINT, the 8-bit "
+           "stencil-width buffer the paper mentions (k <= 127); or float32 unrounded (exact)"),
+       param::choice("falloff", {"linear", "smooth"}, "linear",
+                     "s as interpolated, or the sinusoid approximation 3s^2 - 2s^3"),
+       param::flag("skip_shared_sides", true,
+                   "on a side plane shared with the next wedge use s = 0 (they cancel) instead of "
+                   "evaluating"),
+       param::choice("umbra", {"wedges", "hard"}, "wedges",
+                     "hard: LI starts from the hard shadow volume and each wedge adds its "
+                     "difference from its "
+                     "quad; wedges: LI starts at k and the wedges carry the umbra too"),
+       param::choice(
+           "sides", {"paper", "light", "independent"}, "paper",
+           "side planes: shared, the paper's (front/front and back/back lines); shared, through "
+           "the "
+           "vertex and the light centre (holding the averaged quad normals); or one per wedge end"),
+       param::flag(
+           "zmax_culling", true,
+           "reject whole 8x8 blocks of wedge fragments behind the receivers (hierarchical depth)"),
+       param::number("parallel_degrees", 0.0, 45.0, 1.0,
+                     "drop silhouette edges within this angle of the direction to the light"),
+       param::integer("acute_wedges", 0, 16, 0,
+                      "extra wedges at each silhouette vertex sharper than acute_degrees (the "
+                      "paper's Figure 7; "
+                      "0: none)"),
+       param::number(
+           "acute_degrees", 1.0, 179.0, 60.0,
+           "a silhouette vertex is acute below this interior angle, as the light sees it"),
+       param::flag(
+           "connect_parallel", true,
+           "join a dropped edge's neighbours at its end nearer the light (else their ends stay "
+           "open)")}};
   return kInfo;
 }
 
@@ -146,17 +101,12 @@ shaders::WedgeConstants constantsOf(const PenumbraWedge& w) {
 template <bool kInteger>
 void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedge>>& wedges,
                 const shaders::WedgeProgramSettings& settings, const raster::Texture& depth,
-                const WedgeBounds& bounds, raster::ColorSurface& li) {
+                const WedgeBounds& bounds, bool zmax_culling, raster::ColorSurface& li) {
   const glm::dvec3 eye = pass.scene.camera.eye;
   uint64_t eye_inside = 0;
-  raster::PipelineState state;
-  state.rasterizer.cull = raster::CullMode::Back;
-  state.rasterizer.depth_clamp = true;
-  state.depth_stencil.depth_test = true;
-  state.depth_stencil.depth_write = false;
-  state.depth_stencil.depth_func = raster::CompareFunc::Less;
-  state.blend[0] = raster::BlendState::additive();
-  state.depth_stencil.hierarchical_depth = pass.params.boolean("zmax_culling");
+  raster::PipelineState state =
+      additiveFacesPass(raster::CompareFunc::Less, raster::CullMode::Back);
+  state.depth_stencil.hierarchical_depth = zmax_culling;
   // A wedge holding the eye has no front face before the receivers: its
   // back faces cover every pixel whose ray runs through it.
   raster::PipelineState inside = state;
@@ -175,7 +125,7 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
   constants.reserve(count);
   clip.reserve(count);
   programs.reserve(count);
-  pass.device.beginBatch();
+  raster::BatchScope batch(pass.device);
   for (const auto& list : wedges) {
     for (const PenumbraWedge& w : list) {
       constants.push_back(constantsOf(w));
@@ -194,7 +144,7 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
                        std::span<const glm::vec4>(c), shaders::ClipPositionVertex{}, fs);
     }
   }
-  pass.log.add(pass.device.submitBatch());
+  pass.log.add(batch.submit());
   uint64_t totals[shaders::kWedgeCounts] = {};
   for (size_t i = 0; i < count; ++i)
     for (int c = 0; c < shaders::kWedgeCounts; ++c)
@@ -207,55 +157,57 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
   pass.log.count("non_finite", totals[shaders::kNonFinite]);
 }
 
-}  // namespace
-
-void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
-  const Light& light = pass.scene.lights[pass.light];
-  const glm::dvec3 c = light.center;
-  const double r = sphereRadius(light);
-  if (r == 0.0) {  // hard shadows, as the paper notes for radius 0
-    pass.log.begin("shadow volumes (radius 0)");
-    ShadowVolumeStorage storage;
-    pass.device.beginBatch();
-    recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
-    pass.log.add(pass.device.submitBatch());
-    pass.log.end();
-    markStencilShadowed(pass);
-    return;
+// The parameters, parsed once.
+struct Wedge02Options {
+  int k = 255;                 // LI units for full light
+  std::string buffer = "r16";  // r16, r8, float32
+  bool smooth = false;         // falloff 3s^2 - 2s^3
+  bool skip_shared = true;     // s = 0 on a shared side plane
+  bool relative = false;       // umbra=hard: LI starts from the hard volume
+  bool zmax_culling = true;
+  WedgeOptions geometry;
+  static Wedge02Options parse(const ParamValues& p) {
+    Wedge02Options o;
+    o.k = p.integer("k");
+    o.buffer = p.choice("buffer");
+    o.smooth = p.choice("falloff") == "smooth";
+    o.skip_shared = p.boolean("skip_shared_sides");
+    o.relative = p.choice("umbra") == "hard";
+    o.zmax_culling = p.boolean("zmax_culling");
+    o.geometry.parallel_degrees = p.number("parallel_degrees");
+    o.geometry.independent_sides = p.choice("sides") == "independent";
+    o.geometry.paper_sides = p.choice("sides") == "paper";
+    o.geometry.connect_parallel = p.boolean("connect_parallel");
+    o.geometry.acute_wedges = p.integer("acute_wedges");
+    o.geometry.acute_degrees = p.number("acute_degrees");
+    return o;
   }
+  bool integer() const { return buffer != "float32"; }
+  raster::ColorFormat format() const {
+    return buffer == "r16"  ? raster::ColorFormat::R16_SINT
+           : buffer == "r8" ? raster::ColorFormat::R8_SINT
+                            : raster::ColorFormat::R32F;
+  }
+};
 
-  const int k = pass.params.integer("k");
-  const std::string buffer = pass.params.choice("buffer");
-  const bool integer = buffer != "float32";
-  if (buffer == "r8" && k > 127)
-    throw InputError("wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got " +
-                     std::to_string(k) + ")");
-  const int w = pass.visibility.width(), h = pass.visibility.height();
-
-  pass.log.begin("depth copy");
-  raster::ColorSurface depth_copy(w, h, raster::ColorFormat::R32F);
+// The prepass depth as an R32F texture the wedge program can read.
+void copyDepth(VisibilityPass& pass, raster::ColorSurface& depth_copy) {
+  PassScope scope(pass.log, "depth copy");
   pass.log.noteBuffer("depth copy", depth_copy);
-  {
-    const raster::Texture source = raster::Texture::depth2D(*pass.framebuffer.depth_stencil);
-    shaders::CopyTexel copy;
-    copy.source = &source;
-    raster::Framebuffer fb;
-    fb.color[0] = &depth_copy;
-    pass.log.add(pass.device.draw(fb, raster::PipelineState{},
-                                  std::span<const glm::vec4>(shaders::fullScreenQuad()),
-                                  shaders::ClipPositionVertex{}, copy));
-  }
-  pass.log.end();
+  const raster::Texture source = raster::Texture::depth2D(*pass.framebuffer.depth_stencil);
+  shaders::CopyTexel copy;
+  copy.source = &source;
+  raster::Framebuffer fb;
+  fb.color[0] = &depth_copy;
+  pass.log.add(pass.device.draw(fb, raster::PipelineState{},
+                                std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                shaders::ClipPositionVertex{}, copy));
+}
 
-  pass.log.begin("penumbra wedges");
-  const WedgeBounds bounds = wedgeBounds(pass.scene, c);
-  WedgeOptions options;
-  options.parallel_degrees = pass.params.number("parallel_degrees");
-  options.independent_sides = pass.params.choice("sides") == "independent";
-  options.paper_sides = pass.params.choice("sides") == "paper";
-  options.connect_parallel = pass.params.boolean("connect_parallel");
-  options.acute_wedges = pass.params.integer("acute_wedges");
-  options.acute_degrees = pass.params.number("acute_degrees");
+// Every caster's wedges (section 4.1), the acute-vertex counts into the open pass.
+std::vector<std::vector<PenumbraWedge>> castersWedges(VisibilityPass& pass, const glm::dvec3& c,
+                                                      double r, const WedgeBounds& bounds,
+                                                      const WedgeOptions& options) {
   std::vector<std::vector<PenumbraWedge>> wedges;
   uint64_t acute = 0, extra = 0;
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
@@ -269,65 +221,97 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   }
   pass.log.count("acute_vertices", acute);
   pass.log.count("extra_wedges", extra);
+  return wedges;
+}
+
+shaders::WedgeProgramSettings programSettings(const VisibilityPass& pass, const Wedge02Options& o) {
   shaders::WedgeProgramSettings settings;
   const Mat4 inv = inverse(pass.geometry.view_projection);
   for (int i = 0; i < 16; ++i)
     settings.inverse_vp[i] = static_cast<float>(inv[i]);
   settings.eye = glm::vec3(pass.scene.camera.eye);
-  settings.width = w;
-  settings.height = h;
-  settings.k = static_cast<float>(k);
-  settings.smooth = pass.params.choice("falloff") == "smooth";
-  settings.skip_shared = pass.params.boolean("skip_shared_sides");
-  settings.relative = pass.params.choice("umbra") == "hard";
-  raster::ColorSurface li(w, h,
-                          buffer == "r16"  ? raster::ColorFormat::R16_SINT
-                          : buffer == "r8" ? raster::ColorFormat::R8_SINT
-                                           : raster::ColorFormat::R32F);
-  if (integer)
-    li.clearInteger(settings.relative ? 0 : k);
+  settings.width = pass.visibility.width();
+  settings.height = pass.visibility.height();
+  settings.k = static_cast<float>(o.k);
+  settings.smooth = o.smooth;
+  settings.skip_shared = o.skip_shared;
+  settings.relative = o.relative;
+  return settings;
+}
+
+// umbra=hard: the hard volume from c into the stencil, then LI = k where
+// the count is 0.
+void hardUmbra(VisibilityPass& pass, const glm::dvec3& c, const Wedge02Options& o,
+               raster::ColorSurface& li) {
+  ShadowVolumeStorage storage;
+  raster::BatchScope batch(pass.device);
+  recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
+  pass.log.add(batch.submit());
+  const raster::PipelineState lit = stencilSelectPass(raster::CompareFunc::Equal);
+  raster::Framebuffer fb = pass.framebuffer;
+  fb.color[0] = &li;
+  const std::span<const glm::vec4> quad(shaders::fullScreenQuad());
+  if (o.integer()) {
+    pass.log.add(pass.device.draw(fb, lit, quad, shaders::ClipPositionVertex{},
+                                  shaders::ConstantInteger{o.k}));
+  } else {
+    pass.log.add(pass.device.draw(fb, lit, quad, shaders::ClipPositionVertex{},
+                                  shaders::ConstantColor{glm::vec4(static_cast<float>(o.k))}));
+  }
+}
+
+}  // namespace
+
+void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
+  const Light& light = pass.scene.lights[pass.light];
+  const glm::dvec3 c = light.center;
+  const double r = sphereRadius(light);
+  if (r == 0.0) {  // hard shadows, as the paper notes for radius 0
+    pointLightFallback(pass, "shadow volumes (radius 0)");
+    return;
+  }
+  const Wedge02Options o = Wedge02Options::parse(pass.params);
+  if (o.buffer == "r8" && o.k > 127)
+    throw InputError("wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got " +
+                     std::to_string(o.k) + ")");
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+
+  raster::ColorSurface depth_copy(w, h, raster::ColorFormat::R32F);
+  copyDepth(pass, depth_copy);
+
+  std::optional<PassScope> wedge_pass;
+  wedge_pass.emplace(pass.log, "penumbra wedges");
+  const WedgeBounds bounds = wedgeBounds(pass.scene, c);
+  const std::vector<std::vector<PenumbraWedge>> wedges =
+      castersWedges(pass, c, r, bounds, o.geometry);
+  const shaders::WedgeProgramSettings settings = programSettings(pass, o);
+  raster::ColorSurface li(w, h, o.format());
+  if (o.integer())
+    li.clearInteger(o.relative ? 0 : o.k);
   else
-    li.clearColor(glm::vec4(settings.relative ? 0.0f : static_cast<float>(k)));
+    li.clearColor(glm::vec4(o.relative ? 0.0f : static_cast<float>(o.k)));
   pass.log.noteBuffer("light intensity", li);
-  if (settings.relative) {
-    pass.log.end();
-    pass.log.begin("hard shadow volumes (the umbra)");
-    ShadowVolumeStorage storage;
-    pass.device.beginBatch();
-    recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
-    pass.log.add(pass.device.submitBatch());
-    // LI = k where the count is 0.
-    raster::PipelineState lit;
-    lit.depth_stencil.stencil_test = true;
-    lit.depth_stencil.front.func = raster::CompareFunc::Equal;
-    lit.depth_stencil.back = lit.depth_stencil.front;
-    raster::Framebuffer fb = pass.framebuffer;
-    fb.color[0] = &li;
-    if (integer) {
-      pass.log.add(pass.device.draw(fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
-                                    shaders::ClipPositionVertex{}, shaders::ConstantInteger{k}));
-    } else {
-      pass.log.add(pass.device.draw(fb, lit, std::span<const glm::vec4>(shaders::fullScreenQuad()),
-                                    shaders::ClipPositionVertex{},
-                                    shaders::ConstantColor{glm::vec4(static_cast<float>(k))}));
-    }
-    pass.log.end({{"LI", &li, nullptr}});
-    pass.log.begin("penumbra wedges (differences)");
+  if (o.relative) {
+    wedge_pass->end();
+    PassScope umbra(pass.log, "hard shadow volumes (the umbra)");
+    hardUmbra(pass, c, o, li);
+    umbra.end({{"LI", &li, nullptr}});
+    wedge_pass.emplace(pass.log, "penumbra wedges (differences)");
   }
   const raster::Texture depth = raster::Texture::tex2D(depth_copy);
-  if (integer)
-    drawWedges<true>(pass, wedges, settings, depth, bounds, li);
+  if (o.integer())
+    drawWedges<true>(pass, wedges, settings, depth, bounds, o.zmax_culling, li);
   else
-    drawWedges<false>(pass, wedges, settings, depth, bounds, li);
-  pass.log.end({{"LI", &li, nullptr}});
+    drawWedges<false>(pass, wedges, settings, depth, bounds, o.zmax_culling, li);
+  wedge_pass->end({{"LI", &li, nullptr}});
 
-  pass.log.begin("resolve");
+  PassScope resolve_pass(pass.log, "resolve");
   const raster::Texture source = raster::Texture::tex2D(li);
   shaders::LightIntensityResolve resolve;
   resolve.source = &source;
-  resolve.k = static_cast<float>(k);
+  resolve.k = static_cast<float>(o.k);
   drawReceivers(pass, pass.visibility, raster::PipelineState{}, resolve);
-  pass.log.end({{"V", &pass.visibility, nullptr}});
+  resolve_pass.end({{"V", &pass.visibility, nullptr}});
 }
 
 }  // namespace pipeline
