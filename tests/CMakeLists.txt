@@ -37,6 +37,7 @@ add_executable(pipeline_tests
   pipeline/golden_test.cpp
   pipeline/image_io_test.cpp
   pipeline/mesh_io_test.cpp
+  pipeline/pass_log_test.cpp
   pipeline/reference_test.cpp
   pipeline/render_test.cpp
   pipeline/scene_test.cpp

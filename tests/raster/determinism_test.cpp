@@ -2,6 +2,8 @@
 // and identical counters for 1, 2 and 7 threads and tile sizes 8, 64 and 256.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/texture.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
@@ -199,6 +201,36 @@ TEST(Determinism, BatchRefusesDependenciesBetweenItsDraws) {
                       shaders::ClipPositionVertex{}, shaders::ConstantColor{}),
                raster::InvalidArgument);
   d.submitBatch();
+}
+
+// A batch left by an exception is discarded: nothing it recorded runs, and
+// the device takes a new batch (beginBatch would refuse a second open one).
+TEST(Determinism, BatchScopeDiscardsAnUnsubmittedBatch) {
+  const std::vector<glm::vec4> quad = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1}};
+  raster::ColorSurface a(16, 16);
+  a.clearColor(glm::vec4(0.0f));
+  raster::Framebuffer to_a;
+  to_a.color[0] = &a;
+  raster::Device d({.threads = 1, .counters = true});
+  try {
+    raster::BatchScope batch(d);
+    d.draw(to_a, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+           shaders::ClipPositionVertex{}, shaders::ConstantColor{glm::vec4(1.0f)});
+    throw std::runtime_error("a pass failed half way");
+  } catch (const std::runtime_error&) {
+  }
+  EXPECT_EQ(a.row(15)[0], 0);                              // the recorded draw never ran
+  EXPECT_THROW(d.submitBatch(), raster::InvalidArgument);  // no batch is open
+  {
+    raster::BatchScope batch(d);  // beginBatch accepts a new one
+    d.draw(to_a, raster::PipelineState{}, std::span<const glm::vec4>(quad),
+           shaders::ClipPositionVertex{}, shaders::ConstantColor{glm::vec4(1.0f)});
+    EXPECT_EQ(a.row(15)[0], 0);  // deferred until submit
+    const raster::DrawCounters c = batch.submit();
+    EXPECT_EQ(a.row(15)[0], 255);
+    EXPECT_GT(c.fragments_written, 0u);
+  }
+  EXPECT_THROW(d.submitBatch(), raster::InvalidArgument);  // submit closed it
 }
 
 }  // namespace

@@ -1,8 +1,8 @@
 // `ssv03`: the optimized soft shadow volume algorithm (Assarsson, Dougherty,
 // Mounier & Akenine-Möller, Graphics Hardware 2003). Passes per light: the
 // receivers' world positions into an RGBA16F texture (the paper's) or
-// RGBA32F; the hard shadow volumes from the light centre (hard_sv.hpp's
-// geometry) counted into a pair of targets, each face entering a volume in
+// RGBA32F; the hard shadow volumes from the light centre
+// (passes/shadow_volumes.hpp's geometry) counted into a pair of targets, each face entering a volume in
 // front of the receiver adding the whole light to the outer target and each
 // face leaving one to the inner target; every silhouette edge's wedge
 // (ssv_wedges.hpp, cut from the receivers' box) as its two halves, the inner
