@@ -9,6 +9,7 @@
 // (tile_trace.hpp); nothing here is virtual.
 #pragma once
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <type_traits>
@@ -29,8 +30,8 @@ namespace detail {
 // Outputs staged per block, then merged into each target once (blend_target.hpp).
 template <int T>
 struct StagedBlock {
-  glm::vec4 color[T > 0 ? T : 1][64];
-  glm::ivec4 icolor[T > 0 ? T : 1][64];
+  glm::vec4 color[std::max(T, 1)][64];  // at least one row, so T = 0 compiles
+  glm::ivec4 icolor[std::max(T, 1)][64];
   uint64_t mask = 0;
 
   void stage(const DrawContext& ctx, int bit, const FragmentOutput<T>& out) {
@@ -251,7 +252,8 @@ bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const Triangl
   return true;
 }
 
-// Every covered sample of the block in bit order, then the block's merge.
+// Every covered sample of the block in bit order, its outputs staged for the
+// merge; the block's depth summary refreshed when one wrote depth.
 template <FragmentProgram FS, bool kCount, class Trace>
 void shadeSamples(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
                   const BlockPart& b, const float* zs, const uint32_t* keys, const FS& fs,
@@ -305,9 +307,12 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
 }  // namespace detail
 
 // kTrace: record the history of ctx.trace's pixel (only the tile holding it
-// runs this instantiation; pixel_trace.hpp).
+// runs this instantiation; pixel_trace.hpp). Flattened: the steps above are
+// functions for the reader, and one loop for the compiler (without it GCC
+// leaves some of them out of line: fill/stencil_two_sided 11% slower).
 template <FragmentProgram FS, bool kCount, bool kTrace = false>
-void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs, DrawCounters& cnt) {
+[[gnu::flatten]] void rasterizeTile(const DrawContext& ctx, int tile, const FS& fs,
+                                    DrawCounters& cnt) {
   static_assert(!kTrace || kCount, "the traced instantiation also counts");
   using Trace = std::conditional_t<kTrace, detail::BlockTrace, detail::NoTrace>;
   const TileBins& bins = *ctx.bins;

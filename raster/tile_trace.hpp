@@ -105,7 +105,8 @@ class BlockTrace {
       if ((b.mask >> bit) & 1) bit_ = bit;
     }
   }
-  // The block covers the traced pixel (and no test has ended its fragment).
+  // The block covers the traced pixel (and the scissor kept it): the fast
+  // paths step aside for the per-sample one.
   bool active() const { return bit_ >= 0; }
   bool is(int bit) const { return bit == bit_; }
   // A fragment of the traced pixel is open (shaded and passed, or started).

@@ -27,6 +27,7 @@ void ShadowMaps::computeVisibility(VisibilityPass& pass) const {
   PassScope maps_pass(pass.log, "shadow maps");
   const CubeShadowMaps maps = renderCubeShadowMaps(pass, light, options);
   std::vector<NamedBuffer> dumps;
+  dumps.reserve(maps.faces.size());
   for (int f = 0; f < 6; ++f)
     dumps.push_back({"face" + std::to_string(f), nullptr, maps.faces[f].get()});
   maps_pass.end(dumps);
