@@ -88,8 +88,12 @@ class PassScope {
     if (ended_) return;
     if (std::uncaught_exceptions() > exceptions_) {
       log_.abandon();
-    } else {
-      log_.end();  // no buffers: writes nothing, so it cannot throw here
+      return;
+    }
+    try {
+      log_.end();  // no buffers: writes nothing; only memory can run out
+    } catch (...) {
+      log_.abandon();
     }
   }
   PassScope(const PassScope&) = delete;
