@@ -27,7 +27,7 @@ struct CubeShadowMapOptions {
 };
 
 // The six faces' depth maps from point `light` into `maps` (created here),
-// and the faces' view-projection matrices. Shared with accum.
+// and the faces' view-projection matrices.
 struct CubeShadowMaps {
   std::vector<std::unique_ptr<raster::DepthStencilSurface>> faces;
   std::array<std::array<float, 16>, 6> matrices{};

@@ -58,24 +58,25 @@ void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double e
   }
 }
 
+void countShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                        VolumeCounting counting) {
+  ShadowVolumeStorage storage;
+  raster::BatchScope batch(pass.device);
+  recordShadowVolumes(pass, point, extrusion, counting, storage);
+  pass.log.add(batch.submit());
+}
+
 void markStencilShadowed(VisibilityPass& pass) {
   PassScope scope(pass.log, "visibility from stencil");
-  raster::Framebuffer fb = pass.framebuffer;
-  fb.color[0] = &pass.visibility;
-  pass.log.add(pass.device.draw(fb, stencilSelectPass(raster::CompareFunc::NotEqual),
-                                std::span<const glm::vec4>(shaders::fullScreenQuad()),
-                                shaders::ClipPositionVertex{},
-                                shaders::ConstantColor{glm::vec4(0.0f)}));
+  drawWhereStencil(pass, pass.visibility, raster::CompareFunc::NotEqual,
+                   shaders::ConstantColor{glm::vec4(0.0f)});
   scope.end({{"V", &pass.visibility, nullptr}});
 }
 
 void hardShadowVolumes(VisibilityPass& pass, const std::string& pass_name, const glm::dvec3& point,
                        double extrusion, VolumeCounting counting, bool dump_stencil) {
   PassScope scope(pass.log, pass_name);
-  ShadowVolumeStorage storage;
-  raster::BatchScope batch(pass.device);
-  recordShadowVolumes(pass, point, extrusion, counting, storage);
-  pass.log.add(batch.submit());
+  countShadowVolumes(pass, point, extrusion, counting);
   if (dump_stencil) {
     scope.end({{"stencil", nullptr, pass.framebuffer.depth_stencil}});
   } else {

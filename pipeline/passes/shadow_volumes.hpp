@@ -12,6 +12,8 @@
 #include <vector>
 
 #include "pipeline/frame/technique.hpp"
+#include "pipeline/passes/pass_states.hpp"
+#include "shaders_cpp/basic.hpp"
 
 namespace pipeline {
 
@@ -35,6 +37,23 @@ void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double e
 // with its own state (ssv03 counts them into colour targets).
 void prepareShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
                           VolumeCounting counting, ShadowVolumeStorage& storage);
+
+// recordShadowVolumes in a batch of its own, submitted into the open pass:
+// the stencil holds the count.
+void countShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,
+                        VolumeCounting counting);
+
+// A full-screen draw of `fs` into `target` wherever the stencil compares
+// `func` against 0 (NotEqual: shadowed; Equal: lit), into the open pass.
+template <class FS>
+void drawWhereStencil(VisibilityPass& pass, raster::ColorSurface& target, raster::CompareFunc func,
+                      const FS& fs) {
+  raster::Framebuffer fb = pass.framebuffer;
+  fb.color[0] = &target;
+  pass.log.add(pass.device.draw(fb, stencilSelectPass(func),
+                                std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                shaders::ClipPositionVertex{}, fs));
+}
 
 // The pass "visibility from stencil": V = 0 wherever stencil != 0.
 void markStencilShadowed(VisibilityPass& pass);

@@ -27,10 +27,8 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
       "with Real-Time Performance, Graphics Hardware 2003",
       {param::choice("program", {"analytic", "lut"}, "analytic",
                      "the edge's coverage in float32 (analytic) or through the paper's tables "
-                     "(atan2 cube map "
-                     "and sector table, sampled with the GPU's bilinear filtering; a textured rect "
-                     "light: the "
-                     "32^4 8-bit 4D coverage table)"),
+                     "(atan2 cube map and sector table, sampled with the GPU's bilinear filtering; "
+                     "a textured rect light: the 32^4 8-bit 4D coverage table)"),
        param::choice(
            "angle_filter", {"bilinear", "nearest"}, "bilinear",
            "lut: filtering of the atan2 cube map; bilinear blends across atan2's jump at angle pi "
@@ -40,31 +38,25 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
                      "paper's), or R32F"),
        param::integer("channels", 1, 4, 4,
                       "packed: channels the value is split over (R least significant)"),
-       param::integer(
-           "carry_bits", 1, 7, 5,
-           "packed: bits reserved for carries in each 8-bit channel (the data bits are the rest: "
-           "the "
-           "paper's 5 + 3 over 4 channels is a 12-bit value; its older scheme is channels=1 "
-           "carry_bits=2)"),
-       param::flag(
-           "culling", true,
-           "the paper's two-pass stencil culling per wedge half (else front faces with depth LESS "
-           "and the program tests the half's planes)"),
+       param::integer("carry_bits", 1, 7, 5,
+                      "packed: bits reserved for carries in each 8-bit channel (the data bits are "
+                      "the rest: the paper's 5 + 3 over 4 channels is a 12-bit value; its older "
+                      "scheme is channels=1 carry_bits=2)"),
+       param::flag("culling", true,
+                   "the paper's two-pass stencil culling per wedge half (else front faces with "
+                   "depth LESS and the program tests the half's planes)"),
        param::choice(
            "wedges", {"tight", "sphere"}, "tight",
            "rect lights: wedges from the light's pyramids, or from the sphere through its corners"),
-       param::choice(
-           "bounds", {"receivers", "scene"}, "receivers",
-           "the box the wedge halves are cut from: the receivers' (all the program reads) or the "
-           "whole scene's with the eye and the light (as wedge02)"),
+       param::choice("bounds", {"receivers", "scene"}, "receivers",
+                     "the box the wedge halves are cut from: the receivers' (all the program "
+                     "reads) or the whole scene's with the eye and the light (as wedge02)"),
        param::choice("positions", {"half", "float"}, "half",
                      "the receivers' world positions as RGBA16F (the paper's) or RGBA32F"),
-       param::choice(
-           "overlap", {"sum", "approximate"}, "sum",
-           "sum: every loop's cover adds up (the basic algorithm); approximate: each silhouette "
-           "loop "
-           "drawn alone and merged as max(a, b) + min(a, b) / 2 (the paper's section 5.1; loop "
-           "volumes counted z-pass)"),
+       param::choice("overlap", {"sum", "approximate"}, "sum",
+                     "sum: every loop's cover adds up (the basic algorithm); approximate: each "
+                     "silhouette loop drawn alone and merged as max(a, b) + min(a, b) / 2 (the "
+                     "paper's section 5.1; loop volumes counted z-pass)"),
        param::integer(
            "split", 1, 4, 1,
            "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2; "
@@ -130,9 +122,9 @@ struct Ssv03Options {
   int dataBits() const { return 8 - carry_bits; }
 };
 
-// What one light's passes share: its target pair, the split table, the
-// program's settings and the pipeline states of the hard and wedge draws.
-// Textures point at surfaces held here, so it stays where it is built.
+// What one light's passes share: its target pair, the split table and the
+// program's settings. Textures point at surfaces held here, so it stays
+// where it is built.
 class LightPasses {
  public:
   LightPasses(const LightPasses&) = delete;  // its textures point into itself
@@ -141,21 +133,21 @@ class LightPasses {
   LightPasses(VisibilityPass& pass, const Ssv03Options& o, const SoftShadowLight& light,
               const raster::Texture& positions, const shaders::EmissionGrid<double>* emission)
       : pass_(pass),
-        packed_(o.packed),
+        options_(o),
         inner_(pass.visibility.width(), pass.visibility.height(), format()),
         outer_(pass.visibility.width(), pass.visibility.height(), format()),
-        split_(splitTable(packed_ ? o.channels : 1, packed_ ? o.dataBits() : 1)),
+        split_(splitTable(o.packed ? o.channels : 1, o.packed ? o.dataBits() : 1)),
         split_texture_(raster::Texture::tex1D(split_)),
         sector_texture_(
             raster::Texture::tex2D(light.rect ? squareSectorTable() : sphereSectorTable())),
         inner_texture_(raster::Texture::tex2D(inner_)),
         outer_texture_(raster::Texture::tex2D(outer_)) {
-    decode_.packed = packed_;
+    decode_.packed = o.packed;
     decode_.channels = o.channels;
     decode_.data_bits = o.dataBits();
     settings_.light = programLight(light);
     settings_.lut = o.lut;
-    settings_.packed = packed_;
+    settings_.packed = o.packed;
     settings_.positions = &positions;
     settings_.split = &split_texture_;
     settings_.tables.angle_cube = &angleCubeMap().texture;
@@ -171,8 +163,7 @@ class LightPasses {
         settings_.coverage4d = &coverage4d_texture_;
       }
     }
-    culling_ = o.culling;
-    options_.tight_rect = o.tight_rect;
+    wedge_options_.tight_rect = o.tight_rect;
     bounds_ =
         o.receiver_bounds ? receiverBounds(pass.scene) : wedgeBounds(pass.scene, light.center);
     clearTargets();
@@ -180,7 +171,7 @@ class LightPasses {
 
   raster::ColorSurface& inner() { return inner_; }
   raster::ColorSurface& outer() { return outer_; }
-  const SoftShadowWedgeOptions& wedgeOptions() const { return options_; }
+  const SoftShadowWedgeOptions& wedgeOptions() const { return wedge_options_; }
   const WedgeBounds& bounds() const { return bounds_; }
   void clearTargets() {
     inner_.clearColor(glm::vec4(0.0f));
@@ -200,11 +191,11 @@ class LightPasses {
 
  private:
   raster::ColorFormat format() const {
-    return packed_ ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F;
+    return options_.packed ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F;
   }
 
   VisibilityPass& pass_;
-  bool packed_;
+  const Ssv03Options& options_;
   raster::ColorSurface inner_, outer_, split_;
   raster::Texture split_texture_, sector_texture_, inner_texture_, outer_texture_;
   shaders::SsvDecode decode_;
@@ -212,9 +203,8 @@ class LightPasses {
   shaders::EmissionGrid<float> emission_;
   std::unique_ptr<raster::ColorSurface> coverage4d_;
   raster::Texture coverage4d_texture_;
-  SoftShadowWedgeOptions options_;
+  SoftShadowWedgeOptions wedge_options_;
   WedgeBounds bounds_;
-  bool culling_ = true;
   uint64_t wedges_ = 0, shaded_ = 0, inside_ = 0, nonzero_ = 0, non_finite_ = 0, eye_inside_ = 0;
   SoftShadowWedgeStats stats_;
 };
@@ -225,7 +215,7 @@ class LightPasses {
 // and to the inner target where it leaves, so V starts at 1 - (the signed
 // count) and the overlap of several loops adds up.
 void LightPasses::drawHardCounts(const ShadowVolumeStorage& storage, VolumeCounting counting) {
-  const glm::vec4 full = packed_ ? split_texture_.fetch(1023, 0) : glm::vec4(1, 0, 0, 0);
+  const glm::vec4 full = options_.packed ? split_texture_.fetch(1023, 0) : glm::vec4(1, 0, 0, 0);
   // z-fail's faces count where LESS fails: GREATER_EQUAL passes exactly there.
   raster::PipelineState faces =
       additiveFacesPass(counting == VolumeCounting::ZPass ? raster::CompareFunc::Less
@@ -280,7 +270,7 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
       c.plane_count = static_cast<int>(std::min<size_t>(planes.size(), shaders::kMaxHalfPlanes));
       for (int p = 0; p < c.plane_count; ++p)
         c.planes[p] = glm::vec4(glm::vec3(planes[p].n), static_cast<float>(planes[p].d));
-      c.test_inside = !culling_ || wedge.eye_inside[half];
+      c.test_inside = !options_.culling || wedge.eye_inside[half];
       eye_inside_ += wedge.eye_inside[half];
       for (const glm::dvec3& q : wedge.halves[half])
         clip[k].push_back(pass_.geometry.toClip(glm::vec3(q)));
@@ -291,7 +281,7 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
       raster::Framebuffer target = pass_.framebuffer;
       target.color[0] = half == 0 ? &inner_ : &outer_;
       const std::span<const glm::vec4> tris(clip[k]);
-      if (!culling_) {
+      if (!options_.culling) {
         pass_.device.draw(target, unculled, tris, shaders::ClipPositionVertex{}, fs);
       } else if (wedge.eye_inside[half]) {
         pass_.device.draw(target, shade_eye_inside, tris, shaders::ClipPositionVertex{}, fs);

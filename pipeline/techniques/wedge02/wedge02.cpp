@@ -37,15 +37,14 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
        param::flag("skip_shared_sides", true,
                    "on a side plane shared with the next wedge use s = 0 (they cancel) instead of "
                    "evaluating"),
-       param::choice("umbra", {"wedges", "hard"}, "wedges",
-                     "hard: LI starts from the hard shadow volume and each wedge adds its "
-                     "difference from its "
-                     "quad; wedges: LI starts at k and the wedges carry the umbra too"),
        param::choice(
-           "sides", {"paper", "light", "independent"}, "paper",
-           "side planes: shared, the paper's (front/front and back/back lines); shared, through "
-           "the "
-           "vertex and the light centre (holding the averaged quad normals); or one per wedge end"),
+           "umbra", {"wedges", "hard"}, "wedges",
+           "hard: LI starts from the hard shadow volume and each wedge adds its difference from "
+           "its quad; wedges: LI starts at k and the wedges carry the umbra too"),
+       param::choice("sides", {"paper", "light", "independent"}, "paper",
+                     "side planes: shared, the paper's (front/front and back/back lines); shared, "
+                     "through the vertex and the light centre (holding the averaged quad normals); "
+                     "or one per wedge end"),
        param::flag(
            "zmax_culling", true,
            "reject whole 8x8 blocks of wedge fragments behind the receivers (hierarchical depth)"),
@@ -53,15 +52,13 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
                      "drop silhouette edges within this angle of the direction to the light"),
        param::integer("acute_wedges", 0, 16, 0,
                       "extra wedges at each silhouette vertex sharper than acute_degrees (the "
-                      "paper's Figure 7; "
-                      "0: none)"),
+                      "paper's Figure 7; 0: none)"),
        param::number(
            "acute_degrees", 1.0, 179.0, 60.0,
            "a silhouette vertex is acute below this interior angle, as the light sees it"),
-       param::flag(
-           "connect_parallel", true,
-           "join a dropped edge's neighbours at its end nearer the light (else their ends stay "
-           "open)")}};
+       param::flag("connect_parallel", true,
+                   "join a dropped edge's neighbours at its end nearer the light (else their ends "
+                   "stay open)")}};
   return kInfo;
 }
 
@@ -243,20 +240,12 @@ shaders::WedgeProgramSettings programSettings(const VisibilityPass& pass, const 
 // the count is 0.
 void hardUmbra(VisibilityPass& pass, const glm::dvec3& c, const Wedge02Options& o,
                raster::ColorSurface& li) {
-  ShadowVolumeStorage storage;
-  raster::BatchScope batch(pass.device);
-  recordShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c), storage);
-  pass.log.add(batch.submit());
-  const raster::PipelineState lit = stencilSelectPass(raster::CompareFunc::Equal);
-  raster::Framebuffer fb = pass.framebuffer;
-  fb.color[0] = &li;
-  const std::span<const glm::vec4> quad(shaders::fullScreenQuad());
+  countShadowVolumes(pass, c, 0.0, chooseVolumeCounting(pass, "auto", c));
   if (o.integer()) {
-    pass.log.add(pass.device.draw(fb, lit, quad, shaders::ClipPositionVertex{},
-                                  shaders::ConstantInteger{o.k}));
+    drawWhereStencil(pass, li, raster::CompareFunc::Equal, shaders::ConstantInteger{o.k});
   } else {
-    pass.log.add(pass.device.draw(fb, lit, quad, shaders::ClipPositionVertex{},
-                                  shaders::ConstantColor{glm::vec4(static_cast<float>(o.k))}));
+    drawWhereStencil(pass, li, raster::CompareFunc::Equal,
+                     shaders::ConstantColor{glm::vec4(static_cast<float>(o.k))});
   }
 }
 
