@@ -51,6 +51,7 @@ target_compile_definitions(penumbra_pipeline PRIVATE
 # The ground truth and the error metrics: the one library that links Embree.
 add_library(penumbra_reference
   reference/metrics.cpp
+  reference/ray_start.cpp
   reference/reference.cpp
   reference/surface_points.cpp)
 add_library(penumbra::reference ALIAS penumbra_reference)

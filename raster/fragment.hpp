@@ -7,6 +7,7 @@
 
 #include <array>
 #include <concepts>
+#include <cstdint>
 #include <glm/vec4.hpp>
 
 #include "raster/limits.hpp"
@@ -39,6 +40,9 @@ struct FragmentInput {
   int x = 0, y = 0;  // pixel, top-left origin; the sample is at (x + 0.5, y + 0.5)
   float z = 0.0f;    // window depth after bias and clamp
   bool front_facing = true;
+  // The input triangle's index in its draw (GL's gl_PrimitiveID): a clipped
+  // triangle's pieces keep their source's index.
+  uint32_t primitive = 0;
   std::array<float, N> varyings{};  // perspective-correct
 };
 

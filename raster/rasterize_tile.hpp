@@ -129,6 +129,7 @@ void shadeColourOnly(const DrawContext& ctx, const SetupTriangle& tri, const Blo
     in.y = b.oy + (bit >> 3);
     in.z = zs[bit];
     in.front_facing = tri.front_facing;
+    in.primitive = tri.primitive;
     FragmentOutput<T> out;
     fs(in, out);
     staged.stage(ctx, bit, out);
@@ -194,6 +195,7 @@ bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const Triangl
   in.x = x;
   in.y = y;
   in.front_facing = tri.front_facing;
+  in.primitive = tri.primitive;
   in.z = zs[bit];
   uint32_t key = ctx.depth_test ? keys[bit] : 0;
   auto shade = [&]() -> bool {

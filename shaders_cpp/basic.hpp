@@ -62,4 +62,15 @@ struct ConstantInteger {
   }
 };
 
+// The object's id (the draw's constant) and the triangle's index in the draw
+// (gl_PrimitiveID) into two integer targets: which triangle each pixel shows.
+struct ObjectAndPrimitive {
+  static constexpr raster::FragmentTraits traits{.color_targets = 2};
+  int object = 0;
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<2>& out) const {
+    out.icolor[0] = glm::ivec4(object, 0, 0, 0);
+    out.icolor[1] = glm::ivec4(static_cast<int>(in.primitive), 0, 0, 0);
+  }
+};
+
 }  // namespace shaders

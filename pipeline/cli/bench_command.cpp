@@ -5,7 +5,8 @@
 // total and per pass, the error of V against the reference (receivers and
 // penumbra), and the deterministic counters and buffer memory of the last
 // run. A configuration with technique "reference" times the Embree
-// reference itself at its `samples` (seed 2, no cache), the row a user would
+// reference itself at its `samples` (seed 2, no cache, the fast mode: native
+// ISA and packets, reference.hpp), the row a user would
 // pick instead: every other row's time is also shown as a ratio against the
 // fastest reference row of equal or lower penumbra RMSE. Writes
 // OUT/results.json, results.csv and bench.md. `--shard i/n` runs the i-th of
@@ -288,6 +289,7 @@ int runBench(const BenchArgs& args) {
       ro.samples = std::stoi(c.set.at("samples"));
       ro.seed = 2;  // not the reference's own samples
       ro.threads = threads;
+      ro.fast = true;  // the fastest honest ray tracer, not the pinned one
       pipeline::Reference r;
       for (int i = 0; i < sweep.warmup + sweep.runs; ++i) {
         const auto t0 = std::chrono::steady_clock::now();
@@ -297,7 +299,7 @@ int runBench(const BenchArgs& args) {
         if (i >= sweep.warmup) totals.push_back(t);
       }
       v = r.visibility;
-      row["parameters"] = {{"samples", ro.samples}, {"seed", 2}};
+      row["parameters"] = {{"samples", ro.samples}, {"seed", 2}, {"mode", "fast"}};
       row["fragments_shaded"] = 0;
       row["buffer_bytes"] = static_cast<uint64_t>(w) * h * 5;  // V and the mask
       row["threads"] = threads;

@@ -41,7 +41,7 @@ struct ReferenceArgs {
   std::string scene, size, out_dir = "out", cache_dir;
   int samples = 1024, threads = 0, light = 0;
   uint64_t seed = 1;
-  bool primary = false, fixed_samples = false, quiet = false;
+  bool primary = false, fixed_samples = false, fast = false, quiet = false;
 };
 
 struct BenchArgs {

@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
                "the same light points for every pixel (accum's samples, for same-sample "
                "comparisons)");
   rf->add_flag("--primary", ref.primary, "surface points from camera rays, not the depth buffer");
+  rf->add_flag(
+      "--fast", ref.fast,
+      "native ISA and 16-ray packets: the same rays, not bit-pinned (for timing, not goldens)");
   rf->add_option("--cache", ref.cache_dir, "cache folder (\"\" = none)")->capture_default_str();
   rf->add_option("--out", ref.out_dir, "output folder")->capture_default_str();
   rf->add_option("--threads", ref.threads, "worker threads, 0 = all")->check(CLI::Range(0, 1024));

@@ -33,6 +33,7 @@ pipeline::Reference referenceFor(const pipeline::Scene& scene, int w, int h,
   o.seed = args.seed;
   o.primary_rays = args.primary;
   o.fixed_samples = args.fixed_samples;
+  o.fast = args.fast;
   o.threads = args.threads;
   o.cache_dir = args.cache_dir;
   Progress progress("reference (" + std::to_string(args.samples) + " rays per pixel)", h,

@@ -45,12 +45,7 @@ void orthonormalFrame(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b) {
   b = {c, sign + n.y * n.y * a, -n.y};
 }
 
-glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::dvec2& u) {
-  if (light.type == LightType::Rect) {
-    return light.center + (2.0 * u.x - 1.0) * light.half_u + (2.0 * u.y - 1.0) * light.half_v;
-  }
-  if (light.radius == 0.0) return light.center;
-  // Concentric map of [0,1)^2 to the unit disk.
+DiskSample concentricDisk(const glm::dvec2& u) {
   const double sx = 2.0 * u.x - 1.0, sy = 2.0 * u.y - 1.0;
   double r = 0.0, theta = 0.0;
   if (sx != 0.0 || sy != 0.0) {
@@ -63,12 +58,28 @@ glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::
     }
   }
   const SinCos sc = deterministicSinCos(theta);
+  return {r, sc.cos, sc.sin};
+}
+
+DiskFrame diskFrameFacing(const Light& light, const glm::dvec3& p) {
   glm::dvec3 n = p - light.center;
   const double len = glm::length(n);
   n = len > 0.0 ? n / len : glm::dvec3(0.0, 1.0, 0.0);
-  glm::dvec3 t, b;
-  orthonormalFrame(n, t, b);
-  return light.center + light.radius * r * (sc.cos * t + sc.sin * b);
+  DiskFrame f;
+  orthonormalFrame(n, f.t, f.b);
+  return f;
+}
+
+glm::dvec3 diskPoint(const Light& light, const DiskFrame& f, const DiskSample& d) {
+  return light.center + light.radius * d.r * (d.cos * f.t + d.sin * f.b);
+}
+
+glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::dvec2& u) {
+  if (light.type == LightType::Rect) {
+    return light.center + (2.0 * u.x - 1.0) * light.half_u + (2.0 * u.y - 1.0) * light.half_v;
+  }
+  if (light.radius == 0.0) return light.center;
+  return diskPoint(light, diskFrameFacing(light, p), concentricDisk(u));
 }
 
 glm::dvec3 receiversCentre(const Scene& scene) {

@@ -29,6 +29,20 @@ std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter = tr
 // spheres only: the disk faces p).
 glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::dvec2& u);
 
+// The sphere case in its parts, so that a caller with many points and one
+// sample set maps the samples to the disk once (the angles are the costly
+// part) and builds one frame per point: lightSamplePoint is
+// diskPoint(light, diskFrameFacing(light, p), concentricDisk(u)), bit for bit.
+struct DiskSample {
+  double r = 0.0, cos = 1.0, sin = 0.0;  // polar coordinates on the unit disk
+};
+DiskSample concentricDisk(const glm::dvec2& u);
+struct DiskFrame {
+  glm::dvec3 t{0.0}, b{0.0};  // orthonormal, perpendicular to p - centre
+};
+DiskFrame diskFrameFacing(const Light& light, const glm::dvec3& p);
+glm::dvec3 diskPoint(const Light& light, const DiskFrame& frame, const DiskSample& d);
+
 // The centre of the receiving objects' bounds (world, double): the point a
 // fixed sample set's sphere disk faces.
 glm::dvec3 receiversCentre(const Scene& scene);

@@ -8,6 +8,7 @@
 #include <memory>
 #include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include <embree3/rtcore.h>
 #include <oneapi/tbb/parallel_for.h>
@@ -18,13 +19,15 @@
 #include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/golden/fnv1a.hpp"
 #include "pipeline/io/image_io.hpp"
+#include "pipeline/reference/ray_start.hpp"
 #include "pipeline/reference/surface_points.hpp"
 #include "pipeline/scene/camera.hpp"
 
 namespace pipeline {
 namespace {
 
-constexpr int kCacheVersion = 1;  // bump when the computation changes
+constexpr int kCacheVersion =
+    2;  // 2: rays leave from rayStart (ray_start.hpp)  // bump when the computation changes
 
 struct EmbreeScene {
   RTCDevice device = nullptr;
@@ -42,10 +45,11 @@ void embreeError(void*, RTCError code, const char* message) {
 }
 
 // Objects with `include(object)` as one robust Embree scene.
-std::unique_ptr<EmbreeScene> buildEmbree(const Scene& scene, bool casters_only) {
+std::unique_ptr<EmbreeScene> buildEmbree(const Scene& scene, bool casters_only, bool fast) {
   auto e = std::make_unique<EmbreeScene>();
-  // SSE4.2: no FMA in Embree's kernels, so the same hits on every machine.
-  e->device = rtcNewDevice("isa=sse4.2");
+  // SSE4.2: no FMA in Embree's kernels, so the same hits on every machine;
+  // fast: the machine's widest ISA (its hits may differ in the last bit).
+  e->device = rtcNewDevice(fast ? "" : "isa=sse4.2");
   if (e->device == nullptr) throw std::runtime_error("Embree: cannot create a device");
   rtcSetDeviceErrorFunction(e->device, embreeError, nullptr);
   e->scene = rtcNewScene(e->device);
@@ -73,38 +77,129 @@ std::unique_ptr<EmbreeScene> buildEmbree(const Scene& scene, bool casters_only) 
   return e;
 }
 
-// Fraction of the light's samples visible from p: the points `fixed` when
-// given, otherwise the unit samples mapped to the light as seen from p;
-// with `weights` (a textured light) the fraction of their summed weight.
-float visibility(RTCScene occluders, const Light& light, const glm::dvec3& p,
-                 const std::vector<glm::dvec2>& samples, const std::vector<glm::dvec3>& fixed,
-                 const std::vector<double>& weights) {
+// The start of the shadow rays of a point on triangle t of scene object o.
+RayStart startOn(const Scene& scene, int object, int triangle, const glm::dvec3& p) {
+  const TriangleMesh& m = scene.objects[static_cast<size_t>(object)].mesh;
+  const auto& t = m.triangles[static_cast<size_t>(triangle)];
+  return rayStart(m.positions[t[0]], m.positions[t[1]], m.positions[t[2]], p);
+}
+
+// The light's sample points: world points that never depend on the surface
+// point (a rect or point light, or the fixed set), or a sphere's disk
+// samples, mapped once and turned to face each point.
+class SampleSet {
+ public:
+  SampleSet(const Light& light, const std::vector<glm::dvec2>& samples,
+            std::vector<glm::dvec3> fixed, const std::vector<double>& weights)
+      : light_(light), fixed_(std::move(fixed)), weights_(weights), count_(samples.size()) {
+    const bool facing = light.type == LightType::Sphere && light.radius > 0.0;
+    if (fixed_.empty() && !facing) {
+      for (const glm::dvec2& u : samples)
+        fixed_.push_back(lightSamplePoint(light, glm::dvec3(0.0), u));
+    }
+    if (fixed_.empty()) {
+      for (const glm::dvec2& u : samples)
+        disk_.push_back(concentricDisk(u));
+    }
+  }
+  size_t size() const { return count_; }
+  const std::vector<double>& weights() const { return weights_; }
+  DiskFrame frame(const RayStart& start) const {
+    return disk_.empty() ? DiskFrame{} : diskFrameFacing(light_, start.point);
+  }
+  glm::dvec3 point(size_t s, const DiskFrame& frame) const {
+    return disk_.empty() ? fixed_[s] : diskPoint(light_, frame, disk_[s]);
+  }
+  bool dark(size_t s) const { return !weights_.empty() && weights_[s] == 0.0; }  // no ray
+
+ private:
+  const Light& light_;
+  std::vector<glm::dvec3> fixed_;
+  std::vector<DiskSample> disk_;
+  const std::vector<double>& weights_;
+  size_t count_;
+};
+
+// Origin, direction and extent of the ray from the start to sample point q:
+// the origin is off the surface already (tnear 0), the ray stops short of
+// the light.
+struct ShadowRay {
+  glm::vec3 org, dir;
+  static constexpr float kTnear = 0.0f, kTfar = 1.0f - 1e-4f;
+};
+
+ShadowRay shadowRay(const RayStart& start, const glm::dvec3& q) {
+  const glm::vec3 o = rayOrigin(start, q);
+  return {o, glm::vec3(q - glm::dvec3(o))};
+}
+
+// V from which samples were seen: the visible share of the count, or of the
+// summed weights of a textured light (they sum to 1).
+float shareVisible(const SampleSet& set, const std::vector<uint8_t>& lit) {
+  if (!set.weights().empty()) {
+    double visible_weight = 0.0;
+    for (size_t s = 0; s < lit.size(); ++s)
+      if (lit[s]) visible_weight += set.weights()[s];
+    return static_cast<float>(visible_weight);
+  }
+  int visible = 0;
+  for (uint8_t l : lit)
+    visible += l;
+  return static_cast<float>(visible) / static_cast<float>(lit.size());
+}
+
+// Which samples the start sees, one rtcOccluded1 per ray (the pinned mode).
+void traceSingle(RTCScene occluders, const SampleSet& set, const RayStart& start,
+                 std::vector<uint8_t>& lit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  int visible = 0;
-  double visible_weight = 0.0;
-  for (size_t s = 0; s < samples.size(); ++s) {
-    const glm::dvec3 q = fixed.empty() ? lightSamplePoint(light, p, samples[s]) : fixed[s];
+  const DiskFrame frame = set.frame(start);
+  for (size_t s = 0; s < lit.size(); ++s) {
+    lit[s] = 0;
+    if (set.dark(s)) continue;
+    const ShadowRay r = shadowRay(start, set.point(s, frame));
     RTCRay ray{};
-    ray.org_x = static_cast<float>(p.x);
-    ray.org_y = static_cast<float>(p.y);
-    ray.org_z = static_cast<float>(p.z);
-    ray.dir_x = static_cast<float>(q.x - p.x);
-    ray.dir_y = static_cast<float>(q.y - p.y);
-    ray.dir_z = static_cast<float>(q.z - p.z);
-    // In units of the distance to the sample: skip the point's own surface,
-    // stop short of the light.
-    ray.tnear = 1e-4f;
-    ray.tfar = 1.0f - 1e-4f;
+    ray.org_x = r.org.x;
+    ray.org_y = r.org.y;
+    ray.org_z = r.org.z;
+    ray.dir_x = r.dir.x;
+    ray.dir_y = r.dir.y;
+    ray.dir_z = r.dir.z;
+    ray.tnear = ShadowRay::kTnear;
+    ray.tfar = ShadowRay::kTfar;
     ray.mask = 0xffffffffu;
-    if (!weights.empty() && weights[s] == 0.0) continue;  // a black texel: no ray
     rtcOccluded1(occluders, &ctx, &ray);
-    const bool lit = ray.tfar >= 0.0f;  // occluded rays come back with tfar = -inf
-    visible += lit;
-    if (lit && !weights.empty()) visible_weight += weights[s];
+    lit[s] = ray.tfar >= 0.0f ? 1 : 0;  // occluded rays come back with tfar = -inf
   }
-  if (!weights.empty()) return static_cast<float>(visible_weight);  // they sum to 1
-  return static_cast<float>(visible) / static_cast<float>(samples.size());
+}
+
+// The same rays sixteen at a time (rtcOccluded16; the fast mode).
+void tracePackets(RTCScene occluders, const SampleSet& set, const RayStart& start,
+                  std::vector<uint8_t>& lit) {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  const DiskFrame frame = set.frame(start);
+  for (size_t s0 = 0; s0 < lit.size(); s0 += 16) {
+    alignas(64) RTCRay16 rays{};
+    alignas(64) int valid[16] = {};
+    for (size_t k = 0; k < 16 && s0 + k < lit.size(); ++k) {
+      if (set.dark(s0 + k)) continue;
+      const ShadowRay r = shadowRay(start, set.point(s0 + k, frame));
+      rays.org_x[k] = r.org.x;
+      rays.org_y[k] = r.org.y;
+      rays.org_z[k] = r.org.z;
+      rays.dir_x[k] = r.dir.x;
+      rays.dir_y[k] = r.dir.y;
+      rays.dir_z[k] = r.dir.z;
+      rays.tnear[k] = ShadowRay::kTnear;
+      rays.tfar[k] = ShadowRay::kTfar;
+      rays.mask[k] = 0xffffffffu;
+      valid[k] = -1;
+    }
+    rtcOccluded16(valid, occluders, &ctx, &rays);
+    for (size_t k = 0; k < 16 && s0 + k < lit.size(); ++k)
+      lit[s0 + k] = valid[k] != 0 && rays.tfar[k] >= 0.0f ? 1 : 0;
+  }
 }
 
 }  // namespace
@@ -114,7 +209,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   const Light& light = scene.lights.at(static_cast<size_t>(light_index));
   const std::vector<glm::dvec2> samples =
       stratifiedSamples(options.samples, options.seed, options.jitter);
-  const std::vector<glm::dvec3> fixed =
+  std::vector<glm::dvec3> fixed =
       options.fixed_samples ? fixedLightSamples(scene, light, samples) : std::vector<glm::dvec3>{};
   // A textured rect light: each sample weighted by the emission under it.
   const std::vector<double> weights = emissionSampleWeights(light, samples);
@@ -128,6 +223,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   // Surface points: rasterized, or the camera rays' first hits.
   std::vector<glm::dvec3> position(n);
   std::vector<int32_t> object(n, -1);
+  std::vector<int32_t> triangle(n, -1);
   std::unique_ptr<EmbreeScene> all;
   Fnv1a key;
   key.value(kCacheVersion);
@@ -136,6 +232,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   key.value(options.seed);
   key.value(options.jitter);
   key.value(options.fixed_samples);
+  key.value(options.fast);
   key.value(w);
   key.value(h);
   key.value(light.type);
@@ -156,8 +253,10 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
     const SurfacePoints sp = surfacePoints(scene, w, h, options.threads);
     position = sp.position;
     object = sp.object;
+    triangle = sp.triangle;
     key.add(sp.depth_keys.data(), sp.depth_keys.size() * 4);
     key.add(object.data(), object.size() * 4);
+    key.add(triangle.data(), triangle.size() * 4);
   }
   char hex[32];
   std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(key.h));
@@ -178,14 +277,16 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
     }
   }
 
-  const std::unique_ptr<EmbreeScene> casters = buildEmbree(scene, true);
-  if (options.primary_rays) all = buildEmbree(scene, false);
+  const std::unique_ptr<EmbreeScene> casters = buildEmbree(scene, true, options.fast);
+  if (options.primary_rays) all = buildEmbree(scene, false, options.fast);
+  const SampleSet set(light, samples, std::move(fixed), weights);
   const Mat4 inv = inverse(vp);
   std::atomic<int> rows_done{0};
   std::mutex progress_mutex;  // the callback need not be thread-safe
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
+      std::vector<uint8_t> lit(samples.size());
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
       for (int x = 0; x < w; ++x) {
@@ -207,11 +308,17 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
           rtcIntersect1(all->scene, &ctx, &hit);
           if (hit.hit.geomID == RTC_INVALID_GEOMETRY_ID) continue;
           object[i] = all->object_of_geometry[hit.hit.geomID];
+          triangle[i] = static_cast<int32_t>(hit.hit.primID);
           position[i] = a + static_cast<double>(hit.ray.tfar) * (b - a);
         }
         if (object[i] < 0) continue;
         ref.receiver[i] = scene.objects[static_cast<size_t>(object[i])].receives ? 1 : 0;
-        ref.visibility[i] = visibility(casters->scene, light, position[i], samples, fixed, weights);
+        const RayStart start = startOn(scene, object[i], triangle[i], position[i]);
+        if (options.fast)
+          tracePackets(casters->scene, set, start, lit);
+        else
+          traceSingle(casters->scene, set, start, lit);
+        ref.visibility[i] = shareVisible(set, lit);
       }
       const int done = ++rows_done;
       if (options.progress) {

@@ -3,7 +3,8 @@
 // stratified samples on the light (light_samples.hpp; for a sphere, the disk
 // facing P). Occluders are the scene's casters. P is the rasterized surface
 // point (surface_points.hpp) or, in primary mode, the first hit of a camera
-// ray through the pixel centre; pixels without a surface have V = 1. A
+// ray through the pixel centre; pixels without a surface have V = 1. Rays
+// leave from just off P's triangle, to the side they go (ray_start.hpp). A
 // textured rect light weighs each sample by the emission under it
 // (light_emission.hpp): V is the visible share of the summed weights.
 //
@@ -11,7 +12,8 @@
 // same arithmetic on every x86-64 machine) and the scene with
 // RTC_SCENE_FLAG_ROBUST; rays are independent, so any thread count gives the
 // same result. Results are cached on disk keyed by a hash of everything that
-// determines them, written atomically.
+// determines them, written atomically. The fast mode trades the pinned bits
+// for packets on the native ISA.
 #pragma once
 
 #include <cstdint>
@@ -31,6 +33,10 @@ struct ReferenceOptions {
   // what accum uses) instead of a sphere's disk facing each P.
   bool fixed_samples = false;
   bool primary_rays = false;  // P from camera rays instead of the depth buffer
+  // The machine's widest ISA and rtcOccluded16 packets instead of pinned
+  // SSE4.2 single rays: the same rays, hits that may differ where a ray
+  // grazes an edge (FMA), so not for goldens; for timing against techniques.
+  bool fast = false;
   int threads = 0;
   std::string cache_dir;                              // "" = no cache
   std::function<void(int done, int total)> progress;  // rows

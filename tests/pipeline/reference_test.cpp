@@ -11,7 +11,9 @@
 
 #include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/ray_start.hpp"
 #include "pipeline/reference/reference.hpp"
+#include "pipeline/reference/surface_points.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
@@ -40,7 +42,7 @@ TEST(Reference, SameBitsForAnyThreadCountAndFromTheCache) {
   EXPECT_EQ(a.receiver, c.receiver);
   // The pinned result: Embree's SSE4.2 kernels, the robust scene flag and the
   // deterministic sample set give these bits on every x86-64 machine.
-  EXPECT_EQ(fnv1a(a.visibility.data(), a.visibility.size() * 4), 0x42bcec4ad1cd8da7ull)
+  EXPECT_EQ(fnv1a(a.visibility.data(), a.visibility.size() * 4), 0xe09271f2cacd2369ull)
       << std::hex << fnv1a(a.visibility.data(), a.visibility.size() * 4);
 }
 
@@ -71,6 +73,101 @@ TEST(Reference, LitUmbraAndPenumbraWhereTheyShouldBe) {
   for (size_t i = 0; i < p.receiver.size(); ++i)
     same += p.receiver[i] == r.receiver[i];
   EXPECT_GT(same, p.receiver.size() * 99 / 100);
+}
+
+// A convex caster seen from afar (a D24 step is ~4e-5 along the view ray at
+// 8 units) under a small light 3 units away that grazes the terminator: the
+// rays of a point that lands under its face used to hit that face (tnear was
+// only 1e-4 of the segment). With the ray start of ray_start.hpp no face
+// with the whole light above its plane loses a single ray.
+TEST(Reference, AConvexCastersLitSideKeepsFullVisibilityAtGrazingLight) {
+  const pipeline::Scene scene = pipeline::parseScene(
+      R"({"camera": {"eye": [0.0, 0.0, 8.0], "target": [0.0, 0.0, 0.0], "up": [0.0, 1.0, 0.0],
+                     "fov_y": 16.0, "near": 0.1, "far": 100.0},
+          "lights": [{"type": "sphere", "center": [3.0, 0.0, 0.0], "radius": 0.02}],
+          "objects": [{"mesh": ")" +
+          testing_support::dataPath("meshes/sphere.drc") + R"(", "transform": {"scale": 1.0}}]})",
+      "grazing", "/");
+  constexpr int kSize = 160;
+  pipeline::ReferenceOptions o;
+  o.samples = 16;
+  const pipeline::Reference r = pipeline::computeReference(scene, 0, kSize, kSize, o);
+  const pipeline::SurfacePoints sp = pipeline::surfacePoints(scene, kSize, kSize);
+  const pipeline::Light& light = scene.lights[0];
+  const pipeline::TriangleMesh& m = scene.objects[0].mesh;
+  size_t lit = 0, grazing = 0, darkened = 0;
+  for (size_t i = 0; i < sp.object.size(); ++i) {
+    if (sp.object[i] < 0) continue;
+    const auto& t = m.triangles[static_cast<size_t>(sp.triangle[i])];
+    const glm::dvec3 a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
+    const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+    const double height = glm::dot(n, light.center - a);  // of the light's centre over the plane
+    if (height <= 1.01 * light.radius) continue;          // part of the light is below the face
+    ++lit;
+    // The light's centre less than 3 degrees above the face's plane.
+    if (height < std::sin(3.0 * M_PI / 180.0) * glm::length(light.center - a)) ++grazing;
+    if (r.visibility[i] != 1.0f) ++darkened;
+  }
+  EXPECT_EQ(darkened, 0u) << "of " << lit << " lit pixels, " << grazing << " at grazing light";
+  EXPECT_GT(lit, 4000u);
+  EXPECT_GT(grazing, 300u);
+}
+
+// The fast mode traces the same rays in packets on the native ISA: on the
+// default scene its V differs from the pinned mode's by at most a few rays
+// on a few pixels, far inside the Monte Carlo noise of 64 samples (a
+// penumbra pixel's standard deviation is ~0.02 there).
+TEST(Reference, FastModeTracesTheSameRaysWithinNoiseOfThePinnedMode) {
+  pipeline::ReferenceOptions o;
+  o.samples = 64;
+  const pipeline::Reference pinned = pipeline::computeReference(defaultScene(), 0, 96, 96, o);
+  o.fast = true;
+  const pipeline::Reference fast = pipeline::computeReference(defaultScene(), 0, 96, 96, o);
+  EXPECT_NE(fast.key, pinned.key);  // cached apart
+  size_t differ = 0, penumbra = 0;
+  float worst = 0.0f;
+  for (size_t i = 0; i < pinned.visibility.size(); ++i) {
+    const float d = std::abs(fast.visibility[i] - pinned.visibility[i]);
+    differ += d != 0.0f;
+    worst = std::max(worst, d);
+    penumbra += pinned.visibility[i] > 0.0f && pinned.visibility[i] < 1.0f;
+  }
+  EXPECT_GT(penumbra, 100u);
+  EXPECT_LE(differ, penumbra / 50) << differ << " of " << penumbra;
+  EXPECT_LE(worst, 2.0f / 64.0f);
+}
+
+// Hand values: the point goes onto the plane, then 2^-18 x its largest
+// coordinate magnitude off it toward the sample's side, each component of
+// the float origin rounded away from the plane.
+TEST(RayStart, ProjectsOntoThePlaneThenOffsetsToTheSideTheRayLeavesBy) {
+  const pipeline::RayStart s =
+      pipeline::rayStart({0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0.25, 0.25, -1e-6});
+  EXPECT_EQ(s.point, glm::dvec3(0.25, 0.25, 0.0));
+  EXPECT_EQ(s.normal, glm::dvec3(0.0, 0.0, 1.0));
+  EXPECT_EQ(s.offset, 0x1p-18);  // the largest magnitude is b's and c's 1
+  EXPECT_EQ(pipeline::rayOrigin(s, {0.25, 0.25, 5.0}), glm::vec3(0.25f, 0.25f, 0x1p-18f));
+  EXPECT_EQ(pipeline::rayOrigin(s, {3.0, 0.0, -5.0}), glm::vec3(0.25f, 0.25f, -0x1p-18f));
+  EXPECT_EQ(pipeline::rayOrigin(s, {3.0, 0.0, 0.0}),
+            glm::vec3(0.25f, 0.25f, 0x1p-18f));  // in the plane: front
+
+  // x0 (1 +- 2^-18) with x0 = float(1.1) needs 42 bits: the float origin is
+  // the first float beyond it, away from the plane, on either side (round
+  // to nearest would land on the plane's side of one of them).
+  const float x0 = 1.1f;
+  const pipeline::RayStart t =
+      pipeline::rayStart({x0, 0, 0}, {x0, 1, 0}, {x0, 0, 1}, {1.1, 0.5, 0.5});
+  EXPECT_EQ(t.normal, glm::dvec3(1.0, 0.0, 0.0));
+  EXPECT_EQ(t.offset, 0x1p-18 * static_cast<double>(x0));
+  const double above = static_cast<double>(x0) + t.offset,
+               below = static_cast<double>(x0) - t.offset;
+  const float up = pipeline::rayOrigin(t, {5.0, 0.5, 0.5}).x;
+  EXPECT_GT(static_cast<double>(up), above);
+  EXPECT_LT(static_cast<double>(std::nextafter(up, 0.0f)), above);
+  const float down = pipeline::rayOrigin(t, {-5.0, 0.5, 0.5}).x;
+  EXPECT_LT(static_cast<double>(down), below);
+  EXPECT_GT(static_cast<double>(std::nextafter(down, 2.0f)), below);
+  EXPECT_TRUE(static_cast<float>(above) != up || static_cast<float>(below) != down);
 }
 
 TEST(LightSamples, StratifiedOnePerCellAndOnTheLight) {
