@@ -238,6 +238,28 @@ nlohmann::json header(const GoldenBuffer& b) {
           {"file", dataFile(b)}};
 }
 
+// The buffer a golden's entry describes, its values read from its stored
+// file; false when the entry is incomplete, the file is missing or
+// unreadable, or its values do not hash to the entry's hash.
+bool readStored(const std::string& folder, const nlohmann::json& entry, GoldenBuffer& stored) {
+  try {
+    stored.name = entry.at("name").get<std::string>();
+    stored.format = entry.at("format").get<std::string>();
+    stored.width = entry.at("width").get<int>();
+    stored.height = entry.at("height").get<int>();
+    stored.channels = entry.at("channels").get<int>();
+    stored.model = entry.at("model").get<std::string>();
+    const std::string type = entry.at("type").get<std::string>();
+    const auto* t = std::find(std::begin(kTypeNames), std::end(kTypeNames), type);
+    if (t == std::end(kTypeNames)) return false;
+    stored.type = static_cast<ElementType>(t - std::begin(kTypeNames));
+    const std::string file = folder + "/" + entry.value("file", dataFile(stored));
+    return readData(file, stored) && hex(stored.hash()) == entry.at("hash").get<std::string>();
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
 }  // namespace
 
 uint64_t GoldenBuffer::hash() const {
@@ -349,9 +371,21 @@ GoldenCheck checkGolden(const std::string& dir, const std::string& name,
       problem(GoldenCheck::Status::Missing, name + "/" + actual.name + ": not in the golden");
       continue;
     }
+    // The stored values first, on every check: a golden whose image was
+    // edited without its hash (or the reverse) is corrupt even when the
+    // frame matches the hash, so the picture a reviewer sees is the one the
+    // hash approves.
+    GoldenBuffer expected;
+    if (!readStored(dir + "/" + name, *entry, expected)) {
+      problem(GoldenCheck::Status::Corrupt,
+              name + "/" + actual.name + ": corrupt golden: " + dir + "/" + name + "/" +
+                  entry->value("file", dataFile(actual)) +
+                  " is missing, unreadable or does not match the hash in " + json_path);
+      continue;
+    }
     const nlohmann::json want = header(actual);
     if (entry->value("hash", "") == want["hash"]) continue;
-    // Layout first: a different format, size or model is reported as such.
+    // Layout next: a different format, size or model is reported as such.
     bool layout_differs = false;
     for (const char* key : {"format", "width", "height", "channels", "type", "model"}) {
       if (!entry->contains(key) || (*entry)[key] != want[key]) {
@@ -362,14 +396,6 @@ GoldenCheck checkGolden(const std::string& dir, const std::string& name,
       }
     }
     if (layout_differs) continue;
-    GoldenBuffer expected = actual;
-    const std::string data = dir + "/" + name + "/" + entry->value("file", dataFile(actual));
-    if (!readData(data, expected) || hex(expected.hash()) != entry->value("hash", "")) {
-      problem(GoldenCheck::Status::Corrupt,
-              name + "/" + actual.name + ": corrupt golden: " + data +
-                  " is missing, unreadable or does not match the hash in " + json_path);
-      continue;
-    }
     problem(GoldenCheck::Status::Mismatch, describeDiff(name, expected, actual, report_dir));
   }
   for (const nlohmann::json& b : doc["buffers"]) {

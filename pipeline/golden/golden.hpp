@@ -5,8 +5,9 @@
 // size, channels, the precision model it was made under, and the FNV-1a-64
 // hash of all of these and the bytes) and DIR/NAME/ (per buffer BUFFER.png, a
 // preview, and for buffers that are not 8-bit, BUFFER.exr, the exact values).
-// checkGolden compares hashes and, on a mismatch, reads the stored values to
-// report the first differing pixel, the count of differing pixels and the
+// checkGolden first verifies each stored file against its hash (an edited
+// image or hash is a corrupt golden), then compares hashes and, on a
+// mismatch, uses the stored values to report the first differing pixel, the count of differing pixels and the
 // largest difference per channel, and writes actual, expected, diff and heat
 // map images. Goldens are only written by writeGolden (an explicit update).
 #pragma once

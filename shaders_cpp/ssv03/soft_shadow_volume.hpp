@@ -193,17 +193,34 @@ struct SsvDecode {
   }
 };
 
-// V = clamp(1 + (inner - outer) / max, 0, 1).
+// V = clamp(1 + (inner - outer) / max, 0, 1), counting what the clamp
+// changed: below 0 (overlapping occluders summed past black, the paper's
+// additive approximation), above 1 (more light than unoccluded) and not
+// finite.
+enum SsvResolveCount {
+  kSsvBelowZero = 0,
+  kSsvAboveOne = 1,
+  kSsvNotFinite = 2,
+  kSsvResolveCounts = 3
+};
+
 struct SsvResolve {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const raster::Texture* inner = nullptr;
   const raster::Texture* outer = nullptr;
   SsvDecode decode;
+  std::atomic<uint64_t>* counts = nullptr;  // kSsvResolveCounts of them
   auto sampledTextures() const { return std::array{inner, outer}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const float a = decode.value(inner->fetch(in.x, in.y));
     const float s = decode.value(outer->fetch(in.x, in.y));
-    out.color[0] = glm::vec4(std::clamp(1.0f + (a - s) / decode.max(), 0.0f, 1.0f));
+    const float v = 1.0f + (a - s) / decode.max();
+    if (counts != nullptr) {
+      if (!std::isfinite(v)) counts[kSsvNotFinite].fetch_add(1, std::memory_order_relaxed);
+      if (v < 0.0f) counts[kSsvBelowZero].fetch_add(1, std::memory_order_relaxed);
+      if (v > 1.0f) counts[kSsvAboveOne].fetch_add(1, std::memory_order_relaxed);
+    }
+    out.color[0] = glm::vec4(std::clamp(v, 0.0f, 1.0f));
   }
 };
 

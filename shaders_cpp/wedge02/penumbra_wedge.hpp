@@ -204,15 +204,26 @@ struct PenumbraWedgeProgram {
   }
 };
 
-// V = clamp(LI, 0, k) / k from the light-intensity buffer (R16_SINT or R32F).
+// V = clamp(LI, 0, k) / k from the light-intensity buffer (R16_SINT or R32F),
+// counting what the clamp changed: LI below 0 (overlapping penumbrae summed
+// past black, the paper's additive approximation), above k (lighter than
+// unoccluded: a wedge that added light where none was taken) and not finite.
+enum ResolveCount { kBelowZero = 0, kAboveK = 1, kNotFinite = 2, kResolveCounts = 3 };
+
 struct LightIntensityResolve {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const raster::Texture* source = nullptr;
   float k = 255.0f;
+  std::atomic<uint64_t>* counts = nullptr;  // kResolveCounts of them
   auto sampledTextures() const { return std::array{source}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    const float li = std::clamp(source->fetch(in.x, in.y).r, 0.0f, k);
-    out.color[0] = glm::vec4(li / k);
+    const float li = source->fetch(in.x, in.y).r;
+    if (counts != nullptr) {
+      if (!std::isfinite(li)) counts[kNotFinite].fetch_add(1, std::memory_order_relaxed);
+      if (li < 0.0f) counts[kBelowZero].fetch_add(1, std::memory_order_relaxed);
+      if (li > k) counts[kAboveK].fetch_add(1, std::memory_order_relaxed);
+    }
+    out.color[0] = glm::vec4(std::clamp(li, 0.0f, k) / k);
   }
 };
 

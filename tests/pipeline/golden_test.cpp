@@ -136,6 +136,33 @@ TEST(Golden, CorruptedGoldensFailClearly) {
       << c.summary();
 }
 
+// The frame still matches the recorded hash, but the stored image a reviewer
+// looks at was edited (one value of the EXR, then one byte of the PNG): the
+// check reads and verifies the stored files every time, not only on a
+// mismatch.
+TEST(Golden, AStoredImageEditedBehindItsHashFailsEvenWhenTheFrameMatches) {
+  const std::string dir = testing_support::scratchDir();
+  auto buffers = sampleBuffers();
+  pipeline::writeGolden(dir, "sample", buffers);
+  ASSERT_EQ(pipeline::checkGolden(dir, "sample", buffers, "").status, GoldenCheck::Status::Match);
+  auto edited = buffers;
+  edited[1].bytes[0] ^= 1;
+  edited[0].bytes[5] ^= 1;
+  pipeline::writeGolden(dir, "edited", edited);
+  for (const char* file : {"V.exr", "lit.png"}) {
+    const std::string stored = dir + "/sample/" + std::string(file);
+    const std::string saved = stored + ".saved";
+    std::filesystem::copy_file(stored, saved);
+    std::filesystem::copy_file(dir + "/edited/" + std::string(file), stored,
+                               std::filesystem::copy_options::overwrite_existing);
+    const GoldenCheck c = pipeline::checkGolden(dir, "sample", buffers, "");
+    EXPECT_EQ(c.status, GoldenCheck::Status::Corrupt) << file;
+    EXPECT_NE(c.summary().find("corrupt golden: " + stored), std::string::npos) << c.summary();
+    std::filesystem::rename(saved, stored);
+  }
+  EXPECT_EQ(pipeline::checkGolden(dir, "sample", buffers, "").status, GoldenCheck::Status::Match);
+}
+
 TEST(Golden, UpdatesAreRefusedInCiUnlessForced) {
   ::setenv("CI", "true", 1);
   EXPECT_FALSE(pipeline::goldenUpdateAllowed(false));

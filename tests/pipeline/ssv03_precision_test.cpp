@@ -18,6 +18,7 @@
 #include "pipeline/io/image_io.hpp"
 #include "raster/pixel_trace.hpp"
 #include "tests/pipeline/degenerate_scenes.hpp"
+#include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -86,7 +87,8 @@ const uint8_t* px(const pipeline::Image8& im, int x, int y) {
          static_cast<size_t>(im.channels) * (static_cast<size_t>(y) * im.width + x);
 }
 
-void carryStudy(int carry_bits, int max_k) {
+void carryStudy(int carry_bits, int max_k, const std::array<int, 4>& want_bytes,
+                int want_saturation) {
   const int data_bits = 8 - carry_bits;
   const std::map<std::string, std::string> set = {{"carry_bits", std::to_string(carry_bits)}};
   const Frame one = renderPlates(1, set, 0, 0);
@@ -153,14 +155,17 @@ void carryStudy(int carry_bits, int max_k) {
   } else {
     EXPECT_EQ(saturated_at, -1);
   }
+  // The figures precision.md section 22 quotes.
+  EXPECT_EQ(bytes1, want_bytes);
+  EXPECT_EQ(saturated_at, want_saturation);
 }
 
 TEST(Ssv03Precision, PaperPackingIsExactUntilTheLargestDigitFillsItsChannel) {
-  carryStudy(5, 64);  // 3 data bits: the largest digit is 7, first overflow at 37
+  carryStudy(5, 64, {4, 6, 7, 0}, 37);  // 3 data bits: the largest digit is 7, overflow at 37
 }
 
 TEST(Ssv03Precision, FourCarryBitsOverflowSooner) {
-  carryStudy(4, 24);  // 4 data bits: digits up to 15, overflow from 255 / 15 + 1 = 18
+  carryStudy(4, 24, {8, 4, 15, 1}, 18);  // 4 data bits: digits up to 15, 255 / 15 + 1 = 18
 }
 
 // One plate: the packed V is the float32 one up to the split table's
@@ -184,24 +189,21 @@ TEST(Ssv03Precision, PackedIsTheFloatTargetToTwelveBits) {
   EXPECT_LT(worst, 0.02);  // a few wedges' roundings of 1/2046 each
 }
 
-TEST(Ssv03Technique, NoNanAndUnitRangeInDegenerateConfigurations) {
+TEST(Ssv03Technique, NoGuardFiresInDegenerateConfigurations) {
   const auto cases = testing_support::degenerateScenes();
   const std::vector<std::map<std::string, std::string>> variants = {
       {}, {{"program", "lut"}}, {{"target", "float32"}}, {{"culling", "false"}}};
   for (const auto& [what, scene] : cases) {
     for (const auto& set : variants) {
-      pipeline::RenderOptions o;
-      o.technique = "ssv03";
-      o.width = o.height = 48;
-      o.overrides = set;
-      const pipeline::RenderResult r = pipeline::render(scene, o);
-      for (float x : pipeline::surfaceValues(*r.visibility[0]).pixels)
-        ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f) << what;
-      for (const pipeline::PassRecord& p : r.passes)
-        for (const auto& [n, v] : p.technique_counters)
-          if (n == "non_finite_terms") {
-            EXPECT_EQ(v, 0u) << what;
-          }
+      pipeline::RenderResult r;
+      testing_support::renderTechniqueV(scene, "ssv03", set, 48, &r);
+      for (const char* guard : {"non_finite_terms", "v_not_finite"})
+        EXPECT_EQ(testing_support::techniqueCounter(r, guard), 0u) << what << ": " << guard;
+      // Found, not fixed: V above 1 before the clamp, on 72-74 of 2,304
+      // pixels with an edge along the direction to the light, 31 with the
+      // light in a face's plane, 2 with edges crossing the light (0 on the
+      // issue scenes). A ratchet until the degenerate wedges are fixed.
+      EXPECT_LE(testing_support::techniqueCounter(r, "v_above_one"), 74u) << what;
     }
   }
 }

@@ -327,18 +327,31 @@ pipeline::Scene shippedScene(const std::string& name) {
   return pipeline::loadScene(testing_support::dataPath("scenes/" + name + ".json"));
 }
 
-TEST(Ssv03Technique, FiniteAndInUnitRangeOnTheIssueScenes) {
+// The resolve clamps V to [0, 1], so V's range proves nothing; its counters
+// do: V is never above 1 before the clamp (no light where none is), never
+// non-finite, no edge term is non-finite, and on a single convex caster (the
+// cylinder) V never goes below 0 either (no overlapping loops to sum past
+// black; the default scene's concave bunny does, on 15-19 of 2,304 pixels).
+TEST(Ssv03Technique, NoGuardFiresOnTheIssueScenes) {
   const std::vector<std::map<std::string, std::string>> variants = {
       {}, {{"program", "lut"}}, {{"target", "float32"}}, {{"channels", "1"}, {"carry_bits", "2"}}};
   for (const char* name : {"default", "cylinder", "overlap", "acute", "teapots"}) {
     const pipeline::Scene s = shippedScene(name);
     for (const auto& set : variants) {
-      const auto v = renderV(s, set, 48);
-      size_t soft = 0;
-      for (float x : v) {
-        ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f) << name << " " << x;
-        soft += x > 0.0f && x < 1.0f;
+      pipeline::RenderResult r;
+      const auto v = renderV(s, set, 48, &r);
+      EXPECT_EQ(testing_support::techniqueCounter(r, "v_above_one"), 0u) << name;
+      EXPECT_EQ(testing_support::techniqueCounter(r, "v_not_finite"), 0u) << name;
+      EXPECT_EQ(testing_support::techniqueCounter(r, "non_finite_terms"), 0u) << name;
+      if (std::string(name) == "cylinder") {
+        EXPECT_EQ(testing_support::techniqueCounter(r, "v_below_zero"), 0u);
       }
+      if (std::string(name) == "default") {
+        EXPECT_GT(testing_support::techniqueCounter(r, "v_below_zero"), 0u);  // the counter works
+      }
+      size_t soft = 0;
+      for (float x : v)
+        soft += x > 0.0f && x < 1.0f;
       EXPECT_GT(soft, 10u) << name;
     }
   }

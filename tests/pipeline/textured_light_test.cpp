@@ -221,7 +221,56 @@ TEST(LightEmission, SplitPartsShareTheEmissionAndSkipTheDark) {
   EXPECT_NEAR(shares, 1.0, 1e-12);
 }
 
-TEST(CoverageTable4D, LatticeEntriesAreTheTermRoundedAndTheLookupReadsThem) {
+// The region's emission by polygon clipping, sharing no code with the
+// Green's-theorem walk that builds the table: the light square cut by the
+// sector's two rays and the segment's line (Sutherland-Hodgman), then by
+// each cell, the shoelace area of each piece times the cell's density.
+using Polygon = std::vector<dvec2>;
+
+Polygon clipHalfPlane(const Polygon& poly, const dvec2& p,
+                      const dvec2& d) {  // keep cross(d, q-p) >= 0
+  Polygon out;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const dvec2 &u = poly[k], &v = poly[(k + 1) % poly.size()];
+    const double su = shaders::cross2(d, u - p), sv = shaders::cross2(d, v - p);
+    if (su >= 0.0) out.push_back(u);
+    if ((su >= 0.0) != (sv >= 0.0)) out.push_back(u + (su / (su - sv)) * (v - u));
+  }
+  return out;
+}
+
+double shoelace(const Polygon& poly) {
+  double twice = 0.0;
+  for (size_t k = 0; k < poly.size(); ++k)
+    twice += shaders::cross2(poly[k], poly[(k + 1) % poly.size()]);
+  return 0.5 * twice;
+}
+
+double clippedEmission(const Grid& g, dvec2 a, dvec2 b) {
+  if (shaders::cross2(a, b) < 0.0) std::swap(a, b);
+  Polygon region = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+  region = clipHalfPlane(region, dvec2(0.0), a);   // left of the ray through a
+  region = clipHalfPlane(region, dvec2(0.0), -b);  // right of the ray through b
+  region = clipHalfPlane(region, a, a - b);        // beyond the segment, away from the centre
+  double sum = 0.0;
+  for (int j = 0; j < g.rows; ++j) {
+    for (int i = 0; i < g.columns; ++i) {
+      Polygon piece = region;
+      piece = clipHalfPlane(piece, {g.xs[i], 0.0}, {0.0, -1.0});
+      piece = clipHalfPlane(piece, {g.xs[i + 1], 0.0}, {0.0, 1.0});
+      piece = clipHalfPlane(piece, {0.0, g.ys[j]}, {1.0, 0.0});
+      piece = clipHalfPlane(piece, {0.0, g.ys[j + 1]}, {-1.0, 0.0});
+      if (piece.size() >= 3) sum += g.cell(i, j) * shoelace(piece);
+    }
+  }
+  return sum;
+}
+
+// Each lattice entry of the 32^4 table is the region's emission rounded to
+// a byte: checked against the clipped polygons above (not against the
+// function that built the table), within half a byte step. Pairs whose ends
+// line up with the centre (no minor sector) are skipped and counted.
+TEST(CoverageTable4D, LatticeEntriesAreTheClippedRegionsEmissionRounded) {
   std::mt19937 rng(13);
   const Grid g = randomGrid(rng, 5, 4, 0.2);
   const raster::ColorSurface table = pipeline::coverageTable4D(g);
@@ -230,6 +279,7 @@ TEST(CoverageTable4D, LatticeEntriesAreTheTermRoundedAndTheLookupReadsThem) {
   const raster::Texture tex = raster::Texture::rectangle(table);
   const raster::PrecisionModel model;
   std::uniform_int_distribution<int> lattice(0, 31);
+  int checked = 0, covering = 0;
   for (int k = 0; k < 300; ++k) {
     int i[4];
     for (int& v : i)
@@ -238,14 +288,18 @@ TEST(CoverageTable4D, LatticeEntriesAreTheTermRoundedAndTheLookupReadsThem) {
                    pipeline::coverageLatticeCoordinate(i[1]));
     const dvec2 p1(pipeline::coverageLatticeCoordinate(i[2]),
                    pipeline::coverageLatticeCoordinate(i[3]));
-    const double exact = shaders::emissionBeyondSegment(g, p0, p1);
     const uint8_t byte = table.row(i[1] * 32 + i[3])[i[0] * 32 + i[2]];
-    EXPECT_EQ(byte, static_cast<uint8_t>(std::nearbyint(exact * 255.0))) << k;
     EXPECT_EQ(byte, table.row(i[3] * 32 + i[1])[i[2] * 32 + i[0]]) << "symmetric";
     // At lattice points the bilinear weights are 0: the byte itself.
     EXPECT_EQ(shaders::coverage4DLookup(tex, model, glm::vec2(p0), glm::vec2(p1)), byte / 255.0f)
         << k;
+    if (shaders::cross2(p0, p1) == 0.0) continue;
+    ++checked;
+    covering += byte >= 8;
+    EXPECT_NEAR(byte / 255.0, clippedEmission(g, p0, p1), 0.5 / 255.0 + 1e-9) << k;
   }
+  EXPECT_GT(checked, 280);
+  EXPECT_GT(covering, 100);  // regions with real emission, not only empty ones
   // The edge along the light's border covers nothing.
   EXPECT_EQ(table.row(0)[31], 0);  // p0 = (-1, -1), p1 = (1, -1)
 }

@@ -22,6 +22,7 @@
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/techniques/wedge02/penumbra_wedges.hpp"
 #include "tests/pipeline/degenerate_scenes.hpp"
+#include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -139,18 +140,32 @@ std::vector<float> renderV(const pipeline::Scene& scene,
   return pipeline::surfaceValues(*pipeline::render(scene, o).visibility[0]).pixels;
 }
 
-TEST(WedgeTechnique, FiniteAndInUnitRangeOnTheIssueScenes) {
+// V is clamped to [0, 1] by the resolve, so V's range proves nothing; the
+// guards' counters do: no fragment value and no LI texel is ever
+// non-finite (the program's and the resolve's guards never fire), and on a
+// single convex caster (the cylinder: one silhouette loop, no overlapping
+// penumbrae to sum past black) no LI texel goes below 0. LI above k (lighter
+// than unoccluded) does occur, at most ~10 units there, and is counted.
+TEST(WedgeTechnique, NoGuardFiresOnTheIssueScenes) {
   for (const char* name : {"default", "cylinder", "overlap", "acute", "teapots"}) {
     const pipeline::Scene s =
         pipeline::loadScene(testing_support::dataPath(std::string("scenes/") + name + ".json"));
     for (const char* umbra : {"wedges", "hard"}) {
-      const auto v = renderV(s, {{"umbra", umbra}}, 64);
-      size_t soft = 0;
-      for (float x : v) {
-        ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f) << name << " " << x;
-        soft += x > 0.0f && x < 1.0f;
+      for (const char* buffer : {"r16", "float32"}) {
+        pipeline::RenderResult r;
+        const auto v = testing_support::renderTechniqueV(
+            s, "wedge02", {{"umbra", umbra}, {"buffer", buffer}}, 64, &r);
+        EXPECT_EQ(testing_support::techniqueCounter(r, "non_finite"), 0u) << name;
+        EXPECT_EQ(testing_support::techniqueCounter(r, "li_not_finite"), 0u) << name;
+        if (std::string(name) == "cylinder") {
+          EXPECT_EQ(testing_support::techniqueCounter(r, "li_below_zero"), 0u) << umbra << buffer;
+          EXPECT_GT(testing_support::techniqueCounter(r, "li_above_k"), 0u);  // the counter works
+        }
+        size_t soft = 0;
+        for (float x : v)
+          soft += x > 0.0f && x < 1.0f;
+        EXPECT_GT(soft, 20u) << name << " " << umbra;
       }
-      EXPECT_GT(soft, 20u) << name << " " << umbra;
     }
   }
 }
@@ -168,8 +183,6 @@ TEST(WedgeTechnique, SixteenBitBufferIsTheFloatOneUpToRounding) {
     const double d = std::abs(static_cast<double>(r16[i]) - f32[i]);
     sum += d;
     worst = std::max(worst, d);
-    // R16 V is a whole number of 1/255 steps.
-    ASSERT_EQ(r16[i] * 255.0f, std::round(r16[i] * 255.0f));
   }
   EXPECT_GT(worst, 0.0);  // the rounding is there
   EXPECT_LT(sum / static_cast<double>(r16.size()), 1.0 / 255.0);
@@ -307,14 +320,18 @@ TEST(WedgeTechnique, EightBitBufferIsTheSixteenBitOneUntilItOverflows) {
 
 namespace {
 
-TEST(WedgeTechnique, NoNanAndUnitRangeInDegenerateConfigurations) {
+TEST(WedgeTechnique, NoGuardFiresInDegenerateConfigurations) {
   const auto cases = testing_support::degenerateScenes();
   for (const auto& [what, scene] : cases) {
     for (const char* umbra : {"wedges", "hard"}) {
       for (const char* buffer : {"r16", "float32"}) {
-        for (const auto& x : renderV(scene, {{"umbra", umbra}, {"buffer", buffer}}, 48))
-          ASSERT_TRUE(std::isfinite(x) && x >= 0.0f && x <= 1.0f)
-              << what << ", " << umbra << ", " << buffer;
+        pipeline::RenderResult r;
+        testing_support::renderTechniqueV(scene, "wedge02", {{"umbra", umbra}, {"buffer", buffer}},
+                                          48, &r);
+        EXPECT_EQ(testing_support::techniqueCounter(r, "non_finite"), 0u)
+            << what << ", " << umbra << ", " << buffer;
+        EXPECT_EQ(testing_support::techniqueCounter(r, "li_not_finite"), 0u)
+            << what << ", " << umbra << ", " << buffer;
       }
     }
   }

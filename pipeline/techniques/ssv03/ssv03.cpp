@@ -1,5 +1,6 @@
 #include "pipeline/techniques/ssv03/ssv03.hpp"
 
+#include <array>
 #include <atomic>
 #include <memory>
 
@@ -315,11 +316,16 @@ void LightPasses::countInto(PassLog& log) const {
 }
 
 void LightPasses::resolve(raster::ColorSurface& out) {
+  std::array<std::atomic<uint64_t>, shaders::kSsvResolveCounts> clamped{};
   shaders::SsvResolve fs;
   fs.inner = &inner_texture_;
   fs.outer = &outer_texture_;
   fs.decode = decode_;
+  fs.counts = clamped.data();
   drawReceivers(pass_, out, raster::PipelineState{}, fs);
+  pass_.log.count("v_below_zero", clamped[shaders::kSsvBelowZero].load());
+  pass_.log.count("v_above_one", clamped[shaders::kSsvAboveOne].load());
+  pass_.log.count("v_not_finite", clamped[shaders::kSsvNotFinite].load());
 }
 
 void LightPasses::mergeLoop(const raster::Texture& total_in, raster::ColorSurface& total_out) {

@@ -296,10 +296,15 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
 
   PassScope resolve_pass(pass.log, "resolve");
   const raster::Texture source = raster::Texture::tex2D(li);
+  std::array<std::atomic<uint64_t>, shaders::kResolveCounts> clamped{};
   shaders::LightIntensityResolve resolve;
   resolve.source = &source;
   resolve.k = static_cast<float>(o.k);
+  resolve.counts = clamped.data();
   drawReceivers(pass, pass.visibility, raster::PipelineState{}, resolve);
+  pass.log.count("li_below_zero", clamped[shaders::kBelowZero].load());
+  pass.log.count("li_above_k", clamped[shaders::kAboveK].load());
+  pass.log.count("li_not_finite", clamped[shaders::kNotFinite].load());
   resolve_pass.end({{"V", &pass.visibility, nullptr}});
 }
 
