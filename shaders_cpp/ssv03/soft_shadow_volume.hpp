@@ -101,6 +101,24 @@ inline float coverage4DLookup(const raster::Texture& table, const raster::Precis
   return raster::sample(table, raster::SamplerState{raster::Filter::Bilinear}, model, x, y).r;
 }
 
+// The untextured term through the paper's tables, from the edge's projected
+// ends: the two angles from the atan2 cube map (direction (x, y, 0)), the
+// sector table at texel centres (s = (255 u + 1/2) / 256), less the
+// triangle's share.
+inline float lutTerm(const SsvTables& tables, const raster::PrecisionModel& model, bool rect,
+                     const glm::vec2& p0, const glm::vec2& p1) {
+  if ((p0.x == 0.0f && p0.y == 0.0f) || (p1.x == 0.0f && p1.y == 0.0f))
+    return 0.0f;  // an end on the centre: the edge is radial, no area
+  const float u0 =
+      raster::sampleCube(*tables.angle_cube, tables.angle_sampler, model, glm::vec3(p0, 0.0f)).r;
+  const float u1 =
+      raster::sampleCube(*tables.angle_cube, tables.angle_sampler, model, glm::vec3(p1, 0.0f)).r;
+  const float s0 = (u0 * 255.0f + 0.5f) / 256.0f, s1 = (u1 * 255.0f + 0.5f) / 256.0f;
+  const float sector = 0.5f * raster::sample(*tables.sector, tables.bilinear, model, s0, s1).r;
+  const float tri = std::fabs(cross2(p0, p1)) * (rect ? 0.125f : 0.159154943f);
+  return std::clamp(sector - tri, 0.0f, 0.5f);
+}
+
 // The edge term in float, analytic or through the tables.
 inline float ssvEdgeTerm(const SsvSettings& st, const raster::PrecisionModel& model,
                          const glm::vec3& p, const glm::vec3& e0, const glm::vec3& e1) {
@@ -116,21 +134,7 @@ inline float ssvEdgeTerm(const SsvSettings& st, const raster::PrecisionModel& mo
   if (!st.lut) {
     return l.rect ? squareBeyondFraction(e) : diskBeyondFraction(e, atan2Approx);
   }
-  if ((e.p0.x == 0.0f && e.p0.y == 0.0f) || (e.p1.x == 0.0f && e.p1.y == 0.0f))
-    return 0.0f;  // an end on the centre: the edge is radial, no area
-  // The angles through the cube map (direction (x, y, 0)), then the sector
-  // table at texel centres: s = (255 u + 1/2) / 256.
-  const float u0 = raster::sampleCube(*st.tables.angle_cube, st.tables.angle_sampler, model,
-                                      glm::vec3(e.p0.x, e.p0.y, 0.0f))
-                       .r;
-  const float u1 = raster::sampleCube(*st.tables.angle_cube, st.tables.angle_sampler, model,
-                                      glm::vec3(e.p1.x, e.p1.y, 0.0f))
-                       .r;
-  const float s0 = (u0 * 255.0f + 0.5f) / 256.0f, s1 = (u1 * 255.0f + 0.5f) / 256.0f;
-  const float sector =
-      0.5f * raster::sample(*st.tables.sector, st.tables.bilinear, model, s0, s1).r;
-  const float tri = std::fabs(cross2(e.p0, e.p1)) * (l.rect ? 0.125f : 0.159154943f);
-  return std::clamp(sector - tri, 0.0f, 0.5f);
+  return lutTerm(st.tables, model, l.rect, e.p0, e.p1);
 }
 
 struct SsvEdgeProgram {

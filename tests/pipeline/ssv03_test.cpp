@@ -29,6 +29,7 @@
 #include "pipeline/techniques/ssv03/ssv_wedges.hpp"
 #include "shaders_cpp/gpu_math.hpp"
 #include "shaders_cpp/ssv03/edge_coverage.hpp"
+#include "shaders_cpp/ssv03/soft_shadow_volume.hpp"
 #include "tests/pipeline/segment_triangle.hpp"
 #include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
@@ -260,6 +261,87 @@ TEST(CoverageTables, SplitTableDigitsAndTheTablesAtTheirEdges) {
   const float above = cube.texture.fetch(64, 63, 1).r, below = cube.texture.fetch(64, 64, 1).r;
   EXPECT_GT(above, 0.99f);
   EXPECT_LT(below, 0.01f);
+}
+
+// The lut program's term per edge against the analytic one (double, exact
+// atan2), on random edges over the light, for both lights and both cube-map
+// filters. Where the bound comes from (angles per end, d term / d theta at
+// most 1 / (2 pi) for the disk, 1/4 for the square, whose sector grows by
+// r^2 / 2 <= 1 per radian of its area 4):
+//   nearest: the cube map returns the angle of the texel centre, within half
+//     a texel, 1/128 of t = y/|x| on a face, so within 1/128 rad;
+//   bilinear: exact to the interpolation of atan over a texel (< 3e-5 rad)
+//     and the 8-bit sub-texel weight (1/512 texel, 3e-5 rad), except in the
+//     last half texel of a face (clamped: 1/256 rad) and across atan2's jump
+//     at pi on the -X face, where it blends +pi with -pi (the seam);
+//   both: R16 angles (5e-5 rad), the sector table's 8-bit sub-texel weight
+//     (1/512 of 2 pi / 255 rad) and its own quantisation (R16: 1/131070;
+//     the rect's R8: 1/510), and its bilinear filter across the kinks at
+//     zero and half-turn angles (edges within two texels of those skipped).
+struct LutError {
+  double worst = 0.0, worst_seam = 0.0;
+  int edges = 0, seam = 0;
+};
+
+LutError lutAgainstAnalytic(bool rect, raster::Filter angle_filter) {
+  pipeline::AngleCubeMap const& cube = pipeline::angleCubeMap();
+  const raster::Texture sector =
+      raster::Texture::tex2D(rect ? pipeline::squareSectorTable() : pipeline::sphereSectorTable());
+  shaders::SsvTables tables;
+  tables.angle_cube = &cube.texture;
+  tables.sector = &sector;
+  tables.angle_sampler = raster::SamplerState{angle_filter};
+  const raster::PrecisionModel model;
+  std::mt19937_64 rng(23);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double texel = 2.0 * pipeline::kPi / 255.0;
+  LutError e;
+  for (int n = 0; n < 20000; ++n) {
+    shaders::ProjectedEdge<double> edge;
+    edge.visible = true;
+    edge.p0 = dvec2(u(rng), u(rng));
+    edge.p1 = dvec2(u(rng), u(rng));
+    if (!rect && (glm::length(edge.p0) > 1.0 || glm::length(edge.p1) > 1.0)) continue;
+    const double a0 = std::atan2(edge.p0.y, edge.p0.x), a1 = std::atan2(edge.p1.y, edge.p1.x);
+    double turn = std::fabs(a0 - a1);
+    turn = std::min(turn, 2.0 * pipeline::kPi - turn);
+    if (turn < 2.0 * texel || turn > pipeline::kPi - 2.0 * texel) continue;  // the kinks
+    const double exact =
+        rect ? shaders::squareBeyondFraction(edge) : shaders::diskBeyondFraction(edge, exactAtan2);
+    const double lut =
+        shaders::lutTerm(tables, model, rect, glm::vec2(edge.p0), glm::vec2(edge.p1));
+    const double err = std::fabs(lut - exact);
+    const bool near_seam = pipeline::kPi - std::max(std::fabs(a0), std::fabs(a1)) < 1.0 / 64.0;
+    if (near_seam) {
+      ++e.seam;
+      e.worst_seam = std::max(e.worst_seam, err);
+    } else {
+      ++e.edges;
+      e.worst = std::max(e.worst, err);
+    }
+  }
+  return e;
+}
+
+TEST(Ssv03Lut, PerEdgeWithinTheTablesBoundOfTheAnalyticTerm) {
+  for (const bool rect : {false, true}) {
+    const double table = rect ? 1.0 / 510.0 : 1.0 / 131070.0;
+    const double slope = rect ? 0.25 : 1.0 / (2.0 * pipeline::kPi);
+    const double weights = 2.0 * (2.0 * pipeline::kPi / 255.0 / 512.0) * slope;
+    const LutError nearest = lutAgainstAnalytic(rect, raster::Filter::Nearest);
+    const LutError bilinear = lutAgainstAnalytic(rect, raster::Filter::Bilinear);
+    std::printf("rect %d nearest %.6f (seam %.6f) bilinear %.6f (seam %.6f), %d + %d edges\n", rect,
+                nearest.worst, nearest.worst_seam, bilinear.worst, bilinear.worst_seam,
+                nearest.edges, nearest.seam);
+    const double nearest_bound = 2.0 * (1.0 / 128.0 + 5e-5) * slope + weights + table;
+    const double bilinear_bound = 2.0 * (1.0 / 256.0 + 5e-5) * slope + weights + table;
+    EXPECT_LE(nearest.worst, nearest_bound) << rect;
+    EXPECT_LE(nearest.worst_seam, nearest_bound) << rect;  // nearest has no seam
+    EXPECT_LE(bilinear.worst, bilinear_bound) << rect;
+    EXPECT_GT(bilinear.worst_seam, 0.1) << rect;  // the seam
+    EXPECT_GT(nearest.edges, 5000);
+    EXPECT_GT(nearest.seam, 20);
+  }
 }
 
 // Every point with a term above 0 lies inside its edge's wedge, for the

@@ -26,14 +26,15 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
       "optimized soft shadow volumes into carry-packed 8-bit targets",
       "Assarsson, Dougherty, Mounier & Akenine-Moller, An Optimized Soft Shadow Volume Algorithm "
       "with Real-Time Performance, Graphics Hardware 2003",
-      {param::choice("program", {"analytic", "lut"}, "analytic",
-                     "the edge's coverage in float32 (analytic) or through the paper's tables "
-                     "(atan2 cube map and sector table, sampled with the GPU's bilinear filtering; "
-                     "a textured rect light: the 32^4 8-bit 4D coverage table)"),
+      {param::choice("program", {"lut", "analytic"}, "lut",
+                     "the edge's coverage through the paper's tables (atan2 cube map and sector "
+                     "table; a textured rect light: the 32^4 8-bit 4D coverage table) or in "
+                     "float32 from the exact polygon area and a polynomial atan2 (analytic)"),
        param::choice(
-           "angle_filter", {"bilinear", "nearest"}, "bilinear",
-           "lut: filtering of the atan2 cube map; bilinear blends across atan2's jump at angle pi "
-           "(the -X face's middle rows), nearest does not but rounds the angle to the texel"),
+           "angle_filter", {"nearest", "bilinear"}, "nearest",
+           "lut: filtering of the atan2 cube map; nearest rounds the angle to the texel (within "
+           "1/128 rad), bilinear is finer but blends across atan2's jump at angle pi (the -X "
+           "face's middle rows: streaks)"),
        param::choice("target", {"packed", "float32"}, "packed",
                      "V-buffer targets: two RGBA8 with carry bits above the data bits (the "
                      "paper's), or R32F"),
