@@ -24,6 +24,7 @@ add_library(penumbra_pipeline
   passes/cube_shadow_maps.cpp
   passes/pass_states.cpp
   passes/shadow_volumes.cpp
+  passes/surface_ids.cpp
   techniques/registry.cpp
   techniques/none/none.cpp
   techniques/hard_sv/hard_sv.cpp
@@ -33,6 +34,7 @@ add_library(penumbra_pipeline
   techniques/wedge02/wedge02.cpp
   techniques/ssv03/coverage_tables.cpp
   techniques/ssv03/ssv03.cpp
+  techniques/ssv03/ssv03_exact.cpp
   techniques/ssv03/ssv_wedges.cpp
   golden/golden.cpp
   golden/golden_manifest.cpp

@@ -32,6 +32,7 @@ add_executable(pipeline_tests
   pipeline/baselines_test.cpp
   pipeline/cli_test.cpp
   pipeline/deterministic_math_test.cpp
+  pipeline/exact_twin_test.cpp
   pipeline/geometry_test.cpp
   pipeline/generator_test.cpp
   pipeline/golden_test.cpp

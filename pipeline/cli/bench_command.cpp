@@ -29,6 +29,7 @@
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
 #include "pipeline/frame/render.hpp"
+#include "pipeline/frame/technique.hpp"
 #include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/io/atomic_file.hpp"
 #include "pipeline/io/buffer_images.hpp"
@@ -164,38 +165,79 @@ void addRatios(nlohmann::json& results) {
   }
 }
 
+// A technique with an exact twin (an `arithmetic` parameter), run emulated:
+// its error split into precision (against the twin, on the reference's
+// penumbra) and algorithm (the twin against the reference), the twin
+// rendered once, untimed.
+void splitAgainstTwin(const pipeline::Scene& scene, const Config& c, int w, int h, int threads,
+                      const std::vector<float>& v, const pipeline::Reference& ref,
+                      nlohmann::json& row) {
+  const pipeline::Technique* t = pipeline::findTechnique(c.technique);
+  if (t == nullptr) return;
+  const auto& params = t->info().params;
+  const bool has_twin = std::any_of(params.begin(), params.end(), [](const pipeline::ParamSpec& p) {
+    return p.name == "arithmetic";
+  });
+  const auto a = c.set.find("arithmetic");
+  if (!has_twin || (a != c.set.end() && a->second == "exact")) return;
+  pipeline::RenderOptions o;
+  o.technique = c.technique;
+  o.overrides = c.set;
+  o.overrides["arithmetic"] = "exact";
+  o.width = w;
+  o.height = h;
+  o.threads = threads;
+  const pipeline::RenderResult twin = pipeline::render(scene, o);
+  const std::vector<float> tv = pipeline::surfaceValues(*twin.visibility[0]).pixels;
+  row["precision"] = pipeline::compareVisibility(v, tv, ref.receiver, ref.visibility).json();
+  row["algorithm"] = pipeline::compareVisibility(tv, ref.visibility, ref.receiver).json();
+}
+
+// The penumbra RMSE of one part of a row's split, or "-".
+std::string splitRmse(const nlohmann::json& r, const char* part) {
+  if (!r.contains(part)) return "-";
+  char s[32];
+  std::snprintf(s, sizeof s, "%.4f", r[part]["penumbra"]["rmse"].get<double>());
+  return s;
+}
+
 void writeOutputs(const nlohmann::json& results, const std::string& out_dir, bool quiet) {
   std::ostringstream md, csv;
   md << "| scene | size | configuration | median ms | x reference | penumbra RMSE | penumbra max |"
-        " receivers RMSE | > 1/32 | fragments shaded | buffer MB |\n"
-        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+        " receivers RMSE | > 1/32 | precision RMSE | algorithm RMSE | fragments shaded | buffer MB "
+        "|\n"
+        "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   csv << "scene,width,height,configuration,median_ms,ratio_to_reference,penumbra_rmse,"
-         "penumbra_max,receivers_rmse,receivers_over_1_32,fragments_shaded,buffer_bytes\n";
+         "penumbra_max,receivers_rmse,receivers_over_1_32,precision_rmse,algorithm_rmse,"
+         "fragments_shaded,buffer_bytes\n";
   for (const nlohmann::json& r : results) {
     const auto& pen = r["metrics"]["penumbra"];
     const auto& rec = r["metrics"]["receivers"];
     const std::string ratio = r.contains("ratio_to_reference") && !r["ratio_to_reference"].is_null()
                                   ? std::to_string(r["ratio_to_reference"].get<double>())
                                   : "";
-    char line[640];
-    std::snprintf(line, sizeof line,
-                  "| %s | %dx%d | %s | %.2f | %s | %.4f | %.4f | %.4f | %.4f | %llu | %.2f |\n",
-                  r["scene"].get<std::string>().c_str(), r["size"][0].get<int>(),
-                  r["size"][1].get<int>(), r["configuration"].get<std::string>().c_str(),
-                  r["median_ms"].get<double>(), ratio.empty() ? "-" : ratio.substr(0, 6).c_str(),
-                  pen["rmse"].get<double>(), pen["max_abs"].get<double>(),
-                  rec["rmse"].get<double>(), rec["share_over_1_32"].get<double>(),
-                  static_cast<unsigned long long>(r["fragments_shaded"].get<uint64_t>()),
-                  r["buffer_bytes"].get<double>() / 1048576.0);
+    const std::string precision = splitRmse(r, "precision"), algorithm = splitRmse(r, "algorithm");
+    char line[768];
+    std::snprintf(
+        line, sizeof line,
+        "| %s | %dx%d | %s | %.2f | %s | %.4f | %.4f | %.4f | %.4f | %s | %s | %llu | %.2f |\n",
+        r["scene"].get<std::string>().c_str(), r["size"][0].get<int>(), r["size"][1].get<int>(),
+        r["configuration"].get<std::string>().c_str(), r["median_ms"].get<double>(),
+        ratio.empty() ? "-" : ratio.substr(0, 6).c_str(), pen["rmse"].get<double>(),
+        pen["max_abs"].get<double>(), rec["rmse"].get<double>(),
+        rec["share_over_1_32"].get<double>(), precision.c_str(), algorithm.c_str(),
+        static_cast<unsigned long long>(r["fragments_shaded"].get<uint64_t>()),
+        r["buffer_bytes"].get<double>() / 1048576.0);
     md << line;
-    std::snprintf(line, sizeof line, "%s,%d,%d,\"%s\",%.6f,%s,%.8f,%.8f,%.8f,%.8f,%llu,%llu\n",
-                  r["scene"].get<std::string>().c_str(), r["size"][0].get<int>(),
-                  r["size"][1].get<int>(), r["configuration"].get<std::string>().c_str(),
-                  r["median_ms"].get<double>(), ratio.c_str(), pen["rmse"].get<double>(),
-                  pen["max_abs"].get<double>(), rec["rmse"].get<double>(),
-                  rec["share_over_1_32"].get<double>(),
-                  static_cast<unsigned long long>(r["fragments_shaded"].get<uint64_t>()),
-                  static_cast<unsigned long long>(r["buffer_bytes"].get<uint64_t>()));
+    std::snprintf(
+        line, sizeof line, "%s,%d,%d,\"%s\",%.6f,%s,%.8f,%.8f,%.8f,%.8f,%s,%s,%llu,%llu\n",
+        r["scene"].get<std::string>().c_str(), r["size"][0].get<int>(), r["size"][1].get<int>(),
+        r["configuration"].get<std::string>().c_str(), r["median_ms"].get<double>(), ratio.c_str(),
+        pen["rmse"].get<double>(), pen["max_abs"].get<double>(), rec["rmse"].get<double>(),
+        rec["share_over_1_32"].get<double>(), precision == "-" ? "" : precision.c_str(),
+        algorithm == "-" ? "" : algorithm.c_str(),
+        static_cast<unsigned long long>(r["fragments_shaded"].get<uint64_t>()),
+        static_cast<unsigned long long>(r["buffer_bytes"].get<uint64_t>()));
     csv << line;
   }
   std::filesystem::create_directories(out_dir);
@@ -343,6 +385,7 @@ int runBench(const BenchArgs& args) {
     }
     row["median_ms"] = median(totals) * 1e3;
     row["metrics"] = pipeline::compareVisibility(v, ref.visibility, ref.receiver).json();
+    splitAgainstTwin(scene, c, w, h, threads, v, ref, row);
     results.push_back(row);
   }
   progress.done();

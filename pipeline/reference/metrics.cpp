@@ -57,15 +57,22 @@ nlohmann::json VisibilityMetrics::json() const {
 
 VisibilityMetrics compareVisibility(const std::vector<float>& v, const std::vector<float>& ref,
                                     const std::vector<uint8_t>& mask) {
-  if (v.size() != ref.size() || mask.size() != ref.size()) {
+  return compareVisibility(v, ref, mask, ref);
+}
+
+VisibilityMetrics compareVisibility(const std::vector<float>& v, const std::vector<float>& against,
+                                    const std::vector<uint8_t>& mask,
+                                    const std::vector<float>& penumbra_of) {
+  if (v.size() != against.size() || mask.size() != against.size() ||
+      penumbra_of.size() != against.size()) {
     throw std::invalid_argument("compareVisibility: buffers of different sizes");
   }
   std::vector<double> all, pen;
   for (size_t i = 0; i < v.size(); ++i) {
     if (mask[i] == 0) continue;
-    const double e = static_cast<double>(v[i]) - static_cast<double>(ref[i]);
+    const double e = static_cast<double>(v[i]) - static_cast<double>(against[i]);
     all.push_back(e);
-    if (ref[i] > 0.0f && ref[i] < 1.0f) pen.push_back(e);
+    if (penumbra_of[i] > 0.0f && penumbra_of[i] < 1.0f) pen.push_back(e);
   }
   return {stats(std::move(all)), stats(std::move(pen))};
 }

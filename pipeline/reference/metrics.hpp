@@ -32,6 +32,11 @@ struct VisibilityMetrics {
 // mask is 0 are not counted.
 VisibilityMetrics compareVisibility(const std::vector<float>& v, const std::vector<float>& ref,
                                     const std::vector<uint8_t>& mask);
+// The error against `against` over the penumbra of `penumbra_of` (the
+// reference): a technique against its exact twin on the true penumbra.
+VisibilityMetrics compareVisibility(const std::vector<float>& v, const std::vector<float>& against,
+                                    const std::vector<uint8_t>& mask,
+                                    const std::vector<float>& penumbra_of);
 
 // RMSE of two 8-bit images of one size and channel count, in 8-bit units.
 double rmse8(const Image8& a, const Image8& b);

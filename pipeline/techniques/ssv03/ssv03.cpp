@@ -13,6 +13,7 @@
 #include "pipeline/passes/shadow_volumes.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/techniques/ssv03/coverage_tables.hpp"
+#include "pipeline/techniques/ssv03/ssv03_exact.hpp"
 #include "pipeline/techniques/ssv03/ssv_wedges.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/copy.hpp"
@@ -62,7 +63,11 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
        param::integer(
            "split", 1, 4, 1,
            "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2; "
-           "textured: weighted by each part's emission, dark parts skipped)")}};
+           "textured: weighted by each part's emission, dark parts skipped)"),
+       param::choice("arithmetic", {"emulated", "exact"}, "emulated",
+                     "emulated: the GPU passes in their formats; exact: the same algorithm per "
+                     "pixel on the CPU in double (no tables, packing or buffer rounding), the "
+                     "twin that splits the error into precision and algorithm")}};
   return kInfo;
 }
 
@@ -106,6 +111,7 @@ struct Ssv03Options {
   bool half_positions = true;   // positions=half (RGBA16F)
   bool approximate_overlap = false;
   int split = 1;
+  bool exact = false;  // arithmetic=exact: the twin (ssv03_exact.hpp)
   static Ssv03Options parse(const ParamValues& p) {
     Ssv03Options o;
     o.lut = p.choice("program") == "lut";
@@ -119,6 +125,7 @@ struct Ssv03Options {
     o.half_positions = p.choice("positions") == "half";
     o.approximate_overlap = p.choice("overlap") == "approximate";
     o.split = p.integer("split");
+    o.exact = p.choice("arithmetic") == "exact";
     return o;
   }
   int dataBits() const { return 8 - carry_bits; }
@@ -466,38 +473,54 @@ void receiverPositions(VisibilityPass& pass, raster::ColorSurface& positions) {
 }
 
 // Light splitting (section 5.2): n x n parts, each one's V weighted by its
-// share of the emission (1 / n^2 untextured) and summed; a part of a
-// textured light that emits nothing is skipped and counted.
-void splitLight(VisibilityPass& pass, const Ssv03Options& o, const Light& scene_light,
-                const raster::Texture& positions, const shaders::EmissionGrid<double>* grid) {
-  const int n = o.split;
-  const int w = pass.visibility.width(), h = pass.visibility.height();
-  raster::ColorSurface sum(w, h, raster::ColorFormat::R32F);
-  sum.clearColor(glm::vec4(0.0f));
-  raster::ColorSurface part(w, h, raster::ColorFormat::R32F);
-  uint64_t dark = 0;
+// share of the emission (1 / n^2 untextured; n = 1: the light itself with
+// its whole grid); a part of a textured light that emits nothing is
+// skipped, and counted in `dark`. `grids` holds the parts' sub-grids.
+std::vector<SsvLightPart> lightParts(const Light& scene_light, int n,
+                                     const shaders::EmissionGrid<double>* grid,
+                                     std::vector<shaders::EmissionGrid<double>>& grids,
+                                     uint64_t& dark) {
+  std::vector<SsvLightPart> parts;
+  if (n == 1) {
+    parts.push_back({splitPart(scene_light, 1, 0, 0), grid, 1.0});
+    return parts;
+  }
+  grids.reserve(static_cast<size_t>(n) * n);  // the parts point into it
   for (int j = 0; j < n; ++j) {
     for (int i = 0; i < n; ++i) {
       double share = 1.0 / (n * n);
-      shaders::EmissionGrid<double> part_grid;
+      const shaders::EmissionGrid<double>* part_grid = nullptr;
       if (grid != nullptr) {
-        part_grid = emissionSubGrid(*grid, (2.0 * i - n) / n, (2.0 * i + 2 - n) / n,
-                                    (2.0 * j - n) / n, (2.0 * j + 2 - n) / n, share);
+        grids.push_back(emissionSubGrid(*grid, (2.0 * i - n) / n, (2.0 * i + 2 - n) / n,
+                                        (2.0 * j - n) / n, (2.0 * j + 2 - n) / n, share));
         if (share == 0.0) {
           ++dark;
           continue;
         }
+        part_grid = &grids.back();
       }
-      part.clearColor(glm::vec4(0.0f));
-      softShadowsOfLight(pass, o, splitPart(scene_light, n, i, j), positions,
-                         grid != nullptr ? &part_grid : nullptr, part);
-      PassScope scope(pass.log, "sum of the split lights");
-      const raster::Texture source = raster::Texture::tex2D(part);
-      shaders::CopyTexel add;
-      add.source = &source;
-      add.scale = static_cast<float>(share);
-      drawReceivers(pass, sum, additiveColorPass(), add);
+      parts.push_back({splitPart(scene_light, n, i, j), part_grid, share});
     }
+  }
+  return parts;
+}
+
+// The split light's parts, each one's V added with its weight.
+void splitLight(VisibilityPass& pass, const Ssv03Options& o, const std::vector<SsvLightPart>& parts,
+                uint64_t dark, const raster::Texture& positions) {
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+  raster::ColorSurface sum(w, h, raster::ColorFormat::R32F);
+  sum.clearColor(glm::vec4(0.0f));
+  raster::ColorSurface part(w, h, raster::ColorFormat::R32F);
+  for (const SsvLightPart& p : parts) {
+    part.clearColor(glm::vec4(0.0f));
+    softShadowsOfLight(pass, o, p.light, positions, p.emission, part);
+    PassScope scope(pass.log, "sum of the split lights");
+    const raster::Texture source = raster::Texture::tex2D(part);
+    shaders::CopyTexel add;
+    add.source = &source;
+    add.scale = static_cast<float>(p.share);
+    drawReceivers(pass, sum, additiveColorPass(), add);
   }
   PassScope scope(pass.log, "visibility");
   pass.log.count("dark_split_lights_skipped", dark);
@@ -527,20 +550,29 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
         "exact integers), got " +
         std::to_string(bits));
 
+  const bool textured = hasEmission(scene_light);
+  const shaders::EmissionGrid<double> grid =
+      textured ? emissionGrid(scene_light) : shaders::EmissionGrid<double>{};
+  std::vector<shaders::EmissionGrid<double>> part_grids;
+  uint64_t dark = 0;
+  const std::vector<SsvLightPart> parts =
+      lightParts(scene_light, o.split, textured ? &grid : nullptr, part_grids, dark);
+  if (o.exact) {
+    ssv03ExactTwin(pass, parts, {{o.tight_rect}, o.receiver_bounds, o.approximate_overlap});
+    pass.log.count("dark_split_lights_skipped", dark);
+    return;
+  }
+
   raster::ColorSurface positions(
       pass.visibility.width(), pass.visibility.height(),
       o.half_positions ? raster::ColorFormat::RGBA16F : raster::ColorFormat::RGBA32F);
   receiverPositions(pass, positions);
   const raster::Texture position_texture = raster::Texture::tex2D(positions);
-
-  const bool textured = hasEmission(scene_light);
-  const shaders::EmissionGrid<double> grid =
-      textured ? emissionGrid(scene_light) : shaders::EmissionGrid<double>{};
   if (o.split == 1) {
-    softShadowsOfLight(pass, o, splitPart(scene_light, 1, 0, 0), position_texture,
-                       textured ? &grid : nullptr, pass.visibility);
+    const SsvLightPart& whole = parts.front();
+    softShadowsOfLight(pass, o, whole.light, position_texture, whole.emission, pass.visibility);
   } else {
-    splitLight(pass, o, scene_light, position_texture, textured ? &grid : nullptr);
+    splitLight(pass, o, parts, dark, position_texture);
   }
 }
 

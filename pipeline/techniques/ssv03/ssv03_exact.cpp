@@ -1,0 +1,236 @@
+#include "pipeline/techniques/ssv03/ssv03_exact.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+#include <glm/geometric.hpp>
+
+#include "pipeline/frame/pass_log.hpp"
+#include "pipeline/geometry/deterministic_math.hpp"
+#include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/geometry/wedge_bounds.hpp"
+#include "pipeline/passes/surface_ids.hpp"
+#include "pipeline/scene/camera.hpp"
+#include "shaders_cpp/ssv03/edge_coverage.hpp"
+
+namespace pipeline {
+namespace {
+
+using glm::dvec3;
+
+struct Triangle {
+  dvec3 a, b, c;  // a volume quad's half: counter-clockwise seen from outside the volume
+};
+
+// Volumes and wedges evaluated together: every caster's (summed) or one
+// silhouette loop's (the overlap approximation).
+struct VolumeSet {
+  std::vector<Triangle> quads;
+  std::vector<SoftShadowWedge> wedges;
+  int eye_count = 0;  // the volumes holding the eye (summed only: z-pass loops ignore it)
+};
+
+// Whether the segment o -> o + d crosses the triangle at t in (0, 1)
+// (Moller-Trumbore in double, edges inclusive).
+bool crosses(const dvec3& o, const dvec3& d, const dvec3& a, const dvec3& b, const dvec3& c) {
+  const dvec3 e1 = b - a, e2 = c - a;
+  const dvec3 p = glm::cross(d, e2);
+  const double det = glm::dot(e1, p);
+  if (det == 0.0) return false;
+  const double inv = 1.0 / det;
+  const dvec3 s = o - a;
+  const double u = glm::dot(s, p) * inv;
+  if (u < 0.0 || u > 1.0) return false;
+  const dvec3 q = glm::cross(s, e1);
+  const double v = glm::dot(d, q) * inv;
+  if (v < 0.0 || u + v > 1.0) return false;
+  const double t = glm::dot(e2, q) * inv;
+  return t > 0.0 && t < 1.0;
+}
+
+// The silhouette quads (to, from, from', to') of `edges` from c, their far
+// side `far` away (beyond every receiver), as two triangles each, once per
+// unit of multiplicity.
+void addQuads(const TriangleMesh& mesh, const std::vector<SilhouetteEdge>& edges, const dvec3& c,
+              double far, std::vector<Triangle>& out) {
+  for (const SilhouetteEdge& e : edges) {
+    const dvec3 a(mesh.positions[e.from]), b(mesh.positions[e.to]);
+    const dvec3 fa = a + far * glm::normalize(a - c), fb = b + far * glm::normalize(b - c);
+    for (int copy = 0; copy < e.multiplicity; ++copy) {
+      out.push_back({b, a, fa});
+      out.push_back({b, fa, fb});
+    }
+  }
+}
+
+// How many volumes hold the eye: the light-facing caster triangles the
+// segment eye -> c leaves a caster through.
+int eyeCount(const Scene& scene, const dvec3& eye, const dvec3& c) {
+  int count = 0;
+  for (const SceneObject& o : scene.objects) {
+    if (!o.casts) continue;
+    for (const auto& t : o.mesh.triangles) {
+      const dvec3 a(o.mesh.positions[t[0]]), b(o.mesh.positions[t[1]]), v(o.mesh.positions[t[2]]);
+      if (glm::dot(glm::cross(b - a, v - a), c - eye) > 0.0 && crosses(eye, c - eye, a, b, v))
+        ++count;
+    }
+  }
+  return count;
+}
+
+// The volume count at p: the eye's, plus +1 for each quad the segment
+// eye -> p enters a volume through, -1 for each it leaves through (z-pass).
+int hardCount(const VolumeSet& set, const dvec3& eye, const dvec3& p) {
+  int count = set.eye_count;
+  const dvec3 d = p - eye;
+  for (const Triangle& t : set.quads) {
+    if (!crosses(eye, d, t.a, t.b, t.c)) continue;
+    count += glm::dot(glm::cross(t.b - t.a, t.c - t.a), d) < 0.0 ? 1 : -1;
+  }
+  return count;
+}
+
+double exactAtan2(double y, double x) {
+  return deterministicAtan2(y, x);
+}
+
+// The edge's term at p in double: the exact area (or emission) beyond the
+// projected edge, never a table; 0 where it is not a number in [0, 1] (the
+// emulated program's guard).
+double edgeTerm(const SsvLightPart& part, const dvec3& p, const SoftShadowWedge& w) {
+  const SoftShadowLight& l = part.light;
+  const shaders::ProjectedEdge<double> e =
+      l.rect ? shaders::projectToRectLight(p, l.center, glm::normalize(l.half_u),
+                                           glm::normalize(l.half_v), glm::length(l.half_u),
+                                           glm::length(l.half_v), w.e0, w.e1)
+             : shaders::projectToSphereLight(p, l.center, l.radius, w.e0, w.e1);
+  if (!e.visible) return 0.0;
+  const double term = part.emission != nullptr
+                          ? shaders::texturedSquareBeyondFraction(*part.emission, e)
+                      : l.rect ? shaders::squareBeyondFraction(e)
+                               : shaders::diskBeyondFraction(e, exactAtan2);
+  return term >= 0.0 && term <= 1.0 ? term : 0.0;
+}
+
+// The inner halves' terms less the outer halves' at p: a point is in a half
+// when the wedge's planes and the quad's (flipped for the outer) hold it.
+double signedTerms(const SsvLightPart& part, const VolumeSet& set, const dvec3& p,
+                   uint64_t& terms) {
+  double sum = 0.0;
+  for (const SoftShadowWedge& w : set.wedges) {
+    bool inside = true;
+    for (const WedgePlane& plane : w.planes)
+      inside = inside && plane.distance(p) <= 0.0;
+    if (!inside) continue;
+    const double q = w.quad.distance(p);
+    const double term = edgeTerm(part, p, w);
+    ++terms;
+    if (q <= 0.0) sum += term;  // inside the volume: the inner half
+    if (q >= 0.0) sum -= term;
+  }
+  return sum;
+}
+
+double partVisibility(const SsvLightPart& part, const std::vector<VolumeSet>& sets,
+                      bool approximate, const dvec3& eye, const dvec3& p, uint64_t& terms) {
+  if (!approximate) {
+    const VolumeSet& all = sets.front();
+    return std::clamp(1.0 - hardCount(all, eye, p) + signedTerms(part, all, p, terms), 0.0, 1.0);
+  }
+  double total = 0.0;
+  for (const VolumeSet& loop : sets) {
+    const double cover =
+        std::clamp(hardCount(loop, eye, p) - signedTerms(part, loop, p, terms), 0.0, 1.0);
+    total = std::min(std::max(total, cover) + 0.5 * std::min(total, cover), 1.0);
+  }
+  return 1.0 - total;
+}
+
+// Every caster's volumes and wedges for one light part: one set (summed) or
+// one per silhouette loop (approximate).
+std::vector<VolumeSet> volumeSets(VisibilityPass& pass, const SsvLightPart& part,
+                                  const SsvTwinOptions& options, SoftShadowWedgeStats& stats) {
+  const SoftShadowLight& light = part.light;
+  const WedgeBounds bounds =
+      options.receiver_bounds ? receiverBounds(pass.scene) : wedgeBounds(pass.scene, light.center);
+  const dvec3 eye = pass.scene.camera.eye;
+  // Far enough that every quad ends beyond the bounds, the eye and the light.
+  const double far = 4.0 * (glm::length(bounds.hi - bounds.lo) + glm::length(eye - light.center) +
+                            glm::length(bounds.lo - light.center) + 1.0);
+  std::vector<VolumeSet> sets;
+  if (!options.approximate_overlap)
+    sets.emplace_back().eye_count = eyeCount(pass.scene, eye, light.center);
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    const TriangleMesh& mesh = pass.scene.objects[i].mesh;
+    const std::vector<SilhouetteEdge> sil =
+        silhouetteEdges(pass.geometry.objects[i].adjacency, trianglesFacing(mesh, light.center));
+    std::vector<std::vector<SilhouetteEdge>> groups;
+    if (options.approximate_overlap) {
+      groups = silhouetteLoops(sil);
+    } else {
+      groups.push_back(sil);
+    }
+    for (const std::vector<SilhouetteEdge>& edges : groups) {
+      VolumeSet& set = options.approximate_overlap ? sets.emplace_back() : sets.front();
+      addQuads(mesh, edges, light.center, far, set.quads);
+      SoftShadowWedgeStats st;
+      std::vector<SoftShadowWedge> more =
+          buildSoftShadowWedges(mesh, edges, light, bounds, eye, options.wedges, &st);
+      set.wedges.insert(set.wedges.end(), std::make_move_iterator(more.begin()),
+                        std::make_move_iterator(more.end()));
+      stats.wedges += st.wedges;
+    }
+  }
+  return sets;
+}
+
+}  // namespace
+
+void ssv03ExactTwin(VisibilityPass& pass, const std::vector<SsvLightPart>& parts,
+                    const SsvTwinOptions& options) {
+  PassScope scope(pass.log, "exact twin (double, per pixel)");
+  const SurfaceIds ids = surfaceIds(pass.device, pass.framebuffer, pass.geometry);
+  std::vector<std::vector<VolumeSet>> sets;
+  SoftShadowWedgeStats stats;
+  for (const SsvLightPart& part : parts)
+    sets.push_back(volumeSets(pass, part, options, stats));
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+  const Mat4 inv = inverse(pass.geometry.view_projection);
+  const dvec3 eye = pass.scene.camera.eye;
+  std::atomic<uint64_t> pixels{0}, terms{0};
+  // Pixels are independent: any thread count gives the same bits.
+  tbb::task_arena arena(pass.device.threads());
+  arena.execute([&] {
+    tbb::parallel_for(0, h, [&](int y) {
+      uint64_t row_pixels = 0, row_terms = 0;
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        if (ids.object[i] < 0) continue;
+        const SceneObject& obj = pass.scene.objects[static_cast<size_t>(ids.object[i])];
+        if (!obj.receives) continue;
+        const auto& t = obj.mesh.triangles[static_cast<size_t>(ids.triangle[i])];
+        const dvec3 p = exactSurfacePoint(inv, w, h, x, y, obj.mesh.positions[t[0]],
+                                          obj.mesh.positions[t[1]], obj.mesh.positions[t[2]]);
+        double v = 0.0;
+        for (size_t k = 0; k < parts.size(); ++k)
+          v += parts[k].share *
+               partVisibility(parts[k], sets[k], options.approximate_overlap, eye, p, row_terms);
+        const float out = static_cast<float>(v);
+        std::memcpy(pass.visibility.row(y) + 4 * x, &out, 4);
+        ++row_pixels;
+      }
+      pixels += row_pixels;
+      terms += row_terms;
+    });
+  });
+  pass.log.count("twin_pixels", pixels.load());
+  pass.log.count("twin_wedges", stats.wedges);
+  pass.log.count("twin_terms", terms.load());
+  scope.end({{"V", &pass.visibility, nullptr}});
+}
+
+}  // namespace pipeline
