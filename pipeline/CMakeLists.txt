@@ -16,6 +16,7 @@ add_library(penumbra_pipeline
   geometry/light_emission.cpp
   geometry/light_samples.cpp
   geometry/silhouettes.cpp
+  geometry/volume_counts.cpp
   geometry/wedge_bounds.cpp
   frame/pass_log.cpp
   frame/render.cpp
@@ -32,6 +33,7 @@ add_library(penumbra_pipeline
   techniques/accum/accum.cpp
   techniques/wedge02/penumbra_wedges.cpp
   techniques/wedge02/wedge02.cpp
+  techniques/wedge02/wedge02_exact.cpp
   techniques/ssv03/coverage_tables.cpp
   techniques/ssv03/ssv03.cpp
   techniques/ssv03/ssv03_exact.cpp

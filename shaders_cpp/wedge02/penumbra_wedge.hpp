@@ -30,39 +30,44 @@
 
 namespace shaders {
 
-// One wedge's constants, in float.
-struct WedgeConstants {
+// One wedge's constants, in the program's scalar: float on the emulated GPU,
+// double in the exact twin (wedge02_exact.hpp).
+template <class T>
+struct WedgeConstantsT {
+  using V3 = glm::vec<3, T>;
+  using V4 = glm::vec<4, T>;
   enum Plane { kFront = 0, kBack = 1, kLeft = 2, kRight = 3 };
-  std::array<glm::vec4, 4> planes{};  // (n, d), n out of the wedge
-  glm::vec3 left_dir{0.0f}, right_dir{0.0f}, edge_dir{0.0f};
+  std::array<V4, 4> planes{};  // (n, d), n out of the wedge
+  V3 left_dir{T(0)}, right_dir{T(0)}, edge_dir{T(0)};
   // 1 / dot(plane normal, direction): front and back along left_dir and
   // right_dir, left and right along edge_dir.
-  float inv_front_left = 0, inv_back_left = 0, inv_front_right = 0, inv_back_right = 0;
-  float inv_left_edge = 0, inv_right_edge = 0;
+  T inv_front_left = 0, inv_back_left = 0, inv_front_right = 0, inv_back_right = 0;
+  T inv_left_edge = 0, inv_right_edge = 0;
   bool left_shared = false, right_shared = false;
   // The eye is inside the wedge: drawn by its back faces, entered through
   // the front plane as far as the LI buffer's start is concerned.
   bool eye_inside = false;
-  glm::vec4 quad{0.0f};  // the edge's shadow-volume quad plane, n out of the volume
+  V4 quad{T(0)};  // the edge's shadow-volume quad plane, n out of the volume
 
-  float distance(int plane, const glm::vec3& p) const {
-    const glm::vec4& q = planes[plane];
+  T distance(int plane, const V3& p) const {
+    const V4& q = planes[plane];
     return q.x * p.x + q.y * p.y + q.z * p.z + q.w;
   }
   // Eq. 2 and 3; 1/2 where a denominator is 0; clamped to [0, 1].
-  float intensity(const glm::vec3& p) const {
-    const float tlf = std::fabs(distance(kFront, p) * inv_front_left);
-    const float tlb = std::fabs(distance(kBack, p) * inv_back_left);
-    const float trf = std::fabs(distance(kFront, p) * inv_front_right);
-    const float trb = std::fabs(distance(kBack, p) * inv_back_right);
-    const float tl = std::fabs(distance(kLeft, p) * inv_left_edge);
-    const float tr = std::fabs(distance(kRight, p) * inv_right_edge);
-    const float sl = tlf + tlb > 0.0f ? tlb / (tlf + tlb) : 0.5f;
-    const float sr = trf + trb > 0.0f ? trb / (trf + trb) : 0.5f;
-    const float s = tl + tr > 0.0f ? (tr * sl + tl * sr) / (tr + tl) : 0.5f * (sl + sr);
-    return std::clamp(s, 0.0f, 1.0f);
+  T intensity(const V3& p) const {
+    const T tlf = std::fabs(distance(kFront, p) * inv_front_left);
+    const T tlb = std::fabs(distance(kBack, p) * inv_back_left);
+    const T trf = std::fabs(distance(kFront, p) * inv_front_right);
+    const T trb = std::fabs(distance(kBack, p) * inv_back_right);
+    const T tl = std::fabs(distance(kLeft, p) * inv_left_edge);
+    const T tr = std::fabs(distance(kRight, p) * inv_right_edge);
+    const T sl = tlf + tlb > T(0) ? tlb / (tlf + tlb) : T(0.5);
+    const T sr = trf + trb > T(0) ? trb / (trf + trb) : T(0.5);
+    const T s = tl + tr > T(0) ? (tr * sl + tl * sr) / (tr + tl) : T(0.5) * (sl + sr);
+    return std::clamp(s, T(0), T(1));
   }
 };
+using WedgeConstants = WedgeConstantsT<float>;
 
 struct WedgeProgramSettings {
   std::array<float, 16> inverse_vp{};  // column-major, window NDC -> world
@@ -85,6 +90,98 @@ enum WedgeCount {
   kWedgeCounts = 4
 };
 
+// How a wedge's value is formed (the program's settings, in its scalar).
+template <class T>
+struct WedgeRule {
+  T k = T(255);
+  bool smooth = false, skip_shared = true, relative = true;
+  T falloff(T s) const { return smooth ? s * s * (T(3) - T(2) * s) : s; }
+};
+
+// s where the ray meets plane `plane` of the wedge, at point q.
+template <class T>
+T sOnPlane(const WedgeConstantsT<T>& w, const WedgeRule<T>& rule, int plane,
+           const glm::vec<3, T>& q, std::array<uint32_t, kWedgeCounts>& n) {
+  using W = WedgeConstantsT<T>;
+  if (plane == W::kFront || plane == W::kBack) {
+    ++n[kPlaneConstant];
+    return plane == W::kFront ? T(1) : T(0);
+  }
+  const bool shared = plane == W::kLeft ? w.left_shared : w.right_shared;
+  if (shared && rule.skip_shared) {
+    ++n[kSharedSkipped];
+    return T(0);
+  }
+  ++n[kEvaluated];
+  return rule.falloff(w.intensity(q));
+}
+
+// One wedge's addition to LI along the eye ray o + t dir (t = 1 on the far
+// plane) that meets the receiver at p: k (s(p_i) - s(p_f)), and with
+// `relative` +-k where the segment p_f..p_i crosses the edge's quad. The
+// program's arithmetic in T: float as the GPU runs it, double in the twin.
+template <class T>
+T wedgeValue(const WedgeConstantsT<T>& wedge, const WedgeRule<T>& st, const glm::vec<3, T>& o,
+             const glm::vec<3, T>& dir, const glm::vec<3, T>& p,
+             std::array<uint32_t, kWedgeCounts>& n) {
+  using W = WedgeConstantsT<T>;
+  T t_in = T(0), t_out = T(3.0e38);
+  int plane_in = -1, plane_out = -1;
+  bool outside = false;
+  for (int i = 0; i < 4; ++i) {
+    const glm::vec<4, T>& q = wedge.planes[i];
+    const T denom = q.x * dir.x + q.y * dir.y + q.z * dir.z;
+    const T num = wedge.distance(i, o);
+    if (denom < T(0)) {
+      const T t = -num / denom;
+      if (t > t_in || plane_in < 0) t_in = t, plane_in = i;
+    } else if (denom > T(0)) {
+      const T t = -num / denom;
+      if (t < t_out) t_out = t, plane_out = i;
+    } else if (num > T(0)) {
+      outside = true;  // parallel to a plane, on its outer side
+    }
+  }
+  const glm::vec<3, T> op = p - o;
+  const T t_p = (op.x * dir.x + op.y * dir.y + op.z * dir.z) /
+                (dir.x * dir.x + dir.y * dir.y + dir.z * dir.z);
+  T value = T(0);
+  if (wedge.eye_inside) {
+    // The LI buffer's start (k, or the hard count) takes the eye as lit
+    // by this edge, so the ray counts as entering through the front
+    // plane: s_f = 1, and the eye's own s is not subtracted.
+    t_in = T(0);
+    plane_in = W::kFront;
+    outside = false;
+  }
+  if (!outside && plane_in >= 0 && t_in < t_out && t_in < t_p) {
+    const T s_f = sOnPlane(wedge, st, plane_in, o + t_in * dir, n);
+    const bool p_inside = t_p < t_out || plane_out < 0;
+    n[kEvaluated] += p_inside;
+    const T s_i = p_inside ? st.falloff(wedge.intensity(p))
+                           : sOnPlane(wedge, st, plane_out, o + t_out * dir, n);
+    value = st.k * (s_i - s_f);
+    if (st.relative) {
+      // The hard volume already counted this edge's quad: +k where the
+      // segment p_f..p_i enters the volume through it, -k where it leaves.
+      const T t_i = t_p < t_out || plane_out < 0 ? t_p : t_out;
+      const glm::vec<4, T>& quad = wedge.quad;
+      const T qd = quad.x * dir.x + quad.y * dir.y + quad.z * dir.z;
+      if (wedge.eye_inside) {
+        // No entry on the lit side to start from: +k where p_i itself is
+        // inside the volume (the hard count has this edge there).
+        const glm::vec<3, T> pi = o + t_i * dir;
+        const T side = quad.x * pi.x + quad.y * pi.y + quad.z * pi.z + quad.w;
+        if (side < T(0)) value += st.k;
+      } else if (qd != T(0)) {
+        const T t_q = -(quad.x * o.x + quad.y * o.y + quad.z * o.z + quad.w) / qd;
+        if (t_q > t_in && t_q < t_i) value += qd < T(0) ? st.k : -st.k;
+      }
+    }
+  }
+  return value;
+}
+
 template <bool kInteger>
 struct PenumbraWedgeProgram {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
@@ -102,23 +199,6 @@ struct PenumbraWedgeProgram {
     return {c[0] / c[3], c[1] / c[3], c[2] / c[3]};
   }
 
-  // s where the ray meets plane `plane` of the wedge, at point q.
-  float onPlane(int plane, const glm::vec3& q, std::array<uint32_t, kWedgeCounts>& n) const {
-    const WedgeConstants& w = *wedge;
-    if (plane == WedgeConstants::kFront || plane == WedgeConstants::kBack) {
-      ++n[kPlaneConstant];
-      return plane == WedgeConstants::kFront ? 1.0f : 0.0f;
-    }
-    const bool shared = plane == WedgeConstants::kLeft ? w.left_shared : w.right_shared;
-    if (shared && settings->skip_shared) {
-      ++n[kSharedSkipped];
-      return 0.0f;
-    }
-    ++n[kEvaluated];
-    return falloff(w.intensity(q));
-  }
-  float falloff(float s) const { return settings->smooth ? s * s * (3.0f - 2.0f * s) : s; }
-
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const WedgeProgramSettings& st = *settings;
     const float nx = (static_cast<float>(in.x) + 0.5f) / static_cast<float>(st.width) * 2.0f - 1.0f;
@@ -126,65 +206,11 @@ struct PenumbraWedgeProgram {
         1.0f - (static_cast<float>(in.y) + 0.5f) / static_cast<float>(st.height) * 2.0f;
     const glm::vec3 o = st.eye;
     const glm::vec3 dir = unproject(nx, ny, 1.0f) - o;
-    float t_in = 0.0f, t_out = 3.0e38f;
-    int plane_in = -1, plane_out = -1;
-    bool outside = false;
-    for (int i = 0; i < 4; ++i) {
-      const glm::vec4& q = wedge->planes[i];
-      const float denom = q.x * dir.x + q.y * dir.y + q.z * dir.z;
-      const float num = wedge->distance(i, o);
-      if (denom < 0.0f) {
-        const float t = -num / denom;
-        if (t > t_in || plane_in < 0) t_in = t, plane_in = i;
-      } else if (denom > 0.0f) {
-        const float t = -num / denom;
-        if (t < t_out) t_out = t, plane_out = i;
-      } else if (num > 0.0f) {
-        outside = true;  // parallel to a plane, on its outer side
-      }
-    }
     const float d = depth->fetch(in.x, in.y).r;
     const glm::vec3 p = unproject(nx, ny, 2.0f * d - 1.0f);
-    const glm::vec3 op = p - o;
-    const float t_p = (op.x * dir.x + op.y * dir.y + op.z * dir.z) /
-                      (dir.x * dir.x + dir.y * dir.y + dir.z * dir.z);
-    float value = 0.0f;
     std::array<uint32_t, kWedgeCounts> n{};
-    if (wedge->eye_inside) {
-      // The LI buffer's start (k, or the hard count) takes the eye as lit
-      // by this edge, so the ray counts as entering through the front
-      // plane: s_f = 1, and the eye's own s is not subtracted.
-      t_in = 0.0f;
-      plane_in = WedgeConstants::kFront;
-      outside = false;
-    }
-    if (!outside && plane_in >= 0 && t_in < t_out && t_in < t_p) {
-      const float s_f = onPlane(plane_in, o + t_in * dir, n);
-      const bool p_inside = t_p < t_out || plane_out < 0;
-      n[kEvaluated] += p_inside;
-      const float s_i =
-          p_inside ? falloff(wedge->intensity(p)) : onPlane(plane_out, o + t_out * dir, n);
-      value = st.k * (s_i - s_f);
-      if (st.relative) {
-        // The hard volume already counted this edge's quad: +k where the
-        // segment p_f..p_i enters the volume through it, -k where it leaves.
-        const float t_i = t_p < t_out || plane_out < 0 ? t_p : t_out;
-        const float qd = wedge->quad.x * dir.x + wedge->quad.y * dir.y + wedge->quad.z * dir.z;
-        if (wedge->eye_inside) {
-          // No entry on the lit side to start from: +k where p_i itself is
-          // inside the volume (the hard count has this edge there).
-          const glm::vec3 pi = o + t_i * dir;
-          const float side =
-              wedge->quad.x * pi.x + wedge->quad.y * pi.y + wedge->quad.z * pi.z + wedge->quad.w;
-          if (side < 0.0f) value += st.k;
-        } else if (qd != 0.0f) {
-          const float t_q =
-              -(wedge->quad.x * o.x + wedge->quad.y * o.y + wedge->quad.z * o.z + wedge->quad.w) /
-              qd;
-          if (t_q > t_in && t_q < t_i) value += qd < 0.0f ? st.k : -st.k;
-        }
-      }
-    }
+    const WedgeRule<float> rule{st.k, st.smooth, st.skip_shared, st.relative};
+    float value = wedgeValue(*wedge, rule, o, dir, p, n);
     if (!std::isfinite(value)) {
       value = 0.0f;
       ++n[kNonFinite];

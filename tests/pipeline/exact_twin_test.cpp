@@ -1,10 +1,11 @@
 // The exact twins (arithmetic=exact): the same algorithm as the emulated
 // passes, per pixel in double. Against the emulated path with every
-// rounding it can turn off (program=analytic, float32 targets, float
-// positions) the twin agrees to 1/255 on all but a handful of pixels (the
-// receivers on a caster's own silhouette, whose point falls to either side
-// of a quad plane); against the paper's configuration it differs by the
-// precision the tables, the packing and the half positions cost.
+// rounding it can turn off (ssv03: program=analytic, float32 targets, float
+// positions; wedge02: the float32 LI buffer) the twin agrees to 1/255 on
+// all but a handful of pixels (receivers where a float and a double plane
+// test disagree: a caster's own silhouette, a wedge's border); against the
+// paper's configuration it differs by the precision the paper's formats
+// cost.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,14 +24,14 @@ pipeline::Scene shipped(const std::string& name) {
 }
 
 struct Differences {
-  size_t over_1_255 = 0, over_tenth = 0;
+  size_t over_half_step = 0, over_tenth = 0;  // half an 8-bit step: 0.5 / 255
 };
 
 Differences differences(const std::vector<float>& a, const std::vector<float>& b) {
   Differences d;
   for (size_t i = 0; i < a.size(); ++i) {
     const float e = std::fabs(a[i] - b[i]);
-    d.over_1_255 += e > 1.0f / 255.0f;
+    d.over_half_step += e > 0.5f / 255.0f;
     d.over_tenth += e > 0.1f;
   }
   return d;
@@ -60,8 +61,9 @@ TEST(Ssv03Twin, IsTheEmulationWithItsRoundingTurnedOff) {
         s, "ssv03", with(set, {{"arithmetic", "exact"}}), 96, &twin_r);
     const auto emulated = testing_support::renderTechniqueV(s, "ssv03", with(set, unrounded), 96);
     const Differences d = differences(emulated, twin);
-    EXPECT_LE(d.over_1_255, 8u) << name << " " << set.size();
-    EXPECT_LE(d.over_tenth, 2u) << name << " " << set.size();
+    // 1-16 of 9,216 measured
+    EXPECT_LE(d.over_half_step, 24u) << name << " " << set.size() << ": " << d.over_half_step;
+    EXPECT_LE(d.over_tenth, 2u) << name << " " << set.size() << ": " << d.over_tenth;
     EXPECT_GT(testing_support::techniqueCounter(twin_r, "twin_pixels"), 5000u);
     EXPECT_GT(testing_support::techniqueCounter(twin_r, "twin_terms"), 1000u);
   }
@@ -73,20 +75,66 @@ TEST(Ssv03Twin, ThePapersConfigurationDiffersByItsPrecision) {
   const pipeline::Scene s = shipped("overlap");
   const auto twin = testing_support::renderTechniqueV(s, "ssv03", {{"arithmetic", "exact"}}, 96);
   const auto paper = testing_support::renderTechniqueV(s, "ssv03", {}, 96);
-  EXPECT_GT(differences(paper, twin).over_1_255, 30u);  // 50 at 96², where the unrounded path has 1
+  EXPECT_GT(differences(paper, twin).over_half_step, 30u)
+      << differences(paper, twin).over_half_step;
 }
 
-TEST(Ssv03Twin, SameBitsForAnyThreadCount) {
+TEST(Wedge02Twin, IsTheFloat32BufferWithoutItsRounding) {
+  const std::vector<std::pair<const char*, Settings>> cases = {
+      {"default", {}},
+      {"cylinder", {}},
+      {"overlap", {}},
+      {"default", {{"umbra", "hard"}}},
+      {"default", {{"falloff", "smooth"}}},
+      {"default", {{"skip_shared_sides", "false"}}},
+      {"acute", {{"acute_wedges", "2"}}}};
+  for (const auto& [name, set] : cases) {
+    const pipeline::Scene s = shipped(name);
+    pipeline::RenderResult twin_r;
+    const auto twin = testing_support::renderTechniqueV(
+        s, "wedge02", with(set, {{"arithmetic", "exact"}}), 96, &twin_r);
+    const auto f32 =
+        testing_support::renderTechniqueV(s, "wedge02", with(set, {{"buffer", "float32"}}), 96);
+    const Differences d = differences(f32, twin);
+    // 0-30 of 9,216 measured: float32 LI against double, the planes tested in float
+    EXPECT_LE(d.over_half_step, 40u) << name << " " << set.size() << ": " << d.over_half_step;
+    EXPECT_LE(d.over_tenth, 3u) << name << " " << set.size() << ": " << d.over_tenth;
+    EXPECT_GT(testing_support::techniqueCounter(twin_r, "twin_eq3_evaluations"), 100u);
+    EXPECT_EQ(testing_support::techniqueCounter(twin_r, "non_finite"), 0u);
+  }
+}
+
+// Section 5's claim that a shared side plane's values cancel: in double
+// they do but for a few rays that meet the plane outside one of the two
+// wedges' extents (9 pixels past 1/255 at 96² on the default scene, 3 past
+// 0.1); under the R16 buffer's per-fragment rounding evaluating them moves
+// 157 pixels, which is what skip_shared_sides saves.
+TEST(Wedge02Twin, SharedSidesCancelInDoubleButNotUnderPerFragmentRounding) {
   const pipeline::Scene s = shipped("default");
-  pipeline::RenderOptions o;
-  o.technique = "ssv03";
-  o.overrides = {{"arithmetic", "exact"}};
-  o.width = o.height = 64;
-  o.threads = 1;
-  const auto one = pipeline::surfaceValues(*pipeline::render(s, o).visibility[0]).pixels;
-  o.threads = 2;
-  const auto two = pipeline::surfaceValues(*pipeline::render(s, o).visibility[0]).pixels;
-  EXPECT_EQ(one, two);
+  auto v = [&](const Settings& set) {
+    return testing_support::renderTechniqueV(s, "wedge02", set, 96);
+  };
+  const Differences exact = differences(
+      v({{"arithmetic", "exact"}}), v({{"arithmetic", "exact"}, {"skip_shared_sides", "false"}}));
+  const Differences rounded = differences(v({}), v({{"skip_shared_sides", "false"}}));
+  EXPECT_LE(exact.over_half_step, 12u) << exact.over_half_step;
+  EXPECT_LE(exact.over_tenth, 4u) << exact.over_tenth;
+  EXPECT_GT(rounded.over_half_step, 10 * exact.over_half_step) << rounded.over_half_step;
+}
+
+TEST(ExactTwins, SameBitsForAnyThreadCount) {
+  for (const char* technique : {"ssv03", "wedge02"}) {
+    const pipeline::Scene s = shipped("default");
+    pipeline::RenderOptions o;
+    o.technique = technique;
+    o.overrides = {{"arithmetic", "exact"}};
+    o.width = o.height = 64;
+    o.threads = 1;
+    const auto one = pipeline::surfaceValues(*pipeline::render(s, o).visibility[0]).pixels;
+    o.threads = 2;
+    const auto two = pipeline::surfaceValues(*pipeline::render(s, o).visibility[0]).pixels;
+    EXPECT_EQ(one, two) << technique;
+  }
 }
 
 }  // namespace

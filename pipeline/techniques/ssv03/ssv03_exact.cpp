@@ -11,6 +11,7 @@
 #include "pipeline/frame/pass_log.hpp"
 #include "pipeline/geometry/deterministic_math.hpp"
 #include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/geometry/volume_counts.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
 #include "pipeline/passes/surface_ids.hpp"
 #include "pipeline/scene/camera.hpp"
@@ -21,77 +22,13 @@ namespace {
 
 using glm::dvec3;
 
-struct Triangle {
-  dvec3 a, b, c;  // a volume quad's half: counter-clockwise seen from outside the volume
-};
-
 // Volumes and wedges evaluated together: every caster's (summed) or one
-// silhouette loop's (the overlap approximation).
+// silhouette loop's (the overlap approximation; its loops counted z-pass,
+// the eye's own count left out, as the emulated passes do).
 struct VolumeSet {
-  std::vector<Triangle> quads;
+  VolumeQuads quads;
   std::vector<SoftShadowWedge> wedges;
-  int eye_count = 0;  // the volumes holding the eye (summed only: z-pass loops ignore it)
 };
-
-// Whether the segment o -> o + d crosses the triangle at t in (0, 1)
-// (Moller-Trumbore in double, edges inclusive).
-bool crosses(const dvec3& o, const dvec3& d, const dvec3& a, const dvec3& b, const dvec3& c) {
-  const dvec3 e1 = b - a, e2 = c - a;
-  const dvec3 p = glm::cross(d, e2);
-  const double det = glm::dot(e1, p);
-  if (det == 0.0) return false;
-  const double inv = 1.0 / det;
-  const dvec3 s = o - a;
-  const double u = glm::dot(s, p) * inv;
-  if (u < 0.0 || u > 1.0) return false;
-  const dvec3 q = glm::cross(s, e1);
-  const double v = glm::dot(d, q) * inv;
-  if (v < 0.0 || u + v > 1.0) return false;
-  const double t = glm::dot(e2, q) * inv;
-  return t > 0.0 && t < 1.0;
-}
-
-// The silhouette quads (to, from, from', to') of `edges` from c, their far
-// side `far` away (beyond every receiver), as two triangles each, once per
-// unit of multiplicity.
-void addQuads(const TriangleMesh& mesh, const std::vector<SilhouetteEdge>& edges, const dvec3& c,
-              double far, std::vector<Triangle>& out) {
-  for (const SilhouetteEdge& e : edges) {
-    const dvec3 a(mesh.positions[e.from]), b(mesh.positions[e.to]);
-    const dvec3 fa = a + far * glm::normalize(a - c), fb = b + far * glm::normalize(b - c);
-    for (int copy = 0; copy < e.multiplicity; ++copy) {
-      out.push_back({b, a, fa});
-      out.push_back({b, fa, fb});
-    }
-  }
-}
-
-// How many volumes hold the eye: the light-facing caster triangles the
-// segment eye -> c leaves a caster through.
-int eyeCount(const Scene& scene, const dvec3& eye, const dvec3& c) {
-  int count = 0;
-  for (const SceneObject& o : scene.objects) {
-    if (!o.casts) continue;
-    for (const auto& t : o.mesh.triangles) {
-      const dvec3 a(o.mesh.positions[t[0]]), b(o.mesh.positions[t[1]]), v(o.mesh.positions[t[2]]);
-      if (glm::dot(glm::cross(b - a, v - a), c - eye) > 0.0 && crosses(eye, c - eye, a, b, v))
-        ++count;
-    }
-  }
-  return count;
-}
-
-// The volume count at p: the eye's, plus +1 for each quad the segment
-// eye -> p enters a volume through, -1 for each it leaves through (z-pass).
-int hardCount(const VolumeSet& set, const dvec3& eye, const dvec3& p) {
-  int count = set.eye_count;
-  const dvec3 d = p - eye;
-  for (const Triangle& t : set.quads) {
-    if (!crosses(eye, d, t.a, t.b, t.c)) continue;
-    count += glm::dot(glm::cross(t.b - t.a, t.c - t.a), d) < 0.0 ? 1 : -1;
-  }
-  return count;
-}
 
 double exactAtan2(double y, double x) {
   return deterministicAtan2(y, x);
@@ -138,12 +75,13 @@ double partVisibility(const SsvLightPart& part, const std::vector<VolumeSet>& se
                       bool approximate, const dvec3& eye, const dvec3& p, uint64_t& terms) {
   if (!approximate) {
     const VolumeSet& all = sets.front();
-    return std::clamp(1.0 - hardCount(all, eye, p) + signedTerms(part, all, p, terms), 0.0, 1.0);
+    return std::clamp(1.0 - volumeCount(all.quads, eye, p) + signedTerms(part, all, p, terms), 0.0,
+                      1.0);
   }
   double total = 0.0;
   for (const VolumeSet& loop : sets) {
     const double cover =
-        std::clamp(hardCount(loop, eye, p) - signedTerms(part, loop, p, terms), 0.0, 1.0);
+        std::clamp(volumeCount(loop.quads, eye, p) - signedTerms(part, loop, p, terms), 0.0, 1.0);
     total = std::min(std::max(total, cover) + 0.5 * std::min(total, cover), 1.0);
   }
   return 1.0 - total;
@@ -162,7 +100,7 @@ std::vector<VolumeSet> volumeSets(VisibilityPass& pass, const SsvLightPart& part
                             glm::length(bounds.lo - light.center) + 1.0);
   std::vector<VolumeSet> sets;
   if (!options.approximate_overlap)
-    sets.emplace_back().eye_count = eyeCount(pass.scene, eye, light.center);
+    sets.emplace_back().quads.eye_count = volumesHoldingEye(pass.scene, eye, light.center);
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
     if (!pass.scene.objects[i].casts) continue;
     const TriangleMesh& mesh = pass.scene.objects[i].mesh;
@@ -176,7 +114,7 @@ std::vector<VolumeSet> volumeSets(VisibilityPass& pass, const SsvLightPart& part
     }
     for (const std::vector<SilhouetteEdge>& edges : groups) {
       VolumeSet& set = options.approximate_overlap ? sets.emplace_back() : sets.front();
-      addQuads(mesh, edges, light.center, far, set.quads);
+      addSilhouetteQuads(mesh, edges, light.center, far, set.quads);
       SoftShadowWedgeStats st;
       std::vector<SoftShadowWedge> more =
           buildSoftShadowWedges(mesh, edges, light, bounds, eye, options.wedges, &st);

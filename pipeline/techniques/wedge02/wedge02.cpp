@@ -15,6 +15,8 @@
 #include "pipeline/scene/camera.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/techniques/wedge02/penumbra_wedges.hpp"
+#include "pipeline/techniques/wedge02/wedge02_exact.hpp"
+#include "pipeline/techniques/wedge02/wedge_constants.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/copy.hpp"
 #include "shaders_cpp/wedge02/penumbra_wedge.hpp"
@@ -58,7 +60,11 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
            "a silhouette vertex is acute below this interior angle, as the light sees it"),
        param::flag("connect_parallel", true,
                    "join a dropped edge's neighbours at its end nearer the light (else their ends "
-                   "stay open)")}};
+                   "stay open)"),
+       param::choice("arithmetic", {"emulated", "exact"}, "emulated",
+                     "emulated: the GPU passes in their formats; exact: the same wedges and "
+                     "program per pixel on the CPU in double (no LI rounding or buffer), the twin "
+                     "that splits the error into precision and algorithm")}};
   return kInfo;
 }
 
@@ -68,31 +74,6 @@ double sphereRadius(const Light& light) {
   if (light.type == LightType::Sphere) return light.radius;
   const double area = 4.0 * glm::length(glm::cross(light.half_u, light.half_v));
   return std::sqrt(area / kPi);
-}
-
-shaders::WedgeConstants constantsOf(const PenumbraWedge& w) {
-  shaders::WedgeConstants c;
-  const WedgePlane* planes[4] = {&w.front, &w.back, &w.left, &w.right};
-  for (int i = 0; i < 4; ++i)
-    c.planes[i] = glm::vec4(glm::vec3(planes[i]->n), static_cast<float>(planes[i]->d));
-  c.left_dir = glm::vec3(w.left_dir);
-  c.right_dir = glm::vec3(w.right_dir);
-  c.edge_dir = glm::vec3(w.edge_dir);
-  // The paper's per-wedge reciprocals, from the float constants the program uses.
-  auto inv = [](const glm::vec4& p, const glm::vec3& d) {
-    const float cosine = p.x * d.x + p.y * d.y + p.z * d.z;
-    return cosine != 0.0f ? 1.0f / cosine : 0.0f;
-  };
-  c.inv_front_left = inv(c.planes[0], c.left_dir);
-  c.inv_back_left = inv(c.planes[1], c.left_dir);
-  c.inv_front_right = inv(c.planes[0], c.right_dir);
-  c.inv_back_right = inv(c.planes[1], c.right_dir);
-  c.inv_left_edge = inv(c.planes[2], c.edge_dir);
-  c.inv_right_edge = inv(c.planes[3], c.edge_dir);
-  c.quad = glm::vec4(glm::vec3(w.quad_normal), static_cast<float>(-glm::dot(w.quad_normal, w.e0)));
-  c.left_shared = w.left_shared;
-  c.right_shared = w.right_shared;
-  return c;
 }
 
 template <bool kInteger>
@@ -125,7 +106,7 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
   raster::BatchScope batch(pass.device);
   for (const auto& list : wedges) {
     for (const PenumbraWedge& w : list) {
-      constants.push_back(constantsOf(w));
+      constants.push_back(wedgeConstants<float>(w));
       constants.back().eye_inside = insideWedge(w, eye, 1e-9 * glm::length(bounds.hi - bounds.lo));
       std::vector<glm::vec4>& c = clip.emplace_back();
       c.reserve(w.triangles.size());
@@ -162,6 +143,7 @@ struct Wedge02Options {
   bool skip_shared = true;     // s = 0 on a shared side plane
   bool relative = false;       // umbra=hard: LI starts from the hard volume
   bool zmax_culling = true;
+  bool exact = false;  // arithmetic=exact: the twin (wedge02_exact.hpp)
   WedgeOptions geometry;
   static Wedge02Options parse(const ParamValues& p) {
     Wedge02Options o;
@@ -171,6 +153,7 @@ struct Wedge02Options {
     o.skip_shared = p.boolean("skip_shared_sides");
     o.relative = p.choice("umbra") == "hard";
     o.zmax_culling = p.boolean("zmax_culling");
+    o.exact = p.choice("arithmetic") == "exact";
     o.geometry.parallel_degrees = p.number("parallel_degrees");
     o.geometry.independent_sides = p.choice("sides") == "independent";
     o.geometry.paper_sides = p.choice("sides") == "paper";
@@ -263,6 +246,10 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
   if (o.buffer == "r8" && o.k > 127)
     throw InputError("wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got " +
                      std::to_string(o.k) + ")");
+  if (o.exact) {
+    wedge02ExactTwin(pass, c, r, {o.geometry, o.smooth, o.skip_shared, o.relative});
+    return;
+  }
   const int w = pass.visibility.width(), h = pass.visibility.height();
 
   raster::ColorSurface depth_copy(w, h, raster::ColorFormat::R32F);

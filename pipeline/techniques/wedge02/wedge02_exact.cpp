@@ -1,0 +1,115 @@
+#include "pipeline/techniques/wedge02/wedge02_exact.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+#include <glm/geometric.hpp>
+
+#include "pipeline/frame/pass_log.hpp"
+#include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/geometry/volume_counts.hpp"
+#include "pipeline/geometry/wedge_bounds.hpp"
+#include "pipeline/passes/surface_ids.hpp"
+#include "pipeline/scene/camera.hpp"
+#include "pipeline/techniques/wedge02/wedge_constants.hpp"
+
+namespace pipeline {
+namespace {
+
+using glm::dvec3;
+
+// Every caster's wedges as the double program's constants.
+std::vector<shaders::WedgeConstantsT<double>> twinWedges(VisibilityPass& pass, const dvec3& c,
+                                                         double r, const WedgeBounds& bounds,
+                                                         const WedgeOptions& options) {
+  std::vector<shaders::WedgeConstantsT<double>> out;
+  const double eps = 1e-9 * glm::length(bounds.hi - bounds.lo);
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    WedgeStats st;
+    for (const PenumbraWedge& w :
+         buildPenumbraWedges(pass.scene.objects[i].mesh, pass.geometry.objects[i].adjacency, c, r,
+                             bounds, options, &st)) {
+      out.push_back(wedgeConstants<double>(w));
+      out.back().eye_inside = insideWedge(w, pass.scene.camera.eye, eps);
+    }
+  }
+  return out;
+}
+
+// The hard volumes from c, for umbra=hard.
+VolumeQuads hardVolumes(VisibilityPass& pass, const dvec3& c, const WedgeBounds& bounds) {
+  VolumeQuads quads;
+  const dvec3 eye = pass.scene.camera.eye;
+  quads.eye_count = volumesHoldingEye(pass.scene, eye, c);
+  const double far = 4.0 * (glm::length(bounds.hi - bounds.lo) + glm::length(eye - c) + 1.0);
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    const TriangleMesh& mesh = pass.scene.objects[i].mesh;
+    addSilhouetteQuads(
+        mesh, silhouetteEdges(pass.geometry.objects[i].adjacency, trianglesFacing(mesh, c)), c, far,
+        quads);
+  }
+  return quads;
+}
+
+}  // namespace
+
+void wedge02ExactTwin(VisibilityPass& pass, const dvec3& c, double r,
+                      const WedgeTwinOptions& options) {
+  PassScope scope(pass.log, "exact twin (double, per pixel)");
+  const SurfaceIds ids = surfaceIds(pass.device, pass.framebuffer, pass.geometry);
+  const WedgeBounds bounds = wedgeBounds(pass.scene, c);
+  const std::vector<shaders::WedgeConstantsT<double>> wedges =
+      twinWedges(pass, c, r, bounds, options.geometry);
+  const VolumeQuads hard = options.relative ? hardVolumes(pass, c, bounds) : VolumeQuads{};
+  const shaders::WedgeRule<double> rule{1.0, options.smooth, options.skip_shared, options.relative};
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+  const Mat4 inv = inverse(pass.geometry.view_projection);
+  const dvec3 eye = pass.scene.camera.eye;
+  std::atomic<uint64_t> pixels{0}, evaluated{0}, non_finite{0};
+  // Pixels are independent: any thread count gives the same bits.
+  tbb::task_arena arena(pass.device.threads());
+  arena.execute([&] {
+    tbb::parallel_for(0, h, [&](int y) {
+      std::array<uint32_t, shaders::kWedgeCounts> n{};
+      uint64_t row_pixels = 0;
+      for (int x = 0; x < w; ++x) {
+        const size_t i = static_cast<size_t>(y) * w + x;
+        if (ids.object[i] < 0) continue;
+        const SceneObject& obj = pass.scene.objects[static_cast<size_t>(ids.object[i])];
+        if (!obj.receives) continue;
+        const auto& t = obj.mesh.triangles[static_cast<size_t>(ids.triangle[i])];
+        const dvec3 p = exactSurfacePoint(inv, w, h, x, y, obj.mesh.positions[t[0]],
+                                          obj.mesh.positions[t[1]], obj.mesh.positions[t[2]]);
+        const dvec3 dir = unproject(inv, x + 0.5, y + 0.5, 1.0, w, h) - eye;
+        double li = !options.relative || volumeCount(hard, eye, p) == 0 ? 1.0 : 0.0;
+        for (const shaders::WedgeConstantsT<double>& wedge : wedges) {
+          const double value = shaders::wedgeValue(wedge, rule, eye, dir, p, n);
+          if (std::isfinite(value)) {
+            li += value;
+          } else {
+            ++n[shaders::kNonFinite];
+          }
+        }
+        const float v = static_cast<float>(std::clamp(li, 0.0, 1.0));
+        std::memcpy(pass.visibility.row(y) + 4 * x, &v, 4);
+        ++row_pixels;
+      }
+      pixels += row_pixels;
+      evaluated += n[shaders::kEvaluated];
+      non_finite += n[shaders::kNonFinite];
+    });
+  });
+  pass.log.count("twin_pixels", pixels.load());
+  pass.log.count("twin_wedges", wedges.size());
+  pass.log.count("twin_eq3_evaluations", evaluated.load());
+  pass.log.count("non_finite", non_finite.load());
+  scope.end({{"V", &pass.visibility, nullptr}});
+}
+
+}  // namespace pipeline
