@@ -1,10 +1,13 @@
 // Packing schemes of the papers, as encoders and decoders that fragment
 // programs and tests share, with their overflow behaviour reported:
-// - CarryPacked12 (Assarsson et al. 2003, 4.3): a 12-bit value split over the
-//   four 8-bit channels of an RGBA8 target, 3 data bits per channel (R the
-//   least significant) and 5 bits above them to absorb the carries of
-//   additive blending: up to 32 blends of the largest digit (7 * 32 = 224)
-//   stay exact; a channel that reaches 255 has saturated and lost counts.
+// - CarryPacking (Assarsson et al. 2003, 4.3): a value split over `channels`
+//   8-bit channels of an RGBA8 target, `data_bits` per channel (R the least
+//   significant) and the 8 - data_bits above them absorbing the carries of
+//   additive blending; a channel that reaches 255 has saturated and lost
+//   counts. ssv03 encodes (its split table) and decodes (its resolve)
+//   through it. CarryPacked12 is the paper's instance: 4 channels of 3 data
+//   bits, a 12-bit value, 32 blends of the largest digit (7 * 32 = 224)
+//   exact.
 // - BaseKCounters (Forest et al. 2008): n counters in one float32 channel as
 //   sum c_i k^i, incremented by additively blending k^i; exact while the
 //   total stays below 2^24 and every counter below k (k^n <= 2^24: 256^3,
@@ -12,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <glm/vec4.hpp>
 #include <span>
@@ -20,31 +24,54 @@
 
 namespace shaders {
 
-struct CarryPacked12 {
-  static constexpr int kDataBits = 3;
-  static constexpr int kMaxValue = 4095;
-  // The fragment colour that adds `value` (0..4095): digit c / 255 per channel,
-  // exact under every UNORM rounding.
-  static glm::vec4 encode(int value) {
+struct CarryPacking {
+  int channels = 4;   // 1..4
+  int data_bits = 3;  // 1..7; channels * data_bits <= 24 (float32's exact integers)
+  int64_t maxValue() const { return (int64_t{1} << (channels * data_bits)) - 1; }
+  // The digit of channel c of `value` (0 beyond the channels).
+  int digit(int64_t value, int c) const {
+    if (c >= channels) return 0;
+    return static_cast<int>((value >> (data_bits * c)) & ((int64_t{1} << data_bits) - 1));
+  }
+  // The fragment colour that adds `value` (0..maxValue()): digit / 255 per
+  // channel, exact under every UNORM rounding.
+  glm::vec4 encode(int64_t value) const {
     glm::vec4 c;
     for (int i = 0; i < 4; ++i)
-      c[i] = static_cast<float>((value >> (kDataBits * i)) & 7) / 255.0f;
+      c[i] = static_cast<float>(digit(value, i)) / 255.0f;
     return c;
   }
-  // The accumulated total: sum of channel_i * 8^i (carries included).
-  static int64_t decode(const uint8_t* rgba) {
+  // The accumulated total from the bytes: sum byte_i 2^(data_bits i), carries included.
+  int64_t decode(const uint8_t* rgba) const {
     int64_t v = 0;
-    for (int i = 3; i >= 0; --i)
-      v = v * 8 + rgba[i];
+    for (int i = channels - 1; i >= 0; --i)
+      v = v * (int64_t{1} << data_bits) + rgba[i];
+    return v;
+  }
+  // The same from a fetched UNORM texel, in float as a fragment program
+  // computes it (each byte recovered as nearbyint(255 t), exact below 2^24).
+  float decode(const glm::vec4& unorm) const {
+    float v = 0.0f;
+    for (int i = channels - 1; i >= 0; --i)
+      v = v * static_cast<float>(1 << data_bits) + std::nearbyint(unorm[i] * 255.0f);
     return v;
   }
   // The first saturated channel (255), or -1.
-  static int saturatedChannel(const uint8_t* rgba) {
-    for (int i = 0; i < 4; ++i) {
+  int saturatedChannel(const uint8_t* rgba) const {
+    for (int i = 0; i < channels; ++i) {
       if (rgba[i] == 255) return i;
     }
     return -1;
   }
+};
+
+struct CarryPacked12 {
+  static constexpr int kDataBits = 3;
+  static constexpr int kMaxValue = 4095;
+  static constexpr CarryPacking kPacking{4, kDataBits};
+  static glm::vec4 encode(int value) { return kPacking.encode(value); }
+  static int64_t decode(const uint8_t* rgba) { return kPacking.decode(rgba); }
+  static int saturatedChannel(const uint8_t* rgba) { return kPacking.saturatedChannel(rgba); }
 };
 
 template <int K, int N>
@@ -75,23 +102,30 @@ struct OverflowReport {
   bool overflowed() const { return blend >= 0; }
 };
 
-// Adds the 12-bit values one by one into pixel (x, y) of an RGBA8 probe with
-// additive blending and reports the first saturation.
-inline OverflowReport accumulateCarryPacked12(raster::BlendProbe& probe, int x, int y,
-                                              std::span<const int> values) {
+// Adds the values one by one into pixel (x, y) of an RGBA8 probe with
+// additive blending and reports the first blend after which the decoded
+// total left the exact sum or a channel saturated.
+inline OverflowReport accumulateCarryPacked(raster::BlendProbe& probe, int x, int y,
+                                            const CarryPacking& packing,
+                                            std::span<const int> values) {
   OverflowReport r;
-  int64_t exact = CarryPacked12::decode(probe.texelBytes(x, y));
+  int64_t exact = packing.decode(probe.texelBytes(x, y));
   for (size_t n = 0; n < values.size(); ++n) {
-    probe.blend(x, y, CarryPacked12::encode(values[n]));
+    probe.blend(x, y, packing.encode(values[n]));
     exact += values[n];
     const uint8_t* p = probe.texelBytes(x, y);
-    if (r.blend < 0 &&
-        (CarryPacked12::saturatedChannel(p) >= 0 || CarryPacked12::decode(p) != exact)) {
+    if (r.blend < 0 && (packing.saturatedChannel(p) >= 0 || packing.decode(p) != exact)) {
       r.blend = static_cast<int>(n);
-      r.channel = CarryPacked12::saturatedChannel(p);
+      r.channel = packing.saturatedChannel(p);
     }
   }
   return r;
+}
+
+// The paper's 12-bit instance.
+inline OverflowReport accumulateCarryPacked12(raster::BlendProbe& probe, int x, int y,
+                                              std::span<const int> values) {
+  return accumulateCarryPacked(probe, x, y, CarryPacked12::kPacking, values);
 }
 
 // Increments counters (indices into 0..N-1) one by one into pixel (x, y) of an

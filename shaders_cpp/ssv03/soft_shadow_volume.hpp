@@ -28,6 +28,7 @@
 #include "raster/fragment.hpp"
 #include "raster/texture.hpp"
 #include "shaders_cpp/gpu_math.hpp"
+#include "shaders_cpp/packing.hpp"
 #include "shaders_cpp/ssv03/edge_coverage.hpp"
 #include "shaders_cpp/ssv03/textured_coverage.hpp"
 
@@ -180,21 +181,13 @@ struct WorldPosition {
   }
 };
 
-// The value a target pair holds: packed bytes as sum byte_i 2^(data_bits i)
-// (exact in float below 2^24), over max; float32 as it is.
+// The value a target pair holds: packed, the carry-packed bytes decoded by
+// the public packing (packing.hpp) over its maximum; float32 as it is.
 struct SsvDecode {
   bool packed = true;
-  int channels = 4, data_bits = 3;
-  float max() const {
-    return packed ? static_cast<float>((1 << (channels * data_bits)) - 1) : 1.0f;
-  }
-  float value(const glm::vec4& t) const {
-    if (!packed) return t.r;
-    float v = 0.0f;
-    for (int i = channels - 1; i >= 0; --i)
-      v = v * static_cast<float>(1 << data_bits) + std::nearbyint(t[i] * 255.0f);
-    return v;
-  }
+  CarryPacking packing;
+  float max() const { return packed ? static_cast<float>(packing.maxValue()) : 1.0f; }
+  float value(const glm::vec4& t) const { return packed ? packing.decode(t) : t.r; }
 };
 
 // V = clamp(1 + (inner - outer) / max, 0, 1), counting what the clamp

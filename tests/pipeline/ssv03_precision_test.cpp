@@ -168,9 +168,11 @@ TEST(Ssv03Precision, FourCarryBitsOverflowSooner) {
   carryStudy(4, 24, {8, 4, 15, 1}, 18);  // 4 data bits: digits up to 15, 255 / 15 + 1 = 18
 }
 
-// One plate: the packed V is the float32 one up to the split table's
-// quantisation (1023 steps, mapped onto the 12-bit value).
-TEST(Ssv03Precision, PackedIsTheFloatTargetToTwelveBits) {
+// The default scene: the packed V is the float32 one up to the split
+// table's quantisation. Each term goes through 1,024 entries, so it has
+// 1/1023 steps (rounded by at most 1/2046) however many data bits the
+// targets hold: 12 bits store the sum, they do not refine a term.
+TEST(Ssv03Precision, PackedIsTheFloatTargetUpToTheSplitTablesStep) {
   pipeline::RenderOptions o;
   o.technique = "ssv03";
   o.width = o.height = 96;

@@ -230,7 +230,7 @@ TEST(GpuMath, Atan2ApproxIsWithinTenMicroradians) {
 }
 
 TEST(CoverageTables, SplitTableDigitsAndTheTablesAtTheirEdges) {
-  const raster::ColorSurface split = pipeline::splitTable(4, 3);
+  const raster::ColorSurface split = pipeline::splitTable({4, 3});
   auto digits = [&](int i) { return split.row(0) + 4 * i; };
   for (int c = 0; c < 4; ++c) {
     EXPECT_EQ(digits(0)[c], 0);
@@ -241,7 +241,7 @@ TEST(CoverageTables, SplitTableDigitsAndTheTablesAtTheirEdges) {
   EXPECT_EQ(digits(512)[1], 0);
   EXPECT_EQ(digits(512)[2], 0);
   EXPECT_EQ(digits(512)[3], 4);
-  const raster::ColorSurface older = pipeline::splitTable(1, 6);
+  const raster::ColorSurface older = pipeline::splitTable({1, 6});
   EXPECT_EQ(older.row(0)[4 * 1023], 63);
   EXPECT_EQ(older.row(0)[4 * 512 + 1], 0);
   EXPECT_EQ(older.row(0)[4 * 512], 32);  // round(512 * 63 / 1023) = 31.53 -> 32

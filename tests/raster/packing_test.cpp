@@ -36,6 +36,37 @@ TEST(CarryPacked12, ReportsTheFirstSaturatedChannel) {
   EXPECT_EQ(r.channel, 0);
 }
 
+// The general scheme ssv03 runs (its split table encodes through digit(),
+// its resolve decodes through decode()): hand values at the edges of two
+// layouts the technique offers, 1 x 6 data bits (its older scheme) and
+// 2 x 4.
+TEST(CarryPacking, DigitsDecodeAndOverflowForEveryLayout) {
+  const shaders::CarryPacking older{1, 6}, two{2, 4};
+  EXPECT_EQ(older.maxValue(), 63);
+  EXPECT_EQ(two.maxValue(), 255);
+  EXPECT_EQ(older.encode(45), glm::vec4(45.0f, 0.0f, 0.0f, 0.0f) / 255.0f);
+  EXPECT_EQ(two.encode(0xAB), glm::vec4(11.0f, 10.0f, 0.0f, 0.0f) / 255.0f);
+  EXPECT_EQ(two.digit(0xAB, 2), 0);              // beyond the channels
+  const uint8_t carried[4] = {200, 3, 9, 9};     // R past its 4 data bits: a carry not yet moved
+  EXPECT_EQ(two.decode(carried), 3 * 16 + 200);  // G and the rest ignored beyond 2 channels
+  EXPECT_EQ(older.decode(carried), 200);
+  EXPECT_EQ(two.decode(glm::vec4(200.0f, 3.0f, 9.0f, 9.0f) / 255.0f), 248.0f);  // the float path
+  EXPECT_EQ(two.saturatedChannel(carried), -1);
+  const uint8_t full[4] = {12, 255, 0, 0};
+  EXPECT_EQ(two.saturatedChannel(full), 1);
+  // CarryPacked12 is the 4 x 3 instance, byte for byte.
+  for (int v : {0, 7, 2475, 4095})
+    EXPECT_EQ(shaders::CarryPacked12::encode(v), (shaders::CarryPacking{4, 3}.encode(v)));
+  // 2 x 4: digit 15 in R, 17 blends reach 255 (flagged at the 17th, index 16).
+  raster::BlendProbe probe(raster::ColorFormat::RGBA8_UNORM, 4, 4, raster::llvmpipeModel());
+  probe.surface().clear({0, 0, 0, 0});
+  probe.setBlend(raster::BlendState::additive());
+  const std::vector<int> fifteen(20, 15);
+  const shaders::OverflowReport r = shaders::accumulateCarryPacked(probe, 1, 1, two, fifteen);
+  EXPECT_EQ(r.blend, 16);
+  EXPECT_EQ(r.channel, 0);
+}
+
 TEST(BaseKCounters, FourBase64CountersStayExactToFullScale) {
   raster::BlendProbe probe(raster::ColorFormat::R32F, 8, 8);
   probe.surface().clearColor(glm::vec4(0.0f));

@@ -94,16 +94,15 @@ const raster::ColorSurface& squareSectorTable() {
   return kTable;
 }
 
-raster::ColorSurface splitTable(int channels, int data_bits) {
+raster::ColorSurface splitTable(const shaders::CarryPacking& packing) {
   raster::ColorSurface s(1024, 1, raster::ColorFormat::RGBA8_UNORM);
-  const int64_t max = (int64_t{1} << (channels * data_bits)) - 1;
-  const int64_t mask = (int64_t{1} << data_bits) - 1;
+  const int64_t max = packing.maxValue();
   for (int i = 0; i < 1024; ++i) {
     // round(i max / 1023) in integers: (2 i max + 1023) / 2046.
     const int64_t value = (2 * i * max + 1023) / 2046;
     uint8_t* t = s.row(0) + 4 * i;
     for (int c = 0; c < 4; ++c)
-      t[c] = c < channels ? static_cast<uint8_t>((value >> (data_bits * c)) & mask) : 0;
+      t[c] = static_cast<uint8_t>(packing.digit(value, c));
   }
   return s;
 }

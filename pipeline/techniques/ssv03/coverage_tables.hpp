@@ -25,6 +25,7 @@
 
 #include "raster/surface.hpp"
 #include "raster/texture.hpp"
+#include "shaders_cpp/packing.hpp"
 #include "shaders_cpp/ssv03/textured_coverage.hpp"
 
 namespace pipeline {
@@ -45,7 +46,9 @@ const raster::ColorSurface& squareSectorTable();
 double sphereSectorValue(double theta_a, double theta_b);
 double squareSectorValue(double theta_a, double theta_b);
 
-raster::ColorSurface splitTable(int channels, int data_bits);
+// The digits of round(i max / 1023) for i = 0..1023, by the public packing:
+// a single term is quantised to 1/1023 of max however many bits max has.
+raster::ColorSurface splitTable(const shaders::CarryPacking& packing);
 
 inline constexpr int kCoverageLattice = 32;
 double coverageLatticeCoordinate(int i);  // -1 + 2 i / 31

@@ -43,8 +43,9 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
                       "packed: channels the value is split over (R least significant)"),
        param::integer("carry_bits", 1, 7, 5,
                       "packed: bits reserved for carries in each 8-bit channel (the data bits are "
-                      "the rest: the paper's 5 + 3 over 4 channels is a 12-bit value; its older "
-                      "scheme is channels=1 carry_bits=2)"),
+                      "the rest: the paper's 5 + 3 over 4 channels hold a 12-bit sum; its older "
+                      "scheme is channels=1 carry_bits=2); each term still has the 1,024-entry "
+                      "split table's 1/1023 steps"),
        param::flag("culling", true,
                    "the paper's two-pass stencil culling per wedge half (else front faces with "
                    "depth LESS and the program tests the half's planes)"),
@@ -145,15 +146,15 @@ class LightPasses {
         options_(o),
         inner_(pass.visibility.width(), pass.visibility.height(), format()),
         outer_(pass.visibility.width(), pass.visibility.height(), format()),
-        split_(splitTable(o.packed ? o.channels : 1, o.packed ? o.dataBits() : 1)),
+        split_(splitTable(o.packed ? shaders::CarryPacking{o.channels, o.dataBits()}
+                                   : shaders::CarryPacking{1, 1})),
         split_texture_(raster::Texture::tex1D(split_)),
         sector_texture_(
             raster::Texture::tex2D(light.rect ? squareSectorTable() : sphereSectorTable())),
         inner_texture_(raster::Texture::tex2D(inner_)),
         outer_texture_(raster::Texture::tex2D(outer_)) {
     decode_.packed = o.packed;
-    decode_.channels = o.channels;
-    decode_.data_bits = o.dataBits();
+    decode_.packing = {o.channels, o.dataBits()};
     settings_.light = programLight(light);
     settings_.lut = o.lut;
     settings_.packed = o.packed;

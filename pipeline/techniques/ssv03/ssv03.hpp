@@ -2,15 +2,13 @@
 // Mounier & Akenine-Möller, Graphics Hardware 2003). Passes per light: the
 // receivers' world positions into an RGBA16F texture (the paper's) or
 // RGBA32F; the hard shadow volumes from the light centre
-// (passes/shadow_volumes.hpp's geometry) counted into a pair of targets, each face entering a volume in
-// front of the receiver adding the whole light to the outer target and each
-// face leaving one to the inner target; every silhouette edge's wedge
-// (ssv_wedges.hpp, cut from the receivers' box) as its two halves, the inner
-// one into the inner target and the outer one into the outer target, each
-// half culled by the paper's two-pass stencil test (its front faces set
-// stencil 1 where they lie in front of the receiver, its back faces run the
-// program where stencil is 1 and they lie behind it, and clear it again) so
-// only receivers inside the half are shaded; the program
+// (passes/shadow_volumes.hpp's geometry) counted into a pair of targets, each face entering a
+// volume in front of the receiver adding the whole light to the outer target and each face leaving
+// one to the inner target; every silhouette edge's wedge (ssv_wedges.hpp, cut from the receivers'
+// box) as its two halves, the inner one into the inner target and the outer one into the outer
+// target, each half culled by the paper's two-pass stencil test (its front faces set stencil 1
+// where they lie in front of the receiver, its back faces run the program where stencil is 1 and
+// they lie behind it, and clear it again) so only receivers inside the half are shaded; the program
 // (shaders_cpp/ssv03/soft_shadow_volume.hpp) adds the edge's term, analytic in
 // float or through the paper's tables; the targets are the paper's
 // carry-packed RGBA8 (channels x (8 - carry_bits) data bits, carries above
