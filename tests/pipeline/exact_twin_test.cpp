@@ -12,6 +12,7 @@
 #include <map>
 #include <string>
 
+#include "pipeline/reference/reference.hpp"
 #include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
@@ -120,6 +121,34 @@ TEST(Wedge02Twin, SharedSidesCancelInDoubleButNotUnderPerFragmentRounding) {
   EXPECT_LE(exact.over_half_step, 12u) << exact.over_half_step;
   EXPECT_LE(exact.over_tenth, 4u) << exact.over_tenth;
   EXPECT_GT(rounded.over_half_step, 10 * exact.over_half_step) << rounded.over_half_step;
+}
+
+// Found, not fixed: thin lit lines cross the bunny's umbra on the ground in
+// wedge02's image (pixel (71, 146) at 256²: V 0.945 where the reference
+// has 0.199). The twin draws the same lines, so they are the wedges'
+// algorithm (their construction), not the buffer's precision; this counts
+// them (pixels more than 0.3 brighter than a reference below 0.3) as a
+// ratchet until the construction is fixed.
+TEST(Wedge02Twin, TheLitStreaksInTheUmbraAreTheAlgorithmsNotThePrecisions) {
+  const pipeline::Scene s = shipped("default");
+  pipeline::ReferenceOptions ro;
+  ro.samples = 256;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, 256, 256, ro);
+  auto streaks = [&](const std::vector<float>& v) {
+    size_t n = 0;
+    for (size_t i = 0; i < v.size(); ++i)
+      n += ref.receiver[i] && ref.visibility[i] < 0.3f && v[i] > ref.visibility[i] + 0.3f;
+    return n;
+  };
+  const auto emulated = testing_support::renderTechniqueV(s, "wedge02", {}, 256);
+  const auto twin = testing_support::renderTechniqueV(s, "wedge02", {{"arithmetic", "exact"}}, 256);
+  EXPECT_GT(emulated[146 * 256 + 71], 0.9f);
+  EXPECT_GT(twin[146 * 256 + 71], 0.9f);
+  EXPECT_LT(ref.visibility[146 * 256 + 71], 0.3f);
+  const size_t e = streaks(emulated), t = streaks(twin);
+  EXPECT_GT(t, 0u);
+  EXPECT_LE(e, t + 2) << e << " emulated, " << t << " twin";
+  EXPECT_LE(e, 50u) << e;  // a ratchet
 }
 
 TEST(ExactTwins, SameBitsForAnyThreadCount) {

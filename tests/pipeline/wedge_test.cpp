@@ -320,6 +320,58 @@ TEST(WedgeTechnique, EightBitBufferIsTheSixteenBitOneUntilItOverflows) {
 
 namespace {
 
+// zmax culling is conservative: whole 8x8 blocks behind the receivers are
+// rejected before their per-fragment depth tests (which would have failed
+// early, unshaded), so it changes no pixel and no shaded count, and the
+// fragments it takes are no longer depth-tested one by one.
+TEST(WedgeTechnique, ZmaxCullingSkipsBlocksAndChangesNoPixel) {
+  const pipeline::Scene& s = testing_support::defaultScene();
+  pipeline::RenderResult on_r, off_r;
+  const auto on = testing_support::renderTechniqueV(s, "wedge02", {}, 128, &on_r);
+  const auto off =
+      testing_support::renderTechniqueV(s, "wedge02", {{"zmax_culling", "false"}}, 128, &off_r);
+  EXPECT_EQ(on, off);
+  uint64_t blocks = 0, hiz = 0, shaded_on = 0, shaded_off = 0, tested_on = 0, tested_off = 0;
+  for (const pipeline::PassRecord& p : on_r.passes) {
+    blocks += p.counters.blocks_hiz_rejected;
+    hiz += p.counters.fragments_hiz;
+    shaded_on += p.counters.fragments_shaded;
+    tested_on += p.counters.fragments_early_depth;
+  }
+  for (const pipeline::PassRecord& p : off_r.passes) {
+    shaded_off += p.counters.fragments_shaded;
+    tested_off += p.counters.fragments_early_depth;
+  }
+  EXPECT_GT(blocks, 0u);
+  EXPECT_EQ(shaded_on, shaded_off);
+  EXPECT_GT(hiz, 0u);
+  EXPECT_LT(tested_on, tested_off);
+}
+
+// The variants the paper discusses each change the image, and only where
+// there is a penumbra: the smooth falloff, shared sides evaluated, the side
+// planes through the light centre or one per wedge end.
+TEST(WedgeTechnique, SideAndFalloffVariantsChangeOnlyThePenumbra) {
+  const pipeline::Scene& s = testing_support::defaultScene();
+  const auto base = testing_support::renderTechniqueV(s, "wedge02", {}, 96);
+  for (const std::map<std::string, std::string>& set :
+       std::vector<std::map<std::string, std::string>>{{{"falloff", "smooth"}},
+                                                       {{"skip_shared_sides", "false"}},
+                                                       {{"sides", "light"}},
+                                                       {{"sides", "independent"}}}) {
+    const auto v = testing_support::renderTechniqueV(s, "wedge02", set, 96);
+    size_t changed = 0, changed_outside = 0;
+    for (size_t i = 0; i < v.size(); ++i) {
+      if (v[i] == base[i]) continue;
+      ++changed;
+      // Both fully lit or both fully dark: a change outside every penumbra.
+      changed_outside += (base[i] == 1.0f && v[i] == 1.0f) || (base[i] == 0.0f && v[i] == 0.0f);
+    }
+    EXPECT_GT(changed, 0u) << set.begin()->first;
+    EXPECT_EQ(changed_outside, 0u) << set.begin()->first;
+  }
+}
+
 TEST(WedgeTechnique, NoGuardFiresInDegenerateConfigurations) {
   const auto cases = testing_support::degenerateScenes();
   for (const auto& [what, scene] : cases) {
