@@ -4,7 +4,8 @@
 // `warmup` untimed renders, then `runs` timed ones: the median wall time in
 // total and per pass, the error of V against the reference (receivers and
 // penumbra), and the deterministic counters and buffer memory of the last
-// run. A configuration with technique "reference" times the Embree
+// run; every light of a scene is judged (an RGB emission scene is three
+// lights), its pixels pooled. A configuration with technique "reference" times the Embree
 // reference itself at its `samples` (seed 2, no cache, the fast mode: native
 // ISA and packets, reference.hpp), the row a user would
 // pick instead: every other row's time is also shown as a ratio against the
@@ -165,13 +166,125 @@ void addRatios(nlohmann::json& results) {
   }
 }
 
+// The ground truth of every light of a scene at one size, pooled: each
+// light's V one after the other, so a technique's metrics judge them all
+// (an RGB emission scene is three lights).
+struct Truth {
+  std::vector<float> v;
+  std::vector<uint8_t> mask;
+  std::vector<std::string> keys;  // each light's reference key
+};
+
+Truth groundTruth(const pipeline::Scene& scene, int w, int h, int samples, int threads,
+                  const std::string& cache_dir) {
+  Truth t;
+  for (size_t l = 0; l < scene.lights.size(); ++l) {
+    pipeline::ReferenceOptions ro;
+    ro.samples = samples;
+    ro.threads = threads;
+    ro.cache_dir = cache_dir;
+    const pipeline::Reference r = pipeline::computeReference(scene, static_cast<int>(l), w, h, ro);
+    t.v.insert(t.v.end(), r.visibility.begin(), r.visibility.end());
+    t.mask.insert(t.mask.end(), r.receiver.begin(), r.receiver.end());
+    t.keys.push_back(r.key);
+  }
+  return t;
+}
+
+// Every light's V of a frame, pooled in light order.
+std::vector<float> allLights(const pipeline::RenderResult& r) {
+  std::vector<float> v;
+  for (const auto& surface : r.visibility) {
+    const std::vector<float> l = pipeline::surfaceValues(*surface).pixels;
+    v.insert(v.end(), l.begin(), l.end());
+  }
+  return v;
+}
+
+struct Timed {
+  std::vector<double> totals;  // seconds per timed run
+  std::vector<float> v;        // every light's V, pooled
+};
+
+// A reference row: the Embree reference itself at the row's samples (seed 2,
+// the fast mode: the fastest honest ray tracer), every light, timed.
+Timed referenceRow(const pipeline::Scene& scene, const Config& c, int w, int h, const Sweep& sweep,
+                   int threads, nlohmann::json& row) {
+  pipeline::ReferenceOptions ro;
+  ro.samples = std::stoi(c.set.at("samples"));
+  ro.seed = 2;  // not the reference's own samples
+  ro.threads = threads;
+  ro.fast = true;
+  Timed timed;
+  for (int i = 0; i < sweep.warmup + sweep.runs; ++i) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<float> v;
+    for (size_t l = 0; l < scene.lights.size(); ++l) {
+      const pipeline::Reference r =
+          pipeline::computeReference(scene, static_cast<int>(l), w, h, ro);
+      v.insert(v.end(), r.visibility.begin(), r.visibility.end());
+    }
+    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (i >= sweep.warmup) timed.totals.push_back(t);
+    timed.v = std::move(v);
+  }
+  row["parameters"] = {{"samples", ro.samples}, {"seed", 2}, {"mode", "fast"}};
+  row["fragments_shaded"] = 0;
+  row["buffer_bytes"] = static_cast<uint64_t>(w) * h * 5 * scene.lights.size();  // V, mask
+  row["threads"] = threads;
+  return timed;
+}
+
+// A technique row: warm-up renders, then timed ones; the last one's
+// counters, per-pass medians and buffers.
+Timed techniqueRow(const pipeline::Scene& scene, const Config& c, int w, int h, const Sweep& sweep,
+                   int threads, nlohmann::json& row) {
+  pipeline::RenderOptions o;
+  o.technique = c.technique;
+  o.overrides = c.set;
+  o.width = w;
+  o.height = h;
+  o.threads = threads;
+  for (int i = 0; i < sweep.warmup; ++i)
+    pipeline::render(scene, o);
+  std::map<std::string, std::vector<double>> per_pass;
+  pipeline::RenderResult last;
+  Timed timed;
+  for (int i = 0; i < sweep.runs; ++i) {
+    last = pipeline::render(scene, o);
+    timed.totals.push_back(last.seconds);
+    for (const pipeline::PassRecord& p : last.passes)
+      per_pass[p.name].push_back(p.seconds);
+  }
+  timed.v = allLights(last);
+  uint64_t shaded = 0, written = 0, tiles = 0;
+  for (const pipeline::PassRecord& p : last.passes) {
+    shaded += p.counters.fragments_shaded;
+    written += p.counters.fragments_written;
+    tiles += p.counters.tiles_touched;
+  }
+  size_t bytes = 0;
+  for (const pipeline::BufferInfo& b : last.buffers)
+    bytes += b.bytes;
+  nlohmann::json passes = nlohmann::json::object();
+  for (const auto& [name, t] : per_pass)
+    passes[name] = median(t) * 1e3;
+  row["parameters"] = last.params;
+  row["pass_median_ms"] = passes;
+  row["fragments_shaded"] = shaded;
+  row["fragments_written"] = written;
+  row["tiles_touched"] = tiles;
+  row["buffer_bytes"] = bytes;
+  row["threads"] = last.threads;
+  return timed;
+}
+
 // A technique with an exact twin (an `arithmetic` parameter), run emulated:
 // its error split into precision (against the twin, on the reference's
 // penumbra) and algorithm (the twin against the reference), the twin
 // rendered once, untimed.
 void splitAgainstTwin(const pipeline::Scene& scene, const Config& c, int w, int h, int threads,
-                      const std::vector<float>& v, const pipeline::Reference& ref,
-                      nlohmann::json& row) {
+                      const std::vector<float>& v, const Truth& truth, nlohmann::json& row) {
   const pipeline::Technique* t = pipeline::findTechnique(c.technique);
   if (t == nullptr) return;
   const auto& params = t->info().params;
@@ -187,10 +300,9 @@ void splitAgainstTwin(const pipeline::Scene& scene, const Config& c, int w, int 
   o.width = w;
   o.height = h;
   o.threads = threads;
-  const pipeline::RenderResult twin = pipeline::render(scene, o);
-  const std::vector<float> tv = pipeline::surfaceValues(*twin.visibility[0]).pixels;
-  row["precision"] = pipeline::compareVisibility(v, tv, ref.receiver, ref.visibility).json();
-  row["algorithm"] = pipeline::compareVisibility(tv, ref.visibility, ref.receiver).json();
+  const std::vector<float> tv = allLights(pipeline::render(scene, o));
+  row["precision"] = pipeline::compareVisibility(v, tv, truth.mask, truth.v).json();
+  row["algorithm"] = pipeline::compareVisibility(tv, truth.v, truth.mask).json();
 }
 
 // The penumbra RMSE of one part of a row's split, or "-".
@@ -240,6 +352,13 @@ void writeOutputs(const nlohmann::json& results, const std::string& out_dir, boo
         static_cast<unsigned long long>(r["buffer_bytes"].get<uint64_t>()));
     csv << line;
   }
+  std::map<std::string, int> lights;
+  for (const nlohmann::json& r : results)
+    lights[r["scene"].get<std::string>()] = r.value("lights", 1);
+  md << "\nEvery light of a scene is judged, its pixels pooled:";
+  for (const auto& [scene, n] : lights)
+    md << " " << scene << " " << n << (n == 1 ? " light;" : " lights;");
+  md << "\n";
   std::filesystem::create_directories(out_dir);
   auto write = [&](const std::string& name, const std::string& text) {
     pipeline::writeFileAtomically(out_dir + "/" + name,
@@ -301,91 +420,33 @@ int runBench(const BenchArgs& args) {
 
   nlohmann::json results = nlohmann::json::array();
   Progress progress("bench", static_cast<int>(mine.size()), args.quiet);
-  std::map<std::pair<size_t, size_t>, pipeline::Reference> refs;
+  std::map<std::pair<size_t, size_t>, Truth> truths;
   for (const Job& job : mine) {
     const pipeline::Scene& scene = sweep.scenes[job.scene];
     const auto [w, h] = sweep.sizes[job.size];
     const Config& c = sweep.configs[job.config];
     progress.step(scene.name + " " + c.label());
-    auto it = refs.find({job.scene, job.size});
-    if (it == refs.end()) {
-      pipeline::ReferenceOptions ro;
-      ro.samples = sweep.samples;
-      ro.threads = threads;
-      ro.cache_dir = args.cache_dir;
-      it = refs.emplace(std::pair{job.scene, job.size},
-                        pipeline::computeReference(scene, 0, w, h, ro))
+    auto it = truths.find({job.scene, job.size});
+    if (it == truths.end()) {
+      it = truths
+               .emplace(std::pair{job.scene, job.size},
+                        groundTruth(scene, w, h, sweep.samples, threads, args.cache_dir))
                .first;
     }
-    const pipeline::Reference& ref = it->second;
+    const Truth& truth = it->second;
     nlohmann::json row = {{"scene", scene.name},
                           {"size", {w, h}},
                           {"configuration", c.label()},
                           {"technique", c.technique},
                           {"runs", sweep.runs},
-                          {"reference", {{"samples", sweep.samples}, {"key", ref.key}}}};
-    std::vector<double> totals;
-    std::vector<float> v;
-    if (c.technique == "reference") {
-      pipeline::ReferenceOptions ro;
-      ro.samples = std::stoi(c.set.at("samples"));
-      ro.seed = 2;  // not the reference's own samples
-      ro.threads = threads;
-      ro.fast = true;  // the fastest honest ray tracer, not the pinned one
-      pipeline::Reference r;
-      for (int i = 0; i < sweep.warmup + sweep.runs; ++i) {
-        const auto t0 = std::chrono::steady_clock::now();
-        r = pipeline::computeReference(scene, 0, w, h, ro);
-        const double t =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        if (i >= sweep.warmup) totals.push_back(t);
-      }
-      v = r.visibility;
-      row["parameters"] = {{"samples", ro.samples}, {"seed", 2}, {"mode", "fast"}};
-      row["fragments_shaded"] = 0;
-      row["buffer_bytes"] = static_cast<uint64_t>(w) * h * 5;  // V and the mask
-      row["threads"] = threads;
-    } else {
-      pipeline::RenderOptions o;
-      o.technique = c.technique;
-      o.overrides = c.set;
-      o.width = w;
-      o.height = h;
-      o.threads = threads;
-      for (int i = 0; i < sweep.warmup; ++i)
-        pipeline::render(scene, o);
-      std::map<std::string, std::vector<double>> per_pass;
-      pipeline::RenderResult last;
-      for (int i = 0; i < sweep.runs; ++i) {
-        last = pipeline::render(scene, o);
-        totals.push_back(last.seconds);
-        for (const pipeline::PassRecord& p : last.passes)
-          per_pass[p.name].push_back(p.seconds);
-      }
-      v = pipeline::surfaceValues(*last.visibility[0]).pixels;
-      uint64_t shaded = 0, written = 0, tiles = 0;
-      for (const pipeline::PassRecord& p : last.passes) {
-        shaded += p.counters.fragments_shaded;
-        written += p.counters.fragments_written;
-        tiles += p.counters.tiles_touched;
-      }
-      size_t bytes = 0;
-      for (const pipeline::BufferInfo& b : last.buffers)
-        bytes += b.bytes;
-      nlohmann::json passes = nlohmann::json::object();
-      for (const auto& [name, t] : per_pass)
-        passes[name] = median(t) * 1e3;
-      row["parameters"] = last.params;
-      row["pass_median_ms"] = passes;
-      row["fragments_shaded"] = shaded;
-      row["fragments_written"] = written;
-      row["tiles_touched"] = tiles;
-      row["buffer_bytes"] = bytes;
-      row["threads"] = last.threads;
-    }
-    row["median_ms"] = median(totals) * 1e3;
-    row["metrics"] = pipeline::compareVisibility(v, ref.visibility, ref.receiver).json();
-    splitAgainstTwin(scene, c, w, h, threads, v, ref, row);
+                          {"lights", scene.lights.size()},
+                          {"reference", {{"samples", sweep.samples}, {"keys", truth.keys}}}};
+    const Timed timed = c.technique == "reference"
+                            ? referenceRow(scene, c, w, h, sweep, threads, row)
+                            : techniqueRow(scene, c, w, h, sweep, threads, row);
+    row["median_ms"] = median(timed.totals) * 1e3;
+    row["metrics"] = pipeline::compareVisibility(timed.v, truth.v, truth.mask).json();
+    splitAgainstTwin(scene, c, w, h, threads, timed.v, truth, row);
     results.push_back(row);
   }
   progress.done();

@@ -272,3 +272,31 @@ TEST(CliBench, ShardsMergeIntoTheWholeSweep) {
 }
 
 }  // namespace
+
+namespace {
+
+// Every light is judged: the RGB emission scene's three lights pool their
+// pixels (three times the receivers of one), and a paper technique's error
+// comes split against its exact twin.
+TEST(CliBench, JudgesEveryLightAndSplitsThePaperTechniquesError) {
+  const std::string dir = testing_support::scratchDir();
+  testing_support::writeText(
+      dir + "/sweep.json",
+      R"({"scenes": [")" + testing_support::dataPath("scenes/textured_rgb.json") +
+          R"("], "sizes": [[32, 32]], "runs": 1, "warmup": 0, "reference_samples": 16,
+           "configs": [{"technique": "ssv03"}, {"technique": "hard-sv"}]})");
+  const CliRun r =
+      run("bench " + dir + "/sweep.json --quiet --cache \"\" --out " + dir + "/b", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json res = nlohmann::json::parse(readText(dir + "/b/results.json"))["results"];
+  ASSERT_EQ(res.size(), 2u);
+  EXPECT_EQ(res[0]["lights"], 3);
+  EXPECT_EQ(res[0]["reference"]["keys"].size(), 3u);
+  EXPECT_EQ(res[0]["metrics"]["receivers"]["pixels"].get<size_t>() % 3, 0u);
+  EXPECT_GT(res[0]["metrics"]["receivers"]["pixels"].get<size_t>(), 3u * 32u * 20u);
+  EXPECT_TRUE(res[0].contains("precision") && res[0].contains("algorithm"));
+  EXPECT_FALSE(res[1].contains("precision"));  // hard-sv has no twin
+  EXPECT_NE(readText(dir + "/b/bench.md").find("textured_rgb 3 lights"), std::string::npos);
+}
+
+}  // namespace
