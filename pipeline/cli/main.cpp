@@ -78,8 +78,11 @@ int main(int argc, char** argv) {
   std::string compare_a, compare_b;
   bool compare_json = false;
   CLI::App* cmp = app.add_subcommand("compare", "error metrics of image or buffer A against B");
-  cmp->add_option("a", compare_a, "image or buffer (.png, .exr)")->required();
-  cmp->add_option("b", compare_b, "the reference (.png, .exr)")->required();
+  cmp->add_option("a", compare_a,
+                  "image or buffer (.png, .exr), or a render folder: every light's V")
+      ->required();
+  cmp->add_option("b", compare_b, "the reference (.png, .exr, or a render or reference folder)")
+      ->required();
   cmp->add_flag("--json", compare_json, "print the metrics as JSON");
 
   cli::BenchArgs bench;

@@ -300,3 +300,38 @@ TEST(CliBench, JudgesEveryLightAndSplitsThePaperTechniquesError) {
 }
 
 }  // namespace
+
+namespace {
+
+// compare on two folders judges every light, then pools them; folders with
+// different light counts are refused with both counts named.
+TEST(CliCompare, TwoFoldersJudgeEveryLight) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string rgb = testing_support::dataPath("scenes/textured_rgb.json");
+  ASSERT_EQ(
+      run("render " + rgb + " --technique hard-sv --size 24x24 --quiet --out " + dir + "/a", dir)
+          .code,
+      0);
+  ASSERT_EQ(
+      run("render " + rgb +
+              " --technique ssv03 --set program=analytic --size 24x24 --quiet --out " + dir + "/b",
+          dir)
+          .code,
+      0);
+  const CliRun r = run("compare " + dir + "/a " + dir + "/b --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["lights"].size(), 3u);
+  EXPECT_EQ(j["visibility"]["receivers"]["pixels"].get<size_t>(),
+            3 * j["lights"][0]["receivers"]["pixels"].get<size_t>());
+  const std::string one = testing_support::dataPath("scenes/default.json");
+  ASSERT_EQ(
+      run("render " + one + " --technique hard-sv --size 24x24 --quiet --out " + dir + "/c", dir)
+          .code,
+      0);
+  const CliRun bad = run("compare " + dir + "/a " + dir + "/c", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("has 3 light(s), " + dir + "/c has 1"), std::string::npos) << bad.err;
+}
+
+}  // namespace
