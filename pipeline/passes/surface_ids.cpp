@@ -57,4 +57,15 @@ glm::dvec3 exactSurfacePoint(const Mat4& inverse_vp, int width, int height, int 
   return near + (glm::dot(n, da - near) / denom) * d;
 }
 
+std::optional<glm::dvec3> exactReceiverPoint(const Scene& scene, const SurfaceIds& ids,
+                                             const Mat4& inverse_vp, int x, int y) {
+  const size_t i = static_cast<size_t>(y) * ids.width + x;
+  if (ids.object[i] < 0) return std::nullopt;
+  const SceneObject& obj = scene.objects[static_cast<size_t>(ids.object[i])];
+  if (!obj.receives) return std::nullopt;
+  const auto& t = obj.mesh.triangles[static_cast<size_t>(ids.triangle[i])];
+  return exactSurfacePoint(inverse_vp, ids.width, ids.height, x, y, obj.mesh.positions[t[0]],
+                           obj.mesh.positions[t[1]], obj.mesh.positions[t[2]]);
+}
+
 }  // namespace pipeline

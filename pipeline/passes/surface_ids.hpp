@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -34,5 +35,9 @@ SurfaceIds surfaceIds(raster::Device& device, const raster::Framebuffer& depth_f
 // unprojected depth-range midpoint when the ray is parallel to the plane.
 glm::dvec3 exactSurfacePoint(const Mat4& inverse_vp, int width, int height, int x, int y,
                              const glm::vec3& a, const glm::vec3& b, const glm::vec3& c);
+
+// The exact surface point of pixel (x, y) when it shows a receiving object.
+std::optional<glm::dvec3> exactReceiverPoint(const Scene& scene, const SurfaceIds& ids,
+                                             const Mat4& inverse_vp, int x, int y);
 
 }  // namespace pipeline

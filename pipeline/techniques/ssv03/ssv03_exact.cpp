@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstring>
+#include <optional>
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
@@ -133,6 +134,7 @@ void ssv03ExactTwin(VisibilityPass& pass, const std::vector<SsvLightPart>& parts
   PassScope scope(pass.log, "exact twin (double, per pixel)");
   const SurfaceIds ids = surfaceIds(pass.device, pass.framebuffer, pass.geometry);
   std::vector<std::vector<VolumeSet>> sets;
+  sets.reserve(parts.size());
   SoftShadowWedgeStats stats;
   for (const SsvLightPart& part : parts)
     sets.push_back(volumeSets(pass, part, options, stats));
@@ -146,13 +148,9 @@ void ssv03ExactTwin(VisibilityPass& pass, const std::vector<SsvLightPart>& parts
     tbb::parallel_for(0, h, [&](int y) {
       uint64_t row_pixels = 0, row_terms = 0;
       for (int x = 0; x < w; ++x) {
-        const size_t i = static_cast<size_t>(y) * w + x;
-        if (ids.object[i] < 0) continue;
-        const SceneObject& obj = pass.scene.objects[static_cast<size_t>(ids.object[i])];
-        if (!obj.receives) continue;
-        const auto& t = obj.mesh.triangles[static_cast<size_t>(ids.triangle[i])];
-        const dvec3 p = exactSurfacePoint(inv, w, h, x, y, obj.mesh.positions[t[0]],
-                                          obj.mesh.positions[t[1]], obj.mesh.positions[t[2]]);
+        const std::optional<dvec3> point = exactReceiverPoint(pass.scene, ids, inv, x, y);
+        if (!point) continue;
+        const dvec3 p = *point;
         double v = 0.0;
         for (size_t k = 0; k < parts.size(); ++k)
           v += parts[k].share *

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
@@ -79,13 +80,9 @@ void wedge02ExactTwin(VisibilityPass& pass, const dvec3& c, double r,
       std::array<uint32_t, shaders::kWedgeCounts> n{};
       uint64_t row_pixels = 0;
       for (int x = 0; x < w; ++x) {
-        const size_t i = static_cast<size_t>(y) * w + x;
-        if (ids.object[i] < 0) continue;
-        const SceneObject& obj = pass.scene.objects[static_cast<size_t>(ids.object[i])];
-        if (!obj.receives) continue;
-        const auto& t = obj.mesh.triangles[static_cast<size_t>(ids.triangle[i])];
-        const dvec3 p = exactSurfacePoint(inv, w, h, x, y, obj.mesh.positions[t[0]],
-                                          obj.mesh.positions[t[1]], obj.mesh.positions[t[2]]);
+        const std::optional<dvec3> point = exactReceiverPoint(pass.scene, ids, inv, x, y);
+        if (!point) continue;
+        const dvec3 p = *point;
         const dvec3 dir = unproject(inv, x + 0.5, y + 0.5, 1.0, w, h) - eye;
         double li = !options.relative || volumeCount(hard, eye, p) == 0 ? 1.0 : 0.0;
         for (const shaders::WedgeConstantsT<double>& wedge : wedges) {
