@@ -313,9 +313,10 @@ TEST(Baselines, AccumulationGivenTheReferenceSamplesCountsTheSameVisibleSamples)
   EXPECT_GT(penumbra, 300u);  // a real penumbra to disagree in
   EXPECT_EQ(away, 0u) << differ << " differ";
   EXPECT_EQ(off_boundary, 0u) << differ << " differ";
-  // 43 of 10816 when written, most on the bunny where its own volume leaves
-  // its surface (rasterized depth against the ray's offset start).
-  EXPECT_LT(static_cast<double>(differ) / receivers, 0.005) << differ << " of " << receivers;
+  // 4 of 10816 since the reference's rays leave from just off the pixel's
+  // own triangle (ray_start.hpp); 43 before, most on the bunny where the
+  // reference's start under the surface shadowed itself.
+  EXPECT_LT(static_cast<double>(differ) / receivers, 0.001) << differ << " of " << receivers;
 }
 
 TEST(Baselines, AccumulationErrorFallsAsSamplesGrow) {
