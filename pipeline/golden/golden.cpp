@@ -90,6 +90,7 @@ void writeData(const std::string& path, const GoldenBuffer& b) {
     auto out = OIIO::ImageOutput::create(temp);
     OIIO::ImageSpec spec(b.width, b.height, b.channels, type);
     spec.attribute("oiio:UnassociatedAlpha", 1);
+    spec.attribute("DateTime", "");  // no timestamp: the same values, the same bytes
     if (type != OIIO::TypeDesc::UINT8) spec.attribute("compression", "zip");
     if (!out || !out->open(temp, spec) || !out->write_image(type, data) || !out->close()) {
       throw std::runtime_error(path + ": cannot write (" +

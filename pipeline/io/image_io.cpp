@@ -21,6 +21,9 @@ void writeImage(const std::string& path, int w, int h, int channels, OIIO::TypeD
     OIIO::ImageSpec spec(w, h, channels, type);
     // The bytes are written as given: no (un)premultiplication by alpha.
     spec.attribute("oiio:UnassociatedAlpha", 1);
+    // No timestamp (OpenEXR's capDate would carry the clock): the same
+    // image gives the same file bytes (docs/golden.md).
+    spec.attribute("DateTime", "");
     if (type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
     if (!out->open(temp, spec) || !out->write_image(type, data) || !out->close()) {
       throw std::runtime_error(path + ": " + out->geterror());

@@ -194,6 +194,13 @@ TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
       run("golden check " + dir + "/golden --only default.hard-sv --report " + dir + "/rep", dir);
   EXPECT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("ok       default.hard-sv"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("1 of "), std::string::npos) << r.out;  // says how many it checked
+  // A typo in --only is an error naming the nearest case, not a pass that checked nothing.
+  const CliRun typo = run("golden check " + dir + "/golden --only default.hard_sv", dir);
+  EXPECT_EQ(typo.code, 2);
+  EXPECT_NE(typo.err.find("golden check: no case default.hard_sv in"), std::string::npos)
+      << typo.err;
+  EXPECT_NE(typo.err.find("(did you mean default.hard-sv?)"), std::string::npos) << typo.err;
   // Replace the golden's lit image by another case's: a mismatch, exit 1.
   std::filesystem::copy_file(dir + "/golden/default.none/lit.png",
                              dir + "/golden/default.hard-sv/lit.png",

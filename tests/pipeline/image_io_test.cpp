@@ -4,9 +4,13 @@
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <thread>
+
+#include <OpenImageIO/imageio.h>
 
 #include "pipeline/io/atomic_file.hpp"
 #include "pipeline/io/buffer_images.hpp"
@@ -16,6 +20,23 @@
 #include "tests/support/random_triangles.hpp"
 
 namespace {
+
+// An EXR carries no timestamp (OpenEXR's capDate would hold the clock), so
+// the same image written twice, a second apart, is the same file bytes:
+// outputs can be compared with sha256sum.
+TEST(ImageIo, TheSameImageWrittenTwiceIsTheSameBytes) {
+  const std::string dir = testing_support::scratchDir();
+  const pipeline::ImageF img{3, 2, 1, {0.0f, 0.25f, 0.5f, 0.75f, 1.0f, 2.0f}};
+  pipeline::writeExr(dir + "/a.exr", img);
+  {
+    auto in = OIIO::ImageInput::open(dir + "/a.exr");
+    ASSERT_TRUE(in);
+    EXPECT_EQ(in->spec().get_string_attribute("DateTime"), "");
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // capDate has whole seconds
+  pipeline::writeExr(dir + "/b.exr", img);
+  EXPECT_EQ(testing_support::readText(dir + "/a.exr"), testing_support::readText(dir + "/b.exr"));
+}
 
 TEST(ImageIo, PngRoundTripsEveryByte) {
   const std::string dir = testing_support::scratchDir();
