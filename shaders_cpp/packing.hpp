@@ -12,8 +12,12 @@
 //   sum c_i k^i, incremented by additively blending k^i; exact while the
 //   total stays below 2^24 and every counter below k (k^n <= 2^24: 256^3,
 //   64^4, 16^6, 8^8); a counter reaching k carries into the next.
+// - Fixed16Pair (Assarsson et al. 2003, 5.1): a value in [0, 1] written, not
+//   blended, as 16-bit fixed point over two 8-bit channels (the paper's
+//   overlap total in b and a).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -72,6 +76,24 @@ struct CarryPacked12 {
   static glm::vec4 encode(int value) { return kPacking.encode(value); }
   static int64_t decode(const uint8_t* rgba) { return kPacking.decode(rgba); }
   static int saturatedChannel(const uint8_t* rgba) { return kPacking.saturatedChannel(rgba); }
+};
+
+// q = nearbyint(t * 65535) (t clamped to [0, 1] first), the high byte
+// floor(q / 256) in one channel and q - 256 high in the other, each as
+// byte / 255 so that every UNORM8 conversion stores the byte itself; decoded
+// as (255 hi * 256 + 255 lo) / 65535 with each byte recovered by nearbyint.
+// Every step is exact in float but the final division (one rounding).
+struct Fixed16Pair {
+  static constexpr float kScale = 65535.0f;
+  // (high, low) as the fragment colour's two channels.
+  static std::array<float, 2> encode(float t) {
+    const float q = std::nearbyint(std::clamp(t, 0.0f, 1.0f) * kScale);
+    const float high = std::floor(q / 256.0f);
+    return {high / 255.0f, (q - 256.0f * high) / 255.0f};
+  }
+  static float decode(float high, float low) {
+    return (std::nearbyint(high * 255.0f) * 256.0f + std::nearbyint(low * 255.0f)) / kScale;
+  }
 };
 
 template <int K, int N>

@@ -223,31 +223,60 @@ struct SsvResolve {
 
 // The overlap approximation (section 5.1): one loop's covered share
 // c = clamp((outer - inner) / max, 0, 1) merged into the running total T as
-// max(T, c) + min(T, c) / 2 (clamped to 1).
+// min(max(T, c) + min(T, c) / 2, 1). The paper's layout (`total` null): the
+// loop in r/g of both targets, T in b/a of the inner one (Fixed16Pair); the
+// pass writes the inner target, r/g cleared and T in b/a, from a copy of it.
+// Else T is an R32F texture and the output is T in red.
+enum SsvMergeCount { kSsvLoopSaturated = 0, kSsvMergeCounts = 1 };
+
 struct SsvMergeLoop {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const raster::Texture* inner = nullptr;
   const raster::Texture* outer = nullptr;
-  const raster::Texture* total = nullptr;  // R32F
+  const raster::Texture* total = nullptr;  // R32F; null: inner's b/a
   SsvDecode decode;
+  // Pixels where a loop channel of either target reached 255 (saturated:
+  // counts lost), one per pixel.
+  std::atomic<uint64_t>* counts = nullptr;  // kSsvMergeCounts of them
   auto sampledTextures() const { return std::array{inner, outer, total}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    const float a = decode.value(inner->fetch(in.x, in.y));
-    const float s = decode.value(outer->fetch(in.x, in.y));
+    const glm::vec4 inner_texel = inner->fetch(in.x, in.y);
+    const glm::vec4 outer_texel = outer->fetch(in.x, in.y);
+    if (counts != nullptr && (saturated(inner_texel) || saturated(outer_texel)))
+      counts[kSsvLoopSaturated].fetch_add(1, std::memory_order_relaxed);
+    const float a = decode.value(inner_texel);
+    const float s = decode.value(outer_texel);
     const float c = std::clamp((s - a) / decode.max(), 0.0f, 1.0f);
-    const float t = total->fetch(in.x, in.y).r;
-    const float merged = std::max(t, c) + 0.5f * std::min(t, c);
-    out.color[0] = glm::vec4(std::min(merged, 1.0f), 0.0f, 0.0f, 0.0f);
+    const float t = total != nullptr ? total->fetch(in.x, in.y).r
+                                     : Fixed16Pair::decode(inner_texel.b, inner_texel.a);
+    const float merged = std::min(std::max(t, c) + 0.5f * std::min(t, c), 1.0f);
+    if (total != nullptr) {
+      out.color[0] = glm::vec4(merged, 0.0f, 0.0f, 0.0f);
+    } else {
+      const std::array<float, 2> ba = Fixed16Pair::encode(merged);
+      out.color[0] = glm::vec4(0.0f, 0.0f, ba[0], ba[1]);
+    }
+  }
+
+ private:
+  bool saturated(const glm::vec4& texel) const {
+    if (!decode.packed) return false;
+    for (int i = 0; i < decode.packing.channels; ++i) {
+      if (std::nearbyint(texel[i] * 255.0f) == 255.0f) return true;
+    }
+    return false;
   }
 };
 
-// V = 1 - T.
+// V = 1 - T, T in red (R32F) or in b/a (Fixed16Pair, the paper's layout).
 struct SsvOneMinusTotal {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const raster::Texture* total = nullptr;
+  bool in_ba = false;
   auto sampledTextures() const { return std::array{total}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    out.color[0] = glm::vec4(1.0f - total->fetch(in.x, in.y).r);
+    const glm::vec4 texel = total->fetch(in.x, in.y);
+    out.color[0] = glm::vec4(1.0f - (in_ba ? Fixed16Pair::decode(texel.b, texel.a) : texel.r));
   }
 };
 

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -17,6 +19,8 @@
 #include "pipeline/io/buffer_images.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "raster/pixel_trace.hpp"
+#include "raster/texture.hpp"
+#include "shaders_cpp/ssv03/soft_shadow_volume.hpp"
 #include "tests/pipeline/degenerate_scenes.hpp"
 #include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
@@ -189,6 +193,41 @@ TEST(Ssv03Precision, PackedIsTheFloatTargetUpToTheSplitTablesStep) {
   EXPECT_GT(worst, 0.0);
   EXPECT_LT(sum / static_cast<double>(packed.size()), 1e-4);
   EXPECT_LT(worst, 0.02);  // a few wedges' roundings of 1/2046 each
+}
+
+// The overlap merge in the paper's layout, one pixel by hand: the loop in
+// r/g of both targets as 2 x 5 data bits (max 1023), the total in the inner
+// target's b/a. outer 700 = (28, 21), inner 100 = (4, 3): c = 600 / 1023;
+// T = 32768 / 65535; max(T, c) + min(T, c) / 2 = 0.83651... -> 54821
+// (54820.95) = 214 * 256 + 37. The pass clears r/g; a loop channel at 255
+// is counted as saturated.
+TEST(Ssv03Precision, MergeLoopWritesTheTotalIntoBAAndClearsTheLoop) {
+  raster::ColorSurface inner(2, 1), outer(2, 1);
+  inner.clear({4, 3, 128, 0});
+  outer.clear({28, 21, 0, 0});
+  outer.row(0)[4] = 255;  // pixel 1's r
+  const raster::Texture inner_t = raster::Texture::tex2D(inner);
+  const raster::Texture outer_t = raster::Texture::tex2D(outer);
+  std::array<std::atomic<uint64_t>, shaders::kSsvMergeCounts> counts{};
+  shaders::SsvMergeLoop fs;
+  fs.inner = &inner_t;
+  fs.outer = &outer_t;
+  fs.decode.packing = {2, 5};
+  fs.counts = counts.data();
+  raster::FragmentInput<0> in{};
+  raster::FragmentOutput<1> out{};
+  fs(in, out);
+  EXPECT_EQ(out.color[0], glm::vec4(0.0f, 0.0f, 214.0f / 255.0f, 37.0f / 255.0f));
+  EXPECT_EQ(counts[shaders::kSsvLoopSaturated].load(), 0u);
+  in.x = 1;
+  fs(in, out);
+  EXPECT_EQ(counts[shaders::kSsvLoopSaturated].load(), 1u);
+  shaders::SsvOneMinusTotal resolve;
+  resolve.total = &inner_t;
+  resolve.in_ba = true;
+  in.x = 0;
+  resolve(in, out);
+  EXPECT_EQ(out.color[0].r, 1.0f - 32768.0f / 65535.0f);
 }
 
 TEST(Ssv03Technique, NoGuardFiresInDegenerateConfigurations) {

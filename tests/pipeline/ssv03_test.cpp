@@ -397,6 +397,7 @@ std::vector<float> renderV(const pipeline::Scene& scene,
 }
 
 using testing_support::techniqueCounter;
+using Settings = std::map<std::string, std::string>;
 
 uint64_t passFragments(const pipeline::RenderResult& r, const std::string& pass) {
   uint64_t total = 0;
@@ -550,13 +551,14 @@ TEST(SsvWedges, SilhouetteLoopsAreTheEdgeGraphsComponents) {
   EXPECT_EQ(total, sil.size());
 }
 
-// With one silhouette loop the approximation is the sum, bit for bit; on
-// the scene made for it (two casters overlapping as the light sees them)
-// it is closer to the reference.
+// With one silhouette loop the approximation with the float total is the
+// sum, bit for bit; on the scene made for it (two casters overlapping as the
+// light sees them) it is closer to the reference.
 TEST(Ssv03Technique, OverlapApproximationMergesLoops) {
   const pipeline::Scene cylinder = shippedScene("cylinder");
   pipeline::RenderResult r;
-  const auto merged = renderV(cylinder, {{"overlap", "approximate"}}, 64, &r);
+  const auto merged =
+      renderV(cylinder, {{"overlap", "approximate"}, {"overlap_total", "float32"}}, 64, &r);
   EXPECT_EQ(techniqueCounter(r, "silhouette_loops"), 1u);
   EXPECT_EQ(merged, renderV(cylinder, {}, 64));
   const pipeline::Scene s = shippedScene("overlap");
@@ -567,6 +569,54 @@ TEST(Ssv03Technique, OverlapApproximationMergesLoops) {
   const double approx = penumbraError(renderV(s, {{"overlap", "approximate"}}, 96, &r), ref).rmse;
   EXPECT_EQ(techniqueCounter(r, "silhouette_loops"), 2u);
   EXPECT_LT(approx, 0.85 * sum) << approx << " vs " << sum;
+}
+
+// The paper's layout (the loop in r/g, the total in b/a) against the float
+// total with the same loop packing (2 x 5 data bits): they differ only by
+// the total's 16-bit rounding. A merge moves T by at most the rounding of
+// the one before it (max(T, c) + min(T, c)/2 is 1-Lipschitz in T), so after
+// n loops |dV| <= n / 2 / 65535 plus float's last bits. One loop is the
+// sum rounded once.
+TEST(Ssv03Technique, ThePapersOverlapBuffersRoundOnlyTheTotal) {
+  const Settings same_loop = {{"channels", "2"}, {"carry_bits", "3"}};
+  auto worst = [](const std::vector<float>& a, const std::vector<float>& b, int& differing) {
+    double w = 0.0;
+    differing = 0;
+    for (size_t i = 0; i < a.size(); ++i) {
+      const double d = std::abs(static_cast<double>(a[i]) - b[i]);
+      w = std::max(w, d);
+      differing += d > 0.0;
+    }
+    return w;
+  };
+  int differing = 0;
+  const pipeline::Scene cylinder = shippedScene("cylinder");
+  const auto one = renderV(cylinder, {{"overlap", "approximate"}}, 64);
+  EXPECT_LE(worst(one, renderV(cylinder, same_loop, 64), differing), 0.5 / 65535 + 1e-7);
+  EXPECT_GT(differing, 100);
+  for (const char* name : {"overlap", "default"}) {
+    const pipeline::Scene s = shippedScene(name);
+    pipeline::RenderResult r;
+    const auto paper = renderV(s, {{"overlap", "approximate"}}, 96, &r);
+    Settings float_total = same_loop;
+    float_total["overlap"] = "approximate";
+    float_total["overlap_total"] = "float32";
+    const double n = static_cast<double>(techniqueCounter(r, "silhouette_loops"));
+    EXPECT_LE(worst(paper, renderV(s, float_total, 96), differing), n * 0.5 / 65535 + 1e-6) << name;
+    EXPECT_GT(differing, 100) << name;
+  }
+}
+
+// A loop channel that reaches 255 has lost counts: the merge counts those
+// pixels. The default 3 carry bits (8 levels per channel) hold the overlap
+// scene's loops at 96²; 1 carry bit does not.
+TEST(Ssv03Technique, TheLoopsSaturatedChannelsAreCounted) {
+  const pipeline::Scene s = shippedScene("overlap");
+  pipeline::RenderResult r;
+  renderV(s, {{"overlap", "approximate"}}, 96, &r);
+  EXPECT_EQ(techniqueCounter(r, "loop_pixels_saturated"), 0u);
+  renderV(s, {{"overlap", "approximate"}, {"loop_carry_bits", "1"}}, 96, &r);
+  EXPECT_GT(techniqueCounter(r, "loop_pixels_saturated"), 100u);
 }
 
 }  // namespace

@@ -3,6 +3,8 @@
 // overflow each reports at the first blend past them.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <vector>
 
 #include "shaders_cpp/packing.hpp"
@@ -65,6 +67,36 @@ TEST(CarryPacking, DigitsDecodeAndOverflowForEveryLayout) {
   const shaders::OverflowReport r = shaders::accumulateCarryPacked(probe, 1, 1, two, fifteen);
   EXPECT_EQ(r.blend, 16);
   EXPECT_EQ(r.channel, 0);
+}
+
+// The overlap total's 16 bits over b and a (ssv03's overlap=approximate):
+// hand values at the ends, the tie and the clamps; every code survives the
+// trip through an RGBA8 target under every precision model.
+TEST(Fixed16Pair, EncodesSixteenBitsOverTwoBytesAndDecodesEveryCodeBack) {
+  using shaders::Fixed16Pair;
+  using Pair = std::array<float, 2>;
+  EXPECT_EQ(Fixed16Pair::encode(0.0f), (Pair{0.0f, 0.0f}));
+  EXPECT_EQ(Fixed16Pair::encode(1.0f), (Pair{1.0f, 1.0f}));          // 65535 = 255 * 256 + 255
+  EXPECT_EQ(Fixed16Pair::encode(0.5f), (Pair{128 / 255.0f, 0.0f}));  // 32767.5 ties to 32768
+  EXPECT_EQ(Fixed16Pair::encode(257.0f / 65535.0f), (Pair{1 / 255.0f, 1 / 255.0f}));
+  EXPECT_EQ(Fixed16Pair::encode(-0.25f), (Pair{0.0f, 0.0f}));  // clamped
+  EXPECT_EQ(Fixed16Pair::encode(1.5f), (Pair{1.0f, 1.0f}));
+  EXPECT_EQ(Fixed16Pair::decode(128 / 255.0f, 0.0f), 32768.0f / 65535.0f);
+  EXPECT_EQ(Fixed16Pair::decode(1.0f, 1.0f), 1.0f);
+  for (const char* name : {"reference", "d3d11", "llvmpipe"}) {
+    raster::BlendProbe probe(raster::ColorFormat::RGBA8_UNORM, 1, 1, *raster::presetModel(name));
+    int wrong = 0;
+    for (int q = 0; q <= 65535; ++q) {
+      const float t = static_cast<float>(q) / 65535.0f;
+      const Pair ba = Fixed16Pair::encode(t);
+      probe.blend(0, 0, glm::vec4(0.0f, 0.0f, ba[0], ba[1]));  // no blending: the write
+      const uint8_t* bytes = probe.texelBytes(0, 0);
+      wrong += bytes[2] * 256 + bytes[3] != q;
+      const glm::vec4 texel = probe.texel(0, 0);
+      wrong += Fixed16Pair::decode(texel.b, texel.a) != t;
+    }
+    EXPECT_EQ(wrong, 0) << name;
+  }
 }
 
 TEST(BaseKCounters, FourBase64CountersStayExactToFullScale) {

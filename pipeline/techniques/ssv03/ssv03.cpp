@@ -61,6 +61,15 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
                      "sum: every loop's cover adds up (the basic algorithm); approximate: each "
                      "silhouette loop drawn alone and merged as max(a, b) + min(a, b) / 2 (the "
                      "paper's section 5.1; loop volumes counted z-pass)"),
+       param::choice("overlap_total", {"ba16", "float32"}, "ba16",
+                     "approximate, target=packed: ba16 is the paper's layout, the loop in r/g of "
+                     "both targets and the total in the inner one's b/a as 16-bit fixed point; "
+                     "float32: the loop in all the channels, the total in an R32F ping-pong "
+                     "(target=float32 always keeps the float total)"),
+       param::integer("loop_carry_bits", 1, 7, 3,
+                      "overlap_total=ba16: carry bits of each of the loop's two channels (3: 2 x 5 "
+                      "data bits, a 10-bit sum as fine as the split table's 1/1023 steps, with 8 "
+                      "levels of overlap per channel)"),
        param::integer(
            "split", 1, 4, 1,
            "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2; "
@@ -111,6 +120,8 @@ struct Ssv03Options {
   bool receiver_bounds = true;  // bounds=receivers
   bool half_positions = true;   // positions=half (RGBA16F)
   bool approximate_overlap = false;
+  bool ba_total = false;  // overlap_total=ba16 with the packed targets
+  int loop_carry_bits = 3;
   int split = 1;
   bool exact = false;  // arithmetic=exact: the twin (ssv03_exact.hpp)
   static Ssv03Options parse(const ParamValues& p) {
@@ -125,11 +136,19 @@ struct Ssv03Options {
     o.receiver_bounds = p.choice("bounds") == "receivers";
     o.half_positions = p.choice("positions") == "half";
     o.approximate_overlap = p.choice("overlap") == "approximate";
+    o.ba_total = o.approximate_overlap && o.packed && p.choice("overlap_total") == "ba16";
+    o.loop_carry_bits = p.integer("loop_carry_bits");
     o.split = p.integer("split");
     o.exact = p.choice("arithmetic") == "exact";
     return o;
   }
-  int dataBits() const { return 8 - carry_bits; }
+  // The packing of the values the wedges and volume faces blend: the loop's
+  // r/g in the paper's overlap layout, else `channels` x (8 - carry_bits).
+  shaders::CarryPacking packing() const {
+    if (!packed) return {1, 1};
+    if (ba_total) return {2, 8 - loop_carry_bits};
+    return {channels, 8 - carry_bits};
+  }
 };
 
 // What one light's passes share: its target pair, the split table and the
@@ -146,15 +165,18 @@ class LightPasses {
         options_(o),
         inner_(pass.visibility.width(), pass.visibility.height(), format()),
         outer_(pass.visibility.width(), pass.visibility.height(), format()),
-        split_(splitTable(o.packed ? shaders::CarryPacking{o.channels, o.dataBits()}
-                                   : shaders::CarryPacking{1, 1})),
+        snapshot_(o.ba_total ? raster::ColorSurface(pass.visibility.width(),
+                                                    pass.visibility.height(), format())
+                             : raster::ColorSurface(1, 1, format())),
+        split_(splitTable(o.packing())),
         split_texture_(raster::Texture::tex1D(split_)),
         sector_texture_(
             raster::Texture::tex2D(light.rect ? squareSectorTable() : sphereSectorTable())),
         inner_texture_(raster::Texture::tex2D(inner_)),
-        outer_texture_(raster::Texture::tex2D(outer_)) {
+        outer_texture_(raster::Texture::tex2D(outer_)),
+        snapshot_texture_(raster::Texture::tex2D(snapshot_)) {
     decode_.packed = o.packed;
-    decode_.packing = {o.channels, o.dataBits()};
+    decode_.packing = o.packing();
     settings_.light = programLight(light);
     settings_.lut = o.lut;
     settings_.packed = o.packed;
@@ -196,6 +218,10 @@ class LightPasses {
   void resolve(raster::ColorSurface& out);
   // total_out = max(total_in, c) + min(total_in, c) / 2, c this loop's cover.
   void mergeLoop(const raster::Texture& total_in, raster::ColorSurface& total_out);
+  // The same in the paper's layout: the total in the inner target's b/a,
+  // the loop's r/g cleared by the pass, the outer target cleared.
+  void mergeLoopIntoBA();
+  const raster::Texture& innerTexture() const { return inner_texture_; }
   // The counters of every wedge half drawn so far, into the open pass.
   void countInto(PassLog& log) const;
 
@@ -203,11 +229,17 @@ class LightPasses {
   raster::ColorFormat format() const {
     return options_.packed ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F;
   }
+  // In the paper's overlap layout the blends write r/g only: b/a hold the total.
+  raster::PipelineState loopWrites(raster::PipelineState state) const {
+    if (options_.ba_total) state.color_write_mask[0] = 0x3;
+    return state;
+  }
 
   VisibilityPass& pass_;
   const Ssv03Options& options_;
-  raster::ColorSurface inner_, outer_, split_;
-  raster::Texture split_texture_, sector_texture_, inner_texture_, outer_texture_;
+  raster::ColorSurface inner_, outer_, snapshot_, split_;
+  raster::Texture split_texture_, sector_texture_, inner_texture_, outer_texture_,
+      snapshot_texture_;
   shaders::SsvDecode decode_;
   shaders::SsvSettings settings_;
   shaders::EmissionGrid<float> emission_;
@@ -216,6 +248,7 @@ class LightPasses {
   SoftShadowWedgeOptions wedge_options_;
   WedgeBounds bounds_;
   uint64_t wedges_ = 0, shaded_ = 0, inside_ = 0, nonzero_ = 0, non_finite_ = 0, eye_inside_ = 0;
+  uint64_t loop_saturated_ = 0;
   SoftShadowWedgeStats stats_;
 };
 
@@ -227,10 +260,10 @@ class LightPasses {
 void LightPasses::drawHardCounts(const ShadowVolumeStorage& storage, VolumeCounting counting) {
   const glm::vec4 full = options_.packed ? split_texture_.fetch(1023, 0) : glm::vec4(1, 0, 0, 0);
   // z-fail's faces count where LESS fails: GREATER_EQUAL passes exactly there.
-  raster::PipelineState faces =
+  raster::PipelineState faces = loopWrites(
       additiveFacesPass(counting == VolumeCounting::ZPass ? raster::CompareFunc::Less
                                                           : raster::CompareFunc::GreaterEqual,
-                        raster::CullMode::None);
+                        raster::CullMode::None));
   raster::BatchScope batch(pass_.device);
   for (int side = 0; side < 2; ++side) {
     // z-pass: front faces enter (outer), back faces leave (inner); z-fail
@@ -255,12 +288,12 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
   stats_.open_ends += stats.open_ends;
   stats_.dropped_radial += stats.dropped_radial;
   const raster::PipelineState mark = stencilMarkPass();
-  const raster::PipelineState shade = stencilMarkedShadePass();
+  const raster::PipelineState shade = loopWrites(stencilMarkedShadePass());
   raster::PipelineState shade_eye_inside = shade;  // no front faces to mark
   shade_eye_inside.depth_stencil.stencil_test = false;
   // Front faces in front of the receiver, the half's planes tested in the program.
   const raster::PipelineState unculled =
-      additiveFacesPass(raster::CompareFunc::Less, raster::CullMode::Back);
+      loopWrites(additiveFacesPass(raster::CompareFunc::Less, raster::CullMode::Back));
 
   pass_.framebuffer.depth_stencil->clearStencil(0);  // the culling's marks start at 0
   const size_t halves = wedges.size() * 2;
@@ -322,6 +355,7 @@ void LightPasses::countInto(PassLog& log) const {
   log.count("edges_through_light", stats_.through_light);
   log.count("open_wedge_ends", stats_.open_ends);
   log.count("radial_edges_dropped", stats_.dropped_radial);
+  if (options_.approximate_overlap) log.count("loop_pixels_saturated", loop_saturated_);
 }
 
 void LightPasses::resolve(raster::ColorSurface& out) {
@@ -338,12 +372,30 @@ void LightPasses::resolve(raster::ColorSurface& out) {
 }
 
 void LightPasses::mergeLoop(const raster::Texture& total_in, raster::ColorSurface& total_out) {
+  std::array<std::atomic<uint64_t>, shaders::kSsvMergeCounts> counts{};
   shaders::SsvMergeLoop fs;
   fs.inner = &inner_texture_;
   fs.outer = &outer_texture_;
   fs.total = &total_in;
   fs.decode = decode_;
+  fs.counts = counts.data();
   drawReceivers(pass_, total_out, raster::PipelineState{}, fs);
+  loop_saturated_ += counts[shaders::kSsvLoopSaturated].load();
+}
+
+// A pass cannot sample the target it writes, so the inner target is first
+// copied (as glCopyTexSubImage would) and the merge reads the copy.
+void LightPasses::mergeLoopIntoBA() {
+  snapshot_ = inner_;
+  std::array<std::atomic<uint64_t>, shaders::kSsvMergeCounts> counts{};
+  shaders::SsvMergeLoop fs;
+  fs.inner = &snapshot_texture_;
+  fs.outer = &outer_texture_;
+  fs.decode = decode_;
+  fs.counts = counts.data();
+  drawReceivers(pass_, inner_, raster::PipelineState{}, fs);
+  outer_.clearColor(glm::vec4(0.0f));
+  loop_saturated_ += counts[shaders::kSsvLoopSaturated].load();
 }
 
 std::vector<SoftShadowWedge> castersWedges(VisibilityPass& pass, const SoftShadowLight& light,
@@ -411,9 +463,10 @@ void summedOverlap(VisibilityPass& pass, const SoftShadowLight& light, LightPass
 }
 
 // The overlap approximation: each silhouette loop's hard volume (z-pass)
-// and wedges alone, its cover merged into the total, the targets cleared.
-void approximateOverlap(VisibilityPass& pass, const SoftShadowLight& light, LightPasses& lp,
-                        raster::ColorSurface& out) {
+// and wedges alone, its cover merged into the total (the inner target's b/a
+// in the paper's layout, else an R32F ping-pong), the loop's values cleared.
+void approximateOverlap(VisibilityPass& pass, const Ssv03Options& o, const SoftShadowLight& light,
+                        LightPasses& lp, raster::ColorSurface& out) {
   PassScope loops_pass(pass.log, "silhouette loops (overlap approximation)");
   const int w = out.width(), h = out.height();
   raster::ColorSurface totals[2] = {raster::ColorSurface(w, h, raster::ColorFormat::R32F),
@@ -437,18 +490,27 @@ void approximateOverlap(VisibilityPass& pass, const SoftShadowLight& light, Ligh
       lp.drawWedgeHalves(buildSoftShadowWedges(mesh, loop, light, bounds, pass.scene.camera.eye,
                                                lp.wedgeOptions(), &stats),
                          stats);
-      lp.mergeLoop(total_textures[current], totals[1 - current]);
-      current = 1 - current;
-      lp.clearTargets();
+      if (o.ba_total) {
+        lp.mergeLoopIntoBA();
+      } else {
+        lp.mergeLoop(total_textures[current], totals[1 - current]);
+        current = 1 - current;
+        lp.clearTargets();
+      }
       ++loops;
     }
   }
   lp.countInto(pass.log);
   pass.log.count("silhouette_loops", loops);
-  loops_pass.end({{"total", &totals[current], nullptr}});
+  if (o.ba_total) {
+    loops_pass.end({{"inner (total in b/a)", &lp.inner(), nullptr}});
+  } else {
+    loops_pass.end({{"total", &totals[current], nullptr}});
+  }
   PassScope resolve(pass.log, "resolve");
   shaders::SsvOneMinusTotal fs;
-  fs.total = &total_textures[current];
+  fs.total = o.ba_total ? &lp.innerTexture() : &total_textures[current];
+  fs.in_ba = o.ba_total;
   drawReceivers(pass, out, raster::PipelineState{}, fs);
   resolve.end({{"V", &out, nullptr}});
 }
@@ -459,7 +521,7 @@ void softShadowsOfLight(VisibilityPass& pass, const Ssv03Options& o, const SoftS
                         const shaders::EmissionGrid<double>* emission, raster::ColorSurface& out) {
   LightPasses lp(pass, o, light, positions, emission);
   if (o.approximate_overlap) {
-    approximateOverlap(pass, light, lp, out);
+    approximateOverlap(pass, o, light, lp, out);
   } else {
     summedOverlap(pass, light, lp, out);
   }
@@ -544,7 +606,7 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
   if (o.split > 1 && scene_light.type != LightType::Rect)
     throw InputError("ssv03: split needs a rect light (light " + std::to_string(pass.light) +
                      " is a sphere)");
-  const int bits = o.channels * o.dataBits();
+  const int bits = o.packing().channels * o.packing().data_bits;
   if (o.packed && bits > 24)
     throw InputError(
         "ssv03: channels x (8 - carry_bits) must be at most 24 bits (float32's "
