@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +28,7 @@ struct RenderArgs {
   std::string trace_pixel;       // "x,y"
   std::string precision;         // a preset model's name, "" = the reference model
   std::string integer_overflow;  // "saturate" or "wrap", "" = the model's
+  std::optional<int> frame;      // --frame: replaces the scene's
 };
 
 struct GoldenArgs {
@@ -42,6 +44,7 @@ struct ReferenceArgs {
   int samples = 1024, threads = 0, light = 0;
   uint64_t seed = 1;
   bool primary = false, fixed_samples = false, fast = false, quiet = false;
+  std::optional<int> frame;
 };
 
 struct BenchArgs {
@@ -60,7 +63,7 @@ int runGoldenCheck(const GoldenArgs& args);
 int runGoldenUpdate(const GoldenArgs& args);
 int runDemo(const CommonOptions& options);
 int runList();
-int runInfo(const std::string& scene);
+int runInfo(const std::string& scene, std::optional<int> frame);
 
 // "WxH" -> (w, h) in [1, kMaxSceneSize]; InputError otherwise.
 std::pair<int, int> parseSize(const std::string& text);

@@ -41,6 +41,10 @@ int main(int argc, char** argv) {
                 "the device's precision model: reference (default), d3d11 or llvmpipe");
   r->add_option("--integer-overflow", render.integer_overflow,
                 "integer targets past their range: saturate (the models' default) or wrap");
+  r->add_option("--frame", render.frame,
+                "animation frame: which image of each emission sequence (replaces the scene's "
+                "\"frame\")")
+      ->check(CLI::NonNegativeNumber);
   addCommon(r, render.common);
 
   cli::CommonOptions demo;
@@ -49,8 +53,10 @@ int main(int argc, char** argv) {
 
   CLI::App* l = app.add_subcommand("list", "list techniques and their parameters");
   std::string info_scene;
+  std::optional<int> info_frame;
   CLI::App* i = app.add_subcommand("info", "print what a scene contains");
   i->add_option("scene", info_scene, "scene file (.json)")->required();
+  i->add_option("--frame", info_frame, "animation frame")->check(CLI::NonNegativeNumber);
 
   cli::ReferenceArgs ref;
   ref.cache_dir = cli::defaultCacheDir();
@@ -66,6 +72,8 @@ int main(int argc, char** argv) {
   rf->add_flag("--fixed-samples", ref.fixed_samples,
                "the same light points for every pixel (accum's samples, for same-sample "
                "comparisons)");
+  rf->add_option("--frame", ref.frame, "animation frame (replaces the scene's \"frame\")")
+      ->check(CLI::NonNegativeNumber);
   rf->add_flag("--primary", ref.primary, "surface points from camera rays, not the depth buffer");
   rf->add_flag(
       "--fast", ref.fast,
@@ -134,7 +142,7 @@ int main(int argc, char** argv) {
     if (r->parsed()) return cli::runRender(render);
     if (d->parsed()) return cli::runDemo(demo);
     if (l->parsed()) return cli::runList();
-    if (i->parsed()) return cli::runInfo(info_scene);
+    if (i->parsed()) return cli::runInfo(info_scene, info_frame);
     if (rf->parsed()) return cli::runReference(ref);
     if (b->parsed()) return cli::runBench(bench);
     if (cmp->parsed()) return cli::runCompare(compare_a, compare_b, compare_json);

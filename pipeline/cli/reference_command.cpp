@@ -53,7 +53,7 @@ pipeline::Reference referenceFor(const pipeline::Scene& scene, int w, int h,
 }
 
 int runReference(const ReferenceArgs& args) {
-  const pipeline::Scene scene = pipeline::loadScene(args.scene);
+  const pipeline::Scene scene = pipeline::loadScene(args.scene, args.frame);
   int w = scene.width, h = scene.height;
   if (!args.size.empty()) std::tie(w, h) = parseSize(args.size);
   const pipeline::Reference ref = referenceFor(scene, w, h, args);

@@ -68,7 +68,7 @@ void writeText(const std::string& path, const std::string& text) {
 
 int runRender(const RenderArgs& args) {
   // Everything is validated before the first byte is written.
-  const pipeline::Scene scene = pipeline::loadScene(args.scene);
+  const pipeline::Scene scene = pipeline::loadScene(args.scene, args.frame);
   pipeline::RenderOptions options;
   options.technique = args.technique;
   options.threads = args.common.threads;

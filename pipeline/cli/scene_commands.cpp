@@ -19,8 +19,8 @@ int runList() {
   return 0;
 }
 
-int runInfo(const std::string& path) {
-  const pipeline::Scene s = pipeline::loadScene(path);
+int runInfo(const std::string& path, std::optional<int> frame) {
+  const pipeline::Scene s = pipeline::loadScene(path, frame);
   std::printf("scene %s: %s\n", s.name.c_str(), s.description.c_str());
   std::printf("  resolution %dx%d; camera eye (%g, %g, %g) target (%g, %g, %g) fov %g\n", s.width,
               s.height, s.camera.eye.x, s.camera.eye.y, s.camera.eye.z, s.camera.target.x,
@@ -36,13 +36,14 @@ int runInfo(const std::string& path) {
                   l.half_v.x, l.half_v.y, l.half_v.z, l.isPoint() ? " (a point light)" : "");
     }
     if (!l.emission.empty()) {
-      std::printf("    emission: %zu texture(s), weighed by %s; colour (%g, %g, %g)\n",
-                  l.emission.size(),
-                  l.emission_channel < 0    ? "luminance"
-                  : l.emission_channel == 0 ? "red"
-                  : l.emission_channel == 1 ? "green"
-                                            : "blue",
-                  l.color.r, l.color.g, l.color.b);
+      std::printf(
+          "    emission: %zu texture(s), frame %d in use, weighed by %s; colour (%g, %g, %g)\n",
+          l.emission.size(), l.frame,
+          l.emission_channel < 0    ? "luminance"
+          : l.emission_channel == 0 ? "red"
+          : l.emission_channel == 1 ? "green"
+                                    : "blue",
+          l.color.r, l.color.g, l.color.b);
     }
   }
   size_t casters = 0;

@@ -173,6 +173,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
   nlohmann::json j;
   j["scene"] = scene.path;
+  j["frame"] = scene.frame;
   j["technique"] = r.technique;
   const Technique* t = findTechnique(r.technique);
   if (t != nullptr) j["title"] = t->info().title;

@@ -51,7 +51,7 @@ double emissionWeight(const Light& light, const ImageRGBA& image, int x, int y) 
 }
 
 shaders::EmissionGrid<double> emissionGrid(const Light& light) {
-  const ImageRGBA& image = light.emission.at(0);
+  const ImageRGBA& image = light.emissionImage();
   shaders::EmissionGrid<double> g;
   g.columns = image.width;
   g.rows = image.height;
@@ -90,7 +90,7 @@ std::vector<double> emissionSampleWeights(const Light& light, const std::vector<
     total += w.back();
   }
   if (!(total > 0.0))
-    throw InputError(light.emission[0].path + ": none of the " + std::to_string(unit.size()) +
+    throw InputError(light.emissionImage().path + ": none of the " + std::to_string(unit.size()) +
                      " light samples lies on an emitting texel; use more samples");
   for (double& x : w)
     x /= total;

@@ -10,7 +10,7 @@
 // turns the light into three, one per channel (colour that channel of
 // `color` x the image's mean in it over its mean luminance), each weighed by
 // its channel: V per channel, the paper's 3 MB table as three 1 MB ones.
-// An animated light (a sequence) uses frame 0.
+// An animated light (a sequence) uses the scene's frame (Light::frame).
 // Everything is in double; the fragment program gets a float copy.
 #pragma once
 
@@ -31,7 +31,7 @@ bool hasEmission(const Light& light);
 double emissionLuminance(const ImageRGBA& image, int x, int y);
 double emissionWeight(const Light& light, const ImageRGBA& image, int x, int y);
 
-// The grid of frame 0, its density integrating to 1 over the square.
+// The grid of the light's frame, its density integrating to 1 over the square.
 // InputError when every texel is black (the light emits nothing).
 shaders::EmissionGrid<double> emissionGrid(const Light& light);
 

@@ -16,6 +16,7 @@ nlohmann::json GoldenCase::recipe() const {
                       {"technique", technique},
                       {"size", {width, height}}};
   if (!set.empty()) j["set"] = set;
+  if (frame) j["frame"] = *frame;
   return j;
 }
 
@@ -81,12 +82,13 @@ std::vector<GoldenCase> loadGoldenManifest(const std::string& dir) {
     const JsonReader list = root["cases"];
     for (size_t i = 0; i < list.size(); ++i) {
       const JsonReader j = list[i];
-      j.keys({"name", "scene", "technique", "size", "set"});
+      j.keys({"name", "scene", "technique", "size", "set", "frame"});
       GoldenCase c;
       c.name = j["name"].string();
       c.scene = resolve(j["scene"].string());
       c.technique = j["technique"].string();
       readSizeAndSet(j, c);
+      if (j.has("frame")) c.frame = j["frame"].integer(0, kMaxFrame);
       cases.push_back(std::move(c));
     }
   }
@@ -98,7 +100,7 @@ std::vector<GoldenCase> loadGoldenManifest(const std::string& dir) {
 }
 
 std::vector<GoldenBuffer> renderGoldenCase(const GoldenCase& c, int threads) {
-  const Scene scene = loadScene(c.scene);
+  const Scene scene = loadScene(c.scene, c.frame);
   RenderOptions o;
   o.technique = c.technique;
   o.width = c.width;

@@ -3,10 +3,11 @@
 // by one under "cases" or as a "matrix" of scenes x techniques ("all" = every
 // technique that exists, so a new technique has no golden until one is
 // approved). Scene paths are relative to the manifest. Case names are
-// SCENE.TECHNIQUE in a matrix.
+// SCENE.TECHNIQUE in a matrix. A case may name an animation "frame".
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -22,6 +23,7 @@ struct GoldenCase {
   std::string technique;
   int width = 0, height = 0;  // 0: the scene's
   std::map<std::string, std::string> set;
+  std::optional<int> frame;       // the scene's own when unset
   nlohmann::json recipe() const;  // what writeGolden stores
 };
 

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <sstream>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -117,7 +119,10 @@ std::string readText(const std::string& path) {
 }
 
 // One light, or with an RGB emission one per channel that emits.
-std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
+// `frame` picks the image of an emission sequence; `frame_error` reports
+// one past its end.
+std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir, int frame,
+                             const std::function<void(const std::string&)>& frame_error) {
   j.expectObject();
   Light light;
   const std::string type = j["type"].string();
@@ -142,8 +147,8 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
   light.center = j["center"].vec3();
   if (j.has("color")) light.color = readColor(j["color"]);
   if (j.has("intensity")) light.intensity = j["intensity"].number(0.0, kBig);
-  glm::dvec3 frame0_rgb(0.0);  // frame 0's sums, for the channel lights' tint
-  double frame0_luminance = 0.0;
+  glm::dvec3 frame_rgb(0.0);  // the frame's sums, for the channel lights' tint
+  double frame_luminance = 0.0;
   if (j.has("emission")) {
     const JsonReader e = j["emission"];
     if (light.type != LightType::Rect || light.isPoint())
@@ -159,7 +164,6 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
     }
     for (const ImageRGBA& image : light.emission) {
       double total = 0.0;
-      glm::dvec3 rgb(0.0);
       for (int y = 0; y < image.height; ++y) {
         for (int x = 0; x < image.width; ++x) {
           const float* t = &image.rgba[(static_cast<size_t>(y) * image.width + x) * 4];
@@ -168,14 +172,24 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
             e.fail(image.path + ": texel (" + std::to_string(x) + ", " + std::to_string(y) +
                    ") is negative or not finite");
           total += emissionLuminance(image, x, y);
-          rgb += glm::dvec3(t[0], t[1], t[2]);
         }
       }
       if (!(total > 0.0))
         e.fail(image.path + " is black everywhere (the light would emit nothing)");
-      if (&image == &light.emission[0]) {
-        frame0_rgb = rgb;
-        frame0_luminance = total;
+    }
+    if (light.emission.size() > 1) {
+      if (std::cmp_greater_equal(frame, light.emission.size())) {
+        frame_error("the emission sequence has " + std::to_string(light.emission.size()) +
+                    " frames (0-" + std::to_string(light.emission.size() - 1) + ")");
+      }
+      light.frame = frame;
+    }
+    const ImageRGBA& image = light.emissionImage();
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) {
+        const float* t = &image.rgba[(static_cast<size_t>(y) * image.width + x) * 4];
+        frame_luminance += emissionLuminance(image, x, y);
+        frame_rgb += glm::dvec3(t[0], t[1], t[2]);
       }
     }
   }
@@ -187,15 +201,15 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir) {
     if (light.emission.empty()) j["emission_channels"].fail("there is no emission");
   }
   if (channels == "luminance") return {light};
-  // Frame 0's mean per channel over its mean luminance: the channel lights'
-  // tint, so that a uniform white image is the light without one.
+  // The frame's mean per channel over its mean luminance: the channel
+  // lights' tint, so that a uniform white image is the light without one.
   std::vector<Light> per_channel;
   for (int c = 0; c < 3; ++c) {
-    if (!(frame0_rgb[c] > 0.0)) continue;  // a channel without emission: no light
+    if (!(frame_rgb[c] > 0.0)) continue;  // a channel without emission: no light
     Light l = light;
     l.emission_channel = c;
     l.color = glm::dvec3(0.0);
-    l.color[c] = light.color[c] * frame0_rgb[c] / frame0_luminance;
+    l.color[c] = light.color[c] * frame_rgb[c] / frame_luminance;
     per_channel.push_back(std::move(l));
   }
   return per_channel;
@@ -216,11 +230,12 @@ Material readMaterial(const JsonReader& j, const std::string& base_dir) {
 
 }  // namespace
 
-Scene parseScene(const std::string& text, const std::string& where, const std::string& base_dir) {
+Scene parseScene(const std::string& text, const std::string& where, const std::string& base_dir,
+                 std::optional<int> frame) {
   const nlohmann::json doc = parseJson(text, where);
   const JsonReader root(doc, where);
-  root.keys({"name", "description", "resolution", "camera", "ambient", "background", "lights",
-             "objects", "techniques"});
+  root.keys({"name", "description", "resolution", "camera", "ambient", "background", "frame",
+             "lights", "objects", "techniques"});
   Scene scene;
   scene.path = where;
   if (root.has("name")) scene.name = root["name"].string();
@@ -248,11 +263,26 @@ Scene parseScene(const std::string& text, const std::string& where, const std::s
 
   if (root.has("ambient")) scene.ambient = readColor(root["ambient"]);
   if (root.has("background")) scene.background = readColor(root["background"]);
+  if (root.has("frame")) scene.frame = root["frame"].integer(0, kMaxFrame);
+  if (frame) {
+    if (*frame < 0 || *frame > kMaxFrame)
+      throw InputError(where + ": frame " + std::to_string(*frame) + " is outside 0-" +
+                       std::to_string(kMaxFrame));
+    scene.frame = *frame;
+  }
 
   const JsonReader lights = root["lights"];
   if (lights.size() == 0) lights.fail("a scene needs at least one light");
   for (size_t i = 0; i < lights.size(); ++i) {
-    for (Light& l : readLight(lights[i], base_dir))
+    const JsonReader light = lights[i];
+    auto frame_error = [&](const std::string& what) {
+      if (frame) {
+        throw InputError(where + ": frame " + std::to_string(scene.frame) +
+                         " (--frame): " + light.path() + ": " + what);
+      }
+      light["emission"].fail("frame " + std::to_string(scene.frame) + ": " + what);
+    };
+    for (Light& l : readLight(light, base_dir, scene.frame, frame_error))
       scene.lights.push_back(std::move(l));
   }
 
@@ -296,9 +326,9 @@ Scene parseScene(const std::string& text, const std::string& where, const std::s
   return scene;
 }
 
-Scene loadScene(const std::string& path) {
+Scene loadScene(const std::string& path, std::optional<int> frame) {
   const std::string text = readText(path);
-  return parseScene(text, path, std::filesystem::path(path).parent_path().string());
+  return parseScene(text, path, std::filesystem::path(path).parent_path().string(), frame);
 }
 
 }  // namespace pipeline

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -19,6 +20,7 @@
 namespace pipeline {
 
 inline constexpr int kMaxSceneSize = 8192;  // width and height, as raster::kMaxSurfaceSize
+inline constexpr int kMaxFrame = 1 << 20;   // the largest animation frame index
 
 struct Camera {
   glm::dvec3 eye{0.0, 0.0, 1.0}, target{0.0}, up{0.0, 1.0, 0.0};
@@ -43,6 +45,8 @@ struct Light {
   glm::dvec3 color{1.0};
   double intensity = 1.0;
   std::vector<ImageRGBA> emission;  // optional texture, or a sequence (animated)
+  int frame = 0;                    // the emission image in use (the scene's frame, or 0)
+  const ImageRGBA& emissionImage() const { return emission.at(static_cast<size_t>(frame)); }
   // Which of the emission's values weigh the light: -1 its luminance, or
   // channel 0-2 of it for one of the three lights an RGB emission becomes.
   int emission_channel = -1;
@@ -84,6 +88,9 @@ struct Scene {
   Camera camera;
   glm::dvec3 ambient{0.1};
   glm::dvec3 background{0.0};
+  // The animation frame: which image of every light's emission sequence is
+  // used (a single image is every frame's).
+  int frame = 0;
   std::vector<Light> lights;
   std::vector<SceneObject> objects;
   // Technique id -> parameter name -> value, as written; each technique
@@ -93,8 +100,11 @@ struct Scene {
   size_t triangleCount() const;
 };
 
-// Meshes and images are resolved relative to base_dir.
-Scene loadScene(const std::string& path);
-Scene parseScene(const std::string& text, const std::string& where, const std::string& base_dir);
+// Meshes and images are resolved relative to base_dir. `frame`, when set,
+// replaces the scene's "frame" (the command line's --frame); a frame past a
+// sequence's end is an InputError naming the light and its length.
+Scene loadScene(const std::string& path, std::optional<int> frame = std::nullopt);
+Scene parseScene(const std::string& text, const std::string& where, const std::string& base_dir,
+                 std::optional<int> frame = std::nullopt);
 
 }  // namespace pipeline

@@ -232,6 +232,30 @@ void writeReceiverScenes(const std::string& out) {
                         {"receives", true}}})));
 }
 
+// An animated light: four frames of a bright band four texels wide that
+// moves across the rectangle (columns 4k to 4k + 3 of 16 at 255, the rest
+// at 24), so each frame's penumbrae lean another way.
+void writeAnimatedScene(const std::string& out, const json& objects, const json& rect_light) {
+  json sequence = json::array();
+  for (int k = 0; k < 4; ++k) {
+    pipeline::Image8 band{16, 16, 1, std::vector<uint8_t>(16 * 16, 24)};
+    for (int y = 0; y < 16; ++y)
+      for (int x = 4 * k; x < 4 * k + 4; ++x)
+        band.pixels[y * 16 + x] = 255;
+    const std::string name = "animated_emission_" + std::to_string(k) + ".png";
+    pipeline::writePng(out + "/scenes/" + name, band);
+    sequence.push_back(name);
+  }
+  json light = rect_light;
+  light["emission"] = sequence;
+  json animated = scene("animated",
+                        "overlap's casters under an animated rect light: a bright band that "
+                        "crosses the light in four frames (\"frame\" or --frame picks one)",
+                        objects, light);
+  animated["frame"] = 0;
+  writeJson(out + "/scenes/animated.json", animated);
+}
+
 // The rect-light scenes: overlap, and the same casters under a textured
 // light (by luminance and per RGB channel).
 void writeRectLightScenes(const std::string& out) {
@@ -284,6 +308,7 @@ void writeRectLightScenes(const std::string& out) {
                   "textured's light weighed per colour channel: three lights, one per "
                   "channel (the warm strip reddens, the cool strip blues the penumbrae)",
                   overlap_objects, textured_light));
+  writeAnimatedScene(out, overlap_objects, rect_light);
 }
 
 }  // namespace

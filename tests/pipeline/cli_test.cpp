@@ -86,6 +86,9 @@ TEST(Cli, ListAndInfo) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("open; 64 boundary"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("total: 5250 triangles"), std::string::npos) << r.out;
+  r = run("info " + dataPath("scenes/animated.json") + " --frame 2", dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("emission: 4 texture(s), frame 2 in use"), std::string::npos) << r.out;
 }
 
 // Each bad input: exit 2, one line on stderr containing `expect`, no output folder.
@@ -169,6 +172,11 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
   expectBadInput("render " + variant("sphere_emission", "\"radius\": 0.3",
                                      "\"radius\": 0.3, \"emission\": \"../meshes/plane.drc\""),
                  "lights[0].emission: ");
+  const std::string animated = dataPath("scenes/animated.json");
+  expectBadInput("render " + animated + " --frame 4",
+                 "frame 4 (--frame): lights[0]: the emission sequence has 4 frames (0-3)");
+  expectBadInput("render " + animated + " --frame -1", "--frame");
+  expectBadInput("reference " + animated + " --frame 7 --size 8x8", "sequence has 4 frames");
   expectBadInput("render /no/such.json", "/no/such.json: no such scene file");
   expectBadInput("render", "scene is required");
   expectBadInput("render " + scene + " --frobnicate", "frobnicate");

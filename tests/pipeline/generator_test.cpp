@@ -34,7 +34,7 @@ TEST(Generator, ReproducesEveryShippedFile) {
           << "the generator writes " << e.path().filename() << ", which is not committed";
     }
   }
-  EXPECT_EQ(compared, 9 + 11);  // textured.json, textured_rgb.json and their emission image
+  EXPECT_EQ(compared, 9 + 16);  // with textured, textured_rgb, animated and their emission images
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 
 #include <glm/geometric.hpp>
@@ -476,6 +477,94 @@ TEST(TexturedLight, StatsSayWhichTechniquesFollowTheEmission) {
               nlohmann::json({says}))
         << technique;
   }
+}
+
+// An animated light: the scene's "frame" or loadScene's override picks the
+// image; past the end is an error naming the light and the length; the RGB
+// channel lights take their tint from the frame in use.
+TEST(AnimatedLight, TheFramePicksTheEmissionImage) {
+  const std::string path = testing_support::dataPath("scenes/animated.json");
+  const pipeline::Scene s0 = pipeline::loadScene(path);
+  EXPECT_EQ(s0.frame, 0);
+  EXPECT_EQ(s0.lights[0].frame, 0);
+  const pipeline::Scene s2 = pipeline::loadScene(path, 2);
+  EXPECT_EQ(s2.frame, 2);
+  EXPECT_EQ(s2.lights[0].frame, 2);
+  EXPECT_NE(s2.lights[0].emissionImage().path.find("animated_emission_2.png"), std::string::npos);
+  // The band over columns 8-11 of 16: the grid's mass moved there.
+  const shaders::EmissionGrid<double> g = pipeline::emissionGrid(s2.lights[0]);
+  EXPECT_GT(g.cell(9, 5), 5.0 * g.cell(1, 5));
+  auto error = [&](const std::string& text, std::optional<int> frame) {
+    try {
+      pipeline::parseScene(text, "a.json", testing_support::dataPath("scenes"), frame);
+    } catch (const pipeline::InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  std::string text = testing_support::readText(path);
+  EXPECT_EQ(error(text, 4),
+            "a.json: frame 4 (--frame): lights[0]: the emission sequence has 4 frames (0-3)");
+  EXPECT_EQ(error(text, 3), "(no error)");
+  text.replace(text.find(R"("frame": 0)"), 10, R"("frame": 9)");
+  EXPECT_EQ(error(text, std::nullopt),
+            "a.json: lights[0].emission: frame 9: the emission sequence has 4 frames (0-3)");
+  // A single image is every frame's.
+  const pipeline::Scene textured =
+      pipeline::loadScene(testing_support::dataPath("scenes/textured.json"), 9);
+  EXPECT_EQ(textured.lights[0].frame, 0);
+  // The tint of the channel lights: the warm and cool strips of
+  // textured_emission.png, then a grey frame (each channel's mean over the
+  // mean luminance: 1).
+  std::string rgb =
+      testing_support::readText(testing_support::dataPath("scenes/textured_rgb.json"));
+  rgb.replace(rgb.find(R"("textured_emission.png")"), 23,
+              R"(["textured_emission.png", "animated_emission_0.png"])");
+  const pipeline::Scene warm =
+      pipeline::parseScene(rgb, "b.json", testing_support::dataPath("scenes"), 0);
+  const pipeline::Scene grey =
+      pipeline::parseScene(rgb, "b.json", testing_support::dataPath("scenes"), 1);
+  ASSERT_EQ(grey.lights.size(), 3u);
+  for (int c = 0; c < 3; ++c)
+    EXPECT_NEAR(grey.lights[c].color[c], 1.0, 1e-12) << c;
+  EXPECT_GT(std::abs(warm.lights[0].color.r - 1.0), 0.03);  // 1.0402: the warm strip
+}
+
+// Each frame's V follows that frame's reference (ssv03 rebuilds its 4D
+// table from the frame's emission, a pass of its own); the frames differ.
+TEST(AnimatedLight, Ssv03AndAccumFollowEachFramesReference) {
+  const std::string path = testing_support::dataPath("scenes/animated.json");
+  constexpr int kSize = 48;
+  pipeline::ReferenceOptions ro;
+  ro.samples = 256;
+  std::vector<std::vector<float>> ssv_frames;
+  for (int frame : {0, 3}) {
+    const pipeline::Scene s = pipeline::loadScene(path, frame);
+    const pipeline::Reference ref = pipeline::computeReference(s, 0, kSize, kSize, ro);
+    const pipeline::Reference other =
+        pipeline::computeReference(pipeline::loadScene(path, 3 - frame), 0, kSize, kSize, ro);
+    EXPECT_NE(ref.key, other.key);
+    for (const auto& [technique, set] :
+         std::vector<std::pair<std::string, std::map<std::string, std::string>>>{
+             {"ssv03", {}}, {"accum", {{"samples", "64"}}}}) {
+      pipeline::RenderResult r;
+      const std::vector<float> v = renderTechniqueV(s, technique, set, kSize, &r);
+      const double own = pipeline::compareVisibility(v, ref.visibility, ref.receiver).penumbra.rmse;
+      const double wrong =
+          pipeline::compareVisibility(v, other.visibility, other.receiver).penumbra.rmse;
+      EXPECT_LT(own, 0.6 * wrong) << technique << " frame " << frame << ": " << own << " vs "
+                                  << wrong;
+      if (technique == "ssv03") {
+        ssv_frames.push_back(v);
+        EXPECT_EQ(techniqueCounter(r, "frame"), static_cast<uint64_t>(frame));
+        size_t tables = 0;
+        for (const pipeline::PassRecord& p : r.passes)
+          tables += p.name == "4D coverage table";
+        EXPECT_EQ(tables, 1u);
+      }
+    }
+  }
+  EXPECT_NE(ssv_frames[0], ssv_frames[1]);
 }
 
 TEST(TexturedLight, SceneLoaderRejectsEmissionItCannotUse) {

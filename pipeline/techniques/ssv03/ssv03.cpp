@@ -151,6 +151,18 @@ struct Ssv03Options {
   }
 };
 
+// The 32^4 table of the emission of the scene's frame, built again for
+// every frame (and every split part): its own pass, so stats.json times it.
+raster::ColorSurface frameCoverageTable(VisibilityPass& pass,
+                                        const shaders::EmissionGrid<double>& emission) {
+  PassScope scope(pass.log, "4D coverage table");
+  raster::ColorSurface table = coverageTable4D(emission);
+  pass.log.noteBuffer("4D coverage table", table);
+  pass.log.count("frame", static_cast<uint64_t>(pass.scene.frame));
+  scope.end({});
+  return table;
+}
+
 // What one light's passes share: its target pair, the split table and the
 // program's settings. Textures point at surfaces held here, so it stays
 // where it is built.
@@ -189,9 +201,8 @@ class LightPasses {
       emission_ = toFloat(*emission);
       settings_.emission = &emission_;
       if (settings_.lut) {
-        coverage4d_ = std::make_unique<raster::ColorSurface>(coverageTable4D(*emission));
+        coverage4d_ = std::make_unique<raster::ColorSurface>(frameCoverageTable(pass, *emission));
         coverage4d_texture_ = raster::Texture::rectangle(*coverage4d_);
-        pass.log.noteBuffer("4D coverage table", *coverage4d_);
         settings_.coverage4d = &coverage4d_texture_;
       }
     }
