@@ -43,6 +43,7 @@ add_library(penumbra_pipeline
   io/atomic_file.cpp
   io/buffer_images.cpp
   io/image_io.cpp
+  io/sheet_labels.cpp
   io/trace_json.cpp)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)

@@ -6,7 +6,7 @@ packages=(build-essential cmake pkg-config clang libclang-rt-14-dev
           libglm-dev libtbb-dev libgtest-dev libgmock-dev libbenchmark-dev
           librapidcheck-dev libosmesa6-dev
           libdraco-dev libopenimageio-dev nlohmann-json3-dev libcli11-dev libembree-dev
-          python3-matplotlib)
+          python3-matplotlib fonts-dejavu-core)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,10 +1,12 @@
 // penumbra demo: the main job. Renders data/scenes/default.json with every
 // technique that exists, writes each one's lit image, V and stats under
 // OUT/<technique>/, a contact sheet (top row the lit images, bottom row the V
-// heat maps, in the order of `penumbra list`) and a table of time per
+// heat maps, in the order of `penumbra list`, each column and row labelled
+// on the image) and a table of time per
 // technique (printed, and OUT/times.md).
 #include <cstdio>
 #include <filesystem>
+#include <optional>
 #include <sstream>
 
 #include "pipeline/cli/commands.hpp"
@@ -14,6 +16,7 @@
 #include "pipeline/io/atomic_file.hpp"
 #include "pipeline/io/buffer_images.hpp"
 #include "pipeline/io/image_io.hpp"
+#include "pipeline/io/sheet_labels.hpp"
 #include "pipeline/scene/data_dir.hpp"
 
 namespace cli {
@@ -58,8 +61,20 @@ int runDemo(const CommonOptions& options) {
   progress.done();
   std::vector<pipeline::Image8> sheet = lit;
   sheet.insert(sheet.end(), heat.begin(), heat.end());
+  pipeline::SheetLabels labels;
+  for (const auto& t : all)
+    labels.columns.push_back(t->info().id);
+  labels.rows = {"lit", "V\n0 black\n1 white"};
+  const int columns = static_cast<int>(lit.size());
+  std::optional<pipeline::Image8> labeled = pipeline::labeledContactSheet(sheet, columns, labels);
+  if (!labeled) {
+    std::fprintf(stderr,
+                 "penumbra demo: cannot load the label font %s (Debian: fonts-dejavu-core); "
+                 "contact_sheet.png has no labels\n",
+                 pipeline::kLabelFont);
+  }
   pipeline::writePng(options.out_dir + "/contact_sheet.png",
-                     pipeline::contactSheet(sheet, static_cast<int>(lit.size())));
+                     labeled ? *labeled : pipeline::contactSheet(sheet, columns));
   std::ostringstream legend;
   legend << "contact_sheet.png: columns";
   for (const auto& t : all)

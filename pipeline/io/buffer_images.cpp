@@ -131,15 +131,24 @@ Image8 toRgb(const Image8& image) {
   return out;
 }
 
-Image8 contactSheet(const std::vector<Image8>& images, int columns, int gap) {
+SheetLayout sheetLayout(const std::vector<Image8>& images, int columns, int gap) {
   if (images.empty() || columns <= 0) throw std::invalid_argument("contactSheet: no images");
-  int cw = 0, ch = 0;
+  SheetLayout l;
   for (const Image8& im : images) {
-    cw = std::max(cw, im.width);
-    ch = std::max(ch, im.height);
+    l.cell_width = std::max(l.cell_width, im.width);
+    l.cell_height = std::max(l.cell_height, im.height);
   }
   const int n = static_cast<int>(images.size());
-  const int cols = std::min(columns, n), rows = (n + cols - 1) / cols;
+  l.columns = std::min(columns, n);
+  l.rows = (n + l.columns - 1) / l.columns;
+  l.gap = gap;
+  return l;
+}
+
+Image8 contactSheet(const std::vector<Image8>& images, int columns, int gap) {
+  const SheetLayout l = sheetLayout(images, columns, gap);
+  const int n = static_cast<int>(images.size());
+  const int cols = l.columns, rows = l.rows, cw = l.cell_width, ch = l.cell_height;
   Image8 out{cols * cw + (cols + 1) * gap, rows * ch + (rows + 1) * gap, 3, {}};
   out.pixels.assign(static_cast<size_t>(out.width) * out.height * 3, 40);
   for (int i = 0; i < n; ++i) {

@@ -30,9 +30,15 @@ Image8 heatMap(const ImageF& image, int channel, float lo, float hi, bool signed
 // a 3x3 square (white = 1, dark = 0), cells separated by a grey line.
 Image8 packedBitsView(const raster::ColorSurface& s, int x0, int y0, int w, int h);
 
+// Where contactSheet puts its cells: cell (c, r) at x = gap + c (cell_width
+// + gap), y = gap + r (cell_height + gap), each cell the largest image's size.
+struct SheetLayout {
+  int columns = 0, rows = 0, cell_width = 0, cell_height = 0, gap = 0;
+};
+SheetLayout sheetLayout(const std::vector<Image8>& images, int columns, int gap = 4);
+
 // Images side by side, `columns` per row, each padded to the largest size;
-// grey images are expanded to RGB. Label text is not drawn: the caller
-// writes the order next to the sheet.
+// grey images are expanded to RGB. Labels are sheet_labels.hpp's job.
 Image8 contactSheet(const std::vector<Image8>& images, int columns, int gap = 4);
 
 Image8 toRgb(const Image8& image);

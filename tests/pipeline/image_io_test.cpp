@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "pipeline/io/atomic_file.hpp"
 #include "pipeline/io/buffer_images.hpp"
 #include "pipeline/io/image_io.hpp"
+#include "pipeline/io/sheet_labels.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "tests/pipeline/test_paths.hpp"
 #include "tests/support/random_triangles.hpp"
@@ -142,6 +144,47 @@ TEST(BufferImages, ContactSheetPlacesImagesInRowsWithGaps) {
   EXPECT_EQ(px(4, 1), 9);    // second image
   EXPECT_EQ(px(1, 4), 200);  // third image, second row
   EXPECT_EQ(px(4, 4), 40);   // empty cell
+}
+
+// The labelled sheet: the unlabelled sheet unchanged at the bands' offset;
+// text (white-ish pixels) in each labelled column's and row's band and
+// nowhere else in the bands, more of it for a longer label; a font that
+// cannot be loaded gives nullopt.
+TEST(SheetLabels, DrawsEachColumnsAndRowsLabelInItsBand) {
+  std::vector<pipeline::Image8> cells;
+  for (uint8_t v : {60, 120, 180, 90, 150, 210})
+    cells.push_back({140, 100, 1, std::vector<uint8_t>(140 * 100, v)});
+  const pipeline::SheetLabels labels{{"a", "", "wedge02"}, {"lit", "V\n0 black\n1 white"}};
+  const std::optional<pipeline::Image8> out = pipeline::labeledContactSheet(cells, 3, labels);
+  ASSERT_TRUE(out.has_value()) << "the label font " << pipeline::kLabelFont;
+  const pipeline::Image8 plain = pipeline::contactSheet(cells, 3);
+  const int top = out->height - plain.height, left = out->width - plain.width;
+  EXPECT_EQ(top, 2 * 11);  // the font size: 140 / 14 = 10, at least 11
+  EXPECT_GT(left, 0);
+  int moved = 0;
+  for (int y = 0; y < plain.height; ++y)
+    for (int x = 0; x < plain.width * 3; ++x)
+      moved += out->pixels[(static_cast<size_t>(y + top) * out->width) * 3 + left * 3 + x] !=
+               plain.pixels[static_cast<size_t>(y) * plain.width * 3 + x];
+  EXPECT_EQ(moved, 0);
+  auto textIn = [&](int x0, int y0, int x1, int y1) {
+    int n = 0;
+    for (int y = y0; y < y1; ++y)
+      for (int x = x0; x < x1; ++x)
+        n += out->pixels[(static_cast<size_t>(y) * out->width + x) * 3] > 128;
+    return n;
+  };
+  const int cell = 140 + 4;
+  const int a = textIn(left + 4, 0, left + cell, top);
+  const int empty = textIn(left + 4 + cell, 0, left + 2 * cell, top);
+  const int wedge = textIn(left + 4 + 2 * cell, 0, out->width, top);
+  EXPECT_GT(a, 0);
+  EXPECT_EQ(empty, 0);
+  EXPECT_GT(wedge, 3 * a);
+  EXPECT_GT(textIn(0, top, left, top + 104), 0);  // "lit"
+  EXPECT_GT(textIn(0, top + 104, left, out->height), 2 * textIn(0, top, left, top + 104));
+  EXPECT_EQ(textIn(0, 0, left, top), 0);  // the corner
+  EXPECT_FALSE(pipeline::labeledContactSheet(cells, 3, labels, 4, "/no/such/font.ttf"));
 }
 
 }  // namespace
