@@ -13,8 +13,10 @@
 // evaluation; on a side plane shared with the neighbouring wedge the
 // neighbour adds the same s with the opposite sign, so with skip_shared the
 // program uses 0 there instead of evaluating (section 5). Elsewhere s is
-// eq. 2-3 with the per-wedge reciprocals precomputed, optionally through
-// the smooth falloff s^2 (3 - 2 s) (Parker et al.).
+// eq. 2-3 with the per-wedge reciprocals precomputed, by default over its
+// least common denominator (one division, as section 4.2 says the paper's
+// program does), optionally through the smooth falloff s^2 (3 - 2 s)
+// (Parker et al.).
 #pragma once
 
 #include <algorithm>
@@ -53,14 +55,29 @@ struct WedgeConstantsT {
     const V4& q = planes[plane];
     return q.x * p.x + q.y * p.y + q.z * p.z + q.w;
   }
-  // Eq. 2 and 3; 1/2 where a denominator is 0; clamped to [0, 1].
-  T intensity(const V3& p) const {
-    const T tlf = std::fabs(distance(kFront, p) * inv_front_left);
-    const T tlb = std::fabs(distance(kBack, p) * inv_back_left);
-    const T trf = std::fabs(distance(kFront, p) * inv_front_right);
-    const T trb = std::fabs(distance(kBack, p) * inv_back_right);
-    const T tl = std::fabs(distance(kLeft, p) * inv_left_edge);
-    const T tr = std::fabs(distance(kRight, p) * inv_right_edge);
+  // The six distances of eq. 2 and 3 from p along the side directions and
+  // the edge: tlf, tlb, trf, trb, tl, tr.
+  std::array<T, 6> distances(const V3& p) const {
+    return {std::fabs(distance(kFront, p) * inv_front_left),
+            std::fabs(distance(kBack, p) * inv_back_left),
+            std::fabs(distance(kFront, p) * inv_front_right),
+            std::fabs(distance(kBack, p) * inv_back_right),
+            std::fabs(distance(kLeft, p) * inv_left_edge),
+            std::fabs(distance(kRight, p) * inv_right_edge)};
+  }
+  // Eq. 2 and 3 clamped to [0, 1]. single_division: the least common
+  // denominator, s = (tr tlb (trf + trb) + tl trb (tlf + tlb)) / ((tr + tl)
+  // (tlf + tlb) (trf + trb)); where that denominator is 0 (or underflows),
+  // and with three divisions always, sl = tlb / (tlf + tlb), sr = trb / (trf +
+  // trb), s = (tr sl + tl sr) / (tr + tl), each 1/2 (the mean) where its
+  // denominator is 0.
+  T intensity(const V3& p, bool single_division = true) const {
+    const auto [tlf, tlb, trf, trb, tl, tr] = distances(p);
+    if (single_division) {
+      const T left = tlf + tlb, right = trf + trb;
+      const T den = (tr + tl) * left * right;
+      if (den > T(0)) return std::clamp((tr * tlb * right + tl * trb * left) / den, T(0), T(1));
+    }
     const T sl = tlf + tlb > T(0) ? tlb / (tlf + tlb) : T(0.5);
     const T sr = trf + trb > T(0) ? trb / (trf + trb) : T(0.5);
     const T s = tl + tr > T(0) ? (tr * sl + tl * sr) / (tr + tl) : T(0.5) * (sl + sr);
@@ -76,7 +93,8 @@ struct WedgeProgramSettings {
   float k = 255.0f;
   bool smooth = false;
   bool skip_shared = true;
-  bool relative = true;  // LI starts from the hard shadow; wedges add their difference
+  bool relative = true;         // LI starts from the hard shadow; wedges add their difference
+  bool single_division = true;  // eq. 3 over its least common denominator
 };
 
 // What the program did, per wedge (deterministic totals): eq. 3 evaluated,
@@ -95,6 +113,7 @@ template <class T>
 struct WedgeRule {
   T k = T(255);
   bool smooth = false, skip_shared = true, relative = true;
+  bool single_division = true;
   T falloff(T s) const { return smooth ? s * s * (T(3) - T(2) * s) : s; }
 };
 
@@ -113,7 +132,7 @@ T sOnPlane(const WedgeConstantsT<T>& w, const WedgeRule<T>& rule, int plane,
     return T(0);
   }
   ++n[kEvaluated];
-  return rule.falloff(w.intensity(q));
+  return rule.falloff(w.intensity(q, rule.single_division));
 }
 
 // One wedge's addition to LI along the eye ray o + t dir (t = 1 on the far
@@ -158,7 +177,7 @@ T wedgeValue(const WedgeConstantsT<T>& wedge, const WedgeRule<T>& st, const glm:
     const T s_f = sOnPlane(wedge, st, plane_in, o + t_in * dir, n);
     const bool p_inside = t_p < t_out || plane_out < 0;
     n[kEvaluated] += p_inside;
-    const T s_i = p_inside ? st.falloff(wedge.intensity(p))
+    const T s_i = p_inside ? st.falloff(wedge.intensity(p, st.single_division))
                            : sOnPlane(wedge, st, plane_out, o + t_out * dir, n);
     value = st.k * (s_i - s_f);
     if (st.relative) {
@@ -209,7 +228,7 @@ struct PenumbraWedgeProgram {
     const float d = depth->fetch(in.x, in.y).r;
     const glm::vec3 p = unproject(nx, ny, 2.0f * d - 1.0f);
     std::array<uint32_t, kWedgeCounts> n{};
-    const WedgeRule<float> rule{st.k, st.smooth, st.skip_shared, st.relative};
+    const WedgeRule<float> rule{st.k, st.smooth, st.skip_shared, st.relative, st.single_division};
     float value = wedgeValue(*wedge, rule, o, dir, p, n);
     if (!std::isfinite(value)) {
       value = 0.0f;

@@ -9,18 +9,23 @@
 // the eye is still counted (wedge02 and ssv03).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 
 #include <glm/geometric.hpp>
 
 #include "pipeline/frame/render.hpp"
 #include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/geometry/wedge_bounds.hpp"
 #include "pipeline/io/buffer_images.hpp"
 #include "pipeline/mesh/procedural_meshes.hpp"
 #include "pipeline/reference/metrics.hpp"
 #include "pipeline/reference/reference.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/techniques/wedge02/penumbra_wedges.hpp"
+#include "pipeline/techniques/wedge02/wedge_constants.hpp"
 #include "tests/pipeline/degenerate_scenes.hpp"
 #include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
@@ -129,6 +134,115 @@ TEST(Wedges, IntensityIsOneOnFrontZeroOnBackAndContinuousAcrossSharedSides) {
     }
   }
   EXPECT_EQ(shared, 4);
+}
+
+// The program's constants in double, exactly the float ones: the double
+// program on them differs from the float one by the float evaluation alone.
+shaders::WedgeConstantsT<double> promoted(const shaders::WedgeConstants& f) {
+  shaders::WedgeConstantsT<double> d;
+  for (int i = 0; i < 4; ++i)
+    d.planes[i] = glm::dvec4(f.planes[i]);
+  d.left_dir = glm::dvec3(f.left_dir);
+  d.right_dir = glm::dvec3(f.right_dir);
+  d.edge_dir = glm::dvec3(f.edge_dir);
+  d.inv_front_left = f.inv_front_left, d.inv_back_left = f.inv_back_left;
+  d.inv_front_right = f.inv_front_right, d.inv_back_right = f.inv_back_right;
+  d.inv_left_edge = f.inv_left_edge, d.inv_right_edge = f.inv_right_edge;
+  return d;
+}
+
+// An interval of non-negative reals, each operation widened by float's
+// rounding (u = 2^-24) and a margin for double's own.
+struct Interval {
+  double lo, hi;
+  static constexpr double kDown = 1.0 - 0x1p-24 - 1e-15, kUp = 1.0 + 0x1p-24 + 1e-15;
+  Interval operator+(const Interval& b) const { return {(lo + b.lo) * kDown, (hi + b.hi) * kUp}; }
+  Interval operator*(const Interval& b) const { return {lo * b.lo * kDown, hi * b.hi * kUp}; }
+  Interval operator/(const Interval& b) const { return {lo / b.hi * kDown, hi / b.lo * kUp}; }
+};
+
+// Where the float program's distance t = |(n . p + d) inv| can lie: the
+// sum (((nx px + ny py) + nz pz) + d) is off by at most gamma_4 (|nx px| +
+// |ny py| + |nz pz| + |d|), then one rounding of the product by inv.
+Interval distanceInterval(const glm::dvec4& q, double inv, const glm::dvec3& p) {
+  const double dist = q.x * p.x + q.y * p.y + q.z * p.z + q.w;
+  const double terms =
+      std::abs(q.x * p.x) + std::abs(q.y * p.y) + std::abs(q.z * p.z) + std::abs(q.w);
+  const double gamma4 = 4 * 0x1p-24 / (1 - 4 * 0x1p-24);
+  const double err = gamma4 * terms * (1 + 1e-15);
+  return {std::max(0.0, std::abs(dist) - err) * std::abs(inv) * Interval::kDown,
+          (std::abs(dist) + err) * std::abs(inv) * Interval::kUp};
+}
+
+// The program's eq. 2-3 in float against the same program in double on
+// the same float constants and points, on every wedge of the default
+// scene: the float result lies in the interval that the float evaluation's
+// rounding allows (derived above, per point, for each form of eq. 3), and
+// the interval is not vacuous (median width below 1e-4). The double
+// program is the double model, wedgeLightIntensity, on the double wedge.
+TEST(WedgeProgram, FloatEq3LiesWithinItsDerivedRoundingIntervalOfTheDoubleOne) {
+  const pipeline::Scene& scene = testing_support::defaultScene();
+  const glm::dvec3 c = scene.lights[0].center;
+  const pipeline::TriangleMesh& bunny = scene.objects[0].mesh;
+  const auto wedges = pipeline::buildPenumbraWedges(bunny, pipeline::buildEdgeAdjacency(bunny), c,
+                                                    scene.lights[0].radius,
+                                                    pipeline::wedgeBounds(scene, c), {}, nullptr);
+  ASSERT_GT(wedges.size(), 100u);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(0.05, 0.95);
+  int points = 0, outside = 0, forms_differ = 0, float_differs = 0;
+  std::vector<double> widths;
+  double model_gap = 0.0, worst = 0.0;
+  for (const pipeline::PenumbraWedge& w : wedges) {
+    const shaders::WedgeConstants cf = pipeline::wedgeConstants<float>(w);
+    const shaders::WedgeConstantsT<double> cd = promoted(cf);
+    const shaders::WedgeConstantsT<double> exact = pipeline::wedgeConstants<double>(w);
+    for (int k = 0; k < 20; ++k) {
+      const glm::dvec3 m = glm::mix(w.e0, w.e1, unit(rng));
+      const glm::dvec3 x = m + 3.0 * unit(rng) * (m - c);
+      const glm::dvec3 on_front = x - w.front.distance(x) * w.front.n;
+      const glm::dvec3 on_back = x - w.back.distance(x) * w.back.n;
+      const glm::vec3 pf(glm::mix(on_front, on_back, unit(rng)));
+      const glm::dvec3 p(pf);
+      model_gap = std::max(
+          model_gap, std::abs(exact.intensity(p, false) - pipeline::wedgeLightIntensity(w, p)));
+      const Interval tlf = distanceInterval(cd.planes[0], cd.inv_front_left, p);
+      const Interval tlb = distanceInterval(cd.planes[1], cd.inv_back_left, p);
+      const Interval trf = distanceInterval(cd.planes[0], cd.inv_front_right, p);
+      const Interval trb = distanceInterval(cd.planes[1], cd.inv_back_right, p);
+      const Interval tl = distanceInterval(cd.planes[2], cd.inv_left_edge, p);
+      const Interval tr = distanceInterval(cd.planes[3], cd.inv_right_edge, p);
+      if (std::min({tlf.lo, tlb.lo, trf.lo, trb.lo, tl.lo, tr.lo}) <= 0.0) continue;  // on a plane
+      const Interval left = tlf + tlb, right = trf + trb;
+      const Interval single = (tr * tlb * right + tl * trb * left) / ((tr + tl) * left * right);
+      const Interval three = (tr * (tlb / left) + tl * (trb / right)) / (tr + tl);
+      for (const auto& [form, iv] : {std::pair{true, single}, std::pair{false, three}}) {
+        const float sf = cf.intensity(pf, form);
+        const double sd = cd.intensity(p, form);
+        const double lo = std::clamp(iv.lo, 0.0, 1.0), hi = std::clamp(iv.hi, 0.0, 1.0);
+        outside += !(sf >= lo && sf <= hi) || !(sd >= lo && sd <= hi);
+        float_differs += sf != sd;
+        worst = std::max(worst, std::abs(sf - sd));
+        widths.push_back(hi - lo);
+      }
+      forms_differ += cf.intensity(pf, true) != cf.intensity(pf, false);
+      ++points;
+    }
+  }
+  EXPECT_GT(points, 2000);
+  EXPECT_EQ(outside, 0);
+  EXPECT_GT(float_differs, points / 2);  // the float rounding is there to bound
+  EXPECT_GT(forms_differ, points / 10);  // and the two forms round differently
+  std::nth_element(widths.begin(), widths.begin() + widths.size() / 2, widths.end());
+  // Measured: median width 3.7e-5, the largest actual difference 6.6e-7 (a
+  // worst-case analysis assumes every rounding aligned; near a plane the
+  // distance's cancellation, |terms| / |n . p + d| ~ 100, dominates).
+  EXPECT_LT(widths[widths.size() / 2], 1e-4);
+  EXPECT_LT(model_gap, 1e-9);
+  std::printf(
+      "%d points: float vs double %d differ (largest %.3g), the two forms %d; median interval "
+      "%.3g\n",
+      points, float_differs, worst, forms_differ, widths[widths.size() / 2]);
 }
 
 std::vector<float> renderV(const pipeline::Scene& scene,

@@ -36,6 +36,9 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
            "stencil-width buffer the paper mentions (k <= 127); or float32 unrounded (exact)"),
        param::choice("falloff", {"linear", "smooth"}, "linear",
                      "s as interpolated, or the sinusoid approximation 3s^2 - 2s^3"),
+       param::choice("eq3", {"single", "three"}, "single",
+                     "eq. 3's divisions: single, over its least common denominator (section 4.2: "
+                     "the paper's program, one per evaluation); three, sl, sr and s each divided"),
        param::flag("skip_shared_sides", true,
                    "on a side plane shared with the next wedge use s = 0 (they cancel) instead of "
                    "evaluating"),
@@ -137,11 +140,12 @@ void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedg
 
 // The parameters, parsed once.
 struct Wedge02Options {
-  int k = 255;                 // LI units for full light
-  std::string buffer = "r16";  // r16, r8, float32
-  bool smooth = false;         // falloff 3s^2 - 2s^3
-  bool skip_shared = true;     // s = 0 on a shared side plane
-  bool relative = false;       // umbra=hard: LI starts from the hard volume
+  int k = 255;                  // LI units for full light
+  std::string buffer = "r16";   // r16, r8, float32
+  bool smooth = false;          // falloff 3s^2 - 2s^3
+  bool skip_shared = true;      // s = 0 on a shared side plane
+  bool single_division = true;  // eq3=single
+  bool relative = false;        // umbra=hard: LI starts from the hard volume
   bool zmax_culling = true;
   bool exact = false;  // arithmetic=exact: the twin (wedge02_exact.hpp)
   WedgeOptions geometry;
@@ -151,6 +155,7 @@ struct Wedge02Options {
     o.buffer = p.choice("buffer");
     o.smooth = p.choice("falloff") == "smooth";
     o.skip_shared = p.boolean("skip_shared_sides");
+    o.single_division = p.choice("eq3") == "single";
     o.relative = p.choice("umbra") == "hard";
     o.zmax_culling = p.boolean("zmax_culling");
     o.exact = p.choice("arithmetic") == "exact";
@@ -215,6 +220,7 @@ shaders::WedgeProgramSettings programSettings(const VisibilityPass& pass, const 
   settings.k = static_cast<float>(o.k);
   settings.smooth = o.smooth;
   settings.skip_shared = o.skip_shared;
+  settings.single_division = o.single_division;
   settings.relative = o.relative;
   return settings;
 }
@@ -247,7 +253,8 @@ void PenumbraWedges2002::computeVisibility(VisibilityPass& pass) const {
     throw InputError("wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got " +
                      std::to_string(o.k) + ")");
   if (o.exact) {
-    wedge02ExactTwin(pass, c, r, {o.geometry, o.smooth, o.skip_shared, o.relative});
+    wedge02ExactTwin(pass, c, r,
+                     {o.geometry, o.smooth, o.skip_shared, o.relative, o.single_division});
     return;
   }
   const int w = pass.visibility.width(), h = pass.visibility.height();

@@ -68,7 +68,8 @@ void wedge02ExactTwin(VisibilityPass& pass, const dvec3& c, double r,
   const std::vector<shaders::WedgeConstantsT<double>> wedges =
       twinWedges(pass, c, r, bounds, options.geometry);
   const VolumeQuads hard = options.relative ? hardVolumes(pass, c, bounds) : VolumeQuads{};
-  const shaders::WedgeRule<double> rule{1.0, options.smooth, options.skip_shared, options.relative};
+  const shaders::WedgeRule<double> rule{1.0, options.smooth, options.skip_shared, options.relative,
+                                        options.single_division};
   const int w = pass.visibility.width(), h = pass.visibility.height();
   const Mat4 inv = inverse(pass.geometry.view_projection);
   const dvec3 eye = pass.scene.camera.eye;

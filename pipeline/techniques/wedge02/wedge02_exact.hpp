@@ -22,6 +22,7 @@ namespace pipeline {
 struct WedgeTwinOptions {
   WedgeOptions geometry;
   bool smooth = false, skip_shared = true, relative = false;
+  bool single_division = true;
 };
 
 // Writes V on the receiver pixels of pass.visibility for the sphere light
