@@ -126,7 +126,9 @@ TEST(Wedge02Twin, SharedSidesCancelInDoubleButNotUnderPerFragmentRounding) {
 // Found, not fixed: thin lit lines cross the bunny's umbra on the ground in
 // wedge02's image (pixel (71, 146) at 256²: V 0.945 where the reference
 // has 0.199). The twin draws the same lines, so they are the wedges'
-// algorithm (their construction), not the buffer's precision; this counts
+// algorithm (their construction), not the buffer's precision: eye rays
+// through the gaps that refused joints leave between their own side planes
+// (Wedges.RefusedJointsLeaveAGapBetweenTheirOwnSidePlanes). This counts
 // them (pixels more than 0.3 brighter than a reference below 0.3) as a
 // ratchet until the construction is fixed.
 TEST(Wedge02Twin, TheLitStreaksInTheUmbraAreTheAlgorithmsNotThePrecisions) {

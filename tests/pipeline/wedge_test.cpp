@@ -245,6 +245,58 @@ TEST(WedgeProgram, FloatEq3LiesWithinItsDerivedRoundingIntervalOfTheDoubleOne) {
       points, float_differs, worst, forms_differ, widths[widths.size() / 2]);
 }
 
+// What leaves wedge02's lit streaks (pixel (71, 146) at 256² on the default
+// scene): where the shared side plane of a joint is refused (a sharp
+// zig-zag turn, as the light sees it, or a fold), each wedge ends on its
+// own plane through the vertex, the light centre and its quad normal, and
+// beyond the vertex the two planes leave a gap on the turn's outer side
+// that neither wedge covers: an eye ray through the gap leaves the first
+// wedge with s part-way and never finishes the interpolation. A point just
+// beyond a shared joint's vertex, pushed off the shared plane either way,
+// is in one of its two wedges; the same point pushed into a refused joint's
+// gap is in neither. Counted: refused_joints (102 of 338 joints on the
+// default scene, a ratchet).
+TEST(Wedges, RefusedJointsLeaveAGapBetweenTheirOwnSidePlanes) {
+  const pipeline::Scene& scene = testing_support::defaultScene();
+  const glm::dvec3 c = scene.lights[0].center;
+  const pipeline::TriangleMesh& bunny = scene.objects[0].mesh;
+  pipeline::WedgeStats st;
+  const auto wedges = pipeline::buildPenumbraWedges(bunny, pipeline::buildEdgeAdjacency(bunny), c,
+                                                    scene.lights[0].radius,
+                                                    pipeline::wedgeBounds(scene, c), {}, &st);
+  EXPECT_EQ(st.joints, 338u);
+  EXPECT_GT(st.refused_joints, 0u);
+  EXPECT_LE(st.refused_joints, 102u);  // a ratchet
+  int gaps = 0, shared_covered = 0, shared_tested = 0;
+  for (const auto& a : wedges) {
+    for (const auto& b : wedges) {
+      if (&a == &b || a.e1 != b.e0) continue;
+      const glm::dvec3 v = a.e1;
+      const glm::dvec3 beyond = v + 0.5 * (v - c);
+      const double eps = 1e-3;
+      if (a.right_shared && b.left_shared) {
+        for (double side : {-1.0, 1.0}) {
+          const glm::dvec3 x = beyond + side * eps * a.right.n;
+          shared_covered += pipeline::insideWedge(a, x, 0.0) || pipeline::insideWedge(b, x, 0.0);
+          ++shared_tested;
+        }
+      } else if (!a.right_shared && !b.left_shared) {
+        // The outer side of the turn: along the sum of the two quad normals.
+        const glm::dvec3 out = glm::normalize(a.quad_normal + b.quad_normal);
+        const glm::dvec3 x = beyond + eps * out;
+        gaps += !pipeline::insideWedge(a, x, 0.0) && !pipeline::insideWedge(b, x, 0.0) &&
+                a.right.distance(x) > 0.0 && b.left.distance(x) > 0.0;
+      }
+    }
+  }
+  EXPECT_GT(shared_tested, 200);
+  // 369 of 372 measured: 3 where more than two wedges meet at the vertex.
+  EXPECT_GE(shared_covered, shared_tested * 99 / 100) << shared_covered << " of " << shared_tested;
+  EXPECT_GT(gaps, 20) << gaps;
+  std::printf("%d of %d shared-joint points covered; %d refused joints with a gap\n",
+              shared_covered, shared_tested, gaps);
+}
+
 std::vector<float> renderV(const pipeline::Scene& scene,
                            const std::map<std::string, std::string>& set, int size) {
   pipeline::RenderOptions o;

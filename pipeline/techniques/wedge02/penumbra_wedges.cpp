@@ -222,10 +222,40 @@ std::vector<Joint> pairJoints(const std::vector<std::pair<uint32_t, uint32_t>>& 
   return joints;
 }
 
-// Extra wedges at acute vertices (the paper's Figure 7): m wedges with a
-// zero-length edge at v, their quad normals turned from the incoming
-// edge's to the outgoing one's about the axis v - c in equal steps, each
-// edge direction cross(n, v - c); the joint becomes a chain of m + 1.
+// Joint j as a chain of m + 1 joints through m extra wedges with a
+// zero-length edge at its vertex v, their quad normals turned from the
+// incoming edge's to the outgoing one's about the axis v - c in equal
+// steps, each edge direction cross(n, v - c).
+void chainJoint(const Joint& j, int m, const glm::dvec3& c, double r, WedgeStats& st,
+                std::vector<PenumbraWedge>& wedges,
+                std::vector<std::pair<uint32_t, uint32_t>>& ends, std::vector<Joint>& chained) {
+  const PenumbraWedge a = wedges[j.in], b = wedges[j.out];
+  const glm::dvec3 v = a.e1;
+  const glm::dvec3 axis = glm::normalize(v - c);
+  const glm::dvec3 x = a.quad_normal, y = glm::cross(axis, x);
+  const double phi = deterministicAtan2(glm::dot(b.quad_normal, y), glm::dot(b.quad_normal, x));
+  size_t prev = j.in;
+  for (int k = 1; k <= m; ++k) {
+    const SinCos sc = deterministicSinCos(phi * k / (m + 1));
+    PenumbraWedge w;
+    w.e0 = w.e1 = v;
+    w.quad_normal = glm::normalize(sc.cos * x + sc.sin * y);
+    w.edge_dir = glm::normalize(glm::cross(w.quad_normal, v - c));
+    const glm::dvec3 beyond = v + (v - c);
+    w.front = orientedAway(planeThrough(v, v + w.edge_dir, c - r * w.quad_normal), beyond);
+    w.back = orientedAway(planeThrough(v, v + w.edge_dir, c + r * w.quad_normal), beyond);
+    wedges.push_back(w);
+    ends.emplace_back(ends[j.in].second, ends[j.in].second);
+    chained.push_back({prev, wedges.size() - 1});
+    prev = wedges.size() - 1;
+    ++st.extra_wedges;
+  }
+  chained.push_back({prev, j.out});
+}
+
+// Extra wedges at acute vertices (the paper's Figure 7): the joints whose
+// silhouette turns sharper than acute_degrees as the light sees it become
+// chains through acute_wedges extra wedges.
 std::vector<Joint> chainAcuteVertices(const std::vector<Joint>& joints, const glm::dvec3& c,
                                       double r, const WedgeOptions& options, WedgeStats& st,
                                       std::vector<PenumbraWedge>& wedges,
@@ -233,9 +263,9 @@ std::vector<Joint> chainAcuteVertices(const std::vector<Joint>& joints, const gl
   const double cos_limit = deterministicSinCos(degreesToRadians(options.acute_degrees)).cos;
   std::vector<Joint> chained;
   for (const Joint& j : joints) {
-    const PenumbraWedge a = wedges[j.in], b = wedges[j.out];
-    const glm::dvec3 v = a.e1;
-    const glm::dvec3 axis = glm::normalize(v - c);
+    const PenumbraWedge& a = wedges[j.in];
+    const PenumbraWedge& b = wedges[j.out];
+    const glm::dvec3 axis = glm::normalize(a.e1 - c);
     auto seen = [&](const glm::dvec3& u) {
       const glm::dvec3 p = u - glm::dot(u, axis) * axis;
       return glm::length(p) > 1e-12 ? glm::normalize(p) : glm::dvec3(0.0);
@@ -247,25 +277,7 @@ std::vector<Joint> chainAcuteVertices(const std::vector<Joint>& joints, const gl
       continue;
     }
     ++st.acute_vertices;
-    const glm::dvec3 x = a.quad_normal, y = glm::cross(axis, x);
-    const double phi = deterministicAtan2(glm::dot(b.quad_normal, y), glm::dot(b.quad_normal, x));
-    size_t prev = j.in;
-    for (int k = 1; k <= options.acute_wedges; ++k) {
-      const SinCos sc = deterministicSinCos(phi * k / (options.acute_wedges + 1));
-      PenumbraWedge w;
-      w.e0 = w.e1 = v;
-      w.quad_normal = glm::normalize(sc.cos * x + sc.sin * y);
-      w.edge_dir = glm::normalize(glm::cross(w.quad_normal, v - c));
-      const glm::dvec3 beyond = v + (v - c);
-      w.front = orientedAway(planeThrough(v, v + w.edge_dir, c - r * w.quad_normal), beyond);
-      w.back = orientedAway(planeThrough(v, v + w.edge_dir, c + r * w.quad_normal), beyond);
-      wedges.push_back(w);
-      ends.emplace_back(ends[j.in].second, ends[j.in].second);
-      chained.push_back({prev, wedges.size() - 1});
-      prev = wedges.size() - 1;
-      ++st.extra_wedges;
-    }
-    chained.push_back({prev, j.out});
+    chainJoint(j, options.acute_wedges, c, r, st, wedges, ends, chained);
   }
   return chained;
 }
@@ -283,15 +295,19 @@ bool sidesCross(const PenumbraWedge& w, const glm::dvec3& c, double reach) {
 // cross, both its joints take the plane through the light centre instead
 // (those meet on the line c + t n, at the light, not beyond the edge), and
 // the planes are rebuilt.
-void buildSidePlanes(std::vector<PenumbraWedge>& wedges, const std::vector<Joint>& joints,
-                     const glm::dvec3& c, double reach, const WedgeOptions& options,
-                     WedgeStats& st) {
+// Returns which joints share a plane.
+std::vector<bool> buildSidePlanes(std::vector<PenumbraWedge>& wedges,
+                                  const std::vector<Joint>& joints, const glm::dvec3& c,
+                                  double reach, const WedgeOptions& options, WedgeStats& st) {
+  std::vector<bool> shared(joints.size(), false);
   auto build = [&](const std::vector<bool>& through_light) {
     std::vector<bool> left_done(wedges.size(), false), right_done(wedges.size(), false);
     st.shared_sides = st.own_sides = 0;
     for (size_t j = 0; j < joints.size(); ++j) {
       const auto [a, b] = joints[j];
-      if (!options.independent_sides && sharedSide(wedges[a], wedges[b], c, through_light[j])) {
+      shared[j] =
+          !options.independent_sides && sharedSide(wedges[a], wedges[b], c, through_light[j]);
+      if (shared[j]) {
         right_done[a] = left_done[b] = true;
         ++st.shared_sides;
       }
@@ -317,8 +333,10 @@ void buildSidePlanes(std::vector<PenumbraWedge>& wedges, const std::vector<Joint
     }
   }
   if (changed) build(through_light);
+  st.light_sides = 0;
   for (bool b : through_light)
     st.light_sides += b;
+  return shared;
 }
 
 // Solids: the bounds cut by each wedge's four planes.
@@ -355,7 +373,24 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
     joints = chainAcuteVertices(joints, c, r, options, st, wedges, ends);
   st.joints = joints.size();
   const double reach = glm::length(bounds.hi - bounds.lo);
-  buildSidePlanes(wedges, joints, c, reach, options, st);
+  const std::vector<bool> shared = buildSidePlanes(wedges, joints, c, reach, options, st);
+  st.refused_joints = 0;
+  for (bool b : shared)
+    st.refused_joints += !b;
+  if (options.fill_refused > 0 && !options.independent_sides && st.refused_joints > 0) {
+    std::vector<Joint> chained;
+    for (size_t j = 0; j < joints.size(); ++j) {
+      if (shared[j]) {
+        chained.push_back(joints[j]);
+      } else {
+        chainJoint(joints[j], options.fill_refused, c, r, st, wedges, ends, chained);
+        ++st.filled_joints;
+      }
+    }
+    joints = std::move(chained);
+    st.joints = joints.size();
+    buildSidePlanes(wedges, joints, c, reach, options, st);
+  }
   cutSolids(wedges, bounds, c, reach, st);
   st.wedges = wedges.size();
   if (stats != nullptr) *stats = st;

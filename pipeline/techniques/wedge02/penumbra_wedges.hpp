@@ -70,6 +70,11 @@ struct WedgeStats {
   size_t sides_cross = 0;       // wedges cut short where their side planes meet
   size_t acute_vertices = 0;    // joints that got extra wedges
   size_t extra_wedges = 0;
+  // Joints whose shared side plane was refused (a sharp zig-zag turn or a
+  // fold): each wedge ends on its own plane, which leaves a gap between
+  // them on the turn's outer side and an overlap on its inner one.
+  size_t refused_joints = 0;
+  size_t filled_joints = 0;  // refused joints chained through extra wedges
   size_t triangles = 0;
 };
 
@@ -82,6 +87,9 @@ struct WedgeOptions {
   // is below acute_degrees (0: none).
   int acute_wedges = 0;
   double acute_degrees = 60.0;
+  // Extra wedges at each joint whose shared side plane was refused, so the
+  // turn is shared in smaller steps (0: none; each end keeps its own plane).
+  int fill_refused = 0;
 };
 
 std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,

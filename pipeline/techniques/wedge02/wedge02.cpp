@@ -61,6 +61,9 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
        param::number(
            "acute_degrees", 1.0, 179.0, 60.0,
            "a silhouette vertex is acute below this interior angle, as the light sees it"),
+       param::integer("fill_refused", 0, 16, 0,
+                      "extra wedges at each joint whose shared side plane was refused (a sharp "
+                      "zig-zag turn: its two own planes leave a gap, the lit streaks); 0: none"),
        param::flag("connect_parallel", true,
                    "join a dropped edge's neighbours at its end nearer the light (else their ends "
                    "stay open)"),
@@ -164,6 +167,7 @@ struct Wedge02Options {
     o.geometry.paper_sides = p.choice("sides") == "paper";
     o.geometry.connect_parallel = p.boolean("connect_parallel");
     o.geometry.acute_wedges = p.integer("acute_wedges");
+    o.geometry.fill_refused = p.integer("fill_refused");
     o.geometry.acute_degrees = p.number("acute_degrees");
     return o;
   }
@@ -194,7 +198,7 @@ std::vector<std::vector<PenumbraWedge>> castersWedges(VisibilityPass& pass, cons
                                                       double r, const WedgeBounds& bounds,
                                                       const WedgeOptions& options) {
   std::vector<std::vector<PenumbraWedge>> wedges;
-  uint64_t acute = 0, extra = 0;
+  uint64_t acute = 0, extra = 0, refused = 0, filled = 0;
   for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
     if (!pass.scene.objects[i].casts) continue;
     WedgeStats st;
@@ -203,9 +207,13 @@ std::vector<std::vector<PenumbraWedge>> castersWedges(VisibilityPass& pass, cons
                                          &st));
     acute += st.acute_vertices;
     extra += st.extra_wedges;
+    refused += st.refused_joints;
+    filled += st.filled_joints;
   }
   pass.log.count("acute_vertices", acute);
   pass.log.count("extra_wedges", extra);
+  pass.log.count("refused_joints", refused);
+  pass.log.count("filled_joints", filled);
   return wedges;
 }
 
