@@ -68,7 +68,7 @@ add_executable(penumbra_make_scenes tools/make_scenes.cpp)
 target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 
 # The program a user runs.
-add_executable(penumbra cli/main.cpp cli/bench_command.cpp cli/demo_command.cpp cli/golden_command.cpp cli/progress.cpp
+add_executable(penumbra cli/main.cpp cli/bench_command.cpp cli/compare_command.cpp cli/demo_command.cpp cli/golden_command.cpp cli/progress.cpp
                         cli/reference_command.cpp cli/render_command.cpp
                         cli/scene_commands.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_reference CLI11::CLI11)

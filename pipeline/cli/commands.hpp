@@ -57,7 +57,13 @@ struct BenchArgs {
 int runRender(const RenderArgs& args);
 int runBench(const BenchArgs& args);
 int runReference(const ReferenceArgs& args);
-int runCompare(const std::string& a, const std::string& b, bool json);
+struct CompareArgs {
+  std::string a, b;
+  std::string twin;        // --twin: the exact twin's render folder (split the error)
+  std::string images_dir;  // --images: where the signed difference maps go
+  bool json = false;
+};
+int runCompare(const CompareArgs& args);
 std::string defaultCacheDir();
 int runGoldenCheck(const GoldenArgs& args);
 int runGoldenUpdate(const GoldenArgs& args);

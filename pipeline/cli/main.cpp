@@ -83,15 +83,19 @@ int main(int argc, char** argv) {
   rf->add_option("--threads", ref.threads, "worker threads, 0 = all")->check(CLI::Range(0, 1024));
   rf->add_flag("--quiet,-q", ref.quiet, "print nothing but errors");
 
-  std::string compare_a, compare_b;
-  bool compare_json = false;
+  cli::CompareArgs compare;
   CLI::App* cmp = app.add_subcommand("compare", "error metrics of image or buffer A against B");
-  cmp->add_option("a", compare_a,
+  cmp->add_option("a", compare.a,
                   "image or buffer (.png, .exr), or a render folder: every light's V")
       ->required();
-  cmp->add_option("b", compare_b, "the reference (.png, .exr, or a render or reference folder)")
+  cmp->add_option("b", compare.b, "the reference (.png, .exr, or a render or reference folder)")
       ->required();
-  cmp->add_flag("--json", compare_json, "print the metrics as JSON");
+  cmp->add_option("--twin", compare.twin,
+                  "the same technique's arithmetic=exact render folder: split A's error into "
+                  "precision (A against it) and algorithm (it against B)");
+  cmp->add_option("--images", compare.images_dir,
+                  "write each light's signed differences as heat maps into this folder");
+  cmp->add_flag("--json", compare.json, "print the metrics as JSON");
 
   cli::BenchArgs bench;
   bench.cache_dir = cli::defaultCacheDir();
@@ -145,7 +149,7 @@ int main(int argc, char** argv) {
     if (i->parsed()) return cli::runInfo(info_scene, info_frame);
     if (rf->parsed()) return cli::runReference(ref);
     if (b->parsed()) return cli::runBench(bench);
-    if (cmp->parsed()) return cli::runCompare(compare_a, compare_b, compare_json);
+    if (cmp->parsed()) return cli::runCompare(compare);
     if (gc->parsed()) return cli::runGoldenCheck(check_args);
     if (gu->parsed()) return cli::runGoldenUpdate(update_args);
   } catch (const pipeline::InputError& e) {

@@ -11,6 +11,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/io/image_io.hpp"
+#include "pipeline/reference/metrics.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 #ifndef PENUMBRA_CLI
@@ -347,6 +349,46 @@ TEST(CliCompare, TwoFoldersJudgeEveryLight) {
   const CliRun bad = run("compare " + dir + "/a " + dir + "/c", dir);
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("has 3 light(s), " + dir + "/c has 1"), std::string::npos) << bad.err;
+}
+
+// --twin splits the error: precision (A against the twin, on B's penumbra)
+// and algorithm (the twin against B) are the metrics compareVisibility
+// gives for those pairs, per light and pooled; --images writes the three
+// signed difference maps per light. A twin of another size is exit 2 with
+// nothing written.
+TEST(CliCompare, TheTwinSplitsTheErrorIntoPrecisionAndAlgorithm) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string scene = testing_support::dataPath("scenes/overlap.json");
+  auto render = [&](const std::string& what, const std::string& out) {
+    ASSERT_EQ(run("render " + scene + " " + what + " --quiet --out " + dir + "/" + out, dir).code,
+              0);
+  };
+  render("-t ssv03 --size 32x32", "emulated");
+  render("-t ssv03 --set arithmetic=exact --size 32x32", "twin");
+  render("-t accum --set samples=256 --size 32x32", "ref");  // a stand-in reference
+  render("-t ssv03 --set arithmetic=exact --size 16x16", "small");
+  const CliRun r = run("compare " + dir + "/emulated " + dir + "/ref --twin " + dir +
+                           "/twin --images " + dir + "/img --json",
+                       dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  auto values = [&](const std::string& d) {
+    return pipeline::readImageF(dir + "/" + d + "/V.exr").pixels;
+  };
+  const std::vector<float> e = values("emulated"), t = values("twin"), ref = values("ref");
+  const std::vector<uint8_t> all(e.size(), 1);
+  EXPECT_EQ(j["precision"], pipeline::compareVisibility(e, t, all, ref).json());
+  EXPECT_EQ(j["algorithm"], pipeline::compareVisibility(t, ref, all).json());
+  EXPECT_EQ(j["lights"][0]["error"], pipeline::compareVisibility(e, ref, all).json());
+  EXPECT_GT(j["precision"]["penumbra"]["pixels"].get<size_t>(), 20u);
+  for (const char* f : {"light0_error.png", "light0_precision.png", "light0_algorithm.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir + "/img/" + f)) << f;
+  const CliRun bad = run("compare " + dir + "/emulated " + dir + "/ref --twin " + dir +
+                             "/small --images " + dir + "/img2",
+                         dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("not a visibility buffer of"), std::string::npos) << bad.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/img2"));
 }
 
 }  // namespace
