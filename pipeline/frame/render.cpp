@@ -60,7 +60,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   const ParamValues params = resolveParams(
       technique.info(),
       scene_params == scene.parameters.end() ? nlohmann::json() : scene_params->second,
-      options.overrides, scene.path);
+      options.overrides, scene.path, options.overrides_from);
   const int w = options.width > 0 ? options.width : scene.width;
   const int h = options.height > 0 ? options.height : scene.height;
   if (w > kMaxSceneSize || h > kMaxSceneSize) {

@@ -27,6 +27,7 @@ struct RenderOptions {
   std::string technique = "hard-sv";
   int width = 0, height = 0;                                    // 0: the scene's resolution
   std::map<std::string, std::string> overrides;                 // --set name=value
+  std::string overrides_from = "--set";                         // where they were written
   int threads = 0;                                              // 0: all hardware threads
   std::string dump_dir;                                         // --dump-passes
   raster::PixelTrace* trace = nullptr;                          // --trace-pixel

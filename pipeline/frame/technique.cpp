@@ -141,7 +141,7 @@ nlohmann::json parseOverride(const ParamSpec& spec, const std::string& text) {
 
 ParamValues resolveParams(const TechniqueInfo& info, const nlohmann::json& from_scene,
                           const std::map<std::string, std::string>& overrides,
-                          const std::string& where) {
+                          const std::string& where, const std::string& overrides_from) {
   ParamValues out;
   for (const ParamSpec& p : info.params)
     out.values_[p.name] = p.default_value;
@@ -163,11 +163,11 @@ ParamValues resolveParams(const TechniqueInfo& info, const nlohmann::json& from_
     const ParamSpec* spec = findParam(info, name);
     if (spec == nullptr) {
       const std::string near = nearestParam(info, name);
-      throw InputError("--set " + name + ": unknown parameter of " + info.id +
+      throw InputError(overrides_from + " " + name + ": unknown parameter of " + info.id +
                        (near.empty() ? std::string() : " (did you mean '" + near + "'?)"));
     }
     const nlohmann::json v = parseOverride(*spec, text);
-    out.values_[name] = checked(*spec, JsonReader(v, "--set", name));
+    out.values_[name] = checked(*spec, JsonReader(v, overrides_from, name));
   }
   return out;
 }

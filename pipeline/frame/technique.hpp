@@ -60,16 +60,19 @@ class ParamValues {
 
  private:
   friend ParamValues resolveParams(const TechniqueInfo&, const nlohmann::json&,
-                                   const std::map<std::string, std::string>&, const std::string&);
+                                   const std::map<std::string, std::string>&, const std::string&,
+                                   const std::string&);
   nlohmann::json values_ = nlohmann::json::object();
 };
 
 // Defaults, then the scene's `techniques.ID` object, then --set overrides
 // ("name=value", value parsed by the parameter's type). Unknown names,
-// wrong types and values out of range are InputErrors naming `where`.
+// wrong types and values out of range are InputErrors naming `where` (the
+// scene) or `overrides_from` (where the overrides were written: "--set", or
+// a golden case's "MANIFEST: CASE set").
 ParamValues resolveParams(const TechniqueInfo& info, const nlohmann::json& from_scene,
                           const std::map<std::string, std::string>& overrides,
-                          const std::string& where);
+                          const std::string& where, const std::string& overrides_from = "--set");
 
 struct VisibilityPass {
   const Scene& scene;

@@ -106,6 +106,7 @@ std::vector<GoldenBuffer> renderGoldenCase(const GoldenCase& c, int threads) {
   o.width = c.width;
   o.height = c.height;
   o.overrides = c.set;
+  o.overrides_from = "golden case " + c.name + ": set";
   o.threads = threads;
   return goldenBuffers(render(scene, o));
 }

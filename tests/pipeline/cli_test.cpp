@@ -231,6 +231,49 @@ TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
   EXPECT_NE(r.out.find("1 not matching"), std::string::npos) << r.out;
 }
 
+// A manifest with a case that cannot render (a parameter its technique
+// lacks; a split light on a sphere) between good ones: check runs every
+// case, names the bad ones and says why, summarises, exits 1; update
+// renders every case first and writes nothing, naming the case.
+TEST(CliGolden, ACaseThatCannotRenderIsReportedByNameAndUpdateWritesNothing) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string scene = dataPath("scenes/default.json");
+  std::filesystem::create_directories(dir + "/g");
+  testing_support::writeText(
+      dir + "/g/manifest.json",
+      R"({"cases": [
+    {"name": "a.none", "scene": ")" +
+          scene + R"(", "technique": "none", "size": [16, 16]},
+    {"name": "b.typo", "scene": ")" +
+          scene + R"(", "technique": "wedge02", "size": [16, 16], "set": {"kk": 127}},
+    {"name": "c.split", "scene": ")" +
+          scene + R"(", "technique": "ssv03", "size": [16, 16], "set": {"split": 2}},
+    {"name": "d.hard-sv", "scene": ")" +
+          scene + R"(", "technique": "hard-sv", "size": [16, 16]}]})");
+  CliRun r = run("golden update " + dir + "/g --all", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find("golden update: case b.typo cannot render (nothing written): golden case "
+                       "b.typo: set kk: unknown parameter of wedge02 (did you mean 'k'?)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/g/a.none.json"));  // the case before: not written
+  r = run("golden update " + dir + "/g --only a.none --only d.hard-sv", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("golden check " + dir + "/g", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.out.find("ok       a.none"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("FAILED   b.typo: cannot render: golden case b.typo: set kk: unknown"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("FAILED   c.split: cannot render: ssv03: split needs a rect light"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("ok       d.hard-sv"), std::string::npos) << r.out;  // after the bad ones
+  EXPECT_NE(r.out.find("4 golden cases, 0 not matching, 2 could not render"), std::string::npos)
+      << r.out;
+}
+
 TEST(CliGolden, UpdateRewritesOnlyWhatIsNamedAndNotInCi) {
   const std::string dir = testing_support::scratchDir();
   copyGoldensWithTheirScenes(dir);
