@@ -61,6 +61,7 @@ struct CompareArgs {
   std::string a, b;
   std::string twin;        // --twin: the exact twin's render folder (split the error)
   std::string images_dir;  // --images: where the signed difference maps go
+  std::optional<double> max_rmse, max_abs;  // thresholds on the receivers: exit 1 past them
   bool json = false;
 };
 int runCompare(const CompareArgs& args);

@@ -3,8 +3,10 @@
 // pooled. With --twin T (three folders: a paper technique's render, the
 // reference, and the same technique's arithmetic=exact render) the error
 // is split: precision = A against T and algorithm = T against B, both on
-// B's penumbra; --images DIR writes each light's three differences as
-// signed heat maps.
+// B's penumbra; --images DIR writes each light's differences as signed heat
+// maps. B's receiver mask (a reference's second channel) limits every
+// metric to the receivers; --max-rmse / --max-abs on the receivers set exit
+// code 1 (for CI).
 #include <cstdio>
 #include <filesystem>
 
@@ -21,8 +23,26 @@ using pipeline::InputError;
 namespace {
 
 void printStats(const char* name, const pipeline::ErrorStats& s) {
-  std::printf("%-10s %8zu px  rmse %.6f  mae %.6f  max %.6f  p99 %.6f  >1/255 %.4f  >1/32 %.4f\n",
-              name, s.pixels, s.rmse, s.mae, s.max_abs, s.p99, s.over_1_255, s.over_1_32);
+  std::printf(
+      "%-10s %8zu px  %8zu differ  rmse %.6f  mae %.6f  max %.6f  p99 %.6f  >1/255 %.4f  >1/32 "
+      "%.4f\n",
+      name, s.pixels, s.differing, s.rmse, s.mae, s.max_abs, s.p99, s.over_1_255, s.over_1_32);
+}
+
+// 1 when the receivers' error passes a threshold (each one said on stderr), else 0.
+int thresholdCode(const CompareArgs& args, const pipeline::ErrorStats& receivers) {
+  int code = 0;
+  if (args.max_rmse && receivers.rmse > *args.max_rmse) {
+    std::fprintf(stderr, "penumbra compare: receivers RMSE %.6g is above --max-rmse %g\n",
+                 receivers.rmse, *args.max_rmse);
+    code = 1;
+  }
+  if (args.max_abs && receivers.max_abs > *args.max_abs) {
+    std::fprintf(stderr, "penumbra compare: receivers max |dV| %.6g is above --max-abs %g\n",
+                 receivers.max_abs, *args.max_abs);
+    code = 1;
+  }
+  return code;
 }
 
 // The visibility buffers of a render or reference folder, light by light:
@@ -157,7 +177,7 @@ int compareFolders(const CompareArgs& args) {
   }
   if (args.json) {
     std::printf("%s\n", out.dump(2).c_str());
-    return 0;
+    return thresholdCode(args, pooled.receivers);
   }
   std::printf("all %zu light(s), pooled:\n", a.files.size());
   printStats("receivers", pooled.receivers);
@@ -173,7 +193,7 @@ int compareFolders(const CompareArgs& args) {
     std::printf("wrote the signed differences (blue -0.25 .. red +0.25) into %s\n",
                 args.images_dir.c_str());
   }
-  return 0;
+  return thresholdCode(args, pooled.receivers);
 }
 
 }  // namespace
@@ -192,6 +212,7 @@ int runCompare(const CompareArgs& args) {
   }
   nlohmann::json out = {{"a", args.a}, {"b", args.b}};
   const size_t n = static_cast<size_t>(a.width) * a.height;
+  int code = 0;
   if (a.channels == 1 && (b.channels == 1 || b.channels == 2)) {
     // Visibility buffers; a reference cache file carries the receiver mask.
     std::vector<float> va(n), vb(n);
@@ -207,6 +228,7 @@ int runCompare(const CompareArgs& args) {
       printStats("receivers", m.receivers);
       printStats("penumbra", m.penumbra);
     }
+    code = thresholdCode(args, m.receivers);
     if (!args.images_dir.empty()) {
       std::filesystem::create_directories(args.images_dir);
       writeDifference(args.images_dir + "/error.png", va, vb, mask, a.width, a.height);
@@ -217,12 +239,14 @@ int runCompare(const CompareArgs& args) {
       throw InputError(args.a + ": " + std::to_string(a8.channels) + " channels, " + args.b +
                        " has " + std::to_string(b8.channels));
     }
+    if (args.max_rmse || args.max_abs)
+      throw InputError("--max-rmse and --max-abs judge visibility buffers, not 8-bit images");
     const double rmse = pipeline::rmse8(a8, b8);
     out["rmse_8bit"] = rmse;
     if (!args.json) std::printf("rmse %.4f (8-bit units)\n", rmse);
   }
   if (args.json) std::printf("%s\n", out.dump(2).c_str());
-  return 0;
+  return code;
 }
 
 }  // namespace cli

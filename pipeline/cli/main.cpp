@@ -95,6 +95,12 @@ int main(int argc, char** argv) {
                   "precision (A against it) and algorithm (it against B)");
   cmp->add_option("--images", compare.images_dir,
                   "write each light's signed differences as heat maps into this folder");
+  cmp->add_option("--max-rmse", compare.max_rmse,
+                  "exit 1 when the receivers' RMSE (pooled over the lights) is above this")
+      ->check(CLI::NonNegativeNumber);
+  cmp->add_option("--max-abs", compare.max_abs,
+                  "exit 1 when the receivers' largest |dV| is above this")
+      ->check(CLI::NonNegativeNumber);
   cmp->add_flag("--json", compare.json, "print the metrics as JSON");
 
   cli::BenchArgs bench;

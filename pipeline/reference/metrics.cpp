@@ -25,6 +25,7 @@ ErrorStats stats(std::vector<double> errors) {
     s.max_abs = std::max(s.max_abs, a);
     over255 += a > 1.0 / 255.0;
     over32 += a > 1.0 / 32.0;
+    s.differing += a > 0.0;
   }
   const double n = static_cast<double>(errors.size());
   s.mae = sum / n;
@@ -43,6 +44,7 @@ ErrorStats stats(std::vector<double> errors) {
 
 nlohmann::json ErrorStats::json() const {
   return {{"pixels", pixels},
+          {"differing", differing},
           {"rmse", rmse},
           {"mae", mae},
           {"max_abs", max_abs},

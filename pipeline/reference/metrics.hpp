@@ -1,10 +1,10 @@
 // Error metrics of a technique against the reference (reference.hpp).
 // On V: RMSE, mean absolute error, max absolute error, the 99th percentile of
-// |error| (nearest rank: the ceil(0.99 n)-th smallest), and the share of
-// pixels with |error| > 1/255 and > 1/32; each over all receiver pixels and
-// over the penumbra (receiver pixels whose reference V is strictly between
-// 0 and 1). On the lit image: RMSE in 8-bit units by OpenImageIO's
-// ImageBufAlgo::compare. Sums in double, in pixel order.
+// |error| (nearest rank: the ceil(0.99 n)-th smallest), the share of
+// pixels with |error| > 1/255 and > 1/32, and the count that differ at all; each over all receiver
+// pixels and over the penumbra (receiver pixels whose reference V is strictly between 0 and 1). On
+// the lit image: RMSE in 8-bit units by OpenImageIO's ImageBufAlgo::compare. Sums in double, in
+// pixel order.
 #pragma once
 
 #include <cstddef>
@@ -19,6 +19,7 @@ namespace pipeline {
 
 struct ErrorStats {
   size_t pixels = 0;
+  size_t differing = 0;  // |error| > 0
   double rmse = 0, mae = 0, max_abs = 0, p99 = 0, over_1_255 = 0, over_1_32 = 0;
   nlohmann::json json() const;
 };

@@ -394,6 +394,42 @@ TEST(CliCompare, TwoFoldersJudgeEveryLight) {
   EXPECT_NE(bad.err.find("has 3 light(s), " + dir + "/c has 1"), std::string::npos) << bad.err;
 }
 
+// reference --out writes the receiver mask beside V, so compare of a
+// render against it counts the receivers only (the bench's pixels, not the
+// background); the thresholds set the exit code and say why on stderr.
+TEST(CliCompare, TheReferencesMaskCountsOnlyReceiversAndThresholdsSetTheExitCode) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string scene = dataPath("scenes/default.json");
+  ASSERT_EQ(run("render " + scene + " -t hard-sv --size 32x32 -q --out " + dir + "/r", dir).code,
+            0);
+  ASSERT_EQ(
+      run("reference " + scene + " --samples 16 --size 32x32 --cache '' -q --out " + dir + "/ref",
+          dir)
+          .code,
+      0);
+  const pipeline::ImageF ref = pipeline::readImageF(dir + "/ref/V_reference.exr");
+  ASSERT_EQ(ref.channels, 2);
+  size_t receivers = 0;
+  for (int i = 0; i < ref.width * ref.height; ++i)
+    receivers += ref.pixels[2 * i + 1] != 0.0f;
+  EXPECT_GT(receivers, 100u);
+  EXPECT_LT(receivers, 32u * 32u);  // the sky is no receiver
+  CliRun r = run("compare " + dir + "/r/V.exr " + dir + "/ref/V_reference.exr --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["visibility"]["receivers"]["pixels"].get<size_t>(), receivers);
+  EXPECT_GT(j["visibility"]["receivers"]["differing"].get<size_t>(), 0u);
+  r = run("compare " + dir + "/r " + dir + "/ref --max-rmse 0.001", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("receivers RMSE"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is above --max-rmse 0.001"), std::string::npos) << r.err;
+  r = run("compare " + dir + "/r " + dir + "/ref --max-rmse 1 --max-abs 1", dir);
+  EXPECT_EQ(r.code, 0) << r.err;
+  r = run("compare " + dir + "/r/V.exr " + dir + "/ref/V_reference.exr --max-abs 0", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(r.err.find("max |dV|"), std::string::npos) << r.err;
+}
+
 // --twin splits the error: precision (A against the twin, on B's penumbra)
 // and algorithm (the twin against B) are the metrics compareVisibility
 // gives for those pairs, per light and pooled; --images writes the three
