@@ -40,6 +40,7 @@ add_library(penumbra_pipeline
   techniques/ssv03/ssv_wedges.cpp
   golden/golden.cpp
   golden/golden_manifest.cpp
+  golden/golden_report.cpp
   io/atomic_file.cpp
   io/buffer_images.cpp
   io/image_io.cpp

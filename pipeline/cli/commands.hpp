@@ -37,6 +37,8 @@ struct GoldenArgs {
   bool all = false, force = false, quiet = false;
   int threads = 0;
   std::string report_dir = "golden-report";
+  bool json = false;  // check: the report as JSON on stdout instead of lines
+  std::string junit;  // check: also write the report as JUnit XML here
 };
 
 struct ReferenceArgs {

@@ -6,12 +6,15 @@
 // cases named with --only (or --all), all rendered before anything is
 // written; prints what changed; refused when CI=true unless --force.
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <utility>
 
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/golden/golden_manifest.hpp"
+#include "pipeline/golden/golden_report.hpp"
+#include "pipeline/io/atomic_file.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/scene/json_reader.hpp"
 
@@ -44,43 +47,88 @@ bool selected(const GoldenArgs& args, const pipeline::GoldenCase& c) {
          std::find(args.only.begin(), args.only.end(), c.name) != args.only.end();
 }
 
+const char* statusName(pipeline::GoldenCheck::Status s) {
+  switch (s) {
+    case pipeline::GoldenCheck::Status::Match:
+      return "ok";
+    case pipeline::GoldenCheck::Status::Mismatch:
+      return "mismatch";
+    case pipeline::GoldenCheck::Status::Missing:
+      return "missing";
+    case pipeline::GoldenCheck::Status::Corrupt:
+      return "corrupt";
+  }
+  return "mismatch";
+}
+
+// One case rendered and checked (never throws: a case that cannot render is
+// its result).
+pipeline::GoldenCaseResult checkCase(const GoldenArgs& args, const pipeline::GoldenCase& c) {
+  pipeline::GoldenCaseResult result;
+  result.name = c.name;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    const pipeline::GoldenCheck r = pipeline::checkGolden(
+        args.dir, c.name, pipeline::renderGoldenCase(c, args.threads), args.report_dir);
+    result.status = statusName(r.status);
+    result.messages = r.messages;
+  } catch (const std::exception& e) {
+    result.status = "cannot-render";
+    result.messages = {std::string("cannot render: ") + e.what()};
+  }
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+void printResult(const GoldenArgs& args, const pipeline::GoldenCaseResult& r) {
+  if (args.json) return;
+  if (r.passed()) {
+    if (!args.quiet) std::printf("ok       %s\n", r.name.c_str());
+  } else if (r.status == "cannot-render") {
+    std::printf("FAILED   %s: %s\n", r.name.c_str(), r.messages.front().c_str());
+  } else {
+    for (const std::string& m : r.messages)
+      std::printf("%s\n", m.c_str());
+  }
+}
+
+void printSummary(const GoldenArgs& args, const pipeline::GoldenReport& report) {
+  const int bad = report.failures(), unrunnable = report.errors();
+  if (args.json) {
+    std::printf("%s\n", report.json().dump(2).c_str());
+    return;
+  }
+  if (args.quiet && bad + unrunnable == 0) return;
+  if (report.cases.size() == report.manifest_cases) {
+    std::printf("%zu golden cases, %d not matching", report.manifest_cases, bad);
+  } else {
+    std::printf("%zu of %zu golden cases checked, %d not matching", report.cases.size(),
+                report.manifest_cases, bad);
+  }
+  std::printf(unrunnable > 0 ? ", %d could not render\n" : "\n", unrunnable);
+}
+
 // Every selected case runs and is reported, one that cannot render (a
 // parameter its technique lacks, a scene it cannot use) as a failure naming
-// the case; exit 1 when any case failed.
+// the case; exit 1 when any case failed. --json and --junit give the same
+// report to machines.
 int runGoldenCheck(const GoldenArgs& args) {
   const std::vector<pipeline::GoldenCase> cases = pipeline::loadGoldenManifest(args.dir);
   requireCases("golden check", args, cases);
-  int bad = 0, unrunnable = 0;
-  size_t checked = 0;
+  pipeline::GoldenReport report;
+  report.dir = args.dir;
+  report.manifest_cases = cases.size();
   for (const pipeline::GoldenCase& c : cases) {
     if (!selected(args, c)) continue;
-    ++checked;
-    std::vector<pipeline::GoldenBuffer> buffers;
-    try {
-      buffers = pipeline::renderGoldenCase(c, args.threads);
-    } catch (const std::exception& e) {
-      ++unrunnable;
-      std::printf("FAILED   %s: cannot render: %s\n", c.name.c_str(), e.what());
-      continue;
-    }
-    const pipeline::GoldenCheck r =
-        pipeline::checkGolden(args.dir, c.name, buffers, args.report_dir);
-    if (r.status == pipeline::GoldenCheck::Status::Match) {
-      if (!args.quiet) std::printf("ok       %s\n", c.name.c_str());
-    } else {
-      ++bad;
-      std::fputs(r.summary().c_str(), stdout);
-    }
+    report.cases.push_back(checkCase(args, c));
+    printResult(args, report.cases.back());
   }
-  if (!args.quiet || bad + unrunnable > 0) {
-    if (checked == cases.size()) {
-      std::printf("%zu golden cases, %d not matching", cases.size(), bad);
-    } else {
-      std::printf("%zu of %zu golden cases checked, %d not matching", checked, cases.size(), bad);
-    }
-    std::printf(unrunnable > 0 ? ", %d could not render\n" : "\n", unrunnable);
+  printSummary(args, report);
+  if (!args.junit.empty()) {
+    const std::string xml = report.junit();
+    pipeline::writeFileAtomically(args.junit, std::span<const char>(xml.data(), xml.size()));
   }
-  return bad + unrunnable == 0 ? 0 : 1;
+  return report.failures() + report.errors() == 0 ? 0 : 1;
 }
 
 // Every named case is rendered before the first file is written: a case

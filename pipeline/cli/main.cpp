@@ -127,6 +127,9 @@ int main(int argc, char** argv) {
                  "where actual/expected/diff/heat images of mismatches go")
       ->capture_default_str();
   gc->add_flag("--quiet,-q", check_args.quiet, "print only mismatches");
+  gc->add_flag("--json", check_args.json, "print the report as JSON (every case, its status)");
+  gc->add_option("--junit", check_args.junit,
+                 "also write the report as JUnit XML to this file (for CI test views)");
   CLI::App* gu = g->add_subcommand("update", "rewrite the named golden cases");
   gu->add_option("dir", update_args.dir, "golden folder (with manifest.json)")->required();
   gu->add_option("--only", update_args.only, "cases to rewrite (repeatable)");

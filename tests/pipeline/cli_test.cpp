@@ -272,6 +272,27 @@ TEST(CliGolden, ACaseThatCannotRenderIsReportedByNameAndUpdateWritesNothing) {
   EXPECT_NE(r.out.find("ok       d.hard-sv"), std::string::npos) << r.out;  // after the bad ones
   EXPECT_NE(r.out.find("4 golden cases, 0 not matching, 2 could not render"), std::string::npos)
       << r.out;
+  // The same report for machines: JSON on stdout, JUnit XML in a file.
+  r = run("golden check " + dir + "/g --json --junit " + dir + "/junit.xml", dir);
+  EXPECT_EQ(r.code, 1);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["cases"].size(), 4u);
+  EXPECT_EQ(j["errors"], 2);
+  EXPECT_EQ(j["failures"], 0);
+  EXPECT_EQ(j["cases"][0]["status"], "ok");
+  EXPECT_EQ(j["cases"][1]["status"], "cannot-render");
+  const std::string xml = readText(dir + "/junit.xml");
+  EXPECT_NE(xml.find(R"(tests="4" failures="0" errors="2")"), std::string::npos) << xml;
+  EXPECT_NE(xml.find(R"(<testcase classname="golden" name="d.hard-sv")"), std::string::npos);
+  EXPECT_NE(xml.find("<error type=\"cannot-render\" message=\"cannot render: golden case b.typo: "
+                     "set kk: unknown parameter of wedge02 (did you mean &apos;k&apos;?)\""),
+            std::string::npos)
+      << xml;
+  std::filesystem::remove(dir + "/g/d.hard-sv/lit.png");  // a corrupt golden is a failure
+  r = run("golden check " + dir + "/g --only d.hard-sv --junit " + dir + "/junit.xml", dir);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_NE(readText(dir + "/junit.xml").find(R"(tests="1" failures="1" errors="0")"),
+            std::string::npos);
 }
 
 TEST(CliGolden, UpdateRewritesOnlyWhatIsNamedAndNotInCi) {

@@ -13,6 +13,7 @@
 #include "pipeline/golden/golden.hpp"
 #include "pipeline/golden/golden_gtest.hpp"
 #include "pipeline/golden/golden_manifest.hpp"
+#include "pipeline/golden/golden_report.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -190,6 +191,26 @@ TEST(GoldenGtest, HelperPassesOnAMatchFailsOnAMismatchAndUpdatesOnRequest) {
   EXPECT_NONFATAL_FAILURE(EXPECT_MATCHES_GOLDEN(s, "surface"),
                           "surface/color: 1 of 16 pixels differ; first at (3, 3)");
   pipeline::golden_testing::goldenDirectory().clear();
+}
+
+TEST(GoldenReport, XmlEscapeKeepsTheTextAndDropsWhatXmlCannotHold) {
+  EXPECT_EQ(pipeline::xmlEscape(R"(a<b>&"c" 'd')"), "a&lt;b&gt;&amp;&quot;c&quot; &apos;d&apos;");
+  EXPECT_EQ(pipeline::xmlEscape(std::string("x\x01y\tz\n")), "xy\tz\n");
+  pipeline::GoldenReport r;
+  r.dir = "g";
+  r.cases = {{"a", "ok", {}, 0.5}, {"b<", "mismatch", {"b</V0: 3 of 16 pixels differ"}, 0.25}};
+  EXPECT_EQ(r.failures(), 1);
+  EXPECT_EQ(r.errors(), 0);
+  const std::string x = r.junit();
+  EXPECT_NE(
+      x.find(
+          R"(<testsuite name="penumbra golden g" tests="2" failures="1" errors="0" time="0.750">)"),
+      std::string::npos)
+      << x;
+  EXPECT_NE(x.find(R"(<testcase classname="golden" name="a" time="0.500"/>)"), std::string::npos);
+  EXPECT_NE(x.find(R"(<failure type="mismatch" message="b&lt;/V0: 3 of 16 pixels differ">)"),
+            std::string::npos)
+      << x;
 }
 
 TEST(GoldenManifest, MatrixExpandsToEveryTechniqueOnEveryScene) {
