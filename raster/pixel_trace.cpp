@@ -1,7 +1,9 @@
 #include "raster/pixel_trace.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <sstream>
+#include <string>
 
 namespace raster {
 
@@ -41,6 +43,38 @@ std::string vec(const glm::vec4& v, int channels) {
   return s + ")";
 }
 
+std::string ivec(const glm::ivec4& v, int channels) {
+  std::string s = "(";
+  for (int c = 0; c < channels; ++c)
+    s += (c ? ", " : "") + std::to_string(v[c]);
+  return s + ")";
+}
+
+// A target's texel as the format stores it: 8-bit UNORM as its bytes (the
+// carry-packed values a study reads), integers as integers, the rest as
+// decoded values.
+std::string texel(ColorFormat format, const glm::vec4& v) {
+  const FormatInfo info = formatInfo(format);
+  if (info.kind == ChannelKind::Unorm && info.bits == 8) {
+    std::string s = "bytes (";
+    for (int c = 0; c < info.channels; ++c)
+      s += (c ? ", " : "") + std::to_string(static_cast<int>(std::lround(v[c] * 255.0f)));
+    return s + ")";
+  }
+  return vec(v, info.channels);
+}
+
+// The program's output t: integer for an integer target (the value the
+// program wrote, not the float view, which is 0 there), else its floats.
+std::string output(const TracedFragment& f, int t) {
+  for (const TracedTarget& target : f.targets) {
+    if (target.index != t) continue;
+    const ChannelKind kind = formatInfo(target.format).kind;
+    if (kind == ChannelKind::Sint || kind == ChannelKind::Uint) return ivec(f.icolor[t], 4);
+  }
+  return vec(f.color[t], 4);
+}
+
 }  // namespace
 
 std::string PixelTrace::table() const {
@@ -51,8 +85,10 @@ std::string PixelTrace::table() const {
          "stencil   outputs / target before -> after\n";
   int n = 0;
   for (const TracedFragment& f : fragments_) {
-    char head[160];
-    std::snprintf(head, sizeof head, "%3d  %-24.24s %5d %5u  %-5s  %-11.9g  %-13s", n++,
+    char head[512];
+    // The pass name in full (a long one pushes the row right rather than
+    // being cut).
+    std::snprintf(head, sizeof head, "%3d  %-24s %5d %5u  %-5s  %-11.9g  %-13s", n++,
                   f.pass.c_str(), f.draw, f.primitive, f.front_facing ? "front" : "back",
                   static_cast<double>(f.z), fateName(f.fate));
     out << head;
@@ -65,12 +101,12 @@ std::string PixelTrace::table() const {
     }
     if (f.shaded) {
       for (int t = 0; t < f.outputs; ++t)
-        out << "  out" << t << "=" << vec(f.color[t], 4);
+        out << "  out" << t << "=" << output(f, t);
     }
     for (const TracedTarget& t : f.targets) {
       const int ch = formatInfo(t.format).channels;
-      out << "  target" << t.index << " " << formatInfo(t.format).name << " " << vec(t.before, ch)
-          << " -> " << vec(t.after, ch);
+      out << "  target" << t.index << " " << formatInfo(t.format).name << " "
+          << texel(t.format, t.before) << " -> " << texel(t.format, t.after);
       std::string flags;
       for (int c = 0; c < ch; ++c) {
         if (t.flags[c] == 's') flags += std::string(" ") + "rgba"[c] + " saturated";

@@ -32,7 +32,7 @@ std::string slug(const std::string& s) {
 
 void PassLog::begin(const std::string& name) {
   if (open_) throw std::logic_error("PassLog: pass '" + current_.name + "' is still open");
-  current_ = PassRecord{name, 0.0, 0, {}, {}};
+  current_ = PassRecord{name, light_, 0.0, 0, {}, {}};
   open_ = true;
   if (on_begin) on_begin(name);
   start_ = std::chrono::steady_clock::now();
@@ -63,7 +63,10 @@ void PassLog::end(const std::vector<NamedBuffer>& buffers) {
   std::filesystem::create_directories(dump_dir_);
   char prefix[16];
   std::snprintf(prefix, sizeof prefix, "%02zu_", passes_.size());
-  const std::string base = dump_dir_ + "/" + prefix + slug(current_.name) + "_";
+  const std::string light = light_in_names_ && current_.light >= 0
+                                ? "light" + std::to_string(current_.light) + "_"
+                                : std::string();
+  const std::string base = dump_dir_ + "/" + prefix + light + slug(current_.name) + "_";
   for (const NamedBuffer& b : buffers) {
     const std::string name = base + slug(b.name);
     if (b.color != nullptr) {

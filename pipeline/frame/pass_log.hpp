@@ -19,6 +19,7 @@ namespace pipeline {
 
 struct PassRecord {
   std::string name;
+  int light = -1;  // the light whose V the pass computes; -1: the frame's (prepass, shading)
   double seconds = 0.0;
   int draws = 0;
   raster::DrawCounters counters;
@@ -47,6 +48,13 @@ class PassLog {
   // Called with the pass name as each pass begins (progress, pixel traces).
   std::function<void(const std::string&)> on_begin;
 
+  // The light the next passes compute V for (-1: none); with
+  // `in_file_names` their dumps are named NN_lightL_PASS_BUFFER (scenes of
+  // several lights, so two lights' passes of one name stay apart).
+  void setLight(int light, bool in_file_names) {
+    light_ = light;
+    light_in_names_ = in_file_names;
+  }
   void begin(const std::string& name);
   void add(const raster::DrawCounters& counters);       // one draw's (or a batch's) counters
   void count(const std::string& name, uint64_t value);  // adds to the open pass's counter
@@ -67,6 +75,8 @@ class PassLog {
 
  private:
   std::string dump_dir_;
+  int light_ = -1;
+  bool light_in_names_ = false;
   PassRecord current_;
   bool open_ = false;
   std::chrono::steady_clock::time_point start_;

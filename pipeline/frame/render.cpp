@@ -110,9 +110,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     v->clearColor(glm::vec4(1.0f));
     ds.clearStencil(0);
     VisibilityPass pass{scene, geometry, static_cast<int>(i), device, depth_fb, *v, params, log};
+    log.setLight(static_cast<int>(i), scene.lights.size() > 1);
     technique.computeVisibility(pass);
     result.visibility.push_back(std::move(v));
   }
+  log.setLight(-1, false);
 
   PassScope shading(log, "shading");
   std::vector<raster::Texture> v_textures;
@@ -197,6 +199,7 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
       counters[name] = value;
     nlohmann::json pass = {
         {"name", p.name}, {"seconds", p.seconds}, {"draws", p.draws}, {"counters", counters}};
+    if (p.light >= 0) pass["light"] = p.light;
     if (!p.technique_counters.empty()) {
       nlohmann::json own = nlohmann::json::object();
       for (const auto& [name, value] : p.technique_counters)

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <set>
 
 #include <nlohmann/json.hpp>
 
@@ -76,6 +77,39 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   EXPECT_EQ(stats["precision_model"],
             "unorm_rounding=nearest_even half_rounding=nearest_even denormals=flush "
             "unorm8_blend=integer integer_overflow=wrap subtexel_bits=8");
+}
+
+// Several lights: each light's passes say which light in stats.json and
+// in the dump file names (two lights' "resolve" dumps no longer differ only
+// by their number); one light keeps the plain names.
+TEST(Cli, EachLightsPassesCarryItsIndex) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string rgb = dataPath("scenes/textured_rgb.json");
+  ASSERT_EQ(run("render " + rgb + " -t hard-sv --size 16x16 -q --out " + dir + "/r --dump-passes " +
+                    dir + "/d",
+                dir)
+                .code,
+            0);
+  const nlohmann::json stats = nlohmann::json::parse(readText(dir + "/r/stats.json"));
+  std::set<int> lights;
+  for (const nlohmann::json& p : stats["passes"]) {
+    if (p.contains("light")) lights.insert(p["light"].get<int>());
+    if (p["name"] == "depth prepass" || p["name"] == "shading") {
+      EXPECT_FALSE(p.contains("light"));
+    }
+  }
+  EXPECT_EQ(lights, (std::set<int>{0, 1, 2}));
+  int light2 = 0;
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/d"))
+    light2 += e.path().filename().string().find("_light2_") != std::string::npos;
+  EXPECT_GT(light2, 0);
+  ASSERT_EQ(run("render " + dataPath("scenes/default.json") + " -t hard-sv --size 16x16 -q --out " +
+                    dir + "/r1 --dump-passes " + dir + "/d1",
+                dir)
+                .code,
+            0);
+  for (const auto& e : std::filesystem::directory_iterator(dir + "/d1"))
+    EXPECT_EQ(e.path().filename().string().find("light"), std::string::npos) << e.path();
 }
 
 TEST(Cli, ListAndInfo) {

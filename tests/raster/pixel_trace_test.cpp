@@ -149,6 +149,10 @@ TEST(PixelTrace, IntegerTargetsReportWrapAndSaturation) {
     EXPECT_EQ(t.before.r, 32767.0f);
     EXPECT_EQ(t.flags[0], policy == raster::IntegerOverflow::Wrap ? 'w' : 's');
     EXPECT_EQ(t.after.r, policy == raster::IntegerOverflow::Wrap ? -32768.0f : 32767.0f);
+    // The table prints the integer the program wrote, not its zero float view.
+    const std::string table = trace.table();
+    EXPECT_NE(table.find("out0=(1, 0, 0, 0)"), std::string::npos) << table;
+    EXPECT_NE(table.find("target0 R16_SINT (32767) -> ("), std::string::npos) << table;
   }
 }
 
@@ -171,7 +175,28 @@ TEST(PixelTrace, Unorm8SaturationIsFlaggedOnlyPast255) {
     const raster::TracedTarget& t = trace.fragments()[0].targets.at(0);
     EXPECT_EQ(c.row(1)[4], 255);
     EXPECT_EQ(t.flags[0], start == 240 ? ' ' : 's') << start;
+    // 8-bit targets print as their bytes (a carry-packed study reads bytes);
+    // a long pass name is printed whole.
+    const std::string table = trace.table();
+    EXPECT_NE(table.find("RGBA8_UNORM bytes (" + std::to_string(start) +
+                         ", 0, 0, 0) -> bytes (255, "
+                         "0, 0, 0)"),
+              std::string::npos)
+        << table;
   }
+  raster::PixelTrace trace(0, 0);
+  trace.setPass("hard shadow volumes (the umbra), light 2 of 3");
+  raster::Device d({.threads = 1, .trace = &trace});
+  raster::ColorSurface c(4, 4, raster::ColorFormat::RGBA8_UNORM);
+  raster::Framebuffer fb;
+  fb.color[0] = &c;
+  const auto q = rect(0, 0, 4, 4, 0.0f, 4, 4);
+  d.draw(fb, raster::PipelineState{}, std::span<const glm::vec4>(q), shaders::ClipPositionVertex{},
+         shaders::ConstantColor{glm::vec4(7.0f / 255.0f, 0.0f, 0.0f, 0.0f)});
+  const std::string table = trace.table();
+  EXPECT_NE(table.find("hard shadow volumes (the umbra), light 2 of 3"), std::string::npos)
+      << table;
+  EXPECT_NE(table.find("bytes (0, 0, 0, 0) -> bytes (7, 0, 0, 0)"), std::string::npos) << table;
 }
 
 }  // namespace
