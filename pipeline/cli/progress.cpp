@@ -6,44 +6,78 @@
 
 namespace cli {
 
+namespace {
+constexpr double kQuietSeconds = 1.0;
+constexpr auto kTick = std::chrono::milliseconds(250);
+}  // namespace
+
 Progress::Progress(std::string task, int total, bool quiet)
     : task_(std::move(task)),
       total_(total),
       quiet_(quiet),
       tty_(::isatty(2) != 0),
-      start_(std::chrono::steady_clock::now()) {}
+      start_(std::chrono::steady_clock::now()) {
+  if (!quiet_) ticker_ = std::thread([this] { tick(); });
+}
 
 Progress::~Progress() {
   done();
 }
 
 void Progress::step(const std::string& label) {
+  const std::lock_guard<std::mutex> lock(mutex_);
   ++current_;
-  if (quiet_) return;
-  const double elapsed =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
-  if (elapsed < 1.0 && !drawn_) return;
-  if (tty_) {
-    constexpr int kWidth = 24;
-    const int filled = total_ > 0 ? kWidth * (current_ - 1) / total_ : 0;
-    std::fprintf(stderr, "\r%s [%s%s] %d/%d %-40.40s", task_.c_str(),
-                 std::string(static_cast<size_t>(filled), '#').c_str(),
-                 std::string(static_cast<size_t>(kWidth - filled), '.').c_str(), current_, total_,
-                 label.c_str());
+  label_ = label;
+  draw(total_ > 0 && current_ == total_);
+}
+
+void Progress::tick() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stopping_) {
+    wake_.wait_for(lock, kTick);
+    if (!stopping_ && current_ > 0) draw(false);
+  }
+}
+
+void Progress::draw(bool force) {
+  if (quiet_ || stopping_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double elapsed = std::chrono::duration<double>(now - start_).count();
+  if (elapsed < kQuietSeconds) return;
+  char count[64];
+  if (total_ > 0) {
+    std::snprintf(count, sizeof count, "%d/%d", current_, total_);
   } else {
-    const auto now = std::chrono::steady_clock::now();
-    const bool last = total_ > 0 && current_ == total_;
-    if (drawn_ && !last && now - last_line_ < std::chrono::seconds(1)) return;
+    std::snprintf(count, sizeof count, "step %d", current_);
+  }
+  if (tty_) {
+    std::string bar;
+    if (total_ > 0) {
+      constexpr int kWidth = 24;
+      const int filled = kWidth * (current_ - 1) / total_;
+      bar = " [" + std::string(static_cast<size_t>(filled), '#') +
+            std::string(static_cast<size_t>(kWidth - filled), '.') + "]";
+    }
+    std::fprintf(stderr, "\r%s%s %s %-40.40s %6.1f s", task_.c_str(), bar.c_str(), count,
+                 label_.c_str(), elapsed);
+  } else {
+    if (drawn_ && !force && now - last_line_ < std::chrono::seconds(1)) return;
     last_line_ = now;
-    std::fprintf(stderr, "%s: %d/%d %s\n", task_.c_str(), current_, total_, label.c_str());
+    std::fprintf(stderr, "%s: %s %s (%.1f s)\n", task_.c_str(), count, label_.c_str(), elapsed);
   }
   std::fflush(stderr);
   drawn_ = true;
 }
 
 void Progress::done() {
-  if (drawn_ && tty_ && !quiet_) std::fprintf(stderr, "\r%*s\r", 80, "");
-  drawn_ = false;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (stopping_) return;
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  if (ticker_.joinable()) ticker_.join();
+  if (drawn_ && tty_ && !quiet_) std::fprintf(stderr, "\r%*s\r", 100, "");
 }
 
 }  // namespace cli

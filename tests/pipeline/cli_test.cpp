@@ -112,6 +112,19 @@ TEST(Cli, EachLightsPassesCarryItsIndex) {
     EXPECT_EQ(e.path().filename().string().find("light"), std::string::npos) << e.path();
 }
 
+// A long pass shows while it runs (the ticker), with its step and seconds,
+// not only once the next pass begins; an unknown total prints no "/0".
+TEST(Cli, ProgressShowsTheLongPassWhileItRuns) {
+  const std::string dir = testing_support::scratchDir();
+  const CliRun r = run("render " + dataPath("scenes/landscape.json") +
+                           " -t accum --set samples=256 --size 512x512 --out " + dir + "/r",
+                       dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("render accum: step 2 accumulate 256 hard shadows ("), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("/0"), std::string::npos) << r.err;
+}
+
 TEST(Cli, ListAndInfo) {
   const std::string dir = testing_support::scratchDir();
   CliRun r = run("list", dir);
