@@ -3,6 +3,7 @@
 // usage or bad input, with one line on stderr saying what and where.
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 
 #include <CLI/CLI.hpp>
 
@@ -12,8 +13,20 @@
 
 namespace {
 
+// An output folder that exists as a file is refused before any work (exit 2).
+const CLI::Validator kOutputFolder(
+    [](std::string& path) {
+      std::error_code ec;
+      if (std::filesystem::exists(path, ec) && !std::filesystem::is_directory(path, ec))
+        return path + " exists and is not a folder";
+      return std::string();
+    },
+    "FOLDER");
+
 void addCommon(CLI::App* app, cli::CommonOptions& o) {
-  app->add_option("--out", o.out_dir, "output folder (created)")->capture_default_str();
+  app->add_option("--out", o.out_dir, "output folder (created)")
+      ->capture_default_str()
+      ->check(kOutputFolder);
   app->add_option("--size", o.size, "image size WxH (default: the scene's)");
   app->add_option("--threads", o.threads, "worker threads, 0 = all")
       ->check(CLI::Range(0, 1024))
@@ -35,7 +48,8 @@ int main(int argc, char** argv) {
   r->add_option("--technique,-t", render.technique, "technique id (penumbra list)")
       ->capture_default_str();
   r->add_option("--set", render.sets, "technique parameter name=value (repeatable)");
-  r->add_option("--dump-passes", render.dump_dir, "write every pass's buffers to this folder");
+  r->add_option("--dump-passes", render.dump_dir, "write every pass's buffers to this folder")
+      ->check(kOutputFolder);
   r->add_option("--trace-pixel", render.trace_pixel, "record the history of pixel X,Y");
   r->add_option("--precision", render.precision,
                 "the device's precision model: reference (default), d3d11 or llvmpipe");
@@ -79,7 +93,9 @@ int main(int argc, char** argv) {
       "--fast", ref.fast,
       "native ISA and 16-ray packets: the same rays, not bit-pinned (for timing, not goldens)");
   rf->add_option("--cache", ref.cache_dir, "cache folder (\"\" = none)")->capture_default_str();
-  rf->add_option("--out", ref.out_dir, "output folder")->capture_default_str();
+  rf->add_option("--out", ref.out_dir, "output folder")
+      ->capture_default_str()
+      ->check(kOutputFolder);
   rf->add_option("--threads", ref.threads, "worker threads, 0 = all")->check(CLI::Range(0, 1024));
   rf->add_flag("--quiet,-q", ref.quiet, "print nothing but errors");
 
@@ -94,7 +110,8 @@ int main(int argc, char** argv) {
                   "the same technique's arithmetic=exact render folder: split A's error into "
                   "precision (A against it) and algorithm (it against B)");
   cmp->add_option("--images", compare.images_dir,
-                  "write each light's signed differences as heat maps into this folder");
+                  "write each light's signed differences as heat maps into this folder")
+      ->check(kOutputFolder);
   cmp->add_option("--max-rmse", compare.max_rmse,
                   "exit 1 when the receivers' RMSE (pooled over the lights) is above this")
       ->check(CLI::NonNegativeNumber);
@@ -110,7 +127,9 @@ int main(int argc, char** argv) {
   b->add_flag("--quick", bench.quick, "the built-in quick sweep (default scene, 128x128)");
   b->add_option("--shard", bench.shard, "run the i-th of n disjoint slices: i/n");
   b->add_option("--merge", bench.merge, "combine these results.json files instead of running");
-  b->add_option("--out", bench.out_dir, "output folder")->capture_default_str();
+  b->add_option("--out", bench.out_dir, "output folder")
+      ->capture_default_str()
+      ->check(kOutputFolder);
   b->add_option("--cache", bench.cache_dir, "reference cache folder")->capture_default_str();
   b->add_option("--threads", bench.threads, "worker threads, 0 = all (default: the sweep's)");
   b->add_flag("--quiet,-q", bench.quiet, "print nothing but errors");
@@ -125,7 +144,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   gc->add_option("--report", check_args.report_dir,
                  "where actual/expected/diff/heat images of mismatches go")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(kOutputFolder);
   gc->add_flag("--quiet,-q", check_args.quiet, "print only mismatches");
   gc->add_flag("--json", check_args.json, "print the report as JSON (every case, its status)");
   gc->add_option("--junit", check_args.junit,

@@ -1,6 +1,7 @@
 // penumbra render: one scene, one technique; writes lit.png, V.exr (one per
 // light), a V heat map and stats.json, and with --trace-pixel the pixel's
 // history as a table on stdout and trace.json.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <optional>
@@ -58,6 +59,20 @@ std::pair<int, int> parsePixel(const std::string& text) {
     throw InputError("--trace-pixel " + text + ": expected X,Y such as 200,310");
   }
   return {x, y};
+}
+
+// What an earlier render into the same folder left that this one does not
+// write: the V of lights past this scene's count (a folder compare would
+// count them as lights) and a pixel trace.
+void removeStaleOutputs(const std::string& out, size_t lights, bool traced) {
+  std::error_code ec;
+  for (size_t i = std::max<size_t>(lights, 1);; ++i) {
+    const std::string base = out + "/V" + std::to_string(i);
+    if (!std::filesystem::exists(base + ".exr", ec)) break;
+    std::filesystem::remove(base + ".exr", ec);
+    std::filesystem::remove(base + "_heat.png", ec);
+  }
+  if (!traced) std::filesystem::remove(out + "/trace.json", ec);
 }
 
 void writeText(const std::string& path, const std::string& text) {
@@ -126,6 +141,7 @@ int runRender(const RenderArgs& args) {
 
   const std::string& out = args.common.out_dir;
   std::filesystem::create_directories(out);
+  removeStaleOutputs(out, r.visibility.size(), trace.has_value());
   pipeline::writePng(out + "/lit.png", pipeline::surfaceBytes(*r.lit));
   for (size_t i = 0; i < r.visibility.size(); ++i) {
     const std::string suffix = i == 0 ? "" : std::to_string(i);

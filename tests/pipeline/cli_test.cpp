@@ -125,6 +125,34 @@ TEST(Cli, ProgressShowsTheLongPassWhileItRuns) {
   EXPECT_EQ(r.err.find("/0"), std::string::npos) << r.err;
 }
 
+// --out naming a file is refused before any work (exit 2, one line); a
+// render into a folder of an earlier one leaves none of its files behind
+// that it does not write itself (V of lights the scene does not have, a
+// trace).
+TEST(Cli, OutputFoldersAreCheckedFirstAndLeftWithoutStaleFiles) {
+  const std::string dir = testing_support::scratchDir();
+  testing_support::writeText(dir + "/afile", "x");
+  for (const std::string& cmd :
+       {"render " + dataPath("scenes/default.json") + " --out " + dir + "/afile",
+        "reference " + dataPath("scenes/default.json") + " --out " + dir + "/afile",
+        "render " + dataPath("scenes/default.json") + " --dump-passes " + dir + "/afile",
+        "golden check " + dataPath("golden") + " --report " + dir + "/afile"}) {
+    const CliRun r = run(cmd, dir);
+    EXPECT_EQ(r.code, 2) << cmd;
+    EXPECT_EQ(lines(r.err), 1u) << r.err;
+    EXPECT_NE(r.err.find("afile exists and is not a folder"), std::string::npos) << r.err;
+  }
+  const std::string out = " --size 16x16 -q --out " + dir + "/r";
+  ASSERT_EQ(
+      run("render " + dataPath("scenes/textured_rgb.json") + out + " --trace-pixel 3,3", dir).code,
+      0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/r/V2.exr"));
+  ASSERT_EQ(run("render " + dataPath("scenes/default.json") + out, dir).code, 0);
+  for (const char* gone : {"V1.exr", "V2.exr", "V1_heat.png", "trace.json"})
+    EXPECT_FALSE(std::filesystem::exists(dir + "/r/" + gone)) << gone;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/r/V.exr"));
+}
+
 TEST(Cli, ListAndInfo) {
   const std::string dir = testing_support::scratchDir();
   CliRun r = run("list", dir);
