@@ -46,6 +46,15 @@ add_library(penumbra_pipeline
   io/image_io.cpp
   io/sheet_labels.cpp
   io/trace_json.cpp)
+# The commit of the build, refreshed at every build (build_info.hpp).
+set(PENUMBRA_BUILD_INFO "${CMAKE_CURRENT_BINARY_DIR}/build_info.cpp")
+add_custom_target(penumbra_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DOUT=${PENUMBRA_BUILD_INFO} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${PENUMBRA_BUILD_INFO}
+  COMMENT "penumbra build info")
+target_sources(penumbra_pipeline PRIVATE ${PENUMBRA_BUILD_INFO})
+add_dependencies(penumbra_pipeline penumbra_build_info)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)
 set_target_properties(penumbra_pipeline PROPERTIES EXPORT_NAME pipeline)
 target_link_libraries(penumbra_pipeline PUBLIC penumbra_shaders nlohmann_json::nlohmann_json
@@ -73,4 +82,3 @@ add_executable(penumbra cli/main.cpp cli/bench_command.cpp cli/compare_command.c
                         cli/reference_command.cpp cli/render_command.cpp
                         cli/scene_commands.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_reference CLI11::CLI11)
-target_compile_definitions(penumbra PRIVATE PENUMBRA_VERSION="${PROJECT_VERSION}")

@@ -29,6 +29,7 @@
 
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
+#include "pipeline/frame/build_info.hpp"
 #include "pipeline/frame/render.hpp"
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/geometry/light_samples.hpp"
@@ -435,6 +436,7 @@ int runBench(const BenchArgs& args) {
     }
     const Truth& truth = it->second;
     nlohmann::json row = {{"scene", scene.name},
+                          {"penumbra", pipeline::buildInfoJson()},
                           {"size", {w, h}},
                           {"configuration", c.label()},
                           {"technique", c.technique},

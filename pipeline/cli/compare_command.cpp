@@ -11,6 +11,7 @@
 #include <filesystem>
 
 #include "pipeline/cli/commands.hpp"
+#include "pipeline/frame/build_info.hpp"
 #include "pipeline/io/buffer_images.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/metrics.hpp"
@@ -125,7 +126,10 @@ int compareFolders(const CompareArgs& args) {
     if (split) checkSameSize(twin.images[l], twin.files[l], b.images[l], b.files[l]);
   }
   if (!args.images_dir.empty()) std::filesystem::create_directories(args.images_dir);
-  nlohmann::json out = {{"a", args.a}, {"b", args.b}, {"lights", nlohmann::json::array()}};
+  nlohmann::json out = {{"penumbra", pipeline::buildInfoJson()},
+                        {"a", args.a},
+                        {"b", args.b},
+                        {"lights", nlohmann::json::array()}};
   if (split) out["twin"] = args.twin;
   Pooled all;
   for (size_t l = 0; l < a.files.size(); ++l) {
@@ -210,7 +214,7 @@ int runCompare(const CompareArgs& args) {
                      ", but " + args.b + " is " + std::to_string(b.width) + "x" +
                      std::to_string(b.height));
   }
-  nlohmann::json out = {{"a", args.a}, {"b", args.b}};
+  nlohmann::json out = {{"penumbra", pipeline::buildInfoJson()}, {"a", args.a}, {"b", args.b}};
   const size_t n = static_cast<size_t>(a.width) * a.height;
   int code = 0;
   if (a.channels == 1 && (b.channels == 1 || b.channels == 2)) {

@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "pipeline/cli/commands.hpp"
+#include "pipeline/frame/build_info.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "raster/error.hpp"
 
@@ -41,7 +42,8 @@ int main(int argc, char** argv) {
       "penumbra: a bit-exact software GPU for the shading passes of soft-shadow "
       "algorithms"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "penumbra " PENUMBRA_VERSION);
+  app.set_version_flag("--version", std::string("penumbra ") + pipeline::penumbraVersion() + " (" +
+                                        pipeline::penumbraCommit() + ")");
   cli::RenderArgs render;
   CLI::App* r = app.add_subcommand("render", "render a scene with one technique");
   r->add_option("scene", render.scene, "scene file (.json)")->required();

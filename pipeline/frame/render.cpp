@@ -1,5 +1,7 @@
 #include "pipeline/frame/render.hpp"
 
+#include "pipeline/frame/build_info.hpp"
+
 #include <algorithm>
 
 #include "pipeline/frame/scene_geometry.hpp"
@@ -174,6 +176,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
 
 nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
   nlohmann::json j;
+  j["penumbra"] = buildInfoJson();
   j["scene"] = scene.path;
   j["frame"] = scene.frame;
   j["technique"] = r.technique;

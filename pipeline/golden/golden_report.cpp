@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "pipeline/frame/build_info.hpp"
+
 namespace pipeline {
 
 int GoldenReport::failures() const {
@@ -25,9 +27,13 @@ nlohmann::json GoldenReport::json() const {
     list.push_back(
         {{"name", c.name}, {"status", c.status}, {"messages", c.messages}, {"seconds", c.seconds}});
   }
-  return {{"golden_dir", dir},       {"manifest_cases", manifest_cases},
-          {"checked", cases.size()}, {"failures", failures()},
-          {"errors", errors()},      {"cases", list}};
+  return {{"penumbra", buildInfoJson()},
+          {"golden_dir", dir},
+          {"manifest_cases", manifest_cases},
+          {"checked", cases.size()},
+          {"failures", failures()},
+          {"errors", errors()},
+          {"cases", list}};
 }
 
 std::string xmlEscape(const std::string& text) {

@@ -1,5 +1,7 @@
 #include "pipeline/io/trace_json.hpp"
 
+#include "pipeline/frame/build_info.hpp"
+
 #include <string>
 
 namespace pipeline {
@@ -45,7 +47,7 @@ nlohmann::json traceJson(const raster::PixelTrace& trace) {
     if (!targets.empty()) j["targets"] = targets;
     frags.push_back(j);
   }
-  return {{"pixel", {trace.x(), trace.y()}}, {"fragments", frags}};
+  return {{"penumbra", buildInfoJson()}, {"pixel", {trace.x(), trace.y()}}, {"fragments", frags}};
 }
 
 }  // namespace pipeline

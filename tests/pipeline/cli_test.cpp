@@ -8,10 +8,12 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+#include <regex>
 #include <set>
 
 #include <nlohmann/json.hpp>
 
+#include "pipeline/frame/build_info.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/metrics.hpp"
 #include "tests/pipeline/test_paths.hpp"
@@ -77,6 +79,18 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   EXPECT_EQ(stats["precision_model"],
             "unorm_rounding=nearest_even half_rounding=nearest_even denormals=flush "
             "unorm8_blend=integer integer_overflow=wrap subtexel_bits=8");
+  // Which penumbra wrote them: the version and the commit of the build (a
+  // git checkout here: 12 hex digits, "-dirty" with uncommitted changes).
+  for (const nlohmann::json& j : {stats, trace}) {
+    EXPECT_EQ(j["penumbra"]["version"], pipeline::penumbraVersion());
+    const std::string commit = j["penumbra"]["commit"];
+    EXPECT_TRUE(std::regex_match(commit, std::regex("[0-9a-f]{12}(-dirty)?"))) << commit;
+  }
+  const CliRun v = run("--version", dir);
+  EXPECT_NE(v.out.find(std::string("penumbra ") + pipeline::penumbraVersion() + " (" +
+                       pipeline::penumbraCommit() + ")"),
+            std::string::npos)
+      << v.out;
 }
 
 // Several lights: each light's passes say which light in stats.json and
