@@ -8,9 +8,13 @@ execute_process(COMMAND git -C "${SOURCE_DIR}" rev-parse --short=12 HEAD
 if(failed OR commit STREQUAL "")
   set(commit "unknown")
 else()
-  execute_process(COMMAND git -C "${SOURCE_DIR}" status --porcelain --untracked-files=no
-                  OUTPUT_VARIABLE changes ERROR_QUIET)
-  if(NOT changes STREQUAL "")
+  # --no-optional-locks: a build never writes the repository's index.
+  execute_process(COMMAND git --no-optional-locks -C "${SOURCE_DIR}" status --porcelain
+                          --untracked-files=no
+                  OUTPUT_VARIABLE changes RESULT_VARIABLE status_failed ERROR_QUIET)
+  if(status_failed)
+    set(commit "${commit}-unknown-state")
+  elseif(NOT changes STREQUAL "")
     set(commit "${commit}-dirty")
   endif()
 endif()

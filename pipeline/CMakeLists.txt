@@ -52,7 +52,8 @@ add_custom_target(penumbra_build_info
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
           -DOUT=${PENUMBRA_BUILD_INFO} -P ${PROJECT_SOURCE_DIR}/cmake/build_info.cmake
   BYPRODUCTS ${PENUMBRA_BUILD_INFO}
-  COMMENT "penumbra build info")
+  COMMENT "penumbra build info"
+  VERBATIM)
 target_sources(penumbra_pipeline PRIVATE ${PENUMBRA_BUILD_INFO})
 add_dependencies(penumbra_pipeline penumbra_build_info)
 add_library(penumbra::pipeline ALIAS penumbra_pipeline)

@@ -95,7 +95,7 @@ FolderLights readFolder(const std::string& dir, size_t lights_wanted, const std:
 
 void checkSameSize(const pipeline::ImageF& a, const std::string& a_file, const pipeline::ImageF& b,
                    const std::string& b_file) {
-  if (a.width != b.width || a.height != b.height || a.channels != 1) {
+  if (a.width != b.width || a.height != b.height || a.channels > 2) {
     throw InputError(a_file + ": not a visibility buffer of " + b_file + "'s size");
   }
 }
@@ -217,12 +217,13 @@ int runCompare(const CompareArgs& args) {
   nlohmann::json out = {{"penumbra", pipeline::buildInfoJson()}, {"a", args.a}, {"b", args.b}};
   const size_t n = static_cast<size_t>(a.width) * a.height;
   int code = 0;
-  if (a.channels == 1 && (b.channels == 1 || b.channels == 2)) {
-    // Visibility buffers; a reference cache file carries the receiver mask.
+  if (a.channels <= 2 && b.channels <= 2) {
+    // Visibility buffers; B's second channel (a reference's) is its receiver
+    // mask, A's is ignored.
     std::vector<float> va(n), vb(n);
     std::vector<uint8_t> mask(n, 1);
     for (size_t i = 0; i < n; ++i) {
-      va[i] = a.pixels[i];
+      va[i] = a.pixels[i * a.channels];
       vb[i] = b.pixels[i * b.channels];
       if (b.channels == 2) mask[i] = b.pixels[2 * i + 1] != 0.0f;
     }

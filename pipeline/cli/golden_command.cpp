@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <exception>
+#include <filesystem>
 #include <utility>
 
 #include "pipeline/cli/commands.hpp"
@@ -39,8 +40,6 @@ void requireCases(const std::string& command, const GoldenArgs& args,
     }
   }
 }
-
-}  // namespace
 
 bool selected(const GoldenArgs& args, const pipeline::GoldenCase& c) {
   return args.all || args.only.empty() ||
@@ -108,6 +107,21 @@ void printSummary(const GoldenArgs& args, const pipeline::GoldenReport& report) 
   std::printf(unrunnable > 0 ? ", %d could not render\n" : "\n", unrunnable);
 }
 
+// --junit FILE is checked before any case renders: its folder must exist
+// and FILE must not be a folder.
+void checkJunitPath(const std::string& path) {
+  if (path.empty()) return;
+  std::error_code ec;
+  const std::filesystem::path p(path);
+  if (std::filesystem::is_directory(p, ec))
+    throw InputError("--junit " + path + ": is a folder, not a file");
+  const std::filesystem::path parent = p.parent_path();
+  if (!parent.empty() && !std::filesystem::is_directory(parent, ec))
+    throw InputError("--junit " + path + ": no folder " + parent.string());
+}
+
+}  // namespace
+
 // Every selected case runs and is reported, one that cannot render (a
 // parameter its technique lacks, a scene it cannot use) as a failure naming
 // the case; exit 1 when any case failed. --json and --junit give the same
@@ -115,6 +129,7 @@ void printSummary(const GoldenArgs& args, const pipeline::GoldenReport& report) 
 int runGoldenCheck(const GoldenArgs& args) {
   const std::vector<pipeline::GoldenCase> cases = pipeline::loadGoldenManifest(args.dir);
   requireCases("golden check", args, cases);
+  checkJunitPath(args.junit);
   pipeline::GoldenReport report;
   report.dir = args.dir;
   report.manifest_cases = cases.size();

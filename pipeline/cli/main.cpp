@@ -174,6 +174,17 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
+    // CLI11 validates only values given; the defaults ("out", ...) too.
+    auto folder = [](const std::string& option, const std::string& path) {
+      std::string p = path;
+      const std::string why = kOutputFolder(p);
+      if (!why.empty()) throw pipeline::InputError(option + " " + why);
+    };
+    if (r->parsed()) folder("--out", render.common.out_dir);
+    if (d->parsed()) folder("--out", demo.out_dir);
+    if (rf->parsed()) folder("--out", ref.out_dir);
+    if (b->parsed()) folder("--out", bench.out_dir);
+    if (gc->parsed()) folder("--report", check_args.report_dir);
     if (r->parsed()) return cli::runRender(render);
     if (d->parsed()) return cli::runDemo(demo);
     if (l->parsed()) return cli::runList();

@@ -3,7 +3,9 @@
 // work has taken more than a second, so quick runs stay silent; nothing at
 // all when quiet. A ticker thread redraws while a step runs, so a long pass
 // shows while it runs, with the seconds so far; with no known total (a
-// render's passes) it counts the steps without a bar.
+// render's passes) it counts the steps without a bar. PENUMBRA_PROGRESS_AFTER
+// (seconds), PENUMBRA_PROGRESS_TICK_MS and PENUMBRA_PROGRESS_EVERY_MS
+// override the timings (for tests).
 #pragma once
 
 #include <chrono>
@@ -30,6 +32,8 @@ class Progress {
   std::string task_, label_;
   int total_, current_ = 0;
   bool quiet_, tty_, drawn_ = false, stopping_ = false;
+  double quiet_seconds_;
+  std::chrono::milliseconds tick_, line_every_;
   std::chrono::steady_clock::time_point start_, last_line_;
   std::mutex mutex_;
   std::condition_variable wake_;

@@ -100,7 +100,7 @@ std::vector<GoldenCase> loadGoldenManifest(const std::string& dir) {
 }
 
 std::vector<GoldenBuffer> renderGoldenCase(const GoldenCase& c, int threads) {
-  const Scene scene = loadScene(c.scene, c.frame);
+  const Scene scene = loadScene(c.scene, c.frame, "golden case " + c.name + ": frame");
   RenderOptions o;
   o.technique = c.technique;
   o.width = c.width;

@@ -231,7 +231,7 @@ Material readMaterial(const JsonReader& j, const std::string& base_dir) {
 }  // namespace
 
 Scene parseScene(const std::string& text, const std::string& where, const std::string& base_dir,
-                 std::optional<int> frame) {
+                 std::optional<int> frame, const std::string& frame_from) {
   const nlohmann::json doc = parseJson(text, where);
   const JsonReader root(doc, where);
   root.keys({"name", "description", "resolution", "camera", "ambient", "background", "frame",
@@ -277,8 +277,8 @@ Scene parseScene(const std::string& text, const std::string& where, const std::s
     const JsonReader light = lights[i];
     auto frame_error = [&](const std::string& what) {
       if (frame) {
-        throw InputError(where + ": frame " + std::to_string(scene.frame) +
-                         " (--frame): " + light.path() + ": " + what);
+        throw InputError(where + ": frame " + std::to_string(scene.frame) + " (" + frame_from +
+                         "): " + light.path() + ": " + what);
       }
       light["emission"].fail("frame " + std::to_string(scene.frame) + ": " + what);
     };
@@ -326,9 +326,10 @@ Scene parseScene(const std::string& text, const std::string& where, const std::s
   return scene;
 }
 
-Scene loadScene(const std::string& path, std::optional<int> frame) {
+Scene loadScene(const std::string& path, std::optional<int> frame, const std::string& frame_from) {
   const std::string text = readText(path);
-  return parseScene(text, path, std::filesystem::path(path).parent_path().string(), frame);
+  return parseScene(text, path, std::filesystem::path(path).parent_path().string(), frame,
+                    frame_from);
 }
 
 }  // namespace pipeline

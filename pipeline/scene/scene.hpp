@@ -101,10 +101,13 @@ struct Scene {
 };
 
 // Meshes and images are resolved relative to base_dir. `frame`, when set,
-// replaces the scene's "frame" (the command line's --frame); a frame past a
-// sequence's end is an InputError naming the light and its length.
-Scene loadScene(const std::string& path, std::optional<int> frame = std::nullopt);
+// replaces the scene's "frame" (given by `frame_from`: the command line's
+// --frame, a golden case's "frame"); a frame past a sequence's end is an
+// InputError naming the light, its length and where the frame came from.
+Scene loadScene(const std::string& path, std::optional<int> frame = std::nullopt,
+                const std::string& frame_from = "--frame");
 Scene parseScene(const std::string& text, const std::string& where, const std::string& base_dir,
-                 std::optional<int> frame = std::nullopt);
+                 std::optional<int> frame = std::nullopt,
+                 const std::string& frame_from = "--frame");
 
 }  // namespace pipeline

@@ -225,7 +225,8 @@ struct SsvResolve {
 // c = clamp((outer - inner) / max, 0, 1) merged into the running total T as
 // min(max(T, c) + min(T, c) / 2, 1). The paper's layout (`total` null): the
 // loop in r/g of both targets, T in b/a of the inner one (Fixed16Pair); the
-// pass writes the inner target, r/g cleared and T in b/a, from a copy of it.
+// pass writes the inner target's receiver pixels, r/g cleared and T in b/a,
+// from a copy of it (elsewhere r/g are never read).
 // Else T is an R32F texture and the output is T in red.
 enum SsvMergeCount { kSsvLoopSaturated = 0, kSsvMergeCounts = 1 };
 

@@ -23,6 +23,7 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <limits>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -67,8 +68,8 @@ struct WedgeConstantsT {
   }
   // Eq. 2 and 3 clamped to [0, 1]. single_division: the least common
   // denominator, s = (tr tlb (trf + trb) + tl trb (tlf + tlb)) / ((tr + tl)
-  // (tlf + tlb) (trf + trb)); where that denominator is 0 (or underflows),
-  // and with three divisions always, sl = tlb / (tlf + tlb), sr = trb / (trf +
+  // (tlf + tlb) (trf + trb)); where that denominator is 0, subnormal or not
+  // finite, and with three divisions always, sl = tlb / (tlf + tlb), sr = trb / (trf +
   // trb), s = (tr sl + tl sr) / (tr + tl), each 1/2 (the mean) where its
   // denominator is 0.
   T intensity(const V3& p, bool single_division = true) const {
@@ -76,7 +77,8 @@ struct WedgeConstantsT {
     if (single_division) {
       const T left = tlf + tlb, right = trf + trb;
       const T den = (tr + tl) * left * right;
-      if (den > T(0)) return std::clamp((tr * tlb * right + tl * trb * left) / den, T(0), T(1));
+      if (std::isfinite(den) && den >= std::numeric_limits<T>::min())
+        return std::clamp((tr * tlb * right + tl * trb * left) / den, T(0), T(1));
     }
     const T sl = tlf + tlb > T(0) ? tlb / (tlf + tlb) : T(0.5);
     const T sr = trf + trb > T(0) ? trb / (trf + trb) : T(0.5);

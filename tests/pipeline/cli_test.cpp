@@ -79,12 +79,15 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   EXPECT_EQ(stats["precision_model"],
             "unorm_rounding=nearest_even half_rounding=nearest_even denormals=flush "
             "unorm8_blend=integer integer_overflow=wrap subtexel_bits=8");
-  // Which penumbra wrote them: the version and the commit of the build (a
-  // git checkout here: 12 hex digits, "-dirty" with uncommitted changes).
+  // Which penumbra wrote them: the version and the commit of the build (12
+  // hex digits, "-dirty" with uncommitted changes; "unknown" from a tree git
+  // cannot read).
   for (const nlohmann::json& j : {stats, trace}) {
     EXPECT_EQ(j["penumbra"]["version"], pipeline::penumbraVersion());
     const std::string commit = j["penumbra"]["commit"];
-    EXPECT_TRUE(std::regex_match(commit, std::regex("[0-9a-f]{12}(-dirty)?"))) << commit;
+    EXPECT_TRUE(
+        std::regex_match(commit, std::regex("[0-9a-f]{12}(-dirty|-unknown-state)?|unknown")))
+        << commit;
   }
   const CliRun v = run("--version", dir);
   EXPECT_NE(v.out.find(std::string("penumbra ") + pipeline::penumbraVersion() + " (" +
@@ -126,23 +129,31 @@ TEST(Cli, EachLightsPassesCarryItsIndex) {
     EXPECT_EQ(e.path().filename().string().find("light"), std::string::npos) << e.path();
 }
 
-// A long pass shows while it runs (the ticker), with its step and seconds,
-// not only once the next pass begins; an unknown total prints no "/0".
+// A long pass shows while it runs (the ticker redraws it, with its seconds),
+// not only once the next pass begins; an unknown total prints no "/0". The
+// timings are shortened through the environment so that the test does not
+// depend on how long the render takes: any pass longer than the 20 ms tick
+// is drawn again while it runs.
 TEST(Cli, ProgressShowsTheLongPassWhileItRuns) {
   const std::string dir = testing_support::scratchDir();
-  const CliRun r = run("render " + dataPath("scenes/landscape.json") +
-                           " -t accum --set samples=256 --size 512x512 --out " + dir + "/r",
-                       dir);
-  ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_NE(r.err.find("render accum: step 2 accumulate 256 hard shadows ("), std::string::npos)
-      << r.err;
-  EXPECT_EQ(r.err.find("/0"), std::string::npos) << r.err;
+  const std::string cmd =
+      "PENUMBRA_PROGRESS_AFTER=0 PENUMBRA_PROGRESS_TICK_MS=20 "
+      "PENUMBRA_PROGRESS_EVERY_MS=0 " +
+      std::string(PENUMBRA_CLI) + " render " + dataPath("scenes/landscape.json") +
+      " -t accum --set samples=256 --size 256x256 --threads 1 --out " + dir + "/r > /dev/null 2> " +
+      dir + "/err";
+  ASSERT_EQ(WEXITSTATUS(std::system(cmd.c_str())), 0);
+  const std::string err = readText(dir + "/err");
+  size_t lines_of_step2 = 0;
+  for (size_t p = err.find("render accum: step 2 accumulate 256 hard shadows (");
+       p != std::string::npos;
+       p = err.find("render accum: step 2 accumulate 256 hard shadows (", p + 1))
+    ++lines_of_step2;
+  EXPECT_GE(lines_of_step2, 2u) << err;  // at its start, and again while it ran
+  EXPECT_NE(err.find("render accum: step 1 depth prepass"), std::string::npos) << err;
+  EXPECT_EQ(err.find("/0"), std::string::npos) << err;
 }
 
-// --out naming a file is refused before any work (exit 2, one line); a
-// render into a folder of an earlier one leaves none of its files behind
-// that it does not write itself (V of lights the scene does not have, a
-// trace).
 TEST(Cli, OutputFoldersAreCheckedFirstAndLeftWithoutStaleFiles) {
   const std::string dir = testing_support::scratchDir();
   testing_support::writeText(dir + "/afile", "x");
@@ -156,6 +167,20 @@ TEST(Cli, OutputFoldersAreCheckedFirstAndLeftWithoutStaleFiles) {
     EXPECT_EQ(lines(r.err), 1u) << r.err;
     EXPECT_NE(r.err.find("afile exists and is not a folder"), std::string::npos) << r.err;
   }
+  // The default folder ("out", where the command runs) is checked too.
+  testing_support::writeText(dir + "/out", "x");
+  const std::string in_dir = "cd " + dir + " && env -u CI " + std::string(PENUMBRA_CLI) +
+                             " render " + dataPath("scenes/default.json") + " 2> " + dir +
+                             "/default_err";
+  EXPECT_EQ(WEXITSTATUS(std::system(in_dir.c_str())), 2);
+  EXPECT_NE(readText(dir + "/default_err").find("--out out exists and is not a folder"),
+            std::string::npos)
+      << readText(dir + "/default_err");
+  // --junit naming a folder is refused before any case renders.
+  const CliRun j = run("golden check " + dataPath("golden") + " --junit " + dir, dir);
+  EXPECT_EQ(j.code, 2);
+  EXPECT_NE(j.err.find("is a folder, not a file"), std::string::npos) << j.err;
+  EXPECT_TRUE(j.out.empty()) << j.out;
   const std::string out = " --size 16x16 -q --out " + dir + "/r";
   ASSERT_EQ(
       run("render " + dataPath("scenes/textured_rgb.json") + out + " --trace-pixel 3,3", dir).code,
@@ -538,6 +563,14 @@ TEST(CliCompare, TheReferencesMaskCountsOnlyReceiversAndThresholdsSetTheExitCode
   r = run("compare " + dir + "/r/V.exr " + dir + "/ref/V_reference.exr --max-abs 0", dir);
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("max |dV|"), std::string::npos) << r.err;
+  // A reference (V and mask) as A, file or folder: judged by its V.
+  for (const std::string& ref_a : {dir + "/ref/V_reference.exr", dir + "/ref"}) {
+    const std::string b = ref_a.ends_with(".exr") ? ref_a : dir + "/ref";
+    r = run("compare " + ref_a + " " + b + " --json --max-abs 0", dir);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_EQ(nlohmann::json::parse(r.out)["visibility"]["receivers"]["pixels"].get<size_t>(),
+              receivers);
+  }
 }
 
 // --twin splits the error: precision (A against the twin, on B's penumbra)

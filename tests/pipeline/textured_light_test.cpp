@@ -505,6 +505,14 @@ TEST(AnimatedLight, TheFramePicksTheEmissionImage) {
   std::string text = testing_support::readText(path);
   EXPECT_EQ(error(text, 4),
             "a.json: frame 4 (--frame): lights[0]: the emission sequence has 4 frames (0-3)");
+  try {  // where the frame came from, named as the caller says
+    pipeline::loadScene(path, 6, "golden case x: frame");
+    ADD_FAILURE() << "frame 6 accepted";
+  } catch (const pipeline::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("frame 6 (golden case x: frame): lights[0]"),
+              std::string::npos)
+        << e.what();
+  }
   EXPECT_EQ(error(text, 3), "(no error)");
   text.replace(text.find(R"("frame": 0)"), 10, R"("frame": 9)");
   EXPECT_EQ(error(text, std::nullopt),

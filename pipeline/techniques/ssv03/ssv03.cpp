@@ -479,7 +479,8 @@ void summedOverlap(VisibilityPass& pass, const SoftShadowLight& light, LightPass
 void approximateOverlap(VisibilityPass& pass, const Ssv03Options& o, const SoftShadowLight& light,
                         LightPasses& lp, raster::ColorSurface& out) {
   PassScope loops_pass(pass.log, "silhouette loops (overlap approximation)");
-  const int w = out.width(), h = out.height();
+  // The R32F ping-pong of the float total (1 x 1 and unused with ba16).
+  const int w = o.ba_total ? 1 : out.width(), h = o.ba_total ? 1 : out.height();
   raster::ColorSurface totals[2] = {raster::ColorSurface(w, h, raster::ColorFormat::R32F),
                                     raster::ColorSurface(w, h, raster::ColorFormat::R32F)};
   totals[0].clearColor(glm::vec4(0.0f));

@@ -375,8 +375,10 @@ std::vector<PenumbraWedge> buildPenumbraWedges(const TriangleMesh& mesh,
   const double reach = glm::length(bounds.hi - bounds.lo);
   const std::vector<bool> shared = buildSidePlanes(wedges, joints, c, reach, options, st);
   st.refused_joints = 0;
-  for (bool b : shared)
-    st.refused_joints += !b;
+  if (!options.independent_sides) {  // there every end has its own plane by choice
+    for (bool b : shared)
+      st.refused_joints += !b;
+  }
   if (options.fill_refused > 0 && !options.independent_sides && st.refused_joints > 0) {
     std::vector<Joint> chained;
     for (size_t j = 0; j < joints.size(); ++j) {
