@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -20,11 +21,20 @@ inline std::string dataPath(const std::string& rel) {
   return pipeline::dataDirectory() + "/" + rel;
 }
 
-// A folder named after the running test, under the system's temp dir;
-// emptied unless wipe is false.
+// A folder named after the running test, under the system's temp dir and
+// a folder of this test binary's own (so that two builds' suites running at
+// once on one machine never share one); emptied unless wipe is false.
 inline std::string scratchDir(bool wipe = true) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+  static const std::string binary = [] {
+    char hex[20];
+    const std::string exe = std::filesystem::canonical("/proc/self/exe").string();
+    std::snprintf(hex, sizeof hex, "%016llx",
+                  static_cast<unsigned long long>(pipeline::fnv1a(exe.data(), exe.size())));
+    return std::string(hex);
+  }();
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "penumbra_tests" /
+                                    binary /
                                     (std::string(info->test_suite_name()) + "." + info->name());
   if (wipe) std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
