@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
-#include <regex>
 #include <set>
 
 #include <nlohmann/json.hpp>
@@ -85,8 +84,13 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   for (const nlohmann::json& j : {stats, trace}) {
     EXPECT_EQ(j["penumbra"]["version"], pipeline::penumbraVersion());
     const std::string commit = j["penumbra"]["commit"];
-    EXPECT_TRUE(
-        std::regex_match(commit, std::regex("[0-9a-f]{12}(-dirty|-unknown-state)?|unknown")))
+    // Checked by hand: std::regex trips GCC 12's -Wmaybe-uninitialized under ASan.
+    const std::string hash = commit.substr(0, 12);
+    const std::string rest = commit.size() > 12 ? commit.substr(12) : "";
+    const bool hex =
+        hash.size() == 12 && hash.find_first_not_of("0123456789abcdef") == std::string::npos;
+    EXPECT_TRUE(commit == "unknown" ||
+                (hex && (rest.empty() || rest == "-dirty" || rest == "-unknown-state")))
         << commit;
   }
   const CliRun v = run("--version", dir);
