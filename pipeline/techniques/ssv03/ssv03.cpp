@@ -237,6 +237,10 @@ class LightPasses {
   void countInto(PassLog& log) const;
 
  private:
+  // The merge program over `inner` and the outer target into `out` (total_in
+  // null: the total in inner's b/a), counting saturated loop pixels.
+  void drawMerge(const raster::Texture& inner, const raster::Texture* total_in,
+                 raster::ColorSurface& out);
   raster::ColorFormat format() const {
     return options_.packed ? raster::ColorFormat::RGBA8_UNORM : raster::ColorFormat::R32F;
   }
@@ -382,31 +386,29 @@ void LightPasses::resolve(raster::ColorSurface& out) {
   pass_.log.count("v_not_finite", clamped[shaders::kSsvNotFinite].load());
 }
 
-void LightPasses::mergeLoop(const raster::Texture& total_in, raster::ColorSurface& total_out) {
+void LightPasses::drawMerge(const raster::Texture& inner, const raster::Texture* total_in,
+                            raster::ColorSurface& out) {
   std::array<std::atomic<uint64_t>, shaders::kSsvMergeCounts> counts{};
   shaders::SsvMergeLoop fs;
-  fs.inner = &inner_texture_;
+  fs.inner = &inner;
   fs.outer = &outer_texture_;
-  fs.total = &total_in;
+  fs.total = total_in;
   fs.decode = decode_;
   fs.counts = counts.data();
-  drawReceivers(pass_, total_out, raster::PipelineState{}, fs);
+  drawReceivers(pass_, out, raster::PipelineState{}, fs);
   loop_saturated_ += counts[shaders::kSsvLoopSaturated].load();
+}
+
+void LightPasses::mergeLoop(const raster::Texture& total_in, raster::ColorSurface& total_out) {
+  drawMerge(inner_texture_, &total_in, total_out);
 }
 
 // A pass cannot sample the target it writes, so the inner target is first
 // copied (as glCopyTexSubImage would) and the merge reads the copy.
 void LightPasses::mergeLoopIntoBA() {
   snapshot_ = inner_;
-  std::array<std::atomic<uint64_t>, shaders::kSsvMergeCounts> counts{};
-  shaders::SsvMergeLoop fs;
-  fs.inner = &snapshot_texture_;
-  fs.outer = &outer_texture_;
-  fs.decode = decode_;
-  fs.counts = counts.data();
-  drawReceivers(pass_, inner_, raster::PipelineState{}, fs);
+  drawMerge(snapshot_texture_, nullptr, inner_);
   outer_.clearColor(glm::vec4(0.0f));
-  loop_saturated_ += counts[shaders::kSsvLoopSaturated].load();
 }
 
 std::vector<SoftShadowWedge> castersWedges(VisibilityPass& pass, const SoftShadowLight& light,
