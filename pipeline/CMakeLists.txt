@@ -15,6 +15,7 @@ add_library(penumbra_pipeline
   geometry/convex_solid.cpp
   geometry/light_emission.cpp
   geometry/light_samples.cpp
+  geometry/sample_pattern.cpp
   geometry/silhouettes.cpp
   geometry/volume_counts.cpp
   geometry/wedge_bounds.cpp
@@ -34,6 +35,11 @@ add_library(penumbra_pipeline
   techniques/wedge02/penumbra_wedges.cpp
   techniques/wedge02/wedge02.cpp
   techniques/wedge02/wedge02_exact.cpp
+  techniques/dcs08/counter_layout.cpp
+  techniques/dcs08/dcs08.cpp
+  techniques/dcs08/dcs08_exact.cpp
+  techniques/dcs08/dcs_edges.cpp
+  techniques/dcs08/dcs_tables.cpp
   techniques/ssv03/coverage_tables.cpp
   techniques/ssv03/ssv03.cpp
   techniques/ssv03/ssv03_exact.cpp

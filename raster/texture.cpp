@@ -40,6 +40,12 @@ Texture Texture::depth2D(const DepthStencilSurface& s) {
   return t;
 }
 
+Texture Texture::stencil2D(const DepthStencilSurface& s) {
+  Texture t = depth2D(s);
+  t.stencil_ = true;
+  return t;
+}
+
 Texture Texture::cube(const std::array<const ColorSurface*, 6>& faces) {
   for (int f = 0; f < 6; ++f) {
     const ColorSurface* s = faces[f];
@@ -72,6 +78,8 @@ glm::vec4 Texture::fetch(int i, int j, int face) const {
       face >= (kind_ == TextureKind::Cube ? 6 : 1)) {
     return glm::vec4(0.0f);
   }
+  if (depth_ != nullptr && stencil_)
+    return {static_cast<float>(depth_->stencilAt(i, j)), 0.0f, 0.0f, 1.0f};
   if (depth_ != nullptr) return {depth_->depthAt(i, j), 0.0f, 0.0f, 1.0f};
   return faces_[face]->texel(i, j);
 }
@@ -127,6 +135,14 @@ glm::vec4 sample(const Texture& tex, const SamplerState& sampler, const Precisio
   if (tex.kind() == TextureKind::Cube)
     throw InvalidArgument("sample: a cube map is sampled with sampleCube");
   return sampleFace(tex, 0, sampler, model, s, t, tex.kind() != TextureKind::Rectangle);
+}
+
+glm::dvec3 cubeTexelDirection(int face, int i, int j, int size) {
+  const double sc = 2.0 * (i + 0.5) / size - 1.0;
+  const double tc = 2.0 * (j + 0.5) / size - 1.0;
+  const glm::dvec3 dirs[6] = {{1, -tc, -sc}, {-1, -tc, sc}, {sc, 1, tc},
+                              {sc, -1, -tc}, {sc, -tc, 1},  {-sc, -tc, -1}};
+  return dirs[face];
 }
 
 CubeCoord cubeFace(const glm::vec3& r) {

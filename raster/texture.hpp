@@ -34,6 +34,9 @@ class Texture {
   static Texture tex2D(const ColorSurface& s);
   static Texture rectangle(const ColorSurface& s);       // coordinates in texels
   static Texture depth2D(const DepthStencilSurface& s);  // depth as R, (d, 0, 0, 1)
+  // The stencil plane as an unsigned integer texture (ARB_stencil_texturing):
+  // (s, 0, 0, 1) with s the stored byte as a float; fetch it, never filter it.
+  static Texture stencil2D(const DepthStencilSurface& s);
   // Faces +X, -X, +Y, -Y, +Z, -Z: square, one size, one format.
   static Texture cube(const std::array<const ColorSurface*, 6>& faces);
 
@@ -51,6 +54,7 @@ class Texture {
   int width_ = 0, height_ = 0;
   std::array<const ColorSurface*, 6> faces_{};
   const DepthStencilSurface* depth_ = nullptr;
+  bool stencil_ = false;  // depth_'s stencil plane rather than its depth
 };
 
 // The fixed-point texel coordinate of the bilinear rule: u - 1/2 in units of
@@ -72,6 +76,9 @@ struct CubeCoord {
   float s, t;
 };
 CubeCoord cubeFace(const glm::vec3& r);
+// The direction through the centre of texel (i, j) of a face of size x size
+// texels: the face table inverted (a table builder's texel direction).
+glm::dvec3 cubeTexelDirection(int face, int i, int j, int size);
 glm::vec4 sampleCube(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
                      const glm::vec3& r);
 

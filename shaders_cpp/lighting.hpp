@@ -98,4 +98,12 @@ struct BlinnPhong {
   }
 };
 
+// Writes the receivers' world positions (LitVertex varyings 0-2), w = 1.
+struct WorldPosition {
+  static constexpr raster::FragmentTraits traits{.varyings = 3, .color_targets = 1};
+  void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
+    out.color[0] = glm::vec4(in.varyings[0], in.varyings[1], in.varyings[2], 1.0f);
+  }
+};
+
 }  // namespace shaders

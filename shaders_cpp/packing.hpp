@@ -8,10 +8,13 @@
 //   through it. CarryPacked12 is the paper's instance: 4 channels of 3 data
 //   bits, a 12-bit value, 32 blends of the largest digit (7 * 32 = 224)
 //   exact.
-// - BaseKCounters (Forest et al. 2008): n counters in one float32 channel as
+// - FloatCounters (Forest et al. 2008): n counters in one float32 channel as
 //   sum c_i k^i, incremented by additively blending k^i; exact while the
-//   total stays below 2^24 and every counter below k (k^n <= 2^24: 256^3,
-//   64^4, 16^6, 8^8); a counter reaching k carries into the next.
+//   total stays below 2^24 and every counter in [0, k) (k^n <= 2^24: 256^3,
+//   64^4, 16^6, 8^8); a counter reaching k carries into the next, one below
+//   0 borrows. FloatCounterModel predicts both and the 2^24 rounding in
+//   integers; BaseKCounters is the fixed-layout form. dcs08 encodes and
+//   decodes through it.
 // - Fixed16Pair (Assarsson et al. 2003, 5.1): a value in [0, 1] written, not
 //   blended, as 16-bit fixed point over two 8-bit channels (the paper's
 //   overlap total in b and a).
@@ -23,6 +26,7 @@
 #include <cstdint>
 #include <glm/vec4.hpp>
 #include <span>
+#include <vector>
 
 #include "raster/blend_probe.hpp"
 
@@ -96,6 +100,148 @@ struct Fixed16Pair {
   }
 };
 
+// Forest et al. 2008's packing as the fragment programs run it: counters
+// of `bits` bits, `per_channel` of them in one float32 channel as
+// sum c_i 2^(bits i) (counter 0 least significant). The slides' four
+// layouts split 2^24 - 1 exactly: 255 (1 + 256 + 256^2), 63 (1 + 64 + ... +
+// 64^3), 15 (1 + 16 + ... + 16^5), 7 (1 + 8 + ... + 8^7). Every value a
+// program writes and every decode step is exact in float; what goes wrong
+// is the arithmetic the blend unit does: a counter past base - 1 carries
+// into its neighbour, one below zero borrows from it, and a channel whose
+// magnitude passes 2^24 loses integers to round-to-nearest-even
+// (FloatCounterModel predicts each, in integers).
+struct FloatCounters {
+  int bits = 6;         // per counter: 3, 4, 6 or 8 (base 2^bits)
+  int per_channel = 4;  // bits * per_channel <= 24
+  // The slides' layout of a base (256, 64, 16 or 8); per_channel 0 for any other.
+  static constexpr FloatCounters ofBase(int base) {
+    switch (base) {
+      case 256:
+        return {8, 3};
+      case 64:
+        return {6, 4};
+      case 16:
+        return {4, 6};
+      case 8:
+        return {3, 8};
+      default:
+        return {0, 0};
+    }
+  }
+  int base() const { return 1 << bits; }
+  int maxCounter() const { return base() - 1; }
+  // base^i: the value that adds one to counter i.
+  float unit(int i) const { return std::ldexp(1.0f, bits * i); }
+  // sum of base^i over the counters of `mask` (bit i: counter i), exact.
+  float increment(uint32_t mask) const {
+    float v = 0.0f;
+    for (int i = 0; i < per_channel; ++i)
+      if ((mask >> i) & 1u) v += unit(i);
+    return v;
+  }
+  // sum of base^i over every counter (the slides' 266305 for base 64).
+  float ones() const { return increment((1u << per_channel) - 1u); }
+  // Every counter at k: the slides' one multiply k * ones(), exact for
+  // k <= base - 1 (a larger k carries, as the blend would).
+  float initial(float k) const { return k * ones(); }
+  // Counter i of channel value v as a program decodes it:
+  // floor(v / base^i) - base floor(v / base^(i + 1)), exact in float (the
+  // divisions are by powers of two); a negative v decodes as its borrows
+  // left it (-1 reads base - 1 in every counter).
+  float counter(float v, int i) const {
+    const float q = std::floor(v / unit(i));
+    return q - static_cast<float>(base()) * std::floor(q / static_cast<float>(base()));
+  }
+};
+
+// The round-to-nearest-even of integer x to float32's 24 significant bits,
+// in integers: what an IEEE float32 addition of two integer-valued floats
+// returns for their exact sum x (|x| < 2^62).
+inline int64_t roundToFloat32(int64_t x) {
+  const uint64_t mag = x < 0 ? uint64_t(0) - static_cast<uint64_t>(x) : static_cast<uint64_t>(x);
+  int shift = 0;
+  while ((mag >> shift) >= (uint64_t{1} << 24))
+    ++shift;
+  if (shift == 0) return x;
+  const uint64_t step = uint64_t{1} << shift, rest = mag & (step - 1);
+  uint64_t r = mag - rest;
+  if (rest > step / 2 || (rest == step / 2 && ((r >> shift) & 1u))) r += step;
+  return x < 0 ? -static_cast<int64_t>(r) : static_cast<int64_t>(r);
+}
+
+// An integer model of one packed channel under additive float32 blending:
+// the true count of every counter beside the channel's value as the blend
+// unit leaves it (each sum rounded by roundToFloat32), so a test can say in
+// advance when and how the decoded counters leave the true ones.
+class FloatCounterModel {
+ public:
+  explicit FloatCounterModel(FloatCounters layout, int start = 0)
+      : layout_(layout), counts_(static_cast<size_t>(layout.per_channel), start) {
+    value_ = roundToFloat32(static_cast<int64_t>(start) * onesInteger());
+  }
+  // One blend adding `amount` to each counter of `mask`: the fragment's
+  // value float(amount) * increment(mask), itself rounded to float32 when it
+  // passes 2^24, added to the channel and rounded again.
+  void add(uint32_t mask, int amount) {
+    int64_t units = 0;
+    for (int i = 0; i < layout_.per_channel; ++i) {
+      if ((mask >> i) & 1u) {
+        counts_[static_cast<size_t>(i)] += amount;
+        units += int64_t{1} << (layout_.bits * i);
+      }
+    }
+    const int64_t delta = roundToFloat32(static_cast<int64_t>(amount) * units);
+    const int64_t exact = value_ + delta;
+    if (roundToFloat32(exact) != exact || delta != static_cast<int64_t>(amount) * units)
+      rounded_ = true;
+    value_ = roundToFloat32(exact);
+  }
+  int64_t value() const { return value_; }  // the channel, as the float holds it
+  int count(int i) const { return counts_[static_cast<size_t>(i)]; }
+  // Counter i as decoded from the channel (FloatCounters::counter in integers).
+  int decoded(int i) const {
+    const int64_t q = floorDiv(value_, int64_t{1} << (layout_.bits * i));
+    return static_cast<int>(q - layout_.base() * floorDiv(q, layout_.base()));
+  }
+  bool carried() const {  // some counter is past base - 1 now
+    for (int c : counts_)
+      if (c > layout_.maxCounter()) return true;
+    return false;
+  }
+  bool borrowed() const {  // some counter is below zero now
+    for (int c : counts_)
+      if (c < 0) return true;
+    return false;
+  }
+  // The channel no longer holds the exact packed sum (a sum passed 2^24 and
+  // was rounded, and has not come back by chance).
+  bool lostIntegers() const { return value_ != exactPacked(); }
+  bool everRounded() const { return rounded_; }
+  // Whether every decoded counter equals its true count: exactly when no
+  // counter is out of range and no integer was lost.
+  bool exact() const { return !carried() && !borrowed() && !lostIntegers(); }
+
+ private:
+  static int64_t floorDiv(int64_t a, int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+  int64_t onesInteger() const {
+    int64_t o = 0;
+    for (int i = 0; i < layout_.per_channel; ++i)
+      o += int64_t{1} << (layout_.bits * i);
+    return o;
+  }
+  int64_t exactPacked() const {
+    int64_t v = 0;
+    for (int i = 0; i < layout_.per_channel; ++i)
+      v += static_cast<int64_t>(counts_[static_cast<size_t>(i)]) << (layout_.bits * i);
+    return v;
+  }
+  FloatCounters layout_;
+  std::vector<int> counts_;
+  int64_t value_ = 0;
+  bool rounded_ = false;
+};
+
+// The fixed-layout form (base K, N counters a channel) of FloatCounters.
 template <int K, int N>
 struct BaseKCounters {
   static_assert(K >= 2 && N >= 1, "base and count must be positive");

@@ -13,6 +13,7 @@ add_executable(raster_tests
   raster/depth_test.cpp
   raster/determinism_test.cpp
   raster/fill_rule_test.cpp
+  raster/float_counters_test.cpp
   raster/golden_hash_test.cpp
   raster/interpolation_test.cpp
   raster/packing_test.cpp
@@ -31,6 +32,7 @@ gtest_discover_tests(llvmpipe_crosscheck_tests DISCOVERY_TIMEOUT 60 PROPERTIES E
 add_executable(pipeline_tests
   pipeline/baselines_test.cpp
   pipeline/cli_test.cpp
+  pipeline/dcs08_test.cpp
   pipeline/deterministic_math_test.cpp
   pipeline/exact_twin_test.cpp
   pipeline/geometry_test.cpp

@@ -32,7 +32,7 @@ std::string slug(const std::string& s) {
 
 void PassLog::begin(const std::string& name) {
   if (open_) throw std::logic_error("PassLog: pass '" + current_.name + "' is still open");
-  current_ = PassRecord{name, light_, 0.0, 0, {}, {}};
+  current_ = PassRecord{name, light_, 0.0, 0, {}, {}, {}};
   open_ = true;
   if (on_begin) on_begin(name);
   start_ = std::chrono::steady_clock::now();
@@ -51,6 +51,16 @@ void PassLog::count(const std::string& name, uint64_t value) {
     }
   }
   current_.technique_counters.emplace_back(name, value);
+}
+
+void PassLog::note(const std::string& name, const std::string& text) {
+  for (auto& [n, t] : current_.notes) {
+    if (n == name) {
+      t = text;
+      return;
+    }
+  }
+  current_.notes.emplace_back(name, text);
 }
 
 void PassLog::end(const std::vector<NamedBuffer>& buffers) {

@@ -26,6 +26,8 @@ struct PassRecord {
   // A technique's own deterministic counts (evaluations done and skipped...),
   // in the order first counted.
   std::vector<std::pair<std::string, uint64_t>> technique_counters;
+  // A technique's choices in words (which layout it picked and why).
+  std::vector<std::pair<std::string, std::string>> notes;
 };
 
 // A buffer a frame allocated, for the memory table of stats.json.
@@ -58,6 +60,7 @@ class PassLog {
   void begin(const std::string& name);
   void add(const raster::DrawCounters& counters);       // one draw's (or a batch's) counters
   void count(const std::string& name, uint64_t value);  // adds to the open pass's counter
+  void note(const std::string& name, const std::string& text);  // sets the open pass's note
   void end(const std::vector<NamedBuffer>& buffers = {});
   // Drops the open pass unrecorded (PassScope, on an exception).
   void abandon() noexcept { open_ = false; }

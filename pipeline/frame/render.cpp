@@ -209,6 +209,12 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
         own[name] = value;
       pass["technique_counters"] = own;
     }
+    if (!p.notes.empty()) {
+      nlohmann::json notes = nlohmann::json::object();
+      for (const auto& [name, text] : p.notes)
+        notes[name] = text;
+      pass["notes"] = notes;
+    }
     passes.push_back(pass);
   }
   j["passes"] = passes;

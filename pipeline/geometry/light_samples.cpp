@@ -16,6 +16,16 @@ std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter) {
   if (n < 1 || n > 65536 || k * k != n) {
     throw InputError("samples: " + std::to_string(n) + " is not a perfect square in [1, 65536]");
   }
+  return stratifiedGrid(n, seed, jitter);
+}
+
+std::vector<glm::dvec2> stratifiedGrid(int n, uint64_t seed, bool jitter) {
+  if (n < 1 || n > 65536)
+    throw InputError("samples: " + std::to_string(n) + " is not in [1, 65536]");
+  int rows = 1;
+  for (int r = 1; r * r <= n; ++r)
+    if (n % r == 0) rows = r;
+  const int cols = n / rows;
   // PCG32 (O'Neill), the stream of `seed`.
   uint64_t state = seed * 6364136223846793005ull + 1442695040888963407ull;
   auto next = [&]() {
@@ -28,10 +38,10 @@ std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter) {
   };
   std::vector<glm::dvec2> out;
   out.reserve(n);
-  for (int j = 0; j < k; ++j) {
-    for (int i = 0; i < k; ++i) {
+  for (int j = 0; j < rows; ++j) {
+    for (int i = 0; i < cols; ++i) {
       const double a = jitter ? next() : 0.5, b = jitter ? next() : 0.5;
-      out.emplace_back((i + a) / k, (j + b) / k);
+      out.emplace_back((i + a) / cols, (j + b) / rows);
     }
   }
   return out;

@@ -24,6 +24,10 @@ namespace pipeline {
 // Throws InputError unless n is a perfect square in [1, 65536]. Without
 // jitter every sample is its cell's centre (N = 1: the light's centre).
 std::vector<glm::dvec2> stratifiedSamples(int n, uint64_t seed, bool jitter = true);
+// The same for any n in [1, 65536]: a rows x cols grid, rows the largest
+// divisor of n not above sqrt(n) (128: 8 x 16), filled row by row from the
+// same stream, so a perfect square gives stratifiedSamples' points.
+std::vector<glm::dvec2> stratifiedGrid(int n, uint64_t seed, bool jitter = true);
 
 // The point of the light for unit sample u, as seen from p (p matters for
 // spheres only: the disk faces p).

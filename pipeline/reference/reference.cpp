@@ -22,6 +22,7 @@
 #include "pipeline/reference/ray_start.hpp"
 #include "pipeline/reference/surface_points.hpp"
 #include "pipeline/scene/camera.hpp"
+#include "pipeline/scene/input_error.hpp"
 
 namespace pipeline {
 namespace {
@@ -90,8 +91,14 @@ RayStart startOn(const Scene& scene, int object, int triangle, const glm::dvec3&
 class SampleSet {
  public:
   SampleSet(const Light& light, const std::vector<glm::dvec2>& samples,
-            std::vector<glm::dvec3> fixed, const std::vector<double>& weights)
-      : light_(light), fixed_(std::move(fixed)), weights_(weights), count_(samples.size()) {
+            std::vector<glm::dvec3> fixed, const std::vector<double>& weights,
+            const SamplePattern* pattern)
+      : light_(light),
+        fixed_(std::move(fixed)),
+        weights_(weights),
+        pattern_(pattern),
+        count_(pattern != nullptr ? static_cast<size_t>(pattern->size()) : samples.size()) {
+    if (pattern_ != nullptr) return;
     const bool facing = light.type == LightType::Sphere && light.radius > 0.0;
     if (fixed_.empty() && !facing) {
       for (const glm::dvec2& u : samples)
@@ -110,6 +117,18 @@ class SampleSet {
   glm::dvec3 point(size_t s, const DiskFrame& frame) const {
     return disk_.empty() ? fixed_[s] : diskPoint(light_, frame, disk_[s]);
   }
+  // The pattern's points for pixel (x, y), as seen from the start.
+  void atPixel(int x, int y, const RayStart& start, std::vector<glm::dvec3>& points) const {
+    points.clear();
+    if (pattern_ == nullptr) {
+      const DiskFrame f = frame(start);
+      for (size_t s = 0; s < count_; ++s)
+        points.push_back(point(s, f));
+      return;
+    }
+    for (int s = 0; s < pattern_->size(); ++s)
+      points.push_back(patternWorldPoint(light_, start.point, pattern_->pointAt(s, x, y)));
+  }
   bool dark(size_t s) const { return !weights_.empty() && weights_[s] == 0.0; }  // no ray
 
  private:
@@ -117,6 +136,7 @@ class SampleSet {
   std::vector<glm::dvec3> fixed_;
   std::vector<DiskSample> disk_;
   const std::vector<double>& weights_;
+  const SamplePattern* pattern_;
   size_t count_;
 };
 
@@ -150,14 +170,13 @@ float shareVisible(const SampleSet& set, const std::vector<uint8_t>& lit) {
 
 // Which samples the start sees, one rtcOccluded1 per ray (the pinned mode).
 void traceSingle(RTCScene occluders, const SampleSet& set, const RayStart& start,
-                 std::vector<uint8_t>& lit) {
+                 const std::vector<glm::dvec3>& points, std::vector<uint8_t>& lit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  const DiskFrame frame = set.frame(start);
   for (size_t s = 0; s < lit.size(); ++s) {
     lit[s] = 0;
     if (set.dark(s)) continue;
-    const ShadowRay r = shadowRay(start, set.point(s, frame));
+    const ShadowRay r = shadowRay(start, points[s]);
     RTCRay ray{};
     ray.org_x = r.org.x;
     ray.org_y = r.org.y;
@@ -175,16 +194,15 @@ void traceSingle(RTCScene occluders, const SampleSet& set, const RayStart& start
 
 // The same rays sixteen at a time (rtcOccluded16; the fast mode).
 void tracePackets(RTCScene occluders, const SampleSet& set, const RayStart& start,
-                  std::vector<uint8_t>& lit) {
+                  const std::vector<glm::dvec3>& points, std::vector<uint8_t>& lit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
-  const DiskFrame frame = set.frame(start);
   for (size_t s0 = 0; s0 < lit.size(); s0 += 16) {
     alignas(64) RTCRay16 rays{};
     alignas(64) int valid[16] = {};
     for (size_t k = 0; k < 16 && s0 + k < lit.size(); ++k) {
       if (set.dark(s0 + k)) continue;
-      const ShadowRay r = shadowRay(start, set.point(s0 + k, frame));
+      const ShadowRay r = shadowRay(start, points[s0 + k]);
       rays.org_x[k] = r.org.x;
       rays.org_y[k] = r.org.y;
       rays.org_z[k] = r.org.z;
@@ -233,6 +251,14 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   key.value(options.jitter);
   key.value(options.fixed_samples);
   key.value(options.fast);
+  if (options.pattern != nullptr) {
+    if (!weights.empty())
+      throw InputError("reference: a per-pixel sample pattern cannot weigh a textured light");
+    const SamplePattern& p = *options.pattern;
+    key.value(p.tile);
+    key.add(p.points.data(), p.points.size() * sizeof(glm::vec2));
+    key.add(p.transforms.data(), p.transforms.size() * sizeof(glm::vec4));
+  }
   key.value(w);
   key.value(h);
   key.value(light.type);
@@ -279,14 +305,15 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
 
   const std::unique_ptr<EmbreeScene> casters = buildEmbree(scene, true, options.fast);
   if (options.primary_rays) all = buildEmbree(scene, false, options.fast);
-  const SampleSet set(light, samples, std::move(fixed), weights);
+  const SampleSet set(light, samples, std::move(fixed), weights, options.pattern);
   const Mat4 inv = inverse(vp);
   std::atomic<int> rows_done{0};
   std::mutex progress_mutex;  // the callback need not be thread-safe
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
-      std::vector<uint8_t> lit(samples.size());
+      std::vector<uint8_t> lit(set.size());
+      std::vector<glm::dvec3> points;
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
       for (int x = 0; x < w; ++x) {
@@ -314,10 +341,11 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
         if (object[i] < 0) continue;
         ref.receiver[i] = scene.objects[static_cast<size_t>(object[i])].receives ? 1 : 0;
         const RayStart start = startOn(scene, object[i], triangle[i], position[i]);
+        set.atPixel(x, y, start, points);
         if (options.fast)
-          tracePackets(casters->scene, set, start, lit);
+          tracePackets(casters->scene, set, start, points, lit);
         else
-          traceSingle(casters->scene, set, start, lit);
+          traceSingle(casters->scene, set, start, points, lit);
         ref.visibility[i] = shareVisible(set, lit);
       }
       const int done = ++rows_done;

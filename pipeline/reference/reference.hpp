@@ -21,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "pipeline/geometry/sample_pattern.hpp"
 #include "pipeline/scene/scene.hpp"
 
 namespace pipeline {
@@ -32,6 +33,10 @@ struct ReferenceOptions {
   // The same world points for every P (light_samples.hpp fixedLightSamples,
   // what accum uses) instead of a sphere's disk facing each P.
   bool fixed_samples = false;
+  // dcs08's per-pixel samples (sample_pattern.hpp) instead of `samples`:
+  // pixel (x, y) traces exactly the points dcs08 counts there (an
+  // untextured light only); null: the stratified set above.
+  const SamplePattern* pattern = nullptr;
   bool primary_rays = false;  // P from camera rays instead of the depth buffer
   // The machine's widest ISA and rtcOccluded16 packets instead of pinned
   // SSE4.2 single rays: the same rays, hits that may differ where a ray

@@ -3,6 +3,7 @@
 // plus its own folder.
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/techniques/accum/accum.hpp"
+#include "pipeline/techniques/dcs08/dcs08.hpp"
 #include "pipeline/techniques/hard_sm/hard_sm.hpp"
 #include "pipeline/techniques/hard_sv/hard_sv.hpp"
 #include "pipeline/techniques/none/none.hpp"
@@ -21,6 +22,7 @@ const std::vector<std::unique_ptr<Technique>>& techniques() {
     v.push_back(std::make_unique<Accumulation>());
     v.push_back(std::make_unique<PenumbraWedges2002>());
     v.push_back(std::make_unique<SoftShadowVolumes2003>());
+    v.push_back(std::make_unique<DepthComplexitySampling2008>());
     return v;
   }();
   return all;

@@ -187,6 +187,20 @@ void writeShapeScenes(const std::string& out) {
                       {object("torus", "torus", {{"scale", 0.4}, {"translate", vec(0.0, 0.5, 0.0)}},
                               vec(0.8, 0.6, 0.2)),
                        ground()})));
+  json plates = json::array();
+  for (int k = 0; k < 9; ++k) {  // each turned 10 degrees further, so the edges differ
+    plates.push_back(object("plate" + std::to_string(k), "box",
+                            {{"scale", vec(0.3, 0.01, 0.3)},
+                             {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 10.0 * k}}},
+                             {"translate", vec(0.0, 0.5 + 0.07 * k, 0.0)}},
+                            vec(0.5 + 0.05 * k, 0.5, 0.7 - 0.05 * k)));
+  }
+  plates.push_back(ground());
+  writeJson(out + "/scenes/stacked.json",
+            scene("stacked",
+                  "nine thin plates stacked under the light: a hard depth complexity of "
+                  "nine, past what dcs08's base-8 counters hold (7)",
+                  plates));
   writeJson(out + "/scenes/acute.json",
             scene("acute",
                   "a thin triangle with an 8 degree apex: wedges around an acute "

@@ -173,14 +173,6 @@ struct SsvEdgeProgram {
   }
 };
 
-// Writes the receivers' world positions (LitVertex varyings 0-2), w = 1.
-struct WorldPosition {
-  static constexpr raster::FragmentTraits traits{.varyings = 3, .color_targets = 1};
-  void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
-    out.color[0] = glm::vec4(in.varyings[0], in.varyings[1], in.varyings[2], 1.0f);
-  }
-};
-
 // The value a target pair holds: packed, the carry-packed bytes decoded by
 // the public packing (packing.hpp) over its maximum; float32 as it is.
 struct SsvDecode {

@@ -287,6 +287,13 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
                  "ssv03: channels x (8 - carry_bits) must be at most 24 bits");
   expectBadInput("render " + scene + " --technique wedge02 --set buffer=r8",
                  "wedge02: buffer=r8 holds [-128, 127], so k must be at most 127 (got 255)");
+  expectBadInput("render " + scene + " --technique dcs08 --set base=256 --set samples=128",
+                 "dcs08: base 256 holds 12 counters a target, so 128 counters in 4 RGBA32F "
+                 "targets do not fit (11 targets needed)");
+  expectBadInput("render " + scene + " --technique dcs08 --set samples=128 --set targets=2",
+                 "dcs08: no base fits 128 counters in 2 RGBA32F targets (base 8 holds 32 "
+                 "counters a target)");
+  expectBadInput("render " + scene + " --technique dcs08 --set base=32", "'32' is not one of");
   expectBadInput("reference " + scene + " --light 1 --size 8x8",
                  "--light 1: the scene has 1 light(s), 0 to 0");
   expectBadInput("render " + variant("sphere_emission", "\"radius\": 0.3",

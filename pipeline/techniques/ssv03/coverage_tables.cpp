@@ -65,12 +65,8 @@ const AngleCubeMap& angleCubeMap() {
                                                           raster::ColorFormat::R16_UNORM);
       for (int j = 0; j < kCubeSize; ++j) {
         for (int i = 0; i < kCubeSize; ++i) {
-          const double sc = 2.0 * (i + 0.5) / kCubeSize - 1.0;
-          const double tc = 2.0 * (j + 0.5) / kCubeSize - 1.0;
           // The GL face table (precision.md section 12) inverted.
-          const glm::dvec3 dirs[6] = {{1, -tc, -sc}, {-1, -tc, sc}, {sc, 1, tc},
-                                      {sc, -1, -tc}, {sc, -tc, 1},  {-sc, -tc, -1}};
-          const glm::dvec3& r = dirs[f];
+          const glm::dvec3 r = raster::cubeTexelDirection(f, i, j, kCubeSize);
           put16(*m.faces[f], i, j, (deterministicAtan2(r.y, r.x) + kPi) / (2.0 * kPi));
         }
       }

@@ -1,0 +1,155 @@
+#include "pipeline/techniques/dcs08/dcs08_exact.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <optional>
+
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_arena.h>
+#include <glm/geometric.hpp>
+
+#include "pipeline/frame/pass_log.hpp"
+#include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/geometry/volume_counts.hpp"
+#include "pipeline/geometry/wedge_bounds.hpp"
+#include "pipeline/passes/surface_ids.hpp"
+#include "pipeline/scene/camera.hpp"
+#include "pipeline/techniques/dcs08/dcs_edges.hpp"
+#include "shaders_cpp/dcs08/edge_samples.hpp"
+
+namespace pipeline {
+namespace {
+
+using glm::dvec3;
+
+shaders::DcsLightT<double> twinLight(const Light& l) {
+  shaders::DcsLightT<double> p;
+  p.rect = l.type == LightType::Rect;
+  p.center = l.center;
+  p.radius = l.radius;
+  if (p.rect) {
+    p.half_u = glm::length(l.half_u);
+    p.half_v = glm::length(l.half_v);
+    p.u = glm::normalize(l.half_u);
+    p.v = glm::normalize(l.half_v);
+  }
+  return p;
+}
+
+// The hard volumes from the centre, as the stencil pass counts them.
+VolumeQuads centreQuads(const VisibilityPass& pass, const dvec3& c) {
+  const WedgeBounds bounds = wedgeBounds(pass.scene, c);
+  const dvec3 eye = pass.scene.camera.eye;
+  const double far = 4.0 * (glm::length(bounds.hi - bounds.lo) + glm::length(eye - c) +
+                            glm::length(bounds.lo - c) + 1.0);
+  VolumeQuads quads;
+  quads.eye_count = volumesHoldingEye(pass.scene, eye, c);
+  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
+    if (!pass.scene.objects[i].casts) continue;
+    const TriangleMesh& mesh = pass.scene.objects[i].mesh;
+    addSilhouetteQuads(
+        mesh, silhouetteEdges(pass.geometry.objects[i].adjacency, trianglesFacing(mesh, c)), c, far,
+        quads);
+  }
+  return quads;
+}
+
+// P lifted towards the eye along the eye ray (LiftedWorldPosition's rule).
+dvec3 liftedPoint(const dvec3& p, const dvec3& eye, double lift) {
+  const dvec3 d = eye - p;
+  const double len = glm::length(d);
+  const double scale = std::max({std::fabs(p.x), std::fabs(p.y), std::fabs(p.z), 1.0});
+  return len > 0.0 ? p + d * (lift * scale / len) : p;
+}
+
+struct PixelCounts {
+  uint64_t terms = 0, negative = 0;
+};
+
+// The counters of pixel (x, y) at p: the centre's count, then every edge
+// whose wedge holds p adding +-W to the samples it covers.
+void pixelCounters(const shaders::DcsLightT<double>& light, const std::vector<DcsEdge>& edges,
+                   const SamplePattern& pattern, int x, int y, const dvec3& p, int centre,
+                   std::vector<int>& counters, PixelCounts& pc) {
+  const int n = pattern.size();
+  counters.assign(static_cast<size_t>(n), centre);
+  std::vector<glm::dvec2> points(static_cast<size_t>(n));
+  for (int k = 0; k < n; ++k)
+    points[static_cast<size_t>(k)] = pattern.pointAt(k, x, y);
+  const shaders::DcsFrameT<double> frame = shaders::dcsFrame(light, p);
+  for (const DcsEdge& e : edges) {
+    bool inside = true;
+    for (const WedgePlane& plane : e.wedge.planes)
+      inside = inside && plane.distance(p) <= 0.0;
+    if (!inside) continue;
+    const int w = e.faces.weight(p);
+    if (w == 0) continue;
+    const shaders::DcsEdge2D<double> proj = shaders::projectEdgeFrom(light, frame, p, e.a, e.b);
+    const int side = shaders::edgeSign(frame, proj);
+    if (!proj.visible || side == 0) continue;
+    ++pc.terms;
+    for (int k = 0; k < n; ++k)
+      if (shaders::coversSample(proj, points[static_cast<size_t>(k)]))
+        counters[static_cast<size_t>(k)] += side * w;
+  }
+  for (const int c : counters)
+    pc.negative += c < 0;
+}
+
+}  // namespace
+
+void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
+                    const DcsTwinOptions& options) {
+  PassScope scope(pass.log, "exact twin (double, per pixel)");
+  const Light& scene_light = pass.scene.lights[static_cast<size_t>(pass.light)];
+  const shaders::DcsLightT<double> light = twinLight(scene_light);
+  SoftShadowLight soft;
+  soft.rect = light.rect;
+  soft.center = scene_light.center;
+  soft.radius = scene_light.radius;
+  soft.half_u = scene_light.half_u;
+  soft.half_v = scene_light.half_v;
+  DcsEdgeStats stats;
+  const std::vector<DcsEdge> edges =
+      dcsEdges(pass, soft, receiverBounds(pass.scene), options.wedges, stats);
+  const VolumeQuads quads = centreQuads(pass, scene_light.center);
+  const SurfaceIds ids = surfaceIds(pass.device, pass.framebuffer, pass.geometry);
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+  const Mat4 inv = inverse(pass.geometry.view_projection);
+  const dvec3 eye = pass.scene.camera.eye;
+  std::atomic<uint64_t> pixels{0}, terms{0}, negative{0};
+  // Pixels are independent: any thread count gives the same bits.
+  tbb::task_arena arena(pass.device.threads());
+  arena.execute([&] {
+    tbb::parallel_for(0, h, [&](int y) {
+      std::vector<int> counters;
+      PixelCounts pc;
+      uint64_t row_pixels = 0;
+      for (int x = 0; x < w; ++x) {
+        const std::optional<dvec3> point = exactReceiverPoint(pass.scene, ids, inv, x, y);
+        if (!point) continue;
+        const dvec3 lifted = liftedPoint(*point, eye, options.lift);
+        pixelCounters(light, edges, pattern, x, y, lifted, volumeCount(quads, eye, lifted),
+                      counters, pc);
+        const auto occluded =
+            std::count_if(counters.begin(), counters.end(), [](int c) { return c > 0; });
+        const float out =
+            static_cast<float>(pattern.size() - occluded) / static_cast<float>(pattern.size());
+        std::memcpy(pass.visibility.row(y) + 4 * x, &out, 4);
+        ++row_pixels;
+      }
+      pixels += row_pixels;
+      terms += pc.terms;
+      negative += pc.negative;
+    });
+  });
+  pass.log.count("twin_pixels", pixels.load());
+  pass.log.count("potential_silhouette_edges", stats.potential);
+  pass.log.count("radial_edges_dropped", stats.dropped_radial);
+  pass.log.count("twin_edge_terms", terms.load());
+  pass.log.count("twin_negative_counters", negative.load());
+  scope.end({{"V", &pass.visibility, nullptr}});
+}
+
+}  // namespace pipeline

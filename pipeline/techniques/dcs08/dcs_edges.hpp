@@ -1,0 +1,40 @@
+// dcs08's edges, built on the CPU in double: every caster edge that is a
+// silhouette for some point of the light (silhouettes.hpp's potential
+// silhouettes, so each sample's count is right, not only the centre's),
+// with the planes of its triangles (the program's W) and a bounding wedge
+// of its penumbra (ssv_wedges.hpp's, split by the plane through the edge and
+// the light centre into an outer half, where the centre sees past the edge,
+// and an inner half). An edge that is a silhouette from the centre keeps
+// that orientation, so its outer half adds and its inner half subtracts as
+// the slides draw them; the others keep the adjacency's a -> b.
+#pragma once
+
+#include <vector>
+
+#include "pipeline/frame/technique.hpp"
+#include "pipeline/techniques/ssv03/ssv_wedges.hpp"
+#include "shaders_cpp/dcs08/edge_samples.hpp"
+
+namespace pipeline {
+
+struct DcsEdge {
+  glm::dvec3 a{0.0}, b{0.0};            // the adjacency's a -> b (the faces' `forward`)
+  shaders::DcsEdgeFaces<double> faces;  // unit normals, n . x + d > 0: faces x
+  int object = 0;
+  SoftShadowWedge wedge;
+};
+
+struct DcsEdgeStats {
+  uint64_t potential = 0;       // potential silhouette edges
+  uint64_t from_centre = 0;     // ... that are silhouettes from the light centre
+  uint64_t dropped_radial = 0;  // ... along the direction to the centre: no wedge (a known gap)
+  uint64_t through_light = 0;   // wedges that keep the whole bounds
+  uint64_t too_many_faces =
+      0;  // edges with more triangles than the program tests (the rest ignored)
+};
+
+std::vector<DcsEdge> dcsEdges(const VisibilityPass& pass, const SoftShadowLight& light,
+                              const WedgeBounds& bounds, const SoftShadowWedgeOptions& options,
+                              DcsEdgeStats& stats);
+
+}  // namespace pipeline

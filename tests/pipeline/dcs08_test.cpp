@@ -1,0 +1,195 @@
+// dcs08 (depth-complexity sampling): with the reference fed exactly the
+// samples dcs08 counts at each pixel, the two agree on the count of visible
+// samples; the twin agrees with the emulation wherever no packing or table
+// intervenes; bad layouts are refused.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "pipeline/geometry/sample_pattern.hpp"
+#include "pipeline/reference/reference.hpp"
+#include "pipeline/reference/surface_points.hpp"
+#include "pipeline/scene/input_error.hpp"
+#include "pipeline/techniques/dcs08/counter_layout.hpp"
+#include "tests/pipeline/technique_render.hpp"
+#include "tests/pipeline/test_paths.hpp"
+
+namespace {
+
+using Settings = std::map<std::string, std::string>;
+
+pipeline::Scene shipped(const std::string& name) {
+  return pipeline::loadScene(testing_support::dataPath("scenes/" + name + ".json"));
+}
+
+// The smallest sine of the angle between a sample's ray and the pixel's own triangle.
+double grazing(const pipeline::Scene& s, const pipeline::SurfacePoints& sp,
+               const pipeline::SamplePattern& pattern, size_t i, int size) {
+  const pipeline::TriangleMesh& m = s.objects[static_cast<size_t>(sp.object[i])].mesh;
+  const auto& t = m.triangles[static_cast<size_t>(sp.triangle[i])];
+  const glm::dvec3 a(m.positions[t[0]]), b(m.positions[t[1]]), c(m.positions[t[2]]);
+  const glm::dvec3 n = glm::normalize(glm::cross(b - a, c - a));
+  double least = 1.0;
+  for (int k = 0; k < pattern.size(); ++k) {
+    const glm::dvec3 q = pipeline::patternWorldPoint(
+        s.lights[0], sp.position[i],
+        pattern.pointAt(k, static_cast<int>(i % size), static_cast<int>(i / size)));
+    least = std::min(least, std::fabs(glm::dot(n, glm::normalize(q - sp.position[i]))));
+  }
+  return least;
+}
+
+struct SameSampleResult {
+  size_t receivers = 0, differing = 0, unexplained = 0;
+  std::string listing;  // one line per differing pixel, with its reason
+};
+
+// Why a pixel's count differs from the ray tracer's: the twin (the same
+// algorithm in double) agrees with Embree, so float32 decided it (a volume
+// side or wedge face within rounding of the lifted point); or a sample's
+// ray grazes the pixel's own triangle, where the lifted point and the ray's
+// offset start see different sides.
+const char* reason(long twin, long embree, double min_sin) {
+  if (twin == embree) return "float32 (the double twin agrees with Embree)";
+  if (min_sin < 0.02) return "a sample grazing the pixel's own triangle";
+  return nullptr;
+}
+
+// dcs08 with exact-float positions and per-sample tests against Embree
+// tracing the same per-pixel points.
+SameSampleResult sameSamples(const std::string& name, int size, int samples) {
+  const pipeline::Scene s = shipped(name);
+  const Settings set = {
+      {"positions", "float"}, {"coverage", "naive"}, {"samples", std::to_string(samples)}};
+  const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", set, size);
+  const pipeline::SamplePattern pattern =
+      pipeline::samplePattern(s.lights[0].type, samples, 1, false, 16);
+  pipeline::ReferenceOptions ro;
+  ro.pattern = &pattern;
+  ro.threads = 2;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  const std::vector<float> twin = testing_support::renderTechniqueV(
+      s, "dcs08", {{"arithmetic", "exact"}, {"samples", std::to_string(samples)}}, size);
+  const pipeline::SurfacePoints sp = pipeline::surfacePoints(s, size, size, 2);
+  SameSampleResult r;
+  std::ostringstream out;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!ref.receiver[i]) continue;
+    ++r.receivers;
+    const long ours = std::lround(v[i] * samples),
+               theirs = std::lround(ref.visibility[i] * samples);
+    if (ours == theirs) continue;
+    ++r.differing;
+    const long twin_count = std::lround(twin[i] * samples);
+    const double min_sin = grazing(s, sp, pattern, i, size);
+    const char* why = reason(twin_count, theirs, min_sin);
+    r.unexplained += why == nullptr;
+    out << "  " << name << " pixel (" << i % size << ", " << i / size << ") on "
+        << s.objects[static_cast<size_t>(sp.object[i])].name << ": dcs08 sees " << ours << " of "
+        << samples << ", Embree " << theirs << ", the twin " << twin_count << "; smallest sine to "
+        << "its triangle " << min_sin << ": " << (why != nullptr ? why : "UNEXPLAINED") << "\n";
+  }
+  r.listing = out.str();
+  return r;
+}
+
+TEST(Dcs08SameSamples, CountsTheVisibleSamplesTheRayTracerFinds) {
+  for (const char* name : {"default", "cylinder", "teapots"}) {
+    const SameSampleResult r = sameSamples(name, 128, 16);
+    EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
+                                               << r.listing;
+    EXPECT_EQ(r.unexplained, 0u) << r.listing;
+    std::printf("%s: %zu of %zu receiver pixels differ\n%s", name, r.differing, r.receivers,
+                r.listing.c_str());
+  }
+}
+
+// The layout rule's edges (counter_layout.hpp): the smallest base whose
+// counters hold the largest hard count + 1, among those that fit.
+TEST(Dcs08Layout, TheSmallestBaseThatHoldsTheHardCountAndFits) {
+  const pipeline::CounterLayout a = pipeline::chooseCounterLayout(64, 4, 0, 6);
+  EXPECT_EQ(a.counters.base(), 8);  // 7 >= 6 + 1
+  EXPECT_EQ(a.targets, 2);          // 8 channels of 8
+  const pipeline::CounterLayout b = pipeline::chooseCounterLayout(64, 4, 0, 7);
+  EXPECT_EQ(b.counters.base(), 16);  // 7 < 8: the next base, 15 >= 8
+  EXPECT_EQ(b.targets, 3);           // ceil(64 / 6) = 11 channels
+  // 63 + 1 needs base 256, whose 64 counters take 22 channels (6 targets):
+  // with 4 the largest base that fits, 64, is taken and said to carry.
+  const pipeline::CounterLayout c = pipeline::chooseCounterLayout(64, 4, 0, 63);
+  EXPECT_EQ(c.counters.base(), 64);
+  EXPECT_EQ(c.targets, 4);
+  EXPECT_NE(c.reason.find("counters may carry"), std::string::npos) << c.reason;
+  EXPECT_EQ(pipeline::chooseCounterLayout(64, 6, 0, 63).counters.base(), 256);
+  const pipeline::CounterLayout d = pipeline::chooseCounterLayout(128, 4, 0, 10);
+  EXPECT_EQ(d.counters.base(), 8);  // only base 8 fits 128 counters in 4 targets
+  EXPECT_NE(d.reason.find("counters may carry"), std::string::npos) << d.reason;
+  EXPECT_EQ(pipeline::chooseCounterLayout(16, 1, 64, 0).targets, 1);
+  EXPECT_THROW(pipeline::chooseCounterLayout(17, 1, 64, 0), pipeline::InputError);
+}
+
+// With every rounding it can avoid turned off (exact-float positions,
+// per-sample tests; the counters cannot overflow on these scenes) the
+// emulation agrees with its double twin on all but a few pixels: float plane
+// tests at a caster's own silhouette. The paper's configuration (byte
+// positions, the tables) differs by what its formats cost.
+TEST(Dcs08Twin, IsTheEmulationWithItsRoundingTurnedOff) {
+  for (const char* name : {"default", "overlap", "stacked"}) {
+    const pipeline::Scene s = shipped(name);
+    const std::vector<float> twin =
+        testing_support::renderTechniqueV(s, "dcs08", {{"arithmetic", "exact"}}, 128);
+    const std::vector<float> exactish = testing_support::renderTechniqueV(
+        s, "dcs08", {{"positions", "float"}, {"coverage", "naive"}}, 128);
+    const std::vector<float> paper = testing_support::renderTechniqueV(s, "dcs08", {}, 128);
+    size_t differ = 0, paper_differ = 0;
+    for (size_t i = 0; i < twin.size(); ++i) {
+      differ += twin[i] != exactish[i];
+      paper_differ += twin[i] != paper[i];
+    }
+    EXPECT_LE(differ, 40u) << name;
+    EXPECT_GT(paper_differ, differ) << name;  // the bytes and tables cost something
+    std::printf(
+        "%s: the twin differs from the float emulation on %zu pixels, from the paper's "
+        "configuration on %zu\n",
+        name, differ, paper_differ);
+  }
+}
+
+// Nine stacked plates: base 8's counters hold 7, so where a sample sees 8
+// occluders its counter reads 0 (lit) and carries into the next sample's
+// (which may read occluded); the automatic base (16) has room and agrees
+// with the twin as closely as the unstacked scenes do. The first pixel
+// where the bases part is printed.
+TEST(Dcs08Overflow, Base8CarriesWhereNineStackedPlatesOccludeASample) {
+  const pipeline::Scene s = shipped("stacked");
+  pipeline::RenderResult r8, r16;
+  const std::vector<float> v8 =
+      testing_support::renderTechniqueV(s, "dcs08", {{"base", "8"}}, 128, &r8);
+  const std::vector<float> v16 = testing_support::renderTechniqueV(s, "dcs08", {}, 128, &r16);
+  EXPECT_EQ(testing_support::techniqueCounter(r16, "largest_hard_count"), 9u);
+  EXPECT_EQ(testing_support::techniqueCounter(r16, "counter_base"), 16u);
+  EXPECT_EQ(testing_support::techniqueCounter(r8, "counter_base"), 8u);
+  const std::vector<float> twin =
+      testing_support::renderTechniqueV(s, "dcs08", {{"arithmetic", "exact"}}, 128);
+  size_t differ = 0, first = v8.size(), off8 = 0, off16 = 0;
+  for (size_t i = 0; i < v8.size(); ++i) {
+    off8 += std::fabs(v8[i] - twin[i]) > 0.02f;
+    off16 += std::fabs(v16[i] - twin[i]) > 0.02f;
+    if (v8[i] == v16[i]) continue;
+    ++differ;
+    first = std::min(first, i);
+  }
+  ASSERT_GT(differ, 0u);
+  EXPECT_GT(off8, 2 * off16) << off8 << " " << off16;
+  std::printf(
+      "base 8 differs from base 16 on %zu pixels; the first is (%zu, %zu): V %g, not %g; "
+      "off the twin by > 0.02: base 8 %zu pixels, base 16 %zu\n",
+      differ, first % 128, first / 128, v8[first], v16[first], off8, off16);
+}
+
+}  // namespace
