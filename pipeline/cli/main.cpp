@@ -35,6 +35,190 @@ void addCommon(CLI::App* app, cli::CommonOptions& o) {
   app->add_flag("--quiet,-q", o.quiet, "print nothing but errors");
 }
 
+// Every subcommand's arguments and the CLI11 app that fills them.
+struct Subcommands {
+  cli::RenderArgs render;
+  cli::CommonOptions demo;
+  std::string info_scene;
+  std::optional<int> info_frame;
+  cli::ReferenceArgs ref;
+  cli::CompareArgs compare;
+  cli::BenchArgs bench;
+  cli::GoldenArgs check, update;
+  CLI::App *render_app = nullptr, *demo_app = nullptr, *list_app = nullptr, *info_app = nullptr,
+           *ref_app = nullptr, *compare_app = nullptr, *bench_app = nullptr, *check_app = nullptr,
+           *update_app = nullptr;
+};
+
+void declareRender(CLI::App& app, Subcommands& c) {
+  c.render_app = app.add_subcommand("render", "render a scene with one technique");
+  c.render_app->add_option("scene", c.render.scene, "scene file (.json)")->required();
+  c.render_app->add_option("--technique,-t", c.render.technique, "technique id (penumbra list)")
+      ->capture_default_str();
+  c.render_app->add_option("--set", c.render.sets, "technique parameter name=value (repeatable)");
+  c.render_app
+      ->add_option("--dump-passes", c.render.dump_dir, "write every pass's buffers to this folder")
+      ->check(kOutputFolder);
+  c.render_app->add_option("--trace-pixel", c.render.trace_pixel,
+                           "record the history of pixel X,Y");
+  c.render_app->add_option("--precision", c.render.precision,
+                           "the device's precision model: reference (default), d3d11 or llvmpipe");
+  c.render_app->add_option(
+      "--integer-overflow", c.render.integer_overflow,
+      "integer targets past their range: saturate (the models' default) or wrap");
+  c.render_app
+      ->add_option("--frame", c.render.frame,
+                   "animation frame: which image of each emission sequence (replaces the scene's "
+                   "\"frame\")")
+      ->check(CLI::NonNegativeNumber);
+  addCommon(c.render_app, c.render.common);
+}
+
+void declareSceneCommands(CLI::App& app, Subcommands& c) {
+  c.demo_app = app.add_subcommand("demo", "render the default scene with every technique");
+  addCommon(c.demo_app, c.demo);
+
+  c.list_app = app.add_subcommand("list", "list techniques and their parameters");
+  c.info_app = app.add_subcommand("info", "print what a scene contains");
+  c.info_app->add_option("scene", c.info_scene, "scene file (.json)")->required();
+  c.info_app->add_option("--frame", c.info_frame, "animation frame")->check(CLI::NonNegativeNumber);
+}
+
+void declareReference(CLI::App& app, Subcommands& c) {
+  c.ref.cache_dir = cli::defaultCacheDir();
+  c.ref_app = app.add_subcommand("reference", "the Embree ground truth V of a scene");
+  c.ref_app->add_option("scene", c.ref.scene, "scene file (.json)")->required();
+  c.ref_app->add_option("--samples", c.ref.samples, "rays per pixel (a perfect square)")
+      ->capture_default_str();
+  c.ref_app->add_option("--seed", c.ref.seed, "sample seed")->capture_default_str();
+  c.ref_app->add_option("--size", c.ref.size, "image size WxH (default: the scene's)");
+  c.ref_app
+      ->add_option("--light", c.ref.light,
+                   "which light (an RGB emission is one light per channel: `penumbra info`)")
+      ->capture_default_str();
+  c.ref_app->add_flag("--fixed-samples", c.ref.fixed_samples,
+                      "the same light points for every pixel (accum's samples, for same-sample "
+                      "comparisons)");
+  c.ref_app->add_option("--frame", c.ref.frame, "animation frame (replaces the scene's \"frame\")")
+      ->check(CLI::NonNegativeNumber);
+  c.ref_app->add_flag("--primary", c.ref.primary,
+                      "surface points from camera rays, not the depth buffer");
+  c.ref_app->add_flag(
+      "--fast", c.ref.fast,
+      "native ISA and 16-ray packets: the same rays, not bit-pinned (for timing, not goldens)");
+  c.ref_app->add_option("--cache", c.ref.cache_dir, "cache folder (\"\" = none)")
+      ->capture_default_str();
+  c.ref_app->add_option("--out", c.ref.out_dir, "output folder")
+      ->capture_default_str()
+      ->check(kOutputFolder);
+  c.ref_app->add_option("--threads", c.ref.threads, "worker threads, 0 = all")
+      ->check(CLI::Range(0, 1024));
+  c.ref_app->add_flag("--quiet,-q", c.ref.quiet, "print nothing but errors");
+}
+
+void declareCompare(CLI::App& app, Subcommands& c) {
+  c.compare_app = app.add_subcommand("compare", "error metrics of image or buffer A against B");
+  c.compare_app
+      ->add_option("a", c.compare.a,
+                   "image or buffer (.png, .exr), or a render folder: every light's V")
+      ->required();
+  c.compare_app
+      ->add_option("b", c.compare.b, "the reference (.png, .exr, or a render or reference folder)")
+      ->required();
+  c.compare_app->add_option(
+      "--twin", c.compare.twin,
+      "the same technique's arithmetic=exact render folder: split A's error into "
+      "precision (A against it) and algorithm (it against B)");
+  c.compare_app
+      ->add_option("--images", c.compare.images_dir,
+                   "write each light's signed differences as heat maps into this folder")
+      ->check(kOutputFolder);
+  c.compare_app
+      ->add_option("--max-rmse", c.compare.max_rmse,
+                   "exit 1 when the receivers' RMSE (pooled over the lights) is above this")
+      ->check(CLI::NonNegativeNumber);
+  c.compare_app
+      ->add_option("--max-abs", c.compare.max_abs,
+                   "exit 1 when the receivers' largest |dV| is above this")
+      ->check(CLI::NonNegativeNumber);
+  c.compare_app->add_flag("--json", c.compare.json, "print the metrics as JSON");
+}
+
+void declareBench(CLI::App& app, Subcommands& c) {
+  c.bench.cache_dir = cli::defaultCacheDir();
+  c.bench_app = app.add_subcommand("bench", "run time against error for a sweep of configurations");
+  c.bench_app->add_option("sweep", c.bench.sweep,
+                          "sweep file (.json), e.g. bench/sweep_default.json");
+  c.bench_app->add_flag("--quick", c.bench.quick,
+                        "the built-in quick sweep (default scene, 128x128)");
+  c.bench_app->add_option("--shard", c.bench.shard, "run the i-th of n disjoint slices: i/n");
+  c.bench_app->add_option("--merge", c.bench.merge,
+                          "combine these results.json files instead of running");
+  c.bench_app->add_option("--out", c.bench.out_dir, "output folder")
+      ->capture_default_str()
+      ->check(kOutputFolder);
+  c.bench_app->add_option("--cache", c.bench.cache_dir, "reference cache folder")
+      ->capture_default_str();
+  c.bench_app->add_option("--threads", c.bench.threads,
+                          "worker threads, 0 = all (default: the sweep's)");
+  c.bench_app->add_flag("--quiet,-q", c.bench.quiet, "print nothing but errors");
+}
+
+void declareGolden(CLI::App& app, Subcommands& c) {
+  CLI::App* g = app.add_subcommand("golden", "check or update golden images");
+  g->require_subcommand(1);
+  c.check_app = g->add_subcommand("check", "render every golden case and compare to the bit");
+  c.check_app->add_option("dir", c.check.dir, "golden folder (with manifest.json)")->required();
+  c.check_app->add_option("--only", c.check.only, "only these cases (repeatable)");
+  c.check_app->add_option("--threads", c.check.threads, "worker threads, 0 = all")
+      ->check(CLI::Range(0, 1024));
+  c.check_app
+      ->add_option("--report", c.check.report_dir,
+                   "where actual/expected/diff/heat images of mismatches go")
+      ->capture_default_str()
+      ->check(kOutputFolder);
+  c.check_app->add_flag("--quiet,-q", c.check.quiet, "print only mismatches");
+  c.check_app->add_flag("--json", c.check.json,
+                        "print the report as JSON (every case, its status)");
+  c.check_app->add_option("--junit", c.check.junit,
+                          "also write the report as JUnit XML to this file (for CI test views)");
+  c.update_app = g->add_subcommand("update", "rewrite the named golden cases");
+  c.update_app->add_option("dir", c.update.dir, "golden folder (with manifest.json)")->required();
+  c.update_app->add_option("--only", c.update.only, "cases to rewrite (repeatable)");
+  c.update_app->add_flag("--all", c.update.all, "rewrite every case");
+  c.update_app->add_flag("--force", c.update.force, "update even when CI=true");
+  c.update_app->add_option("--threads", c.update.threads, "worker threads, 0 = all")
+      ->check(CLI::Range(0, 1024));
+  c.update_app->add_flag("--quiet,-q", c.update.quiet, "print only changes");
+}
+
+// CLI11 validates only values given: the default output folders ("out", ...) too.
+void checkDefaultFolders(const Subcommands& c) {
+  auto folder = [](const std::string& option, const std::string& path) {
+    std::string p = path;
+    const std::string why = kOutputFolder(p);
+    if (!why.empty()) throw pipeline::InputError(option + " " + why);
+  };
+  if (c.render_app->parsed()) folder("--out", c.render.common.out_dir);
+  if (c.demo_app->parsed()) folder("--out", c.demo.out_dir);
+  if (c.ref_app->parsed()) folder("--out", c.ref.out_dir);
+  if (c.bench_app->parsed()) folder("--out", c.bench.out_dir);
+  if (c.check_app->parsed()) folder("--report", c.check.report_dir);
+}
+
+int dispatch(const Subcommands& c) {
+  if (c.render_app->parsed()) return cli::runRender(c.render);
+  if (c.demo_app->parsed()) return cli::runDemo(c.demo);
+  if (c.list_app->parsed()) return cli::runList();
+  if (c.info_app->parsed()) return cli::runInfo(c.info_scene, c.info_frame);
+  if (c.ref_app->parsed()) return cli::runReference(c.ref);
+  if (c.bench_app->parsed()) return cli::runBench(c.bench);
+  if (c.compare_app->parsed()) return cli::runCompare(c.compare);
+  if (c.check_app->parsed()) return cli::runGoldenCheck(c.check);
+  if (c.update_app->parsed()) return cli::runGoldenUpdate(c.update);
+  return 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -44,123 +228,13 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("penumbra ") + pipeline::penumbraVersion() + " (" +
                                         pipeline::penumbraCommit() + ")");
-  cli::RenderArgs render;
-  CLI::App* r = app.add_subcommand("render", "render a scene with one technique");
-  r->add_option("scene", render.scene, "scene file (.json)")->required();
-  r->add_option("--technique,-t", render.technique, "technique id (penumbra list)")
-      ->capture_default_str();
-  r->add_option("--set", render.sets, "technique parameter name=value (repeatable)");
-  r->add_option("--dump-passes", render.dump_dir, "write every pass's buffers to this folder")
-      ->check(kOutputFolder);
-  r->add_option("--trace-pixel", render.trace_pixel, "record the history of pixel X,Y");
-  r->add_option("--precision", render.precision,
-                "the device's precision model: reference (default), d3d11 or llvmpipe");
-  r->add_option("--integer-overflow", render.integer_overflow,
-                "integer targets past their range: saturate (the models' default) or wrap");
-  r->add_option("--frame", render.frame,
-                "animation frame: which image of each emission sequence (replaces the scene's "
-                "\"frame\")")
-      ->check(CLI::NonNegativeNumber);
-  addCommon(r, render.common);
-
-  cli::CommonOptions demo;
-  CLI::App* d = app.add_subcommand("demo", "render the default scene with every technique");
-  addCommon(d, demo);
-
-  CLI::App* l = app.add_subcommand("list", "list techniques and their parameters");
-  std::string info_scene;
-  std::optional<int> info_frame;
-  CLI::App* i = app.add_subcommand("info", "print what a scene contains");
-  i->add_option("scene", info_scene, "scene file (.json)")->required();
-  i->add_option("--frame", info_frame, "animation frame")->check(CLI::NonNegativeNumber);
-
-  cli::ReferenceArgs ref;
-  ref.cache_dir = cli::defaultCacheDir();
-  CLI::App* rf = app.add_subcommand("reference", "the Embree ground truth V of a scene");
-  rf->add_option("scene", ref.scene, "scene file (.json)")->required();
-  rf->add_option("--samples", ref.samples, "rays per pixel (a perfect square)")
-      ->capture_default_str();
-  rf->add_option("--seed", ref.seed, "sample seed")->capture_default_str();
-  rf->add_option("--size", ref.size, "image size WxH (default: the scene's)");
-  rf->add_option("--light", ref.light,
-                 "which light (an RGB emission is one light per channel: `penumbra info`)")
-      ->capture_default_str();
-  rf->add_flag("--fixed-samples", ref.fixed_samples,
-               "the same light points for every pixel (accum's samples, for same-sample "
-               "comparisons)");
-  rf->add_option("--frame", ref.frame, "animation frame (replaces the scene's \"frame\")")
-      ->check(CLI::NonNegativeNumber);
-  rf->add_flag("--primary", ref.primary, "surface points from camera rays, not the depth buffer");
-  rf->add_flag(
-      "--fast", ref.fast,
-      "native ISA and 16-ray packets: the same rays, not bit-pinned (for timing, not goldens)");
-  rf->add_option("--cache", ref.cache_dir, "cache folder (\"\" = none)")->capture_default_str();
-  rf->add_option("--out", ref.out_dir, "output folder")
-      ->capture_default_str()
-      ->check(kOutputFolder);
-  rf->add_option("--threads", ref.threads, "worker threads, 0 = all")->check(CLI::Range(0, 1024));
-  rf->add_flag("--quiet,-q", ref.quiet, "print nothing but errors");
-
-  cli::CompareArgs compare;
-  CLI::App* cmp = app.add_subcommand("compare", "error metrics of image or buffer A against B");
-  cmp->add_option("a", compare.a,
-                  "image or buffer (.png, .exr), or a render folder: every light's V")
-      ->required();
-  cmp->add_option("b", compare.b, "the reference (.png, .exr, or a render or reference folder)")
-      ->required();
-  cmp->add_option("--twin", compare.twin,
-                  "the same technique's arithmetic=exact render folder: split A's error into "
-                  "precision (A against it) and algorithm (it against B)");
-  cmp->add_option("--images", compare.images_dir,
-                  "write each light's signed differences as heat maps into this folder")
-      ->check(kOutputFolder);
-  cmp->add_option("--max-rmse", compare.max_rmse,
-                  "exit 1 when the receivers' RMSE (pooled over the lights) is above this")
-      ->check(CLI::NonNegativeNumber);
-  cmp->add_option("--max-abs", compare.max_abs,
-                  "exit 1 when the receivers' largest |dV| is above this")
-      ->check(CLI::NonNegativeNumber);
-  cmp->add_flag("--json", compare.json, "print the metrics as JSON");
-
-  cli::BenchArgs bench;
-  bench.cache_dir = cli::defaultCacheDir();
-  CLI::App* b = app.add_subcommand("bench", "run time against error for a sweep of configurations");
-  b->add_option("sweep", bench.sweep, "sweep file (.json), e.g. bench/sweep_default.json");
-  b->add_flag("--quick", bench.quick, "the built-in quick sweep (default scene, 128x128)");
-  b->add_option("--shard", bench.shard, "run the i-th of n disjoint slices: i/n");
-  b->add_option("--merge", bench.merge, "combine these results.json files instead of running");
-  b->add_option("--out", bench.out_dir, "output folder")
-      ->capture_default_str()
-      ->check(kOutputFolder);
-  b->add_option("--cache", bench.cache_dir, "reference cache folder")->capture_default_str();
-  b->add_option("--threads", bench.threads, "worker threads, 0 = all (default: the sweep's)");
-  b->add_flag("--quiet,-q", bench.quiet, "print nothing but errors");
-
-  CLI::App* g = app.add_subcommand("golden", "check or update golden images");
-  g->require_subcommand(1);
-  cli::GoldenArgs check_args, update_args;
-  CLI::App* gc = g->add_subcommand("check", "render every golden case and compare to the bit");
-  gc->add_option("dir", check_args.dir, "golden folder (with manifest.json)")->required();
-  gc->add_option("--only", check_args.only, "only these cases (repeatable)");
-  gc->add_option("--threads", check_args.threads, "worker threads, 0 = all")
-      ->check(CLI::Range(0, 1024));
-  gc->add_option("--report", check_args.report_dir,
-                 "where actual/expected/diff/heat images of mismatches go")
-      ->capture_default_str()
-      ->check(kOutputFolder);
-  gc->add_flag("--quiet,-q", check_args.quiet, "print only mismatches");
-  gc->add_flag("--json", check_args.json, "print the report as JSON (every case, its status)");
-  gc->add_option("--junit", check_args.junit,
-                 "also write the report as JUnit XML to this file (for CI test views)");
-  CLI::App* gu = g->add_subcommand("update", "rewrite the named golden cases");
-  gu->add_option("dir", update_args.dir, "golden folder (with manifest.json)")->required();
-  gu->add_option("--only", update_args.only, "cases to rewrite (repeatable)");
-  gu->add_flag("--all", update_args.all, "rewrite every case");
-  gu->add_flag("--force", update_args.force, "update even when CI=true");
-  gu->add_option("--threads", update_args.threads, "worker threads, 0 = all")
-      ->check(CLI::Range(0, 1024));
-  gu->add_flag("--quiet,-q", update_args.quiet, "print only changes");
-
+  Subcommands c;
+  declareRender(app, c);
+  declareSceneCommands(app, c);
+  declareReference(app, c);
+  declareCompare(app, c);
+  declareBench(app, c);
+  declareGolden(app, c);
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -174,26 +248,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    // CLI11 validates only values given; the defaults ("out", ...) too.
-    auto folder = [](const std::string& option, const std::string& path) {
-      std::string p = path;
-      const std::string why = kOutputFolder(p);
-      if (!why.empty()) throw pipeline::InputError(option + " " + why);
-    };
-    if (r->parsed()) folder("--out", render.common.out_dir);
-    if (d->parsed()) folder("--out", demo.out_dir);
-    if (rf->parsed()) folder("--out", ref.out_dir);
-    if (b->parsed()) folder("--out", bench.out_dir);
-    if (gc->parsed()) folder("--report", check_args.report_dir);
-    if (r->parsed()) return cli::runRender(render);
-    if (d->parsed()) return cli::runDemo(demo);
-    if (l->parsed()) return cli::runList();
-    if (i->parsed()) return cli::runInfo(info_scene, info_frame);
-    if (rf->parsed()) return cli::runReference(ref);
-    if (b->parsed()) return cli::runBench(bench);
-    if (cmp->parsed()) return cli::runCompare(compare);
-    if (gc->parsed()) return cli::runGoldenCheck(check_args);
-    if (gu->parsed()) return cli::runGoldenUpdate(update_args);
+    checkDefaultFolders(c);
+    return dispatch(c);
   } catch (const pipeline::InputError& e) {
     std::fprintf(stderr, "penumbra: %s\n", e.what());
     return 2;
@@ -204,5 +260,4 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "penumbra: %s\n", e.what());
     return 1;
   }
-  return 1;
 }

@@ -34,7 +34,8 @@ TEST(Generator, ReproducesEveryShippedFile) {
           << "the generator writes " << e.path().filename() << ", which is not committed";
     }
   }
-  EXPECT_EQ(compared, 9 + 17);  // with textured, textured_rgb, animated, their emission images and stacked
+  EXPECT_EQ(compared,
+            9 + 17);  // with textured, textured_rgb, animated, their emission images and stacked
 }
 
 }  // namespace

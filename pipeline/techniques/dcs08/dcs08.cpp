@@ -160,16 +160,13 @@ class CounterPasses {
     pass.log.noteBuffer("receiver positions", positions_);
     pass.log.noteBuffer("sample positions", samples_);
     if (pattern.tile > 0) pass.log.noteBuffer("decorrelation tile", transforms_);
-    if (o.discrete) {
-      lut_ = edgeLut(pattern, o.sector_lut, o.line_lut, pass.device.threads());
-      settings_.tables = {&lut_->sector, &lut_->line_texture, lut_->line_range};
-      for (int f = 0; f < 6; ++f)
-        pass.log.noteBuffer("edge LUT sector face " + std::to_string(f), *lut_->sector_faces[f]);
-      pass.log.noteBuffer("edge LUT line table", lut_->line);
-    }
+    pass.log.noteBuffer("lifted depth-stencil", lifted_depth_);
+    if (o.discrete) buildEdgeLut(pattern);
   }
 
   void receiverPositions();
+  // The slides' edge LUT from the pattern, its own pass so stats.json times it.
+  void buildEdgeLut(const SamplePattern& pattern);
   // The hard volumes from the light centre counted at the lifted points,
   // into the stencil of a depth buffer of their own.
   void countHardVolumes(const glm::dvec3& centre);
@@ -204,6 +201,16 @@ class CounterPasses {
   std::array<uint64_t, shaders::kDcsCounts> counts_{};
   uint64_t halves_ = 0, eye_inside_ = 0;
 };
+
+void CounterPasses::buildEdgeLut(const SamplePattern& pattern) {
+  PassScope scope(pass_.log, "edge LUT");
+  lut_ = edgeLut(pattern, options_.sector_lut, options_.line_lut, pass_.device.threads());
+  settings_.tables = {&lut_->sector, &lut_->line_texture, lut_->line_range};
+  for (int f = 0; f < 6; ++f)
+    pass_.log.noteBuffer("edge LUT sector face " + std::to_string(f), *lut_->sector_faces[f]);
+  pass_.log.noteBuffer("edge LUT line table", lut_->line);
+  scope.end({});
+}
 
 void CounterPasses::receiverPositions() {
   PassScope scope(pass_.log, "receiver positions");
