@@ -219,9 +219,8 @@ int dispatch(const Subcommands& c) {
   return 1;
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// The program; main() only keeps an exception out of the runtime.
+int run(int argc, char** argv) {
   CLI::App app{
       "penumbra: a bit-exact software GPU for the shading passes of soft-shadow "
       "algorithms"};
@@ -258,6 +257,17 @@ int main(int argc, char** argv) {
     return 1;  // the program built an invalid draw: a failure while running, not bad input
   } catch (const std::exception& e) {
     std::fprintf(stderr, "penumbra: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (...) {  // declaring the options failed: nothing else is outside run()'s handlers
+    std::fprintf(stderr, "penumbra: could not set up the command line\n");
     return 1;
   }
 }

@@ -75,6 +75,12 @@ ParamSpec choice(std::string name, std::vector<std::string> choices, std::string
                       std::move(choices), std::move(doc)});
 }
 
+ParamSpec arithmetic(const std::string& exact_runs) {
+  return choice("arithmetic", {"emulated", "exact"}, "emulated",
+                "emulated: the GPU passes in their formats; exact: " + exact_runs +
+                    ", the twin that splits the error into precision and algorithm");
+}
+
 }  // namespace param
 
 int ParamValues::integer(const std::string& name) const {

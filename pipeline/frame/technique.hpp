@@ -40,6 +40,10 @@ ParamSpec number(std::string name, double min, double max, double default_value,
 ParamSpec flag(std::string name, bool default_value, std::string doc);
 ParamSpec choice(std::string name, std::vector<std::string> choices, std::string default_value,
                  std::string doc);
+// A paper technique's `arithmetic` (emulated | exact): `exact_runs` says
+// what the twin computes ("the same algorithm per pixel on the CPU in
+// double (no tables ...)").
+ParamSpec arithmetic(const std::string& exact_runs);
 }  // namespace param
 
 struct TechniqueInfo {

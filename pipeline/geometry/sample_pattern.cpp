@@ -47,7 +47,8 @@ glm::vec2 rounded(const glm::dvec2& q, bool bytes) {
 glm::dvec2 SamplePattern::pointAt(int s, int x, int y) const {
   const glm::dvec2 p(points[static_cast<size_t>(s)]);
   if (tile == 0) return p;
-  const glm::dvec4 m(transforms[static_cast<size_t>((y % tile) * tile + x % tile)]);
+  const int entry = (y % tile) * tile + x % tile;
+  const glm::dvec4 m(transforms[static_cast<size_t>(entry)]);
   return {m.x * p.x + m.z * p.y, m.y * p.x + m.w * p.y};
 }
 

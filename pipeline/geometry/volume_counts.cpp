@@ -59,4 +59,18 @@ int volumeCount(const VolumeQuads& quads, const dvec3& eye, const dvec3& p) {
   return count;
 }
 
+VolumeQuads casterVolumeQuads(const Scene& scene,
+                              const std::function<const EdgeAdjacency&(size_t)>& adjacency,
+                              const glm::dvec3& eye, const glm::dvec3& c, double far) {
+  VolumeQuads quads;
+  quads.eye_count = volumesHoldingEye(scene, eye, c);
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    if (!scene.objects[i].casts) continue;
+    const TriangleMesh& mesh = scene.objects[i].mesh;
+    addSilhouetteQuads(mesh, silhouetteEdges(adjacency(i), trianglesFacing(mesh, c)), c, far,
+                       quads);
+  }
+  return quads;
+}
+
 }  // namespace pipeline

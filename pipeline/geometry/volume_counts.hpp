@@ -9,6 +9,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include <glm/vec3.hpp>
@@ -34,6 +35,12 @@ bool segmentCrossesTriangle(const glm::dvec3& o, const glm::dvec3& d, const glm:
 // receiver), once per unit of multiplicity.
 void addSilhouetteQuads(const TriangleMesh& mesh, const std::vector<SilhouetteEdge>& edges,
                         const glm::dvec3& c, double far, VolumeQuads& out);
+
+// Every caster's silhouette quads from c and the eye's count: the hard
+// volumes a twin counts at P. `adjacency(i)` is object i's edge adjacency.
+VolumeQuads casterVolumeQuads(const Scene& scene,
+                              const std::function<const EdgeAdjacency&(size_t)>& adjacency,
+                              const glm::dvec3& eye, const glm::dvec3& c, double far);
 
 // How many of the casters' volumes from c hold the eye.
 int volumesHoldingEye(const Scene& scene, const glm::dvec3& eye, const glm::dvec3& c);

@@ -63,11 +63,10 @@ inline void loadSamplePoints(const DcsSettings& s, std::array<glm::vec2, kDcsMax
       const glm::vec4 texel = s.sample_points->fetch(k / 8, 0);
       for (int c = 0; c < 4 && k + 2 * c < s.samples; ++c) {
         const uint32_t bits = std::bit_cast<uint32_t>(texel[c]);
-        out[static_cast<size_t>(k + 2 * c)] = {byteCoordinate(bits & 255u),
-                                               byteCoordinate((bits >> 8) & 255u)};
+        const auto first = static_cast<size_t>(k) + 2 * static_cast<size_t>(c);
+        out[first] = {byteCoordinate(bits & 255u), byteCoordinate((bits >> 8) & 255u)};
         if (k + 2 * c + 1 < s.samples)
-          out[static_cast<size_t>(k + 2 * c + 1)] = {byteCoordinate((bits >> 16) & 255u),
-                                                     byteCoordinate(bits >> 24)};
+          out[first + 1] = {byteCoordinate((bits >> 16) & 255u), byteCoordinate(bits >> 24)};
       }
     }
     return;
@@ -75,7 +74,7 @@ inline void loadSamplePoints(const DcsSettings& s, std::array<glm::vec2, kDcsMax
   for (int k = 0; k < s.samples; k += 2) {
     const glm::vec4 texel = s.sample_points->fetch(k / 2, 0);
     out[static_cast<size_t>(k)] = {texel.x, texel.y};
-    if (k + 1 < s.samples) out[static_cast<size_t>(k + 1)] = {texel.z, texel.w};
+    if (k + 1 < s.samples) out[static_cast<size_t>(k) + 1] = {texel.z, texel.w};
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "pipeline/geometry/sample_pattern.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
+#include "pipeline/passes/culled_solids.hpp"
 #include "pipeline/passes/pass_states.hpp"
 #include "pipeline/passes/receivers.hpp"
 #include "pipeline/passes/shadow_volumes.hpp"
@@ -58,10 +59,8 @@ const TechniqueInfo& DepthComplexitySampling2008::info() const {
                    "LESS, the program testing the half's planes)"),
        param::choice("wedges", {"tight", "sphere"}, "tight",
                      "rect lights: wedges from the light's pyramids, or from its bounding sphere"),
-       param::choice("arithmetic", {"emulated", "exact"}, "emulated",
-                     "emulated: the GPU passes in their formats; exact: the same algorithm per "
-                     "pixel on the CPU in double with integer counters and exact sample "
-                     "positions (the twin that splits the error into precision and algorithm)")}};
+       param::arithmetic("the same algorithm per pixel on the CPU in double (integer counters, "
+                         "exact-float sample positions, no tables)")}};
   return kInfo;
 }
 
@@ -99,30 +98,6 @@ struct Dcs08Options {
   }
 };
 
-SoftShadowLight softLight(const Light& l) {
-  SoftShadowLight s;
-  s.rect = l.type == LightType::Rect;
-  s.center = l.center;
-  s.radius = l.radius;
-  s.half_u = l.half_u;
-  s.half_v = l.half_v;
-  return s;
-}
-
-shaders::DcsLightT<float> programLight(const Light& l) {
-  shaders::DcsLightT<float> p;
-  p.rect = l.type == LightType::Rect;
-  p.center = glm::vec3(l.center);
-  p.radius = static_cast<float>(l.radius);
-  if (p.rect) {
-    p.half_u = static_cast<float>(glm::length(l.half_u));
-    p.half_v = static_cast<float>(glm::length(l.half_v));
-    p.u = glm::vec3(glm::normalize(l.half_u));
-    p.v = glm::vec3(glm::normalize(l.half_v));
-  }
-  return p;
-}
-
 // Additive blending into the first `targets` colour targets, the others off.
 raster::PipelineState counterWrites(raster::PipelineState s, int targets) {
   for (int t = 0; t < raster::kMaxColorTargets; ++t) {
@@ -149,7 +124,7 @@ class CounterPasses {
         positions_texture_(raster::Texture::tex2D(positions_)),
         samples_texture_(raster::Texture::tex1D(samples_)),
         transforms_texture_(raster::Texture::tex2D(transforms_)) {
-    settings_.light = programLight(pass.scene.lights[static_cast<size_t>(pass.light)]);
+    settings_.light = dcsLight<float>(pass.scene.lights[static_cast<size_t>(pass.light)]);
     settings_.samples = o.samples;
     settings_.byte_positions = o.byte_positions;
     settings_.discrete = o.discrete;
@@ -281,12 +256,8 @@ void CounterPasses::initialiseCounters() {
 }
 
 void CounterPasses::drawHalves(const std::vector<DcsEdge>& edges, int half) {
-  const raster::PipelineState mark = stencilMarkPass();
-  const raster::PipelineState shade = counterWrites(stencilMarkedShadePass(), settings_.targets);
-  raster::PipelineState shade_eye_inside = shade;
-  shade_eye_inside.depth_stencil.stencil_test = false;
-  const raster::PipelineState unculled = counterWrites(
-      additiveFacesPass(raster::CompareFunc::Less, raster::CullMode::Back), settings_.targets);
+  const CulledSolidStates states = culledSolidStates(
+      [&](raster::PipelineState s) { return counterWrites(s, settings_.targets); });
   pass_.framebuffer.depth_stencil->clearStencil(0);
   std::vector<shaders::DcsEdgeConstants> constants(edges.size());
   std::vector<std::vector<glm::vec4>> clip(edges.size());
@@ -316,16 +287,8 @@ void CounterPasses::drawHalves(const std::vector<DcsEdge>& edges, int half) {
     fs.settings = &settings_;
     fs.edge = &c;
     fs.counts = &counts[i * shaders::kDcsCounts];
-    const std::span<const glm::vec4> tris(clip[i]);
-    if (!options_.culling) {
-      pass_.device.draw(target, unculled, tris, shaders::ClipPositionVertex{}, fs);
-    } else if (eye_inside) {
-      pass_.device.draw(target, shade_eye_inside, tris, shaders::ClipPositionVertex{}, fs);
-    } else {
-      pass_.device.draw(pass_.framebuffer, mark, tris, shaders::ClipPositionVertex{},
-                        raster::NullFragment{});
-      pass_.device.draw(target, shade, tris, shaders::ClipPositionVertex{}, fs);
-    }
+    drawCulledSolid(pass_.device, pass_.framebuffer, target, states, options_.culling, eye_inside,
+                    std::span<const glm::vec4>(clip[i]), fs);
   }
   pass_.log.add(batch.submit());
   for (size_t i = 0; i < edges.size(); ++i)
@@ -393,7 +356,7 @@ void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePat
     PassScope halves(pass.log, "half-wedges (outer, then inner)");
     DcsEdgeStats stats;
     const std::vector<DcsEdge> edges =
-        dcsEdges(pass, softLight(light), receiverBounds(pass.scene), {o.tight_rect}, stats);
+        dcsEdges(pass, softShadowLight(light), receiverBounds(pass.scene), {o.tight_rect}, stats);
     cp.drawHalves(edges, 1);  // outer: the adding half
     cp.drawHalves(edges, 0);
     pass.log.count("potential_silhouette_edges", stats.potential);

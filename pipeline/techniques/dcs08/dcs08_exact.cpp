@@ -23,36 +23,16 @@ namespace {
 
 using glm::dvec3;
 
-shaders::DcsLightT<double> twinLight(const Light& l) {
-  shaders::DcsLightT<double> p;
-  p.rect = l.type == LightType::Rect;
-  p.center = l.center;
-  p.radius = l.radius;
-  if (p.rect) {
-    p.half_u = glm::length(l.half_u);
-    p.half_v = glm::length(l.half_v);
-    p.u = glm::normalize(l.half_u);
-    p.v = glm::normalize(l.half_v);
-  }
-  return p;
-}
-
 // The hard volumes from the centre, as the stencil pass counts them.
 VolumeQuads centreQuads(const VisibilityPass& pass, const dvec3& c) {
   const WedgeBounds bounds = wedgeBounds(pass.scene, c);
   const dvec3 eye = pass.scene.camera.eye;
   const double far = 4.0 * (glm::length(bounds.hi - bounds.lo) + glm::length(eye - c) +
                             glm::length(bounds.lo - c) + 1.0);
-  VolumeQuads quads;
-  quads.eye_count = volumesHoldingEye(pass.scene, eye, c);
-  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
-    if (!pass.scene.objects[i].casts) continue;
-    const TriangleMesh& mesh = pass.scene.objects[i].mesh;
-    addSilhouetteQuads(
-        mesh, silhouetteEdges(pass.geometry.objects[i].adjacency, trianglesFacing(mesh, c)), c, far,
-        quads);
-  }
-  return quads;
+  return casterVolumeQuads(
+      pass.scene,
+      [&](size_t i) -> const EdgeAdjacency& { return pass.geometry.objects[i].adjacency; }, eye, c,
+      far);
 }
 
 // P lifted towards the eye along the eye ray (LiftedWorldPosition's rule).
@@ -103,16 +83,10 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
                     const DcsTwinOptions& options) {
   PassScope scope(pass.log, "exact twin (double, per pixel)");
   const Light& scene_light = pass.scene.lights[static_cast<size_t>(pass.light)];
-  const shaders::DcsLightT<double> light = twinLight(scene_light);
-  SoftShadowLight soft;
-  soft.rect = light.rect;
-  soft.center = scene_light.center;
-  soft.radius = scene_light.radius;
-  soft.half_u = scene_light.half_u;
-  soft.half_v = scene_light.half_v;
+  const shaders::DcsLightT<double> light = dcsLight<double>(scene_light);
   DcsEdgeStats stats;
-  const std::vector<DcsEdge> edges =
-      dcsEdges(pass, soft, receiverBounds(pass.scene), options.wedges, stats);
+  const std::vector<DcsEdge> edges = dcsEdges(pass, softShadowLight(scene_light),
+                                              receiverBounds(pass.scene), options.wedges, stats);
   const VolumeQuads quads = centreQuads(pass, scene_light.center);
   const SurfaceIds ids = surfaceIds(pass.device, pass.framebuffer, pass.geometry);
   const int w = pass.visibility.width(), h = pass.visibility.height();

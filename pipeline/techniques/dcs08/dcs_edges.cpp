@@ -29,6 +29,16 @@ shaders::DcsEdgeFaces<double> edgeFaces(const TriangleMesh& mesh, const EdgeAdja
 
 }  // namespace
 
+SoftShadowLight softShadowLight(const Light& l) {
+  SoftShadowLight s;
+  s.rect = l.type == LightType::Rect;
+  s.center = l.center;
+  s.radius = l.radius;
+  s.half_u = l.half_u;
+  s.half_v = l.half_v;
+  return s;
+}
+
 std::vector<DcsEdge> dcsEdges(const VisibilityPass& pass, const SoftShadowLight& light,
                               const WedgeBounds& bounds, const SoftShadowWedgeOptions& options,
                               DcsEdgeStats& stats) {

@@ -11,6 +11,8 @@
 
 #include <vector>
 
+#include <glm/geometric.hpp>
+
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/techniques/ssv03/ssv_wedges.hpp"
 #include "shaders_cpp/dcs08/edge_samples.hpp"
@@ -32,6 +34,24 @@ struct DcsEdgeStats {
   uint64_t too_many_faces =
       0;  // edges with more triangles than the program tests (the rest ignored)
 };
+
+// The scene's light as the wedge builder and as the program (T = float) or
+// the twin (T = double) see it.
+SoftShadowLight softShadowLight(const Light& l);
+template <class T>
+shaders::DcsLightT<T> dcsLight(const Light& l) {
+  shaders::DcsLightT<T> p;
+  p.rect = l.type == LightType::Rect;
+  p.center = glm::vec<3, T>(l.center);
+  p.radius = static_cast<T>(l.radius);
+  if (p.rect) {
+    p.half_u = static_cast<T>(glm::length(l.half_u));
+    p.half_v = static_cast<T>(glm::length(l.half_v));
+    p.u = glm::vec<3, T>(glm::normalize(l.half_u));
+    p.v = glm::vec<3, T>(glm::normalize(l.half_v));
+  }
+  return p;
+}
 
 std::vector<DcsEdge> dcsEdges(const VisibilityPass& pass, const SoftShadowLight& light,
                               const WedgeBounds& bounds, const SoftShadowWedgeOptions& options,

@@ -76,9 +76,12 @@ raster::ColorSurface decorrelationTexture(const SamplePattern& p) {
   const int tile = std::max(p.tile, 1);
   raster::ColorSurface s(tile, tile, raster::ColorFormat::RGBA32F);
   s.clearColor(glm::vec4(1, 0, 0, 1));
-  for (int y = 0; y < p.tile; ++y)
-    for (int x = 0; x < p.tile; ++x)
-      putTexel(s, x, y, p.transforms[static_cast<size_t>(y * p.tile + x)]);
+  for (int y = 0; y < p.tile; ++y) {
+    for (int x = 0; x < p.tile; ++x) {
+      const int entry = y * p.tile + x;
+      putTexel(s, x, y, p.transforms[static_cast<size_t>(entry)]);
+    }
+  }
   return s;
 }
 

@@ -8,6 +8,7 @@
 
 #include "pipeline/geometry/light_emission.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
+#include "pipeline/passes/culled_solids.hpp"
 #include "pipeline/passes/pass_states.hpp"
 #include "pipeline/passes/receivers.hpp"
 #include "pipeline/passes/shadow_volumes.hpp"
@@ -74,10 +75,8 @@ const TechniqueInfo& SoftShadowVolumes2003::info() const {
            "split", 1, 4, 1,
            "rect lights: split into n x n smaller lights, V averaged (the paper's section 5.2; "
            "textured: weighted by each part's emission, dark parts skipped)"),
-       param::choice("arithmetic", {"emulated", "exact"}, "emulated",
-                     "emulated: the GPU passes in their formats; exact: the same algorithm per "
-                     "pixel on the CPU in double (no tables, packing or buffer rounding), the "
-                     "twin that splits the error into precision and algorithm")}};
+       param::arithmetic("the same algorithm per pixel on the CPU in double (no tables, packing "
+                         "or buffer rounding)")}};
   return kInfo;
 }
 
@@ -302,13 +301,8 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
   stats_.through_light += stats.through_light;
   stats_.open_ends += stats.open_ends;
   stats_.dropped_radial += stats.dropped_radial;
-  const raster::PipelineState mark = stencilMarkPass();
-  const raster::PipelineState shade = loopWrites(stencilMarkedShadePass());
-  raster::PipelineState shade_eye_inside = shade;  // no front faces to mark
-  shade_eye_inside.depth_stencil.stencil_test = false;
-  // Front faces in front of the receiver, the half's planes tested in the program.
-  const raster::PipelineState unculled =
-      loopWrites(additiveFacesPass(raster::CompareFunc::Less, raster::CullMode::Back));
+  const CulledSolidStates states =
+      culledSolidStates([&](raster::PipelineState s) { return loopWrites(s); });
 
   pass_.framebuffer.depth_stencil->clearStencil(0);  // the culling's marks start at 0
   const size_t halves = wedges.size() * 2;
@@ -338,16 +332,8 @@ void LightPasses::drawWedgeHalves(const std::vector<SoftShadowWedge>& wedges,
       fs.counts = &counts[k * shaders::kSsvCounts];
       raster::Framebuffer target = pass_.framebuffer;
       target.color[0] = half == 0 ? &inner_ : &outer_;
-      const std::span<const glm::vec4> tris(clip[k]);
-      if (!options_.culling) {
-        pass_.device.draw(target, unculled, tris, shaders::ClipPositionVertex{}, fs);
-      } else if (wedge.eye_inside[half]) {
-        pass_.device.draw(target, shade_eye_inside, tris, shaders::ClipPositionVertex{}, fs);
-      } else {
-        pass_.device.draw(pass_.framebuffer, mark, tris, shaders::ClipPositionVertex{},
-                          raster::NullFragment{});
-        pass_.device.draw(target, shade, tris, shaders::ClipPositionVertex{}, fs);
-      }
+      drawCulledSolid(pass_.device, pass_.framebuffer, target, states, options_.culling,
+                      wedge.eye_inside[half], std::span<const glm::vec4>(clip[k]), fs);
     }
   }
   pass_.log.add(batch.submit());

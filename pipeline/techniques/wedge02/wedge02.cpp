@@ -67,10 +67,8 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
        param::flag("connect_parallel", true,
                    "join a dropped edge's neighbours at its end nearer the light (else their ends "
                    "stay open)"),
-       param::choice("arithmetic", {"emulated", "exact"}, "emulated",
-                     "emulated: the GPU passes in their formats; exact: the same wedges and "
-                     "program per pixel on the CPU in double (no LI rounding or buffer), the twin "
-                     "that splits the error into precision and algorithm")}};
+       param::arithmetic("the same wedges and program per pixel on the CPU in double (no LI "
+                         "rounding or buffer)")}};
   return kInfo;
 }
 

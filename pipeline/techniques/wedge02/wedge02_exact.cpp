@@ -44,18 +44,12 @@ std::vector<shaders::WedgeConstantsT<double>> twinWedges(VisibilityPass& pass, c
 
 // The hard volumes from c, for umbra=hard.
 VolumeQuads hardVolumes(VisibilityPass& pass, const dvec3& c, const WedgeBounds& bounds) {
-  VolumeQuads quads;
   const dvec3 eye = pass.scene.camera.eye;
-  quads.eye_count = volumesHoldingEye(pass.scene, eye, c);
   const double far = 4.0 * (glm::length(bounds.hi - bounds.lo) + glm::length(eye - c) + 1.0);
-  for (size_t i = 0; i < pass.scene.objects.size(); ++i) {
-    if (!pass.scene.objects[i].casts) continue;
-    const TriangleMesh& mesh = pass.scene.objects[i].mesh;
-    addSilhouetteQuads(
-        mesh, silhouetteEdges(pass.geometry.objects[i].adjacency, trianglesFacing(mesh, c)), c, far,
-        quads);
-  }
-  return quads;
+  return casterVolumeQuads(
+      pass.scene,
+      [&](size_t i) -> const EdgeAdjacency& { return pass.geometry.objects[i].adjacency; }, eye, c,
+      far);
 }
 
 }  // namespace
