@@ -98,7 +98,11 @@ class SampleSet {
         weights_(weights),
         pattern_(pattern),
         count_(pattern != nullptr ? static_cast<size_t>(pattern->size()) : samples.size()) {
-    if (pattern_ != nullptr) return;
+    if (pattern_ != nullptr) {
+      if (hasEmission(light))
+        grid_ = std::make_unique<shaders::EmissionGrid<double>>(emissionGrid(light));
+      return;
+    }
     const bool facing = light.type == LightType::Sphere && light.radius > 0.0;
     if (fixed_.empty() && !facing) {
       for (const glm::dvec2& u : samples)
@@ -110,26 +114,43 @@ class SampleSet {
     }
   }
   size_t size() const { return count_; }
-  const std::vector<double>& weights() const { return weights_; }
   DiskFrame frame(const RayStart& start) const {
     return disk_.empty() ? DiskFrame{} : diskFrameFacing(light_, start.point);
   }
   glm::dvec3 point(size_t s, const DiskFrame& frame) const {
     return disk_.empty() ? fixed_[s] : diskPoint(light_, frame, disk_[s]);
   }
-  // The pattern's points for pixel (x, y), as seen from the start.
-  void atPixel(int x, int y, const RayStart& start, std::vector<glm::dvec3>& points) const {
+  // The points for pixel (x, y), as seen from the start, and their weights
+  // (the set's own, or with a pattern on a textured light the emission
+  // under each pixel's point, normalised; empty: unweighted).
+  void atPixel(int x, int y, const RayStart& start, std::vector<glm::dvec3>& points,
+               std::vector<double>& weights) const {
     points.clear();
+    weights.clear();
     if (pattern_ == nullptr) {
+      weights = weights_;
       const DiskFrame f = frame(start);
       for (size_t s = 0; s < count_; ++s)
         points.push_back(point(s, f));
       return;
     }
-    for (int s = 0; s < pattern_->size(); ++s)
-      points.push_back(patternWorldPoint(light_, start.point, pattern_->pointAt(s, x, y)));
+    double total = 0.0;
+    for (int s = 0; s < pattern_->size(); ++s) {
+      const glm::dvec2 q = pattern_->pointAt(s, x, y);
+      points.push_back(patternWorldPoint(light_, start.point, q));
+      if (grid_ != nullptr) {
+        weights.push_back(emissionDensity(*grid_, q));
+        total += weights.back();
+      }
+    }
+    if (grid_ == nullptr) return;
+    if (!(total > 0.0)) {  // no point on an emitting texel: V = 1, as dcs08 has it
+      weights.assign(weights.size(), 1.0 / static_cast<double>(weights.size()));
+      return;
+    }
+    for (double& w : weights)
+      w /= total;
   }
-  bool dark(size_t s) const { return !weights_.empty() && weights_[s] == 0.0; }  // no ray
 
  private:
   const Light& light_;
@@ -138,6 +159,7 @@ class SampleSet {
   const std::vector<double>& weights_;
   const SamplePattern* pattern_;
   size_t count_;
+  std::unique_ptr<shaders::EmissionGrid<double>> grid_;  // a pattern on a textured light
 };
 
 // Origin, direction and extent of the ray from the start to sample point q:
@@ -155,11 +177,11 @@ ShadowRay shadowRay(const RayStart& start, const glm::dvec3& q) {
 
 // V from which samples were seen: the visible share of the count, or of the
 // summed weights of a textured light (they sum to 1).
-float shareVisible(const SampleSet& set, const std::vector<uint8_t>& lit) {
-  if (!set.weights().empty()) {
+float shareVisible(const std::vector<double>& weights, const std::vector<uint8_t>& lit) {
+  if (!weights.empty()) {
     double visible_weight = 0.0;
     for (size_t s = 0; s < lit.size(); ++s)
-      if (lit[s]) visible_weight += set.weights()[s];
+      if (lit[s]) visible_weight += weights[s];
     return static_cast<float>(visible_weight);
   }
   int visible = 0;
@@ -169,13 +191,13 @@ float shareVisible(const SampleSet& set, const std::vector<uint8_t>& lit) {
 }
 
 // Which samples the start sees, one rtcOccluded1 per ray (the pinned mode).
-void traceSingle(RTCScene occluders, const SampleSet& set, const RayStart& start,
+void traceSingle(RTCScene occluders, const std::vector<double>& weights, const RayStart& start,
                  const std::vector<glm::dvec3>& points, std::vector<uint8_t>& lit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   for (size_t s = 0; s < lit.size(); ++s) {
     lit[s] = 0;
-    if (set.dark(s)) continue;
+    if (!weights.empty() && weights[s] == 0.0) continue;  // a dark sample: no ray
     const ShadowRay r = shadowRay(start, points[s]);
     RTCRay ray{};
     ray.org_x = r.org.x;
@@ -193,7 +215,7 @@ void traceSingle(RTCScene occluders, const SampleSet& set, const RayStart& start
 }
 
 // The same rays sixteen at a time (rtcOccluded16; the fast mode).
-void tracePackets(RTCScene occluders, const SampleSet& set, const RayStart& start,
+void tracePackets(RTCScene occluders, const std::vector<double>& weights, const RayStart& start,
                   const std::vector<glm::dvec3>& points, std::vector<uint8_t>& lit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
@@ -201,7 +223,7 @@ void tracePackets(RTCScene occluders, const SampleSet& set, const RayStart& star
     alignas(64) RTCRay16 rays{};
     alignas(64) int valid[16] = {};
     for (size_t k = 0; k < 16 && s0 + k < lit.size(); ++k) {
-      if (set.dark(s0 + k)) continue;
+      if (!weights.empty() && weights[s0 + k] == 0.0) continue;
       const ShadowRay r = shadowRay(start, points[s0 + k]);
       rays.org_x[k] = r.org.x;
       rays.org_y[k] = r.org.y;
@@ -252,8 +274,6 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   key.value(options.fixed_samples);
   key.value(options.fast);
   if (options.pattern != nullptr) {
-    if (!weights.empty())
-      throw InputError("reference: a per-pixel sample pattern cannot weigh a textured light");
     const SamplePattern& p = *options.pattern;
     key.value(p.tile);
     key.add(p.points.data(), p.points.size() * sizeof(glm::vec2));
@@ -314,6 +334,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
     tbb::parallel_for(0, h, [&](int y) {
       std::vector<uint8_t> lit(set.size());
       std::vector<glm::dvec3> points;
+      std::vector<double> pixel_weights;
       RTCIntersectContext ctx;
       rtcInitIntersectContext(&ctx);
       for (int x = 0; x < w; ++x) {
@@ -341,12 +362,12 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
         if (object[i] < 0) continue;
         ref.receiver[i] = scene.objects[static_cast<size_t>(object[i])].receives ? 1 : 0;
         const RayStart start = startOn(scene, object[i], triangle[i], position[i]);
-        set.atPixel(x, y, start, points);
+        set.atPixel(x, y, start, points, pixel_weights);
         if (options.fast)
-          tracePackets(casters->scene, set, start, points, lit);
+          tracePackets(casters->scene, pixel_weights, start, points, lit);
         else
-          traceSingle(casters->scene, set, start, points, lit);
-        ref.visibility[i] = shareVisible(set, lit);
+          traceSingle(casters->scene, pixel_weights, start, points, lit);
+        ref.visibility[i] = shareVisible(pixel_weights, lit);
       }
       const int done = ++rows_done;
       if (options.progress) {

@@ -54,7 +54,15 @@ struct DcsSettings {
   const raster::Texture* transforms = nullptr;     // RGBA32F tile of (m00, m01, m10, m11), or null
   int tile = 1;
   DcsTables tables;
+  // A textured rect light's emission density (R32F, columns x rows over
+  // [-1, 1]^2, row 0 at t = -1), fetched nearest at each sample; or null.
+  const raster::Texture* emission = nullptr;
 };
+
+// Sample k's point at a pixel of decorrelation m: M^T p.
+inline glm::vec2 pixelSamplePoint(const glm::vec4& m, const glm::vec2& p) {
+  return {m.x * p.x + m.z * p.y, m.y * p.x + m.w * p.y};
+}
 
 // The base pattern's unit coordinates as the program reads them.
 inline void loadSamplePoints(const DcsSettings& s, std::array<glm::vec2, kDcsMaxSamples>& out) {
@@ -265,35 +273,137 @@ struct DcsInit {
 enum DcsResolveCount {
   kDcsNegativeChannels = 0,  // channels below 0: a borrow the counters show
   kDcsInexactChannels = 1,   // channels at or past 2^24: integers may have been lost
-  kDcsResolveCounts = 2
+  kDcsDarkPixels = 2,        // textured light: no sample of the pixel on an emitting texel
+  kDcsResolveCounts = 3
 };
 
-// V = 1 - (occluded samples) / N, the count exact and one rounding.
+// V = 1 - (occluded samples) / N, the count exact and one rounding; a
+// textured light's samples weighted by the emission under each (the
+// slides' V = (1/N) sum_i (L_i - L_i Sat(D_i)), normalised by sum_i L_i so
+// that an untextured light is the same formula): V = sum over the visible
+// samples of L_i / sum of L_i, summed in sample order.
 struct DcsVisibility {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   std::array<const raster::Texture*, kDcsMaxTargets> counters{};
-  FloatCounters layout;
-  int samples = 16;
-  int targets = 1;
+  const DcsSettings* settings = nullptr;
   std::atomic<uint64_t>* counts = nullptr;  // kDcsResolveCounts
-  std::array<const raster::Texture*, kDcsMaxTargets> sampledTextures() const { return counters; }
+  std::array<const raster::Texture*, kDcsMaxTargets + 3> sampledTextures() const {
+    std::array<const raster::Texture*, kDcsMaxTargets + 3> t{};
+    for (int i = 0; i < kDcsMaxTargets; ++i)
+      t[static_cast<size_t>(i)] = counters[static_cast<size_t>(i)];
+    t[kDcsMaxTargets] = settings->emission;
+    t[kDcsMaxTargets + 1] = settings->emission != nullptr ? settings->sample_points : nullptr;
+    t[kDcsMaxTargets + 2] = settings->emission != nullptr ? settings->transforms : nullptr;
+    return t;
+  }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    const DcsSettings& s = *settings;
+    const FloatCounters& layout = s.layout;
     const int n = layout.per_channel;
-    int occluded = 0;
-    for (int t = 0; t < targets; ++t) {
+    std::array<bool, kDcsMaxSamples> occluded{};
+    int occluded_count = 0;
+    for (int t = 0; t < s.targets; ++t) {
       const glm::vec4 texel = counters[static_cast<size_t>(t)]->fetch(in.x, in.y);
       for (int c = 0; c < 4; ++c) {
         const int first = (4 * t + c) * n;
-        if (first >= samples) break;
+        if (first >= s.samples) break;
         if (texel[c] < 0.0f) counts[kDcsNegativeChannels].fetch_add(1, std::memory_order_relaxed);
         if (std::fabs(texel[c]) >= 16777216.0f)
           counts[kDcsInexactChannels].fetch_add(1, std::memory_order_relaxed);
-        for (int i = 0; i < n && first + i < samples; ++i)
-          occluded += layout.counter(texel[c], i) > 0.0f ? 1 : 0;
+        for (int i = 0; i < n && first + i < s.samples; ++i) {
+          const bool o = layout.counter(texel[c], i) > 0.0f;
+          occluded[static_cast<size_t>(first + i)] = o;
+          occluded_count += o ? 1 : 0;
+        }
       }
     }
-    const float v = static_cast<float>(samples - occluded) / static_cast<float>(samples);
-    out.color[0] = glm::vec4(v, 0.0f, 0.0f, 1.0f);
+    if (s.emission == nullptr) {
+      const float v =
+          static_cast<float>(s.samples - occluded_count) / static_cast<float>(s.samples);
+      out.color[0] = glm::vec4(v, 0.0f, 0.0f, 1.0f);
+      return;
+    }
+    out.color[0] = glm::vec4(weightedVisibility(s, *in.model, in.x, in.y, occluded), 0, 0, 1);
+  }
+  float weightedVisibility(const DcsSettings& s, const raster::PrecisionModel& model, int x, int y,
+                           const std::array<bool, kDcsMaxSamples>& occluded) const {
+    std::array<glm::vec2, kDcsMaxSamples> points;
+    loadSamplePoints(s, points);
+    const glm::vec4 m = s.transforms != nullptr ? s.transforms->fetch(x % s.tile, y % s.tile)
+                                                : glm::vec4(1, 0, 0, 1);
+    float visible = 0.0f, total = 0.0f;
+    for (int k = 0; k < s.samples; ++k) {
+      const glm::vec2 q = pixelSamplePoint(m, points[static_cast<size_t>(k)]);
+      const float l = raster::sample(*s.emission, raster::SamplerState{}, model,
+                                     (q.x + 1.0f) * 0.5f, (q.y + 1.0f) * 0.5f)
+                          .r;
+      total += l;
+      if (!occluded[static_cast<size_t>(k)]) visible += l;
+    }
+    if (!(total > 0.0f)) {
+      counts[kDcsDarkPixels].fetch_add(1, std::memory_order_relaxed);
+      return 1.0f;
+    }
+    return visible / total;
+  }
+};
+
+// The interleaved-sampling filter (Keller & Heidrich 2001; Segovia et al.
+// 2006: interleaved patterns recombined after shading): each receiver's V
+// becomes the mean of V over the 4 x 4 window [x - 1, x + 2] x [y - 1, y + 2]
+// (the tile of 16 patterns around it) among the receivers whose point lies
+// within `reach` pixel footprints of its own (footprint = distance to the
+// eye x `pixel_angle`): the discontinuity test that keeps a caster's V off
+// the ground behind it. Summed in window order, one division.
+template <class T>
+struct InterleaveWindow {
+  glm::vec<3, T> eye{0};
+  T pixel_angle = 0;  // 2 tan(fov_y / 2) / height
+  T reach = 2;  // measured best of 2, 4 and 8 on default at 512² (precision.md §24)
+  // `at(x, y, p, v)` gives pixel (x, y)'s point and V, false off the receivers.
+  template <class At>
+  T filtered(int x, int y, const glm::vec<3, T>& centre, T centre_v, const At& at) const {
+    const glm::vec<3, T> d = centre - eye;
+    const T footprint = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z) * pixel_angle * reach;
+    T sum = 0;
+    int count = 0;
+    for (int dy = -1; dy <= 2; ++dy) {
+      for (int dx = -1; dx <= 2; ++dx) {
+        glm::vec<3, T> p{0};
+        T v = 0;
+        if (dx == 0 && dy == 0) {
+          p = centre, v = centre_v;
+        } else if (!at(x + dx, y + dy, p, v)) {
+          continue;
+        }
+        const glm::vec<3, T> e = p - centre;
+        if (!(e.x * e.x + e.y * e.y + e.z * e.z <= footprint * footprint)) continue;
+        sum += v;
+        ++count;
+      }
+    }
+    return sum / static_cast<T>(count);
+  }
+};
+
+struct DcsInterleaveFilter {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const raster::Texture* positions = nullptr;   // w = 0 off the receivers
+  const raster::Texture* visibility = nullptr;  // V before the filter (R32F)
+  InterleaveWindow<float> window;
+  std::array<const raster::Texture*, 2> sampledTextures() const { return {positions, visibility}; }
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    const glm::vec4 c = positions->fetch(in.x, in.y);
+    const float v = visibility->fetch(in.x, in.y).r;
+    const float f =
+        window.filtered(in.x, in.y, glm::vec3(c), v, [&](int x, int y, glm::vec3& p, float& pv) {
+          const glm::vec4 q = positions->fetch(x, y);
+          if (q.w == 0.0f) return false;  // outside or no receiver
+          p = glm::vec3(q);
+          pv = visibility->fetch(x, y).r;
+          return true;
+        });
+    out.color[0] = glm::vec4(f, 0.0f, 0.0f, 1.0f);
   }
 };
 

@@ -110,6 +110,34 @@ TEST(Dcs08SameSamples, CountsTheVisibleSamplesTheRayTracerFinds) {
   }
 }
 
+// A textured rect light: each sample weighted by the emission under its
+// pixel's point, as the reference weighs the same points.
+TEST(Dcs08SameSamples, WeighATexturedLightsSamplesAsTheRayTracerDoes) {
+  const pipeline::Scene s = shipped("textured");
+  const int size = 96, samples = 64;
+  pipeline::RenderResult r;
+  const std::vector<float> v = testing_support::renderTechniqueV(
+      s, "dcs08", {{"positions", "float"}, {"coverage", "naive"}}, size, &r);
+  EXPECT_EQ(testing_support::techniqueCounter(r, "pixels_with_no_emitting_sample"), 0u);
+  const pipeline::SamplePattern pattern =
+      pipeline::samplePattern(s.lights[0].type, samples, 1, false, 16);
+  pipeline::ReferenceOptions ro;
+  ro.pattern = &pattern;
+  ro.threads = 2;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  size_t receivers = 0, differ = 0, penumbra = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!ref.receiver[i]) continue;
+    ++receivers;
+    penumbra += ref.visibility[i] > 0.0f && ref.visibility[i] < 1.0f;
+    differ += std::fabs(v[i] - ref.visibility[i]) > 1e-5f;
+  }
+  EXPECT_GT(penumbra, 200u);  // the weights matter somewhere
+  EXPECT_LE(differ * 1000, 2 * receivers) << differ << " of " << receivers;
+  std::printf("textured: %zu of %zu receiver pixels differ by more than 1e-5 (%zu in penumbra)\n",
+              differ, receivers, penumbra);
+}
+
 // The layout rule's edges (counter_layout.hpp): the smallest base whose
 // counters hold the largest hard count + 1, among those that fit.
 TEST(Dcs08Layout, TheSmallestBaseThatHoldsTheHardCountAndFits) {
@@ -153,10 +181,21 @@ TEST(Dcs08Twin, IsTheEmulationWithItsRoundingTurnedOff) {
     }
     EXPECT_LE(differ, 40u) << name;
     EXPECT_GT(paper_differ, differ) << name;  // the bytes and tables cost something
+    // The interleave filter in double over the twin's V, in float over the emulation's.
+    const std::vector<float> twin_il = testing_support::renderTechniqueV(
+        s, "dcs08", {{"arithmetic", "exact"}, {"interleave", "true"}, {"samples", "16"}}, 128);
+    const std::vector<float> il = testing_support::renderTechniqueV(
+        s, "dcs08",
+        {{"positions", "float"}, {"coverage", "naive"}, {"interleave", "true"}, {"samples", "16"}},
+        128);
+    size_t il_differ = 0;
+    for (size_t i = 0; i < twin.size(); ++i)
+      il_differ += std::fabs(twin_il[i] - il[i]) > 1e-5f;
+    EXPECT_LE(il_differ, 200u) << name;  // a differing V spreads over its 4 x 4 window
     std::printf(
         "%s: the twin differs from the float emulation on %zu pixels, from the paper's "
-        "configuration on %zu\n",
-        name, differ, paper_differ);
+        "configuration on %zu; interleaved, on %zu\n",
+        name, differ, paper_differ, il_differ);
   }
 }
 

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <array>
 #include <atomic>
+#include <cstring>
 #include <memory>
 
 #include <glm/geometric.hpp>
 
+#include "pipeline/geometry/light_emission.hpp"
 #include "pipeline/geometry/sample_pattern.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
 #include "pipeline/passes/culled_solids.hpp"
@@ -50,6 +52,10 @@ const TechniqueInfo& DepthComplexitySampling2008::info() const {
                       "tile of per-pixel pattern transforms (a rotation on disks, one of the "
                       "square's 8 symmetries on rects); 0: every pixel the same pattern"),
        param::integer("seed", 0, 1 << 30, 1, "the sample pattern's and the tile's seed"),
+       param::flag("interleave", false,
+                   "4x4 interleaved sampling: the tile is 4 x 4 (decorrelation ignored) and a "
+                   "filtering pass recombines its 16 patterns (the mean over the 4 x 4 window "
+                   "of the receivers within 2 pixel footprints)"),
        param::number("lift", 0.0, 1.0 / 64.0, 1.0 / 1048576.0,
                      "receiver points lifted off their surface along the eye ray by this times "
                      "their largest coordinate (so a caster's own surface counts it for the "
@@ -75,6 +81,7 @@ struct Dcs08Options {
   bool byte_positions = true;
   int decorrelation = 16;
   uint64_t seed = 1;
+  bool interleave = false;
   double lift = 1.0 / 1048576.0;
   bool culling = true;
   bool tight_rect = true;
@@ -90,6 +97,8 @@ struct Dcs08Options {
     o.byte_positions = p.choice("positions") == "byte";
     o.decorrelation = p.integer("decorrelation");
     o.seed = static_cast<uint64_t>(p.integer("seed"));
+    o.interleave = p.boolean("interleave");
+    if (o.interleave) o.decorrelation = 4;
     o.lift = p.number("lift");
     o.culling = p.boolean("culling");
     o.tight_rect = p.choice("wedges") == "tight";
@@ -137,9 +146,14 @@ class CounterPasses {
     if (pattern.tile > 0) pass.log.noteBuffer("decorrelation tile", transforms_);
     pass.log.noteBuffer("lifted depth-stencil", lifted_depth_);
     if (o.discrete) buildEdgeLut(pattern);
+    const Light& light = pass.scene.lights[static_cast<size_t>(pass.light)];
+    if (hasEmission(light)) emissionTexture(light);
   }
 
   void receiverPositions();
+  // A textured light's emission density as an R32F texture (the slides'
+  // per-light LUT), which the resolve weighs each sample by.
+  void emissionTexture(const Light& light);
   // The slides' edge LUT from the pattern, its own pass so stats.json times it.
   void buildEdgeLut(const SamplePattern& pattern);
   // The hard volumes from the light centre counted at the lifted points,
@@ -150,7 +164,9 @@ class CounterPasses {
   void allocateCounters(const CounterLayout& layout);
   void initialiseCounters();
   void drawHalves(const std::vector<DcsEdge>& edges, int half);
-  void resolve();
+  void resolve(raster::ColorSurface& out);
+  // V recombined over the interleaved tile (DcsInterleaveFilter).
+  void filterInterleaved(const raster::ColorSurface& raw);
   void countInto(PassLog& log) const;
   std::vector<NamedBuffer> counterBuffers() const;
 
@@ -167,8 +183,8 @@ class CounterPasses {
   const Dcs08Options& options_;
   raster::ColorSurface positions_;
   raster::DepthStencilSurface lifted_depth_;
-  raster::ColorSurface samples_, transforms_;
-  raster::Texture positions_texture_, samples_texture_, transforms_texture_;
+  raster::ColorSurface samples_, transforms_, emission_{1, 1, raster::ColorFormat::R32F};
+  raster::Texture positions_texture_, samples_texture_, transforms_texture_, emission_texture_;
   std::unique_ptr<EdgeLut> lut_;
   std::vector<std::unique_ptr<raster::ColorSurface>> counters_;
   std::vector<raster::Texture> counter_textures_;
@@ -176,6 +192,20 @@ class CounterPasses {
   std::array<uint64_t, shaders::kDcsCounts> counts_{};
   uint64_t halves_ = 0, eye_inside_ = 0;
 };
+
+void CounterPasses::emissionTexture(const Light& light) {
+  const shaders::EmissionGrid<double> grid = emissionGrid(light);
+  emission_ = raster::ColorSurface(grid.columns, grid.rows, raster::ColorFormat::R32F);
+  for (int j = 0; j < grid.rows; ++j) {
+    for (int i = 0; i < grid.columns; ++i) {
+      const auto d = static_cast<float>(grid.cell(i, j));
+      std::memcpy(emission_.row(j) + 4 * i, &d, 4);
+    }
+  }
+  emission_texture_ = raster::Texture::tex2D(emission_);
+  settings_.emission = &emission_texture_;
+  pass_.log.noteBuffer("per-light emission LUT", emission_);
+}
 
 void CounterPasses::buildEdgeLut(const SamplePattern& pattern) {
   PassScope scope(pass_.log, "edge LUT");
@@ -307,18 +337,27 @@ void CounterPasses::countInto(PassLog& log) const {
   log.count("half_fragments_written", counts_[shaders::kDcsWritten]);
 }
 
-void CounterPasses::resolve() {
+void CounterPasses::resolve(raster::ColorSurface& out) {
   std::array<std::atomic<uint64_t>, shaders::kDcsResolveCounts> counts{};
   shaders::DcsVisibility fs;
   for (size_t t = 0; t < counter_textures_.size(); ++t)
     fs.counters[t] = &counter_textures_[t];
-  fs.layout = settings_.layout;
-  fs.samples = settings_.samples;
-  fs.targets = settings_.targets;
+  fs.settings = &settings_;
   fs.counts = counts.data();
-  drawReceivers(pass_, pass_.visibility, raster::PipelineState{}, fs);
+  drawReceivers(pass_, out, raster::PipelineState{}, fs);
+  if (settings_.emission != nullptr)
+    pass_.log.count("pixels_with_no_emitting_sample", counts[shaders::kDcsDarkPixels].load());
   pass_.log.count("negative_channels", counts[shaders::kDcsNegativeChannels].load());
   pass_.log.count("channels_at_or_past_2^24", counts[shaders::kDcsInexactChannels].load());
+}
+
+void CounterPasses::filterInterleaved(const raster::ColorSurface& raw) {
+  const raster::Texture raw_texture = raster::Texture::tex2D(raw);
+  shaders::DcsInterleaveFilter fs;
+  fs.positions = &positions_texture_;
+  fs.visibility = &raw_texture;
+  fs.window = interleaveWindow<float>(pass_.scene, pass_.visibility.height());
+  drawReceivers(pass_, pass_.visibility, raster::PipelineState{}, fs);
 }
 
 std::vector<NamedBuffer> CounterPasses::counterBuffers() const {
@@ -367,9 +406,24 @@ void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePat
     cp.countInto(pass.log);
     halves.end(cp.counterBuffers());
   }
-  PassScope resolve(pass.log, "visibility from the counters");
-  cp.resolve();
-  resolve.end({{"V", &pass.visibility, nullptr}});
+  if (!o.interleave) {
+    PassScope resolve(pass.log, "visibility from the counters");
+    cp.resolve(pass.visibility);
+    resolve.end({{"V", &pass.visibility, nullptr}});
+    return;
+  }
+  raster::ColorSurface raw(pass.visibility.width(), pass.visibility.height(),
+                           raster::ColorFormat::R32F);
+  raw.clearColor(glm::vec4(1.0f));
+  pass.log.noteBuffer("V before the interleave filter", raw);
+  {
+    PassScope resolve(pass.log, "visibility from the counters");
+    cp.resolve(raw);
+    resolve.end({{"V (interleaved)", &raw, nullptr}});
+  }
+  PassScope filter(pass.log, "interleaved filter");
+  cp.filterInterleaved(raw);
+  filter.end({{"V", &pass.visibility, nullptr}});
 }
 
 }  // namespace
@@ -386,7 +440,7 @@ void DepthComplexitySampling2008::computeVisibility(VisibilityPass& pass) const 
   const SamplePattern pattern =
       samplePattern(light.type, o.samples, o.seed, o.byte_positions && !o.exact, o.decorrelation);
   if (o.exact) {
-    dcs08ExactTwin(pass, pattern, {{o.tight_rect}, o.lift});
+    dcs08ExactTwin(pass, pattern, {{o.tight_rect}, o.lift, o.interleave});
     return;
   }
   emulatedPasses(pass, o, pattern);

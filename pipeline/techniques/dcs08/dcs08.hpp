@@ -12,7 +12,8 @@
 // way, each half culled by ssv03's two-pass stencil test, its program adding
 // +-W to exactly the samples the edge covers as seen from the fragment
 // (shaders_cpp/dcs08: tested one by one, or through the slides' sector cube
-// map and line table); V = 1 - (1/N) sum_i Sat(D_i). The `exact` twin
+// map and line table); V = 1 - (1/N) sum_i Sat(D_i), a textured rect
+// light's samples weighted by the emission under each. The `exact` twin
 // (dcs08_exact.hpp) runs the same algorithm per pixel in double.
 #pragma once
 
@@ -24,6 +25,7 @@ class DepthComplexitySampling2008 final : public Technique {
  public:
   const TechniqueInfo& info() const override;
   void computeVisibility(VisibilityPass& pass) const override;
+  bool weighsEmission() const override { return true; }
 };
 
 }  // namespace pipeline

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cstring>
+#include <memory>
 #include <optional>
 
 #include <oneapi/tbb/parallel_for.h>
@@ -10,6 +11,7 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/frame/pass_log.hpp"
+#include "pipeline/geometry/light_emission.hpp"
 #include "pipeline/geometry/silhouettes.hpp"
 #include "pipeline/geometry/volume_counts.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
@@ -77,6 +79,41 @@ void pixelCounters(const shaders::DcsLightT<double>& light, const std::vector<Dc
     pc.negative += c < 0;
 }
 
+// The visible share of the samples, or of their emission weights.
+double visibility(const SamplePattern& pattern, const shaders::EmissionGrid<double>* grid, int x,
+                  int y, const std::vector<int>& counters) {
+  double visible = 0.0, total = 0.0;
+  for (int k = 0; k < pattern.size(); ++k) {
+    const double w = grid != nullptr ? emissionDensity(*grid, pattern.pointAt(k, x, y)) : 1.0;
+    total += w;
+    if (counters[static_cast<size_t>(k)] <= 0) visible += w;
+  }
+  return total > 0.0 ? visible / total : 1.0;
+}
+
+// The interleave filter in double over the receivers' lifted points.
+void filterInterleaved(VisibilityPass& pass, const std::vector<dvec3>& points,
+                       const std::vector<double>& values) {
+  const int w = pass.visibility.width(), h = pass.visibility.height();
+  const shaders::InterleaveWindow<double> window = interleaveWindow<double>(pass.scene, h);
+  auto at = [&](int x, int y, dvec3& p, double& v) {
+    if (x < 0 || y < 0 || x >= w || y >= h) return false;
+    const size_t i = static_cast<size_t>(y) * w + x;
+    if (values[i] < 0.0) return false;
+    p = points[i];
+    v = values[i];
+    return true;
+  };
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const size_t i = static_cast<size_t>(y) * w + x;
+      if (values[i] < 0.0) continue;
+      const auto out = static_cast<float>(window.filtered(x, y, points[i], values[i], at));
+      std::memcpy(pass.visibility.row(y) + 4 * x, &out, 4);
+    }
+  }
+}
+
 }  // namespace
 
 void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
@@ -88,11 +125,18 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
   const std::vector<DcsEdge> edges = dcsEdges(pass, softShadowLight(scene_light),
                                               receiverBounds(pass.scene), options.wedges, stats);
   const VolumeQuads quads = centreQuads(pass, scene_light.center);
+  const std::unique_ptr<shaders::EmissionGrid<double>> grid =
+      hasEmission(scene_light)
+          ? std::make_unique<shaders::EmissionGrid<double>>(emissionGrid(scene_light))
+          : nullptr;
   const SurfaceIds ids = surfaceIds(pass.device, pass.framebuffer, pass.geometry);
   const int w = pass.visibility.width(), h = pass.visibility.height();
   const Mat4 inv = inverse(pass.geometry.view_projection);
   const dvec3 eye = pass.scene.camera.eye;
   std::atomic<uint64_t> pixels{0}, terms{0}, negative{0};
+  // Each receiver's lifted point and V in double, for the interleave filter.
+  std::vector<dvec3> points(static_cast<size_t>(w) * h);
+  std::vector<double> values(points.size(), -1.0);
   // Pixels are independent: any thread count gives the same bits.
   tbb::task_arena arena(pass.device.threads());
   arena.execute([&] {
@@ -106,10 +150,10 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
         const dvec3 lifted = liftedPoint(*point, eye, options.lift);
         pixelCounters(light, edges, pattern, x, y, lifted, volumeCount(quads, eye, lifted),
                       counters, pc);
-        const auto occluded =
-            std::count_if(counters.begin(), counters.end(), [](int c) { return c > 0; });
-        const float out =
-            static_cast<float>(pattern.size() - occluded) / static_cast<float>(pattern.size());
+        const double v = visibility(pattern, grid.get(), x, y, counters);
+        points[static_cast<size_t>(y) * w + x] = lifted;
+        values[static_cast<size_t>(y) * w + x] = v;
+        const auto out = static_cast<float>(v);
         std::memcpy(pass.visibility.row(y) + 4 * x, &out, 4);
         ++row_pixels;
       }
@@ -118,6 +162,7 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
       negative += pc.negative;
     });
   });
+  if (options.interleave) filterInterleaved(pass, points, values);
   pass.log.count("twin_pixels", pixels.load());
   pass.log.count("potential_silhouette_edges", stats.potential);
   pass.log.count("radial_edges_dropped", stats.dropped_radial);

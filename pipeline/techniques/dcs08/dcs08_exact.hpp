@@ -21,7 +21,8 @@ namespace pipeline {
 
 struct DcsTwinOptions {
   SoftShadowWedgeOptions wedges;
-  double lift = 0.0;  // as the emulated positions: towards the eye along its ray
+  double lift = 0.0;        // as the emulated positions: towards the eye along its ray
+  bool interleave = false;  // the interleave filter over V, in double at the lifted points
 };
 
 // Writes V on the receiver pixels of pass.visibility; counts what it did.

@@ -14,7 +14,9 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/frame/technique.hpp"
+#include "pipeline/geometry/deterministic_math.hpp"
 #include "pipeline/techniques/ssv03/ssv_wedges.hpp"
+#include "shaders_cpp/dcs08/depth_complexity.hpp"
 #include "shaders_cpp/dcs08/edge_samples.hpp"
 
 namespace pipeline {
@@ -51,6 +53,17 @@ shaders::DcsLightT<T> dcsLight(const Light& l) {
     p.v = glm::vec<3, T>(glm::normalize(l.half_v));
   }
   return p;
+}
+
+// The interleave filter's window for this camera and image height: the
+// pixel angle 2 tan(fov_y / 2) / height from deterministicSinCos.
+template <class T>
+shaders::InterleaveWindow<T> interleaveWindow(const Scene& scene, int height) {
+  const SinCos sc = deterministicSinCos(degreesToRadians(scene.camera.fov_y_degrees) / 2.0);
+  shaders::InterleaveWindow<T> w;
+  w.eye = glm::vec<3, T>(scene.camera.eye);
+  w.pixel_angle = static_cast<T>(2.0 * sc.sin / sc.cos / height);
+  return w;
 }
 
 std::vector<DcsEdge> dcsEdges(const VisibilityPass& pass, const SoftShadowLight& light,
