@@ -138,6 +138,22 @@ TEST(Dcs08SameSamples, WeighATexturedLightsSamplesAsTheRayTracerDoes) {
               differ, receivers, penumbra);
 }
 
+// The edge LUT depends only on the pattern and its sizes: a second frame
+// with the same pattern reuses it (counted) and renders the same bits; a
+// new seed builds a new one.
+TEST(Dcs08Lut, ASecondFrameReusesTheTablesAndRendersTheSameBits) {
+  const pipeline::Scene s = shipped("overlap");
+  pipeline::RenderResult first, second, other;
+  const Settings set = {{"seed", "12345"}};
+  const std::vector<float> a = testing_support::renderTechniqueV(s, "dcs08", set, 64, &first);
+  const std::vector<float> b = testing_support::renderTechniqueV(s, "dcs08", set, 64, &second);
+  testing_support::renderTechniqueV(s, "dcs08", {{"seed", "12346"}}, 64, &other);
+  EXPECT_EQ(testing_support::techniqueCounter(first, "edge_lut_reused"), 0u);
+  EXPECT_EQ(testing_support::techniqueCounter(second, "edge_lut_reused"), 1u);
+  EXPECT_EQ(testing_support::techniqueCounter(other, "edge_lut_reused"), 0u);
+  EXPECT_EQ(a, b);
+}
+
 // The layout rule's edges (counter_layout.hpp): the smallest base whose
 // counters hold the largest hard count + 1, among those that fit.
 TEST(Dcs08Layout, TheSmallestBaseThatHoldsTheHardCountAndFits) {

@@ -154,7 +154,8 @@ class CounterPasses {
   // A textured light's emission density as an R32F texture (the slides'
   // per-light LUT), which the resolve weighs each sample by.
   void emissionTexture(const Light& light);
-  // The slides' edge LUT from the pattern, its own pass so stats.json times it.
+  // The slides' edge LUT from the pattern (or the one built for it by an
+  // earlier frame), its own pass so stats.json times it.
   void buildEdgeLut(const SamplePattern& pattern);
   // The hard volumes from the light centre counted at the lifted points,
   // into the stencil of a depth buffer of their own.
@@ -185,7 +186,7 @@ class CounterPasses {
   raster::DepthStencilSurface lifted_depth_;
   raster::ColorSurface samples_, transforms_, emission_{1, 1, raster::ColorFormat::R32F};
   raster::Texture positions_texture_, samples_texture_, transforms_texture_, emission_texture_;
-  std::unique_ptr<EdgeLut> lut_;
+  std::shared_ptr<const EdgeLut> lut_;
   std::vector<std::unique_ptr<raster::ColorSurface>> counters_;
   std::vector<raster::Texture> counter_textures_;
   shaders::DcsSettings settings_;
@@ -209,7 +210,10 @@ void CounterPasses::emissionTexture(const Light& light) {
 
 void CounterPasses::buildEdgeLut(const SamplePattern& pattern) {
   PassScope scope(pass_.log, "edge LUT");
-  lut_ = edgeLut(pattern, options_.sector_lut, options_.line_lut, pass_.device.threads());
+  bool reused = false;
+  lut_ = cachedEdgeLut(pattern, options_.sector_lut, options_.line_lut, pass_.device.threads(),
+                       reused);
+  pass_.log.count("edge_lut_reused", reused ? 1 : 0);
   settings_.tables = {&lut_->sector, &lut_->line_texture, lut_->line_range};
   for (int f = 0; f < 6; ++f)
     pass_.log.noteBuffer("edge LUT sector face " + std::to_string(f), *lut_->sector_faces[f]);

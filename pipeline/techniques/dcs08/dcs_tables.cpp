@@ -3,10 +3,13 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <deque>
+#include <mutex>
 
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include "pipeline/golden/fnv1a.hpp"
 #include "shaders_cpp/dcs08/edge_samples.hpp"
 
 namespace pipeline {
@@ -113,6 +116,32 @@ std::unique_ptr<EdgeLut> edgeLut(const SamplePattern& p, int sector_size, int li
   lut->sector = raster::Texture::cube({faces[0].get(), faces[1].get(), faces[2].get(),
                                        faces[3].get(), faces[4].get(), faces[5].get()});
   lut->line_texture = raster::Texture::tex2D(lut->line);
+  return lut;
+}
+
+std::shared_ptr<const EdgeLut> cachedEdgeLut(const SamplePattern& pattern, int sector_size,
+                                             int line_size, int threads, bool& reused) {
+  Fnv1a key;
+  key.value(pattern.disk);
+  key.value(sector_size);
+  key.value(line_size);
+  key.add(pattern.points.data(), pattern.points.size() * sizeof(glm::vec2));
+  static std::mutex mutex;
+  static std::deque<std::pair<uint64_t, std::shared_ptr<const EdgeLut>>> cache;
+  {
+    const std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& [k, lut] : cache) {
+      if (k == key.h) {
+        reused = true;
+        return lut;
+      }
+    }
+  }
+  reused = false;
+  std::shared_ptr<const EdgeLut> lut = edgeLut(pattern, sector_size, line_size, threads);
+  const std::lock_guard<std::mutex> lock(mutex);
+  cache.emplace_back(key.h, lut);
+  if (cache.size() > 4) cache.pop_front();
   return lut;
 }
 

@@ -37,5 +37,11 @@ struct EdgeLut {
 // Built in parallel over rows (texels are independent).
 std::unique_ptr<EdgeLut> edgeLut(const SamplePattern& pattern, int sector_size, int line_size,
                                  int threads);
+// The same, kept between frames: a table depends only on the pattern's
+// points and the sizes, so the last few built (4) are reused while a
+// program runs (an animation, the bench's runs); `reused` says whether
+// this one was.
+std::shared_ptr<const EdgeLut> cachedEdgeLut(const SamplePattern& pattern, int sector_size,
+                                             int line_size, int threads, bool& reused);
 
 }  // namespace pipeline
