@@ -266,8 +266,8 @@ int run(int argc, char** argv) {
 int main(int argc, char** argv) {
   try {
     return run(argc, argv);
-  } catch (...) {  // declaring the options failed: nothing else is outside run()'s handlers
-    std::fprintf(stderr, "penumbra: could not set up the command line\n");
+  } catch (...) {  // not a std::exception (run() handles those): nothing to say what
+    std::fprintf(stderr, "penumbra: unexpected error\n");
     return 1;
   }
 }

@@ -122,8 +122,9 @@ class SampleSet {
   }
   // The points for pixel (x, y), as seen from the start, and their weights
   // (the set's own, or with a pattern on a textured light the emission
-  // under each pixel's point, normalised; empty: unweighted).
-  void atPixel(int x, int y, const RayStart& start, std::vector<glm::dvec3>& points,
+  // under each pixel's point, normalised; empty: unweighted). False when a
+  // pattern's points all lie on dark texels: V = 1 there, as dcs08 has it.
+  bool atPixel(int x, int y, const RayStart& start, std::vector<glm::dvec3>& points,
                std::vector<double>& weights) const {
     points.clear();
     weights.clear();
@@ -132,7 +133,7 @@ class SampleSet {
       const DiskFrame f = frame(start);
       for (size_t s = 0; s < count_; ++s)
         points.push_back(point(s, f));
-      return;
+      return true;
     }
     double total = 0.0;
     for (int s = 0; s < pattern_->size(); ++s) {
@@ -143,13 +144,11 @@ class SampleSet {
         total += weights.back();
       }
     }
-    if (grid_ == nullptr) return;
-    if (!(total > 0.0)) {  // no point on an emitting texel: V = 1, as dcs08 has it
-      weights.assign(weights.size(), 1.0 / static_cast<double>(weights.size()));
-      return;
-    }
+    if (grid_ == nullptr) return true;
+    if (!(total > 0.0)) return false;
     for (double& w : weights)
       w /= total;
+    return true;
   }
 
  private:
@@ -251,8 +250,10 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
       stratifiedSamples(options.samples, options.seed, options.jitter);
   std::vector<glm::dvec3> fixed =
       options.fixed_samples ? fixedLightSamples(scene, light, samples) : std::vector<glm::dvec3>{};
-  // A textured rect light: each sample weighted by the emission under it.
-  const std::vector<double> weights = emissionSampleWeights(light, samples);
+  // A textured rect light: each sample weighted by the emission under it
+  // (with a pattern, by the emission under each pixel's points instead).
+  const std::vector<double> weights =
+      options.pattern != nullptr ? std::vector<double>{} : emissionSampleWeights(light, samples);
   Reference ref;
   ref.width = w;
   ref.height = h;
@@ -275,6 +276,12 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   key.value(options.fast);
   if (options.pattern != nullptr) {
     const SamplePattern& p = *options.pattern;
+    if (hasEmission(light)) {
+      const shaders::EmissionGrid<double> grid = emissionGrid(light);
+      key.add(grid.density.data(), grid.density.size() * sizeof(double));
+      key.add(grid.xs.data(), grid.xs.size() * sizeof(double));
+      key.add(grid.ys.data(), grid.ys.size() * sizeof(double));
+    }
     key.value(p.tile);
     key.add(p.points.data(), p.points.size() * sizeof(glm::vec2));
     key.add(p.transforms.data(), p.transforms.size() * sizeof(glm::vec4));
@@ -362,7 +369,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
         if (object[i] < 0) continue;
         ref.receiver[i] = scene.objects[static_cast<size_t>(object[i])].receives ? 1 : 0;
         const RayStart start = startOn(scene, object[i], triangle[i], position[i]);
-        set.atPixel(x, y, start, points, pixel_weights);
+        if (!set.atPixel(x, y, start, points, pixel_weights)) continue;  // V stays 1
         if (options.fast)
           tracePackets(casters->scene, pixel_weights, start, points, lit);
         else

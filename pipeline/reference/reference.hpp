@@ -34,8 +34,8 @@ struct ReferenceOptions {
   // what accum uses) instead of a sphere's disk facing each P.
   bool fixed_samples = false;
   // dcs08's per-pixel samples (sample_pattern.hpp) instead of `samples`:
-  // pixel (x, y) traces exactly the points dcs08 counts there (an
-  // untextured light only); null: the stratified set above.
+  // pixel (x, y) traces exactly the points dcs08 counts there, weighted on a
+  // textured light by the emission under each; null: the stratified set above.
   const SamplePattern* pattern = nullptr;
   bool primary_rays = false;  // P from camera rays instead of the depth buffer
   // The machine's widest ISA and rtcOccluded16 packets instead of pinned

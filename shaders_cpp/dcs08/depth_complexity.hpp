@@ -92,8 +92,7 @@ enum DcsCount {
   kDcsSilent = 2,   // ... where no triangle of the edge counts (W = 0)
   kDcsNoCover = 3,  // ... whose edge covers no sample: nothing written
   kDcsWritten = 4,  // ... that changed some counter
-  kDcsTooManyFaces = 5,
-  kDcsCounts = 6
+  kDcsCounts = 5
 };
 
 struct DcsEdgeConstants {
@@ -130,9 +129,9 @@ inline SampleMask discreteCover(const DcsTables& t, const raster::PrecisionModel
   const SampleMask beyond =
       texelToMask(raster::sample(*t.line, nearest, model, (q.x / t.line_range + 1.0f) * 0.5f,
                                  (q.y / t.line_range + 1.0f) * 0.5f));
-  const bool ccw = dcsCross(e.a, e.b) > 0.0f;
+  const bool ccw = dcsCross(ab, -e.a) > 0.0f;  // coversSample's and edgeSign's value
   const SampleMask la = left(e.a), lb = left(e.b);
-  SampleMask m;
+  SampleMask m{};
   for (size_t i = 0; i < 4; ++i)
     m[i] = (ccw ? la[i] & ~lb[i] : lb[i] & ~la[i]) & beyond[i];
   return m;
@@ -184,7 +183,7 @@ struct DcsEdgeProgram {
       e.a = {m.x * e.a.x + m.y * e.a.y, m.z * e.a.x + m.w * e.a.y};
       e.b = {m.x * e.b.x + m.y * e.b.y, m.z * e.b.x + m.w * e.b.y};
     }
-    SampleMask mask;
+    SampleMask mask{};
     if (s.discrete) {
       mask = discreteCover(s.tables, *in.model, e);
     } else {
@@ -359,7 +358,7 @@ template <class T>
 struct InterleaveWindow {
   glm::vec<3, T> eye{0};
   T pixel_angle = 0;  // 2 tan(fov_y / 2) / height
-  T reach = 2;  // measured best of 2, 4 and 8 on default at 512² (precision.md §24)
+  T reach = 2;        // measured best of 2, 4 and 8 on default at 512² (precision.md §24)
   // `at(x, y, p, v)` gives pixel (x, y)'s point and V, false off the receivers.
   template <class At>
   T filtered(int x, int y, const glm::vec<3, T>& centre, T centre_v, const At& at) const {

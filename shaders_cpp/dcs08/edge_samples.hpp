@@ -191,7 +191,10 @@ bool coversSample(const DcsEdge2D<T>& e, const glm::vec<2, T>& s) {
   const T origin_side = dcsCross(ab, -e.a), sample_side = dcsCross(ab, s - e.a);
   if (!(origin_side < T(0) && sample_side > T(0)) && !(origin_side > T(0) && sample_side < T(0)))
     return false;
-  const T turn = dcsCross(e.a, e.b);  // the sector from ray A to ray B, counter-clockwise when > 0
+  // The sector from ray A to ray B runs counter-clockwise when cross(A, B) > 0,
+  // which is origin_side (= cross(B - A, -A)): the same rounded value decides
+  // both, so the two tests cannot disagree on a line through c's rounding.
+  const T turn = origin_side;
   const T from_a = dcsCross(e.a, s), to_b = dcsCross(s, e.b);
   return turn > T(0) ? (from_a > T(0) && to_b > T(0)) : (from_a < T(0) && to_b < T(0));
 }

@@ -13,10 +13,12 @@
 #include <string>
 
 #include "pipeline/geometry/sample_pattern.hpp"
+#include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/reference.hpp"
 #include "pipeline/reference/surface_points.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/techniques/dcs08/counter_layout.hpp"
+#include "pipeline/techniques/dcs08/dcs_tables.hpp"
 #include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
@@ -139,19 +141,63 @@ TEST(Dcs08SameSamples, WeighATexturedLightsSamplesAsTheRayTracerDoes) {
 }
 
 // The edge LUT depends only on the pattern and its sizes: a second frame
-// with the same pattern reuses it (counted) and renders the same bits; a
-// new seed builds a new one.
+// with the same pattern reuses it (counted) and renders the bits a freshly
+// built table gives; a new seed builds a new one.
 TEST(Dcs08Lut, ASecondFrameReusesTheTablesAndRendersTheSameBits) {
   const pipeline::Scene s = shipped("overlap");
-  pipeline::RenderResult first, second, other;
+  pipeline::RenderResult first, second, other, fresh;
   const Settings set = {{"seed", "12345"}};
-  const std::vector<float> a = testing_support::renderTechniqueV(s, "dcs08", set, 64, &first);
-  const std::vector<float> b = testing_support::renderTechniqueV(s, "dcs08", set, 64, &second);
+  pipeline::clearEdgeLutCache();
+  testing_support::renderTechniqueV(s, "dcs08", set, 64, &first);
+  const std::vector<float> reused = testing_support::renderTechniqueV(s, "dcs08", set, 64, &second);
   testing_support::renderTechniqueV(s, "dcs08", {{"seed", "12346"}}, 64, &other);
+  pipeline::clearEdgeLutCache();
+  const std::vector<float> built = testing_support::renderTechniqueV(s, "dcs08", set, 64, &fresh);
   EXPECT_EQ(testing_support::techniqueCounter(first, "edge_lut_reused"), 0u);
   EXPECT_EQ(testing_support::techniqueCounter(second, "edge_lut_reused"), 1u);
   EXPECT_EQ(testing_support::techniqueCounter(other, "edge_lut_reused"), 0u);
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(testing_support::techniqueCounter(fresh, "edge_lut_reused"), 0u);
+  EXPECT_EQ(reused, built);
+}
+
+// A light whose only emitting texel is one of 16 x 16, sampled 64 times a
+// pixel: where none of a pixel's points lies on it, dcs08, its twin and the
+// reference all give V = 1 (dcs08 counts those pixels), and elsewhere the
+// three weigh the same points.
+TEST(Dcs08SameSamples, APixelWhosePointsMissEveryEmittingTexelIsLit) {
+  const std::string dir = testing_support::scratchDir();
+  pipeline::Image8 image{16, 16, 1, std::vector<uint8_t>(256, 0)};
+  image.pixels[5 * 16 + 11] = 255;
+  pipeline::writePng(dir + "/one_texel.png", image);
+  std::string text = testing_support::readText(testing_support::dataPath("scenes/textured.json"));
+  const std::string from = "\"emission\": \"textured_emission.png\"";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "\"emission\": \"" + dir + "/one_texel.png\"");
+  const pipeline::Scene s =
+      pipeline::parseScene(text, "one_texel", testing_support::dataPath("scenes"));
+  const int size = 48, samples = 64;
+  pipeline::RenderResult r;
+  const Settings set = {{"positions", "float"}, {"coverage", "naive"}, {"samples", "64"}};
+  const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", set, size, &r);
+  const std::vector<float> twin = testing_support::renderTechniqueV(
+      s, "dcs08", {{"arithmetic", "exact"}, {"samples", "64"}}, size);
+  const pipeline::SamplePattern pattern =
+      pipeline::samplePattern(s.lights[0].type, samples, 1, false, 16);
+  pipeline::ReferenceOptions ro;
+  ro.pattern = &pattern;
+  ro.threads = 2;
+  ro.cache_dir = "";
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  const uint64_t dark = testing_support::techniqueCounter(r, "pixels_with_no_emitting_sample");
+  EXPECT_GT(dark, 0u);
+  size_t receivers = 0, differ = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!ref.receiver[i]) continue;
+    ++receivers;
+    differ += std::fabs(v[i] - ref.visibility[i]) > 1e-5f || std::fabs(twin[i] - v[i]) > 1e-5f;
+  }
+  EXPECT_GT(receivers, dark);
+  EXPECT_LE(differ * 100, receivers) << differ << " of " << receivers;
 }
 
 // The layout rule's edges (counter_layout.hpp): the smallest base whose

@@ -8,8 +8,9 @@
 // the counter base (or the `base` parameter does); every counter set to the
 // stencil's count in one multiply (the stencil read as a texture); the
 // wedges of the light's potential silhouette edges (dcs_edges.hpp), every
-// outer half before every inner half so no counter goes below zero on the
-// way, each half culled by ssv03's two-pass stencil test, its program adding
+// outer half before every inner half (the slides' order, which keeps a
+// silhouette-from-c edge's additions before its subtractions; with float32
+// channels the integer sums are exact in any order below 2^24), each half culled by ssv03's two-pass stencil test, its program adding
 // +-W to exactly the samples the edge covers as seen from the fragment
 // (shaders_cpp/dcs08: tested one by one, or through the slides' sector cube
 // map and line table); V = 1 - (1/N) sum_i Sat(D_i), a textured rect

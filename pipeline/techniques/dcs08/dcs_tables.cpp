@@ -1,5 +1,6 @@
 #include "pipeline/techniques/dcs08/dcs_tables.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -9,7 +10,6 @@
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_arena.h>
 
-#include "pipeline/golden/fnv1a.hpp"
 #include "shaders_cpp/dcs08/edge_samples.hpp"
 
 namespace pipeline {
@@ -102,7 +102,12 @@ std::unique_ptr<EdgeLut> edgeLut(const SamplePattern& p, int sector_size, int li
     });
     lut->sector_faces[static_cast<size_t>(f)] = std::move(face);
   }
-  lut->line_range = p.disk ? 1.0f : std::sqrt(2.0f);
+  // The light's reach (1 for the disk, sqrt 2 for the square), or the
+  // farthest stored sample when byte rounding or a rotation put one beyond.
+  double reach = p.disk ? 1.0 : std::sqrt(2.0);
+  for (const glm::vec2& q : p.points)
+    reach = std::max(reach, std::sqrt(double(q.x) * q.x + double(q.y) * q.y) * (1.0 + 0x1p-20));
+  lut->line_range = static_cast<float>(reach);
   lut->line = raster::ColorSurface(line_size, line_size, raster::ColorFormat::RGBA32F);
   const double range = lut->line_range;
   parallelRows(line_size, threads, [&](int j) {
@@ -119,19 +124,34 @@ std::unique_ptr<EdgeLut> edgeLut(const SamplePattern& p, int sector_size, int li
   return lut;
 }
 
+namespace {
+
+// What a table depends on: the pattern's points (as stored), its kind, the sizes.
+struct LutKey {
+  bool disk = false;
+  int sector = 0, line = 0;
+  std::vector<glm::vec2> points;
+  bool operator==(const LutKey&) const = default;
+};
+
+std::mutex& cacheMutex() {
+  static std::mutex m;
+  return m;
+}
+std::deque<std::pair<LutKey, std::shared_ptr<const EdgeLut>>>& cache() {
+  static std::deque<std::pair<LutKey, std::shared_ptr<const EdgeLut>>> c;
+  return c;
+}
+
+}  // namespace
+
 std::shared_ptr<const EdgeLut> cachedEdgeLut(const SamplePattern& pattern, int sector_size,
                                              int line_size, int threads, bool& reused) {
-  Fnv1a key;
-  key.value(pattern.disk);
-  key.value(sector_size);
-  key.value(line_size);
-  key.add(pattern.points.data(), pattern.points.size() * sizeof(glm::vec2));
-  static std::mutex mutex;
-  static std::deque<std::pair<uint64_t, std::shared_ptr<const EdgeLut>>> cache;
+  LutKey key{pattern.disk, sector_size, line_size, pattern.points};
   {
-    const std::lock_guard<std::mutex> lock(mutex);
-    for (const auto& [k, lut] : cache) {
-      if (k == key.h) {
+    const std::lock_guard<std::mutex> lock(cacheMutex());
+    for (const auto& [k, lut] : cache()) {
+      if (k == key) {
         reused = true;
         return lut;
       }
@@ -139,10 +159,15 @@ std::shared_ptr<const EdgeLut> cachedEdgeLut(const SamplePattern& pattern, int s
   }
   reused = false;
   std::shared_ptr<const EdgeLut> lut = edgeLut(pattern, sector_size, line_size, threads);
-  const std::lock_guard<std::mutex> lock(mutex);
-  cache.emplace_back(key.h, lut);
-  if (cache.size() > 4) cache.pop_front();
+  const std::lock_guard<std::mutex> lock(cacheMutex());
+  cache().emplace_back(std::move(key), lut);
+  if (cache().size() > 4) cache().pop_front();
   return lut;
+}
+
+void clearEdgeLutCache() {
+  const std::lock_guard<std::mutex> lock(cacheMutex());
+  cache().clear();
 }
 
 }  // namespace pipeline

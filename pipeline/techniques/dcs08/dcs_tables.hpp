@@ -9,12 +9,14 @@
 //     sector x sector RGBA32F faces, each texel the 128-bit mask of the
 //     samples strictly left of the ray along its direction's (x, y), and a
 //     line x line RGBA32F table over q in [-range, range]^2 (range 1 for the
-//     disk, sqrt 2 for the square), each texel the mask of the samples s
-//     with s . q > q . q, q its centre. The slides' sizes: 64 and 512.
+//     disk, sqrt 2 for the square, or the farthest stored sample if beyond),
+//     each texel the mask of the samples s with s . q > q . q, q its centre.
+//     The slides' sizes: 64 and 512.
 #pragma once
 
 #include <array>
 #include <memory>
+#include <vector>
 
 #include "pipeline/geometry/sample_pattern.hpp"
 #include "raster/surface.hpp"
@@ -43,5 +45,7 @@ std::unique_ptr<EdgeLut> edgeLut(const SamplePattern& pattern, int sector_size, 
 // this one was.
 std::shared_ptr<const EdgeLut> cachedEdgeLut(const SamplePattern& pattern, int sector_size,
                                              int line_size, int threads, bool& reused);
+// Forgets every kept table (tests that count reuse start from it).
+void clearEdgeLutCache();
 
 }  // namespace pipeline
