@@ -241,31 +241,10 @@ void tracePackets(RTCScene occluders, const std::vector<double>& weights, const 
   }
 }
 
-}  // namespace
-
-Reference computeReference(const Scene& scene, int light_index, int w, int h,
-                           const ReferenceOptions& options) {
-  const Light& light = scene.lights.at(static_cast<size_t>(light_index));
-  const std::vector<glm::dvec2> samples =
-      stratifiedSamples(options.samples, options.seed, options.jitter);
-  std::vector<glm::dvec3> fixed =
-      options.fixed_samples ? fixedLightSamples(scene, light, samples) : std::vector<glm::dvec3>{};
-  // A textured rect light: each sample weighted by the emission under it
-  // (with a pattern, by the emission under each pixel's points instead).
-  const std::vector<double> weights =
-      options.pattern != nullptr ? std::vector<double>{} : emissionSampleWeights(light, samples);
-  Reference ref;
-  ref.width = w;
-  ref.height = h;
-  const size_t n = static_cast<size_t>(w) * h;
-  ref.visibility.assign(n, 1.0f);
-  ref.receiver.assign(n, 0);
-
-  // Surface points: rasterized, or the camera rays' first hits.
-  std::vector<glm::dvec3> position(n);
-  std::vector<int32_t> object(n, -1);
-  std::vector<int32_t> triangle(n, -1);
-  std::unique_ptr<EmbreeScene> all;
+// The part of the cache key every mode shares: the options, the light (and
+// a pattern's points and emission), the image size and the casters.
+Fnv1a inputsKey(const Scene& scene, const Light& light, const ReferenceOptions& options,
+                const std::vector<double>& weights, int w, int h) {
   Fnv1a key;
   key.value(kCacheVersion);
   key.value(options.primary_rays);
@@ -300,6 +279,35 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
     key.add(o.mesh.positions.data(), o.mesh.positions.size() * sizeof(glm::vec3));
     key.add(o.mesh.triangles.data(), o.mesh.triangles.size() * sizeof(o.mesh.triangles[0]));
   }
+  return key;
+}
+
+}  // namespace
+
+Reference computeReference(const Scene& scene, int light_index, int w, int h,
+                           const ReferenceOptions& options) {
+  const Light& light = scene.lights.at(static_cast<size_t>(light_index));
+  const std::vector<glm::dvec2> samples =
+      stratifiedSamples(options.samples, options.seed, options.jitter);
+  std::vector<glm::dvec3> fixed =
+      options.fixed_samples ? fixedLightSamples(scene, light, samples) : std::vector<glm::dvec3>{};
+  // A textured rect light: each sample weighted by the emission under it
+  // (with a pattern, by the emission under each pixel's points instead).
+  const std::vector<double> weights =
+      options.pattern != nullptr ? std::vector<double>{} : emissionSampleWeights(light, samples);
+  Reference ref;
+  ref.width = w;
+  ref.height = h;
+  const size_t n = static_cast<size_t>(w) * h;
+  ref.visibility.assign(n, 1.0f);
+  ref.receiver.assign(n, 0);
+
+  // Surface points: rasterized, or the camera rays' first hits.
+  std::vector<glm::dvec3> position(n);
+  std::vector<int32_t> object(n, -1);
+  std::vector<int32_t> triangle(n, -1);
+  std::unique_ptr<EmbreeScene> all;
+  Fnv1a key = inputsKey(scene, light, options, weights, w, h);
   const Mat4 vp = viewProjection(scene.camera, w, h);
   key.value(vp);
   if (!options.primary_rays) {
