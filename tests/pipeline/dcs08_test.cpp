@@ -47,6 +47,19 @@ double grazing(const pipeline::Scene& s, const pipeline::SurfacePoints& sp,
   return least;
 }
 
+// dcs08's pattern at its defaults (seed 1, a 16 x 16 decorrelation tile,
+// exact-float positions) and the Embree reference tracing exactly it.
+pipeline::SamplePattern defaultPattern(const pipeline::Scene& s, int samples) {
+  return pipeline::samplePattern(s.lights[0].type, samples, 1, false, 16);
+}
+pipeline::Reference samePatternReference(const pipeline::Scene& s, int samples, int size) {
+  const pipeline::SamplePattern pattern = defaultPattern(s, samples);
+  pipeline::ReferenceOptions ro;
+  ro.pattern = &pattern;
+  ro.threads = 2;
+  return pipeline::computeReference(s, 0, size, size, ro);
+}
+
 struct SameSampleResult {
   size_t receivers = 0, differing = 0, unexplained = 0;
   std::string listing;  // one line per differing pixel, with its reason
@@ -70,12 +83,8 @@ SameSampleResult sameSamples(const std::string& name, int size, int samples) {
   const Settings set = {
       {"positions", "float"}, {"coverage", "naive"}, {"samples", std::to_string(samples)}};
   const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", set, size);
-  const pipeline::SamplePattern pattern =
-      pipeline::samplePattern(s.lights[0].type, samples, 1, false, 16);
-  pipeline::ReferenceOptions ro;
-  ro.pattern = &pattern;
-  ro.threads = 2;
-  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  const pipeline::Reference ref = samePatternReference(s, samples, size);
+  const pipeline::SamplePattern pattern = defaultPattern(s, samples);
   const std::vector<float> twin = testing_support::renderTechniqueV(
       s, "dcs08", {{"arithmetic", "exact"}, {"samples", std::to_string(samples)}}, size);
   const pipeline::SurfacePoints sp = pipeline::surfacePoints(s, size, size, 2);
@@ -121,12 +130,7 @@ TEST(Dcs08SameSamples, WeighATexturedLightsSamplesAsTheRayTracerDoes) {
   const std::vector<float> v = testing_support::renderTechniqueV(
       s, "dcs08", {{"positions", "float"}, {"coverage", "naive"}}, size, &r);
   EXPECT_EQ(testing_support::techniqueCounter(r, "pixels_with_no_emitting_sample"), 0u);
-  const pipeline::SamplePattern pattern =
-      pipeline::samplePattern(s.lights[0].type, samples, 1, false, 16);
-  pipeline::ReferenceOptions ro;
-  ro.pattern = &pattern;
-  ro.threads = 2;
-  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  const pipeline::Reference ref = samePatternReference(s, samples, size);
   size_t receivers = 0, differ = 0, penumbra = 0;
   for (size_t i = 0; i < v.size(); ++i) {
     if (!ref.receiver[i]) continue;
@@ -181,13 +185,7 @@ TEST(Dcs08SameSamples, APixelWhosePointsMissEveryEmittingTexelIsLit) {
   const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", set, size, &r);
   const std::vector<float> twin = testing_support::renderTechniqueV(
       s, "dcs08", {{"arithmetic", "exact"}, {"samples", "64"}}, size);
-  const pipeline::SamplePattern pattern =
-      pipeline::samplePattern(s.lights[0].type, samples, 1, false, 16);
-  pipeline::ReferenceOptions ro;
-  ro.pattern = &pattern;
-  ro.threads = 2;
-  ro.cache_dir = "";
-  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  const pipeline::Reference ref = samePatternReference(s, samples, size);
   const uint64_t dark = testing_support::techniqueCounter(r, "pixels_with_no_emitting_sample");
   EXPECT_GT(dark, 0u);
   size_t receivers = 0, differ = 0;
