@@ -30,6 +30,11 @@ int runInfo(const std::string& path, std::optional<int> frame) {
     if (l.type == pipeline::LightType::Sphere) {
       std::printf("  light %zu: sphere at (%g, %g, %g), radius %g%s\n", i, l.center.x, l.center.y,
                   l.center.z, l.radius, l.isPoint() ? " (a point light)" : "");
+    } else if (l.type == pipeline::LightType::Disk) {
+      const glm::dvec3 n = l.isPoint() ? glm::dvec3(0.0) : l.normal();
+      std::printf("  light %zu: disk at (%g, %g, %g), normal (%g, %g, %g), radius %g%s\n", i,
+                  l.center.x, l.center.y, l.center.z, n.x, n.y, n.z, l.radius,
+                  l.isPoint() ? " (a point light)" : "");
     } else {
       std::printf("  light %zu: rect at (%g, %g, %g), half-edges (%g, %g, %g) (%g, %g, %g)%s\n", i,
                   l.center.x, l.center.y, l.center.z, l.half_u.x, l.half_u.y, l.half_u.z,

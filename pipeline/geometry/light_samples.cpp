@@ -89,6 +89,10 @@ glm::dvec3 lightSamplePoint(const Light& light, const glm::dvec3& p, const glm::
     return light.center + (2.0 * u.x - 1.0) * light.half_u + (2.0 * u.y - 1.0) * light.half_v;
   }
   if (light.radius == 0.0) return light.center;
+  if (light.type == LightType::Disk) {
+    const DiskSample d = concentricDisk(u);
+    return light.center + d.r * (d.cos * light.half_u + d.sin * light.half_v);
+  }
   return diskPoint(light, diskFrameFacing(light, p), concentricDisk(u));
 }
 

@@ -57,7 +57,7 @@ SamplePattern samplePattern(LightType type, int n, uint64_t seed, bool byte_posi
     throw InputError("samples: " + std::to_string(n) + " is not in [1, " +
                      std::to_string(shaders::kDcsMaxSamples) + "]");
   SamplePattern p;
-  p.disk = type == LightType::Sphere;
+  p.disk = type != LightType::Rect;
   p.byte_positions = byte_positions;
   for (const glm::dvec2& u : stratifiedGrid(n, seed)) {
     if (p.disk) {
@@ -83,7 +83,7 @@ SamplePattern samplePattern(LightType type, int n, uint64_t seed, bool byte_posi
 }
 
 glm::dvec3 patternWorldPoint(const Light& light, const glm::dvec3& p, const glm::dvec2& q) {
-  if (light.type == LightType::Rect) return light.center + q.x * light.half_u + q.y * light.half_v;
+  if (light.isPlanar()) return light.center + q.x * light.half_u + q.y * light.half_v;
   const DiskFrame f = diskFrameFacing(light, p);
   return light.center + light.radius * (q.x * f.t + q.y * f.b);
 }

@@ -74,7 +74,11 @@ std::vector<uint32_t> potentialSilhouetteEdges(const TriangleMesh& mesh,
       continue;
     }
     const double d = glm::dot(n, light.center - a);
-    const double reach = light.radius * glm::length(n);
+    // A disk reaches r |n - (n . m) m| off its centre along n (m its unit
+    // normal): the component of n in the disk's plane; a sphere r |n|.
+    const glm::dvec3 in_plane =
+        light.type == LightType::Disk ? n - glm::dot(n, light.normal()) * light.normal() : n;
+    const double reach = light.radius * glm::length(in_plane);
     if (light.radius == 0.0)
       side[i] = d > 0.0 ? kFront : kBehind;
     else

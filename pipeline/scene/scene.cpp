@@ -11,6 +11,7 @@
 
 #include "pipeline/geometry/deterministic_math.hpp"
 #include "pipeline/geometry/light_emission.hpp"
+#include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/mesh/mesh_io.hpp"
 #include "pipeline/scene/input_error.hpp"
@@ -19,7 +20,7 @@
 namespace pipeline {
 
 bool Light::isPoint() const {
-  return type == LightType::Sphere
+  return type != LightType::Rect
              ? radius == 0.0
              : glm::dvec3(half_u) == glm::dvec3(0.0) && glm::dvec3(half_v) == glm::dvec3(0.0);
 }
@@ -141,8 +142,27 @@ std::vector<Light> readLight(const JsonReader& j, const std::string& base_dir, i
     if (!zu && glm::length(glm::cross(light.half_u, light.half_v)) == 0.0) {
       j["half_v"].fail("half_u and half_v are parallel: the rectangle has no area");
     }
+    // The techniques place a rect's samples on unit axes, the reference at
+    // centre + s half_u + t half_v: the two agree only on a true rectangle.
+    const double skew = glm::dot(light.half_u, light.half_v);
+    if (!zu && std::fabs(skew) > 1e-9 * glm::length(light.half_u) * glm::length(light.half_v)) {
+      j["half_v"].fail("half_u and half_v are not perpendicular (dot " + std::to_string(skew) +
+                       "): a rect light is a rectangle");
+    }
+  } else if (type == "disk") {
+    j.keys({"type", "center", "normal", "radius", "color", "intensity", "emission",
+            "emission_channels"});  // emission: refused below, with the reason
+    light.type = LightType::Disk;
+    light.radius = j["radius"].number(0.0, kBig);
+    const glm::dvec3 n = j["normal"].vec3();
+    const double len = glm::length(n);
+    if (!(len > 0.0) || !std::isfinite(len)) j["normal"].fail("the normal has no direction");
+    glm::dvec3 t, b;
+    orthonormalFrame(n / len, t, b);
+    light.half_u = light.radius * t;
+    light.half_v = light.radius * b;
   } else {
-    j["type"].fail("unknown light type '" + type + "' (expected 'sphere' or 'rect')");
+    j["type"].fail("unknown light type '" + type + "' (expected 'sphere', 'rect' or 'disk')");
   }
   light.center = j["center"].vec3();
   if (j.has("color")) light.color = readColor(j["color"]);

@@ -35,13 +35,19 @@ struct ImageRGBA {
   std::vector<float> rgba;  // row 0 at the top, 4 floats per texel
 };
 
-enum class LightType { Sphere, Rect };
+// Sphere: a ball of `radius` (its samples on the disk facing each point);
+// Rect: centre +- half_u +- half_v; Disk: a flat disk of `radius` facing
+// its normal, held as half_u = radius t, half_v = radius b with t, b the
+// Duff et al. frame of the normal (light_samples.hpp's orthonormalFrame),
+// so that code of fixed-frame lights serves rects and disks alike.
+enum class LightType { Sphere, Rect, Disk };
 
 struct Light {
   LightType type = LightType::Sphere;
   glm::dvec3 center{0.0};
-  double radius = 0.0;                  // sphere; 0 = point light
-  glm::dvec3 half_u{0.0}, half_v{0.0};  // rect: centre +- half_u +- half_v
+  double radius = 0.0;                  // sphere, disk; 0 = point light
+  glm::dvec3 half_u{0.0}, half_v{0.0};  // rect: centre +- half_u +- half_v; disk: its frame
+
   glm::dvec3 color{1.0};
   double intensity = 1.0;
   std::vector<ImageRGBA> emission;  // optional texture, or a sequence (animated)
@@ -51,7 +57,10 @@ struct Light {
   // channel 0-2 of it for one of the three lights an RGB emission becomes.
   int emission_channel = -1;
   bool isPoint() const;
-  glm::dvec3 normal() const;  // rect: normalize(half_u x half_v)
+  // Whether the light's samples lie in one plane of its own (rect, disk),
+  // not on a disk turned towards each point (sphere).
+  bool isPlanar() const { return type != LightType::Sphere; }
+  glm::dvec3 normal() const;  // rect, disk: normalize(half_u x half_v)
 };
 
 struct Material {

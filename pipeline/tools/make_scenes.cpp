@@ -151,6 +151,20 @@ void writeShapeScenes(const std::string& out) {
                                  {"receives", true}},
                                 ground()}));
   writeJson(out + "/scenes/default.json", def);
+  // A disk light turned 28 degrees from facing straight down, towards the bunny:
+  // its fixed ellipse of samples, not a sphere's disk turned to each point.
+  const json disk_light = {{"type", "disk"},
+                           {"center", vec(1.5, 3.0, 1.0)},
+                           {"normal", vec(-0.45, -1.0, -0.3)},
+                           {"radius", 0.4},
+                           {"color", vec(1, 1, 1)},
+                           {"intensity", 1.0}};
+  writeJson(out + "/scenes/disk.json",
+            scene("disk",
+                  "the bunny under a tilted planar disk light (radius 0.4): penumbrae of a "
+                  "fixed disk, wider across its tilt than along it",
+                  def["objects"],
+                  disk_light));
 
   writeJson(
       out + "/scenes/cylinder.json",

@@ -121,6 +121,19 @@ TEST(Dcs08SameSamples, CountsTheVisibleSamplesTheRayTracerFinds) {
   }
 }
 
+// A planar disk light turned 28 degrees off facing down: the pattern in the
+// unit disk on the light's own fixed frame (a rect's code path with a
+// disk's points), against the reference tracing the same world points.
+TEST(Dcs08SameSamples, CountsTheSamplesOfATiltedDiskLight) {
+  const SameSampleResult r = sameSamples("disk", 128, 16);
+  EXPECT_GT(r.receivers, 10000u);
+  EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
+                                             << r.listing;
+  EXPECT_EQ(r.unexplained, 0u) << r.listing;
+  std::printf("disk: %zu of %zu receiver pixels differ\n%s", r.differing, r.receivers,
+              r.listing.c_str());
+}
+
 // A textured rect light: each sample weighted by the emission under its
 // pixel's point, as the reference weighs the same points.
 TEST(Dcs08SameSamples, WeighATexturedLightsSamplesAsTheRayTracerDoes) {

@@ -34,8 +34,9 @@ TEST(Generator, ReproducesEveryShippedFile) {
           << "the generator writes " << e.path().filename() << ", which is not committed";
     }
   }
-  EXPECT_EQ(compared,
-            9 + 17);  // with textured, textured_rgb, animated, their emission images and stacked
+  // 9 meshes; 18 scene files: 13 scenes (textured, textured_rgb, animated,
+  // stacked and disk among them) and 5 emission images.
+  EXPECT_EQ(compared, 9 + 18);
 }
 
 }  // namespace

@@ -9,6 +9,8 @@
 #include <set>
 #include <tuple>
 
+#include <glm/geometric.hpp>
+
 #include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/geometry/silhouettes.hpp"
 #include "pipeline/mesh/procedural_meshes.hpp"
@@ -155,14 +157,28 @@ TEST(Geometry, PotentialSilhouettesOfABox) {
   rect.half_u = {0.5, 0.0, 0.0};
   rect.half_v = {0.0, 0.0, 0.5};
   EXPECT_EQ(pipeline::potentialSilhouetteEdges(m, adj, rect).size(), 8u);
+  // A disk of radius 0.5 at (1.2, 3, 0): lying flat (normal -y), it reaches
+  // 0.5 across x and straddles x = 1 like the sphere (8 edges); stood up in
+  // the plane x = 1.2 (normal -x) it reaches 0 across x, so it lies wholly in
+  // front of x = 1 and the outline is the 6 edges of radius 0.1's sphere.
+  pipeline::Light disk;
+  disk.type = pipeline::LightType::Disk;
+  disk.center = {1.2, 3.0, 0.0};
+  disk.radius = 0.5;
+  disk.half_u = {0.5, 0.0, 0.0};
+  disk.half_v = {0.0, 0.0, 0.5};   // (1, 0, 0) x (0, 0, 1) = (0, -1, 0)
+  ASSERT_EQ(disk.normal(), glm::dvec3(0.0, -1.0, 0.0));
+  EXPECT_EQ(pipeline::potentialSilhouetteEdges(m, adj, disk).size(), 8u);
+  disk.half_u = {0.0, 0.0, 0.5};
+  disk.half_v = {0.0, 0.5, 0.0};  // (0, 0, 1) x (0, 1, 0) = (-1, 0, 0)
+  ASSERT_EQ(disk.normal(), glm::dvec3(-1.0, 0.0, 0.0));
+  EXPECT_EQ(pipeline::potentialSilhouetteEdges(m, adj, disk).size(), 6u);
 }
 
-TEST(Geometry, EverySilhouetteOfEveryLightPointIsAPotentialSilhouette) {
+namespace {
+void expectEverySilhouetteIsPotential(const pipeline::Light& light) {
   const TriangleMesh m = pipeline::makeTorus(0.5, 0.2, 24, 12);
   const EdgeAdjacency adj = pipeline::buildEdgeAdjacency(m);
-  pipeline::Light light;
-  light.center = {0.4, 1.0, 0.3};
-  light.radius = 0.6;
   const auto potential = pipeline::potentialSilhouetteEdges(m, adj, light);
   std::set<std::pair<uint32_t, uint32_t>> allowed;
   for (uint32_t e : potential)
@@ -184,6 +200,48 @@ TEST(Geometry, EverySilhouetteOfEveryLightPointIsAPotentialSilhouette) {
   // Conservative, but not wildly: most potential edges are real for some point.
   EXPECT_GT(used.size() * 2, potential.size());
   EXPECT_LT(potential.size(), adj.edges.size());
+}
+}  // namespace
+
+TEST(Geometry, EverySilhouetteOfEveryLightPointIsAPotentialSilhouette) {
+  pipeline::Light sphere;
+  sphere.center = {0.4, 1.0, 0.3};
+  sphere.radius = 0.6;
+  expectEverySilhouetteIsPotential(sphere);
+  // A disk tilted off the torus's axis: its points reach less far than
+  // the sphere's along most plane normals, so it has fewer potential edges.
+  pipeline::Light disk = sphere;
+  disk.type = pipeline::LightType::Disk;
+  pipeline::orthonormalFrame(glm::normalize(glm::dvec3(0.3, -1.0, 0.2)), disk.half_u, disk.half_v);
+  disk.half_u *= disk.radius;
+  disk.half_v *= disk.radius;
+  expectEverySilhouetteIsPotential(disk);
+  const TriangleMesh m = pipeline::makeTorus(0.5, 0.2, 24, 12);
+  const EdgeAdjacency adj = pipeline::buildEdgeAdjacency(m);
+  EXPECT_LT(pipeline::potentialSilhouetteEdges(m, adj, disk).size(),
+            pipeline::potentialSilhouetteEdges(m, adj, sphere).size());
+}
+
+// A disk light's samples lie on the disk itself, whatever point looks at
+// it (a sphere's turn to face it), and cover it: some reach 0.9 r.
+TEST(Geometry, ADiskLightsSamplesLieOnItsFixedDisk) {
+  pipeline::Light disk;
+  disk.type = pipeline::LightType::Disk;
+  disk.center = {1.0, 2.0, 3.0};
+  disk.radius = 0.4;
+  const glm::dvec3 n = glm::normalize(glm::dvec3(-0.45, -1.0, -0.3));
+  pipeline::orthonormalFrame(n, disk.half_u, disk.half_v);
+  disk.half_u *= disk.radius;
+  disk.half_v *= disk.radius;
+  double farthest = 0.0;
+  for (const glm::dvec2& u : pipeline::stratifiedSamples(256, 3)) {
+    const glm::dvec3 a = pipeline::lightSamplePoint(disk, {0, 0, 0}, u);
+    EXPECT_EQ(a, pipeline::lightSamplePoint(disk, {5, -1, 2}, u));
+    EXPECT_NEAR(glm::dot(a - disk.center, n), 0.0, 1e-15);
+    EXPECT_LE(glm::length(a - disk.center), disk.radius * (1.0 + 1e-15));
+    farthest = std::max(farthest, glm::length(a - disk.center));
+  }
+  EXPECT_GT(farthest, 0.9 * disk.radius);
 }
 
 TEST(Geometry, SegmentHitsMesh) {

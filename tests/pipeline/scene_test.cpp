@@ -51,7 +51,8 @@ std::string errorOf(const std::string& text) {
 TEST(Scene, EveryShippedSceneLoads) {
   const std::vector<std::string> names = {"default",   "cylinder",    "spheres_plate", "teapots",
                                           "landscape", "overlap",     "torus",         "acute",
-                                          "textured",  "textured_rgb"};
+                                          "textured",  "textured_rgb", "stacked",       "disk",
+                                          "animated"};
   for (const std::string& n : names) {
     const pipeline::Scene s = pipeline::loadScene(dataPath("scenes/" + n + ".json"));
     EXPECT_EQ(s.name, n);
@@ -111,6 +112,47 @@ TEST(SceneBadInput, UnknownKeySuggestsTheNearest) {
             "s.json: objcts: unknown key 'objcts' (did you mean 'objects'?)");
 }
 
+// A disk light: its frame is Duff et al.'s of the unit normal, scaled by the
+// radius, so half_u x half_v points along the normal it was given.
+TEST(Scene, ADiskLightHoldsItsFrameScaledByItsRadius) {
+  const pipeline::Scene s = pipeline::parseScene(
+      sceneText("{\"type\": \"sphere\", \"center\": [1.5, 3, 1], \"radius\": 0.3}",
+                "{\"type\": \"disk\", \"center\": [1.5, 3, 1], \"normal\": [0, -2, 0], "
+                "\"radius\": 0.5}"),
+      "s.json", ".");
+  const pipeline::Light& l = s.lights[0];
+  EXPECT_EQ(l.type, pipeline::LightType::Disk);
+  EXPECT_TRUE(l.isPlanar());
+  EXPECT_FALSE(l.isPoint());
+  // n = (0, -1, 0): sign = -1, a = 1, c = 0, so t = (1, 0, 0), b = (0, -1 + 1, 1)... = (0, 0, 1).
+  EXPECT_EQ(l.half_u, glm::dvec3(0.5, 0.0, 0.0));
+  EXPECT_EQ(l.half_v, glm::dvec3(0.0, 0.0, 0.5));
+  EXPECT_EQ(l.normal(), glm::dvec3(0.0, -1.0, 0.0));
+  const pipeline::Scene point = pipeline::parseScene(
+      sceneText("{\"type\": \"sphere\", \"center\": [1.5, 3, 1], \"radius\": 0.3}",
+                "{\"type\": \"disk\", \"center\": [1.5, 3, 1], \"normal\": [0, 1, 0], "
+                "\"radius\": 0}"),
+      "s.json", ".");
+  EXPECT_TRUE(point.lights[0].isPoint());
+}
+
+TEST(SceneBadInput, DiskAndRectLightsThatAreNotWhatTheyClaim) {
+  const std::string sphere = "{\"type\": \"sphere\", \"center\": [1.5, 3, 1], \"radius\": 0.3}";
+  EXPECT_EQ(errorOf(sceneText(sphere, "{\"type\": \"disk\", \"center\": [1.5, 3, 1], "
+                                      "\"normal\": [0, 0, 0], \"radius\": 0.3}")),
+            "s.json: lights[0].normal: the normal has no direction");
+  EXPECT_EQ(errorOf(sceneText(sphere, "{\"type\": \"disk\", \"center\": [1.5, 3, 1], "
+                                      "\"normal\": [0, 1, 0], \"radius\": 0.3, "
+                                      "\"emission\": \"e.png\"}")),
+            "s.json: lights[0].emission: an emission texture needs a rect light with an area (its "
+            "texels map to the rectangle)");
+  // 0.3 x 0.3 half-edges 0.01 off perpendicular: dot = 0.003.
+  EXPECT_EQ(errorOf(sceneText(sphere, "{\"type\": \"rect\", \"center\": [1.5, 3, 1], "
+                                      "\"half_u\": [0.3, 0, 0], \"half_v\": [0.01, 0, 0.3]}")),
+            "s.json: lights[0].half_v: half_u and half_v are not perpendicular (dot 0.003000): a "
+            "rect light is a rectangle");
+}
+
 TEST(SceneBadInput, WrongTypesAndRanges) {
   EXPECT_EQ(errorOf(sceneText("\"radius\": 0.3", "\"radius\": \"big\"")),
             "s.json: lights[0].radius: expected a number, got a string");
@@ -124,8 +166,9 @@ TEST(SceneBadInput, WrongTypesAndRanges) {
             "s.json: resolution[0]: expected an integer, got 64.5");
   EXPECT_EQ(errorOf(sceneText("\"casts\": false", "\"casts\": 0")),
             "s.json: objects[1].casts: expected true or false, got a number");
-  EXPECT_EQ(errorOf(sceneText("\"type\": \"sphere\"", "\"type\": \"disk\"")),
-            "s.json: lights[0].type: unknown light type 'disk' (expected 'sphere' or 'rect')");
+  EXPECT_EQ(errorOf(sceneText("\"type\": \"sphere\"", "\"type\": \"tube\"")),
+            "s.json: lights[0].type: unknown light type 'tube' (expected 'sphere', 'rect' or "
+            "'disk')");
   EXPECT_EQ(errorOf(sceneText("\"near\": 0.1", "\"near\": 200")),
             "s.json: camera.far: must be greater than near");
   EXPECT_EQ(errorOf(sceneText("\"lights\": [", "\"lights\": [], \"x\": [")),

@@ -43,7 +43,7 @@ SoftShadowLight softShadowLight(const Light& l);
 template <class T>
 shaders::DcsLightT<T> dcsLight(const Light& l) {
   shaders::DcsLightT<T> p;
-  p.rect = l.type == LightType::Rect;
+  p.rect = l.isPlanar();  // a disk has a rect's fixed frame, its pattern in the unit disk
   p.center = glm::vec<3, T>(l.center);
   p.radius = static_cast<T>(l.radius);
   if (p.rect) {

@@ -75,7 +75,9 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
 namespace {
 
 double sphereRadius(const Light& light) {
-  if (light.type == LightType::Sphere) return light.radius;
+  // The paper's light is a sphere: a disk is the sphere of its radius, a
+  // rect the sphere whose facing disk has the rect's area.
+  if (light.type != LightType::Rect) return light.radius;
   const double area = 4.0 * glm::length(glm::cross(light.half_u, light.half_v));
   return std::sqrt(area / kPi);
 }
