@@ -40,6 +40,7 @@ add_library(penumbra_pipeline
   techniques/dcs08/dcs08_exact.cpp
   techniques/dcs08/dcs_edges.cpp
   techniques/dcs08/dcs_tables.cpp
+  techniques/dcs08/opacity_units.cpp
   techniques/ssv03/coverage_tables.cpp
   techniques/ssv03/ssv03.cpp
   techniques/ssv03/ssv03_exact.cpp

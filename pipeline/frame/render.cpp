@@ -194,6 +194,10 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
                        : t != nullptr && t->weighsEmission() ? "weighted"
                                                              : "ignored");
   j["light_emission"] = emission;
+  // Whether this technique's V sees the scene's semi-opaque casters.
+  j["semi_opaque_casters"] = !scene.hasSemiOpaqueCaster()       ? "none"
+                             : t != nullptr && t->sumsOpacity() ? "opacity summed"
+                                                                : "ignored (drawn opaque)";
   j["total_seconds"] = r.seconds;
   nlohmann::json passes = nlohmann::json::array();
   for (const PassRecord& p : r.passes) {

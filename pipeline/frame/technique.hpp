@@ -97,6 +97,9 @@ class Technique {
   // Whether V follows a textured rect light's emission (light_emission.hpp);
   // the others see only the light's shape. stats.json says which.
   virtual bool weighsEmission() const { return false; }
+  // Whether V sees a semi-opaque caster's opacity (SceneObject::opacity);
+  // the others draw every caster opaque. stats.json says which.
+  virtual bool sumsOpacity() const { return false; }
 };
 
 // Every technique that exists, in a fixed order.

@@ -35,15 +35,18 @@ void addSilhouetteQuads(const TriangleMesh& mesh, const std::vector<SilhouetteEd
   }
 }
 
-int volumesHoldingEye(const Scene& scene, const dvec3& eye, const dvec3& c) {
+int volumesHoldingEye(const Scene& scene, const dvec3& eye, const dvec3& c,
+                      const std::vector<int>& weights) {
   int count = 0;
-  for (const SceneObject& o : scene.objects) {
+  for (size_t i = 0; i < scene.objects.size(); ++i) {
+    const SceneObject& o = scene.objects[i];
     if (!o.casts) continue;
+    const int weight = weights.empty() ? 1 : weights[i];
     for (const auto& t : o.mesh.triangles) {
       const dvec3 a(o.mesh.positions[t[0]]), b(o.mesh.positions[t[1]]), v(o.mesh.positions[t[2]]);
       if (glm::dot(glm::cross(b - a, v - a), c - eye) > 0.0 &&
           segmentCrossesTriangle(eye, c - eye, a, b, v))
-        ++count;
+        count += weight;
     }
   }
   return count;
@@ -61,14 +64,17 @@ int volumeCount(const VolumeQuads& quads, const dvec3& eye, const dvec3& p) {
 
 VolumeQuads casterVolumeQuads(const Scene& scene,
                               const std::function<const EdgeAdjacency&(size_t)>& adjacency,
-                              const glm::dvec3& eye, const glm::dvec3& c, double far) {
+                              const glm::dvec3& eye, const glm::dvec3& c, double far,
+                              const std::vector<int>& weights) {
   VolumeQuads quads;
-  quads.eye_count = volumesHoldingEye(scene, eye, c);
+  quads.eye_count = volumesHoldingEye(scene, eye, c, weights);
   for (size_t i = 0; i < scene.objects.size(); ++i) {
     if (!scene.objects[i].casts) continue;
     const TriangleMesh& mesh = scene.objects[i].mesh;
-    addSilhouetteQuads(mesh, silhouetteEdges(adjacency(i), trianglesFacing(mesh, c)), c, far,
-                       quads);
+    const std::vector<SilhouetteEdge> edges =
+        silhouetteEdges(adjacency(i), trianglesFacing(mesh, c));
+    for (int w = 0; w < (weights.empty() ? 1 : weights[i]); ++w)
+      addSilhouetteQuads(mesh, edges, c, far, quads);
   }
   return quads;
 }

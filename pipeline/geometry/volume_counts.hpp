@@ -37,13 +37,18 @@ void addSilhouetteQuads(const TriangleMesh& mesh, const std::vector<SilhouetteEd
                         const glm::dvec3& c, double far, VolumeQuads& out);
 
 // Every caster's silhouette quads from c and the eye's count: the hard
-// volumes a twin counts at P. `adjacency(i)` is object i's edge adjacency.
+// volumes a twin counts at P. `adjacency(i)` is object i's edge adjacency;
+// `weights`, when given (one per scene object), counts object i's volume
+// weights[i] times (dcs08's opacity units), its quads repeated.
 VolumeQuads casterVolumeQuads(const Scene& scene,
                               const std::function<const EdgeAdjacency&(size_t)>& adjacency,
-                              const glm::dvec3& eye, const glm::dvec3& c, double far);
+                              const glm::dvec3& eye, const glm::dvec3& c, double far,
+                              const std::vector<int>& weights = {});
 
-// How many of the casters' volumes from c hold the eye.
-int volumesHoldingEye(const Scene& scene, const glm::dvec3& eye, const glm::dvec3& c);
+// How many of the casters' volumes from c hold the eye (each weights[i]
+// times when weights are given).
+int volumesHoldingEye(const Scene& scene, const glm::dvec3& eye, const glm::dvec3& c,
+                      const std::vector<int>& weights = {});
 
 // The volume count at p.
 int volumeCount(const VolumeQuads& quads, const glm::dvec3& eye, const glm::dvec3& p);

@@ -1,5 +1,6 @@
 #include "pipeline/reference/reference.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -40,6 +41,24 @@ struct EmbreeScene {
   }
 };
 
+// One shadow ray's hits on semi-opaque casters, gathered by their occlusion
+// filter (which lets the ray go on through them); Embree hands the context
+// back to the filter, so it is the first member.
+struct OpacityContext {
+  RTCIntersectContext ctx;
+  std::vector<std::pair<unsigned, unsigned>> hits;  // geomID, primID
+};
+
+void gatherSemiOpaqueHit(const RTCFilterFunctionNArguments* args) {
+  auto* c = reinterpret_cast<OpacityContext*>(args->context);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] != -1) continue;
+    c->hits.emplace_back(RTCHitN_geomID(args->hit, args->N, i),
+                         RTCHitN_primID(args->hit, args->N, i));
+    args->valid[i] = 0;  // not an occlusion: traversal goes on
+  }
+}
+
 void embreeError(void*, RTCError code, const char* message) {
   throw std::runtime_error("Embree error " + std::to_string(static_cast<int>(code)) + ": " +
                            (message != nullptr ? message : ""));
@@ -68,6 +87,8 @@ std::unique_ptr<EmbreeScene> buildEmbree(const Scene& scene, bool casters_only, 
         rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(uint32_t),
                                 obj.mesh.triangles.size()));
     std::memcpy(idx, obj.mesh.triangles.data(), obj.mesh.triangles.size() * 3 * sizeof(uint32_t));
+    if (casters_only && obj.opacity < 1.0)
+      rtcSetGeometryOccludedFilterFunction(g, gatherSemiOpaqueHit);
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(e->scene, g);
     rtcReleaseGeometry(g);
@@ -174,24 +195,50 @@ ShadowRay shadowRay(const RayStart& start, const glm::dvec3& q) {
   return {o, glm::vec3(q - glm::dvec3(o))};
 }
 
-// V from which samples were seen: the visible share of the count, or of the
+// V from how much of each sample was seen (0 or 1 past opaque casters, the
+// transmittance past semi-opaque ones): the share of the count, or of the
 // summed weights of a textured light (they sum to 1).
-float shareVisible(const std::vector<double>& weights, const std::vector<uint8_t>& lit) {
+float shareVisible(const std::vector<double>& weights, const std::vector<double>& seen) {
   if (!weights.empty()) {
     double visible_weight = 0.0;
-    for (size_t s = 0; s < lit.size(); ++s)
-      if (lit[s]) visible_weight += weights[s];
+    for (size_t s = 0; s < seen.size(); ++s)
+      if (seen[s] != 0.0) visible_weight += weights[s] * seen[s];
     return static_cast<float>(visible_weight);
   }
-  int visible = 0;
-  for (uint8_t l : lit)
+  double visible = 0.0;  // a whole number wherever every caster is opaque
+  for (double l : seen)
     visible += l;
-  return static_cast<float>(visible) / static_cast<float>(lit.size());
+  return static_cast<float>(visible) / static_cast<float>(seen.size());
+}
+
+// The transmittance past the semi-opaque hits of one ray: each caster's
+// opacity times the times the ray passes through it (the more of its
+// entries and its exits, so that a ray leaving from inside counts one),
+// summed and saturated: max(0, 1 - sum), dcs08's 1 - Sat(D) in exact opacity.
+double transmittance(const Scene& scene, const std::vector<int>& object_of_geometry,
+                     std::vector<std::pair<unsigned, unsigned>>& hits, const glm::vec3& dir) {
+  std::sort(hits.begin(), hits.end());  // a spatial split can report a triangle twice
+  hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+  double opacity = 0.0;
+  for (size_t i = 0; i < hits.size();) {
+    const SceneObject& o = scene.objects[static_cast<size_t>(object_of_geometry[hits[i].first])];
+    int entries = 0, exits = 0;
+    size_t k = i;
+    for (; k < hits.size() && hits[k].first == hits[i].first; ++k) {
+      const auto& t = o.mesh.triangles[hits[k].second];
+      const glm::dvec3 a(o.mesh.positions[t[0]]), b(o.mesh.positions[t[1]]),
+          c(o.mesh.positions[t[2]]);
+      (glm::dot(glm::cross(b - a, c - a), glm::dvec3(dir)) < 0.0 ? entries : exits) += 1;
+    }
+    opacity += o.opacity * std::max(entries, exits);
+    i = k;
+  }
+  return std::max(0.0, 1.0 - opacity);
 }
 
 // Which samples the start sees, one rtcOccluded1 per ray (the pinned mode).
 void traceSingle(RTCScene occluders, const std::vector<double>& weights, const RayStart& start,
-                 const std::vector<glm::dvec3>& points, std::vector<uint8_t>& lit) {
+                 const std::vector<glm::dvec3>& points, std::vector<double>& lit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   for (size_t s = 0; s < lit.size(); ++s) {
@@ -209,13 +256,41 @@ void traceSingle(RTCScene occluders, const std::vector<double>& weights, const R
     ray.tfar = ShadowRay::kTfar;
     ray.mask = 0xffffffffu;
     rtcOccluded1(occluders, &ctx, &ray);
-    lit[s] = ray.tfar >= 0.0f ? 1 : 0;  // occluded rays come back with tfar = -inf
+    lit[s] = ray.tfar >= 0.0f ? 1.0 : 0.0;  // occluded rays come back with tfar = -inf
+  }
+}
+
+// The same rays through semi-opaque casters, one at a time (their filter
+// gathers one ray's hits): 0 where an opaque caster stops the ray, else
+// the transmittance past the semi-opaque ones.
+void traceTransmitted(const EmbreeScene& casters, const Scene& scene,
+                      const std::vector<double>& weights, const RayStart& start,
+                      const std::vector<glm::dvec3>& points, std::vector<double>& seen) {
+  OpacityContext c;
+  rtcInitIntersectContext(&c.ctx);
+  for (size_t s = 0; s < seen.size(); ++s) {
+    seen[s] = 0.0;
+    if (!weights.empty() && weights[s] == 0.0) continue;
+    const ShadowRay r = shadowRay(start, points[s]);
+    RTCRay ray{};
+    ray.org_x = r.org.x;
+    ray.org_y = r.org.y;
+    ray.org_z = r.org.z;
+    ray.dir_x = r.dir.x;
+    ray.dir_y = r.dir.y;
+    ray.dir_z = r.dir.z;
+    ray.tnear = ShadowRay::kTnear;
+    ray.tfar = ShadowRay::kTfar;
+    ray.mask = 0xffffffffu;
+    c.hits.clear();
+    rtcOccluded1(casters.scene, &c.ctx, &ray);
+    if (ray.tfar >= 0.0f) seen[s] = transmittance(scene, casters.object_of_geometry, c.hits, r.dir);
   }
 }
 
 // The same rays sixteen at a time (rtcOccluded16; the fast mode).
 void tracePackets(RTCScene occluders, const std::vector<double>& weights, const RayStart& start,
-                  const std::vector<glm::dvec3>& points, std::vector<uint8_t>& lit) {
+                  const std::vector<glm::dvec3>& points, std::vector<double>& lit) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   for (size_t s0 = 0; s0 < lit.size(); s0 += 16) {
@@ -237,7 +312,7 @@ void tracePackets(RTCScene occluders, const std::vector<double>& weights, const 
     }
     rtcOccluded16(valid, occluders, &ctx, &rays);
     for (size_t k = 0; k < 16 && s0 + k < lit.size(); ++k)
-      lit[s0 + k] = valid[k] != 0 && rays.tfar[k] >= 0.0f ? 1 : 0;
+      lit[s0 + k] = valid[k] != 0 && rays.tfar[k] >= 0.0f ? 1.0 : 0.0;
   }
 }
 
@@ -276,6 +351,7 @@ Fnv1a inputsKey(const Scene& scene, const Light& light, const ReferenceOptions& 
   for (const SceneObject& o : scene.objects) {
     key.value(o.casts);
     key.value(o.receives);
+    if (o.opacity < 1.0) key.value(o.opacity);  // opaque scenes keep their keys
     key.add(o.mesh.positions.data(), o.mesh.positions.size() * sizeof(glm::vec3));
     key.add(o.mesh.triangles.data(), o.mesh.triangles.size() * sizeof(o.mesh.triangles[0]));
   }
@@ -341,13 +417,16 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
   const std::unique_ptr<EmbreeScene> casters = buildEmbree(scene, true, options.fast);
   if (options.primary_rays) all = buildEmbree(scene, false, options.fast);
   const SampleSet set(light, samples, std::move(fixed), weights, options.pattern);
+  // Semi-opaque casters: single rays whose filter gathers their hits, in
+  // the fast mode too (a packet's lanes would share one context).
+  const bool semi_opaque = scene.hasSemiOpaqueCaster();
   const Mat4 inv = inverse(vp);
   std::atomic<int> rows_done{0};
   std::mutex progress_mutex;  // the callback need not be thread-safe
   tbb::task_arena arena(options.threads > 0 ? options.threads : tbb::task_arena::automatic);
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
-      std::vector<uint8_t> lit(set.size());
+      std::vector<double> lit(set.size());
       std::vector<glm::dvec3> points;
       std::vector<double> pixel_weights;
       RTCIntersectContext ctx;
@@ -378,7 +457,9 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
         ref.receiver[i] = scene.objects[static_cast<size_t>(object[i])].receives ? 1 : 0;
         const RayStart start = startOn(scene, object[i], triangle[i], position[i]);
         if (!set.atPixel(x, y, start, points, pixel_weights)) continue;  // V stays 1
-        if (options.fast)
+        if (semi_opaque)
+          traceTransmitted(*casters, scene, pixel_weights, start, points, lit);
+        else if (options.fast)
           tracePackets(casters->scene, pixel_weights, start, points, lit);
         else
           traceSingle(casters->scene, pixel_weights, start, points, lit);

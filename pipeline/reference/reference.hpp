@@ -7,6 +7,10 @@
 // leave from just off P's triangle, to the side they go (ray_start.hpp). A
 // textured rect light weighs each sample by the emission under it
 // (light_emission.hpp): V is the visible share of the summed weights.
+// Semi-opaque casters (opacity < 1) let a ray through: their occlusion
+// filter gathers its hits, and the ray sees max(0, 1 - sum of opacity x
+// passes) of its sample, a pass through a caster the more of the ray's
+// entries into it and exits from it (single rays, in the fast mode too).
 //
 // Reproducible: the device is created with a pinned ISA (SSE4.2: no FMA, the
 // same arithmetic on every x86-64 machine) and the scene with

@@ -1,5 +1,6 @@
 #include "pipeline/scene/scene.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +24,11 @@ bool Light::isPoint() const {
   return type != LightType::Rect
              ? radius == 0.0
              : glm::dvec3(half_u) == glm::dvec3(0.0) && glm::dvec3(half_v) == glm::dvec3(0.0);
+}
+
+bool Scene::hasSemiOpaqueCaster() const {
+  return std::any_of(objects.begin(), objects.end(),
+                     [](const SceneObject& o) { return o.casts && o.opacity < 1.0; });
 }
 
 glm::dvec3 Light::normal() const {

@@ -107,6 +107,8 @@ struct Scene {
   std::map<std::string, nlohmann::json> parameters;
 
   size_t triangleCount() const;
+  // Whether some caster has an opacity below 1.
+  bool hasSemiOpaqueCaster() const;
 };
 
 // Meshes and images are resolved relative to base_dir. `frame`, when set,

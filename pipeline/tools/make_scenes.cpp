@@ -153,18 +153,14 @@ void writeShapeScenes(const std::string& out) {
   writeJson(out + "/scenes/default.json", def);
   // A disk light turned 28 degrees from facing straight down, towards the bunny:
   // its fixed ellipse of samples, not a sphere's disk turned to each point.
-  const json disk_light = {{"type", "disk"},
-                           {"center", vec(1.5, 3.0, 1.0)},
-                           {"normal", vec(-0.45, -1.0, -0.3)},
-                           {"radius", 0.4},
-                           {"color", vec(1, 1, 1)},
-                           {"intensity", 1.0}};
+  const json disk_light = {
+      {"type", "disk"}, {"center", vec(1.5, 3.0, 1.0)}, {"normal", vec(-0.45, -1.0, -0.3)},
+      {"radius", 0.4},  {"color", vec(1, 1, 1)},        {"intensity", 1.0}};
   writeJson(out + "/scenes/disk.json",
             scene("disk",
                   "the bunny under a tilted planar disk light (radius 0.4): penumbrae of a "
                   "fixed disk, wider across its tilt than along it",
-                  def["objects"],
-                  disk_light));
+                  def["objects"], disk_light));
 
   writeJson(
       out + "/scenes/cylinder.json",
@@ -193,6 +189,30 @@ void writeShapeScenes(const std::string& out) {
                          {"translate", vec(0.0, 1.1, 0.3)}},
                         vec(0.7, 0.7, 0.7)),
                  ground()})));
+  // Three semi-opaque casters whose shadows overlap in pairs, opacities
+  // whole quarters (dcs08's default 4 levels hold them exactly): the veil
+  // (0.25) over the sphere (0.5) sums to 0.75; the sphere's shadow falls
+  // half on the box (0.75) and past it on the ground, where 1.25 saturates.
+  json translucent = json::array(
+      {object("glass_sphere", "sphere", {{"scale", 0.22}, {"translate", vec(-0.1, 0.75, 0.1)}},
+              vec(0.5, 0.7, 0.9)),
+       object("smoke_box", "box",
+              {{"scale", vec(0.2, 0.2, 0.2)}, {"translate", vec(-0.45, 0.2, -0.35)}},
+              vec(0.7, 0.5, 0.4)),
+       object("veil", "box",
+              {{"scale", vec(0.2, 0.01, 0.3)},
+               {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 20.0}}},
+               {"translate", vec(-0.07, 1.15, 0.17)}},
+              vec(0.8, 0.8, 0.8)),
+       ground()});
+  translucent[0]["opacity"] = 0.5;
+  translucent[1]["opacity"] = 0.75;
+  translucent[2]["opacity"] = 0.25;
+  writeJson(out + "/scenes/translucent.json",
+            scene("translucent",
+                  "three semi-opaque casters (opacity 0.5, 0.75 and 0.25) whose shadows "
+                  "overlap: dcs08 sums their opacity per light sample, saturating at 1",
+                  translucent));
   writeJson(out + "/scenes/torus.json",
             scene("torus",
                   "a torus over a plane: a lit hole inside the umbra, where penumbrae "

@@ -9,6 +9,10 @@
 //     samples (edge_samples.hpp; tested one by one, or `discrete` through
 //     the slides' two tables) each get W or -W, blended additively;
 //   DcsVisibility: V = 1 - (1/N) sum_i Sat(D_i), the counters decoded.
+// Semi-opaque casters (the slides' "D sums the occluders' opaqueness"):
+// each caster's opacity is a whole number q of units of 1 / levels, its
+// volumes and edges count q instead of 1, and Sat(D) = min(D, levels) /
+// levels; with every caster opaque, levels = 1 and Sat(D) = [D > 0].
 // The sample pattern is a texture (the slides' 8 positions of 1 byte per
 // coordinate in one RGBA32F texel, or exact floats 2 to a texel); a pixel's
 // decorrelation multiplies the projected edge by a 2x2 orthogonal matrix
@@ -57,7 +61,15 @@ struct DcsSettings {
   // A textured rect light's emission density (R32F, columns x rows over
   // [-1, 1]^2, row 0 at t = -1), fetched nearest at each sample; or null.
   const raster::Texture* emission = nullptr;
+  int opacity_levels = 1;  // units of opacity a counter saturates at
 };
+
+// Sat(D) in units: a counter's value clamped to [0, levels] (a borrow below
+// zero reads as no occluder, as D > 0 does).
+inline int saturatedUnits(float counter, int levels) {
+  if (!(counter > 0.0f)) return 0;
+  return counter >= static_cast<float>(levels) ? levels : static_cast<int>(counter);
+}
 
 // Sample k's point at a pixel of decorrelation m: M^T p.
 inline glm::vec2 pixelSamplePoint(const glm::vec4& m, const glm::vec2& p) {
@@ -100,6 +112,7 @@ struct DcsEdgeConstants {
   DcsEdgeFaces<float> faces;
   std::array<glm::vec4, 12> planes{};  // the half's, n out of it
   int plane_count = 0;
+  int opacity = 1;  // the edge's caster's units of opacity (W counts it this many times)
   bool test_inside = false;
   bool inside(const glm::vec3& p) const {
     for (int i = 0; i < plane_count; ++i) {
@@ -196,7 +209,7 @@ struct DcsEdgeProgram {
       return;
     }
     counts[kDcsWritten].fetch_add(1, std::memory_order_relaxed);
-    const float sign = static_cast<float>(side * w);
+    const float sign = static_cast<float>(side * w * edge->opacity);
     const int n = s.layout.per_channel;
     for (int t = 0; t < s.targets; ++t) {
       for (int c = 0; c < 4; ++c) {
@@ -276,11 +289,12 @@ enum DcsResolveCount {
   kDcsResolveCounts = 3
 };
 
-// V = 1 - (occluded samples) / N, the count exact and one rounding; a
-// textured light's samples weighted by the emission under each (the
-// slides' V = (1/N) sum_i (L_i - L_i Sat(D_i)), normalised by sum_i L_i so
-// that an untextured light is the same formula): V = sum over the visible
-// samples of L_i / sum of L_i, summed in sample order.
+// V = 1 - (occluded units) / (N levels), the count exact and one rounding
+// (levels = 1: the occluded samples over N); a textured light's samples
+// weighted by the emission under each (the slides' V = (1/N) sum_i (L_i -
+// L_i Sat(D_i)), normalised by sum_i L_i so that an untextured light is the
+// same formula): V = sum of L_i (1 - Sat(D_i)) / sum of L_i, summed in
+// sample order (a wholly visible sample adds L_i itself, no product).
 struct DcsVisibility {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   std::array<const raster::Texture*, kDcsMaxTargets> counters{};
@@ -299,8 +313,8 @@ struct DcsVisibility {
     const DcsSettings& s = *settings;
     const FloatCounters& layout = s.layout;
     const int n = layout.per_channel;
-    std::array<bool, kDcsMaxSamples> occluded{};
-    int occluded_count = 0;
+    std::array<int, kDcsMaxSamples> occluded{};  // Sat(D_i) in units
+    int occluded_units = 0;
     for (int t = 0; t < s.targets; ++t) {
       const glm::vec4 texel = counters[static_cast<size_t>(t)]->fetch(in.x, in.y);
       for (int c = 0; c < 4; ++c) {
@@ -310,22 +324,22 @@ struct DcsVisibility {
         if (std::fabs(texel[c]) >= 16777216.0f)
           counts[kDcsInexactChannels].fetch_add(1, std::memory_order_relaxed);
         for (int i = 0; i < n && first + i < s.samples; ++i) {
-          const bool o = layout.counter(texel[c], i) > 0.0f;
+          const int o = saturatedUnits(layout.counter(texel[c], i), s.opacity_levels);
           occluded[static_cast<size_t>(first + i)] = o;
-          occluded_count += o ? 1 : 0;
+          occluded_units += o;
         }
       }
     }
     if (s.emission == nullptr) {
-      const float v =
-          static_cast<float>(s.samples - occluded_count) / static_cast<float>(s.samples);
+      const int all = s.samples * s.opacity_levels;
+      const float v = static_cast<float>(all - occluded_units) / static_cast<float>(all);
       out.color[0] = glm::vec4(v, 0.0f, 0.0f, 1.0f);
       return;
     }
     out.color[0] = glm::vec4(weightedVisibility(s, *in.model, in.x, in.y, occluded), 0, 0, 1);
   }
   float weightedVisibility(const DcsSettings& s, const raster::PrecisionModel& model, int x, int y,
-                           const std::array<bool, kDcsMaxSamples>& occluded) const {
+                           const std::array<int, kDcsMaxSamples>& occluded) const {
     std::array<glm::vec2, kDcsMaxSamples> points;
     loadSamplePoints(s, points);
     const glm::vec4 m = s.transforms != nullptr ? s.transforms->fetch(x % s.tile, y % s.tile)
@@ -337,7 +351,12 @@ struct DcsVisibility {
                                      (q.x + 1.0f) * 0.5f, (q.y + 1.0f) * 0.5f)
                           .r;
       total += l;
-      if (!occluded[static_cast<size_t>(k)]) visible += l;
+      const int o = occluded[static_cast<size_t>(k)];
+      if (o == 0)
+        visible += l;
+      else if (o < s.opacity_levels)
+        visible +=
+            l * (static_cast<float>(s.opacity_levels - o) / static_cast<float>(s.opacity_levels));
     }
     if (!(total > 0.0f)) {
       counts[kDcsDarkPixels].fetch_add(1, std::memory_order_relaxed);

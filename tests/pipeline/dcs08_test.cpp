@@ -13,12 +13,15 @@
 #include <string>
 
 #include "pipeline/geometry/sample_pattern.hpp"
+#include "pipeline/geometry/silhouettes.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/reference.hpp"
 #include "pipeline/reference/surface_points.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/techniques/dcs08/counter_layout.hpp"
 #include "pipeline/techniques/dcs08/dcs_tables.hpp"
+#include "pipeline/techniques/dcs08/opacity_units.hpp"
+#include "shaders_cpp/dcs08/depth_complexity.hpp"
 #include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
@@ -47,6 +50,48 @@ double grazing(const pipeline::Scene& s, const pipeline::SurfacePoints& sp,
   return least;
 }
 
+// The closest distance between segments p0 -> p1 and q0 -> q1 (double).
+double segmentDistance(const glm::dvec3& p0, const glm::dvec3& p1, const glm::dvec3& q0,
+                       const glm::dvec3& q1) {
+  const glm::dvec3 d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r);
+  const double c = glm::dot(d1, r), b = glm::dot(d1, d2), denom = a * e - b * b;
+  double s = denom > 0.0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  double t = (b * s + f) / e;
+  if (t < 0.0 || t > 1.0) {
+    t = std::clamp(t, 0.0, 1.0);
+    s = std::clamp((b * t - c) / a, 0.0, 1.0);
+  }
+  return glm::length((p0 + s * d1) - (q0 + t * d2));
+}
+
+// The smallest angle (radians, as distance over reach) by which a sample's
+// ray from the reference's point passes a caster edge that is a silhouette
+// from that point: where it is tiny, the rasterized point the reference
+// traces from and dcs08's (the exact hit, lifted) see the sample on
+// different sides of the edge.
+double nearestSilhouettePass(const pipeline::Scene& s, const pipeline::SurfacePoints& sp,
+                             const pipeline::SamplePattern& pattern, size_t i, int size) {
+  const glm::dvec3 p = sp.position[i];
+  double least = 1.0;
+  for (const pipeline::SceneObject& o : s.objects) {
+    if (!o.casts) continue;
+    const pipeline::EdgeAdjacency adj = pipeline::buildEdgeAdjacency(o.mesh);
+    for (const pipeline::SilhouetteEdge& e :
+         pipeline::silhouetteEdges(adj, pipeline::trianglesFacing(o.mesh, p))) {
+      const glm::dvec3 a(o.mesh.positions[e.from]), b(o.mesh.positions[e.to]);
+      const double reach = std::min(glm::length(a - p), glm::length(b - p));
+      for (int k = 0; k < pattern.size(); ++k) {
+        const glm::dvec3 q = pipeline::patternWorldPoint(
+            s.lights[0], p,
+            pattern.pointAt(k, static_cast<int>(i % size), static_cast<int>(i / size)));
+        least = std::min(least, segmentDistance(p, q, a, b) / reach);
+      }
+    }
+  }
+  return least;
+}
+
 // dcs08's pattern at its defaults (seed 1, a 16 x 16 decorrelation tile,
 // exact-float positions) and the Embree reference tracing exactly it.
 pipeline::SamplePattern defaultPattern(const pipeline::Scene& s, int samples) {
@@ -70,15 +115,19 @@ struct SameSampleResult {
 // side or wedge face within rounding of the lifted point); or a sample's
 // ray grazes the pixel's own triangle, where the lifted point and the ray's
 // offset start see different sides.
-const char* reason(long twin, long embree, double min_sin) {
+const char* reason(long twin, long embree, double min_sin, double silhouette_pass) {
   if (twin == embree) return "float32 (the double twin agrees with Embree)";
   if (min_sin < 0.02) return "a sample grazing the pixel's own triangle";
+  if (silhouette_pass < 1e-4)
+    return "a sample's ray within 1e-4 rad of a silhouette edge (the reference's rasterized "
+           "point and the exact one differ)";
   return nullptr;
 }
 
 // dcs08 with exact-float positions and per-sample tests against Embree
-// tracing the same per-pixel points.
-SameSampleResult sameSamples(const std::string& name, int size, int samples) {
+// tracing the same per-pixel points; counts in units of 1 / levels of a
+// sample (levels: the scene's opacity units, 1 where every caster is opaque).
+SameSampleResult sameSamples(const std::string& name, int size, int samples, int levels = 1) {
   const pipeline::Scene s = shipped(name);
   const Settings set = {
       {"positions", "float"}, {"coverage", "naive"}, {"samples", std::to_string(samples)}};
@@ -93,18 +142,21 @@ SameSampleResult sameSamples(const std::string& name, int size, int samples) {
   for (size_t i = 0; i < v.size(); ++i) {
     if (!ref.receiver[i]) continue;
     ++r.receivers;
-    const long ours = std::lround(v[i] * samples),
-               theirs = std::lround(ref.visibility[i] * samples);
+    const long ours = std::lround(v[i] * samples * levels),
+               theirs = std::lround(ref.visibility[i] * samples * levels);
     if (ours == theirs) continue;
     ++r.differing;
-    const long twin_count = std::lround(twin[i] * samples);
+    const long twin_count = std::lround(twin[i] * samples * levels);
     const double min_sin = grazing(s, sp, pattern, i, size);
-    const char* why = reason(twin_count, theirs, min_sin);
+    const double pass = nearestSilhouettePass(s, sp, pattern, i, size);
+    const char* why = reason(twin_count, theirs, min_sin, pass);
     r.unexplained += why == nullptr;
     out << "  " << name << " pixel (" << i % size << ", " << i / size << ") on "
         << s.objects[static_cast<size_t>(sp.object[i])].name << ": dcs08 sees " << ours << " of "
-        << samples << ", Embree " << theirs << ", the twin " << twin_count << "; smallest sine to "
-        << "its triangle " << min_sin << ": " << (why != nullptr ? why : "UNEXPLAINED") << "\n";
+        << samples * levels << ", Embree " << theirs << ", the twin " << twin_count
+        << "; smallest sine to "
+        << "its triangle " << min_sin << ", nearest pass by a silhouette " << pass << ": "
+        << (why != nullptr ? why : "UNEXPLAINED") << "\n";
   }
   r.listing = out.str();
   return r;
@@ -132,6 +184,28 @@ TEST(Dcs08SameSamples, CountsTheSamplesOfATiltedDiskLight) {
   EXPECT_EQ(r.unexplained, 0u) << r.listing;
   std::printf("disk: %zu of %zu receiver pixels differ\n%s", r.differing, r.receivers,
               r.listing.c_str());
+}
+
+// Semi-opaque casters of opacity 0.5, 0.75 and 0.25, whole units of dcs08's
+// default 4 levels: each sample's 1 - Sat(D) in quarters equals the
+// reference's transmittance past the same casters (which sums the exact
+// opacities along each ray), and some pixels see fractions no opaque
+// scene has: a quarter or three quarters of a sample.
+TEST(Dcs08SameSamples, SumsTheOpacityOfSemiOpaqueCastersAsTheRayTracerDoes) {
+  const SameSampleResult r = sameSamples("translucent", 128, 16, 4);
+  EXPECT_GT(r.receivers, 10000u);
+  EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
+                                             << r.listing;
+  EXPECT_EQ(r.unexplained, 0u) << r.listing;
+  std::printf("translucent: %zu of %zu receiver pixels differ\n%s", r.differing, r.receivers,
+              r.listing.c_str());
+  const pipeline::Scene s = shipped("translucent");
+  const std::vector<float> v = testing_support::renderTechniqueV(
+      s, "dcs08", {{"positions", "float"}, {"coverage", "naive"}, {"samples", "16"}}, 128);
+  size_t odd_quarters = 0;  // V x 64 odd: some sample seen 1/4 or 3/4 of the way
+  for (const float x : v)
+    odd_quarters += std::lround(x * 64.0f) % 2 != 0;
+  EXPECT_GT(odd_quarters, 100u);
 }
 
 // A textured rect light: each sample weighted by the emission under its
@@ -211,6 +285,48 @@ TEST(Dcs08SameSamples, APixelWhosePointsMissEveryEmittingTexelIsLit) {
   EXPECT_LE(differ * 100, receivers) << differ << " of " << receivers;
 }
 
+// Opacity units: round(opacity x levels), ties to even, only where some
+// caster is semi-opaque; a counter saturates at `levels` units and a
+// borrow below zero reads as none.
+TEST(Dcs08Opacity, CastersCountWholeUnitsAndCountersSaturateAtTheLevels) {
+  pipeline::Scene s = shipped("translucent");
+  pipeline::OpacityUnits u = pipeline::opacityUnits(s, 4);
+  EXPECT_EQ(u.levels, 4);
+  EXPECT_EQ(u.units, (std::vector<int>{2, 3, 1, 0}));  // 0.5, 0.75, 0.25, the ground
+  EXPECT_EQ(u.largest, 3);
+  s.objects[0].opacity = 0.125;  // 0.5 units: to even, 0 (counted transparent)
+  s.objects[1].opacity = 0.375;  // 1.5: to even, 2
+  s.objects[2].opacity = 0.3;    // 1.2: 1
+  u = pipeline::opacityUnits(s, 4);
+  EXPECT_EQ(u.units, (std::vector<int>{0, 2, 1, 0}));
+  EXPECT_EQ(u.transparent, 1u);
+  EXPECT_EQ(pipeline::opacityUnits(s, 8).units, (std::vector<int>{1, 3, 2, 0}));  // 2.4 -> 2
+  const pipeline::Scene opaque = shipped("default");
+  u = pipeline::opacityUnits(opaque, 4);
+  EXPECT_EQ(u.levels, 1);
+  EXPECT_EQ(u.units, (std::vector<int>{1, 0}));  // the bunny, the ground (casts nothing)
+  EXPECT_EQ(shaders::saturatedUnits(-1.0f, 4), 0);
+  EXPECT_EQ(shaders::saturatedUnits(0.0f, 4), 0);
+  EXPECT_EQ(shaders::saturatedUnits(3.0f, 4), 3);
+  EXPECT_EQ(shaders::saturatedUnits(4.0f, 4), 4);
+  EXPECT_EQ(shaders::saturatedUnits(9.0f, 4), 4);
+  EXPECT_EQ(shaders::saturatedUnits(1.0f, 1), 1);
+}
+
+// An opacity that rounds to no units casts nothing: its volumes are drawn
+// no times and its edges are dropped (counted), so V is the scene without it.
+TEST(Dcs08Opacity, ACasterOfNoUnitsCastsNothing) {
+  pipeline::Scene s = shipped("translucent");
+  s.objects[0].opacity = 0.1;  // 0.4 units of 4
+  pipeline::RenderResult r;
+  const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", {}, 96, &r);
+  pipeline::Scene without = s;
+  without.objects[0].casts = false;
+  EXPECT_EQ(v, testing_support::renderTechniqueV(without, "dcs08", {}, 96));
+  EXPECT_EQ(testing_support::techniqueCounter(r, "casters_rounded_to_transparent"), 1u);
+  EXPECT_GT(testing_support::techniqueCounter(r, "edges_of_transparent_casters"), 0u);
+}
+
 // The layout rule's edges (counter_layout.hpp): the smallest base whose
 // counters hold the largest hard count + 1, among those that fit.
 TEST(Dcs08Layout, TheSmallestBaseThatHoldsTheHardCountAndFits) {
@@ -240,7 +356,7 @@ TEST(Dcs08Layout, TheSmallestBaseThatHoldsTheHardCountAndFits) {
 // tests at a caster's own silhouette. The paper's configuration (byte
 // positions, the tables) differs by what its formats cost.
 TEST(Dcs08Twin, IsTheEmulationWithItsRoundingTurnedOff) {
-  for (const char* name : {"default", "overlap", "stacked"}) {
+  for (const char* name : {"default", "overlap", "stacked", "translucent", "disk"}) {
     const pipeline::Scene s = shipped(name);
     const std::vector<float> twin =
         testing_support::renderTechniqueV(s, "dcs08", {{"arithmetic", "exact"}}, 128);

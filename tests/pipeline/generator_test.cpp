@@ -34,9 +34,9 @@ TEST(Generator, ReproducesEveryShippedFile) {
           << "the generator writes " << e.path().filename() << ", which is not committed";
     }
   }
-  // 9 meshes; 18 scene files: 13 scenes (textured, textured_rgb, animated,
-  // stacked and disk among them) and 5 emission images.
-  EXPECT_EQ(compared, 9 + 18);
+  // 9 meshes; 19 scene files: 14 scenes (textured, textured_rgb, animated,
+  // stacked, disk and translucent among them) and 5 emission images.
+  EXPECT_EQ(compared, 9 + 19);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <set>
 
 #include <glm/geometric.hpp>
@@ -44,6 +45,33 @@ TEST(Reference, SameBitsForAnyThreadCountAndFromTheCache) {
   // deterministic sample set give these bits on every x86-64 machine.
   EXPECT_EQ(fnv1a(a.visibility.data(), a.visibility.size() * 4), 0xe09271f2cacd2369ull)
       << std::hex << fnv1a(a.visibility.data(), a.visibility.size() * 4);
+}
+
+// Semi-opaque casters (translucent: opacity 0.5, 0.75, 0.25) seen from the
+// light's centre alone: each ray's transmittance is 1 minus the opacities it
+// passes, saturated, so every receiver reads a whole quarter, and each of
+// the casters' own values appears (0.5 and 0.25 and 0.75 alone, 0 where the
+// sphere and the box overlap); the same rays with opacity 1 are hard shadows.
+TEST(Reference, SemiOpaqueCastersLetThroughOneMinusTheirSummedOpacity) {
+  pipeline::Scene s = pipeline::loadScene(testing_support::dataPath("scenes/translucent.json"));
+  pipeline::ReferenceOptions o;
+  o.samples = 1;
+  o.jitter = false;
+  o.threads = 2;
+  const pipeline::Reference r = pipeline::computeReference(s, 0, 96, 96, o);
+  std::map<float, size_t> values;
+  for (size_t i = 0; i < r.visibility.size(); ++i)
+    if (r.receiver[i]) ++values[r.visibility[i]];
+  for (const auto& [v, n] : values)
+    EXPECT_EQ(v * 4.0f, std::round(v * 4.0f)) << v << " on " << n << " pixels";
+  for (const float v : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f})
+    EXPECT_GT(values[v], 20u) << v << " (" << values.size() << " values)";
+  for (pipeline::SceneObject& obj : s.objects)
+    obj.opacity = 1.0;
+  const pipeline::Reference hard = pipeline::computeReference(s, 0, 96, 96, o);
+  for (size_t i = 0; i < r.visibility.size(); ++i)
+    EXPECT_EQ(hard.visibility[i], r.visibility[i] == 1.0f ? 1.0f : 0.0f) << i;
+  EXPECT_NE(hard.key, r.key);
 }
 
 TEST(Reference, LitUmbraAndPenumbraWhereTheyShouldBe) {

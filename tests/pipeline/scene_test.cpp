@@ -49,10 +49,9 @@ std::string errorOf(const std::string& text) {
 }
 
 TEST(Scene, EveryShippedSceneLoads) {
-  const std::vector<std::string> names = {"default",   "cylinder",    "spheres_plate", "teapots",
-                                          "landscape", "overlap",     "torus",         "acute",
-                                          "textured",  "textured_rgb", "stacked",       "disk",
-                                          "animated"};
+  const std::vector<std::string> names = {
+      "default", "cylinder", "spheres_plate", "teapots", "landscape", "overlap",  "torus",
+      "acute",   "textured", "textured_rgb",  "stacked", "disk",      "animated", "translucent"};
   for (const std::string& n : names) {
     const pipeline::Scene s = pipeline::loadScene(dataPath("scenes/" + n + ".json"));
     EXPECT_EQ(s.name, n);
@@ -138,17 +137,20 @@ TEST(Scene, ADiskLightHoldsItsFrameScaledByItsRadius) {
 
 TEST(SceneBadInput, DiskAndRectLightsThatAreNotWhatTheyClaim) {
   const std::string sphere = "{\"type\": \"sphere\", \"center\": [1.5, 3, 1], \"radius\": 0.3}";
-  EXPECT_EQ(errorOf(sceneText(sphere, "{\"type\": \"disk\", \"center\": [1.5, 3, 1], "
-                                      "\"normal\": [0, 0, 0], \"radius\": 0.3}")),
+  EXPECT_EQ(errorOf(sceneText(sphere,
+                              "{\"type\": \"disk\", \"center\": [1.5, 3, 1], "
+                              "\"normal\": [0, 0, 0], \"radius\": 0.3}")),
             "s.json: lights[0].normal: the normal has no direction");
-  EXPECT_EQ(errorOf(sceneText(sphere, "{\"type\": \"disk\", \"center\": [1.5, 3, 1], "
-                                      "\"normal\": [0, 1, 0], \"radius\": 0.3, "
-                                      "\"emission\": \"e.png\"}")),
+  EXPECT_EQ(errorOf(sceneText(sphere,
+                              "{\"type\": \"disk\", \"center\": [1.5, 3, 1], "
+                              "\"normal\": [0, 1, 0], \"radius\": 0.3, "
+                              "\"emission\": \"e.png\"}")),
             "s.json: lights[0].emission: an emission texture needs a rect light with an area (its "
             "texels map to the rectangle)");
   // 0.3 x 0.3 half-edges 0.01 off perpendicular: dot = 0.003.
-  EXPECT_EQ(errorOf(sceneText(sphere, "{\"type\": \"rect\", \"center\": [1.5, 3, 1], "
-                                      "\"half_u\": [0.3, 0, 0], \"half_v\": [0.01, 0, 0.3]}")),
+  EXPECT_EQ(errorOf(sceneText(sphere,
+                              "{\"type\": \"rect\", \"center\": [1.5, 3, 1], "
+                              "\"half_u\": [0.3, 0, 0], \"half_v\": [0.01, 0, 0.3]}")),
             "s.json: lights[0].half_v: half_u and half_v are not perpendicular (dot 0.003000): a "
             "rect light is a rectangle");
 }

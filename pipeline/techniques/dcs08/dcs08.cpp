@@ -20,6 +20,7 @@
 #include "pipeline/techniques/dcs08/dcs08_exact.hpp"
 #include "pipeline/techniques/dcs08/dcs_edges.hpp"
 #include "pipeline/techniques/dcs08/dcs_tables.hpp"
+#include "pipeline/techniques/dcs08/opacity_units.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/dcs08/depth_complexity.hpp"
 
@@ -63,6 +64,10 @@ const TechniqueInfo& DepthComplexitySampling2008::info() const {
        param::flag("culling", true,
                    "the two-pass stencil culling per wedge half (else front faces with depth "
                    "LESS, the program testing the half's planes)"),
+       param::integer("opacity_levels", 1, 64, 4,
+                      "semi-opaque casters: opacity in whole units of 1 / levels (rounded to "
+                      "nearest), each caster counting its units in D, Sat(D) = min(D, levels) / "
+                      "levels; ignored (1) when every caster is opaque"),
        param::choice("wedges", {"tight", "sphere"}, "tight",
                      "rect lights: wedges from the light's pyramids, or from its bounding sphere"),
        param::arithmetic("the same algorithm per pixel on the CPU in double (integer counters, "
@@ -84,6 +89,7 @@ struct Dcs08Options {
   bool interleave = false;
   double lift = 1.0 / 1048576.0;
   bool culling = true;
+  int opacity_levels = 4;
   bool tight_rect = true;
   bool exact = false;
   static Dcs08Options parse(const ParamValues& p) {
@@ -101,6 +107,7 @@ struct Dcs08Options {
     if (o.interleave) o.decorrelation = 4;
     o.lift = p.number("lift");
     o.culling = p.boolean("culling");
+    o.opacity_levels = p.integer("opacity_levels");
     o.tight_rect = p.choice("wedges") == "tight";
     o.exact = p.choice("arithmetic") == "exact";
     return o;
@@ -122,9 +129,11 @@ class CounterPasses {
  public:
   CounterPasses(const CounterPasses&) = delete;
   CounterPasses& operator=(const CounterPasses&) = delete;
-  CounterPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePattern& pattern)
+  CounterPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePattern& pattern,
+                const OpacityUnits& opacity)
       : pass_(pass),
         options_(o),
+        opacity_(opacity),
         positions_(pass.visibility.width(), pass.visibility.height(), raster::ColorFormat::RGBA32F),
         lifted_depth_(pass.visibility.width(), pass.visibility.height(),
                       raster::DepthFormat::D32_FLOAT_S8_UINT),
@@ -141,6 +150,7 @@ class CounterPasses {
     settings_.sample_points = &samples_texture_;
     settings_.transforms = pattern.tile > 0 ? &transforms_texture_ : nullptr;
     settings_.tile = std::max(pattern.tile, 1);
+    settings_.opacity_levels = opacity.levels;
     pass.log.noteBuffer("receiver positions", positions_);
     pass.log.noteBuffer("sample positions", samples_);
     if (pattern.tile > 0) pass.log.noteBuffer("decorrelation tile", transforms_);
@@ -158,7 +168,8 @@ class CounterPasses {
   // earlier frame), its own pass so stats.json times it.
   void buildEdgeLut(const SamplePattern& pattern);
   // The hard volumes from the light centre counted at the lifted points,
-  // into the stencil of a depth buffer of their own.
+  // into the stencil of a depth buffer of their own: each caster's volume
+  // drawn once per unit of its opacity (INCR_WRAP adds one a draw).
   void countHardVolumes(const glm::dvec3& centre);
   int largestHardCount() const;
   const raster::DepthStencilSurface& liftedDepth() const { return lifted_depth_; }
@@ -182,6 +193,7 @@ class CounterPasses {
 
   VisibilityPass& pass_;
   const Dcs08Options& options_;
+  const OpacityUnits& opacity_;
   raster::ColorSurface positions_;
   raster::DepthStencilSurface lifted_depth_;
   raster::ColorSurface samples_, transforms_, emission_{1, 1, raster::ColorFormat::R32F};
@@ -248,7 +260,20 @@ void CounterPasses::countHardVolumes(const glm::dvec3& centre) {
   VisibilityPass lifted{pass_.scene,       pass_.geometry,   pass_.light,  pass_.device,
                         pass_.framebuffer, pass_.visibility, pass_.params, pass_.log};
   lifted.framebuffer.depth_stencil = &lifted_depth_;
-  countShadowVolumes(lifted, centre, 0.0, chooseVolumeCounting(lifted, "auto", centre));
+  const VolumeCounting counting = chooseVolumeCounting(lifted, "auto", centre);
+  ShadowVolumeStorage storage;
+  prepareShadowVolumes(lifted, centre, 0.0, counting, storage);
+  const raster::PipelineState volumes =
+      stencilVolumeCountingPass(counting == VolumeCounting::ZPass);
+  raster::BatchScope batch(pass_.device);
+  for (size_t i = 0; i < storage.clip.size(); ++i) {
+    for (int unit = 0; unit < opacity_.units[i]; ++unit) {
+      pass_.device.draw(lifted.framebuffer, volumes, std::span<const glm::vec4>(storage.clip[i]),
+                        std::span<const uint32_t>(storage.indices[i]),
+                        shaders::ClipPositionVertex{}, raster::NullFragment{});
+    }
+  }
+  pass_.log.add(batch.submit());
 }
 
 // The largest count the hard volumes left on a receiver (a reduction the
@@ -303,6 +328,7 @@ void CounterPasses::drawHalves(const std::vector<DcsEdge>& edges, int half) {
     shaders::DcsEdgeConstants& c = constants[i];
     c.e0 = glm::vec3(e.a);
     c.e1 = glm::vec3(e.b);
+    c.opacity = opacity_.units[static_cast<size_t>(e.object)];
     c.faces.count = e.faces.count;
     for (int f = 0; f < e.faces.count; ++f) {
       c.faces.planes[f] = glm::vec4(e.faces.planes[f]);
@@ -372,16 +398,20 @@ std::vector<NamedBuffer> CounterPasses::counterBuffers() const {
 }
 
 // The passes of the emulated GPU (the header's list).
-void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePattern& pattern) {
+void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePattern& pattern,
+                    const OpacityUnits& opacity) {
   const Light& light = pass.scene.lights[static_cast<size_t>(pass.light)];
-  CounterPasses cp(pass, o, pattern);
+  CounterPasses cp(pass, o, pattern, opacity);
   cp.receiverPositions();
   CounterLayout layout;
   {
     PassScope umbra(pass.log, "hard shadow volumes from the light centre");
     cp.countHardVolumes(light.center);
     const int largest = cp.largestHardCount();
-    layout = chooseCounterLayout(o.samples, o.max_targets, o.base, largest);
+    // A sample sees at most one caster's units more than the centre across
+    // one edge: the layout's "count + 1" becomes count + the largest q.
+    layout = chooseCounterLayout(o.samples, o.max_targets, o.base, largest + opacity.largest - 1);
+    countOpacityUnits(pass.log, opacity);
     pass.log.count("largest_hard_count", static_cast<uint64_t>(largest));
     pass.log.count("counter_base", static_cast<uint64_t>(layout.counters.base()));
     pass.log.count("counters_per_channel", static_cast<uint64_t>(layout.counters.per_channel));
@@ -398,8 +428,11 @@ void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePat
   {
     PassScope halves(pass.log, "half-wedges (outer, then inner)");
     DcsEdgeStats stats;
-    const std::vector<DcsEdge> edges =
+    std::vector<DcsEdge> edges =
         dcsEdges(pass, softShadowLight(light), receiverBounds(pass.scene), {o.tight_rect}, stats);
+    pass.log.count("edges_of_transparent_casters", std::erase_if(edges, [&](const DcsEdge& e) {
+                     return opacity.units[static_cast<size_t>(e.object)] == 0;
+                   }));
     cp.drawHalves(edges, 1);  // outer: the adding half
     cp.drawHalves(edges, 0);
     pass.log.count("potential_silhouette_edges", stats.potential);
@@ -443,11 +476,12 @@ void DepthComplexitySampling2008::computeVisibility(VisibilityPass& pass) const 
   (void)chooseCounterLayout(o.samples, o.max_targets, o.base, 0);
   const SamplePattern pattern =
       samplePattern(light.type, o.samples, o.seed, o.byte_positions && !o.exact, o.decorrelation);
+  const OpacityUnits opacity = opacityUnits(pass.scene, o.opacity_levels);
   if (o.exact) {
-    dcs08ExactTwin(pass, pattern, {{o.tight_rect}, o.lift, o.interleave});
+    dcs08ExactTwin(pass, pattern, opacity, {{o.tight_rect}, o.lift, o.interleave});
     return;
   }
-  emulatedPasses(pass, o, pattern);
+  emulatedPasses(pass, o, pattern, opacity);
 }
 
 }  // namespace pipeline

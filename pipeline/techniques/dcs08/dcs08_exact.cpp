@@ -26,7 +26,7 @@ namespace {
 using glm::dvec3;
 
 // The hard volumes from the centre, as the stencil pass counts them.
-VolumeQuads centreQuads(const VisibilityPass& pass, const dvec3& c) {
+VolumeQuads centreQuads(const VisibilityPass& pass, const dvec3& c, const std::vector<int>& units) {
   const WedgeBounds bounds = wedgeBounds(pass.scene, c);
   const dvec3 eye = pass.scene.camera.eye;
   const double far = 4.0 * (glm::length(bounds.hi - bounds.lo) + glm::length(eye - c) +
@@ -34,7 +34,7 @@ VolumeQuads centreQuads(const VisibilityPass& pass, const dvec3& c) {
   return casterVolumeQuads(
       pass.scene,
       [&](size_t i) -> const EdgeAdjacency& { return pass.geometry.objects[i].adjacency; }, eye, c,
-      far);
+      far, units);
 }
 
 // P lifted towards the eye along the eye ray (LiftedWorldPosition's rule).
@@ -52,8 +52,8 @@ struct PixelCounts {
 // The counters of pixel (x, y) at p: the centre's count, then every edge
 // whose wedge holds p adding +-W to the samples it covers.
 void pixelCounters(const shaders::DcsLightT<double>& light, const std::vector<DcsEdge>& edges,
-                   const SamplePattern& pattern, int x, int y, const dvec3& p, int centre,
-                   std::vector<int>& counters, PixelCounts& pc) {
+                   const std::vector<int>& units, const SamplePattern& pattern, int x, int y,
+                   const dvec3& p, int centre, std::vector<int>& counters, PixelCounts& pc) {
   const int n = pattern.size();
   counters.assign(static_cast<size_t>(n), centre);
   std::vector<glm::dvec2> points(static_cast<size_t>(n));
@@ -65,7 +65,7 @@ void pixelCounters(const shaders::DcsLightT<double>& light, const std::vector<Dc
     for (const WedgePlane& plane : e.wedge.planes)
       inside = inside && plane.distance(p) <= 0.0;
     if (!inside) continue;
-    const int w = e.faces.weight(p);
+    const int w = e.faces.weight(p) * units[static_cast<size_t>(e.object)];
     if (w == 0) continue;
     const shaders::DcsEdge2D<double> proj = shaders::projectEdgeFrom(light, frame, p, e.a, e.b);
     const int side = shaders::edgeSign(frame, proj);
@@ -79,14 +79,16 @@ void pixelCounters(const shaders::DcsLightT<double>& light, const std::vector<Dc
     pc.negative += c < 0;
 }
 
-// The visible share of the samples, or of their emission weights.
-double visibility(const SamplePattern& pattern, const shaders::EmissionGrid<double>* grid, int x,
-                  int y, const std::vector<int>& counters) {
+// The visible share of the samples, or of their emission weights, each
+// sample seen 1 - Sat(D) of the way (in opacity units).
+double visibility(const SamplePattern& pattern, const shaders::EmissionGrid<double>* grid,
+                  int levels, int x, int y, const std::vector<int>& counters) {
   double visible = 0.0, total = 0.0;
   for (int k = 0; k < pattern.size(); ++k) {
     const double w = grid != nullptr ? emissionDensity(*grid, pattern.pointAt(k, x, y)) : 1.0;
     total += w;
-    if (counters[static_cast<size_t>(k)] <= 0) visible += w;
+    const int units = std::clamp(counters[static_cast<size_t>(k)], 0, levels);
+    visible += w * static_cast<double>(levels - units) / levels;
   }
   return total > 0.0 ? visible / total : 1.0;
 }
@@ -116,7 +118,7 @@ void filterInterleaved(VisibilityPass& pass, const std::vector<dvec3>& points,
 
 }  // namespace
 
-void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
+void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern, const OpacityUnits& opacity,
                     const DcsTwinOptions& options) {
   PassScope scope(pass.log, "exact twin (double, per pixel)");
   const Light& scene_light = pass.scene.lights[static_cast<size_t>(pass.light)];
@@ -124,7 +126,7 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
   DcsEdgeStats stats;
   const std::vector<DcsEdge> edges = dcsEdges(pass, softShadowLight(scene_light),
                                               receiverBounds(pass.scene), options.wedges, stats);
-  const VolumeQuads quads = centreQuads(pass, scene_light.center);
+  const VolumeQuads quads = centreQuads(pass, scene_light.center, opacity.units);
   const std::unique_ptr<shaders::EmissionGrid<double>> grid =
       hasEmission(scene_light)
           ? std::make_unique<shaders::EmissionGrid<double>>(emissionGrid(scene_light))
@@ -148,9 +150,9 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
         const std::optional<dvec3> point = exactReceiverPoint(pass.scene, ids, inv, x, y);
         if (!point) continue;
         const dvec3 lifted = liftedPoint(*point, eye, options.lift);
-        pixelCounters(light, edges, pattern, x, y, lifted, volumeCount(quads, eye, lifted),
-                      counters, pc);
-        const double v = visibility(pattern, grid.get(), x, y, counters);
+        pixelCounters(light, edges, opacity.units, pattern, x, y, lifted,
+                      volumeCount(quads, eye, lifted), counters, pc);
+        const double v = visibility(pattern, grid.get(), opacity.levels, x, y, counters);
         points[static_cast<size_t>(y) * w + x] = lifted;
         values[static_cast<size_t>(y) * w + x] = v;
         const auto out = static_cast<float>(v);
@@ -163,6 +165,7 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
     });
   });
   if (options.interleave) filterInterleaved(pass, points, values);
+  countOpacityUnits(pass.log, opacity);
   pass.log.count("twin_pixels", pixels.load());
   pass.log.count("potential_silhouette_edges", stats.potential);
   pass.log.count("radial_edges_dropped", stats.dropped_radial);

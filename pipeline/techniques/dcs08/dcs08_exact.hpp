@@ -10,11 +10,13 @@
 // wedge when its planes say so in double; the same projection and coverage
 // test (edge_samples.hpp) in double against the exact-float sample pattern
 // (never bytes, never the tables); integer counters that cannot carry,
-// borrow or round.
+// borrow or round; semi-opaque casters counted in the same opacity units
+// (opacity_units.hpp) as the emulation.
 #pragma once
 
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/geometry/sample_pattern.hpp"
+#include "pipeline/techniques/dcs08/opacity_units.hpp"
 #include "pipeline/techniques/ssv03/ssv_wedges.hpp"
 
 namespace pipeline {
@@ -26,7 +28,7 @@ struct DcsTwinOptions {
 };
 
 // Writes V on the receiver pixels of pass.visibility; counts what it did.
-void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern,
+void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern, const OpacityUnits& opacity,
                     const DcsTwinOptions& options);
 
 }  // namespace pipeline
