@@ -5,7 +5,10 @@
 // with N the interpolated normal (flipped on back faces), L towards the
 // light's centre, H = normalize(L + E), E towards the eye; kd is modulated by
 // the material texture when there is one. All in float; n is an integer
-// (exponentiation by squaring), so no libm call is made.
+// (exponentiation by squaring), so no libm call is made. A light whose
+// technique lit every light sample itself (dcs08's per-sample lighting)
+// brings a direct-light texture instead: (diffuse, specular) factors, and
+// its term is I_i C_i (kd diffuse + ks specular).
 #pragma once
 
 #include <array>
@@ -63,13 +66,17 @@ struct BlinnPhong {
   std::array<Light, kMaxLights> lights{};
   // V per light (R32F, the framebuffer's size); null = fully visible.
   std::array<const raster::Texture*, kMaxLights> visibility{};
+  // Per light, the per-sample direct-light factors (RGBA32F: diffuse,
+  // specular), which replace V and the centre's terms; null = V's way.
+  std::array<const raster::Texture*, kMaxLights> direct{};
   const raster::Texture* albedo = nullptr;  // material texture, sampled at uv
   raster::SamplerState albedo_sampler{raster::Filter::Bilinear, raster::Wrap::Repeat,
                                       raster::Wrap::Repeat};
-  std::array<const raster::Texture*, kMaxLights + 1> sampledTextures() const {
-    std::array<const raster::Texture*, kMaxLights + 1> all{};
+  std::array<const raster::Texture*, 2 * kMaxLights + 1> sampledTextures() const {
+    std::array<const raster::Texture*, 2 * kMaxLights + 1> all{};
     std::copy(visibility.begin(), visibility.end(), all.begin());
-    all[kMaxLights] = albedo;
+    std::copy(direct.begin(), direct.end(), all.begin() + kMaxLights);
+    all[2 * kMaxLights] = albedo;
     return all;
   }
 
@@ -85,6 +92,11 @@ struct BlinnPhong {
     const glm::vec3 e = glm::normalize(eye - p);
     glm::vec3 c = ambient * kd;
     for (int i = 0; i < light_count; ++i) {
+      if (direct[i] != nullptr) {
+        const glm::vec4 d = direct[i]->fetch(in.x, in.y);
+        c += lights[i].radiance * (kd * d.x + specular * d.y);
+        continue;
+      }
       const float v = visibility[i] != nullptr ? visibility[i]->fetch(in.x, in.y).r : 1.0f;
       if (v == 0.0f) continue;
       const glm::vec3 l = glm::normalize(lights[i].position - p);

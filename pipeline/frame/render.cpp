@@ -3,6 +3,7 @@
 #include "pipeline/frame/build_info.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "pipeline/frame/scene_geometry.hpp"
 #include "pipeline/frame/technique.hpp"
@@ -111,10 +112,13 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
     auto v = std::make_unique<raster::ColorSurface>(w, h, raster::ColorFormat::R32F);
     v->clearColor(glm::vec4(1.0f));
     ds.clearStencil(0);
-    VisibilityPass pass{scene, geometry, static_cast<int>(i), device, depth_fb, *v, params, log};
+    std::unique_ptr<raster::ColorSurface> direct;
+    VisibilityPass pass{scene, geometry, static_cast<int>(i), device, depth_fb, *v, params,
+                        log,   &direct};
     log.setLight(static_cast<int>(i), scene.lights.size() > 1);
     technique.computeVisibility(pass);
     result.visibility.push_back(std::move(v));
+    result.direct.push_back(std::move(direct));
   }
   log.setLight(-1, false);
 
@@ -122,6 +126,9 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   std::vector<raster::Texture> v_textures;
   for (const auto& v : result.visibility)
     v_textures.push_back(raster::Texture::tex2D(*v));
+  std::vector<std::optional<raster::Texture>> direct_textures;
+  for (const auto& d : result.direct)
+    direct_textures.push_back(d ? std::optional(raster::Texture::tex2D(*d)) : std::nullopt);
   raster::PipelineState shade;
   shade.depth_stencil.depth_test = true;
   shade.depth_stencil.depth_func = raster::CompareFunc::Equal;
@@ -143,6 +150,7 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
       fs.lights[i] = {glm::vec3(scene.lights[i].center),
                       glm::vec3(scene.lights[i].color * scene.lights[i].intensity)};
       if (obj.receives) fs.visibility[i] = &v_textures[i];
+      if (obj.receives && direct_textures[i]) fs.direct[i] = &*direct_textures[i];
     }
     if (!obj.material.texture_path.empty()) {
       albedo_surfaces.push_back(textureSurface(obj.material.texture, device.config().precision));

@@ -41,6 +41,9 @@ struct RenderResult {
   int width = 0, height = 0, threads = 0;
   std::unique_ptr<raster::ColorSurface> lit;                      // RGBA8
   std::vector<std::unique_ptr<raster::ColorSurface>> visibility;  // R32F, one per light
+  // Per light: the per-sample direct-light factors (RGBA32F) when the
+  // technique lit each sample itself (dcs08 lighting=per_sample), else null.
+  std::vector<std::unique_ptr<raster::ColorSurface>> direct;
   std::vector<PassRecord> passes;
   std::vector<BufferInfo> buffers;
   double seconds = 0.0;         // all passes

@@ -87,6 +87,10 @@ struct VisibilityPass {
   raster::ColorSurface& visibility;  // R32F, cleared to 1
   const ParamValues& params;
   PassLog& log;
+  // Where a technique that lights every light sample itself puts its
+  // direct-light factors (an RGBA32F of diffuse, specular: BlinnPhong's
+  // `direct`), which the shading then uses instead of V; null: no such slot.
+  std::unique_ptr<raster::ColorSurface>* direct = nullptr;
 };
 
 class Technique {

@@ -324,6 +324,10 @@ std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame) {
   std::vector<GoldenBuffer> out{goldenBuffer("lit", *frame.lit)};
   for (size_t i = 0; i < frame.visibility.size(); ++i)
     out.push_back(goldenBuffer("V" + std::to_string(i), *frame.visibility[i]));
+  // A technique's per-sample direct light, where it wrote one (dcs08).
+  for (size_t i = 0; i < frame.direct.size(); ++i)
+    if (frame.direct[i])
+      out.push_back(goldenBuffer("direct" + std::to_string(i), *frame.direct[i]));
   return out;
 }
 

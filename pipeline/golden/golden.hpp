@@ -7,9 +7,9 @@
 // preview, and for buffers that are not 8-bit, BUFFER.exr, the exact values).
 // checkGolden first verifies each stored file against its hash (an edited
 // image or hash is a corrupt golden), then compares hashes and, on a
-// mismatch, uses the stored values to report the first differing pixel, the count of differing pixels and the
-// largest difference per channel, and writes actual, expected, diff and heat
-// map images. Goldens are only written by writeGolden (an explicit update).
+// mismatch, uses the stored values to report the first differing pixel, the count of differing
+// pixels and the largest difference per channel, and writes actual, expected, diff and heat map
+// images. Goldens are only written by writeGolden (an explicit update).
 #pragma once
 
 #include <cstdint>
@@ -41,7 +41,8 @@ struct GoldenBuffer {
 
 GoldenBuffer goldenBuffer(const std::string& name, const raster::ColorSurface& surface,
                           const raster::PrecisionModel& model = raster::referenceModel());
-// A frame: its lit image ("lit") and every light's V ("V0", "V1", ...).
+// A frame: its lit image ("lit"), every light's V ("V0", "V1", ...) and
+// any per-sample direct light a technique wrote ("direct0", ...).
 std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame);
 
 struct GoldenCheck {

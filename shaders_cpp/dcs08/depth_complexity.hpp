@@ -289,6 +289,42 @@ enum DcsResolveCount {
   kDcsResolveCounts = 3
 };
 
+// Sat(D_i) in units for every sample of pixel (x, y) from the counter
+// targets, and their sum; a non-null `counts` counts the channels below
+// zero and at or past 2^24 (kDcsResolveCounts).
+inline int decodeOccludedUnits(const DcsSettings& s,
+                               const std::array<const raster::Texture*, kDcsMaxTargets>& counters,
+                               int x, int y, std::array<int, kDcsMaxSamples>& occluded,
+                               std::atomic<uint64_t>* counts) {
+  const int n = s.layout.per_channel;
+  int units = 0;
+  for (int t = 0; t < s.targets; ++t) {
+    const glm::vec4 texel = counters[static_cast<size_t>(t)]->fetch(x, y);
+    for (int c = 0; c < 4; ++c) {
+      const int first = (4 * t + c) * n;
+      if (first >= s.samples) break;
+      if (counts != nullptr && texel[c] < 0.0f)
+        counts[kDcsNegativeChannels].fetch_add(1, std::memory_order_relaxed);
+      if (counts != nullptr && std::fabs(texel[c]) >= 16777216.0f)
+        counts[kDcsInexactChannels].fetch_add(1, std::memory_order_relaxed);
+      for (int i = 0; i < n && first + i < s.samples; ++i) {
+        const int o = saturatedUnits(s.layout.counter(texel[c], i), s.opacity_levels);
+        occluded[static_cast<size_t>(first + i)] = o;
+        units += o;
+      }
+    }
+  }
+  return units;
+}
+
+// A textured light's emission density under unit point q (nearest).
+inline float sampleEmission(const DcsSettings& s, const raster::PrecisionModel& model,
+                            const glm::vec2& q) {
+  return raster::sample(*s.emission, raster::SamplerState{}, model, (q.x + 1.0f) * 0.5f,
+                        (q.y + 1.0f) * 0.5f)
+      .r;
+}
+
 // V = 1 - (occluded units) / (N levels), the count exact and one rounding
 // (levels = 1: the occluded samples over N); a textured light's samples
 // weighted by the emission under each (the slides' V = (1/N) sum_i (L_i -
@@ -311,25 +347,8 @@ struct DcsVisibility {
   }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const DcsSettings& s = *settings;
-    const FloatCounters& layout = s.layout;
-    const int n = layout.per_channel;
     std::array<int, kDcsMaxSamples> occluded{};  // Sat(D_i) in units
-    int occluded_units = 0;
-    for (int t = 0; t < s.targets; ++t) {
-      const glm::vec4 texel = counters[static_cast<size_t>(t)]->fetch(in.x, in.y);
-      for (int c = 0; c < 4; ++c) {
-        const int first = (4 * t + c) * n;
-        if (first >= s.samples) break;
-        if (texel[c] < 0.0f) counts[kDcsNegativeChannels].fetch_add(1, std::memory_order_relaxed);
-        if (std::fabs(texel[c]) >= 16777216.0f)
-          counts[kDcsInexactChannels].fetch_add(1, std::memory_order_relaxed);
-        for (int i = 0; i < n && first + i < s.samples; ++i) {
-          const int o = saturatedUnits(layout.counter(texel[c], i), s.opacity_levels);
-          occluded[static_cast<size_t>(first + i)] = o;
-          occluded_units += o;
-        }
-      }
-    }
+    const int occluded_units = decodeOccludedUnits(s, counters, in.x, in.y, occluded, counts);
     if (s.emission == nullptr) {
       const int all = s.samples * s.opacity_levels;
       const float v = static_cast<float>(all - occluded_units) / static_cast<float>(all);
@@ -347,9 +366,7 @@ struct DcsVisibility {
     float visible = 0.0f, total = 0.0f;
     for (int k = 0; k < s.samples; ++k) {
       const glm::vec2 q = pixelSamplePoint(m, points[static_cast<size_t>(k)]);
-      const float l = raster::sample(*s.emission, raster::SamplerState{}, model,
-                                     (q.x + 1.0f) * 0.5f, (q.y + 1.0f) * 0.5f)
-                          .r;
+      const float l = sampleEmission(s, model, q);
       total += l;
       const int o = occluded[static_cast<size_t>(k)];
       if (o == 0)

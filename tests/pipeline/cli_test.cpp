@@ -294,6 +294,11 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
                  "dcs08: no base fits 128 counters in 2 RGBA32F targets (base 8 holds 32 "
                  "counters a target)");
   expectBadInput("render " + scene + " --technique dcs08 --set base=32", "'32' is not one of");
+  expectBadInput(
+      "render " + scene + " --technique dcs08 --set lighting=per_sample --set interleave=true",
+      "dcs08: lighting=per_sample with interleave=true: the interleave filter recombines V, not "
+      "per-sample light");
+  expectBadInput("render " + scene + " --technique dcs08 --set opacity_levels=0", "opacity_levels");
   expectBadInput("reference " + scene + " --light 1 --size 8x8",
                  "--light 1: the scene has 1 light(s), 0 to 0");
   expectBadInput("render " + variant("sphere_emission", "\"radius\": 0.3",

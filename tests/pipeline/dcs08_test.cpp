@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include <glm/geometric.hpp>
@@ -283,6 +284,73 @@ TEST(Dcs08SameSamples, APixelWhosePointsMissEveryEmittingTexelIsLit) {
   }
   EXPECT_GT(receivers, dark);
   EXPECT_LE(differ * 100, receivers) << differ << " of " << receivers;
+}
+
+// Per-sample lighting: the same counters give the same V bit for bit; the
+// direct-light factors are 0 where every sample is hidden and, on the open
+// ground, the mean of max(N.L_i, 0) over the very points the reference
+// traces; the twin's factors in double match the emulation's wherever the
+// two count the same samples.
+TEST(Dcs08Lighting, PerSampleLightsEachSampleAndKeepsV) {
+  const pipeline::Scene s = shipped("default");
+  const int size = 96, samples = 16;
+  const Settings base = {{"positions", "float"}, {"samples", std::to_string(samples)}};
+  Settings per_sample = base;
+  per_sample["lighting"] = "per_sample";
+  pipeline::RenderResult r, twin;
+  const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", per_sample, size, &r);
+  EXPECT_EQ(v, testing_support::renderTechniqueV(s, "dcs08", base, size));
+  ASSERT_TRUE(r.direct.at(0));
+  Settings exact = per_sample;
+  exact["arithmetic"] = "exact";
+  const std::vector<float> tv = testing_support::renderTechniqueV(s, "dcs08", exact, size, &twin);
+  ASSERT_TRUE(twin.direct.at(0));
+  const pipeline::SamplePattern pattern = defaultPattern(s, samples);
+  const pipeline::SurfacePoints sp = pipeline::surfacePoints(s, size, size, 2);
+  size_t umbra = 0, open = 0, compared = 0;
+  double worst_open = 0.0;
+  std::array<double, 2> worst_twin{};  // the bunny, the ground
+  for (int y = 0; y < size; ++y) {
+    for (int x = 0; x < size; ++x) {
+      const size_t i = static_cast<size_t>(y) * size + x;
+      if (sp.object[i] < 0) continue;
+      const glm::vec4 d = r.direct[0]->texel(x, y);
+      if (v[i] == 0.0f) {
+        ++umbra;
+        EXPECT_EQ(d.x, 0.0f) << x << ", " << y;
+        EXPECT_EQ(d.y, 0.0f) << x << ", " << y;
+      }
+      if (v[i] == tv[i]) {
+        ++compared;
+        const glm::vec4 t = twin.direct[0]->texel(x, y);
+        double& worst = worst_twin[static_cast<size_t>(sp.object[i])];
+        worst = std::max({worst, std::fabs(double(d.x) - t.x), std::fabs(double(d.y) - t.y)});
+      }
+      if (v[i] != 1.0f || s.objects[static_cast<size_t>(sp.object[i])].name != "ground") continue;
+      double expected = 0.0;
+      for (int k = 0; k < samples; ++k) {
+        const glm::dvec3 q =
+            pipeline::patternWorldPoint(s.lights[0], sp.position[i], pattern.pointAt(k, x, y));
+        expected += std::max(0.0, glm::normalize(q - sp.position[i]).y) / samples;
+      }
+      ++open;
+      worst_open = std::max(worst_open, std::fabs(d.x - expected));
+    }
+  }
+  EXPECT_GT(umbra, 100u);
+  EXPECT_GT(open, 2000u);
+  EXPECT_LT(worst_open, 2e-5);  // float's normalisations against double
+  EXPECT_GT(compared, 5000u);
+  // The shading pass interpolates the point and normal from vertices
+  // snapped to the rasterizer's sub-pixel grid, the twin takes the exact
+  // point: on the bunny's curved normals the specular power 32 makes that
+  // 3.1e-3 at most (measured), on the flat ground 4.4e-5.
+  EXPECT_LT(worst_twin[0], 5e-3);
+  EXPECT_LT(worst_twin[1], 1e-4);
+  std::printf(
+      "%zu umbra pixels lit by nothing; %zu open ground pixels within %g of the double "
+      "mean of N.L; the twin within %g on the bunny, %g on the ground (%zu pixels)\n",
+      umbra, open, worst_open, worst_twin[0], worst_twin[1], compared);
 }
 
 // Opacity units: round(opacity x levels), ties to even, only where some

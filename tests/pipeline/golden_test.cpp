@@ -219,8 +219,8 @@ TEST(GoldenManifest, MatrixExpandsToEveryTechniqueOnEveryScene) {
   size_t named = 0;
   for (const pipeline::GoldenCase& c : cases)
     named += c.name.substr(c.name.find('.') + 1) != c.technique;
-  EXPECT_EQ(named, 82u);
-  EXPECT_EQ(cases.size() - named, 8u * pipeline::techniques().size());
+  EXPECT_EQ(named, 88u);
+  EXPECT_EQ(cases.size() - named, 10u * pipeline::techniques().size());
   EXPECT_EQ(cases[1].name, "default.hard-sv");
   EXPECT_EQ(cases[1].width, 128);
   EXPECT_TRUE(std::filesystem::exists(cases[1].scene)) << cases[1].scene;

@@ -23,6 +23,7 @@
 #include "pipeline/techniques/dcs08/opacity_units.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/dcs08/depth_complexity.hpp"
+#include "shaders_cpp/dcs08/sample_lighting.hpp"
 
 namespace pipeline {
 
@@ -68,6 +69,11 @@ const TechniqueInfo& DepthComplexitySampling2008::info() const {
                       "semi-opaque casters: opacity in whole units of 1 / levels (rounded to "
                       "nearest), each caster counting its units in D, Sat(D) = min(D, levels) / "
                       "levels; ignored (1) when every caster is opaque"),
+       param::choice("lighting", {"modulate", "per_sample"}, "modulate",
+                     "modulate: V scales the light centre's Blinn-Phong (the slides' v_coef); "
+                     "per_sample: every light sample lights the point itself, seen 1 - Sat(D_i) "
+                     "of the way (the slides' direct illumination from the visibility queries; "
+                     "V is still written)"),
        param::choice("wedges", {"tight", "sphere"}, "tight",
                      "rect lights: wedges from the light's pyramids, or from its bounding sphere"),
        param::arithmetic("the same algorithm per pixel on the CPU in double (integer counters, "
@@ -90,6 +96,7 @@ struct Dcs08Options {
   double lift = 1.0 / 1048576.0;
   bool culling = true;
   int opacity_levels = 4;
+  bool per_sample = false;
   bool tight_rect = true;
   bool exact = false;
   static Dcs08Options parse(const ParamValues& p) {
@@ -108,6 +115,7 @@ struct Dcs08Options {
     o.lift = p.number("lift");
     o.culling = p.boolean("culling");
     o.opacity_levels = p.integer("opacity_levels");
+    o.per_sample = p.choice("lighting") == "per_sample";
     o.tight_rect = p.choice("wedges") == "tight";
     o.exact = p.choice("arithmetic") == "exact";
     return o;
@@ -177,6 +185,9 @@ class CounterPasses {
   void initialiseCounters();
   void drawHalves(const std::vector<DcsEdge>& edges, int half);
   void resolve(raster::ColorSurface& out);
+  // Every sample lighting every receiver (DcsSampleLighting) into `out`,
+  // each object drawn with its own shininess.
+  void lightSamples(raster::ColorSurface& out);
   // V recombined over the interleaved tile (DcsInterleaveFilter).
   void filterInterleaved(const raster::ColorSurface& raw);
   void countInto(PassLog& log) const;
@@ -257,8 +268,9 @@ void CounterPasses::countHardVolumes(const glm::dvec3& centre) {
   fb.depth_stencil = &lifted_depth_;
   pass_.log.add(pass_.device.draw(fb, state, std::span<const glm::vec4>(shaders::fullScreenQuad()),
                                   shaders::ClipPositionVertex{}, fs));
-  VisibilityPass lifted{pass_.scene,       pass_.geometry,   pass_.light,  pass_.device,
-                        pass_.framebuffer, pass_.visibility, pass_.params, pass_.log};
+  VisibilityPass lifted{pass_.scene,  pass_.geometry,    pass_.light,
+                        pass_.device, pass_.framebuffer, pass_.visibility,
+                        pass_.params, pass_.log,         pass_.direct};
   lifted.framebuffer.depth_stencil = &lifted_depth_;
   const VolumeCounting counting = chooseVolumeCounting(lifted, "auto", centre);
   ShadowVolumeStorage storage;
@@ -381,6 +393,28 @@ void CounterPasses::resolve(raster::ColorSurface& out) {
   pass_.log.count("channels_at_or_past_2^24", counts[shaders::kDcsInexactChannels].load());
 }
 
+void CounterPasses::lightSamples(raster::ColorSurface& out) {
+  out.clearColor(glm::vec4(0.0f));
+  shaders::DcsSampleLighting fs;
+  for (size_t t = 0; t < counter_textures_.size(); ++t)
+    fs.counters[t] = &counter_textures_[t];
+  fs.settings = &settings_;
+  fs.eye = glm::vec3(pass_.scene.camera.eye);
+  raster::PipelineState equal;
+  equal.depth_stencil.depth_test = true;
+  equal.depth_stencil.depth_func = raster::CompareFunc::Equal;
+  raster::Framebuffer fb = pass_.framebuffer;
+  fb.color[0] = &out;
+  for (size_t o = 0; o < pass_.scene.objects.size(); ++o) {
+    const SceneObject& obj = pass_.scene.objects[o];
+    if (!obj.receives) continue;
+    fs.shininess = obj.material.shininess;
+    pass_.log.add(pass_.device.draw(
+        fb, equal, std::span<const shaders::LitVertex>(pass_.geometry.objects[o].corners),
+        shaders::LitVertexProgram{}, fs));
+  }
+}
+
 void CounterPasses::filterInterleaved(const raster::ColorSurface& raw) {
   const raster::Texture raw_texture = raster::Texture::tex2D(raw);
   shaders::DcsInterleaveFilter fs;
@@ -447,6 +481,14 @@ void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePat
     PassScope resolve(pass.log, "visibility from the counters");
     cp.resolve(pass.visibility);
     resolve.end({{"V", &pass.visibility, nullptr}});
+    if (o.per_sample) {
+      PassScope lighting(pass.log, "per-sample direct lighting");
+      *pass.direct = std::make_unique<raster::ColorSurface>(
+          pass.visibility.width(), pass.visibility.height(), raster::ColorFormat::RGBA32F);
+      pass.log.noteBuffer("direct light (diffuse, specular)", **pass.direct);
+      cp.lightSamples(**pass.direct);
+      lighting.end({{"direct", pass.direct->get(), nullptr}});
+    }
     return;
   }
   raster::ColorSurface raw(pass.visibility.width(), pass.visibility.height(),
@@ -474,11 +516,17 @@ void DepthComplexitySampling2008::computeVisibility(VisibilityPass& pass) const 
   const Dcs08Options o = Dcs08Options::parse(pass.params);
   // A base or target count that cannot hold N counters is refused before any pass runs.
   (void)chooseCounterLayout(o.samples, o.max_targets, o.base, 0);
+  if (o.per_sample && o.interleave)
+    throw InputError(
+        "dcs08: lighting=per_sample with interleave=true: the interleave filter recombines V, "
+        "not per-sample light");
+  if (o.per_sample && pass.direct == nullptr)
+    throw InputError("dcs08: lighting=per_sample needs a render with a direct-light slot");
   const SamplePattern pattern =
       samplePattern(light.type, o.samples, o.seed, o.byte_positions && !o.exact, o.decorrelation);
   const OpacityUnits opacity = opacityUnits(pass.scene, o.opacity_levels);
   if (o.exact) {
-    dcs08ExactTwin(pass, pattern, opacity, {{o.tight_rect}, o.lift, o.interleave});
+    dcs08ExactTwin(pass, pattern, opacity, {{o.tight_rect}, o.lift, o.interleave, o.per_sample});
     return;
   }
   emulatedPasses(pass, o, pattern, opacity);

@@ -19,6 +19,7 @@
 #include "pipeline/scene/camera.hpp"
 #include "pipeline/techniques/dcs08/dcs_edges.hpp"
 #include "shaders_cpp/dcs08/edge_samples.hpp"
+#include "shaders_cpp/dcs08/sample_lighting.hpp"
 
 namespace pipeline {
 namespace {
@@ -93,6 +94,45 @@ double visibility(const SamplePattern& pattern, const shaders::EmissionGrid<doub
   return total > 0.0 ? visible / total : 1.0;
 }
 
+// The shading normal at p on triangle t of object o, as the shading pass
+// interpolates it: the corners' normals at p's barycentrics, normalised,
+// turned towards the eye on a back face.
+dvec3 shadingNormal(const VisibilityPass& pass, int object, int triangle, const dvec3& p) {
+  const auto& corners = pass.geometry.objects[static_cast<size_t>(object)].corners;
+  const size_t c0 = 3 * static_cast<size_t>(triangle);
+  const dvec3 a(corners[c0].world), b(corners[c0 + 1].world), c(corners[c0 + 2].world);
+  const dvec3 n = glm::cross(b - a, c - a);
+  const double area = glm::dot(n, n);
+  const double wb = glm::dot(glm::cross(p - a, c - a), n) / area;
+  const double wc = glm::dot(glm::cross(b - a, p - a), n) / area;
+  dvec3 s = glm::normalize((1.0 - wb - wc) * dvec3(corners[c0].normal) +
+                           wb * dvec3(corners[c0 + 1].normal) + wc * dvec3(corners[c0 + 2].normal));
+  if (glm::dot(n, pass.scene.camera.eye - a) < 0.0) s = -s;
+  return s;
+}
+
+// Per-sample lighting (sample_lighting.hpp) in double: every sample's
+// Blinn-Phong terms at p, seen 1 - Sat(D) of the way.
+glm::dvec2 pixelDirectLight(const shaders::DcsLightT<double>& light, const SamplePattern& pattern,
+                            const shaders::EmissionGrid<double>* grid, int levels, int x, int y,
+                            const dvec3& lifted, const dvec3& p, const dvec3& n, const dvec3& eye,
+                            int shininess, const std::vector<int>& counters) {
+  const shaders::DcsFrameT<double> frame = shaders::dcsFrame(light, lifted);
+  const dvec3 e = glm::normalize(eye - p);
+  double total = 0.0;
+  for (int k = 0; k < pattern.size(); ++k)
+    total += grid != nullptr ? emissionDensity(*grid, pattern.pointAt(k, x, y)) : 1.0;
+  shaders::SampleShade<double> shade;
+  for (int k = 0; k < pattern.size() && total > 0.0; ++k) {
+    const glm::dvec2 q = pattern.pointAt(k, x, y);
+    const double w = grid != nullptr ? emissionDensity(*grid, q) : 1.0;
+    const int units = std::clamp(counters[static_cast<size_t>(k)], 0, levels);
+    shaders::addSampleLight(shaders::dcsSampleWorldPoint(light, frame, q), p, n, e, shininess,
+                            w * (static_cast<double>(levels - units) / levels) / total, shade);
+  }
+  return {shade.diffuse, shade.specular};
+}
+
 // The interleave filter in double over the receivers' lifted points.
 void filterInterleaved(VisibilityPass& pass, const std::vector<dvec3>& points,
                        const std::vector<double>& values) {
@@ -136,6 +176,12 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern, const Op
   const Mat4 inv = inverse(pass.geometry.view_projection);
   const dvec3 eye = pass.scene.camera.eye;
   std::atomic<uint64_t> pixels{0}, terms{0}, negative{0};
+  raster::ColorSurface* direct = nullptr;
+  if (options.per_sample) {
+    *pass.direct = std::make_unique<raster::ColorSurface>(w, h, raster::ColorFormat::RGBA32F);
+    direct = pass.direct->get();
+    direct->clearColor(glm::vec4(0.0f));
+  }
   // Each receiver's lifted point and V in double, for the interleave filter.
   std::vector<dvec3> points(static_cast<size_t>(w) * h);
   std::vector<double> values(points.size(), -1.0);
@@ -157,6 +203,16 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern, const Op
         values[static_cast<size_t>(y) * w + x] = v;
         const auto out = static_cast<float>(v);
         std::memcpy(pass.visibility.row(y) + 4 * x, &out, 4);
+        if (direct != nullptr) {
+          const size_t i = static_cast<size_t>(y) * w + x;
+          const int object = ids.object[i];
+          const glm::dvec2 d = pixelDirectLight(
+              light, pattern, grid.get(), opacity.levels, x, y, lifted, *point,
+              shadingNormal(pass, object, ids.triangle[i], *point), eye,
+              pass.scene.objects[static_cast<size_t>(object)].material.shininess, counters);
+          const glm::vec4 texel(static_cast<float>(d.x), static_cast<float>(d.y), 0.0f, 1.0f);
+          std::memcpy(direct->row(y) + 16 * x, &texel, 16);
+        }
         ++row_pixels;
       }
       pixels += row_pixels;
@@ -171,6 +227,11 @@ void dcs08ExactTwin(VisibilityPass& pass, const SamplePattern& pattern, const Op
   pass.log.count("radial_edges_dropped", stats.dropped_radial);
   pass.log.count("twin_edge_terms", terms.load());
   pass.log.count("twin_negative_counters", negative.load());
+  if (direct != nullptr) {
+    pass.log.noteBuffer("direct light (diffuse, specular)", *direct);
+    scope.end({{"V", &pass.visibility, nullptr}, {"direct", direct, nullptr}});
+    return;
+  }
   scope.end({{"V", &pass.visibility, nullptr}});
 }
 

@@ -25,6 +25,7 @@ struct DcsTwinOptions {
   SoftShadowWedgeOptions wedges;
   double lift = 0.0;        // as the emulated positions: towards the eye along its ray
   bool interleave = false;  // the interleave filter over V, in double at the lifted points
+  bool per_sample = false;  // per-sample lighting into *pass.direct, in double
 };
 
 // Writes V on the receiver pixels of pass.visibility; counts what it did.
