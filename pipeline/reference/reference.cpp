@@ -195,6 +195,20 @@ ShadowRay shadowRay(const RayStart& start, const glm::dvec3& q) {
   return {o, glm::vec3(q - glm::dvec3(o))};
 }
 
+RTCRay embreeRay(const ShadowRay& r) {
+  RTCRay ray{};
+  ray.org_x = r.org.x;
+  ray.org_y = r.org.y;
+  ray.org_z = r.org.z;
+  ray.dir_x = r.dir.x;
+  ray.dir_y = r.dir.y;
+  ray.dir_z = r.dir.z;
+  ray.tnear = ShadowRay::kTnear;
+  ray.tfar = ShadowRay::kTfar;
+  ray.mask = 0xffffffffu;
+  return ray;
+}
+
 // V from how much of each sample was seen (0 or 1 past opaque casters, the
 // transmittance past semi-opaque ones): the share of the count, or of the
 // summed weights of a textured light (they sum to 1).
@@ -245,16 +259,7 @@ void traceSingle(RTCScene occluders, const std::vector<double>& weights, const R
     lit[s] = 0;
     if (!weights.empty() && weights[s] == 0.0) continue;  // a dark sample: no ray
     const ShadowRay r = shadowRay(start, points[s]);
-    RTCRay ray{};
-    ray.org_x = r.org.x;
-    ray.org_y = r.org.y;
-    ray.org_z = r.org.z;
-    ray.dir_x = r.dir.x;
-    ray.dir_y = r.dir.y;
-    ray.dir_z = r.dir.z;
-    ray.tnear = ShadowRay::kTnear;
-    ray.tfar = ShadowRay::kTfar;
-    ray.mask = 0xffffffffu;
+    RTCRay ray = embreeRay(r);
     rtcOccluded1(occluders, &ctx, &ray);
     lit[s] = ray.tfar >= 0.0f ? 1.0 : 0.0;  // occluded rays come back with tfar = -inf
   }
@@ -272,16 +277,7 @@ void traceTransmitted(const EmbreeScene& casters, const Scene& scene,
     seen[s] = 0.0;
     if (!weights.empty() && weights[s] == 0.0) continue;
     const ShadowRay r = shadowRay(start, points[s]);
-    RTCRay ray{};
-    ray.org_x = r.org.x;
-    ray.org_y = r.org.y;
-    ray.org_z = r.org.z;
-    ray.dir_x = r.dir.x;
-    ray.dir_y = r.dir.y;
-    ray.dir_z = r.dir.z;
-    ray.tnear = ShadowRay::kTnear;
-    ray.tfar = ShadowRay::kTfar;
-    ray.mask = 0xffffffffu;
+    RTCRay ray = embreeRay(r);
     c.hits.clear();
     rtcOccluded1(casters.scene, &c.ctx, &ray);
     if (ray.tfar >= 0.0f) seen[s] = transmittance(scene, casters.object_of_geometry, c.hits, r.dir);

@@ -309,7 +309,7 @@ inline int decodeOccludedUnits(const DcsSettings& s,
         counts[kDcsInexactChannels].fetch_add(1, std::memory_order_relaxed);
       for (int i = 0; i < n && first + i < s.samples; ++i) {
         const int o = saturatedUnits(s.layout.counter(texel[c], i), s.opacity_levels);
-        occluded[static_cast<size_t>(first + i)] = o;
+        occluded[static_cast<size_t>(first) + static_cast<size_t>(i)] = o;
         units += o;
       }
     }
