@@ -40,15 +40,20 @@ struct LitVertexProgram {
   }
 };
 
-// x^n for an integer n >= 0, by squaring (the same products on every machine).
-inline float powInt(float x, int n) {
-  float result = 1.0f, base = x;
+// x^n for an integer n >= 0, by squaring (the same products on every
+// machine), in T (float in the programs, double in the twins).
+template <class T>
+T powIntT(T x, int n) {
+  T result = 1, base = x;
   while (n > 0) {
     if (n & 1) result *= base;
     base *= base;
     n >>= 1;
   }
   return result;
+}
+inline float powInt(float x, int n) {
+  return powIntT(x, n);
 }
 
 struct BlinnPhong {

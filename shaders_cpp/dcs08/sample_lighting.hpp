@@ -36,18 +36,6 @@ glm::vec<3, T> dcsSampleWorldPoint(const DcsLightT<T>& l, const DcsFrameT<T>& f,
   return l.center + (f.t * q.x + f.b * q.y) * l.radius;
 }
 
-// x^n for an integer n >= 0 by squaring, in T (lighting.hpp's powInt for float).
-template <class T>
-T powIntT(T x, int n) {
-  T result = 1, base = x;
-  while (n > 0) {
-    if (n & 1) result *= base;
-    base *= base;
-    n >>= 1;
-  }
-  return result;
-}
-
 // One sample's Blinn-Phong terms at p (unit normal n, unit direction e to
 // the eye), weighted, as BlinnPhong has them for the light's centre.
 template <class T>

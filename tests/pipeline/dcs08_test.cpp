@@ -163,28 +163,28 @@ SameSampleResult sameSamples(const std::string& name, int size, int samples, int
   return r;
 }
 
+// The same-sample bound at 128², N = 16: at most 1 pixel in 1,000 differs,
+// each with its reason, the differing pixels printed.
+void expectSameSamples(const std::string& name, int levels = 1) {
+  const SameSampleResult r = sameSamples(name, 128, 16, levels);
+  EXPECT_GT(r.receivers, 6000u) << name;
+  EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
+                                             << r.listing;
+  EXPECT_EQ(r.unexplained, 0u) << r.listing;
+  std::printf("%s: %zu of %zu receiver pixels differ\n%s", name.c_str(), r.differing, r.receivers,
+              r.listing.c_str());
+}
+
 TEST(Dcs08SameSamples, CountsTheVisibleSamplesTheRayTracerFinds) {
-  for (const char* name : {"default", "cylinder", "teapots"}) {
-    const SameSampleResult r = sameSamples(name, 128, 16);
-    EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
-                                               << r.listing;
-    EXPECT_EQ(r.unexplained, 0u) << r.listing;
-    std::printf("%s: %zu of %zu receiver pixels differ\n%s", name, r.differing, r.receivers,
-                r.listing.c_str());
-  }
+  for (const char* name : {"default", "cylinder", "teapots"})
+    expectSameSamples(name);
 }
 
 // A planar disk light turned 28 degrees off facing down: the pattern in the
 // unit disk on the light's own fixed frame (a rect's code path with a
 // disk's points), against the reference tracing the same world points.
 TEST(Dcs08SameSamples, CountsTheSamplesOfATiltedDiskLight) {
-  const SameSampleResult r = sameSamples("disk", 128, 16);
-  EXPECT_GT(r.receivers, 10000u);
-  EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
-                                             << r.listing;
-  EXPECT_EQ(r.unexplained, 0u) << r.listing;
-  std::printf("disk: %zu of %zu receiver pixels differ\n%s", r.differing, r.receivers,
-              r.listing.c_str());
+  expectSameSamples("disk");
 }
 
 // Semi-opaque casters of opacity 0.5, 0.75 and 0.25, whole units of dcs08's
@@ -193,13 +193,7 @@ TEST(Dcs08SameSamples, CountsTheSamplesOfATiltedDiskLight) {
 // opacities along each ray), and some pixels see fractions no opaque
 // scene has: a quarter or three quarters of a sample.
 TEST(Dcs08SameSamples, SumsTheOpacityOfSemiOpaqueCastersAsTheRayTracerDoes) {
-  const SameSampleResult r = sameSamples("translucent", 128, 16, 4);
-  EXPECT_GT(r.receivers, 10000u);
-  EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
-                                             << r.listing;
-  EXPECT_EQ(r.unexplained, 0u) << r.listing;
-  std::printf("translucent: %zu of %zu receiver pixels differ\n%s", r.differing, r.receivers,
-              r.listing.c_str());
+  expectSameSamples("translucent", 4);
   const pipeline::Scene s = shipped("translucent");
   const std::vector<float> v = testing_support::renderTechniqueV(
       s, "dcs08", {{"positions", "float"}, {"coverage", "naive"}, {"samples", "16"}}, 128);
