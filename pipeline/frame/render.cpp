@@ -203,6 +203,13 @@ nlohmann::json renderStats(const Scene& scene, const RenderResult& r) {
                                                              : "ignored");
   j["light_emission"] = emission;
   // Whether this technique's V sees the scene's semi-opaque casters.
+  // Per disk light: whether this technique samples the disk itself.
+  nlohmann::json disks = nlohmann::json::array();
+  for (const Light& l : scene.lights)
+    disks.push_back(l.type != LightType::Disk                ? "not a disk"
+                    : t != nullptr && t->samplesDiskLights() ? "sampled on the disk"
+                                                             : "not sampled on the disk");
+  j["disk_lights"] = disks;
   j["semi_opaque_casters"] = !scene.hasSemiOpaqueCaster()       ? "none"
                              : t != nullptr && t->sumsOpacity() ? "opacity summed"
                                                                 : "ignored (drawn opaque)";

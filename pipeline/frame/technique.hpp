@@ -104,6 +104,9 @@ class Technique {
   // Whether V sees a semi-opaque caster's opacity (SceneObject::opacity);
   // the others draw every caster opaque. stats.json says which.
   virtual bool sumsOpacity() const { return false; }
+  // Whether a disk light's samples lie on the disk itself; the others see
+  // its centre, or (wedge02, ssv03) the sphere of its radius.
+  virtual bool samplesDiskLights() const { return false; }
 };
 
 // Every technique that exists, in a fixed order.

@@ -61,6 +61,10 @@ std::vector<uint32_t> potentialSilhouetteEdges(const TriangleMesh& mesh,
       for (double sv : {-1.0, 1.0})
         corners.push_back(light.center + su * light.half_u + sv * light.half_v);
   }
+  // A disk reaches r |n - (n . m) m| off its centre along n (m its unit
+  // normal): the component of n in the disk's plane; a sphere r |n|.
+  const bool disk = light.type == LightType::Disk && light.radius > 0.0;
+  const glm::dvec3 m = disk ? light.normal() : glm::dvec3(0.0);
   std::vector<Side> side(mesh.triangles.size());
   for (size_t i = 0; i < mesh.triangles.size(); ++i) {
     const auto& t = mesh.triangles[i];
@@ -74,10 +78,7 @@ std::vector<uint32_t> potentialSilhouetteEdges(const TriangleMesh& mesh,
       continue;
     }
     const double d = glm::dot(n, light.center - a);
-    // A disk reaches r |n - (n . m) m| off its centre along n (m its unit
-    // normal): the component of n in the disk's plane; a sphere r |n|.
-    const glm::dvec3 in_plane =
-        light.type == LightType::Disk ? n - glm::dot(n, light.normal()) * light.normal() : n;
+    const glm::dvec3 in_plane = disk ? n - glm::dot(n, m) * m : n;
     const double reach = light.radius * glm::length(in_plane);
     if (light.radius == 0.0)
       side[i] = d > 0.0 ? kFront : kBehind;

@@ -46,11 +46,11 @@ std::vector<SilhouetteEdge> silhouetteEdges(const EdgeAdjacency& adjacency,
 // Edges that are silhouettes for some point of an area light (ids into
 // adjacency.edges, ascending). Each triangle's plane sees the light wholly in
 // front (all of a sphere farther than its radius, all four corners of a
-// rectangle facing, all of a disk: its centre farther than the radius times
-// the in-plane part of the unit plane normal), wholly behind, or straddling; an edge is a potential
-// silhouette unless every triangle on it is wholly in front or behind and
-// their signed counts cancel, for then they cancel for every point of the
-// light. A point light (radius 0) gives exactly silhouetteEdges().
+// rectangle facing, all of a disk: its centre farther than the radius
+// times the in-plane part of the unit plane normal), wholly behind, or
+// straddling; an edge is a potential silhouette unless every triangle on it is wholly in front or
+// behind and their signed counts cancel, for then they cancel for every point of the light. A point
+// light (radius 0) gives exactly silhouetteEdges().
 std::vector<uint32_t> potentialSilhouetteEdges(const TriangleMesh& mesh,
                                                const EdgeAdjacency& adjacency, const Light& light);
 

@@ -28,8 +28,9 @@
 namespace pipeline {
 namespace {
 
-constexpr int kCacheVersion =
-    2;  // 2: rays leave from rayStart (ray_start.hpp)  // bump when the computation changes
+// Bump when the computation changes. 2: rays leave from rayStart
+// (ray_start.hpp); 3: semi-opaque casters let rays through.
+constexpr int kCacheVersion = 3;
 
 struct EmbreeScene {
   RTCDevice device = nullptr;
@@ -44,17 +45,21 @@ struct EmbreeScene {
 // One shadow ray's hits on semi-opaque casters, gathered by their occlusion
 // filter (which lets the ray go on through them); Embree hands the context
 // back to the filter, so it is the first member.
+struct SemiOpaqueHit {
+  unsigned geometry = 0, triangle = 0;
+  float t = 0.0f;  // the hit distance (the filter sees it as the ray's tfar)
+};
 struct OpacityContext {
   RTCIntersectContext ctx;
-  std::vector<std::pair<unsigned, unsigned>> hits;  // geomID, primID
+  std::vector<SemiOpaqueHit> hits;
 };
 
 void gatherSemiOpaqueHit(const RTCFilterFunctionNArguments* args) {
   auto* c = reinterpret_cast<OpacityContext*>(args->context);
   for (unsigned i = 0; i < args->N; ++i) {
     if (args->valid[i] != -1) continue;
-    c->hits.emplace_back(RTCHitN_geomID(args->hit, args->N, i),
-                         RTCHitN_primID(args->hit, args->N, i));
+    c->hits.push_back({RTCHitN_geomID(args->hit, args->N, i), RTCHitN_primID(args->hit, args->N, i),
+                       RTCRayN_tfar(args->ray, args->N, i)});
     args->valid[i] = 0;  // not an occlusion: traversal goes on
   }
 }
@@ -229,20 +234,31 @@ float shareVisible(const std::vector<double>& weights, const std::vector<double>
 // opacity times the times the ray passes through it (the more of its
 // entries and its exits, so that a ray leaving from inside counts one),
 // summed and saturated: max(0, 1 - sum), dcs08's 1 - Sat(D) in exact opacity.
+// A crossing is counted once however many times it is reported: a spatial
+// split of the high-quality build can report one triangle twice, and a ray
+// through a shared edge both of its triangles, at the same distance.
 double transmittance(const Scene& scene, const std::vector<int>& object_of_geometry,
-                     std::vector<std::pair<unsigned, unsigned>>& hits, const glm::vec3& dir) {
-  std::sort(hits.begin(), hits.end());  // a spatial split can report a triangle twice
-  hits.erase(std::unique(hits.begin(), hits.end()), hits.end());
+                     std::vector<SemiOpaqueHit>& hits, const glm::vec3& dir) {
+  std::sort(hits.begin(), hits.end(), [](const SemiOpaqueHit& a, const SemiOpaqueHit& b) {
+    return a.geometry != b.geometry ? a.geometry < b.geometry : a.t < b.t;
+  });
   double opacity = 0.0;
   for (size_t i = 0; i < hits.size();) {
-    const SceneObject& o = scene.objects[static_cast<size_t>(object_of_geometry[hits[i].first])];
+    const SceneObject& o = scene.objects[static_cast<size_t>(object_of_geometry[hits[i].geometry])];
     int entries = 0, exits = 0;
     size_t k = i;
-    for (; k < hits.size() && hits[k].first == hits[i].first; ++k) {
-      const auto& t = o.mesh.triangles[hits[k].second];
+    float last_t = -1.0f;
+    int last_side = 0;
+    for (; k < hits.size() && hits[k].geometry == hits[i].geometry; ++k) {
+      const auto& t = o.mesh.triangles[hits[k].triangle];
       const glm::dvec3 a(o.mesh.positions[t[0]]), b(o.mesh.positions[t[1]]),
           c(o.mesh.positions[t[2]]);
-      (glm::dot(glm::cross(b - a, c - a), glm::dvec3(dir)) < 0.0 ? entries : exits) += 1;
+      const int side = glm::dot(glm::cross(b - a, c - a), glm::dvec3(dir)) < 0.0 ? -1 : 1;
+      const bool same = side == last_side && hits[k].t - last_t <= 1e-6f * std::max(1.0f, last_t);
+      last_t = hits[k].t;
+      last_side = side;
+      if (same) continue;
+      (side < 0 ? entries : exits) += 1;
     }
     opacity += o.opacity * std::max(entries, exits);
     i = k;

@@ -282,6 +282,20 @@ struct DcsInit {
   }
 };
 
+// A point light's V over semi-opaque casters, per receiver: 1 - min(the
+// stencil's count of opacity units, levels) / levels, one division.
+struct DcsPointVisibility {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const raster::Texture* stencil = nullptr;  // Texture::stencil2D
+  int levels = 1;
+  std::array<const raster::Texture*, 1> sampledTextures() const { return {stencil}; }
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    const int units = saturatedUnits(stencil->fetch(in.x, in.y).r, levels);
+    out.color[0] = glm::vec4(static_cast<float>(levels - units) / static_cast<float>(levels), 0.0f,
+                             0.0f, 1.0f);
+  }
+};
+
 enum DcsResolveCount {
   kDcsNegativeChannels = 0,  // channels below 0: a borrow the counters show
   kDcsInexactChannels = 1,   // channels at or past 2^24: integers may have been lost

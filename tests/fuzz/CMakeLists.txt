@@ -9,6 +9,7 @@ set(loader_sources
   ${PROJECT_SOURCE_DIR}/pipeline/io/image_io.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/scene/json_reader.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/geometry/light_emission.cpp
+  ${PROJECT_SOURCE_DIR}/pipeline/geometry/light_samples.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/mesh/mesh.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/mesh/mesh_io.cpp
   ${PROJECT_SOURCE_DIR}/pipeline/scene/scene.cpp)

@@ -15,6 +15,7 @@
 
 #include "pipeline/geometry/sample_pattern.hpp"
 #include "pipeline/geometry/silhouettes.hpp"
+#include "pipeline/geometry/volume_counts.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/reference.hpp"
 #include "pipeline/reference/surface_points.hpp"
@@ -115,7 +116,10 @@ struct SameSampleResult {
 // algorithm in double) agrees with Embree, so float32 decided it (a volume
 // side or wedge face within rounding of the lifted point); or a sample's
 // ray grazes the pixel's own triangle, where the lifted point and the ray's
-// offset start see different sides.
+// offset start see different sides; or (on every scene, not only where it
+// was first seen) a sample's ray passes within 1e-4 rad of a silhouette
+// edge, where the reference's rasterized point and the twin's exact one
+// (up to ~3e-5 apart on the ground) see the sample on different sides.
 const char* reason(long twin, long embree, double min_sin, double silhouette_pass) {
   if (twin == embree) return "float32 (the double twin agrees with Embree)";
   if (min_sin < 0.02) return "a sample grazing the pixel's own triangle";
@@ -128,8 +132,8 @@ const char* reason(long twin, long embree, double min_sin, double silhouette_pas
 // dcs08 with exact-float positions and per-sample tests against Embree
 // tracing the same per-pixel points; counts in units of 1 / levels of a
 // sample (levels: the scene's opacity units, 1 where every caster is opaque).
-SameSampleResult sameSamples(const std::string& name, int size, int samples, int levels = 1) {
-  const pipeline::Scene s = shipped(name);
+SameSampleResult sameSamples(const pipeline::Scene& s, const std::string& name, int size,
+                             int samples, int levels) {
   const Settings set = {
       {"positions", "float"}, {"coverage", "naive"}, {"samples", std::to_string(samples)}};
   const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", set, size);
@@ -165,8 +169,8 @@ SameSampleResult sameSamples(const std::string& name, int size, int samples, int
 
 // The same-sample bound at 128², N = 16: at most 1 pixel in 1,000 differs,
 // each with its reason, the differing pixels printed.
-void expectSameSamples(const std::string& name, int levels = 1) {
-  const SameSampleResult r = sameSamples(name, 128, 16, levels);
+void expectSameSamples(const pipeline::Scene& s, const std::string& name, int levels = 1) {
+  const SameSampleResult r = sameSamples(s, name, 128, 16, levels);
   EXPECT_GT(r.receivers, 6000u) << name;
   EXPECT_LE(r.differing * 1000, r.receivers) << r.differing << " of " << r.receivers << "\n"
                                              << r.listing;
@@ -177,14 +181,14 @@ void expectSameSamples(const std::string& name, int levels = 1) {
 
 TEST(Dcs08SameSamples, CountsTheVisibleSamplesTheRayTracerFinds) {
   for (const char* name : {"default", "cylinder", "teapots"})
-    expectSameSamples(name);
+    expectSameSamples(shipped(name), name);
 }
 
 // A planar disk light turned 28 degrees off facing down: the pattern in the
 // unit disk on the light's own fixed frame (a rect's code path with a
 // disk's points), against the reference tracing the same world points.
 TEST(Dcs08SameSamples, CountsTheSamplesOfATiltedDiskLight) {
-  expectSameSamples("disk");
+  expectSameSamples(shipped("disk"), "disk");
 }
 
 // Semi-opaque casters of opacity 0.5, 0.75 and 0.25, whole units of dcs08's
@@ -193,7 +197,12 @@ TEST(Dcs08SameSamples, CountsTheSamplesOfATiltedDiskLight) {
 // opacities along each ray), and some pixels see fractions no opaque
 // scene has: a quarter or three quarters of a sample.
 TEST(Dcs08SameSamples, SumsTheOpacityOfSemiOpaqueCastersAsTheRayTracerDoes) {
-  expectSameSamples("translucent", 4);
+  expectSameSamples(shipped("translucent"), "translucent", 4);
+  // A non-convex semi-opaque caster: the bunny at 0.25 (one unit of 4),
+  // where rays pass it twice (an ear and the head).
+  pipeline::Scene bunny = shipped("default");
+  bunny.objects[0].opacity = 0.25;
+  expectSameSamples(bunny, "default with the bunny at opacity 0.25", 4);
   const pipeline::Scene s = shipped("translucent");
   const std::vector<float> v = testing_support::renderTechniqueV(
       s, "dcs08", {{"positions", "float"}, {"coverage", "naive"}, {"samples", "16"}}, 128);
@@ -280,71 +289,99 @@ TEST(Dcs08SameSamples, APixelWhosePointsMissEveryEmittingTexelIsLit) {
   EXPECT_LE(differ * 100, receivers) << differ << " of " << receivers;
 }
 
-// Per-sample lighting: the same counters give the same V bit for bit; the
-// direct-light factors are 0 where every sample is hidden and, on the open
-// ground, the mean of max(N.L_i, 0) over the very points the reference
-// traces; the twin's factors in double match the emulation's wherever the
-// two count the same samples.
-TEST(Dcs08Lighting, PerSampleLightsEachSampleAndKeepsV) {
-  const pipeline::Scene s = shipped("default");
-  const int size = 96, samples = 16;
-  const Settings base = {{"positions", "float"}, {"samples", std::to_string(samples)}};
-  Settings per_sample = base;
-  per_sample["lighting"] = "per_sample";
-  pipeline::RenderResult r, twin;
-  const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", per_sample, size, &r);
-  EXPECT_EQ(v, testing_support::renderTechniqueV(s, "dcs08", base, size));
-  ASSERT_TRUE(r.direct.at(0));
-  Settings exact = per_sample;
-  exact["arithmetic"] = "exact";
-  const std::vector<float> tv = testing_support::renderTechniqueV(s, "dcs08", exact, size, &twin);
-  ASSERT_TRUE(twin.direct.at(0));
-  const pipeline::SamplePattern pattern = defaultPattern(s, samples);
-  const pipeline::SurfacePoints sp = pipeline::surfacePoints(s, size, size, 2);
-  size_t umbra = 0, open = 0, compared = 0;
-  double worst_open = 0.0;
-  std::array<double, 2> worst_twin{};  // the bunny, the ground
-  for (int y = 0; y < size; ++y) {
-    for (int x = 0; x < size; ++x) {
-      const size_t i = static_cast<size_t>(y) * size + x;
-      if (sp.object[i] < 0) continue;
-      const glm::vec4 d = r.direct[0]->texel(x, y);
-      if (v[i] == 0.0f) {
-        ++umbra;
-        EXPECT_EQ(d.x, 0.0f) << x << ", " << y;
-        EXPECT_EQ(d.y, 0.0f) << x << ", " << y;
+// The per-sample factors of pixel i in double, independently of dcs08's
+// code: every pattern point traced against the casters' triangles
+// (segmentCrossesTriangle), seen 1 - min(sum of opacity x passes, 1) of the
+// way, lighting the reference's point with the ground's normal (0, 1, 0).
+glm::dvec2 groundFactors(const pipeline::Scene& s, const pipeline::SurfacePoints& sp,
+                         const pipeline::SamplePattern& pattern, int x, int y, int size) {
+  const glm::dvec3 p = sp.position[static_cast<size_t>(y) * size + x];
+  const glm::dvec3 n(0.0, 1.0, 0.0), e = glm::normalize(s.camera.eye - p);
+  const int shininess = s.objects.back().material.shininess;
+  glm::dvec2 out(0.0);
+  for (int k = 0; k < pattern.size(); ++k) {
+    const glm::dvec3 q = pipeline::patternWorldPoint(s.lights[0], p, pattern.pointAt(k, x, y));
+    double opacity = 0.0;
+    for (const pipeline::SceneObject& o : s.objects) {
+      if (!o.casts) continue;
+      int entries = 0, exits = 0;
+      for (const auto& t : o.mesh.triangles) {
+        const glm::dvec3 a(o.mesh.positions[t[0]]), b(o.mesh.positions[t[1]]),
+            c(o.mesh.positions[t[2]]);
+        if (pipeline::segmentCrossesTriangle(p, q - p, a, b, c))
+          (glm::dot(glm::cross(b - a, c - a), q - p) < 0.0 ? entries : exits) += 1;
       }
-      if (v[i] == tv[i]) {
-        ++compared;
-        const glm::vec4 t = twin.direct[0]->texel(x, y);
-        double& worst = worst_twin[static_cast<size_t>(sp.object[i])];
-        worst = std::max({worst, std::fabs(double(d.x) - t.x), std::fabs(double(d.y) - t.y)});
-      }
-      if (v[i] != 1.0f || s.objects[static_cast<size_t>(sp.object[i])].name != "ground") continue;
-      double expected = 0.0;
-      for (int k = 0; k < samples; ++k) {
-        const glm::dvec3 q =
-            pipeline::patternWorldPoint(s.lights[0], sp.position[i], pattern.pointAt(k, x, y));
-        expected += std::max(0.0, glm::normalize(q - sp.position[i]).y) / samples;
-      }
-      ++open;
-      worst_open = std::max(worst_open, std::fabs(d.x - expected));
+      opacity += o.opacity * std::max(entries, exits);
     }
+    const double seen = std::max(0.0, 1.0 - opacity) / pattern.size();
+    const glm::dvec3 l = glm::normalize(q - p);
+    if (!(glm::dot(n, l) > 0.0)) continue;
+    out.x += seen * glm::dot(n, l);
+    out.y += seen * std::pow(std::max(glm::dot(n, glm::normalize(l + e)), 0.0), shininess);
   }
-  EXPECT_GT(umbra, 100u);
-  EXPECT_GT(open, 2000u);
-  EXPECT_LT(worst_open, 2e-5);  // float's normalisations against double
-  EXPECT_GT(compared, 5000u);
-  // The shading pass interpolates the point and normal from vertices
-  // snapped to the rasterizer's sub-pixel grid, the twin takes the exact
-  // point: on the bunny's curved normals the specular power 32 makes that
-  // 3.1e-3 at most (measured), on the flat ground 4.4e-5.
-  EXPECT_LT(worst_twin[0], 5e-3);
-  EXPECT_LT(worst_twin[1], 1e-4);
-  std::printf(
-      "%zu umbra pixels lit by nothing; %zu open ground pixels within %g of the double "
-      "mean of N.L; the twin within %g on the bunny, %g on the ground (%zu pixels)\n",
-      umbra, open, worst_open, worst_twin[0], worst_twin[1], compared);
+  return out;
+}
+
+// Per-sample lighting: the same counters give the same V bit for bit; on
+// ground pixels the diffuse and specular factors are those computed
+// independently in double (groundFactors) over the very points the
+// reference traces, on every third ground pixel of the shadowed region and
+// the open ground around it, with the sphere light (its disk turned to each
+// point), the tilted disk light (the planar frame) and semi-opaque casters
+// (samples partly seen); the twin's factors match the emulation's wherever
+// the two count the same samples.
+TEST(Dcs08Lighting, PerSampleLightsEachSampleAndKeepsV) {
+  const int size = 64, samples = 16;
+  for (const char* name : {"default", "disk", "translucent"}) {
+    const pipeline::Scene s = shipped(name);
+    const Settings base = {{"positions", "float"}, {"samples", std::to_string(samples)}};
+    Settings per_sample = base;
+    per_sample["lighting"] = "per_sample";
+    pipeline::RenderResult r, twin;
+    const std::vector<float> v =
+        testing_support::renderTechniqueV(s, "dcs08", per_sample, size, &r);
+    EXPECT_EQ(v, testing_support::renderTechniqueV(s, "dcs08", base, size)) << name;
+    ASSERT_TRUE(r.direct.at(0));
+    Settings exact = per_sample;
+    exact["arithmetic"] = "exact";
+    const std::vector<float> tv = testing_support::renderTechniqueV(s, "dcs08", exact, size, &twin);
+    ASSERT_TRUE(twin.direct.at(0));
+    const pipeline::SamplePattern pattern = defaultPattern(s, samples);
+    const pipeline::SurfacePoints sp = pipeline::surfacePoints(s, size, size, 2);
+    size_t checked = 0, off = 0, partial = 0, compared = 0;
+    double worst_twin = 0.0;
+    for (int y = 0; y < size; ++y) {
+      for (int x = 0; x < size; ++x) {
+        const size_t i = static_cast<size_t>(y) * size + x;
+        if (sp.object[i] < 0) continue;
+        const glm::vec4 d = r.direct[0]->texel(x, y);
+        if (v[i] == tv[i] && s.objects[static_cast<size_t>(sp.object[i])].name == "ground") {
+          ++compared;
+          const glm::vec4 t = twin.direct[0]->texel(x, y);
+          worst_twin =
+              std::max({worst_twin, std::fabs(double(d.x) - t.x), std::fabs(double(d.y) - t.y)});
+        }
+        if (i % 3 != 0 || s.objects[static_cast<size_t>(sp.object[i])].name != "ground") continue;
+        const glm::dvec2 expected = groundFactors(s, sp, pattern, x, y, size);
+        ++checked;
+        partial += v[i] > 0.0f && v[i] < 1.0f;
+        // The reference's point (a D24 depth unprojected) and the shading's
+        // (interpolated) differ most near the horizon: 2e-5 of N.L there. A
+        // sample decided differently moves a factor by up to 1/16.
+        off += std::fabs(d.x - expected.x) > 1e-4 || std::fabs(d.y - expected.y) > 1e-4;
+      }
+    }
+    EXPECT_GT(checked, 500u) << name;
+    EXPECT_GT(partial, 20u) << name;
+    EXPECT_LE(off * 100, checked) << name << ": " << off << " of " << checked;
+    // The ground's normal is flat, so only the interpolated point moves (it
+    // comes from vertices snapped to 8 sub-pixel bits; the twin's is exact).
+    EXPECT_LT(worst_twin, 1e-4) << name;
+    std::printf(
+        "%s: %zu of %zu ground pixels (%zu in penumbra or umbra) off the double "
+        "factors by more than 1e-4; the twin within %g on %zu ground pixels\n",
+        name, off, checked, partial, worst_twin, compared);
+  }
 }
 
 // Opacity units: round(opacity x levels), ties to even, only where some
@@ -373,6 +410,33 @@ TEST(Dcs08Opacity, CastersCountWholeUnitsAndCountersSaturateAtTheLevels) {
   EXPECT_EQ(shaders::saturatedUnits(4.0f, 4), 4);
   EXPECT_EQ(shaders::saturatedUnits(9.0f, 4), 4);
   EXPECT_EQ(shaders::saturatedUnits(1.0f, 1), 1);
+}
+
+// A point light over semi-opaque casters: the hard volumes counted in
+// units, V = 1 - min(count, levels) / levels, the reference's one ray to
+// the centre on all but 1 in 1,000 pixels; every value a whole quarter.
+TEST(Dcs08Opacity, APointLightSumsTheOpacityOfItsHardShadows) {
+  pipeline::Scene s = shipped("translucent");
+  s.lights[0].radius = 0.0;
+  const int size = 96;
+  const std::vector<float> v = testing_support::renderTechniqueV(s, "dcs08", {}, size);
+  pipeline::ReferenceOptions ro;
+  ro.samples = 1;
+  ro.jitter = false;
+  ro.threads = 2;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  size_t receivers = 0, differ = 0, partial = 0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    if (!ref.receiver[i]) continue;
+    ++receivers;
+    differ += v[i] != ref.visibility[i];
+    partial += v[i] > 0.0f && v[i] < 1.0f;
+    EXPECT_EQ(v[i] * 4.0f, std::round(v[i] * 4.0f)) << i;
+  }
+  EXPECT_GT(partial, 200u);
+  EXPECT_LE(differ * 1000, receivers) << differ << " of " << receivers;
+  std::printf("point light: %zu of %zu receivers differ from the reference, %zu partly lit\n",
+              differ, receivers, partial);
 }
 
 // An opacity that rounds to no units casts nothing: its volumes are drawn
@@ -410,6 +474,14 @@ TEST(Dcs08Layout, TheSmallestBaseThatHoldsTheHardCountAndFits) {
   EXPECT_NE(d.reason.find("counters may carry"), std::string::npos) << d.reason;
   EXPECT_EQ(pipeline::chooseCounterLayout(16, 1, 64, 0).targets, 1);
   EXPECT_THROW(pipeline::chooseCounterLayout(17, 1, 64, 0), pipeline::InputError);
+  // Semi-opaque: a sample can exceed the centre by the largest caster's
+  // units. translucent's 6 units + 3 (the 0.75 box) = 9 > 7: base 16.
+  const pipeline::CounterLayout e = pipeline::chooseCounterLayout(64, 4, 0, 6, 3);
+  EXPECT_EQ(e.counters.base(), 16);
+  EXPECT_EQ(e.reason,
+            "auto: base 16, the smallest whose counters (at most 15) hold the largest hard count "
+            "6 + 3 (a caster's units of opacity past one edge)");
+  EXPECT_EQ(pipeline::chooseCounterLayout(64, 4, 0, 4, 3).counters.base(), 8);  // 7 >= 4 + 3
 }
 
 // With every rounding it can avoid turned off (exact-float positions,

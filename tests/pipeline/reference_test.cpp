@@ -74,6 +74,28 @@ TEST(Reference, SemiOpaqueCastersLetThroughOneMinusTheirSummedOpacity) {
   EXPECT_NE(hard.key, r.key);
 }
 
+// A semi-opaque bunny (opacity 0.25): rays to the light's centre that pass
+// through it twice (an ear and the head) see 1 - 2 x 0.25, so the values
+// 0.5 and 0.75 both appear and nothing else between 0 and 1.
+TEST(Reference, ARayThroughASemiOpaqueCasterTwiceCountsItTwice) {
+  pipeline::Scene s = defaultScene();
+  s.objects[0].opacity = 0.25;
+  pipeline::ReferenceOptions o;
+  o.samples = 1;
+  o.jitter = false;
+  o.threads = 2;
+  const pipeline::Reference r = pipeline::computeReference(s, 0, 128, 128, o);
+  std::map<float, size_t> values;
+  for (size_t i = 0; i < r.visibility.size(); ++i)
+    if (r.receiver[i]) ++values[r.visibility[i]];
+  EXPECT_GT(values[0.75f], 100u);
+  EXPECT_GT(values[0.5f], 5u);
+  for (const auto& [v, n] : values)
+    EXPECT_TRUE(v == 1.0f || v == 0.75f || v == 0.5f || v == 0.25f) << v << " on " << n;
+  std::printf("one pass: %zu pixels, two: %zu, three: %zu\n", values[0.75f], values[0.5f],
+              values[0.25f]);
+}
+
 TEST(Reference, LitUmbraAndPenumbraWhereTheyShouldBe) {
   pipeline::ReferenceOptions o;
   o.samples = 64;

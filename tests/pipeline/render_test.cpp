@@ -132,6 +132,27 @@ TEST(Render, StatsNameEveryPassCounterAndBuffer) {
   EXPECT_EQ(j["buffer_bytes"], 64u * 64u * (5 + 4 + 4));
   EXPECT_EQ(j["parameters"]["mode"], "auto");
   EXPECT_EQ(j["light_emission"], nlohmann::json({"none"}));
+  EXPECT_EQ(j["semi_opaque_casters"], "none");
+  EXPECT_EQ(j["disk_lights"], nlohmann::json({"not a disk"}));
+}
+
+// stats.json says which scene properties the technique modelled: the
+// translucent scene's opacity (summed by dcs08, drawn opaque by hard-sv)
+// and the disk scene's disk (sampled by dcs08 and accum, not by ssv03).
+TEST(Render, StatsSayWhetherOpacityAndDiskLightsWereModelled) {
+  auto stats = [](const std::string& scene, const std::string& technique) {
+    const pipeline::Scene s =
+        pipeline::loadScene(testing_support::dataPath("scenes/" + scene + ".json"));
+    pipeline::RenderOptions o;
+    o.technique = technique;
+    o.width = o.height = 32;
+    return pipeline::renderStats(s, pipeline::render(s, o));
+  };
+  EXPECT_EQ(stats("translucent", "dcs08")["semi_opaque_casters"], "opacity summed");
+  EXPECT_EQ(stats("translucent", "hard-sv")["semi_opaque_casters"], "ignored (drawn opaque)");
+  EXPECT_EQ(stats("disk", "dcs08")["disk_lights"], nlohmann::json({"sampled on the disk"}));
+  EXPECT_EQ(stats("disk", "accum")["disk_lights"], nlohmann::json({"sampled on the disk"}));
+  EXPECT_EQ(stats("disk", "ssv03")["disk_lights"], nlohmann::json({"not sampled on the disk"}));
 }
 
 TEST(RenderBadInput, UnknownTechniqueAndParameters) {

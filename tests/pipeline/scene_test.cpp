@@ -123,7 +123,8 @@ TEST(Scene, ADiskLightHoldsItsFrameScaledByItsRadius) {
   EXPECT_EQ(l.type, pipeline::LightType::Disk);
   EXPECT_TRUE(l.isPlanar());
   EXPECT_FALSE(l.isPoint());
-  // n = (0, -1, 0): sign = -1, a = 1, c = 0, so t = (1, 0, 0), b = (0, -1 + 1, 1)... = (0, 0, 1).
+  // n = (0, -1, 0): n.z = 0 gives sign = 1 and a = -1, c = 0, so
+  // t = (1 + n.x^2 a, c, -n.x) = (1, 0, 0) and b = (c, 1 + n.y^2 a, -n.y) = (0, 0, 1).
   EXPECT_EQ(l.half_u, glm::dvec3(0.5, 0.0, 0.0));
   EXPECT_EQ(l.half_v, glm::dvec3(0.0, 0.0, 0.5));
   EXPECT_EQ(l.normal(), glm::dvec3(0.0, -1.0, 0.0));

@@ -19,6 +19,7 @@ class Accumulation final : public Technique {
   const TechniqueInfo& info() const override;
   void computeVisibility(VisibilityPass& pass) const override;
   bool weighsEmission() const override { return true; }
+  bool samplesDiskLights() const override { return true; }
 };
 
 }  // namespace pipeline

@@ -9,7 +9,8 @@ int targetsFor(int samples, const shaders::FloatCounters& counters) {
   return (channels + 3) / 4;
 }
 
-CounterLayout chooseCounterLayout(int samples, int max_targets, int base, int max_hard_count) {
+CounterLayout chooseCounterLayout(int samples, int max_targets, int base, int max_hard_count,
+                                  int step) {
   const std::string fit = std::to_string(samples) + " counters in " + std::to_string(max_targets) +
                           " RGBA32F target" + (max_targets == 1 ? "" : "s");
   if (base != 0) {
@@ -23,7 +24,10 @@ CounterLayout chooseCounterLayout(int samples, int max_targets, int base, int ma
                        " do not fit (" + std::to_string(targets) + " targets needed)");
     return {c, targets, "base " + std::to_string(base) + " forced by the parameter"};
   }
-  const int need = max_hard_count + 1;
+  const int need = max_hard_count + step;
+  const std::string held = "the largest hard count " + std::to_string(max_hard_count) + " + " +
+                           std::to_string(step) +
+                           (step == 1 ? "" : " (a caster's units of opacity past one edge)");
   CounterLayout largest_fitting;
   bool any = false;
   for (const int b : {8, 16, 64, 256}) {
@@ -35,13 +39,11 @@ CounterLayout chooseCounterLayout(int samples, int max_targets, int base, int ma
     if (c.maxCounter() >= need) {
       return {c, targets,
               "auto: base " + std::to_string(b) + ", the smallest whose counters (at most " +
-                  std::to_string(c.maxCounter()) + ") hold the largest hard count " +
-                  std::to_string(max_hard_count) + " + 1"};
+                  std::to_string(c.maxCounter()) + ") hold " + held};
     }
   }
   if (!any) throw InputError("dcs08: no base fits " + fit + " (base 8 holds 32 counters a target)");
-  largest_fitting.reason = "auto: no base that fits " + fit + " holds the largest hard count " +
-                           std::to_string(max_hard_count) + " + 1; base " +
+  largest_fitting.reason = "auto: no base that fits " + fit + " holds " + held + "; base " +
                            std::to_string(largest_fitting.counters.base()) +
                            ", the largest that fits: counters may carry";
   return largest_fitting;

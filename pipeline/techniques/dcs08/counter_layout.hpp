@@ -4,8 +4,9 @@
 // the precision and number of counters"); here `auto` takes the smallest
 // base (the fewest targets) whose largest counter holds that count plus one
 // (a sample can see one occluder more than the centre across a single
-// edge), among the bases whose N counters fit `max_targets`; when none holds
-// it, the largest that fits, and the reason says the counters may carry.
+// edge; with semi-opaque casters, plus the largest caster's units), among the bases whose N
+// counters fit `max_targets`; when none holds it, the largest that fits, and the reason says the
+// counters may carry.
 #pragma once
 
 #include <string>
@@ -22,7 +23,10 @@ struct CounterLayout {
 
 // base: 0 = auto, else 256, 64, 16 or 8. Throws InputError (naming
 // "dcs08") when the base is unknown or N counters do not fit max_targets.
-CounterLayout chooseCounterLayout(int samples, int max_targets, int base, int max_hard_count);
+// `step`: the most a sample's count can exceed the centre's across one
+// edge (1; a semi-opaque scene's largest caster units).
+CounterLayout chooseCounterLayout(int samples, int max_targets, int base, int max_hard_count,
+                                  int step = 1);
 
 // RGBA32F targets N counters of this layout take.
 int targetsFor(int samples, const shaders::FloatCounters& counters);

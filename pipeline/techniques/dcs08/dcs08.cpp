@@ -65,10 +65,11 @@ const TechniqueInfo& DepthComplexitySampling2008::info() const {
        param::flag("culling", true,
                    "the two-pass stencil culling per wedge half (else front faces with depth "
                    "LESS, the program testing the half's planes)"),
-       param::integer("opacity_levels", 1, 64, 4,
+       param::integer("opacity_levels", 1, 16, 4,
                       "semi-opaque casters: opacity in whole units of 1 / levels (rounded to "
                       "nearest), each caster counting its units in D, Sat(D) = min(D, levels) / "
-                      "levels; ignored (1) when every caster is opaque"),
+                      "levels; ignored (1) when every caster is opaque; at most 16, so that the "
+                      "8-bit stencil holds 15 opaque layers"),
        param::choice("lighting", {"modulate", "per_sample"}, "modulate",
                      "modulate: V scales the light centre's Blinn-Phong (the slides' v_coef); "
                      "per_sample: every light sample lights the point itself, seen 1 - Sat(D_i) "
@@ -431,6 +432,35 @@ std::vector<NamedBuffer> CounterPasses::counterBuffers() const {
   return out;
 }
 
+// A point light over semi-opaque casters: the hard volumes in opacity
+// units into the lifted points' stencil, then V = 1 - min(count, levels) /
+// levels (DcsPointVisibility); the same passes for arithmetic=exact, as a
+// point light's hard shadow has no rounding to turn off.
+void semiOpaquePointLight(VisibilityPass& pass, const Dcs08Options& options,
+                          const OpacityUnits& opacity) {
+  const Light& light = pass.scene.lights[static_cast<size_t>(pass.light)];
+  Dcs08Options o = options;
+  o.samples = 1;
+  o.discrete = false;  // no edge LUT: no edges
+  const SamplePattern pattern = samplePattern(LightType::Sphere, 1, o.seed, false, 0);
+  CounterPasses cp(pass, o, pattern, opacity);
+  cp.receiverPositions();
+  {
+    PassScope umbra(pass.log, "hard shadow volumes from the light centre");
+    cp.countHardVolumes(light.center);
+    countOpacityUnits(pass.log, opacity);
+    pass.log.count("largest_hard_count", static_cast<uint64_t>(cp.largestHardCount()));
+    umbra.end({{"stencil", nullptr, &cp.liftedDepth()}});
+  }
+  PassScope resolve(pass.log, "visibility from the stencil's units");
+  const raster::Texture stencil = raster::Texture::stencil2D(cp.liftedDepth());
+  shaders::DcsPointVisibility fs;
+  fs.stencil = &stencil;
+  fs.levels = opacity.levels;
+  drawReceivers(pass, pass.visibility, raster::PipelineState{}, fs);
+  resolve.end({{"V", &pass.visibility, nullptr}});
+}
+
 // The passes of the emulated GPU (the header's list).
 void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePattern& pattern,
                     const OpacityUnits& opacity) {
@@ -444,7 +474,7 @@ void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePat
     const int largest = cp.largestHardCount();
     // A sample sees at most one caster's units more than the centre across
     // one edge: the layout's "count + 1" becomes count + the largest q.
-    layout = chooseCounterLayout(o.samples, o.max_targets, o.base, largest + opacity.largest - 1);
+    layout = chooseCounterLayout(o.samples, o.max_targets, o.base, largest, opacity.largest);
     countOpacityUnits(pass.log, opacity);
     pass.log.count("largest_hard_count", static_cast<uint64_t>(largest));
     pass.log.count("counter_base", static_cast<uint64_t>(layout.counters.base()));
@@ -509,10 +539,6 @@ void emulatedPasses(VisibilityPass& pass, const Dcs08Options& o, const SamplePat
 
 void DepthComplexitySampling2008::computeVisibility(VisibilityPass& pass) const {
   const Light& light = pass.scene.lights[static_cast<size_t>(pass.light)];
-  if (light.isPoint()) {
-    pointLightFallback(pass, "shadow volumes (point light)");
-    return;
-  }
   const Dcs08Options o = Dcs08Options::parse(pass.params);
   // A base or target count that cannot hold N counters is refused before any pass runs.
   (void)chooseCounterLayout(o.samples, o.max_targets, o.base, 0);
@@ -522,6 +548,16 @@ void DepthComplexitySampling2008::computeVisibility(VisibilityPass& pass) const 
         "not per-sample light");
   if (o.per_sample && pass.direct == nullptr)
     throw InputError("dcs08: lighting=per_sample needs a render with a direct-light slot");
+  // A point light is its own one sample: V from the hard count alone (and
+  // per-sample lighting is the centre's lighting, so V's way).
+  if (light.isPoint() && !pass.scene.hasSemiOpaqueCaster()) {
+    pointLightFallback(pass, "shadow volumes (point light)");
+    return;
+  }
+  if (light.isPoint()) {
+    semiOpaquePointLight(pass, o, opacityUnits(pass.scene, o.opacity_levels));
+    return;
+  }
   const SamplePattern pattern =
       samplePattern(light.type, o.samples, o.seed, o.byte_positions && !o.exact, o.decorrelation);
   const OpacityUnits opacity = opacityUnits(pass.scene, o.opacity_levels);

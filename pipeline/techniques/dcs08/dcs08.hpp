@@ -32,6 +32,7 @@ class DepthComplexitySampling2008 final : public Technique {
   void computeVisibility(VisibilityPass& pass) const override;
   bool weighsEmission() const override { return true; }
   bool sumsOpacity() const override { return true; }
+  bool samplesDiskLights() const override { return true; }
 };
 
 }  // namespace pipeline

@@ -89,7 +89,7 @@ double visibility(const SamplePattern& pattern, const shaders::EmissionGrid<doub
     const double w = grid != nullptr ? emissionDensity(*grid, pattern.pointAt(k, x, y)) : 1.0;
     total += w;
     const int units = std::clamp(counters[static_cast<size_t>(k)], 0, levels);
-    visible += w * static_cast<double>(levels - units) / levels;
+    visible += w * (static_cast<double>(levels - units) / levels);
   }
   return total > 0.0 ? visible / total : 1.0;
 }

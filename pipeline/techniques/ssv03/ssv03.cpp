@@ -605,7 +605,7 @@ void SoftShadowVolumes2003::computeVisibility(VisibilityPass& pass) const {
   const Ssv03Options o = Ssv03Options::parse(pass.params);
   if (o.split > 1 && scene_light.type != LightType::Rect)
     throw InputError("ssv03: split needs a rect light (light " + std::to_string(pass.light) +
-                     " is a sphere)");
+                     (scene_light.type == LightType::Disk ? " is a disk)" : " is a sphere)"));
   const int bits = o.packing().channels * o.packing().data_bits;
   if (o.packed && bits > 24)
     throw InputError(
