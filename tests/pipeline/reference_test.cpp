@@ -47,6 +47,19 @@ TEST(Reference, SameBitsForAnyThreadCountAndFromTheCache) {
       << std::hex << fnv1a(a.visibility.data(), a.visibility.size() * 4);
 }
 
+// How many receivers read each V with the light's centre as the one sample.
+std::map<float, size_t> centreValues(const pipeline::Scene& s, int size) {
+  pipeline::ReferenceOptions o;
+  o.samples = 1;
+  o.jitter = false;
+  o.threads = 2;
+  const pipeline::Reference r = pipeline::computeReference(s, 0, size, size, o);
+  std::map<float, size_t> values;
+  for (size_t i = 0; i < r.visibility.size(); ++i)
+    if (r.receiver[i]) ++values[r.visibility[i]];
+  return values;
+}
+
 // Semi-opaque casters (translucent: opacity 0.5, 0.75, 0.25) seen from the
 // light's centre alone: each ray's transmittance is 1 minus the opacities it
 // passes, saturated, so every receiver reads a whole quarter, and each of
@@ -54,18 +67,16 @@ TEST(Reference, SameBitsForAnyThreadCountAndFromTheCache) {
 // sphere and the box overlap); the same rays with opacity 1 are hard shadows.
 TEST(Reference, SemiOpaqueCastersLetThroughOneMinusTheirSummedOpacity) {
   pipeline::Scene s = pipeline::loadScene(testing_support::dataPath("scenes/translucent.json"));
+  std::map<float, size_t> values = centreValues(s, 96);
+  for (const auto& [v, n] : values)
+    EXPECT_EQ(v * 4.0f, std::round(v * 4.0f)) << v << " on " << n << " pixels";
+  for (const float v : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f})
+    EXPECT_GT(values[v], 20u) << v << " (" << values.size() << " values)";
   pipeline::ReferenceOptions o;
   o.samples = 1;
   o.jitter = false;
   o.threads = 2;
   const pipeline::Reference r = pipeline::computeReference(s, 0, 96, 96, o);
-  std::map<float, size_t> values;
-  for (size_t i = 0; i < r.visibility.size(); ++i)
-    if (r.receiver[i]) ++values[r.visibility[i]];
-  for (const auto& [v, n] : values)
-    EXPECT_EQ(v * 4.0f, std::round(v * 4.0f)) << v << " on " << n << " pixels";
-  for (const float v : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f})
-    EXPECT_GT(values[v], 20u) << v << " (" << values.size() << " values)";
   for (pipeline::SceneObject& obj : s.objects)
     obj.opacity = 1.0;
   const pipeline::Reference hard = pipeline::computeReference(s, 0, 96, 96, o);
@@ -75,19 +86,12 @@ TEST(Reference, SemiOpaqueCastersLetThroughOneMinusTheirSummedOpacity) {
 }
 
 // A semi-opaque bunny (opacity 0.25): rays to the light's centre that pass
-// through it twice (an ear and the head) see 1 - 2 x 0.25, so the values
-// 0.5 and 0.75 both appear and nothing else between 0 and 1.
+// through it twice (an ear and the head) see 1 - 2 x 0.25, so 0.5 appears
+// beside 0.75, and every V is 1 less a whole number of passes (three: 0.25).
 TEST(Reference, ARayThroughASemiOpaqueCasterTwiceCountsItTwice) {
   pipeline::Scene s = defaultScene();
   s.objects[0].opacity = 0.25;
-  pipeline::ReferenceOptions o;
-  o.samples = 1;
-  o.jitter = false;
-  o.threads = 2;
-  const pipeline::Reference r = pipeline::computeReference(s, 0, 128, 128, o);
-  std::map<float, size_t> values;
-  for (size_t i = 0; i < r.visibility.size(); ++i)
-    if (r.receiver[i]) ++values[r.visibility[i]];
+  std::map<float, size_t> values = centreValues(s, 128);
   EXPECT_GT(values[0.75f], 100u);
   EXPECT_GT(values[0.5f], 5u);
   for (const auto& [v, n] : values)
