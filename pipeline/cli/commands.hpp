@@ -70,6 +70,7 @@ int runCompare(const CompareArgs& args);
 std::string defaultCacheDir();
 int runGoldenCheck(const GoldenArgs& args);
 int runGoldenUpdate(const GoldenArgs& args);
+int runGoldenPrune(const GoldenArgs& args);
 int runDemo(const CommonOptions& options);
 int runList();
 int runInfo(const std::string& scene, std::optional<int> frame);

@@ -5,6 +5,8 @@
 // problem on a line; difference images under --report. update: only the
 // cases named with --only (or --all), all rendered before anything is
 // written; prints what changed; refused when CI=true unless --force.
+// check also warns of goldens no case names (stale: a renamed or removed
+// case), which prune removes (refused when CI=true unless --force).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -97,6 +99,9 @@ void printSummary(const GoldenArgs& args, const pipeline::GoldenReport& report) 
     std::printf("%s\n", report.json().dump(2).c_str());
     return;
   }
+  for (const std::string& name : report.stale)
+    std::printf("stale    %s: no case in %s/manifest.json names it (golden prune removes it)\n",
+                name.c_str(), args.dir.c_str());
   if (args.quiet && bad + unrunnable == 0) return;
   if (report.cases.size() == report.manifest_cases) {
     std::printf("%zu golden cases, %d not matching", report.manifest_cases, bad);
@@ -104,7 +109,9 @@ void printSummary(const GoldenArgs& args, const pipeline::GoldenReport& report) 
     std::printf("%zu of %zu golden cases checked, %d not matching", report.cases.size(),
                 report.manifest_cases, bad);
   }
-  std::printf(unrunnable > 0 ? ", %d could not render\n" : "\n", unrunnable);
+  if (unrunnable > 0) std::printf(", %d could not render", unrunnable);
+  if (!report.stale.empty()) std::printf(", %zu stale", report.stale.size());
+  std::printf("\n");
 }
 
 // --junit FILE is checked before any case renders: its folder must exist
@@ -138,6 +145,7 @@ int runGoldenCheck(const GoldenArgs& args) {
     report.cases.push_back(checkCase(args, c));
     printResult(args, report.cases.back());
   }
+  report.stale = pipeline::staleGoldens(args.dir, cases);
   printSummary(args, report);
   if (!args.junit.empty()) {
     const std::string xml = report.junit();
@@ -178,6 +186,26 @@ int runGoldenUpdate(const GoldenArgs& args) {
     }
   }
   if (!args.quiet) std::printf("%d golden cases changed\n", changed);
+  return 0;
+}
+
+// The goldens no case names, removed (NAME.json and NAME/); refused in CI.
+int runGoldenPrune(const GoldenArgs& args) {
+  if (!pipeline::goldenUpdateAllowed(args.force))
+    throw InputError("golden prune: refusing to remove goldens in CI (CI=true); use --force");
+  const std::vector<pipeline::GoldenCase> cases = pipeline::loadGoldenManifest(args.dir);
+  const std::vector<std::string> stale = pipeline::staleGoldens(args.dir, cases);
+  for (const std::string& name : stale) {
+    std::error_code ec;
+    const std::filesystem::path base = std::filesystem::path(args.dir) / name;
+    std::filesystem::remove_all(base, ec);
+    std::filesystem::remove(base.string() + ".json", ec);
+    if (ec)
+      throw std::runtime_error("golden prune: cannot remove " + base.string() +
+                               ".json: " + ec.message());
+    if (!args.quiet) std::printf("removed  %s\n", name.c_str());
+  }
+  if (!args.quiet) std::printf("%zu stale golden(s) removed\n", stale.size());
   return 0;
 }
 

@@ -44,10 +44,10 @@ struct Subcommands {
   cli::ReferenceArgs ref;
   cli::CompareArgs compare;
   cli::BenchArgs bench;
-  cli::GoldenArgs check, update;
+  cli::GoldenArgs check, update, prune;
   CLI::App *render_app = nullptr, *demo_app = nullptr, *list_app = nullptr, *info_app = nullptr,
            *ref_app = nullptr, *compare_app = nullptr, *bench_app = nullptr, *check_app = nullptr,
-           *update_app = nullptr;
+           *update_app = nullptr, *prune_app = nullptr;
 };
 
 void declareRender(CLI::App& app, Subcommands& c) {
@@ -190,6 +190,10 @@ void declareGolden(CLI::App& app, Subcommands& c) {
   c.update_app->add_option("--threads", c.update.threads, "worker threads, 0 = all")
       ->check(CLI::Range(0, 1024));
   c.update_app->add_flag("--quiet,-q", c.update.quiet, "print only changes");
+  c.prune_app = g->add_subcommand("prune", "remove the goldens no manifest case names");
+  c.prune_app->add_option("dir", c.prune.dir, "golden folder (with manifest.json)")->required();
+  c.prune_app->add_flag("--force", c.prune.force, "prune even when CI=true");
+  c.prune_app->add_flag("--quiet,-q", c.prune.quiet, "print nothing but errors");
 }
 
 // CLI11 validates only values given: the default output folders ("out", ...) too.
@@ -216,6 +220,7 @@ int dispatch(const Subcommands& c) {
   if (c.compare_app->parsed()) return cli::runCompare(c.compare);
   if (c.check_app->parsed()) return cli::runGoldenCheck(c.check);
   if (c.update_app->parsed()) return cli::runGoldenUpdate(c.update);
+  if (c.prune_app->parsed()) return cli::runGoldenPrune(c.prune);
   return 1;
 }
 

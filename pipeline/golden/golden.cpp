@@ -320,14 +320,15 @@ GoldenBuffer goldenBuffer(const std::string& name, const raster::ColorSurface& s
           {s.bytes().begin(), s.bytes().end()}};
 }
 
-std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame) {
-  std::vector<GoldenBuffer> out{goldenBuffer("lit", *frame.lit)};
+std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame,
+                                        const raster::PrecisionModel& model) {
+  std::vector<GoldenBuffer> out{goldenBuffer("lit", *frame.lit, model)};
   for (size_t i = 0; i < frame.visibility.size(); ++i)
-    out.push_back(goldenBuffer("V" + std::to_string(i), *frame.visibility[i]));
+    out.push_back(goldenBuffer("V" + std::to_string(i), *frame.visibility[i], model));
   // A technique's per-sample direct light, where it wrote one (dcs08).
   for (size_t i = 0; i < frame.direct.size(); ++i)
     if (frame.direct[i])
-      out.push_back(goldenBuffer("direct" + std::to_string(i), *frame.direct[i]));
+      out.push_back(goldenBuffer("direct" + std::to_string(i), *frame.direct[i], model));
   return out;
 }
 

@@ -43,7 +43,9 @@ GoldenBuffer goldenBuffer(const std::string& name, const raster::ColorSurface& s
                           const raster::PrecisionModel& model = raster::referenceModel());
 // A frame: its lit image ("lit"), every light's V ("V0", "V1", ...) and
 // any per-sample direct light a technique wrote ("direct0", ...).
-std::vector<GoldenBuffer> goldenBuffers(const RenderResult& frame);
+// `model`: the device's arithmetic, which each buffer records.
+std::vector<GoldenBuffer> goldenBuffers(
+    const RenderResult& frame, const raster::PrecisionModel& model = raster::referenceModel());
 
 struct GoldenCheck {
   enum class Status { Match, Mismatch, Missing, Corrupt };

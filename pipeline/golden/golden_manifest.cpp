@@ -2,12 +2,14 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "pipeline/frame/render.hpp"
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/scene/json_reader.hpp"
+#include "raster/precision_model.hpp"
 
 namespace pipeline {
 
@@ -17,12 +19,18 @@ nlohmann::json GoldenCase::recipe() const {
                       {"size", {width, height}}};
   if (!set.empty()) j["set"] = set;
   if (frame) j["frame"] = *frame;
+  if (!precision.empty()) j["precision"] = precision;
   return j;
 }
 
 namespace {
 
-void readSizeAndSet(const JsonReader& j, GoldenCase& c) {
+void readCaseOptions(const JsonReader& j, GoldenCase& c) {
+  if (j.has("precision")) {
+    c.precision = j["precision"].string();
+    if (!raster::presetModel(c.precision))
+      j["precision"].fail("'" + c.precision + "' is not reference, d3d11 or llvmpipe");
+  }
   if (j.has("size")) {
     const JsonReader s = j["size"];
     if (s.size() != 2) s.fail("expected [width, height]");
@@ -54,7 +62,7 @@ std::vector<GoldenCase> loadGoldenManifest(const std::string& dir) {
   };
   if (root.has("matrix")) {
     const JsonReader m = root["matrix"];
-    m.keys({"scenes", "techniques", "size", "set"});
+    m.keys({"scenes", "techniques", "size", "set", "precision"});
     std::vector<std::string> ids;
     const JsonReader t = m["techniques"];
     if (t.value().is_string()) {
@@ -73,7 +81,7 @@ std::vector<GoldenCase> loadGoldenManifest(const std::string& dir) {
         c.name = std::filesystem::path(scene).stem().string() + "." + id;
         c.scene = resolve(scene);
         c.technique = id;
-        readSizeAndSet(m, c);
+        readCaseOptions(m, c);
         cases.push_back(std::move(c));
       }
     }
@@ -82,12 +90,12 @@ std::vector<GoldenCase> loadGoldenManifest(const std::string& dir) {
     const JsonReader list = root["cases"];
     for (size_t i = 0; i < list.size(); ++i) {
       const JsonReader j = list[i];
-      j.keys({"name", "scene", "technique", "size", "set", "frame"});
+      j.keys({"name", "scene", "technique", "size", "set", "frame", "precision"});
       GoldenCase c;
       c.name = j["name"].string();
       c.scene = resolve(j["scene"].string());
       c.technique = j["technique"].string();
-      readSizeAndSet(j, c);
+      readCaseOptions(j, c);
       if (j.has("frame")) c.frame = j["frame"].integer(0, kMaxFrame);
       cases.push_back(std::move(c));
     }
@@ -99,6 +107,31 @@ std::vector<GoldenCase> loadGoldenManifest(const std::string& dir) {
   return cases;
 }
 
+std::vector<std::string> staleGoldens(const std::string& dir,
+                                      const std::vector<GoldenCase>& cases) {
+  std::set<std::string> names;
+  for (const GoldenCase& c : cases)
+    names.insert(c.name);
+  std::set<std::string> stale;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    const std::filesystem::path p = e.path();
+    std::string name;
+    if (e.is_directory(ec)) {
+      // A golden's folder holds its images; any other folder (a report
+      // folder someone put here) is not a golden.
+      if (!std::filesystem::exists(p.string() + ".json", ec)) continue;
+      name = p.filename().string();
+    } else if (p.extension() == ".json" && p.filename() != "manifest.json") {
+      name = p.stem().string();
+    } else {
+      continue;
+    }
+    if (!names.count(name)) stale.insert(name);
+  }
+  return {stale.begin(), stale.end()};
+}
+
 std::vector<GoldenBuffer> renderGoldenCase(const GoldenCase& c, int threads) {
   const Scene scene = loadScene(c.scene, c.frame, "golden case " + c.name + ": frame");
   RenderOptions o;
@@ -108,7 +141,8 @@ std::vector<GoldenBuffer> renderGoldenCase(const GoldenCase& c, int threads) {
   o.overrides = c.set;
   o.overrides_from = "golden case " + c.name + ": set";
   o.threads = threads;
-  return goldenBuffers(render(scene, o));
+  if (!c.precision.empty()) o.precision = *raster::presetModel(c.precision);
+  return goldenBuffers(render(scene, o), o.precision);
 }
 
 }  // namespace pipeline

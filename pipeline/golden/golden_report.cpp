@@ -33,6 +33,7 @@ nlohmann::json GoldenReport::json() const {
           {"checked", cases.size()},
           {"failures", failures()},
           {"errors", errors()},
+          {"stale", stale},
           {"cases", list}};
 }
 

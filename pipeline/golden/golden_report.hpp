@@ -24,6 +24,9 @@ struct GoldenReport {
   std::string dir;            // the golden folder
   size_t manifest_cases = 0;  // all the manifest's cases (the run may check fewer)
   std::vector<GoldenCaseResult> cases;
+  // Goldens in the folder that no manifest case names (golden prune removes
+  // them): a warning, not a failure.
+  std::vector<std::string> stale;
   int failures() const;  // mismatch, missing, corrupt
   int errors() const;    // cannot-render
   nlohmann::json json() const;

@@ -361,6 +361,61 @@ TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
   EXPECT_NE(r.out.find("1 not matching"), std::string::npos) << r.out;
 }
 
+// A golden no case names any more (a case renamed or removed) is reported
+// by check as stale, in its lines and its JSON, without failing the run;
+// prune removes exactly the stale goldens, and is refused in CI. A case may
+// name the precision preset it renders with, which its golden records.
+TEST(CliGolden, StaleGoldensAreReportedAndPrunedAndACaseNamesItsPrecision) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string scene = dataPath("scenes/default.json");
+  std::filesystem::create_directories(dir + "/g");
+  testing_support::writeText(
+      dir + "/g/manifest.json",
+      R"({"cases": [
+    {"name": "a.none", "scene": ")" +
+          scene + R"(", "technique": "none", "size": [16, 16]},
+    {"name": "b.llvmpipe", "scene": ")" +
+          scene + R"(", "technique": "hard-sv", "size": [16, 16], "precision": "llvmpipe"}]})");
+  CliRun r = run("golden update " + dir + "/g --all", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(readText(dir + "/g/b.llvmpipe.json").find("\"model\": \"llvmpipe"), std::string::npos)
+      << readText(dir + "/g/b.llvmpipe.json");
+  std::filesystem::copy(dir + "/g/a.none", dir + "/g/z.old");
+  std::filesystem::copy(dir + "/g/a.none.json", dir + "/g/z.old.json");
+  std::filesystem::create_directories(dir + "/g/notes");  // no notes.json: not a golden
+  r = run("golden check " + dir + "/g", dir);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("stale    z.old: no case in " + dir + "/g/manifest.json names it"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("2 golden cases, 0 not matching, 1 stale"), std::string::npos) << r.out;
+  r = run("golden check " + dir + "/g --json", dir);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["stale"], nlohmann::json({"z.old"}));
+  const std::string ci = "CI=true " + std::string(PENUMBRA_CLI) + " golden prune " + dir +
+                         "/g > /dev/null 2> " + dir + "/prune_err";
+  const int status = std::system(ci.c_str());
+  EXPECT_EQ(WIFEXITED(status) ? WEXITSTATUS(status) : -1, 2);
+  EXPECT_NE(readText(dir + "/prune_err").find("refusing to remove goldens in CI"),
+            std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/g/z.old.json"));
+  r = run("golden prune " + dir + "/g", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("removed  z.old"), std::string::npos) << r.out;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/g/z.old.json"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/g/z.old"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/g/a.none.json"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/g/notes"));
+  r = run("golden check " + dir + "/g", dir);
+  EXPECT_NE(r.out.find("2 golden cases, 0 not matching\n"), std::string::npos) << r.out;
+  testing_support::writeText(dir + "/g/manifest.json", R"({"cases": [
+    {"name": "a.none", "scene": ")" + scene + R"(", "technique": "none", "precision": "gl2"}]})");
+  r = run("golden check " + dir + "/g", dir);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find("cases[0].precision: 'gl2' is not reference, d3d11 or llvmpipe"),
+            std::string::npos)
+      << r.err;
+}
+
 // A manifest with a case that cannot render (a parameter its technique
 // lacks; a split light on a sphere) between good ones: check runs every
 // case, names the bad ones and says why, summarises, exits 1; update
