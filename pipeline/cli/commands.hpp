@@ -72,8 +72,8 @@ int runGoldenCheck(const GoldenArgs& args);
 int runGoldenUpdate(const GoldenArgs& args);
 int runGoldenPrune(const GoldenArgs& args);
 int runDemo(const CommonOptions& options);
-int runList();
-int runInfo(const std::string& scene, std::optional<int> frame);
+int runList(bool json);
+int runInfo(const std::string& scene, std::optional<int> frame, bool json);
 
 // "WxH" -> (w, h) in [1, kMaxSceneSize]; InputError otherwise.
 std::pair<int, int> parseSize(const std::string& text);

@@ -41,6 +41,7 @@ struct Subcommands {
   cli::CommonOptions demo;
   std::string info_scene;
   std::optional<int> info_frame;
+  bool list_json = false, info_json = false;
   cli::ReferenceArgs ref;
   cli::CompareArgs compare;
   cli::BenchArgs bench;
@@ -79,9 +80,11 @@ void declareSceneCommands(CLI::App& app, Subcommands& c) {
   addCommon(c.demo_app, c.demo);
 
   c.list_app = app.add_subcommand("list", "list techniques and their parameters");
+  c.list_app->add_flag("--json", c.list_json, "print them as JSON");
   c.info_app = app.add_subcommand("info", "print what a scene contains");
   c.info_app->add_option("scene", c.info_scene, "scene file (.json)")->required();
   c.info_app->add_option("--frame", c.info_frame, "animation frame")->check(CLI::NonNegativeNumber);
+  c.info_app->add_flag("--json", c.info_json, "print it as JSON");
 }
 
 void declareReference(CLI::App& app, Subcommands& c) {
@@ -213,8 +216,8 @@ void checkDefaultFolders(const Subcommands& c) {
 int dispatch(const Subcommands& c) {
   if (c.render_app->parsed()) return cli::runRender(c.render);
   if (c.demo_app->parsed()) return cli::runDemo(c.demo);
-  if (c.list_app->parsed()) return cli::runList();
-  if (c.info_app->parsed()) return cli::runInfo(c.info_scene, c.info_frame);
+  if (c.list_app->parsed()) return cli::runList(c.list_json);
+  if (c.info_app->parsed()) return cli::runInfo(c.info_scene, c.info_frame, c.info_json);
   if (c.ref_app->parsed()) return cli::runReference(c.ref);
   if (c.bench_app->parsed()) return cli::runBench(c.bench);
   if (c.compare_app->parsed()) return cli::runCompare(c.compare);

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/frame/build_info.hpp"
+#include "pipeline/frame/technique.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/metrics.hpp"
 #include "tests/pipeline/test_paths.hpp"
@@ -359,6 +361,44 @@ TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
   EXPECT_NE(r.out.find("pixels differ; first at ("), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir + "/rep/default.hard-sv/lit.heat.png"));
   EXPECT_NE(r.out.find("1 not matching"), std::string::npos) << r.out;
+}
+
+// list and info for a machine: JSON with the version, every technique's
+// parameters with their types, ranges and defaults, and a scene's lights
+// and objects with what the shadow-volume techniques need to know.
+TEST(Cli, ListAndInfoPrintJson) {
+  const std::string dir = testing_support::scratchDir();
+  CliRun r = run("list --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json list = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(list["penumbra"].contains("commit"));
+  ASSERT_EQ(list["techniques"].size(), pipeline::techniques().size());
+  const nlohmann::json& dcs = list["techniques"].back();
+  EXPECT_EQ(dcs["id"], "dcs08");
+  EXPECT_EQ(dcs["sums_opacity"], true);
+  EXPECT_EQ(dcs["parameters"][0]["name"], "samples");
+  EXPECT_EQ(dcs["parameters"][0]["type"], "int");
+  EXPECT_EQ(dcs["parameters"][0]["range"], nlohmann::json({1.0, 128.0}));
+  EXPECT_EQ(dcs["parameters"][0]["default"], 64);
+  EXPECT_EQ(dcs["parameters"][1]["choices"], nlohmann::json({"auto", "256", "64", "16", "8"}));
+  r = run("info " + dataPath("scenes/disk.json") + " --json", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json info = nlohmann::json::parse(r.out);
+  EXPECT_EQ(info["name"], "disk");
+  EXPECT_EQ(info["lights"][0]["type"], "disk");
+  EXPECT_EQ(info["lights"][0]["radius"], 0.4);
+  const nlohmann::json n = info["lights"][0]["normal"];
+  const double len =
+      std::sqrt(n[0].get<double>() * n[0].get<double>() + n[1].get<double>() * n[1].get<double>() +
+                n[2].get<double>() * n[2].get<double>());
+  EXPECT_NEAR(len, 1.0, 1e-12);
+  EXPECT_EQ(info["objects"][0]["name"], "bunny");
+  EXPECT_EQ(info["objects"][0]["closed"], true);
+  EXPECT_EQ(info["objects"][1]["boundary_edges"], 4);
+  EXPECT_EQ(info["triangles"], info["objects"][0]["triangles"].get<size_t>() +
+                                   info["objects"][1]["triangles"].get<size_t>());
+  r = run("info " + dataPath("scenes/translucent.json") + " --json", dir);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["objects"][1]["opacity"], 0.75);
 }
 
 // A golden no case names any more (a case renamed or removed) is reported
