@@ -134,19 +134,6 @@ Sweep parseSweep(const std::string& text, const std::string& where, const std::s
   return s;
 }
 
-// "i/n" with 0 <= i < n.
-std::pair<int, int> parseShard(const std::string& text) {
-  const size_t slash = text.find('/');
-  try {
-    if (slash != std::string::npos) {
-      const int i = std::stoi(text.substr(0, slash)), n = std::stoi(text.substr(slash + 1));
-      if (n >= 1 && i >= 0 && i < n) return {i, n};
-    }
-  } catch (const std::exception&) {
-  }
-  throw InputError("--shard " + text + ": expected i/n with 0 <= i < n, such as 0/4");
-}
-
 // Ratio of each technique row's time to the fastest reference row (same
 // scene and size) with equal or lower penumbra RMSE.
 void addRatios(nlohmann::json& results) {
@@ -372,6 +359,18 @@ void writeOutputs(const nlohmann::json& results, const std::string& out_dir, boo
 }
 
 }  // namespace
+
+std::pair<int, int> parseShard(const std::string& text) {
+  const size_t slash = text.find('/');
+  try {
+    if (slash != std::string::npos) {
+      const int i = std::stoi(text.substr(0, slash)), n = std::stoi(text.substr(slash + 1));
+      if (n >= 1 && i >= 0 && i < n) return {i, n};
+    }
+  } catch (const std::exception&) {
+  }
+  throw InputError("--shard " + text + ": expected i/n with 0 <= i < n, such as 0/4");
+}
 
 int runBench(const BenchArgs& args) {
   if (!args.merge.empty()) {

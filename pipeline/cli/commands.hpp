@@ -37,8 +37,10 @@ struct GoldenArgs {
   bool all = false, force = false, quiet = false;
   int threads = 0;
   std::string report_dir = "golden-report";
-  bool json = false;  // check: the report as JSON on stdout instead of lines
-  std::string junit;  // check: also write the report as JUnit XML here
+  bool json = false;                 // check: the report as JSON on stdout instead of lines
+  std::string junit;                 // check: also write the report as JUnit XML here
+  std::string shard;                 // check: "i/n", the cases whose manifest index % n == i
+  std::vector<std::string> reports;  // merge: check --json outputs, one per shard
 };
 
 struct ReferenceArgs {
@@ -71,6 +73,9 @@ std::string defaultCacheDir();
 int runGoldenCheck(const GoldenArgs& args);
 int runGoldenUpdate(const GoldenArgs& args);
 int runGoldenPrune(const GoldenArgs& args);
+int runGoldenMerge(const GoldenArgs& args);
+// "i/n" with 0 <= i < n (bench and golden check's --shard).
+std::pair<int, int> parseShard(const std::string& text);
 int runDemo(const CommonOptions& options);
 int runList(bool json);
 int runInfo(const std::string& scene, std::optional<int> frame, bool json);

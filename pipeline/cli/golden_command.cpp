@@ -6,12 +6,17 @@
 // cases named with --only (or --all), all rendered before anything is
 // written; prints what changed; refused when CI=true unless --force.
 // check also warns of goldens no case names (stale: a renamed or removed
-// case), which prune removes (refused when CI=true unless --force).
+// case), which prune removes (refused when CI=true unless --force). check
+// --shard i/n checks the cases whose manifest index % n == i; merge joins
+// the shards' --json reports into the whole run's summary, JSON and JUnit.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <tuple>
 #include <utility>
 
 #include "pipeline/cli/commands.hpp"
@@ -102,16 +107,33 @@ void printSummary(const GoldenArgs& args, const pipeline::GoldenReport& report) 
   for (const std::string& name : report.stale)
     std::printf("stale    %s: no case in %s/manifest.json names it (golden prune removes it)\n",
                 name.c_str(), args.dir.c_str());
-  if (args.quiet && bad + unrunnable == 0) return;
+  for (const int s : report.missing_shards)
+    std::printf("FAILED   shard %d/%d: no report, its cases were not checked\n", s, report.shards);
+  if (args.quiet && bad + unrunnable == 0 && report.missing_shards.empty()) return;
   if (report.cases.size() == report.manifest_cases) {
     std::printf("%zu golden cases, %d not matching", report.manifest_cases, bad);
   } else {
-    std::printf("%zu of %zu golden cases checked, %d not matching", report.cases.size(),
-                report.manifest_cases, bad);
+    std::printf("%zu of %zu golden cases checked", report.cases.size(), report.manifest_cases);
+    if (report.shards > 1) std::printf(" (shard %d/%d)", report.shard, report.shards);
+    std::printf(", %d not matching", bad);
   }
   if (unrunnable > 0) std::printf(", %d could not render", unrunnable);
   if (!report.stale.empty()) std::printf(", %zu stale", report.stale.size());
   std::printf("\n");
+}
+
+void writeJunit(const std::string& path, const pipeline::GoldenReport& report) {
+  if (path.empty()) return;
+  const std::string xml = report.junit();
+  pipeline::writeFileAtomically(path, std::span<const char>(xml.data(), xml.size()));
+}
+
+// The summary, the JUnit file and the exit code of a report (check's, or
+// merge's): 1 when a case failed or could not render or a shard is missing.
+int finishReport(const GoldenArgs& args, const pipeline::GoldenReport& report) {
+  printSummary(args, report);
+  writeJunit(args.junit, report);
+  return report.failures() + report.errors() + report.missing_shards.size() == 0 ? 0 : 1;
 }
 
 // --junit FILE is checked before any case renders: its folder must exist
@@ -140,18 +162,36 @@ int runGoldenCheck(const GoldenArgs& args) {
   pipeline::GoldenReport report;
   report.dir = args.dir;
   report.manifest_cases = cases.size();
-  for (const pipeline::GoldenCase& c : cases) {
-    if (!selected(args, c)) continue;
-    report.cases.push_back(checkCase(args, c));
+  if (!args.shard.empty()) std::tie(report.shard, report.shards) = parseShard(args.shard);
+  for (size_t k = 0; k < cases.size(); ++k) {
+    if (!selected(args, cases[k]) || static_cast<int>(k % report.shards) != report.shard) continue;
+    report.cases.push_back(checkCase(args, cases[k]));
+    report.cases.back().index = k;
     printResult(args, report.cases.back());
   }
   report.stale = pipeline::staleGoldens(args.dir, cases);
-  printSummary(args, report);
-  if (!args.junit.empty()) {
-    const std::string xml = report.junit();
-    pipeline::writeFileAtomically(args.junit, std::span<const char>(xml.data(), xml.size()));
+  return finishReport(args, report);
+}
+
+// The shards' reports (golden check --json --shard i/n, one file each)
+// joined: every case in manifest order, a shard given twice refused, a
+// shard none gives a failure; printed and exited as check does.
+int runGoldenMerge(const GoldenArgs& args) {
+  checkJunitPath(args.junit);
+  std::vector<pipeline::GoldenReport> parts;
+  for (const std::string& f : args.reports) {
+    std::ifstream in(f, std::ios::binary);
+    if (!in) throw InputError("golden merge: " + f + ": no such report");
+    std::ostringstream text;
+    text << in.rdbuf();
+    parts.push_back(pipeline::GoldenReport::fromJson(pipeline::parseJson(text.str(), f), f));
   }
-  return report.failures() + report.errors() == 0 ? 0 : 1;
+  GoldenArgs shown = args;
+  shown.dir = parts.front().dir;
+  const pipeline::GoldenReport all = pipeline::mergeGoldenReports(parts, args.reports);
+  for (const pipeline::GoldenCaseResult& r : all.cases)
+    printResult(shown, r);
+  return finishReport(shown, all);
 }
 
 // Every named case is rendered before the first file is written: a case

@@ -45,10 +45,10 @@ struct Subcommands {
   cli::ReferenceArgs ref;
   cli::CompareArgs compare;
   cli::BenchArgs bench;
-  cli::GoldenArgs check, update, prune;
+  cli::GoldenArgs check, update, prune, merge;
   CLI::App *render_app = nullptr, *demo_app = nullptr, *list_app = nullptr, *info_app = nullptr,
            *ref_app = nullptr, *compare_app = nullptr, *bench_app = nullptr, *check_app = nullptr,
-           *update_app = nullptr, *prune_app = nullptr;
+           *update_app = nullptr, *prune_app = nullptr, *merge_app = nullptr;
 };
 
 void declareRender(CLI::App& app, Subcommands& c) {
@@ -185,6 +185,14 @@ void declareGolden(CLI::App& app, Subcommands& c) {
                         "print the report as JSON (every case, its status)");
   c.check_app->add_option("--junit", c.check.junit,
                           "also write the report as JUnit XML to this file (for CI test views)");
+  c.check_app->add_option("--shard", c.check.shard,
+                          "check the i-th of n disjoint slices of the cases: i/n, 0 <= i < n "
+                          "(the cases whose manifest index % n == i); golden merge joins them");
+  c.merge_app = g->add_subcommand("merge", "join the --json reports of golden check's shards");
+  c.merge_app->add_option("reports", c.merge.reports, "golden check --json outputs")->required();
+  c.merge_app->add_flag("--json", c.merge.json, "print the joined report as JSON");
+  c.merge_app->add_option("--junit", c.merge.junit, "also write it as JUnit XML to this file");
+  c.merge_app->add_flag("--quiet,-q", c.merge.quiet, "print only failures");
   c.update_app = g->add_subcommand("update", "rewrite the named golden cases");
   c.update_app->add_option("dir", c.update.dir, "golden folder (with manifest.json)")->required();
   c.update_app->add_option("--only", c.update.only, "cases to rewrite (repeatable)");
@@ -224,6 +232,7 @@ int dispatch(const Subcommands& c) {
   if (c.check_app->parsed()) return cli::runGoldenCheck(c.check);
   if (c.update_app->parsed()) return cli::runGoldenUpdate(c.update);
   if (c.prune_app->parsed()) return cli::runGoldenPrune(c.prune);
+  if (c.merge_app->parsed()) return cli::runGoldenMerge(c.merge);
   return 1;
 }
 

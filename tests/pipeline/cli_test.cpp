@@ -401,6 +401,68 @@ TEST(Cli, ListAndInfoPrintJson) {
   EXPECT_EQ(nlohmann::json::parse(r.out)["objects"][1]["opacity"], 0.75);
 }
 
+// golden check --shard i/n over n machines: the shards are disjoint and
+// together the whole run, case for case (names, statuses, messages, in
+// manifest order, byte for byte once the timings are set aside); merge
+// joins their JSON reports into the whole run's summary, JSON and JUnit,
+// refuses a shard given twice, and fails a run missing a shard.
+TEST(CliGolden, ShardsMergeIntoTheWholeCheck) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string scene = dataPath("scenes/default.json");
+  std::filesystem::create_directories(dir + "/g");
+  std::string cases;
+  for (const char* t : {"none", "hard-sv", "hard-sm", "pcf", "accum"})
+    cases += std::string(cases.empty() ? "" : ",\n") + R"(    {"name": "a.)" + t +
+             R"(", "scene": ")" + scene + R"(", "technique": ")" + t + R"(", "size": [16, 16]})";
+  testing_support::writeText(dir + "/g/manifest.json", "{\"cases\": [\n" + cases + "]}");
+  ASSERT_EQ(run("golden update " + dir +
+                    "/g --only a.none --only a.hard-sv --only a.pcf "
+                    "--only a.accum",
+                dir)
+                .code,
+            0);  // a.hard-sm has no golden: a failure the merge must keep
+  auto withoutTimes = [](nlohmann::json j) {
+    for (nlohmann::json& c : j["cases"])
+      c.erase("seconds");
+    j.erase("shard");
+    return j;
+  };
+  CliRun whole = run("golden check " + dir + "/g --json", dir);
+  EXPECT_EQ(whole.code, 1);
+  std::vector<std::string> files;
+  size_t checked = 0;
+  for (int i = 0; i < 3; ++i) {
+    const std::string f = dir + "/shard" + std::to_string(i) + ".json";
+    const CliRun r =
+        run("golden check " + dir + "/g --json --shard " + std::to_string(i) + "/3", dir);
+    testing_support::writeText(f, r.out);
+    checked += nlohmann::json::parse(r.out)["checked"].get<size_t>();
+    files.push_back(f);
+  }
+  EXPECT_EQ(checked, 5u);  // disjoint: every case once
+  CliRun merged = run("golden merge " + files[2] + " " + files[0] + " " + files[1] +
+                          " --json --junit " + dir + "/all.xml",
+                      dir);
+  EXPECT_EQ(merged.code, 1);
+  EXPECT_EQ(withoutTimes(nlohmann::json::parse(merged.out)),
+            withoutTimes(nlohmann::json::parse(whole.out)));
+  const std::string xml = readText(dir + "/all.xml");
+  EXPECT_NE(xml.find(R"(tests="5" failures="1" errors="0")"), std::string::npos) << xml;
+  merged = run("golden merge " + files[0] + " " + files[1] + " " + files[2], dir);
+  EXPECT_NE(merged.out.find("5 golden cases, 1 not matching"), std::string::npos) << merged.out;
+  CliRun twice = run("golden merge " + files[0] + " " + files[1] + " " + files[0], dir);
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.err.find(files[0] + ": shard 0/3 given twice (also " + files[0] + ")"),
+            std::string::npos)
+      << twice.err;
+  CliRun missing = run("golden merge " + files[0] + " " + files[2], dir);
+  EXPECT_EQ(missing.code, 1);
+  EXPECT_NE(missing.out.find("FAILED   shard 1/3: no report, its cases were not checked"),
+            std::string::npos)
+      << missing.out;
+  EXPECT_EQ(run("golden check " + dir + "/g --shard 3/3", dir).code, 2);
+}
+
 // A golden no case names any more (a case renamed or removed) is reported
 // by check as stale, in its lines and its JSON, without failing the run;
 // prune removes exactly the stale goldens, and is refused in CI. A case may

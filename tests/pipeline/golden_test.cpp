@@ -198,7 +198,8 @@ TEST(GoldenReport, XmlEscapeKeepsTheTextAndDropsWhatXmlCannotHold) {
   EXPECT_EQ(pipeline::xmlEscape(std::string("x\x01y\tz\n")), "xy\tz\n");
   pipeline::GoldenReport r;
   r.dir = "g";
-  r.cases = {{"a", "ok", {}, 0.5}, {"b<", "mismatch", {"b</V0: 3 of 16 pixels differ"}, 0.25}};
+  r.cases = {{0, "a", "ok", {}, 0.5},
+             {1, "b<", "mismatch", {"b</V0: 3 of 16 pixels differ"}, 0.25}};
   EXPECT_EQ(r.failures(), 1);
   EXPECT_EQ(r.errors(), 0);
   const std::string x = r.junit();
