@@ -115,7 +115,7 @@ std::vector<std::string> staleGoldens(const std::string& dir,
   std::set<std::string> stale;
   std::error_code ec;
   for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    const std::filesystem::path p = e.path();
+    const std::filesystem::path& p = e.path();
     std::string name;
     if (e.is_directory(ec)) {
       // A golden's folder holds its images; any other folder (a report

@@ -363,6 +363,22 @@ TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
   EXPECT_NE(r.out.find("1 not matching"), std::string::npos) << r.out;
 }
 
+// A manifest of golden cases on `default` at 16 x 16 in DIR/g: each case
+// {name, technique, extra JSON members (", \"set\": {...}")}.
+struct ManifestCase {
+  std::string name, technique, extra;
+};
+void writeManifest(const std::string& dir, const std::vector<ManifestCase>& cases) {
+  std::string text = "{\"cases\": [\n";
+  for (size_t i = 0; i < cases.size(); ++i) {
+    text += "  {\"name\": \"" + cases[i].name + "\", \"scene\": \"" +
+            dataPath("scenes/default.json") + "\", \"technique\": \"" + cases[i].technique +
+            "\", \"size\": [16, 16]" + cases[i].extra + "}" + (i + 1 < cases.size() ? ",\n" : "\n");
+  }
+  std::filesystem::create_directories(dir + "/g");
+  testing_support::writeText(dir + "/g/manifest.json", text + "]}");
+}
+
 // list and info for a machine: JSON with the version, every technique's
 // parameters with their types, ranges and defaults, and a scene's lights
 // and objects with what the shadow-volume techniques need to know.
@@ -408,13 +424,10 @@ TEST(Cli, ListAndInfoPrintJson) {
 // refuses a shard given twice, and fails a run missing a shard.
 TEST(CliGolden, ShardsMergeIntoTheWholeCheck) {
   const std::string dir = testing_support::scratchDir();
-  const std::string scene = dataPath("scenes/default.json");
-  std::filesystem::create_directories(dir + "/g");
-  std::string cases;
+  std::vector<ManifestCase> cases;
   for (const char* t : {"none", "hard-sv", "hard-sm", "pcf", "accum"})
-    cases += std::string(cases.empty() ? "" : ",\n") + R"(    {"name": "a.)" + t +
-             R"(", "scene": ")" + scene + R"(", "technique": ")" + t + R"(", "size": [16, 16]})";
-  testing_support::writeText(dir + "/g/manifest.json", "{\"cases\": [\n" + cases + "]}");
+    cases.push_back({std::string("a.") + t, t, ""});
+  writeManifest(dir, cases);
   ASSERT_EQ(run("golden update " + dir +
                     "/g --only a.none --only a.hard-sv --only a.pcf "
                     "--only a.accum",
@@ -469,15 +482,8 @@ TEST(CliGolden, ShardsMergeIntoTheWholeCheck) {
 // name the precision preset it renders with, which its golden records.
 TEST(CliGolden, StaleGoldensAreReportedAndPrunedAndACaseNamesItsPrecision) {
   const std::string dir = testing_support::scratchDir();
-  const std::string scene = dataPath("scenes/default.json");
-  std::filesystem::create_directories(dir + "/g");
-  testing_support::writeText(
-      dir + "/g/manifest.json",
-      R"({"cases": [
-    {"name": "a.none", "scene": ")" +
-          scene + R"(", "technique": "none", "size": [16, 16]},
-    {"name": "b.llvmpipe", "scene": ")" +
-          scene + R"(", "technique": "hard-sv", "size": [16, 16], "precision": "llvmpipe"}]})");
+  writeManifest(
+      dir, {{"a.none", "none", ""}, {"b.llvmpipe", "hard-sv", ", \"precision\": \"llvmpipe\""}});
   CliRun r = run("golden update " + dir + "/g --all", dir);
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_NE(readText(dir + "/g/b.llvmpipe.json").find("\"model\": \"llvmpipe"), std::string::npos)
@@ -509,8 +515,7 @@ TEST(CliGolden, StaleGoldensAreReportedAndPrunedAndACaseNamesItsPrecision) {
   EXPECT_TRUE(std::filesystem::exists(dir + "/g/notes"));
   r = run("golden check " + dir + "/g", dir);
   EXPECT_NE(r.out.find("2 golden cases, 0 not matching\n"), std::string::npos) << r.out;
-  testing_support::writeText(dir + "/g/manifest.json", R"({"cases": [
-    {"name": "a.none", "scene": ")" + scene + R"(", "technique": "none", "precision": "gl2"}]})");
+  writeManifest(dir, {{"a.none", "none", ", \"precision\": \"gl2\""}});
   r = run("golden check " + dir + "/g", dir);
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("cases[0].precision: 'gl2' is not reference, d3d11 or llvmpipe"),
