@@ -401,6 +401,7 @@ void Device::prepare(const Framebuffer& fb, const PipelineState& state,
   ctx_.model = &config_.precision;
   ctx_.trace = config_.trace;
   ctx_.draw_index = draw_count_++;
+  if (config_.trace != nullptr) config_.trace->bindDraw(ctx_.draw_index);
   bindTargets(ctx_, fb, state, traits, config_.precision);
   bindDepthStencil(ctx_, fb, state, transform_);
   chooseFastPaths(ctx_, state.depth_stencil, traits);

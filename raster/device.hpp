@@ -22,6 +22,7 @@
 #include "raster/draw_context.hpp"
 #include "raster/error.hpp"
 #include "raster/fragment.hpp"
+#include "raster/pixel_trace.hpp"
 #include "raster/precision_model.hpp"
 #include "raster/primitive_stage.hpp"
 #include "raster/rasterize_tile.hpp"
@@ -47,6 +48,11 @@ class Device {
   Device& operator=(const Device&) = delete;
 
   const DeviceConfig& config() const { return config_; }
+  // The scene object the following draws draw, for the pixel trace's rows
+  // (empty: merged geometry, or none); nothing else reads it.
+  void labelDraws(std::string object) {
+    if (config_.trace != nullptr) config_.trace->setObject(std::move(object));
+  }
   int threads() const { return config_.threads; }  // resolved: never 0
 
   // Indexed triangle list. The vertex program maps `const VIn&` to

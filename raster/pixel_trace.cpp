@@ -81,16 +81,18 @@ std::string PixelTrace::table() const {
   std::ostringstream out;
   out << "pixel (" << x_ << ", " << y_ << "): " << fragments_.size() << " fragment"
       << (fragments_.size() == 1 ? "" : "s") << "\n";
-  out << "  #  pass                      draw  prim  face   depth        fate           "
-         "stencil   outputs / target before -> after\n";
+  out << "  #  pass                      light  object        draw  prim  face   depth        fate"
+         "           stencil   outputs / target before -> after\n";
   int n = 0;
   for (const TracedFragment& f : fragments_) {
-    char head[512];
-    // The pass name in full (a long one pushes the row right rather than
-    // being cut).
-    std::snprintf(head, sizeof head, "%3d  %-24s %5d %5u  %-5s  %-11.9g  %-13s", n++,
-                  f.pass.c_str(), f.draw, f.primitive, f.front_facing ? "front" : "back",
-                  static_cast<double>(f.z), fateName(f.fate));
+    char head[768];
+    // The pass and object names in full (a long one pushes the row right
+    // rather than being cut); '-' for the frame's passes and merged draws.
+    const std::string light = f.light < 0 ? "-" : std::to_string(f.light);
+    std::snprintf(head, sizeof head, "%3d  %-24s %5s  %-12s %5d %5u  %-5s  %-11.9g  %-13s", n++,
+                  f.pass.c_str(), light.c_str(), f.object.empty() ? "-" : f.object.c_str(), f.draw,
+                  f.primitive, f.front_facing ? "front" : "back", static_cast<double>(f.z),
+                  fateName(f.fate));
     out << head;
     if (f.has_depth_stencil) {
       char st[32];

@@ -46,6 +46,8 @@ struct TracedTarget {
 
 struct TracedFragment {
   std::string pass;
+  int light = -1;          // the light whose V the pass computes; -1: the frame's passes
+  std::string object;      // the scene object the draw drew; empty: several or none
   int draw = 0;            // device draw index (every draw of the device counts)
   uint32_t primitive = 0;  // input triangle of that draw
   bool front_facing = true;
@@ -70,6 +72,21 @@ class PixelTrace {
   // The pass name recorded with the next fragments.
   void setPass(std::string pass) { pass_ = std::move(pass); }
   const std::string& pass() const { return pass_; }
+  // The light recorded with the next fragments (-1: none).
+  void setLight(int light) { light_ = light; }
+  int light() const { return light_; }
+  // The object the next draws draw (set by the pass's per-object loop; empty
+  // for draws of merged geometry), bound to each draw as the device prepares
+  // it, so a batched draw keeps its own.
+  void setObject(std::string object) { object_ = std::move(object); }
+  void bindDraw(int draw) {
+    if (draw >= static_cast<int>(draw_objects_.size())) draw_objects_.resize(draw + 1);
+    draw_objects_[draw] = object_;
+  }
+  const std::string& objectOf(int draw) const {
+    static const std::string none;
+    return draw < static_cast<int>(draw_objects_.size()) ? draw_objects_[draw] : none;
+  }
 
   void record(TracedFragment f) { fragments_.push_back(std::move(f)); }
   const std::vector<TracedFragment>& fragments() const { return fragments_; }
@@ -80,6 +97,9 @@ class PixelTrace {
  private:
   int x_, y_;
   std::string pass_;
+  int light_ = -1;
+  std::string object_;
+  std::vector<std::string> draw_objects_;  // by device draw index
   std::vector<TracedFragment> fragments_;
 };
 

@@ -137,7 +137,9 @@ class BlockTrace {
     fragment_.emplace();
     TracedFragment& f = *fragment_;
     f.pass = ctx_.trace->pass();
+    f.light = ctx_.trace->light();
     f.draw = ctx_.draw_index;
+    f.object = ctx_.trace->objectOf(f.draw);
     f.primitive = tri_.primitive;
     f.front_facing = tri_.front_facing;
     f.z = z_;

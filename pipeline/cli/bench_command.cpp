@@ -25,6 +25,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "pipeline/cli/commands.hpp"
@@ -301,7 +303,8 @@ std::string splitRmse(const nlohmann::json& r, const char* part) {
   return s;
 }
 
-void writeOutputs(const nlohmann::json& results, const std::string& out_dir, bool quiet) {
+void writeOutputs(const nlohmann::json& results, std::pair<int, int> shard,
+                  const std::string& out_dir, bool quiet) {
   std::ostringstream md, csv;
   md << "| scene | size | configuration | median ms | x reference | penumbra RMSE | penumbra max |"
         " receivers RMSE | > 1/32 | precision RMSE | algorithm RMSE | fragments shaded | buffer MB "
@@ -352,7 +355,10 @@ void writeOutputs(const nlohmann::json& results, const std::string& out_dir, boo
     pipeline::writeFileAtomically(out_dir + "/" + name,
                                   std::span<const char>(text.data(), text.size()));
   };
-  write("results.json", nlohmann::json({{"results", results}}).dump(2) + "\n");
+  const nlohmann::json doc = {{"penumbra", pipeline::buildInfoJson()},
+                              {"shard", {{"index", shard.first}, {"count", shard.second}}},
+                              {"results", results}};
+  write("results.json", doc.dump(2) + "\n");
   write("results.csv", csv.str());
   write("bench.md", md.str());
   if (!quiet) std::fputs(md.str().c_str(), stdout);
@@ -372,23 +378,55 @@ std::pair<int, int> parseShard(const std::string& text) {
   throw InputError("--shard " + text + ": expected i/n with 0 <= i < n, such as 0/4");
 }
 
+// The shards' results.json files joined, in the order given. Refused (exit
+// 2): a file that is not one, a shard given twice, files of different shard
+// counts, a shard missing, or one row (scene, size, configuration) twice.
+nlohmann::json mergeShards(const std::vector<std::string>& files) {
+  nlohmann::json all = nlohmann::json::array();
+  std::map<int, std::string> seen;
+  int count = 0;
+  std::set<std::string> rows;
+  for (const std::string& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    if (!in) throw InputError(f + ": no such results file");
+    std::ostringstream t;
+    t << in.rdbuf();
+    const nlohmann::json doc = pipeline::parseJson(t.str(), f);
+    if (!doc.is_object() || !doc.contains("results") || !doc["results"].is_array()) {
+      throw InputError(f + ": not a results.json of penumbra bench");
+    }
+    if (doc.contains("shard")) {
+      const int i = doc["shard"].value("index", 0), n = doc["shard"].value("count", 1);
+      const std::string name = std::to_string(i) + "/" + std::to_string(n);
+      if (count != 0 && n != count) {
+        throw InputError(f + ": shard " + name + " is not of the " + std::to_string(count) +
+                         " shards of " + seen.begin()->second);
+      }
+      count = n;
+      if (const auto [it, fresh] = seen.emplace(i, f); !fresh)
+        throw InputError(f + ": shard " + name + " is already in " + it->second);
+    }
+    for (const nlohmann::json& r : doc["results"]) {
+      const std::string key =
+          r.value("scene", "") + " " + r["size"].dump() + " " + r.value("configuration", "");
+      if (!rows.insert(key).second) throw InputError(f + ": the row " + key + " is given twice");
+      all.push_back(r);
+    }
+  }
+  for (int i = 0; i < count; ++i) {
+    if (!seen.count(i)) {
+      throw InputError("bench --merge: shard " + std::to_string(i) + "/" + std::to_string(count) +
+                       " is missing (give every shard's results.json)");
+    }
+  }
+  return all;
+}
+
 int runBench(const BenchArgs& args) {
   if (!args.merge.empty()) {
-    nlohmann::json all = nlohmann::json::array();
-    for (const std::string& f : args.merge) {
-      std::ifstream in(f, std::ios::binary);
-      if (!in) throw InputError(f + ": no such results file");
-      std::ostringstream t;
-      t << in.rdbuf();
-      const nlohmann::json doc = pipeline::parseJson(t.str(), f);
-      if (!doc.is_object() || !doc.contains("results") || !doc["results"].is_array()) {
-        throw InputError(f + ": not a results.json of penumbra bench");
-      }
-      for (const nlohmann::json& r : doc["results"])
-        all.push_back(r);
-    }
+    nlohmann::json all = mergeShards(args.merge);
     addRatios(all);
-    writeOutputs(all, args.out_dir, args.quiet);
+    writeOutputs(all, {0, 1}, args.out_dir, args.quiet);
     return 0;
   }
   Sweep sweep;
@@ -452,7 +490,7 @@ int runBench(const BenchArgs& args) {
   }
   progress.done();
   addRatios(results);
-  writeOutputs(results, args.out_dir, args.quiet);
+  writeOutputs(results, {shard, shards}, args.out_dir, args.quiet);
   return 0;
 }
 

@@ -57,6 +57,7 @@ class PassLog {
     light_ = light;
     light_in_names_ = in_file_names;
   }
+  int light() const { return light_; }
   void begin(const std::string& name);
   void add(const raster::DrawCounters& counters);       // one draw's (or a batch's) counters
   void count(const std::string& name, uint64_t value);  // adds to the open pass's counter

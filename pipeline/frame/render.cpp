@@ -89,7 +89,10 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   result.precision_model = raster::describe(device.config().precision);
   PassLog log(options.dump_dir);
   log.on_begin = [&](const std::string& name) {
-    if (options.trace != nullptr) options.trace->setPass(name);
+    if (options.trace != nullptr) {
+      options.trace->setPass(name);
+      options.trace->setLight(log.light());
+    }
     if (options.on_pass) options.on_pass(name);
   };
 
@@ -159,9 +162,11 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
       fs.albedo = albedo_textures.back().get();
     }
     const auto& corners = geometry.objects[o].corners;
+    device.labelDraws(obj.name);
     log.add(device.draw(lit_fb, shade, std::span<const shaders::LitVertex>(corners),
                         shaders::LitVertexProgram{}, fs));
   }
+  device.labelDraws("");
   shading.end({{"lit", result.lit.get(), nullptr}});
 
   result.passes = log.passes();

@@ -52,6 +52,8 @@ SceneGeometry buildSceneGeometry(const Scene& scene, int width, int height) {
   g.objects.resize(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i)
     buildObject(scene.objects[i], g.view_projection, g.objects[i]);
+  for (size_t i = 0; i < scene.objects.size(); ++i)
+    g.objects[i].name = scene.objects[i].name;
   return g;
 }
 
@@ -59,10 +61,12 @@ void drawDepthPrepass(raster::Device& device, const raster::Framebuffer& fb,
                       const SceneGeometry& geometry) {
   const raster::PipelineState prepass = depthPrepassState(false);
   for (const ObjectGeometry& o : geometry.objects) {
+    device.labelDraws(o.name);
     device.draw(fb, prepass, std::span<const glm::vec4>(o.clip),
                 std::span<const uint32_t>(o.indices), shaders::ClipPositionVertex{},
                 raster::NullFragment{});
   }
+  device.labelDraws("");
 }
 
 }  // namespace pipeline

@@ -7,6 +7,7 @@
 // positions as the indexed prepass mesh, so depth EQUAL matches exactly.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "pipeline/geometry/silhouettes.hpp"
@@ -18,6 +19,7 @@
 namespace pipeline {
 
 struct ObjectGeometry {
+  std::string name;                         // the scene object's (pixel traces)
   std::vector<glm::vec4> clip;              // per vertex
   std::vector<uint32_t> indices;            // triangle list
   std::vector<shaders::LitVertex> corners;  // 3 per triangle, in triangle order

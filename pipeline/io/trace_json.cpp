@@ -9,12 +9,15 @@ namespace pipeline {
 nlohmann::json traceJson(const raster::PixelTrace& trace) {
   nlohmann::json frags = nlohmann::json::array();
   for (const raster::TracedFragment& f : trace.fragments()) {
-    nlohmann::json j = {{"pass", f.pass},
-                        {"draw", f.draw},
-                        {"primitive", f.primitive},
-                        {"front_facing", f.front_facing},
-                        {"depth", f.z},
-                        {"fate", raster::fateName(f.fate)}};
+    nlohmann::json j = {
+        {"pass", f.pass},
+        {"light", f.light < 0 ? nlohmann::json(nullptr) : nlohmann::json(f.light)},
+        {"object", f.object.empty() ? nlohmann::json(nullptr) : nlohmann::json(f.object)},
+        {"draw", f.draw},
+        {"primitive", f.primitive},
+        {"front_facing", f.front_facing},
+        {"depth", f.z},
+        {"fate", raster::fateName(f.fate)}};
     if (f.has_depth_stencil) {
       j["depth_key_before"] = f.depth_before;
       j["depth_key_after"] = f.depth_after;

@@ -63,10 +63,12 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
       if (!pass.scene.objects[o].casts) continue;
       for (const glm::vec3& p : pass.scene.objects[o].mesh.positions)
         clip[o].push_back(transformToClip(vp, p));
+      pass.device.labelDraws(pass.scene.objects[o].name);
       pass.device.draw(fb, st, std::span<const glm::vec4>(clip[o]),
                        std::span<const uint32_t>(pass.geometry.objects[o].indices),
                        shaders::ClipPositionVertex{}, raster::NullFragment{});
     }
+    pass.device.labelDraws("");
     pass.log.add(batch.submit());
     pass.log.noteBuffer("shadow map face " + std::to_string(f), *ds);
     maps.faces.push_back(std::move(ds));

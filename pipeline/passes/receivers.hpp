@@ -20,9 +20,11 @@ void drawReceivers(VisibilityPass& pass, raster::ColorSurface& target, raster::P
   for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
     if (!pass.scene.objects[o].receives) continue;
     const auto& corners = pass.geometry.objects[o].corners;
+    pass.device.labelDraws(pass.scene.objects[o].name);
     pass.log.add(pass.device.draw(fb, equal, std::span<const shaders::LitVertex>(corners),
                                   shaders::LitVertexProgram{}, fs));
   }
+  pass.device.labelDraws("");
 }
 
 }  // namespace pipeline

@@ -52,10 +52,12 @@ void recordShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double e
   prepareShadowVolumes(pass, point, extrusion, counting, storage);
   for (size_t i = 0; i < storage.clip.size(); ++i) {
     if (!pass.scene.objects[i].casts) continue;
+    pass.device.labelDraws(pass.scene.objects[i].name);
     pass.device.draw(pass.framebuffer, volumes, std::span<const glm::vec4>(storage.clip[i]),
                      std::span<const uint32_t>(storage.indices[i]), shaders::ClipPositionVertex{},
                      raster::NullFragment{});
   }
+  pass.device.labelDraws("");
 }
 
 void countShadowVolumes(VisibilityPass& pass, const glm::dvec3& point, double extrusion,

@@ -23,10 +23,12 @@ SurfaceIds surfaceIds(raster::Device& device, const raster::Framebuffer& depth_f
   fb.color[0] = &ids;
   fb.color[1] = &triangles;
   for (size_t i = 0; i < g.objects.size(); ++i) {
+    device.labelDraws(g.objects[i].name);
     device.draw(fb, equal, std::span<const glm::vec4>(g.objects[i].clip),
                 std::span<const uint32_t>(g.objects[i].indices), shaders::ClipPositionVertex{},
                 shaders::ObjectAndPrimitive{static_cast<int>(i) + 1});
   }
+  device.labelDraws("");
   SurfaceIds s;
   s.width = w;
   s.height = h;

@@ -70,6 +70,19 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   const nlohmann::json trace = nlohmann::json::parse(readText(dir + "/o/trace.json"));
   EXPECT_EQ(trace["pixel"], nlohmann::json({40, 60}));
   EXPECT_GE(trace["fragments"].size(), 2u);
+  // Each row says which light its pass computes and which object its draw drew.
+  bool light_pass = false, named_shading = false;
+  for (const nlohmann::json& f : trace["fragments"]) {
+    if (f["pass"] == "shading" || f["pass"] == "depth prepass") {
+      EXPECT_TRUE(f["light"].is_null()) << f;
+      named_shading |= f["pass"] == "shading" && f["object"].is_string();
+    } else {
+      EXPECT_EQ(f["light"], 0) << f;
+      light_pass = true;
+    }
+  }
+  EXPECT_TRUE(light_pass && named_shading) << trace;
+  EXPECT_NE(r.out.find("light  object"), std::string::npos) << r.out;
   // The device's precision model from the command line, recorded in stats.json.
   const CliRun m =
       run("render " + dataPath("scenes/default.json") +
@@ -639,6 +652,18 @@ TEST(CliBench, ShardsMergeIntoTheWholeSweep) {
   EXPECT_EQ(csv.rfind("scene,width,height,configuration,median_ms,ratio_to_reference", 0), 0u);
   EXPECT_EQ(lines(csv), 11u);
   EXPECT_NE(m.out.find("| default | 128x128 | reference samples=64 |"), std::string::npos) << m.out;
+  // A shard twice, or one missing, is refused with one line and nothing written.
+  const CliRun twice = run("bench --merge " + dir + "/s0/results.json " + dir +
+                               "/s0/results.json --out " + dir + "/twice",
+                           dir);
+  EXPECT_EQ(twice.code, 2);
+  EXPECT_NE(twice.err.find("shard 0/2 is already in"), std::string::npos) << twice.err;
+  const CliRun missing =
+      run("bench --merge " + dir + "/s1/results.json --out " + dir + "/missing", dir);
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("shard 0/2 is missing"), std::string::npos) << missing.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/twice") ||
+               std::filesystem::exists(dir + "/missing"));
   const CliRun bad = run("bench --quick --shard 2/2", dir);
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("--shard 2/2: expected i/n with 0 <= i < n"), std::string::npos);

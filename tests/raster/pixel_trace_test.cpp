@@ -200,3 +200,32 @@ TEST(PixelTrace, Unorm8SaturationIsFlaggedOnlyPast255) {
 }
 
 }  // namespace
+
+// A batched draw keeps the object named when it was recorded, not the one
+// named when the batch runs; the trace's light is the one set for the pass.
+TEST(PixelTrace, RowsNameTheDrawsObjectAndThePassLight) {
+  raster::PixelTrace trace(10, 10);
+  Scene s(&trace);
+  trace.setPass("counting");
+  trace.setLight(1);
+  raster::PipelineState add;
+  add.blend[0] = raster::BlendState::additive();
+  const auto a = rect(0, 0, 32, 32, 0.0f, 64, 64);
+  {
+    raster::BatchScope batch(s.device);
+    s.device.labelDraws("veil");
+    s.device.draw(s.t.fb, add, std::span<const glm::vec4>(a), shaders::ClipPositionVertex{},
+                  shaders::ConstantColor{{0.25f, 0.0f, 0.0f, 1.0f}});
+    s.device.labelDraws("");
+    s.device.draw(s.t.fb, add, std::span<const glm::vec4>(a), shaders::ClipPositionVertex{},
+                  shaders::ConstantColor{{0.25f, 0.0f, 0.0f, 1.0f}});
+    batch.submit();
+  }
+  ASSERT_EQ(trace.fragments().size(), 2u);
+  EXPECT_EQ(trace.fragments()[0].object, "veil");
+  EXPECT_EQ(trace.fragments()[1].object, "");
+  EXPECT_EQ(trace.fragments()[0].light, 1);
+  const std::string table = trace.table();
+  EXPECT_NE(table.find("counting                     1  veil"), std::string::npos) << table;
+  EXPECT_NE(table.find("counting                     1  -"), std::string::npos) << table;
+}
