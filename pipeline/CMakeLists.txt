@@ -22,6 +22,7 @@ add_library(penumbra_pipeline
   frame/pass_log.cpp
   frame/render.cpp
   frame/scene_geometry.cpp
+  frame/frame_id.cpp
   frame/technique.cpp
   passes/cube_shadow_maps.cpp
   passes/pass_states.cpp
@@ -51,6 +52,7 @@ add_library(penumbra_pipeline
   io/atomic_file.cpp
   io/buffer_images.cpp
   io/image_io.cpp
+  io/heat_legend.cpp
   io/sheet_labels.cpp
   io/trace_json.cpp)
 # The commit of the build, refreshed at every build (build_info.hpp).

@@ -12,7 +12,9 @@
 
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/frame/build_info.hpp"
+#include "pipeline/frame/frame_id.hpp"
 #include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/heat_legend.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/metrics.hpp"
 #include "pipeline/scene/input_error.hpp"
@@ -93,6 +95,17 @@ FolderLights readFolder(const std::string& dir, size_t lights_wanted, const std:
   return f;
 }
 
+// Two V files of different frames (scene, camera, light or size) are
+// refused, when both say which frame they are (frame_id.hpp).
+void checkSameFrame(const std::string& a_file, const std::string& b_file) {
+  const std::string a = pipeline::readImageTag(a_file, pipeline::kFrameAttribute);
+  const std::string b = pipeline::readImageTag(b_file, pipeline::kFrameAttribute);
+  if (!a.empty() && !b.empty() && a != b) {
+    throw InputError(a_file + ": frame " + a + " is not " + b_file + "'s frame " + b +
+                     " (another scene, camera, light or size)");
+  }
+}
+
 void checkSameSize(const pipeline::ImageF& a, const std::string& a_file, const pipeline::ImageF& b,
                    const std::string& b_file) {
   if (a.width != b.width || a.height != b.height || a.channels > 2) {
@@ -106,7 +119,8 @@ void writeDifference(const std::string& path, const std::vector<float>& a,
   pipeline::ImageF d{w, h, 1, std::vector<float>(a.size(), 0.0f)};
   for (size_t i = 0; i < a.size(); ++i)
     d.pixels[i] = mask[i] ? a[i] - b[i] : 0.0f;
-  pipeline::writePng(path, pipeline::heatMap(d, 0, -0.25f, 0.25f, true));
+  pipeline::writePng(path, pipeline::withScaleBar(pipeline::heatMap(d, 0, -0.25f, 0.25f, true),
+                                                  pipeline::signedScale(0.25f)));
 }
 
 struct Pooled {
@@ -123,7 +137,9 @@ int compareFolders(const CompareArgs& args) {
   const FolderLights twin = split ? readFolder(args.twin, a.files.size(), args.a) : FolderLights{};
   for (size_t l = 0; l < a.files.size(); ++l) {
     checkSameSize(a.images[l], a.files[l], b.images[l], b.files[l]);
+    checkSameFrame(a.files[l], b.files[l]);
     if (split) checkSameSize(twin.images[l], twin.files[l], b.images[l], b.files[l]);
+    if (split) checkSameFrame(twin.files[l], b.files[l]);
   }
   if (!args.images_dir.empty()) std::filesystem::create_directories(args.images_dir);
   nlohmann::json out = {{"penumbra", pipeline::buildInfoJson()},
@@ -214,6 +230,7 @@ int runCompare(const CompareArgs& args) {
                      ", but " + args.b + " is " + std::to_string(b.width) + "x" +
                      std::to_string(b.height));
   }
+  checkSameFrame(args.a, args.b);
   nlohmann::json out = {{"penumbra", pipeline::buildInfoJson()}, {"a", args.a}, {"b", args.b}};
   const size_t n = static_cast<size_t>(a.width) * a.height;
   int code = 0;

@@ -8,7 +8,9 @@
 
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
+#include "pipeline/frame/frame_id.hpp"
 #include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/heat_legend.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/metrics.hpp"
 #include "pipeline/reference/reference.hpp"
@@ -65,9 +67,11 @@ int runReference(const ReferenceArgs& args) {
     v_and_mask.pixels[2 * i + 1] = ref.receiver[i] ? 1.0f : 0.0f;
   }
   const std::string name = args.light == 0 ? "V" : "V" + std::to_string(args.light);
-  pipeline::writeExr(args.out_dir + "/" + name + "_reference.exr", v_and_mask);
-  pipeline::writePng(args.out_dir + "/" + name + "_reference_heat.png",
-                     pipeline::heatMap(v, 0, 0.0f, 1.0f));
+  pipeline::writeExr(args.out_dir + "/" + name + "_reference.exr", v_and_mask,
+                     {{pipeline::kFrameAttribute, pipeline::frameId(scene, args.light, w, h)}});
+  pipeline::writePng(
+      args.out_dir + "/" + name + "_reference_heat.png",
+      pipeline::withScaleBar(pipeline::heatMap(v, 0, 0.0f, 1.0f), pipeline::unitScale()));
   if (!args.quiet) {
     std::printf("reference %s (%s): %dx%d, %d samples per pixel; wrote %s/%s_reference.exr\n",
                 ref.key.c_str(), ref.from_cache ? "from the cache" : "computed", w, h, args.samples,

@@ -8,9 +8,11 @@
 
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
+#include "pipeline/frame/frame_id.hpp"
 #include "pipeline/frame/render.hpp"
 #include "pipeline/io/atomic_file.hpp"
 #include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/heat_legend.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/io/trace_json.hpp"
 #include "pipeline/scene/input_error.hpp"
@@ -146,8 +148,12 @@ int runRender(const RenderArgs& args) {
   for (size_t i = 0; i < r.visibility.size(); ++i) {
     const std::string suffix = i == 0 ? "" : std::to_string(i);
     const pipeline::ImageF v = pipeline::surfaceValues(*r.visibility[i]);
-    pipeline::writeExr(out + "/V" + suffix + ".exr", v);
-    pipeline::writePng(out + "/V" + suffix + "_heat.png", pipeline::heatMap(v, 0, 0.0f, 1.0f));
+    pipeline::writeExr(out + "/V" + suffix + ".exr", v,
+                       {{pipeline::kFrameAttribute,
+                         pipeline::frameId(scene, static_cast<int>(i), r.width, r.height)}});
+    pipeline::writePng(
+        out + "/V" + suffix + "_heat.png",
+        pipeline::withScaleBar(pipeline::heatMap(v, 0, 0.0f, 1.0f), pipeline::unitScale()));
   }
   writeText(out + "/stats.json", pipeline::renderStats(scene, r).dump(2) + "\n");
   if (trace) {

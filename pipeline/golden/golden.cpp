@@ -15,6 +15,7 @@
 #include "pipeline/golden/fnv1a.hpp"
 #include "pipeline/io/atomic_file.hpp"
 #include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/heat_legend.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "raster/convert.hpp"
 #include "raster/format.hpp"
@@ -140,9 +141,16 @@ bool readData(const std::string& path, GoldenBuffer& b) {
 }
 
 // A view for people: 8-bit buffers as they are, others as a heat map of
-// channel 0 over its range.
-Image8 preview(const GoldenBuffer& b) {
-  if (b.type == ElementType::U8) return Image8{b.width, b.height, b.channels, b.bytes};
+// channel 0 over its range [lo, hi]. The stored golden keeps this plain
+// form (no text: FreeType's glyphs are not pinned, and an update on
+// another machine would rewrite every preview).
+struct Preview {
+  Image8 image;
+  float lo = 0.0f, hi = 0.0f;
+};
+
+Preview preview(const GoldenBuffer& b) {
+  if (b.type == ElementType::U8) return {Image8{b.width, b.height, b.channels, b.bytes}};
   ImageF f{b.width, b.height, 1, {}};
   const size_t n = static_cast<size_t>(b.width) * b.height;
   f.pixels.resize(n);
@@ -155,7 +163,32 @@ Image8 preview(const GoldenBuffer& b) {
     }
   }
   if (!(lo <= hi)) lo = hi = 0.0f;
-  return heatMap(f, 0, lo, hi);
+  return {heatMap(f, 0, lo, hi), lo, hi};
+}
+
+// The report's form: a heat map with its range drawn under it.
+Image8 reportPreview(const GoldenBuffer& b) {
+  const Preview p = preview(b);
+  if (b.type == ElementType::U8) return p.image;
+  char low[32], high[32];
+  std::snprintf(low, sizeof low, "%.6g", static_cast<double>(p.lo));
+  std::snprintf(high, sizeof high, "%.6g", static_cast<double>(p.hi));
+  return withScaleBar(p.image, HeatScale{p.lo, p.hi, false, {{p.lo, low}, {p.hi, high}}});
+}
+
+// The differences on one fixed decimal log scale, 1e-9 (and below) to 1e3
+// (and above), so one colour means one size of difference in every report;
+// pixels of equal bytes grey. `worst` holds each pixel's largest difference
+// (0 for equal bytes, or for bytes of equal value such as -0 and +0).
+Image8 differenceHeat(const ImageF& worst, const Image8& differs) {
+  constexpr int kLo = -9, kHi = 3;
+  ImageF decades = worst;
+  for (float& d : decades.pixels)
+    d = d > 0.0f ? std::log10(d) : static_cast<float>(kLo);  // display only, not a result
+  Image8 heat = heatMap(decades, 0, static_cast<float>(kLo), static_cast<float>(kHi));
+  for (size_t i = 0; i < differs.pixels.size(); ++i)
+    if (differs.pixels[i] == 0) std::memset(&heat.pixels[i * 3], 64, 3);
+  return withScaleBar(heat, decadeScale(kLo, kHi, 3));
 }
 
 bool integerType(ElementType t) {
@@ -219,13 +252,10 @@ std::string describeDiff(const std::string& name, const GoldenBuffer& expected,
     const std::string dir = report_dir + "/" + name;
     std::filesystem::create_directories(dir);
     const std::string base = dir + "/" + actual.name;
-    writePng(base + ".actual.png", preview(actual));
-    writePng(base + ".expected.png", preview(expected));
+    writePng(base + ".actual.png", reportPreview(actual));
+    writePng(base + ".expected.png", reportPreview(expected));
     writePng(base + ".diff.png", mask);
-    const double top = *std::max_element(max_diff.begin(), max_diff.end());
-    writePng(
-        base + ".heat.png",
-        heatMap(heat, 0, 0.0f, std::isfinite(top) && top > 0 ? static_cast<float>(top) : 1.0f));
+    writePng(base + ".heat.png", differenceHeat(heat, mask));
     s << "; images in " << dir;
   }
   return s.str();
@@ -440,7 +470,7 @@ std::string writeGolden(const std::string& dir, const std::string& name,
     writeData(dir + "/" + name + "/" + dataFile(b), b);
     keep.push_back(dataFile(b));
     if (b.type != ElementType::U8) {
-      writePng(dir + "/" + name + "/" + b.name + ".png", preview(b));
+      writePng(dir + "/" + name + "/" + b.name + ".png", preview(b).image);
       keep.push_back(b.name + ".png");
     }
   }

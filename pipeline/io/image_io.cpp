@@ -13,7 +13,7 @@ namespace pipeline {
 namespace {
 
 void writeImage(const std::string& path, int w, int h, int channels, OIIO::TypeDesc type,
-                const void* data) {
+                const void* data, const ImageTags& tags = {}) {
   if (w <= 0 || h <= 0 || channels <= 0) throw std::runtime_error(path + ": empty image");
   writeAtomically(path, [&](const std::string& temp) {
     auto out = OIIO::ImageOutput::create(temp);
@@ -25,6 +25,8 @@ void writeImage(const std::string& path, int w, int h, int channels, OIIO::TypeD
     // image gives the same file bytes (docs/golden.md).
     spec.attribute("DateTime", "");
     if (type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
+    for (const auto& [name, value] : tags)
+      spec.attribute(name, value);
     if (!out->open(temp, spec) || !out->write_image(type, data) || !out->close()) {
       throw std::runtime_error(path + ": " + out->geterror());
     }
@@ -64,9 +66,9 @@ void writePng(const std::string& path, const Image8& image) {
              image.pixels.data());
 }
 
-void writeExr(const std::string& path, const ImageF& image) {
+void writeExr(const std::string& path, const ImageF& image, const ImageTags& tags) {
   writeImage(path, image.width, image.height, image.channels, OIIO::TypeDesc::FLOAT,
-             image.pixels.data());
+             image.pixels.data(), tags);
 }
 
 Image8 readImage8(const std::string& path) {
@@ -75,6 +77,12 @@ Image8 readImage8(const std::string& path) {
 
 ImageF readImageF(const std::string& path) {
   return readImage<ImageF>(path, OIIO::TypeDesc::FLOAT);
+}
+
+std::string readImageTag(const std::string& path, const std::string& name) {
+  auto in = OIIO::ImageInput::open(path);
+  if (!in) throw InputError(path + ": unreadable image (" + OIIO::geterror() + ")");
+  return in->spec().get_string_attribute(name);
 }
 
 ImageRGBA readImageRGBA(const std::string& path) {

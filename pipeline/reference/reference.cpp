@@ -16,6 +16,7 @@
 #include <oneapi/tbb/task_arena.h>
 #include <glm/geometric.hpp>
 
+#include "pipeline/frame/frame_id.hpp"
 #include "pipeline/geometry/light_emission.hpp"
 #include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/golden/fnv1a.hpp"
@@ -492,7 +493,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
       img.pixels[2 * i] = ref.visibility[i];
       img.pixels[2 * i + 1] = ref.receiver[i];
     }
-    writeExr(cache, img);
+    writeExr(cache, img, {{kFrameAttribute, frameId(scene, light_index, w, h)}});
   }
   return ref;
 }

@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include "pipeline/frame/build_info.hpp"
+#include "pipeline/frame/frame_id.hpp"
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/reference/metrics.hpp"
@@ -773,6 +774,30 @@ TEST(CliCompare, TheReferencesMaskCountsOnlyReceiversAndThresholdsSetTheExitCode
     ASSERT_EQ(r.code, 0) << r.err;
     EXPECT_EQ(nlohmann::json::parse(r.out)["visibility"]["receivers"]["pixels"].get<size_t>(),
               receivers);
+  }
+}
+
+// Every V.exr says which frame it is (scene, camera, light, size): two of
+// different frames are refused with exit 2, file or folder, and the same
+// frame rendered by two techniques compares.
+TEST(CliCompare, ImagesOfDifferentFramesAreRefused) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string one = dataPath("scenes/default.json"), other = dataPath("scenes/cylinder.json");
+  for (const auto& [scene, out] : {std::pair{one, "a"}, std::pair{other, "b"}}) {
+    ASSERT_EQ(
+        run("render " + scene + " -t hard-sv --size 32x32 -q --out " + dir + "/" + out, dir).code,
+        0);
+  }
+  ASSERT_EQ(run("render " + one + " -t wedge02 --size 32x32 -q --out " + dir + "/w", dir).code, 0);
+  EXPECT_EQ(pipeline::readImageTag(dir + "/a/V.exr", pipeline::kFrameAttribute).size(), 16u);
+  EXPECT_EQ(pipeline::readImageTag(dir + "/a/V.exr", pipeline::kFrameAttribute),
+            pipeline::readImageTag(dir + "/w/V.exr", pipeline::kFrameAttribute));
+  EXPECT_EQ(run("compare " + dir + "/a " + dir + "/w", dir).code, 0);
+  for (const std::string& suffix : {std::string("/V.exr"), std::string()}) {
+    const CliRun r = run("compare " + dir + "/a" + suffix + " " + dir + "/b" + suffix, dir);
+    EXPECT_EQ(r.code, 2);
+    EXPECT_NE(r.err.find("(another scene, camera, light or size)"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
   }
 }
 

@@ -166,7 +166,7 @@ TEST(Geometry, PotentialSilhouettesOfABox) {
   disk.center = {1.2, 3.0, 0.0};
   disk.radius = 0.5;
   disk.half_u = {0.5, 0.0, 0.0};
-  disk.half_v = {0.0, 0.0, 0.5};   // (1, 0, 0) x (0, 0, 1) = (0, -1, 0)
+  disk.half_v = {0.0, 0.0, 0.5};  // (1, 0, 0) x (0, 0, 1) = (0, -1, 0)
   ASSERT_EQ(disk.normal(), glm::dvec3(0.0, -1.0, 0.0));
   EXPECT_EQ(pipeline::potentialSilhouetteEdges(m, adj, disk).size(), 8u);
   disk.half_u = {0.0, 0.0, 0.5};

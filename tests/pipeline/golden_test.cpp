@@ -14,6 +14,8 @@
 #include "pipeline/golden/golden_gtest.hpp"
 #include "pipeline/golden/golden_manifest.hpp"
 #include "pipeline/golden/golden_report.hpp"
+#include "pipeline/io/heat_legend.hpp"
+#include "pipeline/io/image_io.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
 namespace {
@@ -86,6 +88,37 @@ TEST(Golden, OneChangedPixelIsReportedWithItsPlaceCountAndSize) {
             "largest difference per channel (0.25)");
   for (const char* f : {"lit.actual.png", "lit.expected.png", "lit.diff.png", "lit.heat.png"})
     EXPECT_TRUE(std::filesystem::exists(dir + "/report/sample/" + f)) << f;
+}
+
+// heat.png puts every report's differences on one log scale: a pixel that
+// differs by 0.125 has one colour whether the largest difference of its
+// buffer is 0.125 or 0.25, and a pixel of equal bytes is grey.
+TEST(Golden, HeatColoursMeanTheSameDifferenceInEveryReport) {
+  const std::string dir = testing_support::scratchDir();
+  auto buffers = sampleBuffers();
+  pipeline::writeGolden(dir, "sample", buffers);
+  auto pixel = [](const pipeline::Image8& img, int x, int y) {
+    const size_t i = (static_cast<size_t>(y) * img.width + x) * 3;
+    return std::vector<uint8_t>(img.pixels.begin() + i, img.pixels.begin() + i + 3);
+  };
+  std::vector<std::vector<uint8_t>> at_0_1;
+  for (const bool larger : {false, true}) {
+    auto changed = buffers;
+    float* v = reinterpret_cast<float*>(changed[1].bytes.data());
+    v[8] = 0.375f;            // pixel (0, 1): 0.125 from 0.25
+    if (larger) v[7] = 0.5f;  // pixel (7, 0): 0.25
+    const std::string report = dir + "/report" + std::to_string(larger);
+    ASSERT_EQ(pipeline::checkGolden(dir, "sample", changed, report).status,
+              GoldenCheck::Status::Mismatch);
+    const pipeline::Image8 heat = pipeline::readImage8(report + "/sample/V.heat.png");
+    ASSERT_GE(heat.width, pipeline::kMinScaleBarWidth);
+    at_0_1.push_back(pixel(heat, 0, 1));
+    EXPECT_EQ(pixel(heat, 1, 1), (std::vector<uint8_t>{64, 64, 64}));  // equal bytes
+    if (larger) {
+      EXPECT_NE(pixel(heat, 7, 0), at_0_1.back());
+    }
+  }
+  EXPECT_EQ(at_0_1[0], at_0_1[1]);
 }
 
 TEST(Golden, LayoutChangesAreNamed) {

@@ -15,6 +15,7 @@
 
 #include "pipeline/io/atomic_file.hpp"
 #include "pipeline/io/buffer_images.hpp"
+#include "pipeline/io/heat_legend.hpp"
 #include "pipeline/io/image_io.hpp"
 #include "pipeline/io/sheet_labels.hpp"
 #include "pipeline/scene/input_error.hpp"
@@ -112,6 +113,34 @@ TEST(BufferImages, HeatMapEndsAndMiddle) {
             (std::vector<uint8_t>{0, 255, 255}));  // NaN is cyan
   const pipeline::Image8 s = pipeline::heatMap(pipeline::ImageF{1, 1, 1, {0.0f}}, 0, -1, 1, true);
   EXPECT_EQ(s.pixels, (std::vector<uint8_t>{247, 247, 247}));  // zero error is white
+}
+
+// The scale bar: the image unchanged on top, the ramp under it from the
+// scale's low colour at the left edge to its high colour at the right, a
+// white tick under each labelled value; a narrow image is padded to the
+// bar's minimum width.
+TEST(BufferImages, ScaleBarDrawsTheRampUnderTheImage) {
+  const pipeline::ImageF v{2, 1, 1, {0.0f, 1.0f}};
+  const pipeline::Image8 h = pipeline::heatMap(v, 0, 0.0f, 1.0f);
+  const pipeline::Image8 b = pipeline::withScaleBar(h, pipeline::unitScale());
+  ASSERT_EQ(b.width, pipeline::kMinScaleBarWidth);
+  ASSERT_GT(b.height, 10);
+  auto at = [&](int x, int y) {
+    const size_t i = (static_cast<size_t>(y) * b.width + x) * 3;
+    return std::vector<uint8_t>(b.pixels.begin() + i, b.pixels.begin() + i + 3);
+  };
+  EXPECT_EQ(at(0, 0), (std::vector<uint8_t>{0, 0, 4}));
+  EXPECT_EQ(at(1, 0), (std::vector<uint8_t>{255, 255, 255}));
+  const int strip = 1 + 3;  // the image's height and the gap
+  EXPECT_EQ(at(0, strip), (std::vector<uint8_t>{0, 0, 4}));
+  EXPECT_EQ(at(b.width - 1, strip), (std::vector<uint8_t>{255, 255, 255}));
+  EXPECT_EQ(at(b.width / 2, strip + 10), (std::vector<uint8_t>{255, 255, 255}));  // tick at 0.5
+  EXPECT_EQ(at(b.width / 2 - 5, strip + 10), (std::vector<uint8_t>{24, 24, 24}));
+  const pipeline::Image8 s = pipeline::withScaleBar(pipeline::heatMap(v, 0, -1.0f, 1.0f, true),
+                                                    pipeline::signedScale(1.0f));
+  EXPECT_EQ(std::vector<uint8_t>(s.pixels.begin() + (4 * s.width) * 3,
+                                 s.pixels.begin() + (4 * s.width) * 3 + 3),
+            (std::vector<uint8_t>{33, 102, 172}));  // blue at -1
 }
 
 TEST(BufferImages, PackedBitsShowEachBitMostSignificantFirst) {
