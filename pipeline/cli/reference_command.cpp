@@ -59,15 +59,8 @@ int runReference(const ReferenceArgs& args) {
   const pipeline::Reference ref = referenceFor(scene, w, h, args);
   std::filesystem::create_directories(args.out_dir);
   const pipeline::ImageF v{w, h, 1, ref.visibility};
-  // V and the receiver mask, as the cache stores them: compare counts only
-  // the receivers, as the bench does.
-  pipeline::ImageF v_and_mask{w, h, 2, std::vector<float>(2 * ref.visibility.size())};
-  for (size_t i = 0; i < ref.visibility.size(); ++i) {
-    v_and_mask.pixels[2 * i] = ref.visibility[i];
-    v_and_mask.pixels[2 * i + 1] = ref.receiver[i] ? 1.0f : 0.0f;
-  }
   const std::string name = args.light == 0 ? "V" : "V" + std::to_string(args.light);
-  pipeline::writeExr(args.out_dir + "/" + name + "_reference.exr", v_and_mask,
+  pipeline::writeExr(args.out_dir + "/" + name + "_reference.exr", pipeline::visibilityAndMask(ref),
                      {{pipeline::kFrameAttribute, pipeline::frameId(scene, args.light, w, h)}});
   pipeline::writePng(
       args.out_dir + "/" + name + "_reference_heat.png",

@@ -373,6 +373,15 @@ Fnv1a inputsKey(const Scene& scene, const Light& light, const ReferenceOptions& 
 
 }  // namespace
 
+ImageF visibilityAndMask(const Reference& ref) {
+  ImageF img{ref.width, ref.height, 2, std::vector<float>(2 * ref.visibility.size())};
+  for (size_t i = 0; i < ref.visibility.size(); ++i) {
+    img.pixels[2 * i] = ref.visibility[i];
+    img.pixels[2 * i + 1] = ref.receiver[i] ? 1.0f : 0.0f;
+  }
+  return img;
+}
+
 Reference computeReference(const Scene& scene, int light_index, int w, int h,
                            const ReferenceOptions& options) {
   const Light& light = scene.lights.at(static_cast<size_t>(light_index));
@@ -488,12 +497,7 @@ Reference computeReference(const Scene& scene, int light_index, int w, int h,
 
   if (!cache.empty()) {
     std::filesystem::create_directories(options.cache_dir);
-    ImageF img{w, h, 2, std::vector<float>(2 * n)};
-    for (size_t i = 0; i < n; ++i) {
-      img.pixels[2 * i] = ref.visibility[i];
-      img.pixels[2 * i + 1] = ref.receiver[i];
-    }
-    writeExr(cache, img, {{kFrameAttribute, frameId(scene, light_index, w, h)}});
+    writeExr(cache, visibilityAndMask(ref), {{kFrameAttribute, frameId(scene, light_index, w, h)}});
   }
   return ref;
 }

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "pipeline/geometry/sample_pattern.hpp"
+#include "pipeline/io/image_io.hpp"
 #include "pipeline/scene/scene.hpp"
 
 namespace pipeline {
@@ -58,6 +59,10 @@ struct Reference {
   std::string key;                // hex hash of the inputs
   bool from_cache = false;
 };
+
+// The form the cache and `reference --out` store: channel 0 V, channel 1
+// the receiver mask (1 or 0), so `compare` counts only the receivers.
+ImageF visibilityAndMask(const Reference& ref);
 
 Reference computeReference(const Scene& scene, int light, int width, int height,
                            const ReferenceOptions& options);
