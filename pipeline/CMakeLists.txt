@@ -33,6 +33,11 @@ add_library(penumbra_pipeline
   techniques/hard_sv/hard_sv.cpp
   techniques/hard_sm/hard_sm.cpp
   techniques/accum/accum.cpp
+  techniques/flood04/coverage_texture.cpp
+  techniques/flood04/flood04.cpp
+  techniques/flood04/flood04_exact.cpp
+  techniques/flood04/flood_frame.cpp
+  techniques/flood04/flood_options.cpp
   techniques/wedge02/penumbra_wedges.cpp
   techniques/wedge02/wedge02.cpp
   techniques/wedge02/wedge02_exact.cpp

@@ -45,10 +45,15 @@ void buildObject(const SceneObject& obj, const Mat4& mvp, ObjectGeometry& g) {
 }  // namespace
 
 SceneGeometry buildSceneGeometry(const Scene& scene, int width, int height) {
+  return buildSceneGeometry(scene, width, height, viewProjection(scene.camera, width, height));
+}
+
+SceneGeometry buildSceneGeometry(const Scene& scene, int width, int height,
+                                 const Mat4& view_projection) {
   SceneGeometry g;
   g.width = width;
   g.height = height;
-  g.view_projection = viewProjection(scene.camera, width, height);
+  g.view_projection = view_projection;
   g.objects.resize(scene.objects.size());
   for (size_t i = 0; i < scene.objects.size(); ++i)
     buildObject(scene.objects[i], g.view_projection, g.objects[i]);

@@ -34,6 +34,10 @@ struct SceneGeometry {
 };
 
 SceneGeometry buildSceneGeometry(const Scene& scene, int width, int height);
+// The same objects seen through another view-projection (flood04's enlarged
+// frustum: the camera's, widened by a margin of pixels).
+SceneGeometry buildSceneGeometry(const Scene& scene, int width, int height,
+                                 const Mat4& view_projection);
 
 // The depth prepass (SCENE.md pass A, colour writes off): every object, in
 // scene order, into fb's depth. The render driver and surfacePoints() both

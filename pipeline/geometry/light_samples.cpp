@@ -118,4 +118,10 @@ std::vector<glm::dvec3> fixedLightSamples(const Scene& scene, const Light& light
   return points;
 }
 
+double sphereRadius(const Light& light) {
+  if (light.type != LightType::Rect) return light.radius;
+  const double area = 4.0 * glm::length(glm::cross(light.half_u, light.half_v));
+  return std::sqrt(area / kPi);
+}
+
 }  // namespace pipeline

@@ -59,6 +59,11 @@ glm::dvec3 receiversCentre(const Scene& scene);
 std::vector<glm::dvec3> fixedLightSamples(const Scene& scene, const Light& light,
                                           const std::vector<glm::dvec2>& unit);
 
+// The sphere a technique written for spherical lights sees (wedge02,
+// flood04): a sphere or disk is the sphere of its radius, a rect the sphere
+// whose facing disk has the rect's area, r = sqrt(4 |half_u x half_v| / pi).
+double sphereRadius(const Light& light);
+
 // An orthonormal frame (t, b) perpendicular to unit vector n, chosen without
 // branches on near-equal values (Duff et al. 2017).
 void orthonormalFrame(const glm::dvec3& n, glm::dvec3& t, glm::dvec3& b);

@@ -6,6 +6,8 @@
 
 #include "pipeline/scene/camera.hpp"
 #include "shaders_cpp/basic.hpp"
+#include "shaders_cpp/flood04/flood_programs.hpp"
+#include "shaders_cpp/lighting.hpp"
 
 namespace pipeline {
 
@@ -31,7 +33,8 @@ std::vector<ParamSpec> cubeShadowMapParams() {
 }
 
 CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,
-                                    const CubeShadowMapOptions& options) {
+                                    const CubeShadowMapOptions& options,
+                                    const raster::ColorFormat* coords) {
   // Far plane past every vertex of the scene.
   double far = 0.0;
   for (const SceneObject& o : pass.scene.objects)
@@ -50,6 +53,7 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
     const glm::dvec3 dir(kFaceDir[f][0], kFaceDir[f][1], kFaceDir[f][2]);
     const glm::dvec3 up(kFaceUp[f][0], kFaceUp[f][1], kFaceUp[f][2]);
     const Mat4 vp = multiply(perspective(90.0, 1.0, near, far), lookAt(light, light + dir, up));
+    maps.view_projections[f] = vp;
     for (int k = 0; k < 16; ++k)
       maps.matrices[f][k] = static_cast<float>(vp[k]);
     auto ds =
@@ -57,20 +61,37 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
     ds->clear(1.0f, 0);
     raster::Framebuffer fb;
     fb.depth_stencil = ds.get();
+    if (coords != nullptr) {
+      maps.coords.push_back(
+          std::make_unique<raster::ColorSurface>(options.size, options.size, *coords));
+      maps.coords.back()->clearColor(glm::vec4(0.0f));
+      fb.color[0] = maps.coords.back().get();
+    }
     std::vector<std::vector<glm::vec4>> clip(pass.scene.objects.size());
+    std::vector<std::vector<shaders::LitVertex>> points(pass.scene.objects.size());
+    const shaders::OccluderCoordinates occluder{glm::vec3(light)};
     raster::BatchScope batch(pass.device);
     for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
       if (!pass.scene.objects[o].casts) continue;
-      for (const glm::vec3& p : pass.scene.objects[o].mesh.positions)
+      for (const glm::vec3& p : pass.scene.objects[o].mesh.positions) {
         clip[o].push_back(transformToClip(vp, p));
+        if (coords != nullptr) points[o].push_back({clip[o].back(), p, {}, {}});
+      }
       pass.device.labelDraws(pass.scene.objects[o].name);
-      pass.device.draw(fb, st, std::span<const glm::vec4>(clip[o]),
-                       std::span<const uint32_t>(pass.geometry.objects[o].indices),
-                       shaders::ClipPositionVertex{}, raster::NullFragment{});
+      const std::span<const uint32_t> indices(pass.geometry.objects[o].indices);
+      if (coords != nullptr) {
+        pass.device.draw(fb, st, std::span<const shaders::LitVertex>(points[o]), indices,
+                         shaders::LitVertexProgram{}, occluder);
+      } else {
+        pass.device.draw(fb, st, std::span<const glm::vec4>(clip[o]), indices,
+                         shaders::ClipPositionVertex{}, raster::NullFragment{});
+      }
     }
     pass.device.labelDraws("");
     pass.log.add(batch.submit());
     pass.log.noteBuffer("shadow map face " + std::to_string(f), *ds);
+    if (coords != nullptr)
+      pass.log.noteBuffer("occluder coordinates face " + std::to_string(f), *maps.coords.back());
     maps.faces.push_back(std::move(ds));
   }
   return maps;

@@ -27,14 +27,20 @@ struct CubeShadowMapOptions {
 };
 
 // The six faces' depth maps from point `light` into `maps` (created here),
-// and the faces' view-projection matrices.
+// and the faces' view-projection matrices. With `coords`, each face also gets
+// a colour target of that format holding every covered texel's occluder
+// point relative to the light (xyz) and a = 1 (flood04's light-space
+// coordinates); the depth bits are those of the depth-only maps.
 struct CubeShadowMaps {
   std::vector<std::unique_ptr<raster::DepthStencilSurface>> faces;
-  std::array<std::array<float, 16>, 6> matrices{};
+  std::vector<std::unique_ptr<raster::ColorSurface>> coords;  // empty without `coords`
+  std::array<std::array<float, 16>, 6> matrices{};  // as the programs use them
+  std::array<Mat4, 6> view_projections{};           // the same in double (the twins)
   int size = 0;
 };
 CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,
-                                    const CubeShadowMapOptions& options);
+                                    const CubeShadowMapOptions& options,
+                                    const raster::ColorFormat* coords = nullptr);
 
 // The lookup program for `maps` around `light`; `textures` receives the
 // faces' depth textures (they must outlive the draws).

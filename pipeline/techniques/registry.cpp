@@ -4,6 +4,7 @@
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/techniques/accum/accum.hpp"
 #include "pipeline/techniques/dcs08/dcs08.hpp"
+#include "pipeline/techniques/flood04/flood04.hpp"
 #include "pipeline/techniques/hard_sm/hard_sm.hpp"
 #include "pipeline/techniques/hard_sv/hard_sv.hpp"
 #include "pipeline/techniques/none/none.hpp"
@@ -22,6 +23,7 @@ const std::vector<std::unique_ptr<Technique>>& techniques() {
     v.push_back(std::make_unique<Accumulation>());
     v.push_back(std::make_unique<PenumbraWedges2002>());
     v.push_back(std::make_unique<SoftShadowVolumes2003>());
+    v.push_back(std::make_unique<FloodFill2004>());
     v.push_back(std::make_unique<DepthComplexitySampling2008>());
     return v;
   }();

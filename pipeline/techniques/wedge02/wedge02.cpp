@@ -8,6 +8,7 @@
 #include <glm/geometric.hpp>
 
 #include "pipeline/geometry/deterministic_math.hpp"
+#include "pipeline/geometry/light_samples.hpp"
 #include "pipeline/geometry/wedge_bounds.hpp"
 #include "pipeline/passes/pass_states.hpp"
 #include "pipeline/passes/receivers.hpp"
@@ -73,14 +74,6 @@ const TechniqueInfo& PenumbraWedges2002::info() const {
 }
 
 namespace {
-
-double sphereRadius(const Light& light) {
-  // The paper's light is a sphere: a disk is the sphere of its radius, a
-  // rect the sphere whose facing disk has the rect's area.
-  if (light.type != LightType::Rect) return light.radius;
-  const double area = 4.0 * glm::length(glm::cross(light.half_u, light.half_v));
-  return std::sqrt(area / kPi);
-}
 
 template <bool kInteger>
 void drawWedges(VisibilityPass& pass, const std::vector<std::vector<PenumbraWedge>>& wedges,
