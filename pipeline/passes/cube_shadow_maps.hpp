@@ -34,8 +34,8 @@ struct CubeShadowMapOptions {
 struct CubeShadowMaps {
   std::vector<std::unique_ptr<raster::DepthStencilSurface>> faces;
   std::vector<std::unique_ptr<raster::ColorSurface>> coords;  // empty without `coords`
-  std::array<std::array<float, 16>, 6> matrices{};  // as the programs use them
-  std::array<Mat4, 6> view_projections{};           // the same in double (the twins)
+  std::array<std::array<float, 16>, 6> matrices{};            // as the programs use them
+  std::array<Mat4, 6> view_projections{};                     // the same in double (the twins)
   int size = 0;
 };
 CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,

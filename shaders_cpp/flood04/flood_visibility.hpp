@@ -36,9 +36,9 @@ T capFraction(T u, Atan2 atan2) {
 
 template <class T>
 struct FloodLine {
-  bool meets = false;       // X strictly inside the light's disk
-  glm::vec<3, T> x{T(0)};   // X, relative to the light's centre
-  T u = T(0);               // |X| / r
+  bool meets = false;      // X strictly inside the light's disk
+  glm::vec<3, T> x{T(0)};  // X, relative to the light's centre
+  T u = T(0);              // |X| / r
 };
 
 // The line from p through q (both relative to the light's centre) against

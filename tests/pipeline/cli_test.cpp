@@ -315,6 +315,12 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
       "dcs08: lighting=per_sample with interleave=true: the interleave filter recombines V, not "
       "per-sample light");
   expectBadInput("render " + scene + " --technique dcs08 --set opacity_levels=0", "opacity_levels");
+  expectBadInput("render " + scene + " --technique flood04 --set passes=0",
+                 "passes: must be an integer in [1, 4096], got 0");
+  expectBadInput("render " + scene + " --technique flood04 --set table_size=3",
+                 "table_size: must be an integer in [4, 2048], got 3");
+  expectBadInput("render " + scene + " --size 64x64 --technique flood04 --set margin=4090",
+                 "flood04 margin 4090: the enlarged image 8244x8244 is larger than 8192 on a side");
   expectBadInput("reference " + scene + " --light 1 --size 8x8",
                  "--light 1: the scene has 1 light(s), 0 to 0");
   expectBadInput("render " + variant("sphere_emission", "\"radius\": 0.3",

@@ -9,7 +9,7 @@
 namespace pipeline {
 
 std::unique_ptr<raster::ColorSurface> floodCoverageTable(int size, raster::ColorFormat format,
-                                                        const raster::PrecisionModel& model) {
+                                                         const raster::PrecisionModel& model) {
   auto table = std::make_unique<raster::ColorSurface>(size, size, format);
   const int bpp = raster::bytesPerPixel(format);
   for (int j = 0; j < size; ++j) {

@@ -18,6 +18,6 @@
 namespace pipeline {
 
 std::unique_ptr<raster::ColorSurface> floodCoverageTable(int size, raster::ColorFormat format,
-                                                        const raster::PrecisionModel& model);
+                                                         const raster::PrecisionModel& model);
 
 }  // namespace pipeline

@@ -90,19 +90,19 @@ FloodBuffers makeBuffers(VisibilityPass& pass, const FloodFrame& f, const FloodO
 
 // The map's silhouette texels, one R8 flag surface per face.
 std::vector<std::unique_ptr<raster::ColorSurface>> mapSilhouettes(VisibilityPass& pass,
-                                                                   const CubeShadowMaps& maps,
-                                                                   float gap) {
+                                                                  const CubeShadowMaps& maps,
+                                                                  float gap) {
   PassScope scope(pass.log, "map silhouettes");
   std::vector<std::unique_ptr<raster::ColorSurface>> flags;
   for (int f = 0; f < 6; ++f) {
-    flags.push_back(
-        std::make_unique<raster::ColorSurface>(maps.size, maps.size, raster::ColorFormat::R8_UNORM));
+    flags.push_back(std::make_unique<raster::ColorSurface>(maps.size, maps.size,
+                                                           raster::ColorFormat::R8_UNORM));
     const raster::Texture coords = raster::Texture::rectangle(*maps.coords[f]);
     raster::Framebuffer fb;
     fb.color[0] = flags.back().get();
-    pass.log.add(pass.device.draw(fb, raster::PipelineState{},
-                                  std::span<const glm::vec4>(shaders::fullScreenQuad()),
-                                  shaders::ClipPositionVertex{}, shaders::MapSilhouettes{&coords, gap}));
+    pass.log.add(pass.device.draw(
+        fb, raster::PipelineState{}, std::span<const glm::vec4>(shaders::fullScreenQuad()),
+        shaders::ClipPositionVertex{}, shaders::MapSilhouettes{&coords, gap}));
     pass.log.noteBuffer("map silhouettes face " + std::to_string(f), *flags.back());
   }
   scope.end({{"silhouettes_face0", flags[0].get(), nullptr}});
@@ -135,9 +135,9 @@ void classify(VisibilityPass& pass, const FloodFrame& frame, const CubeShadowMap
   for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
     if (!pass.scene.objects[o].receives) continue;
     pass.device.labelDraws(pass.scene.objects[o].name);
-    pass.log.add(pass.device.draw(fb, equal,
-                                  std::span<const shaders::LitVertex>(frame.geometry->objects[o].corners),
-                                  shaders::LitVertexProgram{}, fs));
+    pass.log.add(pass.device.draw(
+        fb, equal, std::span<const shaders::LitVertex>(frame.geometry->objects[o].corners),
+        shaders::LitVertexProgram{}, fs));
   }
   pass.device.labelDraws("");
   scope.end({{"points", b.points.get(), nullptr}, {"occluders", b.occluder.get(), nullptr}});
@@ -314,12 +314,12 @@ FloodRun floodPasses(VisibilityPass& pass, const FloodFrame& frame, const FloodB
     run.passes = k + 1;
   }
   if (run.why.empty()) {
-    run.why = o.fixed ? "fixed: " + std::to_string(o.passes) + " passes"
-                      : "the pass limit " + std::to_string(o.passes) + " was reached with " +
-                            std::to_string(progress.new_per_pass.empty()
-                                               ? 0
-                                               : progress.new_per_pass.back()) +
-                            " new pixels in the last pass";
+    run.why =
+        o.fixed
+            ? "fixed: " + std::to_string(o.passes) + " passes"
+            : "the pass limit " + std::to_string(o.passes) + " was reached with " +
+                  std::to_string(progress.new_per_pass.empty() ? 0 : progress.new_per_pass.back()) +
+                  " new pixels in the last pass";
   }
   run.last = src;
   record(pass, progress, run);
@@ -330,7 +330,8 @@ FloodRun floodPasses(VisibilityPass& pass, const FloodFrame& frame, const FloodB
 }  // namespace
 
 void FloodFill2004::computeVisibility(VisibilityPass& pass) const {
-  const FloodOptions o = FloodOptions::parse(pass.params, pass.geometry.width, pass.geometry.height);
+  const FloodOptions o =
+      FloodOptions::parse(pass.params, pass.geometry.width, pass.geometry.height);
   const Light& light = pass.scene.lights[pass.light];
   const double radius = sphereRadius(light);
   if (o.exact) {
@@ -364,7 +365,8 @@ void FloodFill2004::computeVisibility(VisibilityPass& pass) const {
 
   PassScope resolve(pass.log, "resolve");
   const raster::Texture v = raster::Texture::rectangle(*b.v[run.last]);
-  drawReceivers(pass, pass.visibility, raster::PipelineState{}, shaders::FloodResolve{&v, o.margin});
+  drawReceivers(pass, pass.visibility, raster::PipelineState{},
+                shaders::FloodResolve{&v, o.margin});
   resolve.end({{"V", &pass.visibility, nullptr}});
 }
 

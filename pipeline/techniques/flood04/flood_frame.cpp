@@ -24,10 +24,10 @@ FloodFrame enlargedFrame(VisibilityPass& pass, int margin) {
     return f;
   }
   PassScope prepass(pass.log, "enlarged depth prepass");
-  f.own_geometry = std::make_unique<SceneGeometry>(buildSceneGeometry(
-      pass.scene, f.width, f.height,
-      enlargedViewProjection(pass.geometry.view_projection, pass.geometry.width,
-                             pass.geometry.height, margin)));
+  f.own_geometry = std::make_unique<SceneGeometry>(
+      buildSceneGeometry(pass.scene, f.width, f.height,
+                         enlargedViewProjection(pass.geometry.view_projection, pass.geometry.width,
+                                                pass.geometry.height, margin)));
   f.geometry = f.own_geometry.get();
   f.own_depth = std::make_unique<raster::DepthStencilSurface>(
       f.width, f.height, raster::DepthFormat::D24_UNORM_S8_UINT);

@@ -18,13 +18,13 @@ struct FloodOptions {
   int table_size = 64;
   raster::ColorFormat table_format = raster::ColorFormat::R8_UNORM;
   bool table_bilinear = true;
-  int passes = 20;      // at most (converged) or exactly (fixed)
-  bool fixed = false;   // run every pass even when nothing spreads
-  bool skip = true;     // draw a pass only over the pixels that can change
-  int margin = 8;       // pixels on each side of the enlarged image
-  bool verify = true;   // boundary verification against the map's silhouettes
+  int passes = 20;     // at most (converged) or exactly (fixed)
+  bool fixed = false;  // run every pass even when nothing spreads
+  bool skip = true;    // draw a pass only over the pixels that can change
+  int margin = 8;      // pixels on each side of the enlarged image
+  bool verify = true;  // boundary verification against the map's silhouettes
   float silhouette_gap = 0.05f;
-  bool exact = false;   // the twin
+  bool exact = false;  // the twin
 
   static std::vector<ParamSpec> specs();
   // `width` x `height`: the frame's, for the margin's check.

@@ -1,0 +1,185 @@
+// flood04 (Arvo, Hirvikorpi & Tyystjärvi 2004): the cap's arithmetic at its
+// edges, the line through an occluder point, the coverage texture's texels,
+// the enlarged frame's pixel mapping, and on rendered frames: the flood
+// stops when it converges, the boundary verification keeps false boundary
+// pixels out, drawing only the changed rectangle gives the same bytes with
+// less work, and the twin splits the error.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "pipeline/geometry/deterministic_math.hpp"
+#include "pipeline/reference/metrics.hpp"
+#include "pipeline/scene/camera.hpp"
+#include "pipeline/scene/scene.hpp"
+#include "pipeline/techniques/flood04/coverage_texture.hpp"
+#include "pipeline/techniques/flood04/flood_frame.hpp"
+#include "raster/texel.hpp"
+#include "shaders_cpp/flood04/flood_visibility.hpp"
+#include "shaders_cpp/gpu_math.hpp"
+#include "tests/pipeline/technique_render.hpp"
+#include "tests/pipeline/test_paths.hpp"
+
+namespace {
+
+pipeline::Scene shipped(const std::string& name) {
+  return pipeline::loadScene(testing_support::dataPath("scenes/" + name + ".json"));
+}
+
+const pipeline::PassRecord* passNamed(const pipeline::RenderResult& r, const std::string& name) {
+  for (const pipeline::PassRecord& p : r.passes)
+    if (p.name == name) return &p;
+  return nullptr;
+}
+
+std::string noteOf(const pipeline::RenderResult& r, const std::string& name) {
+  for (const pipeline::PassRecord& p : r.passes)
+    for (const auto& [n, v] : p.notes)
+      if (n == name) return v;
+  return "";
+}
+
+// cap(u) = (acos u - u sqrt(1 - u^2)) / pi: 1/2 at the centre, 0 at and past
+// the rim; at u = 1/2, (pi/3 - sqrt(3)/4) / pi = 0.19550110 by hand.
+TEST(FloodVisibility, TheCapAtItsEdges) {
+  using pipeline::deterministicAtan2;
+  EXPECT_EQ(shaders::capFraction(0.0, deterministicAtan2), 0.5);
+  EXPECT_EQ(shaders::capFraction(1.0, deterministicAtan2), 0.0);
+  EXPECT_EQ(shaders::capFraction(1.5, deterministicAtan2), 0.0);
+  EXPECT_NEAR(shaders::capFraction(0.5, deterministicAtan2), 0.19550110, 1e-8);
+  // The program's float form: 1/2 exactly at 0 (atan2Approx(1, 0) / pi), the
+  // polynomial's error elsewhere (within 1e-5 of the cap).
+  EXPECT_EQ(shaders::capFraction(0.0f, shaders::atan2Approx), 0.5f);
+  EXPECT_NEAR(shaders::capFraction(0.5f, shaders::atan2Approx), 0.19550110f, 1e-5f);
+  EXPECT_EQ(shaders::floodVisibility(0.25, true), 0.25);
+  EXPECT_EQ(shaders::floodVisibility(0.25, false), 0.75);
+}
+
+// P 2 below the light's centre, Q at (0.5, -1, 0): t = 4 / (4 - 2) = 2, so
+// X = P + 2 (Q - P) = (1, 0, 0), at u = 1/2 of a light of radius 2 and on the
+// rim of one of radius 1 (a miss: the flood stops there). A Q behind P
+// (farther from the light) sends the line away: a miss.
+TEST(FloodVisibility, TheLineThroughTheOccluderMeetsTheLightsPlane) {
+  const glm::dvec3 p(0.0, -2.0, 0.0), q(0.5, -1.0, 0.0);
+  const shaders::FloodLine<double> line = shaders::floodLine(p, q, 2.0);
+  EXPECT_TRUE(line.meets);
+  EXPECT_EQ(line.x, glm::dvec3(1.0, 0.0, 0.0));
+  EXPECT_EQ(line.u, 0.5);
+  EXPECT_FALSE(shaders::floodLine(p, q, 1.0).meets);
+  EXPECT_FALSE(shaders::floodLine(p, glm::dvec3(0.0, -3.0, 0.0), 2.0).meets);
+  EXPECT_FALSE(shaders::floodLine(p, q, 0.0).meets);  // a point light: no penumbra
+  // The plane frame: X lies in the plane, so its frame coordinates keep its length.
+  const glm::dvec2 xy = shaders::planeCoordinates(p, line.x, 2.0);
+  EXPECT_NEAR(glm::length(xy), 0.5, 1e-15);
+}
+
+// Texel (i, j) of the N x N table holds cap(|centre|), rounded once: at N =
+// 4, texel (1, 1)'s centre is (-1/4, -1/4), u = sqrt(2)/4, and the corner
+// texel's centre (-3/4, -3/4) lies past the rim (0).
+TEST(FloodCoverageTexture, TexelsHoldTheCapAtTheirCentres) {
+  const auto table =
+      pipeline::floodCoverageTable(4, raster::ColorFormat::R32F, raster::referenceModel());
+  auto at = [&](int i, int j) {
+    return raster::decodeTexel(table->format(), table->row(j) + 4 * i)[0];
+  };
+  const double u = std::sqrt(2.0) / 4.0;
+  const double cap = (std::acos(u) - u * std::sqrt(1.0 - u * u)) / pipeline::kPi;  // test only
+  EXPECT_NEAR(at(1, 1), cap, 1e-7);
+  EXPECT_EQ(at(1, 1), at(2, 2));  // symmetric
+  EXPECT_EQ(at(0, 0), 0.0f);
+  const auto bytes =
+      pipeline::floodCoverageTable(4, raster::ColorFormat::R8_UNORM, raster::referenceModel());
+  EXPECT_EQ(bytes->row(1)[1], static_cast<uint8_t>(std::nearbyint(cap * 255.0)));
+}
+
+// The enlarged frustum puts every point m pixels right of and below where
+// the camera's image has it (section 3.2), so the resolve reads (x + m, y + m).
+TEST(FloodFrame, TheEnlargedImageHoldsTheFrameMPixelsIn) {
+  const pipeline::Scene s = shipped("default");
+  const int w = 160, h = 96, m = 12;
+  const pipeline::Mat4 vp = pipeline::viewProjection(s.camera, w, h);
+  const pipeline::Mat4 big = pipeline::enlargedViewProjection(vp, w, h, m);
+  for (const glm::dvec3 p : {glm::dvec3(0.1, 0.2, 0.0), glm::dvec3(-0.4, 0.0, 0.3)}) {
+    auto pixel = [&](const pipeline::Mat4& mat, int width, int height) {
+      double c[4];
+      for (int r = 0; r < 4; ++r)
+        c[r] = mat[r] * p.x + mat[4 + r] * p.y + mat[8 + r] * p.z + mat[12 + r];
+      return glm::dvec2((c[0] / c[3] * 0.5 + 0.5) * width, (0.5 - c[1] / c[3] * 0.5) * height);
+    };
+    const glm::dvec2 a = pixel(vp, w, h), b = pixel(big, w + 2 * m, h + 2 * m);
+    EXPECT_NEAR(b.x - a.x, m, 1e-9);
+    EXPECT_NEAR(b.y - a.y, m, 1e-9);
+  }
+}
+
+// With no pass limit in reach the flood stops on its own, and says so; a
+// fixed count runs every pass. Drawing only the rectangle of the last
+// pass's new pixels gives the same bytes as full-screen passes, with fewer
+// fragments shaded (the work skipped, counted).
+TEST(Flood04, StopsWhenConvergedAndSkipsWhatCannotChange) {
+  const pipeline::Scene s = shipped("default");
+  pipeline::RenderResult conv, fixed, full;
+  const std::vector<float> v =
+      testing_support::renderTechniqueV(s, "flood04", {{"passes", "400"}}, 96, &conv);
+  const uint64_t ran = testing_support::techniqueCounter(conv, "passes_run");
+  EXPECT_GT(ran, 1u);
+  EXPECT_LT(ran, 400u);
+  EXPECT_EQ(noteOf(conv, "stop"),
+            "converged: no new line met the light in pass " + std::to_string(ran));
+  const std::vector<float> vf = testing_support::renderTechniqueV(
+      s, "flood04", {{"passes", std::to_string(ran + 5)}, {"stop", "fixed"}}, 96, &fixed);
+  EXPECT_EQ(testing_support::techniqueCounter(fixed, "passes_run"), ran + 5);
+  EXPECT_EQ(vf, v);  // the extra passes found nothing to spread
+  const std::vector<float> vfull = testing_support::renderTechniqueV(
+      s, "flood04", {{"passes", "400"}, {"skip_unchanged", "false"}}, 96, &full);
+  EXPECT_EQ(vfull, v);
+  ASSERT_NE(passNamed(conv, "flood fill"), nullptr);
+  ASSERT_NE(passNamed(full, "flood fill"), nullptr);
+  const uint64_t skipped = passNamed(conv, "flood fill")->counters.fragments_shaded;
+  const uint64_t whole = passNamed(full, "flood fill")->counters.fragments_shaded;
+  EXPECT_EQ(whole, ran * static_cast<uint64_t>((96 + 16) * (96 + 16)));
+  EXPECT_LT(skipped * 4, whole);
+  EXPECT_EQ(testing_support::techniqueCounter(conv, "pixels_processed"),
+            testing_support::techniqueCounter(full, "pixels_processed"));
+}
+
+// The paper's Figure 3: an inner pixel beside a lit one whose occluding
+// texel is no silhouette texel of the map (a lit surface in front of
+// another object's hard shadow, or the bunny's own body) is a false
+// boundary. Verification keeps those out; without it they start the flood.
+TEST(Flood04, VerificationKeepsFalseBoundariesOut) {
+  const pipeline::Scene s = shipped("default");
+  pipeline::RenderResult on, off;
+  testing_support::renderTechniqueV(s, "flood04", {}, 128, &on);
+  testing_support::renderTechniqueV(s, "flood04", {{"verify", "false"}}, 128, &off);
+  const uint64_t dropped =
+      testing_support::techniqueCounter(on, "boundary_candidates_not_silhouette");
+  EXPECT_GT(dropped, 0u);
+  EXPECT_GT(testing_support::techniqueCounter(off, "boundary_pixels"),
+            testing_support::techniqueCounter(on, "boundary_pixels"));
+  EXPECT_LE(testing_support::techniqueCounter(off, "boundary_pixels"),
+            testing_support::techniqueCounter(on, "boundary_pixels") + dropped);
+}
+
+// The twin is the same algorithm: the same flood length, V within the
+// buffers' rounding and the float points' classification of the emulated
+// passes (receivers RMSE below 0.03 at 128^2), and every V in [0, 1].
+TEST(Flood04, TheTwinRunsTheSameFloodInDouble) {
+  const pipeline::Scene s = shipped("default");
+  pipeline::RenderResult emulated, exact;
+  const std::vector<float> ve = testing_support::renderTechniqueV(s, "flood04", {}, 128, &emulated);
+  const std::vector<float> vx =
+      testing_support::renderTechniqueV(s, "flood04", {{"arithmetic", "exact"}}, 128, &exact);
+  EXPECT_EQ(testing_support::techniqueCounter(exact, "passes_run"),
+            testing_support::techniqueCounter(emulated, "passes_run"));
+  const std::vector<uint8_t> all(ve.size(), 1);
+  const pipeline::VisibilityMetrics m = pipeline::compareVisibility(ve, vx, all);
+  EXPECT_GT(m.receivers.differing, 0u);
+  EXPECT_LT(m.receivers.rmse, 0.03);
+  for (const float x : vx) {
+    EXPECT_GE(x, 0.0f);
+    EXPECT_LE(x, 1.0f);
+  }
+}
+
+}  // namespace
