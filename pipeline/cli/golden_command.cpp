@@ -73,6 +73,12 @@ pipeline::GoldenCaseResult checkCase(const GoldenArgs& args, const pipeline::Gol
   pipeline::GoldenCaseResult result;
   result.name = c.name;
   const auto start = std::chrono::steady_clock::now();
+  // The case's report images of an earlier run go first: the folder shows
+  // this run's failures only.
+  if (!args.report_dir.empty()) {
+    std::error_code ec;
+    std::filesystem::remove_all(std::filesystem::path(args.report_dir) / c.name, ec);
+  }
   try {
     const pipeline::GoldenCheck r = pipeline::checkGolden(
         args.dir, c.name, pipeline::renderGoldenCase(c, args.threads), args.report_dir);

@@ -381,6 +381,17 @@ TEST(CliGolden, CheckPassesOnTheShippedGoldensAndFailsOnACorruptedOne) {
   EXPECT_NE(r.out.find("pixels differ; first at ("), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir + "/rep/default.hard-sv/lit.heat.png"));
   EXPECT_NE(r.out.find("1 not matching"), std::string::npos) << r.out;
+  // The golden restored: the case passes, and its report images of the
+  // failing run are gone (a report folder shows only this run's failures).
+  std::filesystem::copy(
+      dataPath("golden/default.hard-sv"), dir + "/golden/default.hard-sv",
+      std::filesystem::copy_options::overwrite_existing | std::filesystem::copy_options::recursive);
+  std::filesystem::copy_file(dataPath("golden/default.hard-sv.json"),
+                             dir + "/golden/default.hard-sv.json",
+                             std::filesystem::copy_options::overwrite_existing);
+  r = run("golden check " + dir + "/golden --only default.hard-sv --report " + dir + "/rep", dir);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/rep/default.hard-sv"));
 }
 
 // A manifest of golden cases on `default` at 16 x 16 in DIR/g: each case
