@@ -171,24 +171,24 @@ void writeShapeScenes(const std::string& out) {
                                 {{"scale", vec(0.25, 0.8, 0.25)}, {"translate", vec(0, 0.3, 0)}},
                                 vec(0.8, 0.3, 0.3)),
                          ground()})));
-  writeJson(
-      out + "/scenes/spheres_plate.json",
-      scene("spheres_plate",
-            "three spheres and a thin flat plate casting onto a plane: curved "
-            "silhouettes, and a caster thinner than the penumbra it makes",
-            json::array(
-                {object("sphere_a", "sphere", {{"scale", 0.2}, {"translate", vec(-0.6, 0.45, 0.2)}},
-                        vec(0.3, 0.7, 0.3)),
-                 object("sphere_b", "sphere", {{"scale", 0.15}, {"translate", vec(0.0, 0.8, -0.2)}},
-                        vec(0.3, 0.3, 0.8)),
-                 object("sphere_c", "sphere", {{"scale", 0.25}, {"translate", vec(0.6, 0.35, 0.0)}},
-                        vec(0.8, 0.6, 0.2)),
-                 object("plate", "box",
-                        {{"scale", vec(0.35, 0.01, 0.35)},
-                         {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 30.0}}},
-                         {"translate", vec(0.0, 1.1, 0.3)}},
-                        vec(0.7, 0.7, 0.7)),
-                 ground()})));
+  const json spheres_plate_objects = json::array(
+      {object("sphere_a", "sphere", {{"scale", 0.2}, {"translate", vec(-0.6, 0.45, 0.2)}},
+              vec(0.3, 0.7, 0.3)),
+       object("sphere_b", "sphere", {{"scale", 0.15}, {"translate", vec(0.0, 0.8, -0.2)}},
+              vec(0.3, 0.3, 0.8)),
+       object("sphere_c", "sphere", {{"scale", 0.25}, {"translate", vec(0.6, 0.35, 0.0)}},
+              vec(0.8, 0.6, 0.2)),
+       object("plate", "box",
+              {{"scale", vec(0.35, 0.01, 0.35)},
+               {"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 30.0}}},
+               {"translate", vec(0.0, 1.1, 0.3)}},
+              vec(0.7, 0.7, 0.7)),
+       ground()});
+  writeJson(out + "/scenes/spheres_plate.json",
+            scene("spheres_plate",
+                  "three spheres and a thin flat plate casting onto a plane: curved "
+                  "silhouettes, and a caster thinner than the penumbra it makes",
+                  spheres_plate_objects));
   // Three semi-opaque casters whose shadows overlap in pairs, opacities
   // whole quarters (dcs08's default 4 levels hold them exactly): the veil
   // (0.25) over the sphere (0.5) sums to 0.75; the sphere's shadow falls
@@ -235,6 +235,31 @@ void writeShapeScenes(const std::string& out) {
                   "nine thin plates stacked under the light: a hard depth complexity of "
                   "nine, past what dcs08's base-8 counters hold (7)",
                   plates));
+  // The 2004 flood-fill paper's Figure 3: a lit ball that the camera sees in
+  // front of the ground where a plate's hard shadow falls. The ground pixels
+  // beside the ball's outline are inner pixels with lit neighbours, but
+  // their occluding texels lie inside the plate, not on its silhouette.
+  writeJson(
+      out + "/scenes/false_boundary.json",
+      scene("false_boundary",
+            "a lit ball seen in front of a plate's hard shadow on the ground: inner "
+            "pixels beside lit ones that are no shadow boundary (flood04's boundary "
+            "verification, the 2004 paper's Figure 3)",
+            json::array(
+                {object("plate", "box",
+                        {{"scale", vec(0.3, 0.01, 0.3)}, {"translate", vec(0.5, 1.0, -0.067)}},
+                        vec(0.7, 0.7, 0.7)),
+                 object("ball", "sphere", {{"scale", 0.25}, {"translate", vec(0.0, 0.25, 0.3)}},
+                        vec(0.8, 0.2, 0.2)),
+                 ground()})));
+  // A light wider than the casters: single-sample-point techniques
+  // (wedge02's and flood04's one silhouette from the centre) misjudge the
+  // penumbra most where the light is large against the occluder.
+  writeJson(out + "/scenes/wide_light.json",
+            scene("wide_light",
+                  "three spheres and a plate under a sphere light of radius 0.8, wider than "
+                  "each caster: the single-sample-point artifact at its largest",
+                  spheres_plate_objects, sphereLight(0.8)));
   writeJson(out + "/scenes/acute.json",
             scene("acute",
                   "a thin triangle with an 8 degree apex: wedges around an acute "

@@ -10,6 +10,7 @@
 
 #include "pipeline/geometry/deterministic_math.hpp"
 #include "pipeline/reference/metrics.hpp"
+#include "pipeline/reference/reference.hpp"
 #include "pipeline/scene/camera.hpp"
 #include "pipeline/scene/scene.hpp"
 #include "pipeline/techniques/flood04/coverage_texture.hpp"
@@ -143,22 +144,32 @@ TEST(Flood04, StopsWhenConvergedAndSkipsWhatCannotChange) {
             testing_support::techniqueCounter(full, "pixels_processed"));
 }
 
-// The paper's Figure 3: an inner pixel beside a lit one whose occluding
-// texel is no silhouette texel of the map (a lit surface in front of
-// another object's hard shadow, or the bunny's own body) is a false
-// boundary. Verification keeps those out; without it they start the flood.
+// The paper's Figure 3 (scene false_boundary): ground pixels in a plate's
+// hard shadow beside the outline of a lit ball in front of it are inner
+// pixels with lit neighbours, but their occluding texels lie inside the
+// plate. Verification keeps them out of the flood (they are the only
+// boundary pixels it drops, all of them here), and the frame is closer to
+// the ray-traced reference for it.
 TEST(Flood04, VerificationKeepsFalseBoundariesOut) {
-  const pipeline::Scene s = shipped("default");
+  const pipeline::Scene s = shipped("false_boundary");
+  const int size = 128;
   pipeline::RenderResult on, off;
-  testing_support::renderTechniqueV(s, "flood04", {}, 128, &on);
-  testing_support::renderTechniqueV(s, "flood04", {{"verify", "false"}}, 128, &off);
+  const std::vector<float> v_on = testing_support::renderTechniqueV(s, "flood04", {}, size, &on);
+  const std::vector<float> v_off =
+      testing_support::renderTechniqueV(s, "flood04", {{"verify", "false"}}, size, &off);
   const uint64_t dropped =
       testing_support::techniqueCounter(on, "boundary_candidates_not_silhouette");
-  EXPECT_GT(dropped, 0u);
-  EXPECT_GT(testing_support::techniqueCounter(off, "boundary_pixels"),
-            testing_support::techniqueCounter(on, "boundary_pixels"));
-  EXPECT_LE(testing_support::techniqueCounter(off, "boundary_pixels"),
+  EXPECT_GT(dropped, 50u);
+  EXPECT_EQ(testing_support::techniqueCounter(off, "boundary_pixels"),
             testing_support::techniqueCounter(on, "boundary_pixels") + dropped);
+  pipeline::ReferenceOptions ro;
+  ro.samples = 64;
+  const pipeline::Reference ref = pipeline::computeReference(s, 0, size, size, ro);
+  const double rmse_on =
+      pipeline::compareVisibility(v_on, ref.visibility, ref.receiver).receivers.rmse;
+  const double rmse_off =
+      pipeline::compareVisibility(v_off, ref.visibility, ref.receiver).receivers.rmse;
+  EXPECT_LT(rmse_on, rmse_off - 0.002) << rmse_on << " " << rmse_off;
 }
 
 // The twin is the same algorithm: the same flood length, V within the
