@@ -399,17 +399,27 @@ nlohmann::json mergeShards(const std::vector<std::string>& files) {
       const int i = doc["shard"].value("index", 0), n = doc["shard"].value("count", 1);
       const std::string name = std::to_string(i) + "/" + std::to_string(n);
       if (count != 0 && n != count) {
-        throw InputError(f + ": shard " + name + " is not of the " + std::to_string(count) +
-                         " shards of " + seen.begin()->second);
+        throw InputError(std::string(f)
+                             .append(": shard ")
+                             .append(name)
+                             .append(" is not of the ")
+                             .append(std::to_string(count))
+                             .append(" shards of ")
+                             .append(seen.begin()->second));
       }
       count = n;
       if (const auto [it, fresh] = seen.emplace(i, f); !fresh)
-        throw InputError(f + ": shard " + name + " is already in " + it->second);
+        throw InputError(std::string(f)
+                             .append(": shard ")
+                             .append(name)
+                             .append(" is already in ")
+                             .append(it->second));
     }
     for (const nlohmann::json& r : doc["results"]) {
-      const std::string key =
-          r.value("scene", "") + " " + r["size"].dump() + " " + r.value("configuration", "");
-      if (!rows.insert(key).second) throw InputError(f + ": the row " + key + " is given twice");
+      std::string key = r.value("scene", "");
+      key.append(" ").append(r["size"].dump()).append(" ").append(r.value("configuration", ""));
+      if (!rows.insert(key).second)
+        throw InputError(std::string(f).append(": the row ").append(key).append(" is given twice"));
       all.push_back(r);
     }
   }

@@ -1,6 +1,7 @@
 #include "pipeline/io/heat_legend.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include <OpenImageIO/imagebuf.h>
@@ -23,7 +24,7 @@ std::string decade(int d) {
 // x of value v on a bar of `width` pixels.
 int tickX(const HeatScale& s, float v, int width) {
   const float t = s.hi > s.lo ? std::clamp((v - s.lo) / (s.hi - s.lo), 0.0f, 1.0f) : 0.5f;
-  return std::min(width - 1, static_cast<int>(t * static_cast<float>(width - 1) + 0.5f));
+  return std::min(width - 1, static_cast<int>(std::lround(t * static_cast<float>(width - 1))));
 }
 
 void drawLabels(Image8& out, const HeatScale& s, int y, const std::string& font) {
