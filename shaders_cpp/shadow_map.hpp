@@ -22,11 +22,37 @@
 namespace shaders {
 
 // Face of the cube for direction d: 0..5 = +X, -X, +Y, -Y, +Z, -Z.
-inline int cubeFaceIndex(const glm::vec3& d) {
-  const float ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
-  if (ax >= ay && ax >= az) return d.x >= 0.0f ? 0 : 1;
-  if (ay >= az) return d.y >= 0.0f ? 2 : 3;
-  return d.z >= 0.0f ? 4 : 5;
+template <class T>
+int cubeFaceIndex(const glm::vec<3, T>& d) {
+  const T ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
+  if (ax >= ay && ax >= az) return d.x >= T(0) ? 0 : 1;
+  if (ay >= az) return d.y >= T(0) ? 2 : 3;
+  return d.z >= T(0) ? 4 : 5;
+}
+
+// Where point p falls in the cube map around `light`: its face, its texel
+// coordinates (x right, y down, in texels of a size x size face) and its
+// window depth (GL depth range [0, 1]), through the face's column-major
+// view-projection `m` (each product rounded: -ffp-contract=off). In T: float
+// in the programs, double in the twins.
+template <class T>
+struct CubeMapPoint {
+  int face = 0;
+  T x = 0, y = 0, depth = 0;
+};
+template <class T, class Matrices>
+CubeMapPoint<T> cubeMapPoint(const Matrices& face_matrix, int size, const glm::vec<3, T>& light,
+                             const glm::vec<3, T>& p) {
+  CubeMapPoint<T> q;
+  q.face = cubeFaceIndex(p - light);
+  const auto& m = face_matrix[q.face];
+  T c[4];
+  for (int r = 0; r < 4; ++r)
+    c[r] = T(m[r]) * p.x + T(m[4 + r]) * p.y + T(m[8 + r]) * p.z + T(m[12 + r]);
+  q.x = (c[0] / c[3] * T(0.5) + T(0.5)) * static_cast<T>(size);
+  q.y = (T(0.5) - c[1] / c[3] * T(0.5)) * static_cast<T>(size);
+  q.depth = c[2] / c[3] * T(0.5) + T(0.5);
+  return q;
 }
 
 struct CubeShadowLookup {
@@ -41,16 +67,10 @@ struct CubeShadowLookup {
 
   void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
     const glm::vec3 p(in.varyings[0], in.varyings[1], in.varyings[2]);
-    const int f = cubeFaceIndex(p - light);
-    const std::array<float, 16>& m = face_matrix[f];
-    float c[4];
-    for (int r = 0; r < 4; ++r)
-      c[r] = m[r] * p.x + m[4 + r] * p.y + m[8 + r] * p.z + m[12 + r];
-    // NDC to texel space and window depth (GL depth range [0, 1]); y down.
-    const float x = (c[0] / c[3] * 0.5f + 0.5f) * static_cast<float>(size);
-    const float y = (0.5f - c[1] / c[3] * 0.5f) * static_cast<float>(size);
-    const float depth = c[2] / c[3] * 0.5f + 0.5f;
-    const int i0 = static_cast<int>(std::floor(x)), j0 = static_cast<int>(std::floor(y));
+    const CubeMapPoint<float> q = cubeMapPoint(face_matrix, size, light, p);
+    const int f = q.face;
+    const float depth = q.depth;
+    const int i0 = static_cast<int>(std::floor(q.x)), j0 = static_cast<int>(std::floor(q.y));
     const int h = kernel / 2;
     int lit = 0;
     for (int dj = -h; dj <= h; ++dj) {
@@ -60,6 +80,18 @@ struct CubeShadowLookup {
       }
     }
     out.color[0] = glm::vec4(static_cast<float>(lit) / static_cast<float>(kernel * kernel));
+  }
+};
+
+// An occluder's light-space coordinates into a cube face's colour target:
+// the world point (varyings 0..2) minus the light's centre, a = 1 where a
+// caster covers the texel (flood04's occluder maps).
+struct OccluderCoordinates {
+  static constexpr raster::FragmentTraits traits{.varyings = 3, .color_targets = 1};
+  glm::vec3 light{0.0f};
+  void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
+    const glm::vec3 p(in.varyings[0], in.varyings[1], in.varyings[2]);
+    out.color[0] = glm::vec4(p - light, 1.0f);
   }
 };
 

@@ -6,7 +6,6 @@
 
 #include "pipeline/scene/camera.hpp"
 #include "shaders_cpp/basic.hpp"
-#include "shaders_cpp/flood04/flood_programs.hpp"
 #include "shaders_cpp/lighting.hpp"
 
 namespace pipeline {

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <array>
+#include <utility>
 
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
@@ -55,17 +56,6 @@ struct FloodCoverage {
   }
 };
 
-// Pass 1: an occluder's light-space coordinates (varyings 0..2 the world
-// point) and a = 1 where a caster covers the texel.
-struct OccluderCoordinates {
-  static constexpr raster::FragmentTraits traits{.varyings = 3, .color_targets = 1};
-  glm::vec3 light{0.0f};
-  void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
-    const glm::vec3 p(in.varyings[0], in.varyings[1], in.varyings[2]);
-    out.color[0] = glm::vec4(p - light, 1.0f);
-  }
-};
-
 // The map's silhouette texels (the paper's boundary verification): a
 // covered texel is a silhouette texel when one of its 8 neighbours in the
 // face is uncovered or lies farther from the light by more than `gap` of
@@ -77,24 +67,11 @@ struct MapSilhouettes {
   float gap = 0.05f;
   std::array<const raster::Texture*, 1> sampledTextures() const { return {coords}; }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    const glm::vec4 c = coords->fetch(in.x, in.y);
-    bool edge = false;
-    if (c.a != 0.0f) {
-      const glm::vec3 q(c);
-      const float limit = glm::dot(q, q) * ((1.0f + gap) * (1.0f + gap));
-      for (int dy = -1; dy <= 1 && !edge; ++dy) {
-        for (int dx = -1; dx <= 1 && !edge; ++dx) {
-          const int i = in.x + dx, j = in.y + dy;
-          if ((dx == 0 && dy == 0) || i < 0 || j < 0 || i >= coords->width() ||
-              j >= coords->height()) {
-            continue;
-          }
-          const glm::vec4 n = coords->fetch(i, j);
-          const glm::vec3 nq(n);
-          edge = n.a == 0.0f || glm::dot(nq, nq) > limit;
-        }
-      }
-    }
+    const auto texel = [&](int i, int j) {
+      const glm::vec4 c = coords->fetch(i, j);
+      return std::pair{c.a != 0.0f, glm::vec3(c)};
+    };
+    const bool edge = silhouetteTexel(in.x, in.y, coords->width(), gap, texel);
     out.color[0] = glm::vec4(edge ? 1.0f : 0.0f);
   }
 };
@@ -120,17 +97,11 @@ struct FloodClassify {
 
   void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<2>& out) const {
     const glm::vec3 p(in.varyings[0], in.varyings[1], in.varyings[2]);
-    const int f = cubeFaceIndex(p - depth.light);
-    const std::array<float, 16>& m = depth.face_matrix[f];
-    float c[4];
-    for (int r = 0; r < 4; ++r)
-      c[r] = m[r] * p.x + m[4 + r] * p.y + m[8 + r] * p.z + m[12 + r];
-    const float x = (c[0] / c[3] * 0.5f + 0.5f) * static_cast<float>(depth.size);
-    const float y = (0.5f - c[1] / c[3] * 0.5f) * static_cast<float>(depth.size);
-    const float z = c[2] / c[3] * 0.5f + 0.5f;
-    const int i = std::clamp(static_cast<int>(std::floor(x)), 0, depth.size - 1);
-    const int j = std::clamp(static_cast<int>(std::floor(y)), 0, depth.size - 1);
-    const bool inner = !(z <= depth.faces[f]->fetch(i, j).r);
+    const CubeMapPoint<float> m = cubeMapPoint(depth.face_matrix, depth.size, depth.light, p);
+    const int f = m.face;
+    const int i = std::clamp(static_cast<int>(std::floor(m.x)), 0, depth.size - 1);
+    const int j = std::clamp(static_cast<int>(std::floor(m.y)), 0, depth.size - 1);
+    const bool inner = !(m.depth <= depth.faces[f]->fetch(i, j).r);
     out.color[0] = glm::vec4(p - depth.light, inner ? 2.0f : 1.0f);
     if (inner) {
       const glm::vec4 q = coords[f]->fetch(i, j);
@@ -161,12 +132,9 @@ struct FloodBoundary {
     out.color[0] = glm::vec4(0.0f);
     out.color[1] = glm::vec4(here.a == 2.0f ? 0.0f : 1.0f);
     if (here.a != 2.0f) return;
-    int laplacian = 0;  // of the lit image (1 lit, 0 otherwise): 8 x 0 minus the lit neighbours
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (dx != 0 || dy != 0) laplacian -= points->fetch(in.x + dx, in.y + dy).a == 1.0f;
+    const auto lit = [&](int x, int y) { return points->fetch(x, y).a == 1.0f; };
     const glm::vec4 occ = occluder->fetch(in.x, in.y);
-    if (laplacian >= 0 || occ.a == 0.0f || (verify && occ.a != 2.0f)) return;
+    if (!hasLitNeighbour(in.x, in.y, lit) || occ.a == 0.0f || (verify && occ.a != 2.0f)) return;
     float v = 0.0f;
     if (!coverage.visibility(*in.model, glm::vec3(here), glm::vec3(occ), true, v)) return;
     out.color[0] = glm::vec4(glm::vec3(occ), 1.0f);

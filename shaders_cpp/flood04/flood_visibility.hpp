@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -71,6 +72,39 @@ glm::vec<2, T> planeCoordinates(const glm::vec<3, T>& p, const glm::vec<3, T>& x
   const glm::vec<3, T> tv(T(1) + sign * n.x * n.x * a, sign * b, -sign * n.x);
   const glm::vec<3, T> bv(b, sign + n.y * n.y * a, -n.y);
   return glm::vec<2, T>(glm::dot(x, tv), glm::dot(x, bv)) / radius;
+}
+
+// The boundary test (the paper's Laplacian, -1 around +8, of the lit image
+// is negative at an unlit pixel exactly when a neighbour is lit): whether
+// one of pixel (x, y)'s 8 neighbours is lit; lit(u, v) says so for any
+// pixel, false off the image. One rule for the program, the readback's
+// counts and the twin.
+template <class Lit>
+bool hasLitNeighbour(int x, int y, const Lit& lit) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx)
+      if ((dx != 0 || dy != 0) && lit(x + dx, y + dy)) return true;
+  return false;
+}
+
+// The map's silhouette rule: a covered texel (i, j) of a size x size face
+// is a silhouette texel when one of its 8 neighbours in the face is
+// uncovered or lies farther from the light than (1 + gap) times its own
+// distance (compared squared). texel(u, v) gives (covered, q - Lc).
+template <class T, class Texel>
+bool silhouetteTexel(int i, int j, int size, T gap, const Texel& texel) {
+  const auto [covered, q] = texel(i, j);
+  if (!covered) return false;
+  const T limit = glm::dot(q, q) * ((T(1) + gap) * (T(1) + gap));
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int u = i + dx, v = j + dy;
+      if ((dx == 0 && dy == 0) || u < 0 || v < 0 || u >= size || v >= size) continue;
+      const auto [n_covered, nq] = texel(u, v);
+      if (!n_covered || glm::dot(nq, nq) > limit) return true;
+    }
+  }
+  return false;
 }
 
 // V of a pixel through one occluder point from the cap: inner pixels see

@@ -6,9 +6,12 @@
 // less work, and the twin splits the error.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
+#include "pipeline/frame/technique.hpp"
 #include "pipeline/geometry/deterministic_math.hpp"
+#include "pipeline/passes/cube_shadow_maps.hpp"
 #include "pipeline/reference/metrics.hpp"
 #include "pipeline/reference/reference.hpp"
 #include "pipeline/scene/camera.hpp"
@@ -18,6 +21,7 @@
 #include "raster/texel.hpp"
 #include "shaders_cpp/flood04/flood_visibility.hpp"
 #include "shaders_cpp/gpu_math.hpp"
+#include "shaders_cpp/shadow_map.hpp"
 #include "tests/pipeline/technique_render.hpp"
 #include "tests/pipeline/test_paths.hpp"
 
@@ -113,6 +117,46 @@ TEST(FloodFrame, TheEnlargedImageHoldsTheFrameMPixelsIn) {
   }
 }
 
+// The occluder maps are hard-sm's cube maps with a colour target added:
+// the depth bits are the depth-only maps' (hard-sm, pcf and accum keep
+// theirs), and each covered texel holds its occluder point relative to the
+// light, inside the face's 90-degree frustum.
+TEST(Flood04, OccluderCoordinatesLeaveTheMapsDepthAsItWas) {
+  const pipeline::Scene s = shipped("default");
+  const pipeline::SceneGeometry g = pipeline::buildSceneGeometry(s, 32, 32);
+  raster::Device device({.threads = 2});
+  raster::DepthStencilSurface ds(32, 32, raster::DepthFormat::D24_UNORM_S8_UINT);
+  raster::Framebuffer fb;
+  fb.depth_stencil = &ds;
+  raster::ColorSurface v(32, 32, raster::ColorFormat::R32F);
+  const pipeline::ParamValues params =
+      pipeline::resolveParams(pipeline::findTechnique("flood04")->info(), {}, {}, "test");
+  pipeline::PassLog log;
+  pipeline::VisibilityPass pass{s, g, 0, device, fb, v, params, log, nullptr};
+  pipeline::CubeShadowMapOptions o = pipeline::CubeShadowMapOptions::parse(params);
+  o.size = 64;
+  const glm::dvec3 light = s.lights[0].center;
+  const pipeline::CubeShadowMaps plain = pipeline::renderCubeShadowMaps(pass, light, o);
+  const raster::ColorFormat f = raster::ColorFormat::RGBA32F;
+  const pipeline::CubeShadowMaps coords = pipeline::renderCubeShadowMaps(pass, light, o, &f);
+  ASSERT_EQ(coords.coords.size(), 6u);
+  int covered = 0;
+  for (int face = 0; face < 6; ++face) {
+    for (int j = 0; j < 64; ++j) {
+      for (int i = 0; i < 64; ++i) {
+        const float d = plain.faces[face]->depthAt(i, j);
+        ASSERT_EQ(d, coords.faces[face]->depthAt(i, j)) << face << " " << i << " " << j;
+        const glm::vec4 q = raster::decodeTexel(f, coords.coords[face]->row(j) + 16 * i);
+        ASSERT_EQ(q.a != 0.0f, d < 1.0f) << face << " " << i << " " << j;
+        if (q.a == 0.0f) continue;
+        ++covered;
+        EXPECT_EQ(shaders::cubeFaceIndex(glm::vec3(q)), face);
+      }
+    }
+  }
+  EXPECT_GT(covered, 100);
+}
+
 // With no pass limit in reach the flood stops on its own, and says so; a
 // fixed count runs every pass. Drawing only the rectangle of the last
 // pass's new pixels gives the same bytes as full-screen passes, with fewer
@@ -130,6 +174,11 @@ TEST(Flood04, StopsWhenConvergedAndSkipsWhatCannotChange) {
   const std::vector<float> vf = testing_support::renderTechniqueV(
       s, "flood04", {{"passes", std::to_string(ran + 5)}, {"stop", "fixed"}}, 96, &fixed);
   EXPECT_EQ(testing_support::techniqueCounter(fixed, "passes_run"), ran + 5);
+  EXPECT_EQ(noteOf(fixed, "stop"), "fixed: " + std::to_string(ran + 5) + " passes");
+  const std::string list =
+      noteOf(fixed, "new_pixels_per_pass");  // one entry a pass, 0 past the end
+  EXPECT_EQ(static_cast<uint64_t>(std::count(list.begin(), list.end(), ',')), ran + 4) << list;
+  EXPECT_TRUE(list.ends_with(", 0, 0, 0, 0, 0, 0")) << list;
   EXPECT_EQ(vf, v);  // the extra passes found nothing to spread
   const std::vector<float> vfull = testing_support::renderTechniqueV(
       s, "flood04", {{"passes", "400"}, {"skip_unchanged", "false"}}, 96, &full);
@@ -183,6 +232,7 @@ TEST(Flood04, TheTwinRunsTheSameFloodInDouble) {
       testing_support::renderTechniqueV(s, "flood04", {{"arithmetic", "exact"}}, 128, &exact);
   EXPECT_EQ(testing_support::techniqueCounter(exact, "passes_run"),
             testing_support::techniqueCounter(emulated, "passes_run"));
+  EXPECT_EQ(noteOf(exact, "stop"), noteOf(emulated, "stop"));
   const std::vector<uint8_t> all(ve.size(), 1);
   const pipeline::VisibilityMetrics m = pipeline::compareVisibility(ve, vx, all);
   EXPECT_GT(m.receivers.differing, 0u);

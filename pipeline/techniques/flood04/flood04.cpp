@@ -61,6 +61,8 @@ std::vector<glm::vec4> rectQuad(const Rect& r, int w, int h) {
   return {a, b, c, a, c, d};
 }
 
+// Channel 3 of texel (x, y) as the format decodes it (the class, the
+// processed flag).
 float alphaAt(const raster::ColorSurface& s, int x, int y) {
   return raster::decodeTexel(s.format(), s.row(y) + x * raster::bytesPerPixel(s.format()))[3];
 }
@@ -143,8 +145,9 @@ void classify(VisibilityPass& pass, const FloodFrame& frame, const CubeShadowMap
   scope.end({{"points", b.points.get(), nullptr}, {"occluders", b.occluder.get(), nullptr}});
 }
 
-// The CPU's view of what a pass made (a readback, as an occlusion query
-// would give it): which pixels are processed, and the counts.
+// The CPU's view of what a pass made: a readback of the new state (inside
+// the flood pass's time; an occlusion query would give the count, not the
+// rectangle): which pixels are processed, and the counts.
 struct FloodProgress {
   int width = 0, height = 0;
   std::vector<uint8_t> receiver, processed;
@@ -202,22 +205,21 @@ FloodProgress readClasses(const FloodBuffers& b) {
     }
   }
   // Boundary candidates (inner, a lit neighbour) whose occluding texel is
-  // no silhouette texel: those the verification keeps from the flood.
+  // no silhouette texel: those the verification keeps from the flood
+  // (whether or not their line would meet the light).
+  const auto lit = [&](int u, int w) {
+    return u >= 0 && w >= 0 && u < p.width && w < p.height && alphaAt(*b.points, u, w) == 1.0f;
+  };
   for (int y = 0; y < p.height; ++y) {
     for (int x = 0; x < p.width; ++x) {
       if (alphaAt(*b.points, x, y) != 2.0f || alphaAt(*b.occluder, x, y) != 1.0f) continue;
-      bool lit = false;
-      for (int dy = -1; dy <= 1 && !lit; ++dy)
-        for (int dx = -1; dx <= 1 && !lit; ++dx) {
-          const int u = x + dx, w = y + dy;
-          lit = u >= 0 && w >= 0 && u < p.width && w < p.height && alphaAt(*b.points, u, w) == 1.0f;
-        }
-      p.boundary_unverified += lit;
+      p.boundary_unverified += shaders::hasLitNeighbour(x, y, lit);
     }
   }
   return p;
 }
 
+// A byte copy of one surface into another of its size and format (a blit).
 void copySurface(const raster::ColorSurface& from, raster::ColorSurface& to) {
   for (int y = 0; y < from.height(); ++y)
     std::memcpy(to.row(y), from.row(y), static_cast<size_t>(from.pitch()));
@@ -256,13 +258,7 @@ struct FloodRun {
   std::string why;
 };
 
-std::string perPassList(const std::vector<uint64_t>& counts) {
-  std::string s;
-  for (size_t i = 0; i < counts.size(); ++i)
-    s += (i ? ", " : "") + std::to_string(counts[i]);
-  return s.empty() ? "none" : s;
-}
-
+// The flood's counters and notes, into the open pass of the log.
 void record(VisibilityPass& pass, const FloodProgress& p, const FloodRun& run) {
   pass.log.count("passes_run", static_cast<uint64_t>(run.passes));
   pass.log.count("boundary_pixels", p.boundary);
@@ -270,7 +266,7 @@ void record(VisibilityPass& pass, const FloodProgress& p, const FloodRun& run) {
   pass.log.count("pixels_processed", p.processed_total);
   pass.log.count("pixels_evaluated", p.evaluated);
   pass.log.note("stop", run.why);
-  pass.log.note("new_pixels_per_pass", perPassList(p.new_per_pass));
+  pass.log.note("new_pixels_per_pass", floodPassList(p.new_per_pass));
 }
 
 // The flood-fill passes, ping-pong between the two pairs.
@@ -287,10 +283,7 @@ FloodRun floodPasses(VisibilityPass& pass, const FloodFrame& frame, const FloodB
   FloodRun run;
   int src = 0;
   for (int k = 0; k < o.passes; ++k) {
-    if (fresh.empty() && !o.fixed) {
-      run.why = "converged: no new line met the light in pass " + std::to_string(k);
-      break;
-    }
+    if (fresh.empty() && !o.fixed) break;
     const Rect r = o.skip ? fresh.grown(1, frame.width, frame.height) : whole;
     const int dst = 1 - src;
     // Pixels outside r are the same in both pairs only if the last pass's
@@ -308,19 +301,15 @@ FloodRun floodPasses(VisibilityPass& pass, const FloodFrame& frame, const FloodB
       const std::vector<glm::vec4> quad = rectQuad(r, frame.width, frame.height);
       pass.log.add(pass.device.draw(fb, raster::PipelineState{}, std::span<const glm::vec4>(quad),
                                     shaders::ClipPositionVertex{}, fs));
+      fresh = progress.take(*b.state[dst], r);
+    } else {
+      fresh = Rect{};
+      progress.new_per_pass.push_back(0);
     }
-    fresh = r.empty() ? Rect{} : progress.take(*b.state[dst], r);
     src = dst;
     run.passes = k + 1;
   }
-  if (run.why.empty()) {
-    run.why =
-        o.fixed
-            ? "fixed: " + std::to_string(o.passes) + " passes"
-            : "the pass limit " + std::to_string(o.passes) + " was reached with " +
-                  std::to_string(progress.new_per_pass.empty() ? 0 : progress.new_per_pass.back()) +
-                  " new pixels in the last pass";
-  }
+  run.why = floodStopNote(o, progress.new_per_pass);
   run.last = src;
   record(pass, progress, run);
   scope.end({{"state", b.state[src].get(), nullptr}, {"V", b.v[src].get(), nullptr}});

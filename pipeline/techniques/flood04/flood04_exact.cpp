@@ -9,6 +9,7 @@
 #include "pipeline/passes/surface_ids.hpp"
 #include "pipeline/techniques/flood04/flood_frame.hpp"
 #include "shaders_cpp/flood04/flood_visibility.hpp"
+#include "shaders_cpp/shadow_map.hpp"
 
 namespace pipeline {
 
@@ -44,32 +45,16 @@ ExactMap exactMap(const CubeShadowMaps& maps, const glm::dvec3& light, double ga
         m.q[f][t] = unproject(inv, i + 0.5, j + 0.5, m.depth[f][t], m.size, m.size) - light;
       }
     }
-    const double limit = (1.0 + gap) * (1.0 + gap);
-    for (int j = 0; j < m.size; ++j) {
-      for (int i = 0; i < m.size; ++i) {
-        const size_t t = static_cast<size_t>(j) * m.size + i;
-        if (!m.covered[f][t]) continue;
-        const double own = glm::dot(m.q[f][t], m.q[f][t]) * limit;
-        bool edge = false;
-        for (int dy = -1; dy <= 1 && !edge; ++dy)
-          for (int dx = -1; dx <= 1 && !edge; ++dx) {
-            const int u = i + dx, w = j + dy;
-            if ((dx == 0 && dy == 0) || u < 0 || w < 0 || u >= m.size || w >= m.size) continue;
-            const size_t nt = static_cast<size_t>(w) * m.size + u;
-            edge = !m.covered[f][nt] || glm::dot(m.q[f][nt], m.q[f][nt]) > own;
-          }
-        m.silhouette[f][t] = edge;
-      }
-    }
+    const auto texel = [&](int i, int j) {
+      const size_t t = static_cast<size_t>(j) * m.size + i;
+      return std::pair{m.covered[f][t] != 0, m.q[f][t]};
+    };
+    for (int j = 0; j < m.size; ++j)
+      for (int i = 0; i < m.size; ++i)
+        m.silhouette[f][static_cast<size_t>(j) * m.size + i] =
+            shaders::silhouetteTexel(i, j, m.size, gap, texel);
   }
   return m;
-}
-
-int faceOf(const glm::dvec3& d) {
-  const double ax = std::fabs(d.x), ay = std::fabs(d.y), az = std::fabs(d.z);
-  if (ax >= ay && ax >= az) return d.x >= 0.0 ? 0 : 1;
-  if (ay >= az) return d.y >= 0.0 ? 2 : 3;
-  return d.z >= 0.0 ? 4 : 5;
 }
 
 // One pixel of the enlarged image: 0 no receiver, 1 outer, 2 inner; p the
@@ -85,19 +70,14 @@ struct ExactPixel {
 
 void classifyExact(const ExactMap& m, const glm::dvec3& light, const glm::dvec3& world,
                    ExactPixel& px) {
-  const glm::dvec3 d = world - light;
-  const int f = faceOf(d);
-  const Mat4& vp = m.view_projection[f];
-  double c[4];
-  for (int r = 0; r < 4; ++r)
-    c[r] = vp[r] * world.x + vp[4 + r] * world.y + vp[8 + r] * world.z + vp[12 + r];
-  const double x = (c[0] / c[3] * 0.5 + 0.5) * m.size, y = (0.5 - c[1] / c[3] * 0.5) * m.size;
-  const double z = c[2] / c[3] * 0.5 + 0.5;
-  const int i = std::clamp(static_cast<int>(std::floor(x)), 0, m.size - 1);
-  const int j = std::clamp(static_cast<int>(std::floor(y)), 0, m.size - 1);
+  const shaders::CubeMapPoint<double> c =
+      shaders::cubeMapPoint(m.view_projection, m.size, light, world);
+  const int f = c.face;
+  const int i = std::clamp(static_cast<int>(std::floor(c.x)), 0, m.size - 1);
+  const int j = std::clamp(static_cast<int>(std::floor(c.y)), 0, m.size - 1);
   const size_t t = static_cast<size_t>(j) * m.size + i;
-  px.p = d;
-  px.cls = z <= m.depth[f][t] ? 1 : 2;
+  px.p = world - light;
+  px.cls = c.depth <= m.depth[f][t] ? 1 : 2;
   px.v = px.cls == 2 ? 0.0 : 1.0;
   if (px.cls == 2 && m.covered[f][t]) {
     px.has_q = true;
@@ -106,6 +86,7 @@ void classifyExact(const ExactMap& m, const glm::dvec3& light, const glm::dvec3&
   }
 }
 
+// V through q in double with the analytic cap; false when the line misses.
 bool exactVisibility(const glm::dvec3& p, const glm::dvec3& q, double radius, bool inner,
                      double& v) {
   const shaders::FloodLine<double> line = shaders::floodLine(p, q, radius);
@@ -114,6 +95,7 @@ bool exactVisibility(const glm::dvec3& p, const glm::dvec3& q, double radius, bo
   return true;
 }
 
+// The enlarged image's pixels, row-major; at() is null off the image.
 struct ExactImage {
   int width = 0, height = 0;
   std::vector<ExactPixel> px;
@@ -123,20 +105,20 @@ struct ExactImage {
   }
 };
 
+// The boundary rule of FloodBoundary in double: processes the boundary
+// pixels (all at once, after every pixel was judged); their number.
 uint64_t boundaryExact(ExactImage& img, double radius, bool verify) {
   std::vector<size_t> start;
+  const auto lit = [&](int u, int w) {
+    const ExactPixel* n = img.at(u, w);
+    return n != nullptr && n->cls == 1;
+  };
   for (int y = 0; y < img.height; ++y) {
     for (int x = 0; x < img.width; ++x) {
       ExactPixel& p = *img.at(x, y);
       if (p.cls != 2 || !p.has_q || (verify && !p.silhouette)) continue;
-      bool lit = false;
-      for (int dy = -1; dy <= 1 && !lit; ++dy)
-        for (int dx = -1; dx <= 1 && !lit; ++dx) {
-          const ExactPixel* n = img.at(x + dx, y + dy);
-          lit = (dx != 0 || dy != 0) && n != nullptr && n->cls == 1;
-        }
       double v = 0.0;
-      if (lit && exactVisibility(p.p, p.q, radius, true, v)) {
+      if (shaders::hasLitNeighbour(x, y, lit) && exactVisibility(p.p, p.q, radius, true, v)) {
         p.v = v;
         start.push_back(static_cast<size_t>(y) * img.width + x);
       }
@@ -150,8 +132,10 @@ uint64_t boundaryExact(ExactImage& img, double radius, bool verify) {
 }
 
 // One flood pass over every pixel (the same order and rule as FloodSpread);
-// the number of pixels it processed.
-uint64_t spreadExact(ExactImage& img, double radius) {
+// the number of pixels it processed. `evaluated` counts the unprocessed
+// receiver pixels that evaluated lines (every one beside a processed pixel:
+// the full-screen count, as with skip_unchanged=false).
+uint64_t spreadExact(ExactImage& img, double radius, uint64_t& evaluated) {
   struct Update {
     size_t i;
     glm::dvec3 q;
@@ -163,12 +147,13 @@ uint64_t spreadExact(ExactImage& img, double radius) {
       const ExactPixel& p = *img.at(x, y);
       if (p.processed || p.cls == 0) continue;
       const bool inner = p.cls == 2;
-      bool found = false;
+      bool found = false, near = false;
       Update best{static_cast<size_t>(y) * img.width + x, glm::dvec3(0.0), 0.0};
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dx = -1; dx <= 1; ++dx) {
           const ExactPixel* n = img.at(x + dx, y + dy);
           if ((dx == 0 && dy == 0) || n == nullptr || !n->processed) continue;
+          near = true;
           double v = 0.0;
           if (!exactVisibility(p.p, n->carried, radius, inner, v)) continue;
           if (!found || (inner ? v > best.v : v < best.v)) {
@@ -178,6 +163,7 @@ uint64_t spreadExact(ExactImage& img, double radius) {
           }
         }
       }
+      evaluated += near;
       if (found) updates.push_back(best);
     }
   }
@@ -210,12 +196,13 @@ void flood04ExactTwin(VisibilityPass& pass, const FloodOptions& o, double radius
         classifyExact(m, light, *p, *img.at(x, y));
 
   const uint64_t boundary = boundaryExact(img, radius, o.verify);
-  uint64_t processed = boundary, added = boundary;
-  int passes = 0;
-  for (; passes < o.passes; ++passes) {  // as floodPasses: stop once a pass added nothing
+  uint64_t processed = boundary, added = boundary, evaluated = 0;
+  std::vector<uint64_t> new_per_pass;
+  for (int k = 0; k < o.passes; ++k) {  // as floodPasses: stop once a pass added nothing
     if (added == 0 && !o.fixed) break;
-    added = spreadExact(img, radius);
+    added = spreadExact(img, radius, evaluated);
     processed += added;
+    new_per_pass.push_back(added);
   }
   for (int y = 0; y < pass.geometry.height; ++y) {
     float* row = reinterpret_cast<float*>(pass.visibility.row(y));
@@ -224,9 +211,12 @@ void flood04ExactTwin(VisibilityPass& pass, const FloodOptions& o, double radius
       if (p.cls != 0) row[x] = static_cast<float>(p.v);
     }
   }
-  pass.log.count("passes_run", static_cast<uint64_t>(passes));
+  pass.log.count("passes_run", new_per_pass.size());
   pass.log.count("boundary_pixels", boundary);
   pass.log.count("pixels_processed", processed);
+  pass.log.count("pixels_evaluated", evaluated);
+  pass.log.note("stop", floodStopNote(o, new_per_pass));
+  pass.log.note("new_pixels_per_pass", floodPassList(new_per_pass));
   twin.end({{"V", &pass.visibility, nullptr}});
 }
 

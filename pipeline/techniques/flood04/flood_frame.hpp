@@ -21,6 +21,8 @@ struct FloodFrame {
   std::unique_ptr<raster::DepthStencilSurface> own_depth;
 };
 
+// The camera's view-projection for a width x height image widened by
+// `margin` pixels on every side (clip x, y scaled).
 Mat4 enlargedViewProjection(const Mat4& view_projection, int width, int height, int margin);
 
 // Draws the enlarged prepass (logged as its own pass) when margin > 0.

@@ -74,4 +74,23 @@ FloodOptions FloodOptions::parse(const ParamValues& params, int width, int heigh
   return o;
 }
 
+std::string floodStopNote(const FloodOptions& o, const std::vector<uint64_t>& new_per_pass) {
+  const size_t ran = new_per_pass.size();
+  if (o.fixed) return "fixed: " + std::to_string(o.passes) + " passes";
+  if (ran < static_cast<size_t>(o.passes) || (ran > 0 && new_per_pass.back() == 0)) {
+    return "converged: no new line met the light in pass " + std::to_string(ran);
+  }
+  return "the pass limit " + std::to_string(o.passes) + " was reached with " +
+         std::to_string(new_per_pass.back()) + " new pixels in the last pass";
+}
+
+std::string floodPassList(const std::vector<uint64_t>& new_per_pass) {
+  std::string s;
+  for (size_t i = 0; i < new_per_pass.size(); ++i) {
+    if (i) s += ", ";
+    s += std::to_string(new_per_pass[i]);
+  }
+  return s.empty() ? "none" : s;
+}
+
 }  // namespace pipeline

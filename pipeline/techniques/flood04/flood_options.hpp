@@ -31,4 +31,11 @@ struct FloodOptions {
   static FloodOptions parse(const ParamValues& params, int width, int height);
 };
 
+// Why the flood stopped, for stats.json's `stop` note (the emulated passes
+// and the twin alike): `new_per_pass` holds the pixels each pass processed.
+std::string floodStopNote(const FloodOptions& options, const std::vector<uint64_t>& new_per_pass);
+
+// The new pixels of each pass as a list ("1823, 1404, ..."; "none").
+std::string floodPassList(const std::vector<uint64_t>& new_per_pass);
+
 }  // namespace pipeline
