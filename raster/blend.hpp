@@ -3,6 +3,7 @@
 // fragments; these functions are also the reference its tests compare with.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <glm/vec4.hpp>
 
@@ -103,6 +104,72 @@ inline float blendEquation(BlendOp op, float s, float sf, float d, float df, Den
       return s > d ? s : d;
   }
   return 0.0f;
+}
+
+// llvmpipe's float blend (Mesa 22.3.6, gallivm lp_build_blend and
+// lp_build_blend_soa, as the cross-check measures it; every operation's
+// inputs and result flushed under DAZ/FTZ when the model flushes). Per
+// channel, with the factors Fs, Fd and their values sf, df:
+//  - equal factors with ADD, SUBTRACT, REVERSE_SUBTRACT: (s op d) times the
+//    factor, one product instead of two;
+//  - otherwise s Fs op d Fd;
+// where a ZERO factor is the constant +0 and no multiplication, a ONE factor
+// the value itself, and an added (or subtracted) constant +0 is no
+// operation: ZERO/ZERO is +0 whatever s and d, ZERO/SRC_COLOR keeps the sign
+// of d sc = -0. MIN and MAX have ONE factors (Mesa's state tracker forces
+// them): min and max of the values. Newer gallivm also turns complementary
+// factors (X/ONE_MINUS_X) into a lerp; this llvmpipe keeps the two products
+// there (FloatBlend.EveryModeEqualsLlvmpipeUnderItsModel).
+// A value of the JIT code: a float, or the compile-time constant +0 or 1
+// that lp_build_mul and lp_build_add fold away.
+struct GallivmValue {
+  enum Kind : uint8_t { Value, Zero, One } kind = Value;
+  float v = 0.0f;
+  float value() const { return kind == Zero ? 0.0f : kind == One ? 1.0f : v; }
+};
+
+inline float blendGallivm(BlendOp op, BlendFactor fs, BlendFactor fd, float s, float sf, float d,
+                          float df, Denormals den) {
+  auto fl = [den](float x) { return applyDenormals(x, den); };
+  auto factor = [](BlendFactor f, float v) {
+    if (f == BlendFactor::Zero) return GallivmValue{GallivmValue::Zero};
+    if (f == BlendFactor::One) return GallivmValue{GallivmValue::One};
+    return GallivmValue{GallivmValue::Value, v};
+  };
+  auto mul = [&](GallivmValue a, GallivmValue b) {
+    if (a.kind == GallivmValue::Zero || b.kind == GallivmValue::Zero)
+      return GallivmValue{GallivmValue::Zero};
+    if (a.kind == GallivmValue::One) return b;
+    if (b.kind == GallivmValue::One) return a;
+    return GallivmValue{GallivmValue::Value, fl(fl(a.v) * fl(b.v))};
+  };
+  auto add = [&](GallivmValue a, GallivmValue b) {
+    if (a.kind == GallivmValue::Zero) return b;
+    if (b.kind == GallivmValue::Zero) return a;
+    return GallivmValue{GallivmValue::Value, fl(fl(a.value()) + fl(b.value()))};
+  };
+  auto subtract = [&](GallivmValue a, GallivmValue b) {
+    if (b.kind == GallivmValue::Zero) return a;
+    return GallivmValue{GallivmValue::Value, fl(fl(a.value()) - fl(b.value()))};
+  };
+  const GallivmValue S{GallivmValue::Value, s}, D{GallivmValue::Value, d};
+  const GallivmValue Fs = factor(fs, sf), Fd = factor(fd, df);
+  if (op == BlendOp::Min || op == BlendOp::Max) {
+    const float a = fl(s), b = fl(d);
+    return op == BlendOp::Min ? (a < b ? a : b) : (a > b ? a : b);
+  }
+  if (fs == fd) {
+    const GallivmValue r = op == BlendOp::Add        ? add(S, D)
+                           : op == BlendOp::Subtract ? subtract(S, D)
+                                                     : subtract(D, S);
+    return mul(r, Fs).value();
+  }
+  const GallivmValue ts = mul(S, Fs);
+  const GallivmValue td = mul(D, Fd);
+  const GallivmValue r = op == BlendOp::Add        ? add(ts, td)
+                         : op == BlendOp::Subtract ? subtract(ts, td)
+                                                   : subtract(td, ts);
+  return r.value();
 }
 
 // llvmpipe's 8-bit normalized multiply (gallivm lp_build_mul_norm):

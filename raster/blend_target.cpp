@@ -52,7 +52,13 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
         float sf = blendFactor(alpha ? b.src_alpha : b.src_color, c, src, dst, k);
         float df = blendFactor(alpha ? b.dst_alpha : b.dst_color, c, src, dst, k);
         if (unorm) sf = clamp01(sf), df = clamp01(df);
-        r[c] = blendEquation(alpha ? b.alpha_op : b.color_op, src[c], sf, dst[c], df, den);
+        const BlendOp op = alpha ? b.alpha_op : b.color_op;
+        if (!unorm && t.model.float_blend == FloatBlend::Gallivm) {
+          r[c] = blendGallivm(op, alpha ? b.src_alpha : b.src_color,
+                              alpha ? b.dst_alpha : b.dst_color, src[c], sf, dst[c], df, den);
+        } else {
+          r[c] = blendEquation(op, src[c], sf, dst[c], df, den);
+        }
         if (unorm) r[c] = clamp01(r[c]);
       }
     }

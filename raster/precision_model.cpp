@@ -19,9 +19,11 @@ PrecisionModel d3d11Model() {
 
 PrecisionModel llvmpipeModel() {
   PrecisionModel m;
-  m.unorm_rounding = UnormRounding::NearestEven;  // lp_build_clamped_float_to_unsigned_norm
-  m.unorm8_blend = Unorm8Blend::Integer;          // lp_build_mul_norm in 8-bit lanes
-  m.denormals = Denormals::FlushToZero;           // llvmpipe sets DAZ/FTZ in its JIT code
+  m.unorm_rounding = UnormRounding::NearestEven;       // lp_build_clamped_float_to_unsigned_norm
+  m.unorm8_blend = Unorm8Blend::Integer;               // lp_build_mul_norm in 8-bit lanes
+  m.denormals = Denormals::FlushToZero;                // llvmpipe sets DAZ/FTZ in its JIT code
+  m.half_rounding = HalfRounding::TowardZeroSaturate;  // its float -> half conversion
+  m.float_blend = FloatBlend::Gallivm;                 // lp_build_blend's simplified forms
   return m;
 }
 
@@ -46,6 +48,8 @@ std::string describe(const PrecisionModel& m) {
   s += m.unorm8_blend == Unorm8Blend::Float ? "float" : "integer";
   s += " integer_overflow=";
   s += m.integer_overflow == IntegerOverflow::Saturate ? "saturate" : "wrap";
+  s += " float_blend=";
+  s += m.float_blend == FloatBlend::Products ? "products" : "gallivm";
   s += " subtexel_bits=" + std::to_string(m.subtexel_bits);
   return s;
 }
@@ -58,6 +62,7 @@ void validateModel(const PrecisionModel& m) {
   if (static_cast<unsigned>(m.half_rounding) > 1) bad("half_rounding");
   if (static_cast<unsigned>(m.denormals) > 1) bad("denormals");
   if (static_cast<unsigned>(m.unorm8_blend) > 1) bad("unorm8_blend");
+  if (static_cast<unsigned>(m.float_blend) > 1) bad("float_blend");
   if (static_cast<unsigned>(m.integer_overflow) > 1) bad("integer_overflow");
   if (m.subtexel_bits > 16) bad("subtexel_bits (0..16)");
 }

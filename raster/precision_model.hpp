@@ -19,6 +19,11 @@ enum class HalfRounding : uint8_t { NearestEven, TowardZeroSaturate };
 enum class Denormals : uint8_t { Keep, FlushToZero };
 enum class Unorm8Blend : uint8_t { Float, Integer };  // Integer: llvmpipe's lp_build_mul_norm
 enum class IntegerOverflow : uint8_t { Saturate, Wrap };
+// How half and float targets blend: Products, the equation as written (two
+// products, each rounded, then the op); Gallivm, llvmpipe's simplified forms
+// (complementary factors as a fused lerp, equal factors factored out, ZERO
+// and ONE factors never multiplied; blend.hpp's blendGallivm).
+enum class FloatBlend : uint8_t { Products, Gallivm };
 
 struct PrecisionModel {
   UnormRounding unorm_rounding = UnormRounding::NearestEven;
@@ -26,6 +31,7 @@ struct PrecisionModel {
   Denormals denormals = Denormals::Keep;
   Unorm8Blend unorm8_blend = Unorm8Blend::Float;
   IntegerOverflow integer_overflow = IntegerOverflow::Saturate;
+  FloatBlend float_blend = FloatBlend::Products;
   uint8_t subtexel_bits = 8;
   bool operator==(const PrecisionModel&) const = default;
 };

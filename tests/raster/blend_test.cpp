@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 
+#include "raster/blend.hpp"
 #include "raster/texel.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
 
@@ -112,6 +113,42 @@ TEST(Blend, DenormalsKeptOrFlushedInFloatBlending) {
   drawOnce(t, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor),
            Solid{glm::vec4(0.5f)}, raster::d3d11Model());
   EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);
+}
+
+// llvmpipe's float blend (FloatBlend::Gallivm) by hand: a ZERO factor is no
+// product and a +0 term no addition, so ZERO/ZERO is +0 where the products
+// give -0 + -0 = -0, and ZERO/SRC_COLOR keeps d sc = -1 x +0 = -0 where the
+// products give +0 + -0 = +0; equal factors are factored out: SRC_COLOR/
+// SRC_COLOR with s = 0.33333334, d = 65519 is fl(fl(s + d) s) =
+// 21839.77734375 where fl(fl(s s) + fl(d s)) = 21839.779296875 (each
+// rounding worked in exact binary by hand, checked in double); MIN takes
+// the values as they are.
+TEST(Blend, GallivmFactorsOutEqualFactorsAndNeverMultipliesByZeroOrOne) {
+  using raster::BlendFactor;
+  using raster::BlendOp;
+  const auto D = raster::Denormals::FlushToZero;
+  const float neg0 = -0.0f;
+  EXPECT_TRUE(std::signbit(raster::blendEquation(BlendOp::Add, -1.0f, 0.0f, -65504.0f, 0.0f, D)));
+  const float zz = raster::blendGallivm(BlendOp::Add, BlendFactor::Zero, BlendFactor::Zero, -1.0f,
+                                        0.0f, -65504.0f, 0.0f, D);
+  EXPECT_EQ(std::bit_cast<uint32_t>(zz), 0u);
+  // ZERO/SRC_COLOR: sf = 0, df = s = +0.
+  EXPECT_FALSE(std::signbit(raster::blendEquation(BlendOp::Add, 0.0f, 0.0f, -1.0f, 0.0f, D)));
+  const float zs = raster::blendGallivm(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor,
+                                        0.0f, 0.0f, -1.0f, 0.0f, D);
+  EXPECT_EQ(std::bit_cast<uint32_t>(zs), std::bit_cast<uint32_t>(neg0));
+  const float s = 0.33333334f, d = 65519.0f;
+  EXPECT_EQ(raster::blendGallivm(BlendOp::Add, BlendFactor::SrcColor, BlendFactor::SrcColor, s, s,
+                                 d, s, D),
+            21839.77734375f);
+  EXPECT_EQ(raster::blendEquation(BlendOp::Add, s, s, d, s, D), 21839.779296875f);
+  // SUBTRACT with ONE/ONE factored: (s - d) x 1 is s - d, no product.
+  EXPECT_EQ(raster::blendGallivm(BlendOp::Subtract, BlendFactor::One, BlendFactor::One, 3.0f, 1.0f,
+                                 0.5f, 1.0f, D),
+            2.5f);
+  EXPECT_EQ(raster::blendGallivm(BlendOp::Min, BlendFactor::SrcColor, BlendFactor::DstColor, 3.0f,
+                                 3.0f, 0.5f, 0.5f, D),
+            0.5f);
 }
 
 TEST(Blend, NanAndSignedZeroRules) {
@@ -274,9 +311,12 @@ TEST(Blend, EveryFactorPerFormatClassMatchesTheScalarReference) {
           } else {
             const bool unorm = fi.kind == raster::ChannelKind::Unorm;
             for (int c = 0; c < fi.channels; ++c) {
+              const float sfv = raster::blendFactor(sf, c, src, dst, k),
+                          dfv = raster::blendFactor(df, c, src, dst, k);
               float r =
-                  raster::blendEquation(op, src[c], raster::blendFactor(sf, c, src, dst, k), dst[c],
-                                        raster::blendFactor(df, c, src, dst, k), model.denormals);
+                  !unorm && model.float_blend == raster::FloatBlend::Gallivm
+                      ? raster::blendGallivm(op, sf, df, src[c], sfv, dst[c], dfv, model.denormals)
+                      : raster::blendEquation(op, src[c], sfv, dst[c], dfv, model.denormals);
               if (unorm) r = r < 0.0f ? 0.0f : (r > 1.0f ? 1.0f : r);
               raster::encodeChannel(f, expect, c, r, model);
             }

@@ -136,4 +136,32 @@ TEST(PrecisionModel, PresetsAreNamedAndDistinct) {
   EXPECT_THROW(raster::validateModel(m), raster::InvalidArgument);
 }
 
+// Every preset's fields, as precision.md section 10 lists them.
+TEST(PrecisionModel, PresetFieldsAreTheDocumentedOnes) {
+  using namespace raster;
+  const PrecisionModel r = referenceModel(), d = d3d11Model(), l = llvmpipeModel();
+  EXPECT_EQ(r.unorm_rounding, UnormRounding::NearestEven);
+  EXPECT_EQ(r.half_rounding, HalfRounding::NearestEven);
+  EXPECT_EQ(r.denormals, Denormals::Keep);
+  EXPECT_EQ(r.unorm8_blend, Unorm8Blend::Float);
+  EXPECT_EQ(r.float_blend, FloatBlend::Products);
+  EXPECT_EQ(d.unorm_rounding, UnormRounding::AddHalfTruncate);
+  EXPECT_EQ(d.half_rounding, HalfRounding::TowardZeroSaturate);
+  EXPECT_EQ(d.denormals, Denormals::FlushToZero);
+  EXPECT_EQ(d.unorm8_blend, Unorm8Blend::Float);
+  EXPECT_EQ(d.float_blend, FloatBlend::Products);
+  EXPECT_EQ(l.unorm_rounding, UnormRounding::NearestEven);
+  EXPECT_EQ(l.half_rounding, HalfRounding::TowardZeroSaturate);
+  EXPECT_EQ(l.denormals, Denormals::FlushToZero);
+  EXPECT_EQ(l.unorm8_blend, Unorm8Blend::Integer);
+  EXPECT_EQ(l.float_blend, FloatBlend::Gallivm);
+  for (const PrecisionModel& m : {r, d, l}) {
+    EXPECT_EQ(m.integer_overflow, IntegerOverflow::Saturate);
+    EXPECT_EQ(m.subtexel_bits, 8);
+  }
+  PrecisionModel g = r;
+  g.float_blend = FloatBlend::Gallivm;
+  EXPECT_NE(describe(g).find("float_blend=gallivm"), std::string::npos) << describe(g);
+}
+
 }  // namespace

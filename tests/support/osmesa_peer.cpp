@@ -166,7 +166,15 @@ std::vector<uint8_t> OsMesaPeer::readColor() const {
   return px;  // GL row r is raster row r (y negated on input)
 }
 
+void OsMesaPeer::useHalfTarget() {
+  attachFloatTargets(1, GL_RGBA16F);
+}
+
 void OsMesaPeer::useFloatTarget(int count) {
+  attachFloatTargets(count, GL_RGBA32F);
+}
+
+void OsMesaPeer::attachFloatTargets(int count, unsigned internal_format) {
   GLuint fbo = 0, depth = 0;
   glGenFramebuffers(1, &fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, fbo);
@@ -175,7 +183,7 @@ void OsMesaPeer::useFloatTarget(int count) {
     GLuint color = 0;
     glGenRenderbuffers(1, &color);
     glBindRenderbuffer(GL_RENDERBUFFER, color);
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA32F, width_, height_);
+    glRenderbufferStorage(GL_RENDERBUFFER, internal_format, width_, height_);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0 + i, GL_RENDERBUFFER, color);
     buffers[i] = GL_COLOR_ATTACHMENT0 + i;
   }
@@ -185,7 +193,7 @@ void OsMesaPeer::useFloatTarget(int count) {
   glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH24_STENCIL8, width_, height_);
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_STENCIL_ATTACHMENT, GL_RENDERBUFFER, depth);
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error("OsMesaPeer: RGBA32F framebuffer incomplete");
+    throw std::runtime_error("OsMesaPeer: float framebuffer incomplete");
   }
   glClampColor(GL_CLAMP_READ_COLOR, GL_FALSE);
   glClampColor(GL_CLAMP_FRAGMENT_COLOR, GL_FALSE);
@@ -219,6 +227,12 @@ void OsMesaPeer::useFloatTarget(int count) {
 std::vector<float> OsMesaPeer::readColorFloat() const {
   std::vector<float> px(static_cast<size_t>(width_) * height_ * 4);
   glReadPixels(0, 0, width_, height_, GL_RGBA, GL_FLOAT, px.data());
+  return px;
+}
+
+std::vector<uint16_t> OsMesaPeer::readColorHalf() const {
+  std::vector<uint16_t> px(static_cast<size_t>(width_) * height_ * 4);
+  glReadPixels(0, 0, width_, height_, GL_RGBA, GL_HALF_FLOAT, px.data());
   return px;
 }
 

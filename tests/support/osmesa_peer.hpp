@@ -49,9 +49,12 @@ class OsMesaPeer {
   // (with its own D24S8) from now on; with count > 1 a GLSL program writes
   // the vertex colour to every attachment.
   void useFloatTarget(int count = 1);
-  std::vector<uint8_t> readColor() const;     // RGBA8, width*height*4
-  std::vector<float> readColorFloat() const;  // RGBA32F, width*height*4
-  std::vector<uint32_t> readDepth24() const;  // D24 values
+  // The same with RGBA16F attachments (GL_RGBA16F renderbuffers).
+  void useHalfTarget();
+  std::vector<uint8_t> readColor() const;       // RGBA8, width*height*4
+  std::vector<float> readColorFloat() const;    // RGBA32F, width*height*4
+  std::vector<uint16_t> readColorHalf() const;  // a half target's codes, width*height*4
+  std::vector<uint32_t> readDepth24() const;    // D24 values
   std::vector<uint8_t> readStencil() const;
 
   int width() const { return width_; }
@@ -59,6 +62,7 @@ class OsMesaPeer {
 
  private:
   struct Impl;
+  void attachFloatTargets(int count, unsigned internal_format);
   std::unique_ptr<Impl> impl_;
   std::vector<glm::vec4> flipped_;
   int width_, height_;

@@ -1,0 +1,229 @@
+// Blending into RGBA16F and RGBA32F against Mesa's llvmpipe, mode by mode:
+// every factor pair with ADD (144) and SUBTRACT, REVERSE_SUBTRACT, MIN and
+// MAX over 12 pairs each (192 modes). Each pixel of the target holds its own
+// destination and receives its own source, both drawn by both renderers as
+// one-pixel quads of flat colour (a first draw without blending writes the
+// destination, so its conversion into the format is checked too), from a
+// list of adversarial values: signed zeros, both widths' denormals, the half
+// overflow edges (65504, 65519, 65520), values between half codes, 2^24 and
+// its neighbours, large and small randoms. Under the llvmpipe preset every
+// stored bit must equal llvmpipe's. The suite runs a 64 x 64 target;
+// PENUMBRA_FULL_CROSSCHECK=1 runs 256 x 256 (every pair of listed values
+// and more randoms).
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "tests/support/osmesa_peer.hpp"
+#include "tests/support/raster_draw_helpers.hpp"
+
+namespace {
+
+using raster::BlendFactor;
+using raster::BlendOp;
+
+std::vector<float> adversarialValues() {
+  std::vector<float> v = {0.0f,        -0.0f,       1.0f,       -1.0f,    0.5f,         0.33333334f,
+                          65504.0f,    65519.0f,    65520.0f,   65536.0f, -65504.0f,    -65520.0f,
+                          0x1p-24f,    0x1p-25f,    0x1.8p-24f, 0x1p-14f, 0x1.ffcp-15f, 16777216.0f,
+                          16777218.0f, 16777214.0f, 1e-40f,     -1e-40f,  1.5e-39f,     1e30f,
+                          2050.0f,     32760.0f,    32764.0f,   0.1f,     3.0f,         1000.5f,
+                          2.0f,        0.25f,       0.75f,      4096.0f,  -0.33333334f};
+  return v;
+}
+
+struct Layout {
+  int size = 64;
+  std::vector<glm::vec4> dst, src;  // per pixel
+};
+
+// Pixel i's destination and source channels from the list (every pair of
+// values for channel 0, shifted per channel), then random values.
+Layout makeLayout(int size) {
+  const std::vector<float> vals = adversarialValues();
+  const size_t n = vals.size();
+  testing_support::Pcg32 rng(7);
+  auto random = [&] {
+    const float u = static_cast<float>(rng.next() >> 8) / 16777216.0f;
+    const uint32_t kind = rng.next() % 3;
+    return kind == 0 ? u : kind == 1 ? (u - 0.5f) * 140000.0f : (u - 0.5f) * 4.0f;
+  };
+  Layout l;
+  l.size = size;
+  const size_t pixels = static_cast<size_t>(size) * size;
+  for (size_t i = 0; i < pixels; ++i) {
+    glm::vec4 d, s;
+    for (int c = 0; c < 4; ++c) {
+      if (i < n * n) {
+        d[c] = vals[(i % n + 7 * c) % n];
+        s[c] = vals[(i / n + 3 * c) % n];
+      } else {
+        d[c] = random();
+        s[c] = random();
+      }
+    }
+    // llvmpipe interpolates a flat colour as a0 + dadx x + dady y under
+    // DAZ/FTZ, which turns -0 and denormals into +0: such values reach a
+    // target through blending here, not through vertex colours.
+    for (int c = 0; c < 4; ++c) {
+      if (d[c] == 0.0f || std::fabs(d[c]) < 0x1p-126f) d[c] = 0.0f;
+      if (s[c] == 0.0f || std::fabs(s[c]) < 0x1p-126f) s[c] = 0.0f;
+    }
+    l.dst.push_back(d);
+    l.src.push_back(s);
+  }
+  return l;
+}
+
+struct PixelQuads {
+  std::vector<glm::vec4> clip, color;
+  std::vector<uint32_t> indices;
+};
+
+PixelQuads pixelQuads(const Layout& l, const std::vector<glm::vec4>& colors) {
+  PixelQuads q;
+  for (int y = 0; y < l.size; ++y) {
+    for (int x = 0; x < l.size; ++x) {
+      const uint32_t b = static_cast<uint32_t>(q.clip.size());
+      for (glm::vec2 p :
+           {glm::vec2(x, y), glm::vec2(x + 1, y), glm::vec2(x + 1, y + 1), glm::vec2(x, y + 1)}) {
+        q.clip.push_back(testing_support::windowToClip(p, 0.0f, 1.0f, l.size, l.size));
+        q.color.push_back(colors[static_cast<size_t>(y) * l.size + x]);
+      }
+      q.indices.insert(q.indices.end(), {b, b + 1, b + 2, b, b + 2, b + 3});
+    }
+  }
+  return q;
+}
+
+void drawOurs(raster::Device& d, raster::ColorSurface& target, const raster::PipelineState& s,
+              const PixelQuads& q) {
+  raster::Framebuffer fb;
+  fb.color[0] = &target;
+  std::vector<shaders::ColoredVertex> v;
+  for (size_t i = 0; i < q.clip.size(); ++i)
+    v.push_back({q.clip[i], q.color[i]});
+  d.draw(fb, s, std::span<const shaders::ColoredVertex>(v), std::span<const uint32_t>(q.indices),
+         shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
+}
+
+struct Mode {
+  BlendOp op;
+  BlendFactor src, dst;
+};
+
+std::vector<Mode> everyMode() {
+  std::vector<Mode> modes;
+  for (int s = 0; s < 12; ++s)
+    for (int d = 0; d < 12; ++d)
+      modes.push_back({BlendOp::Add, static_cast<BlendFactor>(s), static_cast<BlendFactor>(d)});
+  for (const BlendOp op :
+       {BlendOp::Subtract, BlendOp::ReverseSubtract, BlendOp::Min, BlendOp::Max}) {
+    for (int k = 0; k < 12; ++k)
+      modes.push_back(
+          {op, static_cast<BlendFactor>(k), static_cast<BlendFactor>((k * 5 + 3) % 12)});
+  }
+  return modes;
+}
+
+// The stored bits of every channel, ours and llvmpipe's, for one mode.
+struct Bits {
+  std::vector<uint32_t> ours, theirs;
+};
+
+Bits blendBoth(const Layout& l, raster::ColorFormat format, const Mode& m,
+               const raster::PrecisionModel& model) {
+  raster::PipelineState write, blend;
+  blend.blend[0] = {true, m.op, m.op, m.src, m.dst, m.src, m.dst};
+  blend.blend_constant = {0.3f, 0.7f, 2.0f, 0.5f};
+  const PixelQuads dq = pixelQuads(l, l.dst), sq = pixelQuads(l, l.src);
+  raster::ColorSurface ours(l.size, l.size, format);
+  ours.clearColor(glm::vec4(0.0f));
+  raster::Device d({.threads = 2, .precision = model});
+  drawOurs(d, ours, write, dq);
+  drawOurs(d, ours, blend, sq);
+  peer::OsMesaPeer gl(l.size, l.size);
+  if (format == raster::ColorFormat::RGBA16F) {
+    gl.useHalfTarget();
+  } else {
+    gl.useFloatTarget();
+  }
+  const uint8_t zero[4] = {0, 0, 0, 0};
+  gl.clear(zero, 1.0f, 0);
+  gl.draw(write, dq.clip, dq.color, dq.indices);
+  gl.draw(blend, sq.clip, sq.color, sq.indices);
+  gl.finish();
+  Bits b;
+  const size_t values = static_cast<size_t>(l.size) * l.size * 4;
+  if (format == raster::ColorFormat::RGBA16F) {
+    const std::vector<uint16_t> t = gl.readColorHalf();
+    for (size_t i = 0; i < values; ++i) {
+      uint16_t o;
+      std::memcpy(&o, ours.bytes().data() + 2 * i, 2);
+      b.ours.push_back(o);
+      b.theirs.push_back(t[i]);
+    }
+  } else {
+    const std::vector<float> t = gl.readColorFloat();
+    for (size_t i = 0; i < values; ++i) {
+      uint32_t o;
+      std::memcpy(&o, ours.bytes().data() + 4 * i, 4);
+      b.ours.push_back(o);
+      b.theirs.push_back(std::bit_cast<uint32_t>(t[i]));
+    }
+  }
+  return b;
+}
+
+int crosscheckSize() {
+  const char* full = std::getenv("PENUMBRA_FULL_CROSSCHECK");
+  return full != nullptr && std::string(full) == "1" ? 256 : 64;
+}
+
+class FloatBlend : public ::testing::TestWithParam<raster::ColorFormat> {};
+
+TEST_P(FloatBlend, EveryModeEqualsLlvmpipeUnderItsModel) {
+  const Layout l = makeLayout(crosscheckSize());
+  size_t differing = 0, modes_differing = 0, values = 0;
+  std::string first;
+  for (const Mode& m : everyMode()) {
+    const Bits b = blendBoth(l, GetParam(), m, raster::llvmpipeModel());
+    size_t here = 0;
+    for (size_t i = 0; i < b.ours.size(); ++i) {
+      if (b.ours[i] == b.theirs[i]) continue;
+      if (here++ == 0 && first.size() < 2000) {
+        const size_t px = i / 4;
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "op %d src %d dst %d pixel %zu ch %zu: dst %.9g src %.9g -> ours 0x%x "
+                      "llvmpipe 0x%x\n",
+                      static_cast<int>(m.op), static_cast<int>(m.src), static_cast<int>(m.dst), px,
+                      i % 4, static_cast<double>(l.dst[px][i % 4]),
+                      static_cast<double>(l.src[px][i % 4]), b.ours[i], b.theirs[i]);
+        first += line;
+      }
+    }
+    differing += here;
+    modes_differing += here != 0;
+    values += b.ours.size();
+  }
+  EXPECT_EQ(differing, 0u) << differing << " of " << values << " values differ in "
+                           << modes_differing << " modes; first of each:\n"
+                           << first;
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, FloatBlend,
+                         ::testing::Values(raster::ColorFormat::RGBA16F,
+                                           raster::ColorFormat::RGBA32F),
+                         [](const auto& info) {
+                           return info.param == raster::ColorFormat::RGBA16F
+                                      ? std::string("Rgba16f")
+                                      : std::string("Rgba32f");
+                         });
+
+}  // namespace
