@@ -16,16 +16,12 @@ namespace {
 using raster::BlendFactor;
 using raster::BlendOp;
 
-struct Quads {
-  std::vector<glm::vec4> clip, color;
-  std::vector<uint32_t> indices;
-};
-
 // Overlapping axis-aligned quads of flat random colour. unit: colours are
 // multiples of 1/255 (else any float in [0, 1], or [0, 4] for float targets).
-Quads randomQuads(uint64_t seed, int w, int h, int count, float max_value, bool unit) {
+testing_support::ColoredQuads randomQuads(uint64_t seed, int w, int h, int count, float max_value,
+                                          bool unit) {
   testing_support::Pcg32 rng(seed);
-  Quads q;
+  testing_support::ColoredQuads q;
   for (int i = 0; i < count; ++i) {
     const float x0 = rng.fixedCoord(0, 0.7f * w), y0 = rng.fixedCoord(0, 0.7f * h);
     const float x1 = x0 + rng.fixedCoord(4, 0.5f * w), y1 = y0 + rng.fixedCoord(4, 0.5f * h);
@@ -45,17 +41,6 @@ Quads randomQuads(uint64_t seed, int w, int h, int count, float max_value, bool 
   return q;
 }
 
-void drawOurs(raster::Device& d, raster::ColorSurface& target, const raster::PipelineState& s,
-              const Quads& q) {
-  raster::Framebuffer fb;
-  fb.color[0] = &target;
-  std::vector<shaders::ColoredVertex> v;
-  for (size_t i = 0; i < q.clip.size(); ++i)
-    v.push_back({q.clip[i], q.color[i]});
-  d.draw(fb, s, std::span<const shaders::ColoredVertex>(v), std::span<const uint32_t>(q.indices),
-         shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
-}
-
 struct Mode {
   const char* name;
   BlendFactor src, dst;
@@ -68,7 +53,7 @@ TEST_P(BlendRgba8, EveryByteEqualsLlvmpipeUnderItsModel) {
   const Mode mode = GetParam();
   for (bool unit : {true, false}) {
     for (uint64_t seed = 1; seed <= 3; ++seed) {
-      const Quads q = randomQuads(seed, w, h, 40, 1.0f, unit);
+      const testing_support::ColoredQuads q = randomQuads(seed, w, h, 40, 1.0f, unit);
       raster::PipelineState s;
       s.blend[0] = {true, BlendOp::Add, BlendOp::Add, mode.src, mode.dst, mode.src, mode.dst};
       raster::ColorSurface ours(w, h);
@@ -79,13 +64,13 @@ TEST_P(BlendRgba8, EveryByteEqualsLlvmpipeUnderItsModel) {
       const uint8_t clear[4] = {30, 60, 90, 120};
       gl.clear(clear, 1.0f, 0);
       for (size_t i = 0; i < q.indices.size(); i += 6) {
-        Quads one;
+        testing_support::ColoredQuads one;
         for (int k = 0; k < 4; ++k) {
           one.clip.push_back(q.clip[q.indices[i] + k]);
           one.color.push_back(q.color[q.indices[i] + k]);
         }
         one.indices = {0, 1, 2, 0, 2, 3};
-        drawOurs(d, ours, s, one);
+        testing_support::drawColoredQuads(d, ours, s, one);
         gl.draw(s, one.clip, one.color, one.indices);
       }
       gl.finish();
@@ -116,13 +101,13 @@ INSTANTIATE_TEST_SUITE_P(Modes, BlendRgba8,
 
 TEST(BlendRgba32f, AdditiveEqualsLlvmpipeBitForBit) {
   const int w = 128, h = 128;
-  const Quads q = randomQuads(9, w, h, 60, 4.0f, false);
+  const testing_support::ColoredQuads q = randomQuads(9, w, h, 60, 4.0f, false);
   raster::PipelineState s;
   s.blend[0] = raster::BlendState::additive();
   raster::ColorSurface ours(w, h, raster::ColorFormat::RGBA32F);
   ours.clearColor(glm::vec4(0.0f));
   raster::Device d({.threads = 2, .precision = raster::llvmpipeModel()});
-  drawOurs(d, ours, s, q);
+  testing_support::drawColoredQuads(d, ours, s, q);
   peer::OsMesaPeer gl(w, h);
   gl.useFloatTarget();
   const uint8_t zero[4] = {0, 0, 0, 0};

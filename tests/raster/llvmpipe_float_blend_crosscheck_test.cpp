@@ -80,13 +80,8 @@ Layout makeLayout(int size) {
   return l;
 }
 
-struct PixelQuads {
-  std::vector<glm::vec4> clip, color;
-  std::vector<uint32_t> indices;
-};
-
-PixelQuads pixelQuads(const Layout& l, const std::vector<glm::vec4>& colors) {
-  PixelQuads q;
+testing_support::ColoredQuads pixelQuads(const Layout& l, const std::vector<glm::vec4>& colors) {
+  testing_support::ColoredQuads q;
   for (int y = 0; y < l.size; ++y) {
     for (int x = 0; x < l.size; ++x) {
       const uint32_t b = static_cast<uint32_t>(q.clip.size());
@@ -99,17 +94,6 @@ PixelQuads pixelQuads(const Layout& l, const std::vector<glm::vec4>& colors) {
     }
   }
   return q;
-}
-
-void drawOurs(raster::Device& d, raster::ColorSurface& target, const raster::PipelineState& s,
-              const PixelQuads& q) {
-  raster::Framebuffer fb;
-  fb.color[0] = &target;
-  std::vector<shaders::ColoredVertex> v;
-  for (size_t i = 0; i < q.clip.size(); ++i)
-    v.push_back({q.clip[i], q.color[i]});
-  d.draw(fb, s, std::span<const shaders::ColoredVertex>(v), std::span<const uint32_t>(q.indices),
-         shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
 }
 
 struct Mode {
@@ -141,12 +125,12 @@ Bits blendBoth(const Layout& l, raster::ColorFormat format, const Mode& m,
   raster::PipelineState write, blend;
   blend.blend[0] = {true, m.op, m.op, m.src, m.dst, m.src, m.dst};
   blend.blend_constant = {0.3f, 0.7f, 2.0f, 0.5f};
-  const PixelQuads dq = pixelQuads(l, l.dst), sq = pixelQuads(l, l.src);
+  const testing_support::ColoredQuads dq = pixelQuads(l, l.dst), sq = pixelQuads(l, l.src);
   raster::ColorSurface ours(l.size, l.size, format);
   ours.clearColor(glm::vec4(0.0f));
   raster::Device d({.threads = 2, .precision = model});
-  drawOurs(d, ours, write, dq);
-  drawOurs(d, ours, blend, sq);
+  testing_support::drawColoredQuads(d, ours, write, dq);
+  testing_support::drawColoredQuads(d, ours, blend, sq);
   peer::OsMesaPeer gl(l.size, l.size);
   if (format == raster::ColorFormat::RGBA16F) {
     gl.useHalfTarget();

@@ -28,6 +28,25 @@ struct Target {
   raster::Framebuffer fb;
 };
 
+// Triangles of flat per-vertex colour, as both our device and the OsMesa
+// peer draw them (the blend cross-checks).
+struct ColoredQuads {
+  std::vector<glm::vec4> clip, color;
+  std::vector<uint32_t> indices;
+};
+
+// One draw of `q` into `target` with InterpolatedColor.
+inline void drawColoredQuads(raster::Device& d, raster::ColorSurface& target,
+                             const raster::PipelineState& s, const ColoredQuads& q) {
+  raster::Framebuffer fb;
+  fb.color[0] = &target;
+  std::vector<shaders::ColoredVertex> v;
+  for (size_t i = 0; i < q.clip.size(); ++i)
+    v.push_back({q.clip[i], q.color[i]});
+  d.draw(fb, s, std::span<const shaders::ColoredVertex>(v), std::span<const uint32_t>(q.indices),
+         shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
+}
+
 // Stencil INCR_WRAP on both faces, no depth test: the stencil is a coverage count.
 inline raster::PipelineState coverageCountState() {
   raster::PipelineState s;
