@@ -38,6 +38,11 @@ add_library(penumbra_pipeline
   techniques/flood04/flood04_exact.cpp
   techniques/flood04/flood_frame.cpp
   techniques/flood04/flood_options.cpp
+  techniques/ssoc07/distortion_edges.cpp
+  techniques/ssoc07/ssoc07.cpp
+  techniques/ssoc07/ssoc07_exact.cpp
+  techniques/ssoc07/ssoc_cube.cpp
+  techniques/ssoc07/ssoc_options.cpp
   techniques/wedge02/penumbra_wedges.cpp
   techniques/wedge02/wedge02.cpp
   techniques/wedge02/wedge02_exact.cpp

@@ -31,28 +31,39 @@ int cubeFaceIndex(const glm::vec<3, T>& d) {
 }
 
 // Where point p falls in the cube map around `light`: its face, its texel
-// coordinates (x right, y down, in texels of a size x size face) and its
-// window depth (GL depth range [0, 1]), through the face's column-major
-// view-projection `m` (each product rounded: -ffp-contract=off). In T: float
-// in the programs, double in the twins.
+// coordinates (x right, y down, in texels of a size x size face), its window
+// depth (GL depth range [0, 1]), its normalized device coordinates and its
+// clip w (the view depth along the face's axis), through the face's
+// column-major view-projection `m` (each product rounded: -ffp-contract=off).
+// In T: float in the programs, double in the twins. cubeFacePoint projects
+// into a given face (ssoc07's lookups past a face's edge).
 template <class T>
 struct CubeMapPoint {
   int face = 0;
   T x = 0, y = 0, depth = 0;
+  T ndc_x = 0, ndc_y = 0, w = 0;
 };
 template <class T, class Matrices>
-CubeMapPoint<T> cubeMapPoint(const Matrices& face_matrix, int size, const glm::vec<3, T>& light,
-                             const glm::vec<3, T>& p) {
+CubeMapPoint<T> cubeFacePoint(const Matrices& face_matrix, int size, int face,
+                              const glm::vec<3, T>& p) {
   CubeMapPoint<T> q;
-  q.face = cubeFaceIndex(p - light);
-  const auto& m = face_matrix[q.face];
+  q.face = face;
+  const auto& m = face_matrix[face];
   T c[4];
   for (int r = 0; r < 4; ++r)
     c[r] = T(m[r]) * p.x + T(m[4 + r]) * p.y + T(m[8 + r]) * p.z + T(m[12 + r]);
-  q.x = (c[0] / c[3] * T(0.5) + T(0.5)) * static_cast<T>(size);
-  q.y = (T(0.5) - c[1] / c[3] * T(0.5)) * static_cast<T>(size);
+  q.ndc_x = c[0] / c[3];
+  q.ndc_y = c[1] / c[3];
+  q.w = c[3];
+  q.x = (q.ndc_x * T(0.5) + T(0.5)) * static_cast<T>(size);
+  q.y = (T(0.5) - q.ndc_y * T(0.5)) * static_cast<T>(size);
   q.depth = c[2] / c[3] * T(0.5) + T(0.5);
   return q;
+}
+template <class T, class Matrices>
+CubeMapPoint<T> cubeMapPoint(const Matrices& face_matrix, int size, const glm::vec<3, T>& light,
+                             const glm::vec<3, T>& p) {
+  return cubeFacePoint(face_matrix, size, cubeFaceIndex(p - light), p);
 }
 
 struct CubeShadowLookup {

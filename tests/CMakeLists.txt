@@ -35,6 +35,7 @@ add_executable(pipeline_tests
   pipeline/cli_test.cpp
   pipeline/dcs08_test.cpp
   pipeline/flood04_test.cpp
+  pipeline/ssoc07_test.cpp
   pipeline/deterministic_math_test.cpp
   pipeline/exact_twin_test.cpp
   pipeline/geometry_test.cpp

@@ -42,6 +42,8 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
   far = far * 1.01 + 1e-3;
   CubeShadowMaps maps;
   maps.size = options.size;
+  maps.near = options.near;
+  maps.far = far;
   raster::PipelineState st;
   st.depth_stencil.depth_test = true;
   st.depth_stencil.depth_write = true;

@@ -2,7 +2,7 @@
 // 90-degree faces (every direction covered, no fitting to fail) rendered from
 // the casters with slope-scaled depth bias into D24 or D32F, and the lookup
 // program that compares against them (shaders_cpp/shadow_map.hpp). Used by
-// hard-sm, pcf and accum.
+// hard-sm, pcf, accum, flood04 and ssoc07.
 #pragma once
 
 #include <array>
@@ -37,6 +37,7 @@ struct CubeShadowMaps {
   std::array<std::array<float, 16>, 6> matrices{};            // as the programs use them
   std::array<Mat4, 6> view_projections{};                     // the same in double (the twins)
   int size = 0;
+  double near = 0.0, far = 0.0;  // the faces' planes (world units, from the light)
 };
 CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,
                                     const CubeShadowMapOptions& options,

@@ -8,6 +8,7 @@
 #include "pipeline/techniques/hard_sm/hard_sm.hpp"
 #include "pipeline/techniques/hard_sv/hard_sv.hpp"
 #include "pipeline/techniques/none/none.hpp"
+#include "pipeline/techniques/ssoc07/ssoc07.hpp"
 #include "pipeline/techniques/ssv03/ssv03.hpp"
 #include "pipeline/techniques/wedge02/wedge02.hpp"
 
@@ -24,6 +25,7 @@ const std::vector<std::unique_ptr<Technique>>& techniques() {
     v.push_back(std::make_unique<PenumbraWedges2002>());
     v.push_back(std::make_unique<SoftShadowVolumes2003>());
     v.push_back(std::make_unique<FloodFill2004>());
+    v.push_back(std::make_unique<SoftShadowOcclusionCamera2007>());
     v.push_back(std::make_unique<DepthComplexitySampling2008>());
     return v;
   }();

@@ -260,6 +260,42 @@ void writeShapeScenes(const std::string& out) {
                   "three spheres and a plate under a sphere light of radius 0.8, wider than "
                   "each caster: the single-sample-point artifact at its largest",
                   spheres_plate_objects, sphereLight(0.8)));
+  // The 2007 occlusion-camera paper's failure cases (its section 6): small
+  // concavities (a fork's tines, gaps narrower than the penumbrae) and
+  // heavily overlapping distortion regions (a grille under a wide light).
+  json fork = json::array({object(
+      "handle", "box", {{"scale", vec(0.36, 0.015, 0.4)}, {"translate", vec(0.0, 0.6, 0.5)}},
+      vec(0.75, 0.75, 0.8))});
+  for (int k = 0; k < 4; ++k) {
+    fork.push_back(object(
+        "tine" + std::to_string(k), "box",
+        {{"scale", vec(0.03, 0.015, 0.45)}, {"translate", vec(-0.135 + 0.09 * k, 0.6, 0.075)}},
+        vec(0.75, 0.75, 0.8)));
+  }
+  fork.push_back(ground());
+  writeJson(out + "/scenes/fork.json",
+            scene("fork",
+                  "a fork's four tines and handle over the ground: concavities 0.06 wide "
+                  "under penumbrae about 0.1 wide, where several penumbrae meet in a small "
+                  "region (the 2007 occlusion-camera paper's Figure 12)",
+                  fork));
+  json grille = json::array();
+  for (int k = 0; k < 7; ++k) {
+    const double c = -0.36 + 0.12 * k;
+    grille.push_back(object("bar_x" + std::to_string(k), "box",
+                            {{"scale", vec(0.8, 0.02, 0.02)}, {"translate", vec(0.0, 0.8, c)}},
+                            vec(0.6, 0.5, 0.4)));
+    grille.push_back(object("bar_z" + std::to_string(k), "box",
+                            {{"scale", vec(0.02, 0.02, 0.8)}, {"translate", vec(c, 0.82, 0.0)}},
+                            vec(0.4, 0.5, 0.6)));
+  }
+  grille.push_back(ground());
+  writeJson(out + "/scenes/grille.json",
+            scene("grille",
+                  "a grille of 14 thin bars under a sphere light of radius 0.5: every "
+                  "ground point lies in several bars' penumbrae, the distortion regions "
+                  "overlap heavily",
+                  grille, sphereLight(0.5)));
   writeJson(out + "/scenes/acute.json",
             scene("acute",
                   "a thin triangle with an 8 degree apex: wedges around an acute "

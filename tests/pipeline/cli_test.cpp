@@ -321,6 +321,14 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
                  "table_size: must be an integer in [4, 2048], got 3");
   expectBadInput("render " + scene + " --size 64x64 --technique flood04 --set margin=4090",
                  "flood04 margin 4090: the enlarged image 8244x8244 is larger than 8192 on a side");
+  expectBadInput("render " + scene + " --technique ssoc07 --set chain=0",
+                 "chain: must be an integer in [1, 7], got 0");
+  expectBadInput("render " + scene + " --technique ssoc07 --set bias=-0.1",
+                 "bias: must be in [0.0, 10.0], got -0.1");
+  expectBadInput("render " + scene + " --technique ssoc07 --set map_size=8",
+                 "map_size: must be an integer in [16, 4096], got 8");
+  expectBadInput("render " + scene + " --technique ssoc07 --set maps=three",
+                 "'three' is not one of");
   expectBadInput("reference " + scene + " --light 1 --size 8x8",
                  "--light 1: the scene has 1 light(s), 0 to 0");
   expectBadInput("render " + variant("sphere_emission", "\"radius\": 0.3",

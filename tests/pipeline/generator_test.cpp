@@ -34,10 +34,10 @@ TEST(Generator, ReproducesEveryShippedFile) {
           << "the generator writes " << e.path().filename() << ", which is not committed";
     }
   }
-  // 9 meshes; 21 scene files: 16 scenes (textured, textured_rgb, animated,
-  // stacked, disk, translucent, false_boundary and wide_light among them)
-  // and 5 emission images.
-  EXPECT_EQ(compared, 9 + 21);
+  // 9 meshes; 23 scene files: 18 scenes (textured, textured_rgb, animated,
+  // stacked, disk, translucent, false_boundary, wide_light, fork and grille
+  // among them) and 5 emission images.
+  EXPECT_EQ(compared, 9 + 23);
 }
 
 }  // namespace

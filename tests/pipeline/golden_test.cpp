@@ -253,7 +253,7 @@ TEST(GoldenManifest, MatrixExpandsToEveryTechniqueOnEveryScene) {
   size_t named = 0;
   for (const pipeline::GoldenCase& c : cases)
     named += c.name.substr(c.name.find('.') + 1) != c.technique;
-  EXPECT_EQ(named, 96u);
+  EXPECT_EQ(named, 106u);
   EXPECT_EQ(cases.size() - named, 10u * pipeline::techniques().size());
   EXPECT_EQ(cases[1].name, "default.hard-sv");
   EXPECT_EQ(cases[1].width, 128);
