@@ -14,7 +14,8 @@
 // n disjoint slices of the jobs; `--merge FILES` combines results.json files.
 //
 // Sweep file: {"scenes": ["../data/scenes/default.json", ...] (relative to
-// the sweep file), "sizes": [[512, 512]], "runs": 5, "warmup": 1,
+// the sweep file; an entry {"path": ..., "light_radius": R} sets every
+// sphere and disk light's radius, the scene named NAME_rR), "sizes": [[512, 512]], "runs": 5, "warmup": 1,
 // "reference_samples": 1024, "threads": 0,
 // "configs": [{"technique": "pcf", "set": {"kernel": "3"}},
 //             {"technique": "reference", "set": {"samples": 64}}, ...]}
@@ -84,6 +85,29 @@ double median(std::vector<double> v) {
   return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// A sweep's scene: a path, or {"path": ..., "light_radius": R} for the
+// scene with every sphere and disk light of radius R (a light-radius
+// series, as the 2007 occlusion-camera paper's Figure 9), named
+// NAME_rR so its rows stay apart.
+pipeline::Scene sweepScene(const pipeline::JsonReader& entry, const std::string& base) {
+  if (entry.value().is_string())
+    return pipeline::loadScene((std::filesystem::path(base) / entry.string()).string());
+  entry.keys({"path", "light_radius"});
+  pipeline::Scene scene =
+      pipeline::loadScene((std::filesystem::path(base) / entry["path"].string()).string());
+  if (!entry.has("light_radius")) return scene;
+  const double radius = entry["light_radius"].number(0.0, 1e6);
+  for (pipeline::Light& l : scene.lights) {
+    if (l.type == pipeline::LightType::Rect)
+      entry["light_radius"].fail("scene " + scene.name + " has a rect light, which has no radius");
+    l.radius = radius;
+  }
+  std::ostringstream name;
+  name << scene.name << "_r" << radius;
+  scene.name = name.str();
+  return scene;
+}
+
 Sweep parseSweep(const std::string& text, const std::string& where, const std::string& base) {
   const nlohmann::json doc = pipeline::parseJson(text, where);
   const pipeline::JsonReader root(doc, where);
@@ -92,8 +116,7 @@ Sweep parseSweep(const std::string& text, const std::string& where, const std::s
   Sweep s;
   const pipeline::JsonReader sj = root["scenes"];
   for (size_t i = 0; i < sj.size(); ++i)
-    s.scenes.push_back(
-        pipeline::loadScene((std::filesystem::path(base) / sj[i].string()).string()));
+    s.scenes.push_back(sweepScene(sj[i], base));
   const pipeline::JsonReader zj = root["sizes"];
   for (size_t i = 0; i < zj.size(); ++i) {
     if (zj[i].size() != 2) zj[i].fail("expected [width, height]");

@@ -1,6 +1,8 @@
 // penumbra: the command-line program. Subcommands render, demo, list, info,
 // golden check / update (commands.hpp). Exit codes: 0 success, 1 a failure while running, 2 bad
 // usage or bad input, with one line on stderr saying what and where.
+#include <malloc.h>
+
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -281,6 +283,12 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Frames allocate and free surfaces of megabytes (cube maps, distortion
+  // maps, the techniques' buffers). glibc serves those from mmap and gives
+  // them back on free, so every frame faults its pages in again; kept in
+  // the heap they are reused warm. Invisible in every output.
+  mallopt(M_MMAP_THRESHOLD, 1 << 30);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   try {
     return run(argc, argv);
   } catch (...) {  // not a std::exception (run() handles those): nothing to say what

@@ -33,7 +33,7 @@ std::vector<ParamSpec> cubeShadowMapParams() {
 
 CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,
                                     const CubeShadowMapOptions& options,
-                                    const raster::ColorFormat* coords) {
+                                    const raster::ColorFormat* coords, bool every_object) {
   // Far plane past every vertex of the scene.
   double far = 0.0;
   for (const SceneObject& o : pass.scene.objects)
@@ -73,7 +73,7 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
     const shaders::OccluderCoordinates occluder{glm::vec3(light)};
     raster::BatchScope batch(pass.device);
     for (size_t o = 0; o < pass.scene.objects.size(); ++o) {
-      if (!pass.scene.objects[o].casts) continue;
+      if (!pass.scene.objects[o].casts && !every_object) continue;
       for (const glm::vec3& p : pass.scene.objects[o].mesh.positions) {
         clip[o].push_back(transformToClip(vp, p));
         if (coords != nullptr) points[o].push_back({clip[o].back(), p, {}, {}});
@@ -90,7 +90,8 @@ CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& ligh
     }
     pass.device.labelDraws("");
     pass.log.add(batch.submit());
-    pass.log.noteBuffer("shadow map face " + std::to_string(f), *ds);
+    pass.log.noteBuffer(
+        (every_object ? "scene depth face " : "shadow map face ") + std::to_string(f), *ds);
     if (coords != nullptr)
       pass.log.noteBuffer("occluder coordinates face " + std::to_string(f), *maps.coords.back());
     maps.faces.push_back(std::move(ds));

@@ -39,9 +39,12 @@ struct CubeShadowMaps {
   int size = 0;
   double near = 0.0, far = 0.0;  // the faces' planes (world units, from the light)
 };
+// With `every_object`, receivers that cast nothing are drawn too (ssoc07's
+// depth behind a silhouette: whatever surface lies there).
 CubeShadowMaps renderCubeShadowMaps(VisibilityPass& pass, const glm::dvec3& light,
                                     const CubeShadowMapOptions& options,
-                                    const raster::ColorFormat* coords = nullptr);
+                                    const raster::ColorFormat* coords = nullptr,
+                                    bool every_object = false);
 
 // The lookup program for `maps` around `light`; `textures` receives the
 // faces' depth textures (they must outlive the draws).

@@ -13,6 +13,7 @@
 #include "pipeline/reference/metrics.hpp"
 #include "pipeline/reference/reference.hpp"
 #include "pipeline/scene/scene.hpp"
+#include "pipeline/techniques/ssoc07/distortion_edges.hpp"
 #include "pipeline/techniques/ssoc07/ssoc_cube.hpp"
 #include "shaders_cpp/ssoc07/ssoc_distortion.hpp"
 #include "tests/pipeline/technique_render.hpp"
@@ -120,25 +121,60 @@ pipeline::Scene shipped(const std::string& name) {
   return pipeline::loadScene(testing_support::dataPath("scenes/" + name + ".json"));
 }
 
+// A visibility pass over a scene at 16 x 16, for passes run by hand.
+struct HandPass {
+  explicit HandPass(const pipeline::Scene& s)
+      : scene(s),
+        geometry(pipeline::buildSceneGeometry(s, 16, 16)),
+        depth(16, 16, raster::DepthFormat::D24_UNORM_S8_UINT),
+        v(16, 16, raster::ColorFormat::R32F),
+        params(pipeline::resolveParams(pipeline::findTechnique("ssoc07")->info(), {}, {}, "test")),
+        pass{scene, geometry, 0, device, framebuffer(), v, params, log, nullptr} {}
+  raster::Framebuffer framebuffer() {
+    raster::Framebuffer fb;
+    fb.depth_stencil = &depth;
+    return fb;
+  }
+  const pipeline::Scene& scene;
+  pipeline::SceneGeometry geometry;
+  raster::Device device{{.threads = 1}};
+  raster::DepthStencilSurface depth;
+  raster::ColorSurface v;
+  pipeline::ParamValues params;
+  pipeline::PassLog log;
+  pipeline::VisibilityPass pass;
+};
+
+// z_far is the depth of whatever lies behind a silhouette: the plate's
+// ground casts nothing, so the casters' map holds only the plate (its empty
+// texels at the far plane), and the map of every object holds the ground,
+// 4 below the light on the -Y face's axis. That depth also bounds the face's
+// quads (faceFar).
+TEST(Ssoc07, TheDepthBehindASilhouetteIsTheGroundsNotTheFarPlane) {
+  const pipeline::Scene s = plateScene(0.3);
+  HandPass h(s);
+  pipeline::CubeShadowMapOptions o = pipeline::CubeShadowMapOptions::parse(h.params);
+  o.size = 64;
+  const glm::dvec3 light = s.lights[0].center;
+  const pipeline::CubeShadowMaps casters = pipeline::renderCubeShadowMaps(h.pass, light, o);
+  const pipeline::CubeShadowMaps every =
+      pipeline::renderCubeShadowMaps(h.pass, light, o, nullptr, true);
+  EXPECT_NEAR(pipeline::faceFar(casters, 3), casters.far, 1e-9 * casters.far);
+  EXPECT_NEAR(pipeline::faceFar(every, 3), 4.0, 2e-3);
+  EXPECT_LT(casters.faces[3]->depthAt(32, 32), every.faces[3]->depthAt(2, 2));  // plate, ground
+  EXPECT_EQ(casters.faces[3]->depthAt(2, 2), 1.0f);
+}
+
 // Inside a face a lookup keeps to it, at texel floor((u / 2 + 1/2) size);
 // past the face's edge it lands where the direction's own face has it, the
 // same texel cubeMapPoint gives that direction's point.
 TEST(SsocCube, LookupsPastAFaceEdgeLandInTheFaceTheirDirectionFallsIn) {
   const pipeline::Scene s = shipped("default");
-  const pipeline::SceneGeometry g = pipeline::buildSceneGeometry(s, 16, 16);
-  raster::Device device({.threads = 1});
-  raster::DepthStencilSurface ds(16, 16, raster::DepthFormat::D24_UNORM_S8_UINT);
-  raster::Framebuffer fb;
-  fb.depth_stencil = &ds;
-  raster::ColorSurface v(16, 16, raster::ColorFormat::R32F);
-  const pipeline::ParamValues params =
-      pipeline::resolveParams(pipeline::findTechnique("ssoc07")->info(), {}, {}, "test");
-  pipeline::PassLog log;
-  pipeline::VisibilityPass pass{s, g, 0, device, fb, v, params, log, nullptr};
-  pipeline::CubeShadowMapOptions o = pipeline::CubeShadowMapOptions::parse(params);
+  HandPass h(s);
+  pipeline::CubeShadowMapOptions o = pipeline::CubeShadowMapOptions::parse(h.params);
   o.size = 64;
   const glm::dvec3 light = s.lights[0].center;
-  const pipeline::CubeShadowMaps maps = pipeline::renderCubeShadowMaps(pass, light, o);
+  const pipeline::CubeShadowMaps maps = pipeline::renderCubeShadowMaps(h.pass, light, o);
   const pipeline::SsocCubeD cube = pipeline::doubleCube(maps);
   const glm::dvec3 p = light + glm::dvec3(0.2, -1.0, 0.1);
   for (int f = 0; f < 6; ++f) {
@@ -264,6 +300,39 @@ TEST(Ssoc07, TheTwinRunsTheSameChainInDouble) {
     EXPECT_GE(x, 0.0f);
     EXPECT_LE(x, 1.0f);
   }
+}
+
+// The paper's failure cases (section 6), each on its scene: they render,
+// the chain finds overlapping penumbrae there (case 3) and ends some taps
+// still hidden, and every V, emulated and twin, is finite and in [0, 1]
+// (no clamp follows the product: this is the value the pass computed).
+TEST(Ssoc07, ThePapersFailureScenesStayFiniteAndInRange) {
+  for (const std::string name : {"overlap", "fork", "stacked", "grille"}) {
+    const pipeline::Scene s = shipped(name);
+    for (const std::string arithmetic : {"emulated", "exact"}) {
+      pipeline::RenderResult r;
+      const std::vector<float> v =
+          testing_support::renderTechniqueV(s, "ssoc07", {{"arithmetic", arithmetic}}, 64, &r);
+      size_t partial = 0;
+      for (const float x : v) {
+        ASSERT_TRUE(std::isfinite(x)) << name;
+        ASSERT_GE(x, 0.0f) << name;
+        ASSERT_LE(x, 1.0f) << name;
+        partial += x > 0.0f && x < 1.0f;
+      }
+      EXPECT_GT(partial, 20u) << name << " " << arithmetic;
+      EXPECT_GT(testing_support::techniqueCounter(r, "chain_multiplied"), 0u) << name;
+      EXPECT_GT(testing_support::techniqueCounter(r, "chain_still_hidden"), 0u) << name;
+    }
+  }
+}
+
+// A linearized window depth at GL's ends and between: near 1, far 3, so
+// 2nf / (f + n - (2d - 1)(f - n)) is 6 / 6, 6 / 2 and 6 / 4.
+TEST(SsocDistortion, WindowDepthsLinearizeToTheirViewDepths) {
+  EXPECT_EQ(shaders::linearDepth(0.0, 1.0, 3.0), 1.0);
+  EXPECT_EQ(shaders::linearDepth(1.0, 1.0, 3.0), 3.0);
+  EXPECT_EQ(shaders::linearDepth(0.5, 1.0, 3.0), 1.5);
 }
 
 }  // namespace

@@ -91,6 +91,14 @@ FaceEdges faceEdges(const std::vector<WorldEdge>& edges, const Mat4& vp, const g
   return face;
 }
 
+double faceFar(const CubeShadowMaps& maps, int face) {
+  float deepest = 0.0f;
+  for (int j = 0; j < maps.size; ++j)
+    for (int i = 0; i < maps.size; ++i)
+      deepest = std::max(deepest, maps.faces[face]->depthAt(i, j));
+  return shaders::linearDepth(double(deepest), maps.near, maps.far);
+}
+
 std::vector<glm::vec4> distortionQuads(const FaceEdges& face, bool inner, double guard) {
   std::vector<glm::vec4> v;
   v.reserve(face.edges.size() * 6);

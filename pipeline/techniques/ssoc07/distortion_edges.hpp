@@ -15,6 +15,7 @@
 #include <glm/vec4.hpp>
 
 #include "pipeline/frame/scene_geometry.hpp"
+#include "pipeline/passes/cube_shadow_maps.hpp"
 #include "pipeline/scene/camera.hpp"
 #include "pipeline/scene/scene.hpp"
 #include "raster/surface.hpp"
@@ -39,9 +40,14 @@ struct FaceEdges {
   std::vector<double> reach;
 };
 // With `oblique`, the reach allows for imageRadius's widening at the quad's
-// corners.
+// corners. `far` bounds the depth behind any edge: faceFar()'s.
 FaceEdges faceEdges(const std::vector<WorldEdge>& edges, const Mat4& view_projection,
                     const glm::dvec3& light, double radius, bool oblique, double near, double far);
+
+// The farthest view depth face `face` of `maps` stores (its far plane if
+// a texel is empty): no z_far there exceeds it, so no penumbra reaches past
+// r (1/z_near - 1/faceFar), and the quads need be no wider.
+double faceFar(const CubeShadowMaps& maps, int face);
 
 // The quads of one map, 6 clip-space vertices an edge (triangles 2k, 2k + 1
 // are edge k's), each extended by `guard` (NDC) past its edge and its reach.

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -40,7 +41,10 @@ struct DistortionMaps {
 };
 
 // Steps 3 to 5: each face's quads into its maps, the nearest region winning.
+// `scene` holds every object's depth (z_far: the surface behind a
+// silhouette, caster or not).
 DistortionMaps renderDistortionMaps(VisibilityPass& pass, const CubeShadowMaps& maps,
+                                    const CubeShadowMaps& scene,
                                     const std::vector<WorldEdge>& edges, const glm::dvec3& light,
                                     double radius, const SsocOptions& o) {
   PassScope scope(pass.log, "distortion map");
@@ -48,8 +52,8 @@ DistortionMaps renderDistortionMaps(VisibilityPass& pass, const CubeShadowMaps& 
   std::array<FaceEdges, 6> faces;
   uint64_t face_edges = 0;
   for (int f = 0; f < 6; ++f) {
-    faces[f] =
-        faceEdges(edges, maps.view_projections[f], light, radius, o.oblique, maps.near, maps.far);
+    faces[f] = faceEdges(edges, maps.view_projections[f], light, radius, o.oblique, maps.near,
+                         faceFar(scene, f));
     face_edges += faces[f].edges.size();
   }
   // Distance to depth by one constant (no quad reaches farther), so which
@@ -69,7 +73,7 @@ DistortionMaps renderDistortionMaps(VisibilityPass& pass, const CubeShadowMaps& 
     }
     const std::unique_ptr<raster::ColorSurface> edge_surface = edgeTexture(faces[f]);
     const raster::Texture edge_texture = raster::Texture::rectangle(*edge_surface);
-    const raster::Texture depth = raster::Texture::depth2D(*maps.faces[f]);
+    const raster::Texture depth = raster::Texture::depth2D(*scene.faces[f]);
     for (int s = 0; s < dm.sides; ++s) {
       auto make = [&] {
         auto t = std::make_unique<raster::ColorSurface>(maps.size, maps.size, o.map_format);
@@ -199,12 +203,19 @@ void SoftShadowOcclusionCamera2007::computeVisibility(VisibilityPass& pass) cons
 
   PassScope map(pass.log, "shadow map");
   const CubeShadowMaps maps = renderCubeShadowMaps(pass, light.center, o.maps);
+  // The depth behind a silhouette is whatever surface lies there; a scene
+  // whose every object casts has it in the shadow map already.
+  const bool all_cast = std::all_of(pass.scene.objects.begin(), pass.scene.objects.end(),
+                                    [](const SceneObject& x) { return x.casts; });
+  std::optional<CubeShadowMaps> scene_depth;
+  if (!all_cast) scene_depth = renderCubeShadowMaps(pass, light.center, o.maps, nullptr, true);
+  const CubeShadowMaps& scene = all_cast ? maps : *scene_depth;
   map.end({{"face0", nullptr, maps.faces[0].get()}});
   if (o.exact) {
-    ssoc07ExactTwin(pass, o, maps, edges, radius);
+    ssoc07ExactTwin(pass, o, maps, scene, edges, radius);
     return;
   }
-  const DistortionMaps dm = renderDistortionMaps(pass, maps, edges, light.center, radius, o);
+  const DistortionMaps dm = renderDistortionMaps(pass, maps, scene, edges, light.center, radius, o);
   eyePass(pass, maps, dm, light.center, radius, o);
 }
 

@@ -22,6 +22,7 @@ struct ExactMaps {
   double near = 0.0, far = 0.0;
   bool one_map = false;
   std::array<std::vector<float>, 6> depth;                   // the shadow maps' texels
+  std::array<std::vector<float>, 6> scene;                   // every object's depth
   std::array<std::array<std::vector<Texel>, 6>, 2> regions;  // [inner][face]
 
   size_t at(int i, int j) const { return static_cast<size_t>(j) * cube.size + i; }
@@ -63,7 +64,7 @@ void rasterizeQuad(ExactMaps& m, int face, const FaceEdges& edges, size_t k, boo
   const auto outside = [&](const glm::dvec2& v) {
     const int i = std::clamp(static_cast<int>(std::floor(column(v.x))), 0, size - 1);
     const int j = std::clamp(static_cast<int>(std::floor(row(v.y))), 0, size - 1);
-    return m.viewDepth(face, i, j);
+    return shaders::linearDepth(double(m.scene[face][m.at(i, j)]), m.near, m.far);
   };
   for (int j = j0; j <= j1; ++j) {
     for (int i = i0; i <= i1; ++i) {
@@ -77,8 +78,9 @@ void rasterizeQuad(ExactMaps& m, int face, const FaceEdges& edges, size_t k, boo
   }
 }
 
-ExactMaps exactMaps(const CubeShadowMaps& maps, const std::vector<WorldEdge>& edges,
-                    const glm::dvec3& light, double radius, const SsocOptions& o) {
+ExactMaps exactMaps(const CubeShadowMaps& maps, const CubeShadowMaps& scene,
+                    const std::vector<WorldEdge>& edges, const glm::dvec3& light, double radius,
+                    const SsocOptions& o) {
   ExactMaps m;
   m.cube = doubleCube(maps);
   m.near = maps.near;
@@ -88,11 +90,15 @@ ExactMaps exactMaps(const CubeShadowMaps& maps, const std::vector<WorldEdge>& ed
   const double guard = 4.0 / maps.size;
   for (int f = 0; f < 6; ++f) {
     m.depth[f].resize(n);
-    for (int j = 0; j < maps.size; ++j)
-      for (int i = 0; i < maps.size; ++i)
+    m.scene[f].resize(n);
+    for (int j = 0; j < maps.size; ++j) {
+      for (int i = 0; i < maps.size; ++i) {
         m.depth[f][m.at(i, j)] = maps.faces[f]->depthAt(i, j);
-    const FaceEdges face =
-        faceEdges(edges, maps.view_projections[f], light, radius, o.oblique, maps.near, maps.far);
+        m.scene[f][m.at(i, j)] = scene.faces[f]->depthAt(i, j);
+      }
+    }
+    const FaceEdges face = faceEdges(edges, maps.view_projections[f], light, radius, o.oblique,
+                                     maps.near, faceFar(scene, f));
     for (int s = 0; s < (o.one_map ? 1 : 2) && !face.edges.empty(); ++s) {
       m.regions[s][f].assign(n, Texel{});
       std::vector<double> nearest(n, std::numeric_limits<double>::infinity());
@@ -109,10 +115,11 @@ ExactMaps exactMaps(const CubeShadowMaps& maps, const std::vector<WorldEdge>& ed
 }  // namespace
 
 void ssoc07ExactTwin(VisibilityPass& pass, const SsocOptions& o, const CubeShadowMaps& maps,
-                     const std::vector<WorldEdge>& edges, double radius) {
+                     const CubeShadowMaps& scene, const std::vector<WorldEdge>& edges,
+                     double radius) {
   const glm::dvec3 light = pass.scene.lights[pass.light].center;
   PassScope twin(pass.log, "exact twin (CPU, double)");
-  const ExactMaps m = exactMaps(maps, edges, light, radius, o);
+  const ExactMaps m = exactMaps(maps, scene, edges, light, radius, o);
   const shaders::SsocChain<double> chain{
       radius, o.bias, o.same_cos, o.same_texels * 2.0 / maps.size, o.chain, o.oblique};
   const SurfaceIds ids = surfaceIds(pass.device, pass.framebuffer, pass.geometry);

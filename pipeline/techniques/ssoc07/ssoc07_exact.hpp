@@ -16,7 +16,9 @@
 
 namespace pipeline {
 
+// `scene`: every object's depth, for z_far (the emulated passes' maps).
 void ssoc07ExactTwin(VisibilityPass& pass, const SsocOptions& options, const CubeShadowMaps& maps,
-                     const std::vector<WorldEdge>& edges, double radius);
+                     const CubeShadowMaps& scene, const std::vector<WorldEdge>& edges,
+                     double radius);
 
 }  // namespace pipeline

@@ -22,9 +22,10 @@ std::vector<ParamSpec> SsocOptions::specs() {
                     "(n.u)^2 / (1 + |u|^2)) across the edge (up to sqrt(3) r at a face's corner)"),
       param::integer("chain", 1, shaders::kMaxSsocChain, 3,
                      "lookups through distorted points after the first (section 3.2.3)"),
-      param::number("bias", 0.0, 10.0, 0.05,
+      param::number("bias", 0.0, 10.0, 0.01,
                     "relative depth bias of the tests at distorted points: lit iff "
-                    "p_z <= z_map (1 + bias) (the paper's \"rather large bias\", Figure 8)"),
+                    "p_z <= z_map (1 + bias) (the paper's \"rather large bias\", Figure 8; 0.01 "
+                    "measured best of 0 to 0.2, bench/README.md)"),
       param::number("same_normal", -1.0, 1.0, 0.9,
                     "two texels belong to one region when their normals' dot product is at "
                     "least this..."),
