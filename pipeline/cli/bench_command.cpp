@@ -15,7 +15,8 @@
 //
 // Sweep file: {"scenes": ["../data/scenes/default.json", ...] (relative to
 // the sweep file; an entry {"path": ..., "light_radius": R} sets every
-// sphere and disk light's radius, the scene named NAME_rR), "sizes": [[512, 512]], "runs": 5, "warmup": 1,
+// sphere and disk light's radius, the scene named NAME_rR),
+// "sizes": [[512, 512]], "runs": 5, "warmup": 1,
 // "reference_samples": 1024, "threads": 0,
 // "configs": [{"technique": "pcf", "set": {"kernel": "3"}},
 //             {"technique": "reference", "set": {"samples": 64}}, ...]}

@@ -723,6 +723,38 @@ TEST(CliBench, JudgesEveryLightAndSplitsThePaperTechniquesError) {
   EXPECT_NE(readText(dir + "/b/bench.md").find("textured_rgb 3 lights"), std::string::npos);
 }
 
+// A sweep's scene entry may set the light's radius (a light-radius series):
+// the rows carry the scene's name with the radius, the reference is the
+// smaller light's (a point light's V has no penumbra pixels), and a rect
+// light, which has no radius, is refused with one line.
+TEST(CliBench, ASceneEntrySetsTheLightRadius) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string scene = testing_support::dataPath("scenes/default.json");
+  testing_support::writeText(
+      dir + "/sweep.json",
+      R"({"scenes": [{"path": ")" + scene + R"(", "light_radius": 0.0}, ")" + scene +
+          R"("], "sizes": [[24, 24]], "runs": 1, "warmup": 0, "reference_samples": 16,
+           "configs": [{"technique": "hard-sv"}]})");
+  const CliRun r =
+      run("bench " + dir + "/sweep.json --quiet --cache \"\" --out " + dir + "/b", dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json res = nlohmann::json::parse(readText(dir + "/b/results.json"))["results"];
+  ASSERT_EQ(res.size(), 2u);
+  EXPECT_EQ(res[0]["scene"], "default_r0");
+  EXPECT_EQ(res[1]["scene"], "default");
+  EXPECT_EQ(res[0]["metrics"]["penumbra"]["pixels"], 0);
+  EXPECT_GT(res[1]["metrics"]["penumbra"]["pixels"].get<size_t>(), 0u);
+  testing_support::writeText(dir + "/rect.json",
+                             R"({"scenes": [{"path": ")" +
+                                 testing_support::dataPath("scenes/overlap.json") +
+                                 R"(", "light_radius": 0.1}], "sizes": [[8, 8]],
+           "configs": [{"technique": "hard-sv"}]})");
+  const CliRun rect = run("bench " + dir + "/rect.json --quiet --out " + dir + "/r", dir);
+  EXPECT_EQ(rect.code, 2);
+  EXPECT_NE(rect.err.find("has a rect light, which has no radius"), std::string::npos) << rect.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/r"));
+}
+
 }  // namespace
 
 namespace {
