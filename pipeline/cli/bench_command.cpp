@@ -68,7 +68,7 @@ struct Config {
   std::string label() const {
     std::string s = technique;
     for (const auto& [k, v] : set)
-      s += " " + k + "=" + v;
+      s.append(" ").append(k).append("=").append(v);
     return s;
   }
 };

@@ -352,7 +352,7 @@ void writeAnimatedScene(const std::string& out, const json& objects, const json&
       for (int x = 4 * k; x < 4 * k + 4; ++x)
         band.pixels[y * 16 + x] = 255;
     const std::string name = "animated_emission_" + std::to_string(k) + ".png";
-    pipeline::writePng(out + "/scenes/" + name, band);
+    pipeline::writePng(std::string(out).append("/scenes/").append(name), band);
     sequence.push_back(name);
   }
   json light = rect_light;
