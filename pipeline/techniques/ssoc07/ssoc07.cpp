@@ -116,7 +116,16 @@ DistortionMaps renderDistortionMaps(VisibilityPass& pass, const CubeShadowMaps& 
   pass.log.count("face_edges", face_edges);
   pass.log.count("quads", quads);
   pass.log.count("faces_without_silhouettes", skipped);
-  scope.end();
+  std::vector<NamedBuffer> dumped;  // --dump-passes: every map a face has
+  for (int f = 0; f < 6; ++f) {
+    for (int s = 0; s < dm.sides; ++s) {
+      if (!dm.target0[s][f]) continue;
+      const std::string side = o.one_map ? "" : std::string(sideName(s)) + "_";
+      dumped.push_back({side + "q_n_face" + std::to_string(f), dm.target0[s][f].get(), nullptr});
+      dumped.push_back({side + "z_face" + std::to_string(f), dm.target1[s][f].get(), nullptr});
+    }
+  }
+  scope.end(dumped);
   return dm;
 }
 
