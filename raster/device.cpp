@@ -46,9 +46,11 @@ void depthBoundsKeys(DepthFormat f, float lo, float hi, uint32_t& lo_key, uint32
     hi_key = h < 0.0 ? 0u : (h >= kDepth24Max ? kDepth24Max : static_cast<uint32_t>(h));
     if (h < 0.0 || l > double{kDepth24Max}) lo_key = 1, hi_key = 0;  // nothing passes
   } else {
-    // Stored D32F values are in [0, 1]; non-negative floats order as their bits.
+    // Stored D32F values are in [0, 1], +0 for -0 (clampDepth); non-negative
+    // floats order as their bits, so a bound of -0 is +0's key (its own,
+    // 0x80000000, would pass every stored value).
     lo_key = lo <= 0.0f ? 0u : std::bit_cast<uint32_t>(lo);
-    hi_key = std::bit_cast<uint32_t>(hi);
+    hi_key = std::bit_cast<uint32_t>(hi + 0.0f);
     if (hi < 0.0f) lo_key = 1, hi_key = 0;
   }
 }

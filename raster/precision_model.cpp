@@ -64,7 +64,8 @@ void validateModel(const PrecisionModel& m) {
   if (static_cast<unsigned>(m.unorm8_blend) > 1) bad("unorm8_blend");
   if (static_cast<unsigned>(m.float_blend) > 1) bad("float_blend");
   if (static_cast<unsigned>(m.integer_overflow) > 1) bad("integer_overflow");
-  if (m.subtexel_bits > 16) bad("subtexel_bits (0..16)");
+  // Past 12 bits the bilinear weights' products no longer fit float's 24.
+  if (m.subtexel_bits > 12) bad("subtexel_bits (0..12)");
 }
 
 }  // namespace raster

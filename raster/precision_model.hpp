@@ -32,7 +32,7 @@ struct PrecisionModel {
   Unorm8Blend unorm8_blend = Unorm8Blend::Float;
   IntegerOverflow integer_overflow = IntegerOverflow::Saturate;
   FloatBlend float_blend = FloatBlend::Products;
-  uint8_t subtexel_bits = 8;
+  uint8_t subtexel_bits = 8;  // 0..12: the bilinear weights stay exact in float
   bool operator==(const PrecisionModel&) const = default;
 };
 

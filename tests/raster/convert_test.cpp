@@ -132,8 +132,17 @@ TEST(PrecisionModel, PresetsAreNamedAndDistinct) {
   raster::PrecisionModel m = raster::referenceModel();
   m.subtexel_bits = 6;
   EXPECT_NE(raster::describe(m).find("subtexel_bits=6"), std::string::npos);
-  m.subtexel_bits = 17;
+  // The bilinear weights (1 - a)(1 - b) are products of two b-bit fractions:
+  // exact in float's 24 bits up to b = 12, so 12 is the most a model may ask.
+  m.subtexel_bits = 12;
+  EXPECT_NO_THROW(raster::validateModel(m));
+  m.subtexel_bits = 13;
   EXPECT_THROW(raster::validateModel(m), raster::InvalidArgument);
+  const float a = 4095.0f / 4096.0f, b = 4093.0f / 4096.0f;  // 12 bits: exact product
+  EXPECT_EQ(static_cast<double>((1.0f - a) * (1.0f - b)), 3.0 / (4096.0 * 4096.0));
+  EXPECT_EQ(static_cast<double>(a * b), (4095.0 * 4093.0) / (4096.0 * 4096.0));
+  const float c = 8191.0f / 8192.0f, e = 8189.0f / 8192.0f;  // 13 bits: 26-bit product, rounded
+  EXPECT_NE(static_cast<double>(c * e), (8191.0 * 8189.0) / (8192.0 * 8192.0));
 }
 
 // Every preset's fields, as precision.md section 10 lists them.

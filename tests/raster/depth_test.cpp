@@ -158,6 +158,53 @@ TEST(DepthBounds, TestsTheStoredValue) {
   EXPECT_EQ(c.fragments_depth_bounds, 64u * 32u);
 }
 
+// Bounds at their edges. D32F: an upper bound of -0.0 is 0 (stored depths
+// are clamped to +0), so only a stored 0 passes; its key 0x80000000 used to
+// let every stored depth pass. D24: the bounds are ceil(min M) and
+// floor(max M), M = 2^24 - 1; the float nearest 0x800000 / M is 0.5 + 2^-24,
+// and (0.5 + 2^-24) M = 8388608.49999994, so as a lower bound it excludes
+// the value it stands for (ceil: 8388609) and as an upper bound keeps it.
+TEST(DepthBounds, NegativeZeroAndTheD24RoundingEdges) {
+  raster::Device d({.threads = 1, .counters = true});
+  raster::PipelineState s = testing_support::coverageCountState();
+  s.depth_stencil.depth_bounds_test = true;
+  const auto v = fullScreen(0.0f);
+  {
+    Target t(16, 16, raster::DepthFormat::D32_FLOAT_S8_UINT);
+    drawFullScreen(d, t, depthWrite(), 0.0f);  // stored 0.5
+    const std::vector<glm::vec4> left = {{-1, -1, -1, 1}, {0, -1, -1, 1}, {0, 1, -1, 1},
+                                         {-1, -1, -1, 1}, {0, 1, -1, 1},  {-1, 1, -1, 1}};
+    d.draw(t.fb, depthWrite(), std::span<const glm::vec4>(left), shaders::ClipPositionVertex{},
+           raster::NullFragment{});  // stored 0 on the left
+    s.depth_stencil.depth_bounds_min = 0.0f;
+    s.depth_stencil.depth_bounds_max = -0.0f;
+    const raster::DrawCounters c = d.draw(t.fb, s, std::span<const glm::vec4>(v),
+                                          shaders::ClipPositionVertex{}, raster::NullFragment{});
+    EXPECT_EQ(t.ds.stencilAt(2, 8), 1);
+    EXPECT_EQ(t.ds.stencilAt(12, 8), 0);
+    EXPECT_EQ(c.fragments_depth_bounds, 16u * 8u);
+  }
+  {
+    Target t(16, 16);
+    const float f = 0.5f + 0x1p-24f;
+    t.ds.clear(f, 0);
+    ASSERT_EQ(t.ds.depthKeyAt(3, 3), 0x800000u);
+    s.depth_stencil.depth_bounds_min = f;
+    s.depth_stencil.depth_bounds_max = 1.0f;
+    EXPECT_EQ(d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{},
+                     raster::NullFragment{})
+                  .fragments_depth_bounds,
+              256u);
+    s.depth_stencil.depth_bounds_min = 0.0f;
+    s.depth_stencil.depth_bounds_max = f;
+    EXPECT_EQ(d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{},
+                     raster::NullFragment{})
+                  .fragments_depth_bounds,
+              0u);
+    EXPECT_EQ(t.ds.stencilAt(3, 3), 1);
+  }
+}
+
 }  // namespace
 
 namespace {
