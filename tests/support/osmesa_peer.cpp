@@ -47,7 +47,46 @@ GLenum glStencilOpOf(raster::StencilOp op) {
 struct OsMesaPeer::Impl {
   OSMesaContext ctx = nullptr;
   std::vector<uint8_t> buffer;
+  GLuint program = 0;
 };
+
+namespace {
+
+constexpr const char* kPassThroughVertex =
+    "#version 120\nvoid main() { gl_Position = gl_Vertex; gl_FrontColor = gl_Color; }\n";
+
+// Compiles and links a vertex and a fragment program, and uses it.
+GLuint linkProgram(const char* vs, const char* fs) {
+  const GLuint program = glCreateProgram();
+  for (auto [type, text] :
+       {std::pair<GLenum, const char*>{GL_VERTEX_SHADER, vs}, {GL_FRAGMENT_SHADER, fs}}) {
+    const GLuint shader = glCreateShader(type);
+    glShaderSource(shader, 1, &text, nullptr);
+    glCompileShader(shader);
+    GLint ok = 0;
+    glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) throw std::runtime_error("OsMesaPeer: shader did not compile");
+    glAttachShader(program, shader);
+  }
+  glLinkProgram(program);
+  GLint linked = 0;
+  glGetProgramiv(program, GL_LINK_STATUS, &linked);
+  if (!linked) throw std::runtime_error("OsMesaPeer: program did not link");
+  glUseProgram(program);
+  return program;
+}
+
+}  // namespace
+
+void OsMesaPeer::useFragmentProgram(const std::string& glsl) {
+  impl_->program = linkProgram(kPassThroughVertex, glsl.c_str());
+}
+
+void OsMesaPeer::setUniform(const std::string& name, float value) {
+  const GLint at = glGetUniformLocation(impl_->program, name.c_str());
+  if (at < 0) throw std::runtime_error("OsMesaPeer: no uniform " + name);
+  glUniform1f(at, value);
+}
 
 OsMesaPeer::OsMesaPeer(int width, int height)
     : impl_(std::make_unique<Impl>()), width_(width), height_(height) {
@@ -199,28 +238,13 @@ void OsMesaPeer::attachFloatTargets(int count, unsigned internal_format) {
   glClampColor(GL_CLAMP_FRAGMENT_COLOR, GL_FALSE);
   glClampColor(GL_CLAMP_VERTEX_COLOR, GL_FALSE);
   if (count > 1) {
-    const char* vs =
-        "#version 120\nvoid main() { gl_Position = gl_Vertex; gl_FrontColor = gl_Color; }\n";
     const std::string fs = "#version 120\nvoid main() {\n" + [count] {
       std::string body;
       for (int i = 0; i < count; ++i)
         body += "  gl_FragData[" + std::to_string(i) + "] = gl_Color;\n";
       return body;
     }() + "}\n";
-    const char* fs_text = fs.c_str();
-    const GLuint program = glCreateProgram();
-    for (auto [type, text] :
-         {std::pair<GLenum, const char*>{GL_VERTEX_SHADER, vs}, {GL_FRAGMENT_SHADER, fs_text}}) {
-      const GLuint shader = glCreateShader(type);
-      glShaderSource(shader, 1, &text, nullptr);
-      glCompileShader(shader);
-      GLint ok = 0;
-      glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-      if (!ok) throw std::runtime_error("OsMesaPeer: shader did not compile");
-      glAttachShader(program, shader);
-    }
-    glLinkProgram(program);
-    glUseProgram(program);
+    impl_->program = linkProgram(kPassThroughVertex, fs.c_str());
   }
 }
 

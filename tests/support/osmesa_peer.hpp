@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include <glm/vec4.hpp>
@@ -51,6 +52,11 @@ class OsMesaPeer {
   void useFloatTarget(int count = 1);
   // The same with RGBA16F attachments (GL_RGBA16F renderbuffers).
   void useHalfTarget();
+  // A GLSL 1.20 fragment program for the draws from now on (the vertex
+  // program passes the position and the colour through); its float
+  // uniforms set by name.
+  void useFragmentProgram(const std::string& glsl);
+  void setUniform(const std::string& name, float value);
   std::vector<uint8_t> readColor() const;       // RGBA8, width*height*4
   std::vector<float> readColorFloat() const;    // RGBA32F, width*height*4
   std::vector<uint16_t> readColorHalf() const;  // a half target's codes, width*height*4
