@@ -166,6 +166,39 @@ TEST(Blend, NanAndSignedZeroRules) {
   EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);  // +0 + -0 = +0
 }
 
+// MIN through a draw, by hand: the smaller, with the factors ignored (ZERO
+// and ZERO would give 0 if they were applied); d when either is NaN (so NaN
+// stays where it was stored); of equal zeros, d: min(-0, +0) = +0 and
+// min(+0, -0) = -0.
+TEST(Blend, MinTakesTheSmallerAndDOnNanOrEqualZeros) {
+  raster::ColorSurface t(8, 8, ColorFormat::R32F);
+  const auto min = blendState(BlendOp::Min, BlendFactor::Zero, BlendFactor::Zero);
+  t.clearColor(glm::vec4(2.0f));
+  drawOnce(t, min, Solid{glm::vec4(3.0f)});
+  EXPECT_EQ(t.texel(0, 0).r, 2.0f);
+  drawOnce(t, min, Solid{glm::vec4(-1.5f)});
+  EXPECT_EQ(t.texel(0, 0).r, -1.5f);
+  drawOnce(t, min, Solid{glm::vec4(NAN)});
+  EXPECT_EQ(t.texel(0, 0).r, -1.5f);  // Min(NaN, d) = d
+  t.clearColor(glm::vec4(NAN));
+  drawOnce(t, min, Solid{glm::vec4(1.0f)});
+  EXPECT_TRUE(std::isnan(t.texel(0, 0).r));  // Min(s, NaN) = d = NaN
+  t.clearColor(glm::vec4(0.0f));
+  drawOnce(t, min, Solid{glm::vec4(-0.0f)});
+  EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);  // min(-0, +0) = d = +0
+  t.clearColor(glm::vec4(-0.0f));
+  drawOnce(t, min, Solid{glm::vec4(0.0f)});
+  EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0x80000000u);  // min(+0, -0) = -0
+  // On UNORM8 bytes: the smaller byte.
+  raster::ColorSurface u(8, 8, ColorFormat::RGBA8_UNORM);
+  u.clear({200, 10, 128, 255});
+  drawOnce(u, min, Solid{glm::vec4(100.0f / 255.0f, 20.0f / 255.0f, 128.0f / 255.0f, 0.0f)});
+  EXPECT_EQ(u.row(0)[0], 100);
+  EXPECT_EQ(u.row(0)[1], 10);
+  EXPECT_EQ(u.row(0)[2], 128);
+  EXPECT_EQ(u.row(0)[3], 0);
+}
+
 TEST(Blend, IntegerTargetsSaturateOrWrap) {
   const auto add = blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One);
   raster::ColorSurface li(8, 8, ColorFormat::R16_SINT);

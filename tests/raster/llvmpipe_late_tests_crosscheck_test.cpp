@@ -73,11 +73,12 @@ std::vector<Draw> draws() {
   return {{full, 0.25f, 0.0f}, {full, 0.25f, 3.0f}, {part, 0.125f, 4.0f}, {full, 0.375f, 5.0f}};
 }
 
+using raster::StencilOp;
+constexpr StencilOp kOps[8] = {StencilOp::Keep,     StencilOp::Zero,    StencilOp::Replace,
+                               StencilOp::IncrSat,  StencilOp::DecrSat, StencilOp::Invert,
+                               StencilOp::IncrWrap, StencilOp::DecrWrap};
+
 raster::PipelineState stateFor(raster::CompareFunc depth_func, int k, bool first) {
-  using raster::StencilOp;
-  constexpr StencilOp kOps[8] = {StencilOp::Keep,     StencilOp::Zero,    StencilOp::Replace,
-                                 StencilOp::IncrSat,  StencilOp::DecrSat, StencilOp::Invert,
-                                 StencilOp::IncrWrap, StencilOp::DecrWrap};
   raster::PipelineState s;
   s.depth_stencil.depth_test = true;
   s.depth_stencil.depth_write = true;
@@ -158,6 +159,84 @@ TEST(LateTestsCrossCheck, DiscardAndWrittenDepthMatchLlvmpipe) {
   }
   EXPECT_GT(late_depth, 10000u);  // the late tests rejected fragments, both kinds
   EXPECT_GT(late_stencil, 10000u);
+}
+
+// The early path: no program (raster's NullFragment and GL's fixed
+// function, colour writes off), every (pass, depth-fail) pair of stencil ops
+// under stencil func ALWAYS, where raster applies whole 8 x 8 blocks in the
+// ops' affine encodings when both have one (Keep, Zero, Replace, Invert,
+// IncrWrap, DecrWrap) and goes per fragment when not, and under NOTEQUAL
+// with masks; every depth function; constant depths per draw (NDC 0, -0.5,
+// 0.5: planes both sides interpolate exactly). Stencil byte for byte, depth
+// within one D24 step.
+TEST(EarlyTestsCrossCheck, EveryStencilOpOnTheBlockPathMatchesLlvmpipe) {
+  constexpr int kEarly = 32;  // 16 blocks: every op on whole and partial blocks
+  peer::OsMesaPeer gl(kEarly, kEarly);
+  raster::Device device({.threads = 2, .counters = true, .precision = raster::llvmpipeModel()});
+  const uint8_t clear_rgba[4] = {0, 0, 0, 0};
+  const float z[4] = {0.0f, 0.0f, -0.5f, 0.5f};
+  uint64_t early_depth = 0, checked = 0;
+  for (int func = 0; func < 8; ++func) {
+    for (int pass = 0; pass < 8; ++pass) {
+      for (int zfail = 0; zfail < 8; ++zfail) {
+        for (const bool always : {true, false}) {
+          testing_support::Target t(kEarly, kEarly);
+          t.ds.clear(0.5f, 0x80);
+          gl.clear(clear_rgba, 0.5, 0x80);
+          int n = 0;
+          for (Draw d : draws()) {
+            for (glm::vec4& v : d.clip)
+              v.z = z[n];
+            raster::PipelineState s;
+            s.color_write_mask[0] = 0;
+            s.depth_stencil.depth_test = true;
+            s.depth_stencil.depth_write = true;
+            s.depth_stencil.depth_func =
+                n == 0 ? raster::CompareFunc::Always : static_cast<raster::CompareFunc>(func);
+            s.depth_stencil.stencil_test = true;
+            for (raster::StencilFaceState* f : {&s.depth_stencil.front, &s.depth_stencil.back}) {
+              f->func =
+                  always || n == 0 ? raster::CompareFunc::Always : raster::CompareFunc::NotEqual;
+              f->ref = static_cast<uint8_t>(n == 0 ? 3 : 0x81);
+              f->read_mask = always ? 0xff : 0x8f;
+              f->write_mask = zfail % 2 == 0 ? 0xff : 0x3f;
+              f->pass = n == 0 ? StencilOp::Replace : kOps[pass];
+              f->depth_fail = kOps[zfail];
+              f->fail = kOps[(pass + zfail + 1) % 8];
+            }
+            ++n;
+            const raster::DrawCounters c =
+                device.draw(t.fb, s, std::span<const glm::vec4>(d.clip),
+                            shaders::ClipPositionVertex{}, raster::NullFragment{});
+            std::vector<uint32_t> idx(d.clip.size());
+            for (size_t i = 0; i < idx.size(); ++i)
+              idx[i] = static_cast<uint32_t>(i);
+            gl.draw(s, d.clip, {}, idx);
+            EXPECT_EQ(c.fragments_shaded, c.fragments_written);  // nothing late
+            early_depth += c.fragments_early_depth + c.fragments_hiz;
+          }
+          gl.finish();
+          const std::vector<uint8_t> stencil = gl.readStencil();
+          const std::vector<uint32_t> depth = gl.readDepth24();
+          size_t stencil_diff = 0, depth_far = 0;
+          for (int y = 0; y < kEarly; ++y) {
+            for (int x = 0; x < kEarly; ++x) {
+              const size_t i = static_cast<size_t>(y) * kEarly + x;
+              stencil_diff += t.ds.stencilAt(x, y) != stencil[i];
+              const int64_t dd = static_cast<int64_t>(t.ds.depthKeyAt(x, y)) - depth[i];
+              depth_far += dd > 1 || dd < -1;
+            }
+          }
+          ASSERT_EQ(stencil_diff, 0u) << "depth func " << func << " pass " << pass << " zfail "
+                                      << zfail << (always ? " ALWAYS" : " NOTEQUAL");
+          ASSERT_EQ(depth_far, 0u) << "depth func " << func << " pass " << pass;
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(checked, 8u * 8u * 8u * 2u);
+  EXPECT_GT(early_depth, 5000u);
 }
 
 }  // namespace
