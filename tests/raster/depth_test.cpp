@@ -137,6 +137,50 @@ TEST(DepthBias, SlopeScaledAndClamped) {
   EXPECT_EQ(t.ds.depthKeyAt(0, 0), raster::depth24FromFloat(0.25f + std::ldexp(1.0f, -9)));
 }
 
+// The slope of the bias, as precision.md writes it: dz/dx =
+// fl(fl(dz1 (Y2 - Y0) - dz2 (Y1 - Y0)) x fl(1 / A)) x 256 in double (A twice
+// the snapped area), then float; dz/dy likewise. Over random snapped
+// triangles (slopes that are no powers of two) with slope scale 1 the
+// triangle's bias is exactly max(|dz/dx|, |dz/dy|) of that form. (The
+// one-division form N x 256 / A differs from it only in double's last bits:
+// on these 4000 triangles it rounds to the same float every time.)
+TEST(DepthBias, SlopeIsTheSnappedPlanesGradientAsWritten) {
+  testing_support::Pcg32 rng(11);
+  int checked = 0;
+  for (int trial = 0; trial < 4000; ++trial) {
+    raster::WindowVertex v[3];
+    for (int k = 0; k < 3; ++k) {
+      v[k].x = rng.range(0, 64 * 256);
+      v[k].y = rng.range(0, 64 * 256);
+      v[k].z = static_cast<float>(rng.range(0, 1 << 24)) / static_cast<float>(1 << 24);
+      v[k].inv_w = 1.0f;
+      v[k].varyings = nullptr;
+    }
+    raster::WindowTransform t{};
+    t.area_x0 = 0, t.area_y0 = 0, t.area_x1 = 64, t.area_y1 = 64;
+    t.has_depth = true;
+    t.depth_format = raster::DepthFormat::D32_FLOAT_S8_UINT;
+    t.slope_scaled_depth_bias = 1.0f;
+    const int64_t area = raster::signedArea2(v[0], v[1], v[2]);
+    if (area == 0) continue;
+    std::vector<float> arena;
+    raster::SetupTriangle tri;
+    if (raster::setupTriangle(v, area > 0, true, 0, t, arena, tri) != raster::SetupResult::Ok)
+      continue;
+    const double dz1 = double(v[1].z) - double(v[0].z), dz2 = double(v[2].z) - double(v[0].z);
+    const double ya = double(v[2].y - v[0].y), yb = double(v[1].y - v[0].y);
+    const double xa = double(v[0].x - v[2].x), xb = double(v[1].x - v[0].x);
+    const double nx = dz1 * ya - dz2 * yb, ny = dz1 * xa + dz2 * xb;
+    const double inv = 1.0 / double(area);
+    const float written = std::max(std::fabs(static_cast<float>(nx * inv * 256.0)),
+                                   std::fabs(static_cast<float>(ny * inv * 256.0)));
+    ASSERT_EQ(std::bit_cast<uint32_t>(tri.bias), std::bit_cast<uint32_t>(written))
+        << "trial " << trial;
+    ++checked;
+  }
+  EXPECT_GT(checked, 3000);
+}
+
 TEST(DepthBounds, TestsTheStoredValue) {
   Target t(64, 64);
   raster::Device d({.threads = 1, .counters = true});
