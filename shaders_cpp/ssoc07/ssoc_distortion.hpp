@@ -149,13 +149,8 @@ struct SsocChain {
   bool oblique = false;
 };
 
-// A tap: the intensity of the light at world point p through the maps'
-// texel (i, j) of face `face`, where p lies at `at` (its projection into that
-// face) and the plain shadow-map test said `lit`. Maps provides, in T:
-//   texel(inner, face, i, j) -> DistortionTexel<T>   (the inner or outer map)
-//   viewDepth(face, i, j) -> T                       (the shadow map's texel, linearized)
-//   locate(face, u, p) -> SsocLocation<T>            (where NDC u of `face` lies: face,
-//                                                     texel, and p in that face)
+// Where a lookup lands: the face and texel, and the point p as that face
+// sees it (NDC, view depth).
 template <class T>
 struct SsocLocation {
   int face = 0, i = 0, j = 0;
@@ -201,6 +196,14 @@ struct SsocCube {
     return l;
   }
 };
+
+// A tap: the intensity of the light at world point p through the maps'
+// texel (i, j) of face `face`, where p lies at NDC p_ndc and view depth p_z
+// and the plain shadow-map test said `lit`. Maps provides, in T:
+//   texel(inner, face, i, j) -> DistortionTexel<T>   (the inner or outer map)
+//   viewDepth(face, i, j) -> T                       (the shadow map's texel, linearized)
+//   locate(face, u, p) -> SsocLocation<T>            (where NDC u of `face` lies: face,
+//                                                     texel, and p in that face)
 template <class T, class Maps>
 T ssocTap(const Maps& maps, const SsocChain<T>& c, const glm::vec<3, T>& p, int face, int i, int j,
           const glm::vec<2, T>& p_ndc, T p_z, bool lit, SsocCases& cases) {
