@@ -260,8 +260,21 @@ void writeShapeScenes(const std::string& out) {
                   "three spheres and a plate under a sphere light of radius 0.8, wider than "
                   "each caster: the single-sample-point artifact at its largest",
                   spheres_plate_objects, sphereLight(0.8)));
-  // The 2007 occlusion-camera paper's failure cases (its section 6): small
-  // concavities (a fork's tines, gaps narrower than the penumbrae) and
+  writeJson(out + "/scenes/acute.json",
+            scene("acute",
+                  "a thin triangle with an 8 degree apex: wedges around an acute "
+                  "silhouette vertex",
+                  json::array({object("acute", "acute",
+                                      {{"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 200.0}}},
+                                       {"translate", vec(0.4, 0.4, 0.2)}},
+                                      vec(0.8, 0.8, 0.8)),
+                               ground()})));
+}
+
+// The 2007 occlusion-camera paper's failure cases (its section 6) that no
+// other scene shows.
+void writeOcclusionCameraScenes(const std::string& out) {
+  // Small concavities (a fork's tines, gaps narrower than the penumbrae) and
   // heavily overlapping distortion regions (a grille under a wide light).
   json fork = json::array({object(
       "handle", "box", {{"scale", vec(0.36, 0.015, 0.4)}, {"translate", vec(0.0, 0.6, 0.5)}},
@@ -296,15 +309,6 @@ void writeShapeScenes(const std::string& out) {
                   "ground point lies in several bars' penumbrae, the distortion regions "
                   "overlap heavily",
                   grille, sphereLight(0.5)));
-  writeJson(out + "/scenes/acute.json",
-            scene("acute",
-                  "a thin triangle with an 8 degree apex: wedges around an acute "
-                  "silhouette vertex",
-                  json::array({object("acute", "acute",
-                                      {{"rotate", {{"axis", vec(0, 1, 0)}, {"degrees", 200.0}}},
-                                       {"translate", vec(0.4, 0.4, 0.2)}},
-                                      vec(0.8, 0.8, 0.8)),
-                               ground()})));
 }
 
 // Scenes of many or large receivers: teapots, landscape.
@@ -433,6 +437,7 @@ int main(int argc, char** argv) {
     std::filesystem::create_directories(out + "/scenes");
     writeMeshes(sources, out);
     writeShapeScenes(out);
+    writeOcclusionCameraScenes(out);
     writeReceiverScenes(out);
     writeRectLightScenes(out);
   } catch (const std::exception& e) {

@@ -137,6 +137,16 @@ TEST(DepthBias, SlopeScaledAndClamped) {
   EXPECT_EQ(t.ds.depthKeyAt(0, 0), raster::depth24FromFloat(0.25f + std::ldexp(1.0f, -9)));
 }
 
+// Triangle setup of snapped window vertices without varyings; false for a
+// degenerate or empty one.
+bool setUp(const raster::WindowVertex (&v)[3], const raster::WindowTransform& t,
+           raster::SetupTriangle& tri) {
+  const int64_t area = raster::signedArea2(v[0], v[1], v[2]);
+  if (area == 0) return false;
+  std::vector<float> arena;
+  return raster::setupTriangle(v, area > 0, true, 0, t, arena, tri) == raster::SetupResult::Ok;
+}
+
 // The slope of the bias, as precision.md writes it: dz/dx =
 // fl(fl(dz1 (Y2 - Y0) - dz2 (Y1 - Y0)) x fl(1 / A)) x 256 in double (A twice
 // the snapped area), then float; dz/dy likewise. Over random snapped
@@ -161,17 +171,13 @@ TEST(DepthBias, SlopeIsTheSnappedPlanesGradientAsWritten) {
     t.has_depth = true;
     t.depth_format = raster::DepthFormat::D32_FLOAT_S8_UINT;
     t.slope_scaled_depth_bias = 1.0f;
-    const int64_t area = raster::signedArea2(v[0], v[1], v[2]);
-    if (area == 0) continue;
-    std::vector<float> arena;
     raster::SetupTriangle tri;
-    if (raster::setupTriangle(v, area > 0, true, 0, t, arena, tri) != raster::SetupResult::Ok)
-      continue;
+    if (!setUp(v, t, tri)) continue;
     const double dz1 = double(v[1].z) - double(v[0].z), dz2 = double(v[2].z) - double(v[0].z);
     const double ya = double(v[2].y - v[0].y), yb = double(v[1].y - v[0].y);
     const double xa = double(v[0].x - v[2].x), xb = double(v[1].x - v[0].x);
     const double nx = dz1 * ya - dz2 * yb, ny = dz1 * xa + dz2 * xb;
-    const double inv = 1.0 / double(area);
+    const double inv = 1.0 / double(raster::signedArea2(v[0], v[1], v[2]));
     const float written = std::max(std::fabs(static_cast<float>(nx * inv * 256.0)),
                                    std::fabs(static_cast<float>(ny * inv * 256.0)));
     ASSERT_EQ(std::bit_cast<uint32_t>(tri.bias), std::bit_cast<uint32_t>(written))
@@ -275,12 +281,8 @@ TEST(DepthInterpolation, BlockFormEqualsScalarRuleBitForBit) {
                                  : raster::DepthFormat::D32_FLOAT_S8_UINT;
     t.depth_bias = static_cast<int32_t>(rng.range(-8, 8));
     t.slope_scaled_depth_bias = static_cast<float>(rng.range(-4, 4)) / 2.0f;
-    const int64_t area = raster::signedArea2(v[0], v[1], v[2]);
-    if (area == 0) continue;
-    std::vector<float> arena;
     raster::SetupTriangle tri;
-    if (raster::setupTriangle(v, area > 0, true, 0, t, arena, tri) != raster::SetupResult::Ok)
-      continue;
+    if (!setUp(v, t, tri)) continue;
     const float lo = static_cast<float>(rng.range(0, 100)) / 400.0f, hi = 1.0f - lo;
     const int ox = 8 * static_cast<int>(rng.range(0, 7)),
               oy = 8 * static_cast<int>(rng.range(0, 7));

@@ -58,6 +58,14 @@ bool discarded(int x, int y, float modulus) {
   return modulus > 0.0f && (x + y + 1) % static_cast<int>(modulus) == 0;
 }
 
+// 0, 1, ..., n - 1: the peer draws indexed triangle lists.
+std::vector<uint32_t> sequence(size_t n) {
+  std::vector<uint32_t> v(n);
+  for (size_t i = 0; i < n; ++i)
+    v[i] = static_cast<uint32_t>(i);
+  return v;
+}
+
 struct Draw {
   std::vector<glm::vec4> clip;
   float offset, modulus;
@@ -115,12 +123,9 @@ TEST(LateTestsCrossCheck, DiscardAndWrittenDepthMatchLlvmpipe) {
         LateProgram fs{d.offset, d.modulus};
         const raster::DrawCounters c = device.draw(t.fb, s, std::span<const glm::vec4>(d.clip),
                                                    shaders::ClipPositionVertex{}, fs);
-        std::vector<uint32_t> idx(d.clip.size());
-        for (size_t i = 0; i < idx.size(); ++i)
-          idx[i] = static_cast<uint32_t>(i);
         gl.setUniform("offset", d.offset);
         gl.setUniform("modulus", d.modulus);
-        gl.draw(s, d.clip, {}, idx);
+        gl.draw(s, d.clip, {}, sequence(d.clip.size()));
         // The discards are the rule's; the partition holds with the late
         // tests doing the work.
         if (d.clip.size() == 6) {
@@ -208,10 +213,7 @@ TEST(EarlyTestsCrossCheck, EveryStencilOpOnTheBlockPathMatchesLlvmpipe) {
             const raster::DrawCounters c =
                 device.draw(t.fb, s, std::span<const glm::vec4>(d.clip),
                             shaders::ClipPositionVertex{}, raster::NullFragment{});
-            std::vector<uint32_t> idx(d.clip.size());
-            for (size_t i = 0; i < idx.size(); ++i)
-              idx[i] = static_cast<uint32_t>(i);
-            gl.draw(s, d.clip, {}, idx);
+            gl.draw(s, d.clip, {}, sequence(d.clip.size()));
             EXPECT_EQ(c.fragments_shaded, c.fragments_written);  // nothing late
             early_depth += c.fragments_early_depth + c.fragments_hiz;
           }
