@@ -94,11 +94,18 @@ set_target_properties(penumbra_reference PROPERTIES EXPORT_NAME reference)
 target_link_libraries(penumbra_reference PUBLIC penumbra_pipeline
                       PRIVATE PkgConfig::OpenImageIO embree)
 
+# The stress suite: adversarial cases, their checks and report (penumbra stress).
+add_library(penumbra_stress
+  stress/stress_cases.cpp
+  stress/stress_report.cpp
+  stress/stress_run.cpp)
+target_link_libraries(penumbra_stress PUBLIC penumbra_reference)
+
 add_executable(penumbra_make_scenes tools/make_scenes.cpp)
 target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 
 # The program a user runs.
 add_executable(penumbra cli/main.cpp cli/bench_command.cpp cli/compare_command.cpp cli/demo_command.cpp cli/golden_command.cpp cli/progress.cpp
                         cli/reference_command.cpp cli/render_command.cpp
-                        cli/scene_commands.cpp)
-target_link_libraries(penumbra PRIVATE penumbra_reference CLI11::CLI11)
+                        cli/scene_commands.cpp cli/stress_command.cpp)
+target_link_libraries(penumbra PRIVATE penumbra_stress CLI11::CLI11)

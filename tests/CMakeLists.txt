@@ -58,6 +58,12 @@ target_compile_definitions(pipeline_tests PRIVATE PENUMBRA_CLI="$<TARGET_FILE:pe
 add_dependencies(pipeline_tests penumbra penumbra_make_scenes)
 gtest_discover_tests(pipeline_tests DISCOVERY_TIMEOUT 60)
 
+# The stress suite's invariants over random scenes (rapidcheck), a few
+# scenes a property with a fixed seed; RC_PARAMS="max_success=500" for more.
+add_executable(stress_tests pipeline/stress_invariants_test.cpp)
+target_link_libraries(stress_tests PRIVATE penumbra_stress GTest::gtest_main rapidcheck rapidcheck_gtest)
+gtest_discover_tests(stress_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=25 seed=1")
+
 if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND NOT PENUMBRA_SANITIZE)
   add_subdirectory(fuzz)
 endif()
@@ -70,6 +76,11 @@ foreach(threads 1 0)
            COMMAND penumbra golden check ${PROJECT_SOURCE_DIR}/data/golden --threads ${threads}
                    --quiet --report ${CMAKE_BINARY_DIR}/golden-report-${threads})
 endforeach()
+
+# The stress suite's smoke run: its quick cases through every technique's
+# default and twin at 48 x 48; exit 1 on a broken invariant.
+add_test(NAME stress_quick_smoke
+         COMMAND penumbra stress --quick --quiet --out ${CMAKE_BINARY_DIR}/stress-quick --cache "")
 
 # The bench's smoke run: the built-in --quick sweep (figures not asserted).
 add_test(NAME bench_quick_smoke

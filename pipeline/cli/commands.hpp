@@ -58,7 +58,16 @@ struct BenchArgs {
   bool quick = false, quiet = false;
 };
 
+struct StressArgs {
+  std::string out_dir = "out/stress", cache_dir;
+  std::vector<std::string> only, techniques;
+  int size = 0, samples = 0;  // 0: 48 and 64 with --quick, else 128 and 256
+  int threads = 0;
+  bool quick = false, quiet = false;
+};
+
 int runRender(const RenderArgs& args);
+int runStress(const StressArgs& args);
 int runBench(const BenchArgs& args);
 int runReference(const ReferenceArgs& args);
 struct CompareArgs {

@@ -47,10 +47,11 @@ struct Subcommands {
   cli::ReferenceArgs ref;
   cli::CompareArgs compare;
   cli::BenchArgs bench;
+  cli::StressArgs stress;
   cli::GoldenArgs check, update, prune, merge;
   CLI::App *render_app = nullptr, *demo_app = nullptr, *list_app = nullptr, *info_app = nullptr,
-           *ref_app = nullptr, *compare_app = nullptr, *bench_app = nullptr, *check_app = nullptr,
-           *update_app = nullptr, *prune_app = nullptr, *merge_app = nullptr;
+           *ref_app = nullptr, *compare_app = nullptr, *bench_app = nullptr, *stress_app = nullptr,
+           *check_app = nullptr, *update_app = nullptr, *prune_app = nullptr, *merge_app = nullptr;
 };
 
 void declareRender(CLI::App& app, Subcommands& c) {
@@ -169,6 +170,32 @@ void declareBench(CLI::App& app, Subcommands& c) {
   c.bench_app->add_flag("--quiet,-q", c.bench.quiet, "print nothing but errors");
 }
 
+void declareStress(CLI::App& app, Subcommands& c) {
+  c.stress.cache_dir = cli::defaultCacheDir();
+  c.stress_app = app.add_subcommand(
+      "stress",
+      "adversarial scenes through every technique: invariants checked, errors classified");
+  c.stress_app->add_flag("--quick", c.stress.quick,
+                         "the suite's smoke run: the quick cases, defaults and twins, 48x48");
+  c.stress_app->add_option("--only", c.stress.only, "only this case (repeatable)");
+  c.stress_app->add_option("--technique,-t", c.stress.techniques,
+                           "only this technique's configurations (repeatable)");
+  c.stress_app->add_option("--size", c.stress.size, "frames are N x N (default 128, --quick 48)")
+      ->check(CLI::Range(8, 2048));
+  c.stress_app
+      ->add_option("--samples", c.stress.samples,
+                   "the reference's light samples, a perfect square (default 256, --quick 64)")
+      ->check(CLI::Range(1, 65536));
+  c.stress_app->add_option("--out", c.stress.out_dir, "output folder")
+      ->capture_default_str()
+      ->check(kOutputFolder);
+  c.stress_app->add_option("--cache", c.stress.cache_dir, "reference cache folder")
+      ->capture_default_str();
+  c.stress_app->add_option("--threads", c.stress.threads, "worker threads, 0 = all")
+      ->check(CLI::Range(0, 1024));
+  c.stress_app->add_flag("--quiet,-q", c.stress.quiet, "print nothing but bugs and errors");
+}
+
 void declareGolden(CLI::App& app, Subcommands& c) {
   CLI::App* g = app.add_subcommand("golden", "check or update golden images");
   g->require_subcommand(1);
@@ -220,6 +247,7 @@ void checkDefaultFolders(const Subcommands& c) {
   if (c.demo_app->parsed()) folder("--out", c.demo.out_dir);
   if (c.ref_app->parsed()) folder("--out", c.ref.out_dir);
   if (c.bench_app->parsed()) folder("--out", c.bench.out_dir);
+  if (c.stress_app->parsed()) folder("--out", c.stress.out_dir);
   if (c.check_app->parsed()) folder("--report", c.check.report_dir);
 }
 
@@ -230,6 +258,7 @@ int dispatch(const Subcommands& c) {
   if (c.info_app->parsed()) return cli::runInfo(c.info_scene, c.info_frame, c.info_json);
   if (c.ref_app->parsed()) return cli::runReference(c.ref);
   if (c.bench_app->parsed()) return cli::runBench(c.bench);
+  if (c.stress_app->parsed()) return cli::runStress(c.stress);
   if (c.compare_app->parsed()) return cli::runCompare(c.compare);
   if (c.check_app->parsed()) return cli::runGoldenCheck(c.check);
   if (c.update_app->parsed()) return cli::runGoldenUpdate(c.update);
@@ -252,6 +281,7 @@ int run(int argc, char** argv) {
   declareReference(app, c);
   declareCompare(app, c);
   declareBench(app, c);
+  declareStress(app, c);
   declareGolden(app, c);
   try {
     app.parse(argc, argv);

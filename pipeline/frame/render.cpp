@@ -81,10 +81,12 @@ RenderResult render(const Scene& scene, const RenderOptions& options) {
   result.width = w;
   result.height = h;
   const SceneGeometry geometry = buildSceneGeometry(scene, w, h);
-  raster::Device device({.threads = options.threads,
-                         .counters = true,
-                         .precision = options.precision,
-                         .trace = options.trace});
+  raster::Device device(
+      {.threads = options.threads,
+       .tile_size = options.tile_size > 0 ? options.tile_size : raster::kDefaultTileSize,
+       .counters = true,
+       .precision = options.precision,
+       .trace = options.trace});
   result.threads = device.threads();
   result.precision_model = raster::describe(device.config().precision);
   PassLog log(options.dump_dir);

@@ -25,11 +25,12 @@ namespace pipeline {
 
 struct RenderOptions {
   std::string technique = "hard-sv";
-  int width = 0, height = 0;                                    // 0: the scene's resolution
-  std::map<std::string, std::string> overrides;                 // --set name=value
-  std::string overrides_from = "--set";                         // where they were written
-  int threads = 0;                                              // 0: all hardware threads
-  std::string dump_dir;                                         // --dump-passes
+  int width = 0, height = 0;                     // 0: the scene's resolution
+  std::map<std::string, std::string> overrides;  // --set name=value
+  std::string overrides_from = "--set";          // where they were written
+  int threads = 0;                               // 0: all hardware threads
+  int tile_size = 0;     // the device's tiles (a power of two in [8, 256]); 0: its default
+  std::string dump_dir;  // --dump-passes
   raster::PixelTrace* trace = nullptr;                          // --trace-pixel
   raster::PrecisionModel precision = raster::referenceModel();  // the device's arithmetic
   std::function<void(const std::string&)> on_pass;              // called as each pass begins

@@ -93,6 +93,15 @@ struct VisibilityPass {
   std::unique_ptr<raster::ColorSurface>* direct = nullptr;
 };
 
+// One of a technique's own counters (PassRecord::technique_counters) that
+// counts the pixels its final clamp of V changed, by what V was before it:
+// the only sight of the unclamped V the frame keeps (the stress suite's check).
+struct ClampCounter {
+  enum class Finds { BelowZero, AboveOne, NotFinite };
+  std::string name;
+  Finds finds = Finds::BelowZero;
+};
+
 class Technique {
  public:
   virtual ~Technique() = default;
@@ -107,6 +116,9 @@ class Technique {
   // Whether a disk light's samples lie on the disk itself; the others see
   // its centre, or (wedge02, ssv03) the sphere of its radius.
   virtual bool samplesDiskLights() const { return false; }
+  // The counters of a final clamp of V, when V is clamped (empty: V is
+  // what the passes computed, so the buffer itself is the unclamped value).
+  virtual std::vector<ClampCounter> clampCounters() const { return {}; }
 };
 
 // Every technique that exists, in a fixed order.

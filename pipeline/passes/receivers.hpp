@@ -1,6 +1,9 @@
 // The receiver pass: every receiving object drawn with depth EQUAL against
-// the camera's depth, so a per-receiver program runs exactly once on each
-// pixel the prepass kept. Every technique that writes V per receiver uses it.
+// the camera's depth, so a per-receiver program runs on each pixel the
+// prepass kept: once, except where two receiver triangles tie in depth
+// there (a sliver's faces within one D24 step), where both pass. A pass
+// that writes does not mind; one that adds must let one through (accum's
+// stencil mark). Every technique that writes V per receiver uses it.
 #pragma once
 
 #include "pipeline/frame/technique.hpp"

@@ -282,7 +282,11 @@ T ssocTap(const Maps& maps, const SsocChain<T>& c, const glm::vec<3, T>& p, int 
 // V at world point p: its texel in the cube (GL's face rule), the plain
 // shadow-map test per tap (hard-sm's rule: lit iff depth <= stored), and
 // ssocTap at the nearest texel or at the four nearest, weighted bilinearly
-// (the paper's prototype computed the intensity four times and filtered).
+// (the paper's prototype computed the intensity four times and filtered) as
+// two lerps v + (w - v) t along x, then one along y: exact where the taps
+// agree, so a neighbourhood lit (or shadowed) throughout gives exactly 1 (or
+// 0), where the weighted sum of four gave 1 - 2^-24 (the stress suite's
+// invariant, StressInvariants.NoCasterMeansVIsOneEverywhere).
 // Maps adds to ssocTap's: `cube` (an SsocCube) and windowDepth(face, i, j).
 template <class T, class Maps>
 T ssocVisibility(const Maps& maps, const SsocChain<T>& c, bool bilinear,
@@ -302,7 +306,8 @@ T ssocVisibility(const Maps& maps, const SsocChain<T>& c, bool bilinear,
   const T a = fx - x0, b = fy - y0;
   const int i = static_cast<int>(x0), j = static_cast<int>(y0);
   const T v00 = tap(i, j), v10 = tap(i + 1, j), v01 = tap(i, j + 1), v11 = tap(i + 1, j + 1);
-  return (T(1) - a) * (T(1) - b) * v00 + a * (T(1) - b) * v10 + (T(1) - a) * b * v01 + a * b * v11;
+  const T row0 = v00 + (v10 - v00) * a, row1 = v01 + (v11 - v01) * a;
+  return row0 + (row1 - row0) * b;
 }
 
 }  // namespace shaders

@@ -72,13 +72,27 @@ void addVolumeSample(VisibilityPass& pass, const glm::dvec3& point, float weight
 }
 
 // One sample's hard shadow by cube shadow maps: the lookup's V (0 or 1)
-// times `weight`, added by the blend unit.
+// times `weight`, added by the blend unit once a pixel. Where two receiver
+// triangles tie in depth (a sliver's faces, within one D24 step), depth
+// EQUAL passes both and the sum would count the pixel twice (V = 2: the
+// stress suite's slivers_and_zero_area); the stencil lets only the first
+// fragment through, the one the prepass kept (its LESS kept the first of
+// equal depths, drawn in the same order): NOTEQUAL `mark`, REPLACE, a new
+// mark each sample (1 to 255, the stencil cleared when they run out).
 void addShadowMapSample(VisibilityPass& pass, const glm::dvec3& point, float weight,
-                        const CubeShadowMapOptions& maps_options, raster::ColorSurface& accum) {
+                        const CubeShadowMapOptions& maps_options, raster::ColorSurface& accum,
+                        uint8_t mark) {
   const CubeShadowMaps maps = renderCubeShadowMaps(pass, point, maps_options);
   std::vector<raster::Texture> textures;
   const shaders::CubeShadowLookup fs = cubeShadowLookup(maps, point, 1, textures);
-  drawReceivers(pass, accum, additiveColorPass(), shaders::WeightedCubeShadowLookup{fs, weight});
+  if (mark == 1) pass.framebuffer.depth_stencil->clearStencil(0);
+  raster::PipelineState once = additiveColorPass();
+  once.depth_stencil.stencil_test = true;
+  once.depth_stencil.front.func = raster::CompareFunc::NotEqual;
+  once.depth_stencil.front.ref = mark;
+  once.depth_stencil.front.pass = raster::StencilOp::Replace;
+  once.depth_stencil.back = once.depth_stencil.front;
+  drawReceivers(pass, accum, once, shaders::WeightedCubeShadowLookup{fs, weight});
 }
 
 }  // namespace
@@ -104,18 +118,21 @@ void Accumulation::computeVisibility(VisibilityPass& pass) const {
   for (size_t i = 0; i < emitted.size(); ++i)
     weights[i] = static_cast<float>(emitted[i]);
   uint64_t skipped = 0;
+  size_t drawn = 0;  // shadow-map samples drawn: their stencil marks
 
   PassScope accumulate(pass.log, "accumulate " + std::to_string(n) + " hard shadows");
   for (size_t sample = 0; sample < points.size(); ++sample) {
     if (weights[sample] == 0.0f) {
       ++skipped;
     } else if (options.shadow_maps) {
-      addShadowMapSample(pass, points[sample], weights[sample], options.maps, accum);
+      addShadowMapSample(pass, points[sample], weights[sample], options.maps, accum,
+                         static_cast<uint8_t>(drawn++ % 255 + 1));
     } else {
       addVolumeSample(pass, points[sample], weights[sample], options.volumes, accum_fb);
     }
   }
   pass.log.count("dark_samples_skipped", skipped);
+  pass.framebuffer.depth_stencil->clearStencil(0);  // as the frame gave it
   accumulate.end({{"accumulation", &accum, nullptr}});
 
   PassScope resolve(pass.log, "resolve");

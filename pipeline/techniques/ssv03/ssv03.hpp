@@ -30,6 +30,12 @@ class SoftShadowVolumes2003 final : public Technique {
   const TechniqueInfo& info() const override;
   void computeVisibility(VisibilityPass& pass) const override;
   bool weighsEmission() const override { return true; }
+  // The resolve's clamp(1 + (inner - outer) / max, 0, 1), and the twin's.
+  std::vector<ClampCounter> clampCounters() const override {
+    return {{"v_below_zero", ClampCounter::Finds::BelowZero},
+            {"v_above_one", ClampCounter::Finds::AboveOne},
+            {"v_not_finite", ClampCounter::Finds::NotFinite}};
+  }
 };
 
 }  // namespace pipeline

@@ -72,17 +72,36 @@ double signedTerms(const SsvLightPart& part, const VolumeSet& set, const dvec3& 
   return sum;
 }
 
+// What a clamp of V changed, as the emulated resolve counts it.
+struct ClampTally {
+  uint64_t below = 0, above = 0, not_finite = 0;
+  double clamp(double v) {
+    below += v < 0.0 ? 1 : 0;
+    above += v > 1.0 ? 1 : 0;
+    not_finite += std::isfinite(v) ? 0 : 1;
+    return std::clamp(v, 0.0, 1.0);
+  }
+  // A loop's cover: past 1 is a V below 0, below 0 a V above 1.
+  double clampCover(double cover) {
+    below += cover > 1.0 ? 1 : 0;
+    above += cover < 0.0 ? 1 : 0;
+    not_finite += std::isfinite(cover) ? 0 : 1;
+    return std::clamp(cover, 0.0, 1.0);
+  }
+};
+
+// Summed: the final clamp is tallied; approximate: each loop's cover clamp.
 double partVisibility(const SsvLightPart& part, const std::vector<VolumeSet>& sets,
-                      bool approximate, const dvec3& eye, const dvec3& p, uint64_t& terms) {
+                      bool approximate, const dvec3& eye, const dvec3& p, uint64_t& terms,
+                      ClampTally& tally) {
   if (!approximate) {
     const VolumeSet& all = sets.front();
-    return std::clamp(1.0 - volumeCount(all.quads, eye, p) + signedTerms(part, all, p, terms), 0.0,
-                      1.0);
+    return tally.clamp(1.0 - volumeCount(all.quads, eye, p) + signedTerms(part, all, p, terms));
   }
   double total = 0.0;
   for (const VolumeSet& loop : sets) {
     const double cover =
-        std::clamp(volumeCount(loop.quads, eye, p) - signedTerms(part, loop, p, terms), 0.0, 1.0);
+        tally.clampCover(volumeCount(loop.quads, eye, p) - signedTerms(part, loop, p, terms));
     total = std::min(std::max(total, cover) + 0.5 * std::min(total, cover), 1.0);
   }
   return 1.0 - total;
@@ -141,31 +160,38 @@ void ssv03ExactTwin(VisibilityPass& pass, const std::vector<SsvLightPart>& parts
   const int w = pass.visibility.width(), h = pass.visibility.height();
   const Mat4 inv = inverse(pass.geometry.view_projection);
   const dvec3 eye = pass.scene.camera.eye;
-  std::atomic<uint64_t> pixels{0}, terms{0};
+  std::atomic<uint64_t> pixels{0}, terms{0}, below{0}, above{0}, not_finite{0};
   // Pixels are independent: any thread count gives the same bits.
   tbb::task_arena arena(pass.device.threads());
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
       uint64_t row_pixels = 0, row_terms = 0;
+      ClampTally tally;
       for (int x = 0; x < w; ++x) {
         const std::optional<dvec3> point = exactReceiverPoint(pass.scene, ids, inv, x, y);
         if (!point) continue;
         const dvec3 p = *point;
         double v = 0.0;
         for (size_t k = 0; k < parts.size(); ++k)
-          v += parts[k].share *
-               partVisibility(parts[k], sets[k], options.approximate_overlap, eye, p, row_terms);
+          v += parts[k].share * partVisibility(parts[k], sets[k], options.approximate_overlap, eye,
+                                               p, row_terms, tally);
         const float out = static_cast<float>(v);
         std::memcpy(pass.visibility.row(y) + 4 * x, &out, 4);
         ++row_pixels;
       }
       pixels += row_pixels;
       terms += row_terms;
+      below += tally.below;
+      above += tally.above;
+      not_finite += tally.not_finite;
     });
   });
   pass.log.count("twin_pixels", pixels.load());
   pass.log.count("twin_wedges", stats.wedges);
   pass.log.count("twin_terms", terms.load());
+  pass.log.count("v_below_zero", below.load());
+  pass.log.count("v_above_one", above.load());
+  pass.log.count("v_not_finite", not_finite.load());
   scope.end({{"V", &pass.visibility, nullptr}});
 }
 

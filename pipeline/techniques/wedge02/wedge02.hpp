@@ -20,6 +20,12 @@ class PenumbraWedges2002 final : public Technique {
  public:
   const TechniqueInfo& info() const override;
   void computeVisibility(VisibilityPass& pass) const override;
+  // The resolve's clamp(LI, 0, k) and the twin's clamp(LI, 0, 1).
+  std::vector<ClampCounter> clampCounters() const override {
+    return {{"li_below_zero", ClampCounter::Finds::BelowZero},
+            {"li_above_k", ClampCounter::Finds::AboveOne},
+            {"li_not_finite", ClampCounter::Finds::NotFinite}};
+  }
 };
 
 }  // namespace pipeline

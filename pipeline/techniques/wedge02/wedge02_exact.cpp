@@ -67,13 +67,13 @@ void wedge02ExactTwin(VisibilityPass& pass, const dvec3& c, double r,
   const int w = pass.visibility.width(), h = pass.visibility.height();
   const Mat4 inv = inverse(pass.geometry.view_projection);
   const dvec3 eye = pass.scene.camera.eye;
-  std::atomic<uint64_t> pixels{0}, evaluated{0}, non_finite{0};
+  std::atomic<uint64_t> pixels{0}, evaluated{0}, non_finite{0}, below{0}, above{0}, li_nan{0};
   // Pixels are independent: any thread count gives the same bits.
   tbb::task_arena arena(pass.device.threads());
   arena.execute([&] {
     tbb::parallel_for(0, h, [&](int y) {
       std::array<uint32_t, shaders::kWedgeCounts> n{};
-      uint64_t row_pixels = 0;
+      uint64_t row_pixels = 0, row_below = 0, row_above = 0, row_nan = 0;
       for (int x = 0; x < w; ++x) {
         const std::optional<dvec3> point = exactReceiverPoint(pass.scene, ids, inv, x, y);
         if (!point) continue;
@@ -88,11 +88,17 @@ void wedge02ExactTwin(VisibilityPass& pass, const dvec3& c, double r,
             ++n[shaders::kNonFinite];
           }
         }
+        row_below += li < 0.0 ? 1 : 0;
+        row_above += li > 1.0 ? 1 : 0;
+        row_nan += std::isfinite(li) ? 0 : 1;
         const float v = static_cast<float>(std::clamp(li, 0.0, 1.0));
         std::memcpy(pass.visibility.row(y) + 4 * x, &v, 4);
         ++row_pixels;
       }
       pixels += row_pixels;
+      below += row_below;
+      above += row_above;
+      li_nan += row_nan;
       evaluated += n[shaders::kEvaluated];
       non_finite += n[shaders::kNonFinite];
     });
@@ -101,6 +107,10 @@ void wedge02ExactTwin(VisibilityPass& pass, const dvec3& c, double r,
   pass.log.count("twin_wedges", wedges.size());
   pass.log.count("twin_eq3_evaluations", evaluated.load());
   pass.log.count("non_finite", non_finite.load());
+  // What the final clamp changed, as the emulated resolve counts it.
+  pass.log.count("li_below_zero", below.load());
+  pass.log.count("li_above_k", above.load());
+  pass.log.count("li_not_finite", li_nan.load());
   scope.end({{"V", &pass.visibility, nullptr}});
 }
 
