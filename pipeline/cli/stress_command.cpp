@@ -24,6 +24,7 @@ using pipeline::InputError;
 std::vector<pipeline::StressCaseInfo> chosenCases(const StressArgs& args) {
   const std::vector<pipeline::StressCaseInfo> all = pipeline::stressCaseList();
   std::vector<std::string> names;
+  names.reserve(all.size());
   for (const auto& c : all)
     names.push_back(c.name);
   for (const std::string& n : args.only)
