@@ -96,6 +96,7 @@ target_link_libraries(penumbra_reference PUBLIC penumbra_pipeline
 
 # The stress suite: adversarial cases, their checks and report (penumbra stress).
 add_library(penumbra_stress
+  stress/stability_curves.cpp
   stress/stress_cases.cpp
   stress/stress_report.cpp
   stress/stress_run.cpp)

@@ -81,6 +81,11 @@ endforeach()
 # default and twin at 48 x 48; exit 1 on a broken invariant.
 add_test(NAME stress_quick_smoke
          COMMAND penumbra stress --quick --quiet --out ${CMAKE_BINARY_DIR}/stress-quick --cache "")
+# The stability curves' smoke run (3 points an axis at 32 x 32) and their plot.
+add_test(NAME stress_curves_smoke
+         COMMAND penumbra stress --curves --quick --quiet --out ${CMAKE_BINARY_DIR}/stress-curves
+                 --cache "")
+set_tests_properties(stress_curves_smoke PROPERTIES FIXTURES_SETUP stress_curves)
 
 # The bench's smoke run: the built-in --quick sweep (figures not asserted).
 add_test(NAME bench_quick_smoke
@@ -100,3 +105,9 @@ add_test(NAME bench_plot_smoke
          COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/plot.py
                  ${CMAKE_BINARY_DIR}/bench-quick/results.csv)
 set_tests_properties(bench_plot_smoke PROPERTIES FIXTURES_REQUIRED bench_quick_results)
+add_test(NAME stress_curves_plot_self_test
+         COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/plot_curves.py --self-test)
+add_test(NAME stress_curves_plot_smoke
+         COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/plot_curves.py
+                 ${CMAKE_BINARY_DIR}/stress-curves/curves.csv)
+set_tests_properties(stress_curves_plot_smoke PROPERTIES FIXTURES_REQUIRED stress_curves)

@@ -64,6 +64,7 @@ struct StressArgs {
   int size = 0, samples = 0;  // 0: 48 and 64 with --quick, else 128 and 256
   int threads = 0;
   bool quick = false, quiet = false;
+  bool curves = false;  // the stability curves instead of the cases
 };
 
 int runRender(const RenderArgs& args);

@@ -178,6 +178,9 @@ void declareStress(CLI::App& app, Subcommands& c) {
   c.stress_app->add_flag("--quick", c.stress.quick,
                          "the suite's smoke run: the quick cases, defaults and twins, 48x48");
   c.stress_app->add_option("--only", c.stress.only, "only this case (repeatable)");
+  c.stress_app->add_flag("--curves", c.stress.curves,
+                         "the stability curves: the plate case scaled 1e-3 to 1e6 and moved 0 to "
+                         "1e7 (64x64; --quick: 3 points an axis at 32x32)");
   c.stress_app->add_option("--technique,-t", c.stress.techniques,
                            "only this technique's configurations (repeatable)");
   c.stress_app->add_option("--size", c.stress.size, "frames are N x N (default 128, --quick 48)")

@@ -2,7 +2,8 @@
 // technique configuration, each row checked and classified; writes
 // OUT/stress.json, report.md and sheets/, prints one line per case and one
 // per bug, and exits 1 when an invariant broke. --quick: the cases and
-// configurations of the suite's smoke run at 48 x 48. Everything asked for
+// configurations of the suite's smoke run at 48 x 48. --curves: the
+// stability curves (stability_curves.hpp) instead, OUT/curves.*. Everything asked for
 // (case names, techniques) is validated before the first frame.
 #include <algorithm>
 #include <cstdio>
@@ -13,6 +14,7 @@
 #include "pipeline/frame/technique.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/scene/json_reader.hpp"
+#include "pipeline/stress/stability_curves.hpp"
 #include "pipeline/stress/stress_report.hpp"
 #include "pipeline/stress/stress_run.hpp"
 
@@ -67,7 +69,28 @@ std::string commandLine(const StressArgs& args) {
     s += " --technique " + t;
   if (args.size > 0) s += " --size " + std::to_string(args.size);
   if (args.samples > 0) s += " --samples " + std::to_string(args.samples);
+  if (args.curves) s += " --curves";
   return s;
+}
+
+// --curves: the stability curves instead of the cases.
+int runCurves(const StressArgs& args, const std::vector<pipeline::StressConfig>& configs) {
+  if (!args.only.empty()) throw InputError("--only: the curves run the plate case alone");
+  pipeline::CurveOptions o;
+  o.quick = args.quick;
+  o.size = args.size > 0 ? args.size : (args.quick ? 32 : 64);
+  o.samples = args.samples > 0 ? args.samples : (args.quick ? 64 : 256);
+  o.threads = args.threads;
+  o.cache_dir = args.cache_dir;
+  const size_t points =
+      pipeline::curveScales(o.quick).size() + pipeline::curveOffsets(o.quick).size();
+  Progress progress("curves", static_cast<int>(points * (configs.size() + 1)), args.quiet);
+  o.progress = [&](const std::string& what) { progress.step(what); };
+  const std::vector<pipeline::CurvePoint> curve = pipeline::stabilityCurves(configs, o);
+  progress.done();
+  pipeline::writeCurves(args.out_dir, commandLine(args), curve, o);
+  if (!args.quiet) std::printf("wrote %s/curves.md\n", args.out_dir.c_str());
+  return 0;
 }
 
 void printCase(const pipeline::StressCaseResult& r, bool quiet) {
@@ -86,6 +109,7 @@ void printCase(const pipeline::StressCaseResult& r, bool quiet) {
 }  // namespace
 
 int runStress(const StressArgs& args) {
+  if (args.curves) return runCurves(args, chosenConfigs(args));
   const std::vector<pipeline::StressCaseInfo> cases = chosenCases(args);
   const std::vector<pipeline::StressConfig> configs = chosenConfigs(args);
   pipeline::StressOptions o;

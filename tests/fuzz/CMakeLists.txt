@@ -1,4 +1,5 @@
-# libFuzzer targets for the scene and mesh loaders (Clang only). The loaders'
+# libFuzzer targets for the scene and mesh loaders, and for the whole render
+# (Clang only). The loaders'
 # sources are compiled into each target with coverage instrumentation; the
 # suite runs each for a short, fixed number of inputs from a seed corpus of
 # data/ (copied into the build, where new inputs may be added). Longer runs:
@@ -59,3 +60,29 @@ foreach(name scene mesh)
   set_tests_properties(fuzz_${name}_smoke PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=1"
                        TIMEOUT 300 FIXTURES_REQUIRED "fuzz_${name}_clean;fuzz_${name}_dir")
 endforeach()
+
+# The render fuzzer (render_fuzz.cpp): the harness is instrumented, the
+# pipeline it drives is this build's own libraries (not compiled again with
+# coverage: that would cost CI minutes), so the fuzzer is guided by the
+# harness's choices (technique, parameter, mesh kind) and every finding is
+# an abort of the invariants. The smoke run renders a fixed number of
+# inputs from an empty corpus with a fixed seed, full-length inputs from the
+# start (-len_control=0: short ones choose little). Leaks are not checked:
+# oneTBB keeps its worker pool past each input. Longer:
+#   mkdir corpus && build/tests/fuzz/fuzz_render corpus -max_len=512 -len_control=0 -max_total_time=600
+add_executable(fuzz_render render_fuzz.cpp)
+target_compile_options(fuzz_render PRIVATE ${fuzz_flags})
+target_link_options(fuzz_render PRIVATE ${fuzz_flags})
+target_link_libraries(fuzz_render PRIVATE penumbra_stress)
+set(PENUMBRA_FUZZ_RENDER_RUNS 400 CACHE STRING "inputs the render fuzzer renders in the test suite")
+set(render_scratch ${CMAKE_CURRENT_BINARY_DIR}/new_render)
+add_test(NAME fuzz_render_scratch COMMAND ${CMAKE_COMMAND} -E rm -rf ${render_scratch})
+add_test(NAME fuzz_render_scratch_dir COMMAND ${CMAKE_COMMAND} -E make_directory ${render_scratch})
+set_tests_properties(fuzz_render_scratch PROPERTIES FIXTURES_SETUP fuzz_render_clean)
+set_tests_properties(fuzz_render_scratch_dir PROPERTIES FIXTURES_SETUP fuzz_render_dir
+                     DEPENDS fuzz_render_scratch FIXTURES_REQUIRED fuzz_render_clean)
+add_test(NAME fuzz_render_smoke
+         COMMAND fuzz_render ${render_scratch} -runs=${PENUMBRA_FUZZ_RENDER_RUNS} -max_len=512 -len_control=0
+                 -seed=1 -print_final_stats=1)
+set_tests_properties(fuzz_render_smoke PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0"
+                     TIMEOUT 600 FIXTURES_REQUIRED "fuzz_render_clean;fuzz_render_dir")

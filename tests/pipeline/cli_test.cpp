@@ -755,6 +755,39 @@ TEST(CliBench, ASceneEntrySetsTheLightRadius) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/r"));
 }
 
+// One case through one technique: the report's files and its verdicts; bad
+// requests are exit 2 with nothing written.
+TEST(CliStress, OneCaseWritesItsReportAndBadRequestsWriteNothing) {
+  const std::string dir = testing_support::scratchDir();
+  const CliRun r =
+      run("stress --only open_mesh --technique wedge02 --size 24 --samples 16 --quiet "
+          "--cache \"\" --out " +
+              dir + "/s",
+          dir);
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json doc = nlohmann::json::parse(readText(dir + "/s/stress.json"));
+  ASSERT_EQ(doc["cases"].size(), 2u);  // the control, then the case asked for
+  EXPECT_EQ(doc["cases"][0]["case"], "plate");
+  EXPECT_EQ(doc["cases"][1]["case"], "open_mesh");
+  // wedge02, buffer=float32 and umbra=hard, each with its twin.
+  ASSERT_EQ(doc["cases"][1]["rows"].size(), 6u);
+  EXPECT_EQ(doc["cases"][1]["rows"][0]["config"], "wedge02");
+  EXPECT_EQ(doc["cases"][1]["rows"][1]["config"], "wedge02 arithmetic=exact");
+  EXPECT_EQ(doc["cases"][1]["rows"][0]["range_check"], "clamp counters");
+  EXPECT_EQ(doc["bugs"], 0);
+  EXPECT_TRUE(std::filesystem::exists(dir + "/s/report.md"));
+  EXPECT_TRUE(std::filesystem::exists(dir + "/s/sheets/open_mesh.png"));
+  const CliRun bad = run("stress --only open_mseh --out " + dir + "/b", dir);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(bad.err.find("did you mean open_mesh"), std::string::npos) << bad.err;
+  const CliRun tech = run("stress --technique wedge03 --out " + dir + "/b", dir);
+  EXPECT_EQ(tech.code, 2);
+  EXPECT_NE(tech.err.find("--technique wedge03: no such technique"), std::string::npos) << tech.err;
+  const CliRun curves = run("stress --curves --only plate --out " + dir + "/b", dir);
+  EXPECT_EQ(curves.code, 2);
+  EXPECT_FALSE(std::filesystem::exists(dir + "/b"));
+}
+
 }  // namespace
 
 namespace {

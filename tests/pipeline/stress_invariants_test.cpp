@@ -20,6 +20,7 @@
 #include "pipeline/mesh/procedural_meshes.hpp"
 #include "pipeline/reference/reference.hpp"
 #include "pipeline/scene/input_error.hpp"
+#include "pipeline/stress/stability_curves.hpp"
 #include "pipeline/stress/stress_run.hpp"
 
 namespace {
@@ -163,17 +164,31 @@ RC_GTEST_PROP(StressInvariants, NoCasterMeansVIsOneEverywhere, ()) {
   }
 }
 
-// Left out, open findings (docs/stress.md): wedge02 (W1: its wedges still
-// darken a ground pixel here and there, in exact arithmetic too; seed 7:
-// 0.9992 at one pixel of 1024) and hard-sv (H1: seed 7 found 7 pixels
-// shadowed with the eye above the casters, inside their upward volumes).
+// The receivers' pixels: the reference's mask (a technique may write V on
+// a caster that does not receive: hard-sv's stencil covers the screen).
+std::vector<uint8_t> receivers(const Scene& s) {
+  pipeline::ReferenceOptions ro;
+  ro.samples = 1;
+  ro.jitter = false;
+  ro.threads = 1;
+  return pipeline::computeReference(s, 0, kSize, kSize, ro).receiver;
+}
+
+// Every caster above the light's top, receiving nothing: on the receivers
+// V = 1. Left out, an open finding (docs/stress.md, W1): wedge02, which
+// darkens the ground there, emulated and its twin (seed 11, the eye above
+// the casters, inside their upward wedges: 818 pixels at 0; seed 7, the
+// twin alone: 113 pixels down to 0.85).
 RC_GTEST_PROP(StressInvariants, CastersAboveTheLightShadowNothing, ()) {
-  const RandomScene r = *randomScene();
-  const Scene s = build(r, true, true);
+  const Scene s = build(*randomScene(), true, true);
+  const std::vector<uint8_t> mask = receivers(s);
   for (const pipeline::StressConfig& c : configs()) {
-    if (c.technique == "wedge02" || c.technique == "hard-sv") continue;
+    if (c.technique == "wedge02") continue;
     RC_LOG() << c.label() << "\n";
-    RC_ASSERT(notOne(visibility(renderWith(s, c))) == 0u);
+    std::vector<float> v = visibility(renderWith(s, c));
+    for (size_t i = 0; i < v.size(); ++i)
+      if (mask[i] == 0) v[i] = 1.0f;
+    RC_ASSERT(notOne(v) == 0u);
   }
 }
 
@@ -195,29 +210,31 @@ std::vector<uint8_t> boundary(const std::vector<float>& hard) {
   return b;
 }
 
-// On the ground's pixels (the receiver mask of the reference; the casters
-// receive nothing here: a caster's own terminator is each technique's
-// approximation, and hard-sv's stencil writes V on pixels of casters that
-// do not receive). A boundary pixel is one by hard-sv's V or by the
-// technique's: a shadow narrower than a pixel may cover no pixel centre in
-// hard-sv's snapped volumes and one in a twin's double, so a lone pixel
-// apart is allowed; a wrong region is not. Left out, an open finding
-// (docs/stress.md, O1): ssoc07 emulated, whose four taps left V = 0.71 on a
-// lit ground pixel beside the boundary (seed 1); its twin holds.
+// On the ground's pixels (the casters receive nothing here: a caster's own
+// terminator is each technique's approximation). The hard shadow of the
+// volume and wedge techniques is hard-sv's; of those built on shadow maps
+// (flood04, ssoc07) it is hard-sm's at the same map size. A boundary pixel
+// is one by the hard V or by the technique's: a shadow narrower than a
+// pixel may cover no pixel centre in the snapped volumes and one in a
+// twin's double, so a lone pixel apart is allowed; a wrong region is not.
+// ssoc07 runs `lookups=nearest`: its default four taps filtered bilinearly
+// blur any boundary over a map texel (V = 0.56 to 0.98 beside it, its twin
+// alike: the paper's prototype filter, not an error of the point light).
 RC_GTEST_PROP(StressInvariants, APointLikeLightGivesTheHardShadowButOnBoundaries, ()) {
   Scene s = build(*randomScene(), true, false, false);
   s.lights[0].radius = 1e-6;
-  pipeline::ReferenceOptions ro;
-  ro.samples = 1;
-  ro.jitter = false;
-  ro.threads = 1;
-  const std::vector<uint8_t> ground = pipeline::computeReference(s, 0, kSize, kSize, ro).receiver;
-  const std::vector<float> hard = visibility(renderWith(s, {"hard-sv", {}}));
-  const std::vector<uint8_t> edge = boundary(hard);
+  const std::vector<uint8_t> ground = receivers(s);
+  const std::vector<float> volumes = visibility(renderWith(s, {"hard-sv", {}}));
+  const std::vector<float> maps = visibility(renderWith(s, {"hard-sm", {{"map_size", "128"}}}));
   for (const char* id : {"wedge02", "ssv03", "dcs08", "flood04", "ssoc07"}) {
+    const bool on_maps = std::string(id) == "flood04" || std::string(id) == "ssoc07";
+    const std::vector<float>& hard = on_maps ? maps : volumes;
+    const std::vector<uint8_t> edge = boundary(hard);
     for (const char* arithmetic : {"emulated", "exact"}) {
-      if (std::string(id) == "ssoc07" && std::string(arithmetic) == "emulated") continue;
-      const std::vector<float> v = visibility(renderWith(s, {id, {{"arithmetic", arithmetic}}}));
+      pipeline::StressConfig c{id, {{"arithmetic", arithmetic}}};
+      if (on_maps) c.set["map_size"] = "128";
+      if (std::string(id) == "ssoc07") c.set["lookups"] = "nearest";
+      const std::vector<float> v = visibility(renderWith(s, c));
       const std::vector<uint8_t> own_edge = boundary(v);
       size_t off = 0;
       for (size_t i = 0; i < v.size(); ++i)
@@ -227,7 +244,7 @@ RC_GTEST_PROP(StressInvariants, APointLikeLightGivesTheHardShadowButOnBoundaries
           RC_LOG() << "(" << i % kSize << ", " << i / kSize << "): " << v[i] << " against "
                    << hard[i] << "\n";
         }
-      RC_LOG() << id << " " << arithmetic << ": " << off << " pixels off the hard shadow\n";
+      RC_LOG() << c.label() << ": " << off << " pixels off the hard shadow\n";
       RC_ASSERT(off == 0u);
     }
   }
@@ -297,6 +314,48 @@ TEST(StressCases, AccumAddsEachShadowMapSampleOncePerPixel) {
   EXPECT_EQ(u.check, pipeline::RangeCheck::Buffer);
   EXPECT_EQ(u.above_one, 0u);
   EXPECT_LE(u.v_max, 1.0f);
+}
+
+}  // namespace
+
+namespace {
+
+pipeline::CurvePoint point(const char* axis, double value, double rmse, bool finished = true) {
+  pipeline::CurvePoint p;
+  p.axis = axis;
+  p.value = value;
+  p.config = "c";
+  p.finished = finished;
+  p.receivers.rmse = rmse;
+  return p;
+}
+
+// The floor at the base is e = 0.02, the limit max(0.04, 0.03) = 0.04.
+TEST(StabilityCurves, LeavingTheFloorIsTheFirstPointPastTwiceTheBaseWalkingOut) {
+  const std::vector<pipeline::CurvePoint> points = {
+      point("scale", 1e-3, 0.5),   point("scale", 1e-2, 0.041), point("scale", 1e-1, 0.04),
+      point("scale", 1.0, 0.02),   point("scale", 10.0, 0.03),  point("scale", 100.0, 0.039),
+      point("offset", 0.0, 0.02),  point("offset", 10.0, 0.02), point("offset", 100.0, 0.0, false),
+      point("offset", 1000.0, 0.9)};
+  EXPECT_EQ(pipeline::leavesFloorAt(points, "c", "scale", false), 1e-2);  // 0.04 is not past
+  EXPECT_TRUE(std::isnan(pipeline::leavesFloorAt(points, "c", "scale", true)));
+  EXPECT_EQ(pipeline::leavesFloorAt(points, "c", "offset", true), 100.0);  // did not finish
+  EXPECT_TRUE(std::isnan(pipeline::leavesFloorAt(points, "d", "offset", true)));
+  // The floor's own scale: e + 0.01 when 2 e is less (e = 0.002: 0.012).
+  const std::vector<pipeline::CurvePoint> small = {
+      point("offset", 0.0, 0.002), point("offset", 10.0, 0.0119), point("offset", 100.0, 0.0121)};
+  EXPECT_EQ(pipeline::leavesFloorAt(small, "c", "offset", true), 100.0);
+}
+
+TEST(StabilityCurves, TheTransformMovesEverythingAndScalesTheMapsNearPlane) {
+  const pipeline::Scene base = pipeline::makeStressCase("plate").scene;
+  const pipeline::Scene s = pipeline::transformedScene(base, 1e3, {1.0, 2.0, 3.0});
+  EXPECT_EQ(s.camera.eye, base.camera.eye * 1e3 + glm::dvec3(1.0, 2.0, 3.0));
+  EXPECT_EQ(s.camera.near, base.camera.near * 1e3);
+  EXPECT_EQ(s.lights[0].radius, base.lights[0].radius * 1e3);
+  EXPECT_EQ(s.objects[1].mesh.positions[0],
+            glm::vec3(glm::dvec3(base.objects[1].mesh.positions[0]) * 1e3 + glm::dvec3(1, 2, 3)));
+  EXPECT_DOUBLE_EQ(s.parameters.at("hard-sm").at("near").get<double>(), 0.02 * 1e3);
 }
 
 }  // namespace
