@@ -175,7 +175,11 @@ T wedgeValue(const WedgeConstantsT<T>& wedge, const WedgeRule<T>& st, const glm:
     plane_in = W::kFront;
     outside = false;
   }
-  if (!outside && plane_in >= 0 && t_in < t_out && t_in < t_p) {
+  // t_out > 0: the ray's stretch inside the wedge lies ahead of the eye. A
+  // wedge drawn on the GPU is only ever met ahead of it; the exact twin
+  // intersects the whole line, so without this a wedge behind the eye
+  // counted (the stress suite's casters above the light).
+  if (!outside && plane_in >= 0 && t_in < t_out && t_in < t_p && t_out > T(0)) {
     const T s_f = sOnPlane(wedge, st, plane_in, o + t_in * dir, n);
     const bool p_inside = t_p < t_out || plane_out < 0;
     n[kEvaluated] += p_inside;

@@ -175,10 +175,9 @@ std::vector<uint8_t> receivers(const Scene& s) {
 }
 
 // Every caster above the light's top, receiving nothing: on the receivers
-// V = 1. Left out, an open finding (docs/stress.md, W1): wedge02, which
-// darkens the ground there, emulated and its twin (seed 11, the eye above
-// the casters, inside their upward wedges: 818 pixels at 0; seed 7, the
-// twin alone: 113 pixels down to 0.85).
+// V = 1. Left out: wedge02, whose LI starts at k, the paper's assumption
+// that the eye is lit, so an eye above the casters, inside their umbra,
+// breaks it (seed 11: 818 pixels at V = 0; docs/stress.md, W1).
 RC_GTEST_PROP(StressInvariants, CastersAboveTheLightShadowNothing, ()) {
   const Scene s = build(*randomScene(), true, true);
   const std::vector<uint8_t> mask = receivers(s);
@@ -356,6 +355,36 @@ TEST(StabilityCurves, TheTransformMovesEverythingAndScalesTheMapsNearPlane) {
   EXPECT_EQ(s.objects[1].mesh.positions[0],
             glm::vec3(glm::dvec3(base.objects[1].mesh.positions[0]) * 1e3 + glm::dvec3(1, 2, 3)));
   EXPECT_DOUBLE_EQ(s.parameters.at("hard-sm").at("near").get<double>(), 0.02 * 1e3);
+}
+
+}  // namespace
+namespace {
+
+// The property's seed 7, shrunk: a box above the light's top, the eye below
+// it. The twin's eye ray, a whole line, met the box's upward wedges behind
+// the eye and darkened a ground pixel (V = 0.9996, LI above k at 64 pixels);
+// a wedge counts only where the ray's stretch inside it lies ahead of the
+// eye, as on the GPU, which never draws one behind it.
+TEST(StressCases, Wedge02TwinCountsNoWedgeBehindTheEye) {
+  RandomScene r;
+  r.light_x = -150;
+  r.light_y = 220;
+  r.light_z = -150;
+  r.light_radius = 41;
+  r.azimuth_degrees = 0;
+  r.elevation_degrees = 27;
+  r.distance = 300;
+  r.boxes = {{5, 2, 5, -80, 40, -80}};
+  const Scene s = build(r, true, true);
+  ASSERT_LT(s.camera.eye.y, s.objects[1].mesh.positions[0].y);  // the eye below the box
+  for (const char* arithmetic : {"emulated", "exact"}) {
+    const pipeline::RenderResult res = renderWith(s, {"wedge02", {{"arithmetic", arithmetic}}});
+    const std::vector<float> v = visibility(res);
+    EXPECT_TRUE(std::all_of(v.begin(), v.end(), [](float x) { return x == 1.0f; })) << arithmetic;
+    EXPECT_EQ(pipeline::unclampedCounts({"wedge02", {{"arithmetic", arithmetic}}}, res).above_one,
+              0u)
+        << arithmetic;
+  }
 }
 
 }  // namespace
