@@ -388,3 +388,25 @@ TEST(StressCases, Wedge02TwinCountsNoWedgeBehindTheEye) {
 }
 
 }  // namespace
+namespace {
+
+// The same tie through ssv03's split rect light: each part's V was added
+// over the receivers with depth EQUAL, so twice where the prism's faces tie
+// (V = 2 with this light); the parts are now summed by a full-screen pass,
+// once a pixel.
+TEST(StressCases, Ssv03SumsEachSplitPartOncePerPixel) {
+  pipeline::StressCase c = pipeline::makeStressCase("slivers_and_zero_area");
+  pipeline::Light& l = c.scene.lights[0];
+  l.type = pipeline::LightType::Rect;
+  l.center = {0.5, 3.0, 1.0};
+  l.half_u = {0.3, 0.0, 0.0};
+  l.half_v = {0.0, 0.0, 0.3};
+  const pipeline::StressConfig config{"ssv03", {{"split", "2"}}};
+  pipeline::RenderOptions o;
+  o.technique = config.technique;
+  o.overrides = config.set;
+  o.width = o.height = 128;
+  EXPECT_LE(pipeline::unclampedCounts(config, pipeline::render(c.scene, o)).v_max, 1.0f);
+}
+
+}  // namespace

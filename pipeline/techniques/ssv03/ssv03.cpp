@@ -583,7 +583,16 @@ void splitLight(VisibilityPass& pass, const Ssv03Options& o, const std::vector<S
     shaders::CopyTexel add;
     add.source = &source;
     add.scale = static_cast<float>(p.share);
-    drawReceivers(pass, sum, additiveColorPass(), add);
+    // Every pixel once, by a full-screen quad: over the receivers with depth
+    // EQUAL a pixel where two receiver triangles tie in depth added its part
+    // twice (V = 2, StressCases.Ssv03SumsEachSplitPartOncePerPixel). A pixel
+    // without a receiver adds its part's clear, 0; the copy below reads only
+    // the receivers'.
+    raster::Framebuffer fb;
+    fb.color[0] = &sum;
+    pass.log.add(pass.device.draw(fb, additiveColorPass(),
+                                  std::span<const glm::vec4>(shaders::fullScreenQuad()),
+                                  shaders::ClipPositionVertex{}, add));
   }
   PassScope scope(pass.log, "visibility");
   pass.log.count("dark_split_lights_skipped", dark);
