@@ -283,8 +283,8 @@ TEST(StressCases, EachCaseHoldsWhatItsIntentSays) {
   const pipeline::Scene slivers = pipeline::makeStressCase("slivers_and_zero_area").scene;
   // Two with coincident corners (topology's count); the collinear one is not.
   EXPECT_EQ(caster(slivers, 2).topology.degenerate_triangles, 2u);
-  const pipeline::SceneObject& teapot =
-      caster(pipeline::makeStressCase("teapot_unwelded").scene, 1);
+  const pipeline::Scene teapot_scene = pipeline::makeStressCase("teapot_unwelded").scene;
+  const pipeline::SceneObject& teapot = caster(teapot_scene, 1);
   EXPECT_EQ(teapot.mesh.positions.size(), 3 * teapot.mesh.triangles.size());
   EXPECT_GT(teapot.topology.boundary_edges, 0u);
   EXPECT_EQ(pipeline::makeStressCase("casters_64").scene.objects.size(), 65u);
