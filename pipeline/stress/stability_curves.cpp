@@ -74,12 +74,6 @@ void curveColumn(const std::string& axis, double value, const Scene& scene,
   }
 }
 
-std::string fixed4(double x) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%.4f", x);
-  return s;
-}
-
 std::string valueText(double v) {
   char s[32];
   std::snprintf(s, sizeof s, "%g", v);
@@ -107,7 +101,7 @@ void writeTable(std::ostream& md, const std::vector<CurvePoint>& points, const s
       else if (p->not_finite > 0)
         md << " NaN |";
       else
-        md << " " << fixed4(p->receivers.rmse) << " |";
+        md << " " << formatFixed(p->receivers.rmse) << " |";
     }
     const auto text = [](double v) { return std::isnan(v) ? std::string("-") : valueText(v); };
     if (axis == "scale")

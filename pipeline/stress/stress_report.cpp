@@ -26,12 +26,6 @@ const char* rangeName(RangeCheck r) {
   return "?";
 }
 
-std::string fixed(double x, int digits = 4) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%.*f", digits, x);
-  return s;
-}
-
 nlohmann::json rowJson(const StressRow& r) {
   nlohmann::json j = {
       {"config", r.config.label()}, {"technique", r.config.technique},   {"set", r.config.set},
@@ -141,12 +135,12 @@ void writeCase(std::ostream& md, const StressCaseResult& r, bool sheets) {
     const std::string seen = row.range == RangeCheck::Format
                                  ? "format (see `" + row.range_variant + "`)"
                                  : rangeName(row.range);
-    md << "[" << fixed(row.v_min, 3) << ", " << fixed(row.v_max, 3) << "] by " << seen << " | "
-       << row.below_zero << " | " << row.above_one << " | " << row.not_finite << " | "
-       << fixed(row.error.receivers.rmse) << " | " << fixed(row.error.penumbra.rmse) << " | "
-       << (row.precision ? fixed(row.precision->receivers.rmse) : "-") << " | "
-       << (row.algorithm ? fixed(row.algorithm->receivers.rmse) : "-") << " | "
-       << fixed(row.seconds * 1e3, 1) << " | " << row.why << " |\n";
+    md << "[" << formatFixed(row.v_min, 3) << ", " << formatFixed(row.v_max, 3) << "] by " << seen
+       << " | " << row.below_zero << " | " << row.above_one << " | " << row.not_finite << " | "
+       << formatFixed(row.error.receivers.rmse) << " | " << formatFixed(row.error.penumbra.rmse)
+       << " | " << (row.precision ? formatFixed(row.precision->receivers.rmse) : "-") << " | "
+       << (row.algorithm ? formatFixed(row.algorithm->receivers.rmse) : "-") << " | "
+       << formatFixed(row.seconds * 1e3, 1) << " | " << row.why << " |\n";
   }
 }
 

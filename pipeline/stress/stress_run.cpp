@@ -94,7 +94,6 @@ StressRow runRow(const StressCase& c, const StressConfig& config, const StressOp
     if (const std::optional<StressConfig> f = unclampedVariant(config))
       row.range_variant = f->label();
     row.error = compareVisibility(row.v, ref.visibility, ref.receiver);
-    row.pixels = row.error.receivers.pixels;
   } catch (const InputError& e) {
     row.failure = std::string("refused the scene: ") + e.what();
   } catch (const std::exception& e) {
@@ -105,12 +104,6 @@ StressRow runRow(const StressCase& c, const StressConfig& config, const StressOp
 
 std::string count(uint64_t n, const char* what) {
   return std::to_string(n) + " pixel" + (n == 1 ? "" : "s") + " " + what;
-}
-
-std::string fixed4(double x) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%.4f", x);
-  return s;
 }
 
 const StressRow* findRow(const std::vector<StressRow>& rows, const std::string& label) {
@@ -164,14 +157,15 @@ void classify(StressRow& r, const StressCaseResult& result, const StressCaseResu
     r.precision = compareVisibility(r.v, twin->v, result.mask, result.reference);
     r.algorithm = twin->error;
   }
-  std::string why = "receivers RMSE " + fixed4(rmse) + " (control " + fixed4(floor) + ")";
+  std::string why = "receivers RMSE " + formatFixed(rmse) + " (control " + formatFixed(floor) + ")";
   if (!elevated) {
     r.verdict = clamp_note.empty() ? Verdict::Fine
                                    : (clamp_precision ? Verdict::Precision : Verdict::Algorithm);
   } else if (twin != nullptr) {
     const double algorithm = twin->error.receivers.rmse;
     const double precision = r.precision->receivers.rmse;
-    why += "; against the twin " + fixed4(precision) + ", the twin's own " + fixed4(algorithm);
+    why += "; against the twin " + formatFixed(precision) + ", the twin's own " +
+           formatFixed(algorithm);
     r.verdict = precision > algorithm ? Verdict::Precision : Verdict::Algorithm;
   } else {
     r.verdict = Verdict::Algorithm;
@@ -213,6 +207,12 @@ UnclampedCounts unclampedCounts(const StressConfig& config, const RenderResult& 
     }
   }
   return u;
+}
+
+std::string formatFixed(double x, int digits) {
+  char s[32];
+  std::snprintf(s, sizeof s, "%.*f", digits, x);
+  return s;
 }
 
 std::string StressConfig::label() const {

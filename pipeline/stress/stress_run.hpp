@@ -60,6 +60,9 @@ struct UnclampedCounts {
 };
 UnclampedCounts unclampedCounts(const StressConfig& config, const RenderResult& result);
 
+// x with `digits` decimals ("0.0420"): the report's and the verdicts' numbers.
+std::string formatFixed(double x, int digits = 4);
+
 enum class Verdict { Fine, Algorithm, Precision, Bug };
 const char* verdictName(Verdict v);
 
