@@ -17,6 +17,7 @@ option(PENUMBRA_WERROR "Treat warnings as errors" OFF)
 option(PENUMBRA_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(PENUMBRA_BUILD_TESTS "Build the test suites" ON)
 option(PENUMBRA_BUILD_BENCH "Build the benchmarks" ON)
+option(PENUMBRA_FUZZ_COVERAGE "Instrument every target for libFuzzer's coverage (Clang; tests/fuzz)" OFF)
 
 # The exactness contract (DESIGN.md): IEEE binary32/64 in SSE registers,
 # no FMA contraction, no fast-math. Exported with the package: penumbra's
@@ -48,6 +49,16 @@ endif()
 if(PENUMBRA_SANITIZE)
   target_compile_options(penumbra_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_link_options(penumbra_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+# The render fuzzer is guided by the code it reaches only where the
+# libraries carry coverage counters too; a separate build, since the
+# counters slow every other test.
+if(PENUMBRA_FUZZ_COVERAGE)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PENUMBRA_FUZZ_COVERAGE needs Clang (libFuzzer)")
+  endif()
+  target_compile_options(penumbra_warnings INTERFACE -fsanitize=fuzzer-no-link)
+  target_link_options(penumbra_warnings INTERFACE -fsanitize=fuzzer-no-link)
 endif()
 
 include(GNUInstallDirs)

@@ -1,9 +1,11 @@
 #include "pipeline/stress/stress_report.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 #include "pipeline/io/atomic_file.hpp"
@@ -39,6 +41,7 @@ nlohmann::json rowJson(const StressRow& r) {
   j["v_min"] = r.v_min;
   j["v_max"] = r.v_max;
   j["error"] = r.error.json();
+  j["control_rmse"] = r.control_rmse;
   if (r.precision) j["precision"] = r.precision->json();
   if (r.algorithm) j["algorithm"] = r.algorithm->json();
   return j;
@@ -118,6 +121,46 @@ void writeMatrix(std::ostream& md, const std::vector<StressCaseResult>& results)
   md << ".\n";
 }
 
+// Per case, each technique with a row that is not fine: how many of its
+// configurations the algorithm and the formats account for, and the
+// default's error beside the control's (the list of artifacts the run
+// classified, one line a technique).
+void writeArtifacts(std::ostream& md, const std::vector<StressCaseResult>& results) {
+  md << "\n## Artifacts by case\n\nEach technique whose rows are not all ok: its "
+        "configurations judged alg and prec, and its first configuration's receivers RMSE "
+        "(the control's in brackets).\n";
+  for (const StressCaseResult& r : results) {
+    std::vector<std::string> order;
+    std::map<std::string, std::array<int, 3>> counts;  // alg, prec, configurations
+    std::map<std::string, const StressRow*> first;
+    for (const StressRow& row : r.rows) {
+      const std::string& t = row.config.technique;
+      if (!counts.contains(t)) {
+        order.push_back(t);
+        first[t] = &row;
+      }
+      std::array<int, 3>& c = counts[t];
+      c[0] += row.verdict == Verdict::Algorithm;
+      c[1] += row.verdict == Verdict::Precision;
+      c[2] += 1;
+    }
+    std::ostringstream lines;
+    for (const std::string& t : order) {
+      const std::array<int, 3>& c = counts[t];
+      if (c[0] + c[1] == 0) continue;
+      const StressRow& row = *first[t];
+      lines << "- `" << t << "`: alg " << c[0] << "/" << c[2] << ", prec " << c[1] << "/" << c[2];
+      if (row.finished) {
+        lines << "; `" << row.config.label() << "` " << formatFixed(row.error.receivers.rmse)
+              << " (" << formatFixed(row.control_rmse) << ")";
+        if (row.algorithm) lines << ", its twin " << formatFixed(row.algorithm->receivers.rmse);
+      }
+      lines << "\n";
+    }
+    if (!lines.str().empty()) md << "\n**" << r.info.name << "**\n\n" << lines.str();
+  }
+}
+
 void writeCase(std::ostream& md, const StressCaseResult& r, bool sheets) {
   md << "\n## " << r.info.name << "\n\n" << r.info.intent << ".\n\n";
   if (sheets) md << "![" << r.info.name << "](sheets/" << r.info.name << ".png)\n\n";
@@ -188,6 +231,7 @@ void writeStressReport(const std::string& out_dir, const StressRunInfo& info,
         "approximation: its exact twin is as far off, or a baseline), prec (the emulated formats' "
         "doing: the twin is closer), BUG (an invariant broken).\n\n";
   writeMatrix(md, results);
+  writeArtifacts(md, results);
   for (const StressCaseResult& r : results)
     writeCase(md, r, sheets);
   const std::string report = md.str();

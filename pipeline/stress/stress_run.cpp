@@ -140,6 +140,7 @@ void classify(StressRow& r, const StressCaseResult& result, const StressCaseResu
       control != nullptr ? findRow(control->rows, r.config.label()) : nullptr;
   const double floor =
       floor_row != nullptr && floor_row->finished ? floor_row->error.receivers.rmse : rmse;
+  r.control_rmse = floor;
   const bool elevated = rmse > std::max(2.0 * floor, floor + 0.02);
   std::string clamp_note;
   bool clamp_precision = false;

@@ -77,7 +77,8 @@ struct StressRow {
   uint64_t below_zero = 0, above_one = 0, not_finite = 0;  // V before the clamp
   float v_min = 0.0f, v_max = 0.0f;                        // V as written, finite values
   VisibilityMetrics error;                                 // against the reference
-  std::optional<VisibilityMetrics> precision, algorithm;   // against the twin; the twin's
+  double control_rmse = 0.0;  // the same configuration's receivers RMSE on the control
+  std::optional<VisibilityMetrics> precision, algorithm;  // against the twin; the twin's
   Verdict verdict = Verdict::Fine;
   std::string why;
   std::vector<float> v;  // the first light's V (the contact sheet)

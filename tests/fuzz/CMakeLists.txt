@@ -61,15 +61,19 @@ foreach(name scene mesh)
                        TIMEOUT 300 FIXTURES_REQUIRED "fuzz_${name}_clean;fuzz_${name}_dir")
 endforeach()
 
-# The render fuzzer (render_fuzz.cpp): the harness is instrumented, the
-# pipeline it drives is this build's own libraries (not compiled again with
-# coverage: that would cost CI minutes), so the fuzzer is guided by the
-# harness's choices (technique, parameter, mesh kind) and every finding is
-# an abort of the invariants. The smoke run renders a fixed number of
-# inputs from an empty corpus with a fixed seed, full-length inputs from the
-# start (-len_control=0: short ones choose little). Leaks are not checked:
-# oneTBB keeps its worker pool past each input. Longer:
-#   mkdir corpus && build/tests/fuzz/fuzz_render corpus -max_len=512 -len_control=0 -max_total_time=600
+# The render fuzzer (render_fuzz.cpp): in the suite the harness is
+# instrumented and the pipeline it drives is this build's own libraries (not
+# compiled again with coverage: that would cost CI minutes), so it is guided
+# by the harness's choices (technique, parameter, mesh kind); every finding
+# is an abort of the invariants. A build with -DPENUMBRA_FUZZ_COVERAGE=ON
+# instruments every library too, so the fuzzer follows the code the inputs
+# reach (docs/stress.md gives the coverage of both). The smoke run renders a
+# fixed number of inputs from an empty corpus with a fixed seed, full-length
+# inputs from the start (-len_control=0: short ones choose little). Leaks
+# are not checked: oneTBB keeps its worker pool past each input. Longer:
+#   CC=clang CXX=clang++ cmake -S . -B build-fuzz -DPENUMBRA_FUZZ_COVERAGE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+#   cmake --build build-fuzz --target fuzz_render && mkdir corpus
+#   build-fuzz/tests/fuzz/fuzz_render corpus -max_len=512 -len_control=0 -max_total_time=600
 add_executable(fuzz_render render_fuzz.cpp)
 target_compile_options(fuzz_render PRIVATE ${fuzz_flags})
 target_link_options(fuzz_render PRIVATE ${fuzz_flags})

@@ -775,8 +775,23 @@ TEST(CliStress, OneCaseWritesItsReportAndBadRequestsWriteNothing) {
   EXPECT_EQ(doc["cases"][1]["rows"][1]["config"], "wedge02 arithmetic=exact");
   EXPECT_EQ(doc["cases"][1]["rows"][0]["range_check"], "clamp counters");
   EXPECT_EQ(doc["bugs"], 0);
-  EXPECT_TRUE(std::filesystem::exists(dir + "/s/report.md"));
   EXPECT_TRUE(std::filesystem::exists(dir + "/s/sheets/open_mesh.png"));
+  // Each row is judged against its own configuration's error on the control.
+  EXPECT_EQ(doc["cases"][1]["rows"][3]["control_rmse"],
+            doc["cases"][0]["rows"][3]["error"]["receivers"]["rmse"]);
+  // The artifact list counts the case's verdicts as stress.json has them.
+  int alg = 0, prec = 0;
+  for (const nlohmann::json& row : doc["cases"][1]["rows"]) {
+    alg += row["verdict"] == "algorithm";
+    prec += row["verdict"] == "precision";
+  }
+  ASSERT_GT(alg + prec, 0);  // an open cup: the wedges' counts do not close
+  const std::string report = readText(dir + "/s/report.md");
+  const std::string line = "- `wedge02`: alg " + std::to_string(alg) + "/6, prec " +
+                           std::to_string(prec) + "/6; `wedge02` ";
+  const size_t list = report.find("## Artifacts by case");
+  ASSERT_NE(list, std::string::npos);
+  EXPECT_NE(report.find("**open_mesh**\n\n" + line, list), std::string::npos) << report;
   const CliRun bad = run("stress --only open_mseh --out " + dir + "/b", dir);
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("did you mean open_mesh"), std::string::npos) << bad.err;
