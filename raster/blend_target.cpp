@@ -155,11 +155,15 @@ void float32Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const 
 // unormFromFloat(v, 8, rnd) for four channels already clamped to [0, 1]:
 // AddHalfTruncate in float as the scalar rule; NearestEven by adding and
 // subtracting 2^52, which rounds a double in [0, 255] to the nearest integer,
-// ties to even, exactly.
+// ties to even, exactly; FloatNearestEven the same with 2^23 on the float
+// product.
 simd::u4 unorm8FromClamped(simd::f4 v, UnormRounding rnd) {
   using namespace simd;
   if (rnd == UnormRounding::AddHalfTruncate) {
     return reinterpret_cast<u4>(__builtin_convertvector(v * 255.0f + 0.5f, i4));
+  }
+  if (rnd == UnormRounding::FloatNearestEven) {  // 2^23 added rounds a float in [0, 255]
+    return reinterpret_cast<u4>(__builtin_convertvector((v * 255.0f + 0x1p23f) - 0x1p23f, i4));
   }
   const d4 x = __builtin_convertvector(v, d4) * 255.0;
   return reinterpret_cast<u4>(__builtin_convertvector((x + 0x1p52) - 0x1p52, i4));
@@ -224,6 +228,9 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
         // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
         q[k] = static_cast<int32_t>(v[k] * 255.0f + 0.5f);
       }
+    } else if (rnd == UnormRounding::FloatNearestEven) {
+      for (int k = 0; k < 32; ++k)
+        q[k] = static_cast<int32_t>((v[k] * 255.0f + 0x1p23f) - 0x1p23f);
     } else {
       for (int k = 0; k < 32; ++k) {
         q[k] = static_cast<int32_t>((static_cast<double>(v[k]) * 255.0 + 0x1p52) - 0x1p52);

@@ -25,7 +25,10 @@ inline float applyDenormals(float v, Denormals d) {
 //   trunc(fl(fl(v * (2^n - 1)) + 0.5)), which rounds up some values just
 //   below k + 1/2 because the float product or sum rounds up;
 // NearestEven: the exact product v (2^n - 1) (exact in a double) rounded to
-//   the nearest integer, ties to even (the only tie is v = 1/2).
+//   the nearest integer, ties to even (the only tie is v = 1/2);
+// FloatNearestEven: fl(v (2^n - 1)) rounded to the nearest integer, ties to
+//   even: a product within half a float ulp of k + 1/2 becomes that tie
+//   (fl((k + 1/2) / 255) x 255 for 128 of the 255 k), so it goes to even.
 inline uint32_t unormFromFloat(float v, int bits, UnormRounding r) {
   const uint32_t max = (1u << bits) - 1u;
   if (!(v > 0.0f)) return 0;
@@ -35,12 +38,22 @@ inline uint32_t unormFromFloat(float v, int bits, UnormRounding r) {
     // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
     return static_cast<uint32_t>(x + 0.5f);
   }
+  if (r == UnormRounding::FloatNearestEven)
+    return static_cast<uint32_t>(std::nearbyint(v * static_cast<float>(max)));
   return static_cast<uint32_t>(std::nearbyint(static_cast<double>(v) * static_cast<double>(max)));
 }
 
 // UNORM -> FLOAT: i / (2^n - 1), one correctly rounded float division.
 inline float floatFromUnorm(uint32_t i, int bits) {
   return static_cast<float>(i) / static_cast<float>((1u << bits) - 1u);
+}
+
+// UNORM -> FLOAT under a decode rule: Divide as above; TimesReciprocal
+// fl(i x fl(1 / (2^n - 1))), one ulp off the quotient for some i (198 / 255:
+// 0.776470661 against 0.776470602).
+inline float floatFromUnorm(uint32_t i, int bits, UnormDecode d) {
+  if (d == UnormDecode::Divide) return floatFromUnorm(i, bits);
+  return static_cast<float>(i) * (1.0f / static_cast<float>((1u << bits) - 1u));
 }
 
 // FLOAT -> n-bit SNORM (D3D11 3.2.3.4): clamp to [-1, 1] (NaN -> 0), scale

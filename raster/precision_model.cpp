@@ -19,11 +19,14 @@ PrecisionModel d3d11Model() {
 
 PrecisionModel llvmpipeModel() {
   PrecisionModel m;
-  m.unorm_rounding = UnormRounding::NearestEven;       // lp_build_clamped_float_to_unsigned_norm
+  m.unorm_rounding = UnormRounding::FloatNearestEven;  // lp_build_conv: minps, mulps, cvtps2dq
   m.unorm8_blend = Unorm8Blend::Integer;               // lp_build_mul_norm in 8-bit lanes
   m.denormals = Denormals::FlushToZero;                // llvmpipe sets DAZ/FTZ in its JIT code
   m.half_rounding = HalfRounding::TowardZeroSaturate;  // its float -> half conversion
   m.float_blend = FloatBlend::Gallivm;                 // lp_build_blend's simplified forms
+  m.unorm_decode = UnormDecode::TimesReciprocal;       // lp_build_unsigned_norm_to_float
+  m.unorm8_filter = Unorm8Filter::FixedPoint8;         // lp_bld_sample_aos.c, lp_build_lerp
+  m.float_filter = FloatFilter::FusedLerp;             // lp_bld_sample_soa.c, llvm.fmuladd
   return m;
 }
 
@@ -39,7 +42,10 @@ std::string describe(const PrecisionModel& m) {
   if (m == d3d11Model()) return "d3d11";
   if (m == llvmpipeModel()) return "llvmpipe";
   std::string s = "unorm_rounding=";
-  s += m.unorm_rounding == UnormRounding::NearestEven ? "nearest_even" : "add_half_truncate";
+  s += m.unorm_rounding == UnormRounding::NearestEven
+           ? "nearest_even"
+           : (m.unorm_rounding == UnormRounding::FloatNearestEven ? "float_nearest_even"
+                                                                  : "add_half_truncate");
   s += " half_rounding=";
   s += m.half_rounding == HalfRounding::NearestEven ? "nearest_even" : "toward_zero_saturate";
   s += " denormals=";
@@ -50,6 +56,12 @@ std::string describe(const PrecisionModel& m) {
   s += m.integer_overflow == IntegerOverflow::Saturate ? "saturate" : "wrap";
   s += " float_blend=";
   s += m.float_blend == FloatBlend::Products ? "products" : "gallivm";
+  s += " unorm_decode=";
+  s += m.unorm_decode == UnormDecode::Divide ? "divide" : "times_reciprocal";
+  s += " unorm8_filter=";
+  s += m.unorm8_filter == Unorm8Filter::Float ? "float" : "fixed_point8";
+  s += " float_filter=";
+  s += m.float_filter == FloatFilter::WeightedSum ? "weighted_sum" : "fused_lerp";
   s += " subtexel_bits=" + std::to_string(m.subtexel_bits);
   return s;
 }
@@ -58,7 +70,10 @@ void validateModel(const PrecisionModel& m) {
   auto bad = [](const char* f) {
     throw InvalidArgument(std::string("precision model: ") + f + " out of range");
   };
-  if (static_cast<unsigned>(m.unorm_rounding) > 1) bad("unorm_rounding");
+  if (static_cast<unsigned>(m.unorm_rounding) > 2) bad("unorm_rounding");
+  if (static_cast<unsigned>(m.unorm_decode) > 1) bad("unorm_decode");
+  if (static_cast<unsigned>(m.unorm8_filter) > 1) bad("unorm8_filter");
+  if (static_cast<unsigned>(m.float_filter) > 1) bad("float_filter");
   if (static_cast<unsigned>(m.half_rounding) > 1) bad("half_rounding");
   if (static_cast<unsigned>(m.denormals) > 1) bad("denormals");
   if (static_cast<unsigned>(m.unorm8_blend) > 1) bad("unorm8_blend");

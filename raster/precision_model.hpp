@@ -14,7 +14,24 @@
 
 namespace raster {
 
-enum class UnormRounding : uint8_t { AddHalfTruncate, NearestEven };
+// FLOAT -> UNORM (convert.hpp): AddHalfTruncate (D3D11), NearestEven of the
+// exact product, or FloatNearestEven: the product rounded to float first,
+// then to the nearest integer (llvmpipe's lp_build_conv: mulps, cvtps2dq).
+enum class UnormRounding : uint8_t { AddHalfTruncate, NearestEven, FloatNearestEven };
+// UNORM texel -> float when a texture is sampled: Divide, i / (2^n - 1)
+// correctly rounded; TimesReciprocal, fl(i x fl(1 / (2^n - 1))) (llvmpipe's
+// lp_build_unsigned_norm_to_float).
+enum class UnormDecode : uint8_t { Divide, TimesReciprocal };
+// Bilinear filtering of 8-bit UNORM textures (RGBA8, R8): Float, the decoded
+// texels weighted in float as every other format is; FixedPoint8, in 8-bit
+// integers as llvmpipe's AoS sampler does (8 sub-texel bits, each lerp
+// a + ((w (b - a) + 128) >> 8), x then y), decoded after.
+enum class Unorm8Filter : uint8_t { Float, FixedPoint8 };
+// Bilinear filtering of the other formats (and of 8-bit ones under Float):
+// WeightedSum, weights quantized to subtexel_bits and the weighted sum of
+// four; FusedLerp, llvmpipe's SoA sampler: the unquantized weight frac(u),
+// u = max(min(s W, W) - 1/2, 0), and lerps fma(w, b - a, a) along x, then y.
+enum class FloatFilter : uint8_t { WeightedSum, FusedLerp };
 enum class HalfRounding : uint8_t { NearestEven, TowardZeroSaturate };
 enum class Denormals : uint8_t { Keep, FlushToZero };
 enum class Unorm8Blend : uint8_t { Float, Integer };  // Integer: llvmpipe's lp_build_mul_norm
@@ -32,7 +49,10 @@ struct PrecisionModel {
   Unorm8Blend unorm8_blend = Unorm8Blend::Float;
   IntegerOverflow integer_overflow = IntegerOverflow::Saturate;
   FloatBlend float_blend = FloatBlend::Products;
-  uint8_t subtexel_bits = 8;  // 0..12: the bilinear weights stay exact in float
+  UnormDecode unorm_decode = UnormDecode::Divide;
+  Unorm8Filter unorm8_filter = Unorm8Filter::Float;
+  FloatFilter float_filter = FloatFilter::WeightedSum;
+  uint8_t subtexel_bits = 8;  // 0..12: WeightedSum's weights stay exact in float
   bool operator==(const PrecisionModel&) const = default;
 };
 

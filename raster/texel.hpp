@@ -25,15 +25,17 @@ inline void storeAs(uint8_t* p, T v) {
 }
 }  // namespace detail
 
-// Float view: UNORM -> i / (2^n - 1), half -> float, float as is, integers as their value.
-inline glm::vec4 decodeTexel(ColorFormat f, const uint8_t* p) {
+// Float view: UNORM -> i / (2^n - 1) (or under `unorm`, convert.hpp), half ->
+// float, float as is, integers as their value.
+inline glm::vec4 decodeTexel(ColorFormat f, const uint8_t* p,
+                             UnormDecode unorm = UnormDecode::Divide) {
   const FormatInfo fi = formatInfo(f);
   glm::vec4 v(0.0f, 0.0f, 0.0f, 1.0f);
   for (int c = 0; c < fi.channels; ++c) {
     switch (fi.kind) {
       case ChannelKind::Unorm:
-        v[c] = fi.bits == 8 ? floatFromUnorm(p[c], 8)
-                            : floatFromUnorm(detail::loadAs<uint16_t>(p + 2 * c), 16);
+        v[c] = fi.bits == 8 ? floatFromUnorm(p[c], 8, unorm)
+                            : floatFromUnorm(detail::loadAs<uint16_t>(p + 2 * c), 16, unorm);
         break;
       case ChannelKind::Half:
         v[c] = floatFromHalf(detail::loadAs<uint16_t>(p + 2 * c));

@@ -46,8 +46,15 @@ class Texture {
   // True when the texture reads this surface (the draw refuses to render into it).
   bool reads(const void* surface) const;
 
-  // Texel (i, j) of a face, decoded (texel.hpp); outside the image: (0, 0, 0, 0).
+  // Texel (i, j) of a face, decoded (texel.hpp; UNORM by division); outside
+  // the image: (0, 0, 0, 0).
   glm::vec4 fetch(int i, int j, int face = 0) const;
+  // The same with UNORM texels decoded by the model's rule (what sampling does).
+  glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const;
+  // An 8-bit UNORM colour texture (RGBA8, R8): the raw bytes of texel (i, j),
+  // clamped into the image (the fixed-point filter reads them); else nullptr.
+  const uint8_t* unorm8Texel(int i, int j, int face) const;
+  int channels() const;  // the format's channels (depth, stencil: 1)
 
  private:
   TextureKind kind_ = TextureKind::Tex2D;
@@ -62,9 +69,15 @@ class Texture {
 int64_t subtexelCoordinate(double u, int bits);
 
 // Sampling. s, t are normalised for 1D, 2D and cube faces, texels for
-// rectangles. Nearest: texel floor(fl(s W)). Bilinear: c = subtexelCoordinate(fl(s W), b),
-// i0 = c >> b, a = (c & (2^b - 1)) / 2^b, and likewise for t; the four texels
-// weighted (1-a)(1-b), a(1-b), (1-a)b, ab (exact in float) and summed in that order.
+// rectangles; UNORM texels decode by the model's unorm_decode. Nearest: texel
+// floor(fl(s W)). Bilinear, by the model's filters (precision_model.hpp):
+// WeightedSum: c = subtexelCoordinate(fl(s W), b), i0 = c >> b,
+// a = (c & (2^b - 1)) / 2^b, and likewise for t; the four texels weighted
+// (1-a)(1-b), a(1-b), (1-a)b, ab (exact in float) and summed in that order.
+// FixedPoint8 (8-bit UNORM): c as above with b = 8, lerp8(w, p, q) =
+// p + ((w (q - p) + 128) >> 8) on the bytes, rows along x then y, decoded.
+// FusedLerp: u = max(min(fl(s W), W) - 1/2, 0), i0 = floor(u), a = u - i0,
+// lerp(a, p, q) = fma(a, q - p, p), rows along x then y.
 glm::vec4 sample(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
                  float s, float t = 0.5f);
 

@@ -26,7 +26,7 @@ target_link_libraries(raster_tests PRIVATE penumbra_test_support GTest::gtest_ma
 gtest_discover_tests(raster_tests DISCOVERY_TIMEOUT 60)
 
 add_executable(llvmpipe_crosscheck_tests raster/llvmpipe_crosscheck_test.cpp raster/llvmpipe_blend_crosscheck_test.cpp raster/llvmpipe_late_tests_crosscheck_test.cpp
-  raster/llvmpipe_float_blend_crosscheck_test.cpp)
+  raster/llvmpipe_float_blend_crosscheck_test.cpp raster/llvmpipe_texture_crosscheck_test.cpp)
 target_link_libraries(llvmpipe_crosscheck_tests PRIVATE penumbra_test_support GTest::gtest_main)
 gtest_discover_tests(llvmpipe_crosscheck_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "LP_NUM_THREADS=2")
 

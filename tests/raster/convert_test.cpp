@@ -40,12 +40,46 @@ TEST(UnormConversion, FloatEvaluatedTruncationRoundsUpJustBelowHalf) {
   EXPECT_EQ(raster::unormFromFloat(w, 8, UnormRounding::NearestEven), 0u);
 }
 
+// llvmpipe's rule: the product rounded to float, then to the nearest
+// integer, ties to even. fl(0.5 / 255) = 0x3b008081 times 255 is
+// 0.50000001 exactly (nearest: 1) but 0.5 in float (a tie: 0); fl(2.5 / 255)
+// = 0x3c20a0a1 is 2.50000004 (3) and 2.5 in float (2). fl(128.5 / 255) is
+// 128.49999994 (128) and 128.5 in float (128: even both ways). Of the 255
+// boundaries fl((k + 1/2) / 255), 127 become float ties that round the other
+// way: 64 down to k (every even k below 128, the exact product above the
+// tie) and 63 up to k + 1 (every odd k above 128, the exact product below it)
+// (TextureCrossCheck.FloatToUnorm8WritesEqualLlvmpipeUnderItsPreset).
+TEST(UnormConversion, FloatProductNearestEvenTakesTheFloatTie) {
+  const UnormRounding f = UnormRounding::FloatNearestEven, n = UnormRounding::NearestEven;
+  const float half_code = std::bit_cast<float>(0x3b008081u);
+  EXPECT_EQ(half_code, 0.5f / 255.0f);
+  EXPECT_EQ(raster::unormFromFloat(half_code, 8, n), 1u);
+  EXPECT_EQ(raster::unormFromFloat(half_code, 8, f), 0u);
+  const float two_and_half = std::bit_cast<float>(0x3c20a0a1u);
+  EXPECT_EQ(raster::unormFromFloat(two_and_half, 8, n), 3u);
+  EXPECT_EQ(raster::unormFromFloat(two_and_half, 8, f), 2u);
+  EXPECT_EQ(raster::unormFromFloat(128.5f / 255.0f, 8, f), 128u);
+  int down = 0, up = 0;
+  for (int k = 0; k < 255; ++k) {
+    const auto b = static_cast<float>((k + 0.5) / 255.0);
+    const uint32_t exact = raster::unormFromFloat(b, 8, n), flt = raster::unormFromFloat(b, 8, f);
+    EXPECT_TRUE(flt + 1 >= exact && flt <= exact + 1) << k;
+    down += flt + 1 == exact;
+    up += flt == exact + 1;
+  }
+  EXPECT_EQ(down, 64);
+  EXPECT_EQ(up, 63);
+  EXPECT_EQ(raster::unormFromFloat(1.0f, 8, f), 255u);
+  EXPECT_EQ(raster::unormFromFloat(std::nanf(""), 8, f), 0u);
+}
+
 TEST(UnormConversion, All256RoundTrip) {
   for (uint32_t k = 0; k < 256; ++k) {
     const float f = raster::floatFromUnorm(k, 8);
     EXPECT_EQ(f, static_cast<float>(k) / 255.0f);
     EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::AddHalfTruncate), k);
     EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::NearestEven), k);
+    EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::FloatNearestEven), k);
   }
   for (uint32_t k = 0; k < 65536; k += 257) {
     EXPECT_EQ(raster::unormFromFloat(raster::floatFromUnorm(k, 16), 16, UnormRounding::NearestEven),
@@ -159,11 +193,19 @@ TEST(PrecisionModel, PresetFieldsAreTheDocumentedOnes) {
   EXPECT_EQ(d.denormals, Denormals::FlushToZero);
   EXPECT_EQ(d.unorm8_blend, Unorm8Blend::Float);
   EXPECT_EQ(d.float_blend, FloatBlend::Products);
-  EXPECT_EQ(l.unorm_rounding, UnormRounding::NearestEven);
+  EXPECT_EQ(l.unorm_rounding, UnormRounding::FloatNearestEven);
   EXPECT_EQ(l.half_rounding, HalfRounding::TowardZeroSaturate);
   EXPECT_EQ(l.denormals, Denormals::FlushToZero);
   EXPECT_EQ(l.unorm8_blend, Unorm8Blend::Integer);
   EXPECT_EQ(l.float_blend, FloatBlend::Gallivm);
+  for (const PrecisionModel& m : {r, d}) {
+    EXPECT_EQ(m.unorm_decode, UnormDecode::Divide);
+    EXPECT_EQ(m.unorm8_filter, Unorm8Filter::Float);
+    EXPECT_EQ(m.float_filter, FloatFilter::WeightedSum);
+  }
+  EXPECT_EQ(l.unorm_decode, UnormDecode::TimesReciprocal);
+  EXPECT_EQ(l.unorm8_filter, Unorm8Filter::FixedPoint8);
+  EXPECT_EQ(l.float_filter, FloatFilter::FusedLerp);
   for (const PrecisionModel& m : {r, d, l}) {
     EXPECT_EQ(m.integer_overflow, IntegerOverflow::Saturate);
     EXPECT_EQ(m.subtexel_bits, 8);

@@ -4,6 +4,11 @@
 // (docs/precision.md, "Textures").
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstring>
+
+#include "raster/convert.hpp"
 #include "raster/texture.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
 
@@ -39,6 +44,85 @@ TEST(Texture, BilinearWeightsAreQuantizedToSubtexelBits) {
   // At texel centres the weights are 0 and 1: the texel itself.
   EXPECT_EQ(raster::sample(tex, lin, m, 0.75f).r, 1.0f);
   EXPECT_EQ(raster::sample(tex, lin, m, 0.25f).r, 0.0f);
+}
+
+// llvmpipe's UNORM decode, fl(i x fl(1/255)): fl(1/255) is 0x3b808081, and
+// 198 decodes one ulp above the quotient 198/255; 126 of the 256 bytes differ
+// from the division (the other 130 agree, 0 and 255 among them).
+TEST(Texture, UnormDecodeTimesReciprocalIsTheQuotientOrOneUlpOff) {
+  using raster::UnormDecode;
+  EXPECT_EQ(std::bit_cast<uint32_t>(raster::floatFromUnorm(1, 8, UnormDecode::TimesReciprocal)),
+            0x3b808081u);
+  EXPECT_EQ(raster::floatFromUnorm(198, 8, UnormDecode::TimesReciprocal), 0x1.8d8d9p-1f);
+  EXPECT_EQ(raster::floatFromUnorm(198, 8, UnormDecode::Divide), 0x1.8d8d8ep-1f);
+  int differing = 0;
+  for (uint32_t i = 0; i < 256; ++i) {
+    const float a = raster::floatFromUnorm(i, 8, UnormDecode::Divide);
+    const float b = raster::floatFromUnorm(i, 8, UnormDecode::TimesReciprocal);
+    differing += a != b;
+    EXPECT_LE(std::fabs(a - b), std::nextafter(a, 2.0f) - a) << i;
+  }
+  EXPECT_EQ(differing, 126);
+  EXPECT_EQ(raster::floatFromUnorm(255, 8, UnormDecode::TimesReciprocal), 1.0f);
+  // Sampling decodes by the model's rule; fetch without a model divides.
+  raster::ColorSurface s(1, 1);
+  s.clear({198, 0, 255, 1});
+  const raster::Texture tex = raster::Texture::tex2D(s);
+  const raster::PrecisionModel lp = raster::llvmpipeModel();
+  EXPECT_EQ(raster::sample(tex, SamplerState{}, lp, 0.5f, 0.5f).r, 0x1.8d8d9p-1f);
+  EXPECT_EQ(tex.fetch(0, 0).r, 0x1.8d8d8ep-1f);
+}
+
+// llvmpipe's 8-bit filter: weights of 8 bits, each lerp p + ((w (q - p) +
+// 128) >> 8) with the shift flooring, x then y, the byte decoded after. On a
+// 2 x 2 texture at s = 0.375 (u - 1/2 = 0.25: w = 64) and t = 0.5 (w = 128):
+// top lerp8(64, 0, 255) = (16320 + 128) >> 8 = 64, bottom lerp8(64, 10, 13)
+// = 10 + (320 >> 8) = 11, then lerp8(128, 64, 11) = 64 + (-6656 >> 8) = 38.
+// A negative step floors: lerp8(200, 10, 0) = 10 + (-1872 >> 8) = 2 (the
+// exact 2.1875 rounds to 2, the float filter's 2.1875 / 255 stays).
+TEST(Texture, FixedPoint8FilterLerpsBytesAlongXThenY) {
+  raster::ColorSurface s(2, 2);
+  const uint8_t texels[2][2][4] = {{{0, 10, 0, 255}, {255, 0, 0, 255}},
+                                   {{10, 10, 0, 255}, {13, 0, 0, 255}}};
+  for (int j = 0; j < 2; ++j)
+    std::memcpy(s.row(j), texels[j], 8);
+  const raster::Texture tex = raster::Texture::tex2D(s);
+  const SamplerState lin{Filter::Bilinear, Wrap::ClampToEdge, Wrap::ClampToEdge};
+  raster::PrecisionModel m = raster::referenceModel();
+  m.unorm8_filter = raster::Unorm8Filter::FixedPoint8;
+  const glm::vec4 v = raster::sample(tex, lin, m, 0.375f, 0.5f);
+  EXPECT_EQ(v.r, 38.0f / 255.0f);
+  // Green: top lerp8(64, 10, 0) = 10 + (-512 >> 8) = 8, bottom lerp8(64, 10, 0) = 8.
+  EXPECT_EQ(v.g, 8.0f / 255.0f);
+  EXPECT_EQ(v.a, 1.0f);
+  // w = 200 along x alone (t at the first row's centre): u - 1/2 = 200/256.
+  const float s200 = (0.5f + 200.0f / 256.0f) / 2.0f;
+  EXPECT_EQ(raster::sample(tex, lin, m, s200, 0.25f).g, 2.0f / 255.0f);
+  m.unorm8_filter = raster::Unorm8Filter::Float;
+  EXPECT_EQ(raster::sample(tex, lin, m, s200, 0.25f).g, 10.0f / 255.0f * (56.0f / 256.0f));
+}
+
+// llvmpipe's float filter: the weight frac(max(min(fl(s W), W) - 1/2, 0))
+// unquantized, each lerp one fused multiply-add. On a 2-texel RGBA32F row
+// at s = 0.375 + 2^-21 the weight is 0.25 + 2^-20, which 8 sub-texel bits
+// make 0.25; with p = 0x1.f8p+0 and q = 0x1.0c2p+1 the fused lerp is
+// 0x1.000802p+1, p + fl(a (q - p)) would be 0x1.0008p+1. Left of the first
+// texel centre the weight is 0: the texel itself, where the weighted sum of
+// two equal clamped taps is not always exact.
+TEST(Texture, FusedLerpWeightsAreUnquantizedAndEachLerpIsOneRounding) {
+  raster::ColorSurface s(2, 1, raster::ColorFormat::RGBA32F);
+  const float row[8] = {0x1.f8p+0f, 0.1f, 0, 1, 0x1.0c2p+1f, 0.7f, 0, 1};
+  std::memcpy(s.row(0), row, sizeof row);
+  const raster::Texture tex = raster::Texture::tex2D(s);
+  const SamplerState lin{Filter::Bilinear, Wrap::ClampToEdge, Wrap::ClampToEdge};
+  raster::PrecisionModel m = raster::referenceModel();
+  m.float_filter = raster::FloatFilter::FusedLerp;
+  const float at = 0.375f + 0x1p-21f;
+  EXPECT_EQ(raster::sample(tex, lin, m, at, 0.5f).r, 0x1.000802p+1f);
+  EXPECT_NE(raster::sample(tex, lin, m, at, 0.5f).r, 0x1.0008p+1f);
+  EXPECT_EQ(raster::sample(tex, lin, m, -0.1f, 0.5f).g, 0.1f);
+  m.float_filter = raster::FloatFilter::WeightedSum;  // the weight 0.25
+  EXPECT_EQ(raster::sample(tex, lin, m, at, 0.5f).r, 0x1.f8p+0f * 0.75f + 0x1.0c2p+1f * 0.25f);
 }
 
 TEST(Texture, NearestWrapRectangleAndFetch) {

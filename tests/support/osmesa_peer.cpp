@@ -48,6 +48,7 @@ struct OsMesaPeer::Impl {
   OSMesaContext ctx = nullptr;
   std::vector<uint8_t> buffer;
   GLuint program = 0;
+  GLuint texture = 0;
 };
 
 namespace {
@@ -86,6 +87,42 @@ void OsMesaPeer::setUniform(const std::string& name, float value) {
   const GLint at = glGetUniformLocation(impl_->program, name.c_str());
   if (at < 0) throw std::runtime_error("OsMesaPeer: no uniform " + name);
   glUniform1f(at, value);
+}
+
+void OsMesaPeer::useTexture(int width, int height, std::span<const uint8_t> rgba8, bool bilinear) {
+  if (rgba8.size() != static_cast<size_t>(width) * height * 4)
+    throw std::runtime_error("OsMesaPeer: texel count does not match the texture's size");
+  uploadTexture(width, height, GL_RGBA8, GL_UNSIGNED_BYTE, rgba8.data(), bilinear);
+}
+
+void OsMesaPeer::useTexture(int width, int height, std::span<const uint16_t> rgba16f,
+                            bool bilinear) {
+  if (rgba16f.size() != static_cast<size_t>(width) * height * 4)
+    throw std::runtime_error("OsMesaPeer: texel count does not match the texture's size");
+  uploadTexture(width, height, GL_RGBA16F, GL_HALF_FLOAT, rgba16f.data(), bilinear);
+}
+
+void OsMesaPeer::useTexture(int width, int height, std::span<const float> rgba32f, bool bilinear) {
+  if (rgba32f.size() != static_cast<size_t>(width) * height * 4)
+    throw std::runtime_error("OsMesaPeer: texel count does not match the texture's size");
+  uploadTexture(width, height, GL_RGBA32F, GL_FLOAT, rgba32f.data(), bilinear);
+}
+
+void OsMesaPeer::uploadTexture(int width, int height, unsigned internal_format, unsigned type,
+                               const void* texels, bool bilinear) {
+  if (impl_->texture == 0) glGenTextures(1, &impl_->texture);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, impl_->texture);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_format), width, height, 0, GL_RGBA,
+               type, texels);
+  const GLint filter = bilinear ? GL_LINEAR : GL_NEAREST;
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, filter);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+  if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OsMesaPeer: texture upload failed");
 }
 
 OsMesaPeer::OsMesaPeer(int width, int height)

@@ -57,6 +57,13 @@ class OsMesaPeer {
   // uniforms set by name.
   void useFragmentProgram(const std::string& glsl);
   void setUniform(const std::string& name, float value);
+  // A 2D texture on unit 0 (the programs' sampler uniforms default to it):
+  // one level, clamp to edge, nearest or bilinear, texel (i, j) at
+  // s = (i + 1/2) / width, t = (j + 1/2) / height as raster stores it
+  // (row 0 first). RGBA8 bytes, RGBA16F half codes, or RGBA32F floats.
+  void useTexture(int width, int height, std::span<const uint8_t> rgba8, bool bilinear);
+  void useTexture(int width, int height, std::span<const uint16_t> rgba16f, bool bilinear);
+  void useTexture(int width, int height, std::span<const float> rgba32f, bool bilinear);
   std::vector<uint8_t> readColor() const;       // RGBA8, width*height*4
   std::vector<float> readColorFloat() const;    // RGBA32F, width*height*4
   std::vector<uint16_t> readColorHalf() const;  // a half target's codes, width*height*4
@@ -69,6 +76,8 @@ class OsMesaPeer {
  private:
   struct Impl;
   void attachFloatTargets(int count, unsigned internal_format);
+  void uploadTexture(int width, int height, unsigned internal_format, unsigned type,
+                     const void* texels, bool bilinear);
   std::unique_ptr<Impl> impl_;
   std::vector<glm::vec4> flipped_;
   int width_, height_;
