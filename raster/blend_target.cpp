@@ -30,7 +30,10 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
                 const glm::vec4* color) {
   const FormatInfo fi = formatInfo(f);
   const bool unorm = fi.kind == ChannelKind::Unorm;
-  const Denormals den = t.model.denormals;
+  // Half targets may blend with float32 denormals kept (llvmpipe does).
+  const Denormals den =
+      fi.kind == ChannelKind::Half ? t.model.half_target_denormals : t.model.denormals;
+  const bool gallivm = !unorm && t.model.float_blend == FloatBlend::Gallivm;
   const BlendState& b = t.blend;
   glm::vec4 k = t.constant;
   if (unorm) k = glm::vec4(clamp01(k.r), clamp01(k.g), clamp01(k.b), clamp01(k.a));
@@ -38,14 +41,20 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
   forEachSample(mask, ox, oy, [&](int bit, int x, int y) {
     uint8_t* p = s.row(y) + x * fi.bytes_per_pixel;
     glm::vec4 src = color[bit];
-    for (int c = 0; c < 4; ++c)
-      src[c] = unorm ? clamp01(src[c]) : applyDenormals(src[c], den);
-    glm::vec4 r = src;
+    if (unorm) {
+      for (int c = 0; c < 4; ++c)
+        src[c] = clamp01(src[c]);
+    }
+    glm::vec4 r = src;  // a plain write moves the bits (denormals too)
     if (b.enable) {
       glm::vec4 dst = decodeTexel(f, p);
-      if (!unorm) {
-        for (int c = 0; c < 4; ++c)
+      // The equation's inputs flushed (DAZ); gallivm's own operations flush
+      // theirs, and a term it never computes moves its value as it is.
+      if (!unorm && !gallivm) {
+        for (int c = 0; c < 4; ++c) {
+          src[c] = applyDenormals(src[c], den);
           dst[c] = applyDenormals(dst[c], den);
+        }
       }
       for (int c = 0; c < 4; ++c) {
         const bool alpha = c == 3;
@@ -53,7 +62,7 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
         float df = blendFactor(alpha ? b.dst_alpha : b.dst_color, c, src, dst, k);
         if (unorm) sf = clamp01(sf), df = clamp01(df);
         const BlendOp op = alpha ? b.alpha_op : b.color_op;
-        if (!unorm && t.model.float_blend == FloatBlend::Gallivm) {
+        if (gallivm) {
           r[c] = blendGallivm(op, alpha ? b.src_alpha : b.src_color,
                               alpha ? b.dst_alpha : b.dst_color, src[c], sf, dst[c], df, den);
         } else {
@@ -121,7 +130,8 @@ bool isAdditive(const BlendState& b) {
   return b == BlendState::additive();
 }
 
-// float32 formats: Add ONE/ONE is fl(s + d) on the (flushed) inputs, flushed.
+// float32 formats: Add ONE/ONE is fl(s + d) on the (flushed) inputs,
+// flushed; a plain write moves the bits as they are.
 template <int C, bool kFlush>
 void float32Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const glm::vec4* color,
                    bool additive) {
@@ -135,7 +145,7 @@ void float32Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const 
     if (row == 0xffu && ox + 8 <= s.width()) {  // a full row: straight, vectorizable loop
       for (int i = 0; i < 8; ++i) {
         for (int c = 0; c < C; ++c) {
-          p[i * C + c] = additive ? den(den(src[i][c]) + den(p[i * C + c])) : den(src[i][c]);
+          p[i * C + c] = additive ? den(den(src[i][c]) + den(p[i * C + c])) : src[i][c];
         }
       }
       continue;
@@ -143,7 +153,7 @@ void float32Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const 
     for (int i = 0; i < 8; ++i) {
       if (!(row & (1u << i))) continue;
       for (int c = 0; c < C; ++c) {
-        p[i * C + c] = additive ? den(den(src[i][c]) + den(p[i * C + c])) : den(src[i][c]);
+        p[i * C + c] = additive ? den(den(src[i][c]) + den(p[i * C + c])) : src[i][c];
       }
     }
   }

@@ -14,6 +14,7 @@ PrecisionModel d3d11Model() {
   m.half_rounding =
       HalfRounding::TowardZeroSaturate;  // D3D11 3.2.2 allows it; the hardware of the time did it
   m.denormals = Denormals::FlushToZero;  // D3D11 3.1.3, float blending included
+  m.half_target_denormals = Denormals::FlushToZero;
   return m;
 }
 
@@ -22,6 +23,7 @@ PrecisionModel llvmpipeModel() {
   m.unorm_rounding = UnormRounding::FloatNearestEven;  // lp_build_conv: minps, mulps, cvtps2dq
   m.unorm8_blend = Unorm8Blend::Integer;               // lp_build_mul_norm in 8-bit lanes
   m.denormals = Denormals::FlushToZero;                // llvmpipe sets DAZ/FTZ in its JIT code
+  m.half_target_denormals = Denormals::Keep;           // measured: half targets' blends keep them
   m.half_rounding = HalfRounding::TowardZeroSaturate;  // its float -> half conversion
   m.float_blend = FloatBlend::Gallivm;                 // lp_build_blend's simplified forms
   m.unorm_decode = UnormDecode::TimesReciprocal;       // lp_build_unsigned_norm_to_float
@@ -50,6 +52,8 @@ std::string describe(const PrecisionModel& m) {
   s += m.half_rounding == HalfRounding::NearestEven ? "nearest_even" : "toward_zero_saturate";
   s += " denormals=";
   s += m.denormals == Denormals::Keep ? "keep" : "flush";
+  s += " half_target_denormals=";
+  s += m.half_target_denormals == Denormals::Keep ? "keep" : "flush";
   s += " unorm8_blend=";
   s += m.unorm8_blend == Unorm8Blend::Float ? "float" : "integer";
   s += " integer_overflow=";
@@ -76,6 +80,7 @@ void validateModel(const PrecisionModel& m) {
   if (static_cast<unsigned>(m.float_filter) > 1) bad("float_filter");
   if (static_cast<unsigned>(m.half_rounding) > 1) bad("half_rounding");
   if (static_cast<unsigned>(m.denormals) > 1) bad("denormals");
+  if (static_cast<unsigned>(m.half_target_denormals) > 1) bad("half_target_denormals");
   if (static_cast<unsigned>(m.unorm8_blend) > 1) bad("unorm8_blend");
   if (static_cast<unsigned>(m.float_blend) > 1) bad("float_blend");
   if (static_cast<unsigned>(m.integer_overflow) > 1) bad("integer_overflow");

@@ -45,7 +45,13 @@ enum class FloatBlend : uint8_t { Products, Gallivm };
 struct PrecisionModel {
   UnormRounding unorm_rounding = UnormRounding::NearestEven;
   HalfRounding half_rounding = HalfRounding::NearestEven;
+  // float32 denormals in arithmetic (blend equations, filters): inputs and
+  // results flushed, sign kept. Data movement (plain writes, clears, a
+  // blend term never computed) keeps them under every model (D3D11 3.1.3).
   Denormals denormals = Denormals::Keep;
+  // The same for the blend arithmetic of half targets (llvmpipe keeps float32
+  // denormals there while flushing them for float32 targets).
+  Denormals half_target_denormals = Denormals::Keep;
   Unorm8Blend unorm8_blend = Unorm8Blend::Float;
   IntegerOverflow integer_overflow = IntegerOverflow::Saturate;
   FloatBlend float_blend = FloatBlend::Products;

@@ -64,7 +64,8 @@ inline int64_t decodeInteger(ColorFormat f, const uint8_t* p, int c) {
 }
 
 // Writes channel c of a non-integer format from float v under the model
-// (UNORM: clamp and round; half: the model's rounding; float: denormal rule).
+// (UNORM: clamp and round; half: the model's rounding; float: as it is, a
+// denormal too: data movement, which no model flushes).
 inline void encodeChannel(ColorFormat f, uint8_t* p, int c, float v, const PrecisionModel& m) {
   const FormatInfo fi = formatInfo(f);
   switch (fi.kind) {
@@ -80,7 +81,7 @@ inline void encodeChannel(ColorFormat f, uint8_t* p, int c, float v, const Preci
       detail::storeAs<uint16_t>(p + 2 * c, halfFromFloat(v, m.half_rounding));
       break;
     case ChannelKind::Float:
-      detail::storeAs<float>(p + 4 * c, applyDenormals(v, m.denormals));
+      detail::storeAs<float>(p + 4 * c, v);  // a store moves bits: arithmetic flushed its own
       break;
     case ChannelKind::Sint:
     case ChannelKind::Uint:

@@ -7,6 +7,8 @@
 
 #include <bit>
 #include <cmath>
+#include <cstring>
+#include <limits>
 
 #include "raster/blend.hpp"
 #include "raster/texel.hpp"
@@ -113,6 +115,58 @@ TEST(Blend, DenormalsKeptOrFlushedInFloatBlending) {
   drawOnce(t, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor),
            Solid{glm::vec4(0.5f)}, raster::d3d11Model());
   EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);
+}
+
+// Data movement keeps denormals under every model (D3D11 3.1.3): a plain
+// write and a clear store 2^-130 as it is under d3d11 and llvmpipe, where
+// the ONE/ONE blend of the same value onto +0 flushes it (an addition).
+// Gallivm computes no term for ONE/ZERO and ZERO/ONE, so there the value
+// moves: ONE/ZERO stores -1e-40 as it is. Half targets under llvmpipe blend
+// with float32 denormals kept: ONE/ONE of -1e-40 onto +0 is -1e-40, stored
+// as the half -0 (0x8000), where d3d11 flushes first and stores +0; and
+// ZERO/SRC_COLOR of a destination of infinity by -1e-40 is -infinity
+// (0xfc00), where a flushed factor would give NaN. All of them differed
+// from llvmpipe before (SpecialInputs.SignedZerosDenormalsInfinitiesAndNanEqualLlvmpipe).
+TEST(Blend, DataMovementKeepsDenormalsAndHalfTargetsBlendThemUnderLlvmpipe) {
+  const auto add = blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One);
+  const raster::PipelineState plain;
+  for (const raster::PrecisionModel& m : {raster::d3d11Model(), raster::llvmpipeModel()}) {
+    raster::ColorSurface t(8, 8, ColorFormat::R32F);
+    t.clearColor(glm::vec4(0x1p-130f), m);
+    EXPECT_EQ(t.texel(0, 0).r, 0x1p-130f);
+    t.clearColor(glm::vec4(0.0f), m);
+    drawOnce(t, plain, Solid{glm::vec4(0x1p-130f)}, m);
+    EXPECT_EQ(t.texel(0, 0).r, 0x1p-130f);
+    t.clearColor(glm::vec4(0.0f), m);
+    drawOnce(t, add, Solid{glm::vec4(0x1p-130f)}, m);
+    EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);
+  }
+  raster::ColorSurface t(8, 8, ColorFormat::R32F);
+  t.clearColor(glm::vec4(1.0f));
+  drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::Zero),
+           Solid{glm::vec4(-1e-40f)}, raster::llvmpipeModel());
+  EXPECT_EQ(t.texel(0, 0).r, -1e-40f);
+  auto halfCode = [](const raster::ColorSurface& h) {
+    uint16_t code;
+    std::memcpy(&code, h.row(0), 2);
+    return code;
+  };
+  for (const bool llvmpipe : {true, false}) {
+    const raster::PrecisionModel m = llvmpipe ? raster::llvmpipeModel() : raster::d3d11Model();
+    raster::ColorSurface h(8, 8, ColorFormat::RGBA16F);
+    h.clearColor(glm::vec4(0.0f), m);
+    drawOnce(h, add, Solid{glm::vec4(-1e-40f)}, m);
+    EXPECT_EQ(halfCode(h), llvmpipe ? 0x8000u : 0x0000u);
+    h.clearColor(glm::vec4(std::numeric_limits<float>::infinity()), m);
+    drawOnce(h, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor),
+             Solid{glm::vec4(-1e-40f)}, m);
+    if (llvmpipe) {
+      EXPECT_EQ(halfCode(h), 0xfc00u);
+    } else {
+      EXPECT_EQ(halfCode(h) & 0x7c00u, 0x7c00u);  // NaN: infinity times a flushed zero
+      EXPECT_NE(halfCode(h) & 0x3ffu, 0u);
+    }
+  }
 }
 
 // llvmpipe's float blend (FloatBlend::Gallivm) by hand: a ZERO factor is no

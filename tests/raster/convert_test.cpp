@@ -196,6 +196,9 @@ TEST(PrecisionModel, PresetFieldsAreTheDocumentedOnes) {
   EXPECT_EQ(l.unorm_rounding, UnormRounding::FloatNearestEven);
   EXPECT_EQ(l.half_rounding, HalfRounding::TowardZeroSaturate);
   EXPECT_EQ(l.denormals, Denormals::FlushToZero);
+  EXPECT_EQ(r.half_target_denormals, Denormals::Keep);
+  EXPECT_EQ(d.half_target_denormals, Denormals::FlushToZero);
+  EXPECT_EQ(l.half_target_denormals, Denormals::Keep);
   EXPECT_EQ(l.unorm8_blend, Unorm8Blend::Integer);
   EXPECT_EQ(l.float_blend, FloatBlend::Gallivm);
   for (const PrecisionModel& m : {r, d}) {

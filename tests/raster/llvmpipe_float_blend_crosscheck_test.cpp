@@ -16,6 +16,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -202,6 +203,180 @@ TEST_P(FloatBlend, EveryModeEqualsLlvmpipeUnderItsModel) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, FloatBlend,
+                         ::testing::Values(raster::ColorFormat::RGBA16F,
+                                           raster::ColorFormat::RGBA32F),
+                         [](const auto& info) {
+                           return info.param == raster::ColorFormat::RGBA16F
+                                      ? std::string("Rgba16f")
+                                      : std::string("Rgba32f");
+                         });
+
+}  // namespace
+
+namespace {
+
+// Values the vertex colours cannot carry (llvmpipe's interpolation turns -0
+// and denormals into +0): each pixel's destination and source reach both
+// renderers exactly, through a program. On llvmpipe the program samples an
+// RGBA32F texture at texel centres (nearest: the stored value, loaded); on
+// raster it outputs the value. A first draw without blending writes the
+// destination (the plain write's own rule), the second blends the source.
+// NaN results compare as NaN, whatever their payloads.
+std::vector<float> specialValues() {
+  const float inf = std::numeric_limits<float>::infinity();
+  std::vector<float> v = {
+      0.0f,       -0.0f,    1e-40f, -1e-40f,  0x1p-149f,
+      -0x1p-149f, 0x1p-24f, inf,    -inf,     std::numeric_limits<float>::quiet_NaN(),
+      1.0f,       -1.0f,    0.5f,   65504.0f, 65520.0f,
+      -65520.0f,  1e30f,    -1e30f, 2.0f,     0.33333334f};
+  return v;
+}
+
+constexpr const char* kTexelProgram =
+    "#version 120\nuniform sampler2D tex;\nuniform float inv_size;\nvoid main() {\n"
+    "  gl_FragColor = texture2D(tex, gl_FragCoord.xy * inv_size);\n}\n";
+
+struct ValueProgram {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const std::vector<glm::vec4>* values = nullptr;
+  int size = 0;
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    out.color[0] = (*values)[static_cast<size_t>(in.y) * size + in.x];
+  }
+};
+
+struct SpecialLayout {
+  int size = 32;
+  std::vector<glm::vec4> dst, src;
+};
+
+SpecialLayout specialLayout() {
+  const std::vector<float> vals = specialValues();
+  const size_t n = vals.size();
+  SpecialLayout l;
+  for (size_t i = 0; i < static_cast<size_t>(l.size) * l.size; ++i) {
+    glm::vec4 d, s;
+    for (int c = 0; c < 4; ++c) {
+      d[c] = vals[(i % n + 7 * c) % n];
+      s[c] = vals[(i / n + 3 * c) % n];
+    }
+    l.dst.push_back(d);
+    l.src.push_back(s);
+  }
+  return l;
+}
+
+std::vector<float> flat(const std::vector<glm::vec4>& v) {
+  std::vector<float> f;
+  for (const glm::vec4& x : v)
+    f.insert(f.end(), {x.r, x.g, x.b, x.a});
+  return f;
+}
+
+Bits blendSpecial(const SpecialLayout& l, raster::ColorFormat format, const Mode* m,
+                  const raster::PrecisionModel& model) {
+  raster::PipelineState write, blend;
+  if (m != nullptr) blend.blend[0] = {true, m->op, m->op, m->src, m->dst, m->src, m->dst};
+  blend.blend_constant = {0.3f, 0.7f, 2.0f, 0.5f};
+  const std::vector<glm::vec4> quad = {{-1, -1, 0, 1}, {1, -1, 0, 1}, {1, 1, 0, 1},
+                                       {-1, -1, 0, 1}, {1, 1, 0, 1},  {-1, 1, 0, 1}};
+  const std::vector<uint32_t> idx = {0, 1, 2, 3, 4, 5};
+  raster::ColorSurface ours(l.size, l.size, format);
+  ours.clearColor(glm::vec4(0.0f));
+  raster::Framebuffer fb;
+  fb.color[0] = &ours;
+  raster::Device d({.threads = 2, .precision = model});
+  d.draw(fb, write, std::span<const glm::vec4>(quad), std::span<const uint32_t>(idx),
+         shaders::ClipPositionVertex{}, ValueProgram{&l.dst, l.size});
+  if (m != nullptr) {
+    d.draw(fb, blend, std::span<const glm::vec4>(quad), std::span<const uint32_t>(idx),
+           shaders::ClipPositionVertex{}, ValueProgram{&l.src, l.size});
+  }
+  peer::OsMesaPeer gl(l.size, l.size);
+  if (format == raster::ColorFormat::RGBA16F) {
+    gl.useHalfTarget();
+  } else {
+    gl.useFloatTarget();
+  }
+  gl.useFragmentProgram(kTexelProgram);
+  gl.setUniform("inv_size", 1.0f / static_cast<float>(l.size));
+  const uint8_t zero[4] = {0, 0, 0, 0};
+  gl.clear(zero, 1.0f, 0);
+  const std::vector<float> dst = flat(l.dst), src = flat(l.src);
+  gl.useTexture(l.size, l.size, std::span<const float>(dst), false);
+  gl.draw(write, quad, {}, idx);
+  if (m != nullptr) {
+    gl.finish();
+    gl.useTexture(l.size, l.size, std::span<const float>(src), false);
+    gl.draw(blend, quad, {}, idx);
+  }
+  gl.finish();
+  Bits b;
+  const size_t values = static_cast<size_t>(l.size) * l.size * 4;
+  auto nan_as_one = [&](uint32_t bits, bool half) {
+    const bool nan = half ? (bits & 0x7c00u) == 0x7c00u && (bits & 0x3ffu) != 0
+                          : std::isnan(std::bit_cast<float>(bits));
+    return nan ? 0xffffffffu : bits;
+  };
+  if (format == raster::ColorFormat::RGBA16F) {
+    const std::vector<uint16_t> t = gl.readColorHalf();
+    for (size_t i = 0; i < values; ++i) {
+      uint16_t o;
+      std::memcpy(&o, ours.bytes().data() + 2 * i, 2);
+      b.ours.push_back(nan_as_one(o, true));
+      b.theirs.push_back(nan_as_one(t[i], true));
+    }
+  } else {
+    const std::vector<float> t = gl.readColorFloat();
+    for (size_t i = 0; i < values; ++i) {
+      uint32_t o;
+      std::memcpy(&o, ours.bytes().data() + 4 * i, 4);
+      b.ours.push_back(nan_as_one(o, false));
+      b.theirs.push_back(nan_as_one(std::bit_cast<uint32_t>(t[i]), false));
+    }
+  }
+  return b;
+}
+
+class SpecialInputs : public ::testing::TestWithParam<raster::ColorFormat> {};
+
+// The plain write first (no mode), then every mode.
+TEST_P(SpecialInputs, SignedZerosDenormalsInfinitiesAndNanEqualLlvmpipe) {
+  const SpecialLayout l = specialLayout();
+  const std::vector<float> vals = specialValues();
+  std::vector<Mode> modes = everyMode();
+  size_t differing = 0, modes_differing = 0, values = 0;
+  std::string first;
+  for (size_t k = 0; k <= modes.size(); ++k) {
+    const Mode* m = k == 0 ? nullptr : &modes[k - 1];
+    const Bits b = blendSpecial(l, GetParam(), m, raster::llvmpipeModel());
+    size_t here = 0;
+    for (size_t i = 0; i < b.ours.size(); ++i) {
+      if (b.ours[i] == b.theirs[i]) continue;
+      if (here++ == 0 && first.size() < 3000) {
+        const size_t px = i / 4;
+        char line[256];
+        std::snprintf(line, sizeof line,
+                      "%s op %d src %d dst %d pixel %zu ch %zu: dst %.9g src %.9g -> ours 0x%x "
+                      "llvmpipe 0x%x\n",
+                      m == nullptr ? "write" : "blend", m ? static_cast<int>(m->op) : -1,
+                      m ? static_cast<int>(m->src) : -1, m ? static_cast<int>(m->dst) : -1, px,
+                      i % 4, static_cast<double>(l.dst[px][i % 4]),
+                      static_cast<double>(l.src[px][i % 4]), b.ours[i], b.theirs[i]);
+        first += line;
+      }
+    }
+    differing += here;
+    modes_differing += here != 0;
+    values += b.ours.size();
+  }
+  EXPECT_EQ(differing, 0u) << differing << " of " << values << " values differ in "
+                           << modes_differing << " of " << modes.size() + 1
+                           << " modes (the plain write first); first of each:\n"
+                           << first;
+}
+
+INSTANTIATE_TEST_SUITE_P(Formats, SpecialInputs,
                          ::testing::Values(raster::ColorFormat::RGBA16F,
                                            raster::ColorFormat::RGBA32F),
                          [](const auto& info) {
