@@ -62,7 +62,7 @@ struct DrawContext {
 };
 
 // Window depth of the sample with unbiased edge values e1, e2 (docs/precision.md,
-// "Depth interpolation"): z0 + b1 dz1 + b2 dz2 in double with b_k = e_k / area2,
+// "Depth interpolation"): z0 + b1 dz1 + b2 dz2 in double with b_k = e_k fl(1 / area2),
 // rounded to float, clamped to the triangle's vertex range, biased, and clamped
 // to the depth range.
 inline float interpolateDepth(const SetupTriangle& t, int64_t e1, int64_t e2, float min_depth,
@@ -120,8 +120,8 @@ inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int
 }
 
 // Perspective-correct varyings (docs/precision.md, "Varyings"): with screen
-// barycentrics b_k and q_k = 1/w_k, p_k = b_k q_k / sum(b q) in double, rounded
-// to float; varying = a0 + p1 (a1 - a0) + p2 (a2 - a0) in float.
+// barycentrics b_k = e_k fl(1 / area2) and q_k = 1/w_k, p_k = b_k q_k / sum(b q)
+// in double, rounded to float; varying = a0 + p1 (a1 - a0) + p2 (a2 - a0) in float.
 template <int N>
 inline void interpolateVaryings(const SetupTriangle& t, const float* arena, int64_t e0, int64_t e1,
                                 int64_t e2, std::array<float, N>& out) {

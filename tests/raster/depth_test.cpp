@@ -3,7 +3,10 @@
 // (docs/precision.md, "Depth").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
+#include <utility>
+#include <vector>
 
 #include "raster/depth_stencil.hpp"
 #include "raster/fixed_point.hpp"
@@ -306,6 +309,90 @@ TEST(DepthInterpolation, BlockFormEqualsScalarRuleBitForBit) {
       }
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+// The rule of docs/precision.md section 5 evaluated here from the clip-space
+// vertices, operation by operation (viewport z = fl(fl(z / w) 0.5) + 0.5,
+// the snapped x and y, setup's vertex order, e_k fl(1/A), the double sum
+// left to right, the clamps), must be every stored depth, bit for bit, on
+// D32F (the float's bits) and D24 (its conversion), through Device::draw.
+TEST(DepthInterpolation, StoredDepthIsTheRuleBitForBit) {
+  struct Vert {
+    glm::vec4 clip;
+  };
+  const int w = 64, h = 64;
+  testing_support::Pcg32 rng(5);
+  size_t checked = 0, mismatched = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const raster::DepthFormat format = trial % 2 == 0 ? raster::DepthFormat::D32_FLOAT_S8_UINT
+                                                      : raster::DepthFormat::D24_UNORM_S8_UINT;
+    std::vector<glm::vec4> tri;
+    for (int k = 0; k < 3; ++k) {
+      const float wc = 0.5f + static_cast<float>(rng.range(0, 4096)) / 512.0f;
+      const glm::vec2 win(static_cast<float>(rng.range(0, w * 256)) / 256.0f,
+                          static_cast<float>(rng.range(0, h * 256)) / 256.0f);
+      const float ndc_z = static_cast<float>(rng.range(-1000000, 1000000)) / 1000003.0f;
+      tri.push_back(testing_support::windowToClip(win, ndc_z, wc, w, h));
+    }
+    Target t(w, h, format);
+    t.ds.clear(1.0f, 0);
+    raster::PipelineState s;
+    s.rasterizer.cull = raster::CullMode::None;
+    s.depth_stencil.depth_test = true;
+    s.depth_stencil.depth_write = true;
+    s.depth_stencil.depth_func = raster::CompareFunc::Always;
+    raster::Device device({.threads = 1});
+    const std::vector<uint32_t> idx = {0, 1, 2};
+    testing_support::drawClip(device, t, s, tri, idx);
+    int64_t X[3], Y[3];
+    float Z[3];
+    for (int k = 0; k < 3; ++k) {
+      const glm::vec4 c = tri[k];
+      X[k] = raster::snapToFixed((c.x / c.w) * (w / 2.0f) + w / 2.0f);
+      Y[k] = raster::snapToFixed((c.y / c.w) * (-h / 2.0f) + h / 2.0f);
+      Z[k] = (c.z / c.w) * 0.5f + 0.5f;
+    }
+    int order[3] = {0, 1, 2};
+    int64_t area2 = (X[1] - X[0]) * (Y[2] - Y[0]) - (Y[1] - Y[0]) * (X[2] - X[0]);
+    if (area2 == 0) continue;
+    if (area2 < 0) {
+      std::swap(order[1], order[2]);
+      area2 = -area2;
+    }
+    const double inv_area2 = 1.0 / static_cast<double>(area2);
+    const double z0 = Z[order[0]], dz1 = static_cast<double>(Z[order[1]]) - z0,
+                 dz2 = static_cast<double>(Z[order[2]]) - z0;
+    const float zmin = std::min({Z[0], Z[1], Z[2]}), zmax = std::max({Z[0], Z[1], Z[2]});
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const int64_t px = x * 256 + 128, py = y * 256 + 128;
+        int64_t e[3];
+        bool inside = true;
+        for (int k = 0; k < 3; ++k) {
+          const int i = order[(k + 1) % 3], j = order[(k + 2) % 3];
+          e[k] = (X[j] - X[i]) * (py - Y[i]) - (Y[j] - Y[i]) * (px - X[i]);
+          inside = inside && e[k] > 0;  // strictly inside: no fill-rule question
+        }
+        if (!inside) continue;
+        const double b1 = static_cast<double>(e[1]) * inv_area2,
+                     b2 = static_cast<double>(e[2]) * inv_area2;
+        float z = static_cast<float>(z0 + b1 * dz1 + b2 * dz2);
+        z = std::clamp(z, zmin, zmax) + 0.0f;
+        z = std::clamp(z, 0.0f, 1.0f);
+        const uint32_t key = format == raster::DepthFormat::D24_UNORM_S8_UINT
+                                 ? raster::depth24FromFloat(z)
+                                 : std::bit_cast<uint32_t>(z);
+        mismatched += t.ds.depthKeyAt(x, y) != key;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 10000u);
+  EXPECT_EQ(mismatched, 0u) << "of " << checked;
 }
 
 }  // namespace
