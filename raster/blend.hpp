@@ -128,8 +128,34 @@ struct GallivmValue {
   float value() const { return kind == Zero ? 0.0f : kind == One ? 1.0f : v; }
 };
 
+// Gallivm's factor pairs: X and ONE_MINUS_X (and ONE, ZERO) are
+// complementary; ZERO and the ONE_MINUS forms are the inverse ones
+// (PIPE_BLENDFACTOR_INV_*, numbered above the others).
+inline bool complementaryFactors(BlendFactor a, BlendFactor b) {
+  return a != b && static_cast<int>(a) / 2 == static_cast<int>(b) / 2;
+}
+inline bool inverseFactor(BlendFactor f) {
+  return f == BlendFactor::Zero || (static_cast<int>(f) >= 3 && static_cast<int>(f) % 2 == 1);
+}
+
+// One-channel targets (R32F; lp_build_blend_aos's nr_channels == 1) also
+// take gallivm's complementary-factor forms, F the non-inverse factor's
+// value: ADD as a lerp fma(F, s - d, d) when the source's factor is F, fma(F,
+// d - s, s) when the destination's is; SUBTRACT as (s + d) F - d or
+// s - (s + d) F; REVERSE_SUBTRACT as d - (s + d) F or (s + d) F - s.
+inline float blendComplementary(BlendOp op, bool source_is_f, float f, float s, float d,
+                                Denormals den) {
+  auto fl = [den](float x) { return applyDenormals(x, den); };
+  const float F = fl(f), S = fl(s), D = fl(d);
+  if (op == BlendOp::Add)
+    return source_is_f ? fl(std::fma(F, fl(S - D), D)) : fl(std::fma(F, fl(D - S), S));
+  const float t = fl(fl(S + D) * F);
+  if (op == BlendOp::Subtract) return source_is_f ? fl(t - D) : fl(S - t);
+  return source_is_f ? fl(D - t) : fl(t - S);
+}
+
 inline float blendGallivm(BlendOp op, BlendFactor fs, BlendFactor fd, float s, float sf, float d,
-                          float df, Denormals den) {
+                          float df, Denormals den, bool one_channel = false) {
   auto fl = [den](float x) { return applyDenormals(x, den); };
   auto factor = [](BlendFactor f, float v) {
     if (f == BlendFactor::Zero) return GallivmValue{GallivmValue::Zero};
@@ -157,6 +183,10 @@ inline float blendGallivm(BlendOp op, BlendFactor fs, BlendFactor fd, float s, f
   if (op == BlendOp::Min || op == BlendOp::Max) {
     const float a = fl(s), b = fl(d);
     return op == BlendOp::Min ? (a < b ? a : b) : (a > b ? a : b);
+  }
+  if (one_channel && complementaryFactors(fs, fd)) {
+    const bool source_is_f = !inverseFactor(fs);
+    return blendComplementary(op, source_is_f, source_is_f ? sf : df, s, d, den);
   }
   if (fs == fd) {
     const GallivmValue r = op == BlendOp::Add        ? add(S, D)

@@ -25,6 +25,17 @@ void forEachSample(uint64_t mask, int ox, int oy, Fn&& fn) {
   }
 }
 
+// A target without alpha under gallivm: DST_ALPHA is the constant ONE and
+// ONE_MINUS_DST_ALPHA the constant ZERO (llvmpipe's make_variant_key,
+// force_dst_alpha_one), so they fold as ONE and ZERO do.
+BlendState withoutDestinationAlpha(BlendState b) {
+  for (BlendFactor* f : {&b.src_color, &b.dst_color, &b.src_alpha, &b.dst_alpha}) {
+    if (*f == BlendFactor::DstAlpha) *f = BlendFactor::One;
+    if (*f == BlendFactor::OneMinusDstAlpha) *f = BlendFactor::Zero;
+  }
+  return b;
+}
+
 // Float-evaluated blending for UNORM, half and float formats.
 void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask,
                 const glm::vec4* color) {
@@ -34,7 +45,8 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
   const Denormals den =
       fi.kind == ChannelKind::Half ? t.model.half_target_denormals : t.model.denormals;
   const bool gallivm = !unorm && t.model.float_blend == FloatBlend::Gallivm;
-  const BlendState& b = t.blend;
+  const BlendState b = gallivm && fi.channels < 4 ? withoutDestinationAlpha(t.blend) : t.blend;
+  const bool one_channel = gallivm && fi.channels == 1;
   glm::vec4 k = t.constant;
   if (unorm) k = glm::vec4(clamp01(k.r), clamp01(k.g), clamp01(k.b), clamp01(k.a));
   ColorSurface& s = *t.surface;
@@ -63,8 +75,9 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
         if (unorm) sf = clamp01(sf), df = clamp01(df);
         const BlendOp op = alpha ? b.alpha_op : b.color_op;
         if (gallivm) {
-          r[c] = blendGallivm(op, alpha ? b.src_alpha : b.src_color,
-                              alpha ? b.dst_alpha : b.dst_color, src[c], sf, dst[c], df, den);
+          r[c] =
+              blendGallivm(op, alpha ? b.src_alpha : b.src_color, alpha ? b.dst_alpha : b.dst_color,
+                           src[c], sf, dst[c], df, den, one_channel);
         } else {
           r[c] = blendEquation(op, src[c], sf, dst[c], df, den);
         }
@@ -101,6 +114,86 @@ void unorm8IntegerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, u
       const uint8_t df = blendFactor8(alpha ? b.dst_alpha : b.dst_color, c, src, dst, k);
       p[c] = blendEquation8(alpha ? b.alpha_op : b.color_op, src[c], sf, dst[c], df);
     }
+  });
+}
+
+// llvmpipe's normalized 16-bit multiply (lp_build_mul_norm, n = 16).
+uint32_t mulNorm16(uint32_t a, uint32_t b) {
+  uint32_t ab = a * b;
+  ab += ab >> 16;
+  return (ab + 0x8000u) >> 16;
+}
+
+// llvmpipe's 16-bit lerp (lp_build_lerp_simple, wide normalized weights):
+// v0 + ((x + (x >> 15)) (v1 - v0) >> 16) in 32-bit wrapping arithmetic.
+uint32_t lerpNorm16(uint32_t x, uint32_t v0, uint32_t v1) {
+  const uint32_t delta = v1 - v0;
+  return (v0 + (((x + (x >> 15)) * delta) >> 16)) & 0xffffu;
+}
+
+// 16-bit UNORM blending in 16-bit integers (the llvmpipe model): the source
+// and constant converted by the model's rounding, ONE_MINUS as the bitwise
+// complement, products by mulNorm16, saturating sums; one channel, so a
+// complementary pair with ADD is a lerp (lp_build_blend); MIN and MAX of
+// the values.
+void unorm16IntegerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask,
+                         const glm::vec4* color) {
+  if (!(t.write_mask & 1u)) return;  // one channel
+  const BlendState b = withoutDestinationAlpha(t.blend);
+  const UnormRounding rnd = t.model.unorm_rounding;
+  const uint32_t k = unormFromFloat(t.constant[0], 16, rnd);
+  ColorSurface& surface = *t.surface;
+  const int bytes = formatInfo(f).bytes_per_pixel;
+  forEachSample(mask, ox, oy, [&](int bit, int x, int y) {
+    uint8_t* p = surface.row(y) + x * bytes;
+    uint16_t stored;
+    std::memcpy(&stored, p, 2);
+    const uint32_t s = unormFromFloat(color[bit][0], 16, rnd), d = stored;
+    const uint32_t sa = unormFromFloat(color[bit][3], 16, rnd);
+    auto value = [&](BlendFactor factor) -> uint32_t {
+      switch (factor) {
+        case BlendFactor::Zero:
+          return 0u;
+        case BlendFactor::SrcColor:
+          return s;
+        case BlendFactor::OneMinusSrcColor:
+          return ~s & 0xffffu;
+        case BlendFactor::DstColor:
+          return d;
+        case BlendFactor::OneMinusDstColor:
+          return ~d & 0xffffu;
+        case BlendFactor::SrcAlpha:
+          return sa;
+        case BlendFactor::OneMinusSrcAlpha:
+          return ~sa & 0xffffu;
+        case BlendFactor::ConstantColor:
+          return k;
+        case BlendFactor::OneMinusConstantColor:
+          return ~k & 0xffffu;
+        default:  // One (destination alpha is ONE or ZERO already)
+          return 0xffffu;
+      }
+    };
+    auto term = [&](uint32_t v, BlendFactor factor) {
+      if (factor == BlendFactor::Zero) return 0u;
+      if (factor == BlendFactor::One) return v;
+      return mulNorm16(v, value(factor));
+    };
+    uint32_t r;
+    const BlendOp op = b.color_op;
+    if (op == BlendOp::Min || op == BlendOp::Max) {
+      r = op == BlendOp::Min ? std::min(s, d) : std::max(s, d);
+    } else if (op == BlendOp::Add && complementaryFactors(b.src_color, b.dst_color)) {
+      r = !inverseFactor(b.src_color) ? lerpNorm16(value(b.src_color), d, s)
+                                      : lerpNorm16(value(b.dst_color), s, d);
+    } else {
+      const uint32_t ts = term(s, b.src_color), td = term(d, b.dst_color);
+      r = op == BlendOp::Add        ? std::min(ts + td, 0xffffu)
+          : op == BlendOp::Subtract ? (ts > td ? ts - td : 0u)
+                                    : (td > ts ? td - ts : 0u);
+    }
+    const auto out = static_cast<uint16_t>(r);
+    std::memcpy(p, &out, 2);
   });
 }
 
@@ -165,14 +258,14 @@ void float32Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const 
 // unormFromFloat(v, 8, rnd) for four channels already clamped to [0, 1]:
 // AddHalfTruncate in float as the scalar rule; NearestEven by adding and
 // subtracting 2^52, which rounds a double in [0, 255] to the nearest integer,
-// ties to even, exactly; FloatNearestEven the same with 2^23 on the float
+// ties to even, exactly; Gallivm the same with 2^23 on the float
 // product.
 simd::u4 unorm8FromClamped(simd::f4 v, UnormRounding rnd) {
   using namespace simd;
   if (rnd == UnormRounding::AddHalfTruncate) {
     return reinterpret_cast<u4>(__builtin_convertvector(v * 255.0f + 0.5f, i4));
   }
-  if (rnd == UnormRounding::FloatNearestEven) {  // 2^23 added rounds a float in [0, 255]
+  if (rnd == UnormRounding::Gallivm) {  // 2^23 added rounds a float in [0, 255]
     return reinterpret_cast<u4>(__builtin_convertvector((v * 255.0f + 0x1p23f) - 0x1p23f, i4));
   }
   const d4 x = __builtin_convertvector(v, d4) * 255.0;
@@ -238,7 +331,7 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
         // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
         q[k] = static_cast<int32_t>(v[k] * 255.0f + 0.5f);
       }
-    } else if (rnd == UnormRounding::FloatNearestEven) {
+    } else if (rnd == UnormRounding::Gallivm) {
       for (int k = 0; k < 32; ++k)
         q[k] = static_cast<int32_t>((v[k] * 255.0f + 0x1p23f) - 0x1p23f);
     } else {
@@ -285,6 +378,9 @@ void writeTargetBlock(const TargetContext& t, int ox, int oy, uint64_t mask, con
       if (formatInfo(f).bits == 8 && t.blend.enable &&
           t.model.unorm8_blend == Unorm8Blend::Integer) {
         unorm8IntegerBlock(t, f, ox, oy, mask, color);
+      } else if (formatInfo(f).bits == 16 && t.blend.enable &&
+                 t.model.unorm16_blend == Unorm16Blend::Integer) {
+        unorm16IntegerBlock(t, f, ox, oy, mask, color);
       } else {
         floatBlock(t, f, ox, oy, mask, color);
       }

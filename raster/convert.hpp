@@ -26,9 +26,13 @@ inline float applyDenormals(float v, Denormals d) {
 //   below k + 1/2 because the float product or sum rounds up;
 // NearestEven: the exact product v (2^n - 1) (exact in a double) rounded to
 //   the nearest integer, ties to even (the only tie is v = 1/2);
-// FloatNearestEven: fl(v (2^n - 1)) rounded to the nearest integer, ties to
-//   even: a product within half a float ulp of k + 1/2 becomes that tie
-//   (fl((k + 1/2) / 255) x 255 for 128 of the 255 k), so it goes to even.
+// Gallivm (llvmpipe's lp_build_conv, two rules by width): 8 bits,
+//   fl(v 255) rounded to the nearest integer, ties to even (minps, mulps,
+//   cvtps2dq): a product within half a float ulp of k + 1/2 becomes that
+//   tie (fl((k + 1/2) / 255) x 255 for 127 of the 255 k), so it goes to
+//   even; 16 bits, lp_build_clamped_float_to_unsigned_norm's magic number:
+//   the low 16 bits of fl(fl(v (65535/65536)) + 128), i.e. fl(v 65535/65536)
+//   times 2^16 rounded to nearest even (0.3 -> 0x4ccc, not 0x4ccd).
 inline uint32_t unormFromFloat(float v, int bits, UnormRounding r) {
   const uint32_t max = (1u << bits) - 1u;
   if (!(v > 0.0f)) return 0;
@@ -38,7 +42,11 @@ inline uint32_t unormFromFloat(float v, int bits, UnormRounding r) {
     // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
     return static_cast<uint32_t>(x + 0.5f);
   }
-  if (r == UnormRounding::FloatNearestEven)
+  if (r == UnormRounding::Gallivm && bits == 16) {
+    const float t = v * (65535.0f / 65536.0f) + 128.0f;  // two roundings, as the JIT's
+    return std::bit_cast<uint32_t>(t) & 0xffffu;
+  }
+  if (r == UnormRounding::Gallivm)
     return static_cast<uint32_t>(std::nearbyint(v * static_cast<float>(max)));
   return static_cast<uint32_t>(std::nearbyint(static_cast<double>(v) * static_cast<double>(max)));
 }

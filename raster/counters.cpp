@@ -4,18 +4,19 @@
 
 namespace raster {
 
-#define RASTER_COUNTER_FIELDS(X)                                                                 \
-  X(triangles_in)                                                                                \
-  X(triangles_nonfinite)                                                                         \
-  X(triangles_outside)                                                                           \
-  X(triangles_clipped)                                                                           \
-  X(triangles_culled)                                                                            \
-  X(triangles_degenerate)                                                                        \
-  X(triangles_setup)                                                                             \
-  X(tiles_touched)                                                                               \
-  X(blocks_touched) X(blocks_full) X(blocks_hiz_rejected) X(fragments_rasterized)                \
-      X(fragments_scissor) X(fragments_hiz) X(fragments_depth_bounds) X(fragments_early_stencil) \
-          X(fragments_early_depth) X(fragments_shaded) X(fragments_discarded)                    \
+#define RASTER_COUNTER_FIELDS(X)                                                     \
+  X(triangles_in)                                                                    \
+  X(triangles_nonfinite)                                                             \
+  X(triangles_outside)                                                               \
+  X(triangles_clipped)                                                               \
+  X(triangles_culled)                                                                \
+  X(triangles_degenerate)                                                            \
+  X(triangles_setup)                                                                 \
+  X(tiles_touched)                                                                   \
+  X(blocks_touched)                                                                  \
+  X(blocks_full) X(blocks_hiz_rejected) X(fragments_rasterized) X(fragments_scissor) \
+      X(fragments_hiz) X(fragments_depth_bounds) X(fragments_early_stencil)          \
+          X(fragments_early_depth) X(fragments_shaded) X(fragments_discarded)        \
               X(fragments_late_stencil) X(fragments_late_depth) X(fragments_written)
 
 DrawCounters& DrawCounters::operator+=(const DrawCounters& o) {

@@ -20,8 +20,9 @@ PrecisionModel d3d11Model() {
 
 PrecisionModel llvmpipeModel() {
   PrecisionModel m;
-  m.unorm_rounding = UnormRounding::FloatNearestEven;  // lp_build_conv: minps, mulps, cvtps2dq
+  m.unorm_rounding = UnormRounding::Gallivm;           // lp_build_conv: minps, mulps, cvtps2dq
   m.unorm8_blend = Unorm8Blend::Integer;               // lp_build_mul_norm in 8-bit lanes
+  m.unorm16_blend = Unorm16Blend::Integer;             // and in 16-bit lanes
   m.denormals = Denormals::FlushToZero;                // llvmpipe sets DAZ/FTZ in its JIT code
   m.half_target_denormals = Denormals::Keep;           // measured: half targets' blends keep them
   m.half_rounding = HalfRounding::TowardZeroSaturate;  // its float -> half conversion
@@ -46,8 +47,7 @@ std::string describe(const PrecisionModel& m) {
   std::string s = "unorm_rounding=";
   s += m.unorm_rounding == UnormRounding::NearestEven
            ? "nearest_even"
-           : (m.unorm_rounding == UnormRounding::FloatNearestEven ? "float_nearest_even"
-                                                                  : "add_half_truncate");
+           : (m.unorm_rounding == UnormRounding::Gallivm ? "gallivm" : "add_half_truncate");
   s += " half_rounding=";
   s += m.half_rounding == HalfRounding::NearestEven ? "nearest_even" : "toward_zero_saturate";
   s += " denormals=";
@@ -56,6 +56,8 @@ std::string describe(const PrecisionModel& m) {
   s += m.half_target_denormals == Denormals::Keep ? "keep" : "flush";
   s += " unorm8_blend=";
   s += m.unorm8_blend == Unorm8Blend::Float ? "float" : "integer";
+  s += " unorm16_blend=";
+  s += m.unorm16_blend == Unorm16Blend::Float ? "float" : "integer";
   s += " integer_overflow=";
   s += m.integer_overflow == IntegerOverflow::Saturate ? "saturate" : "wrap";
   s += " float_blend=";
@@ -82,6 +84,7 @@ void validateModel(const PrecisionModel& m) {
   if (static_cast<unsigned>(m.denormals) > 1) bad("denormals");
   if (static_cast<unsigned>(m.half_target_denormals) > 1) bad("half_target_denormals");
   if (static_cast<unsigned>(m.unorm8_blend) > 1) bad("unorm8_blend");
+  if (static_cast<unsigned>(m.unorm16_blend) > 1) bad("unorm16_blend");
   if (static_cast<unsigned>(m.float_blend) > 1) bad("float_blend");
   if (static_cast<unsigned>(m.integer_overflow) > 1) bad("integer_overflow");
   // Past 12 bits the bilinear weights' products no longer fit float's 24.

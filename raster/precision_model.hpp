@@ -15,9 +15,10 @@
 namespace raster {
 
 // FLOAT -> UNORM (convert.hpp): AddHalfTruncate (D3D11), NearestEven of the
-// exact product, or FloatNearestEven: the product rounded to float first,
-// then to the nearest integer (llvmpipe's lp_build_conv: mulps, cvtps2dq).
-enum class UnormRounding : uint8_t { AddHalfTruncate, NearestEven, FloatNearestEven };
+// exact product, or Gallivm, llvmpipe's lp_build_conv (8 bits: the product
+// rounded to float, then to the nearest integer; 16 bits: its magic-number
+// rule).
+enum class UnormRounding : uint8_t { AddHalfTruncate, NearestEven, Gallivm };
 // UNORM texel -> float when a texture is sampled: Divide, i / (2^n - 1)
 // correctly rounded; TimesReciprocal, fl(i x fl(1 / (2^n - 1))) (llvmpipe's
 // lp_build_unsigned_norm_to_float).
@@ -35,6 +36,9 @@ enum class FloatFilter : uint8_t { WeightedSum, FusedLerp };
 enum class HalfRounding : uint8_t { NearestEven, TowardZeroSaturate };
 enum class Denormals : uint8_t { Keep, FlushToZero };
 enum class Unorm8Blend : uint8_t { Float, Integer };  // Integer: llvmpipe's lp_build_mul_norm
+// How 16-bit UNORM targets (R16) blend: Float, the equation in float;
+// Integer, llvmpipe's normalized 16-bit integers (blend_target.cpp).
+enum class Unorm16Blend : uint8_t { Float, Integer };
 enum class IntegerOverflow : uint8_t { Saturate, Wrap };
 // How half and float targets blend: Products, the equation as written (two
 // products, each rounded, then the op); Gallivm, llvmpipe's simplified forms
@@ -53,6 +57,7 @@ struct PrecisionModel {
   // denormals there while flushing them for float32 targets).
   Denormals half_target_denormals = Denormals::Keep;
   Unorm8Blend unorm8_blend = Unorm8Blend::Float;
+  Unorm16Blend unorm16_blend = Unorm16Blend::Float;
   IntegerOverflow integer_overflow = IntegerOverflow::Saturate;
   FloatBlend float_blend = FloatBlend::Products;
   UnormDecode unorm_decode = UnormDecode::Divide;

@@ -92,9 +92,9 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
   ASSERT_EQ(m.code, 0) << m.err;
   const nlohmann::json stats = nlohmann::json::parse(readText(dir + "/m/stats.json"));
   EXPECT_EQ(stats["precision_model"],
-            "unorm_rounding=float_nearest_even half_rounding=toward_zero_saturate "
-            "denormals=flush half_target_denormals=keep unorm8_blend=integer integer_overflow=wrap "
-            "float_blend=gallivm "
+            "unorm_rounding=gallivm half_rounding=toward_zero_saturate "
+            "denormals=flush half_target_denormals=keep unorm8_blend=integer "
+            "unorm16_blend=integer integer_overflow=wrap float_blend=gallivm "
             "unorm_decode=times_reciprocal unorm8_filter=fixed_point8 float_filter=fused_lerp "
             "subtexel_bits=8");
   // Which penumbra wrote them: the version and the commit of the build (12

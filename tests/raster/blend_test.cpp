@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "raster/blend.hpp"
+#include "raster/convert.hpp"
 #include "raster/texel.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
 
@@ -141,11 +142,12 @@ TEST(Blend, DataMovementKeepsDenormalsAndHalfTargetsBlendThemUnderLlvmpipe) {
     drawOnce(t, add, Solid{glm::vec4(0x1p-130f)}, m);
     EXPECT_EQ(std::bit_cast<uint32_t>(t.texel(0, 0).r), 0u);
   }
-  raster::ColorSurface t(8, 8, ColorFormat::R32F);
-  t.clearColor(glm::vec4(1.0f));
-  drawOnce(t, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::Zero),
+  // Four channels: on one, ONE/ZERO is a lerp (GallivmFormsFor...).
+  raster::ColorSurface rgba(8, 8, ColorFormat::RGBA32F);
+  rgba.clearColor(glm::vec4(1.0f));
+  drawOnce(rgba, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::Zero),
            Solid{glm::vec4(-1e-40f)}, raster::llvmpipeModel());
-  EXPECT_EQ(t.texel(0, 0).r, -1e-40f);
+  EXPECT_EQ(rgba.texel(0, 0).r, -1e-40f);
   auto halfCode = [](const raster::ColorSurface& h) {
     uint16_t code;
     std::memcpy(&code, h.row(0), 2);
@@ -167,6 +169,80 @@ TEST(Blend, DataMovementKeepsDenormalsAndHalfTargetsBlendThemUnderLlvmpipe) {
       EXPECT_NE(halfCode(h) & 0x3ffu, 0u);
     }
   }
+}
+
+// llvmpipe's forms for targets with fewer channels, by hand (each differed
+// from llvmpipe before: FloatBlend.EveryModeEqualsLlvmpipeUnderItsModel/R32f,
+// /Rg16f, /R16Unorm):
+// - one channel (R32F), a complementary pair with ADD is a lerp: ONE/ZERO
+//   with s = 1, d = 16777218 is fma(1, fl(1 - 16777218), d) = d - 16777216 = 2
+//   (s - d = -16777217 rounds to even), where the products give 1; ZERO/ONE
+//   with s = 1, d = fl(1/3) is fma(1, fl(d - 1), 1): d - 1 = -0.66666665673
+//   is a tie between two floats and goes to 0x3f2aaaaa, so 0x3eaaaaac, one ulp
+//   above d; SUBTRACT with ONE/ZERO is (s + d) - d = 2 too;
+// - no destination alpha (RG16F): ONE_MINUS_DST_ALPHA is the constant ZERO,
+//   so ZERO/ONE_MINUS_DST_ALPHA is +0 where d x (1 - 1) = -1 x +0 gives -0;
+// - 16-bit UNORM (R16) in 16-bit integers: the source and constant by the
+//   magic-number rule (0.3 -> 0x4ccc where the exact product 19660.50078
+//   rounds to 0x4ccd; 0.5 -> 0x8000; fl(1/3) -> 0x5555), products
+//   m(a, b) = (ab + (ab >> 16) + 0x8000) >> 16: ZERO/SRC_COLOR of d = 0x5555
+//   by s = 0.5 is m(0x5555, 0x8000) = 0x2aab; ZERO/ONE_MINUS_SRC_COLOR of
+//   d = 0xffff by 0.5 is m(0xffff, ~0x8000) = 0x7fff (float: 32767.5, to
+//   even 0x8000).
+TEST(Blend, GallivmFormsForOneChannelNoAlphaAnd16BitUnorm) {
+  const raster::PrecisionModel lp = raster::llvmpipeModel();
+  raster::ColorSurface r(8, 8, ColorFormat::R32F);
+  r.clearColor(glm::vec4(16777218.0f), lp);
+  drawOnce(r, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::Zero), Solid{glm::vec4(1.0f)},
+           lp);
+  EXPECT_EQ(r.texel(0, 0).r, 2.0f);
+  r.clearColor(glm::vec4(16777218.0f), lp);
+  drawOnce(r, blendState(BlendOp::Subtract, BlendFactor::One, BlendFactor::Zero),
+           Solid{glm::vec4(1.0f)}, lp);
+  EXPECT_EQ(r.texel(0, 0).r, 2.0f);
+  r.clearColor(glm::vec4(16777218.0f));
+  drawOnce(r, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::Zero),
+           Solid{glm::vec4(1.0f)});
+  EXPECT_EQ(r.texel(0, 0).r, 1.0f);  // the products
+  const float third = 0.333333343f;
+  EXPECT_EQ(std::bit_cast<uint32_t>(third), 0x3eaaaaabu);
+  r.clearColor(glm::vec4(third), lp);
+  drawOnce(r, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::One), Solid{glm::vec4(1.0f)},
+           lp);
+  EXPECT_EQ(std::bit_cast<uint32_t>(r.texel(0, 0).r), 0x3eaaaaacu);
+
+  raster::ColorSurface rg(8, 8, ColorFormat::RG16F);
+  rg.clearColor(glm::vec4(-1.0f), lp);
+  drawOnce(rg, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::OneMinusDstAlpha),
+           Solid{glm::vec4(0.0f)}, lp);
+  uint16_t code;
+  std::memcpy(&code, rg.row(0), 2);
+  EXPECT_EQ(code, 0x0000u);
+
+  EXPECT_EQ(raster::unormFromFloat(0.3f, 16, raster::UnormRounding::Gallivm), 0x4cccu);
+  EXPECT_EQ(raster::unormFromFloat(0.3f, 16, raster::UnormRounding::NearestEven), 0x4ccdu);
+  EXPECT_EQ(raster::unormFromFloat(0.5f, 16, raster::UnormRounding::Gallivm), 0x8000u);
+  EXPECT_EQ(raster::unormFromFloat(third, 16, raster::UnormRounding::Gallivm), 0x5555u);
+  EXPECT_EQ(raster::unormFromFloat(1.0f, 16, raster::UnormRounding::Gallivm), 0xffffu);
+  raster::ColorSurface u(8, 8, ColorFormat::R16_UNORM);
+  auto stored = [&] {
+    uint16_t v;
+    std::memcpy(&v, u.row(0), 2);
+    return v;
+  };
+  u.clearColor(glm::vec4(third), lp);
+  EXPECT_EQ(stored(), 0x5555u);
+  drawOnce(u, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::SrcColor),
+           Solid{glm::vec4(0.5f)}, lp);
+  EXPECT_EQ(stored(), 0x2aabu);
+  u.clearColor(glm::vec4(1.0f), lp);
+  drawOnce(u, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::OneMinusSrcColor),
+           Solid{glm::vec4(0.5f)}, lp);
+  EXPECT_EQ(stored(), 0x7fffu);
+  u.clearColor(glm::vec4(1.0f));
+  drawOnce(u, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::OneMinusSrcColor),
+           Solid{glm::vec4(0.5f)});
+  EXPECT_EQ(stored(), 0x8000u);  // in float: 0.5 x 65535 = 32767.5, to even
 }
 
 // llvmpipe's float blend (FloatBlend::Gallivm) by hand: a ZERO factor is no
@@ -373,6 +449,13 @@ TEST(Blend, EveryFactorPerFormatClassMatchesTheScalarReference) {
           const BlendFactor df = sf == BlendFactor::One && op == BlendOp::Add
                                      ? BlendFactor::One
                                      : BlendFactor::OneMinusSrcAlpha;
+          const raster::FormatInfo fi = raster::formatInfo(f);
+          // 16-bit integers have their own test (GallivmFormsFor...) and
+          // llvmpipe's cross-check; this scalar reference is float.
+          if (fi.bits == 16 && fi.kind == raster::ChannelKind::Unorm &&
+              model.unorm16_blend == raster::Unorm16Blend::Integer) {
+            continue;
+          }
           raster::ColorSurface t(8, 8, f);
           t.clearColor(dst_value, model);
           const glm::vec4 dst = t.texel(0, 0);
@@ -381,7 +464,6 @@ TEST(Blend, EveryFactorPerFormatClassMatchesTheScalarReference) {
           drawOnce(t, s, Solid{src}, model);
           // Reference.
           uint8_t expect[16] = {};
-          const raster::FormatInfo fi = raster::formatInfo(f);
           if (fi.kind == raster::ChannelKind::Unorm && fi.bits == 8 &&
               model.unorm8_blend == raster::Unorm8Blend::Integer) {
             uint8_t s8[4], d8[4] = {0, 0, 0, 255}, k8[4];
@@ -397,13 +479,23 @@ TEST(Blend, EveryFactorPerFormatClassMatchesTheScalarReference) {
             }
           } else {
             const bool unorm = fi.kind == raster::ChannelKind::Unorm;
+            const bool gallivm = !unorm && model.float_blend == raster::FloatBlend::Gallivm;
+            // Without destination alpha gallivm takes its factors as constants.
+            auto constant = [&](BlendFactor x) {
+              if (!gallivm || fi.channels == 4) return x;
+              if (x == BlendFactor::DstAlpha) return BlendFactor::One;
+              return x == BlendFactor::OneMinusDstAlpha ? BlendFactor::Zero : x;
+            };
+            const BlendFactor gs = constant(sf), gd = constant(df);
+            const raster::Denormals den = fi.kind == raster::ChannelKind::Half
+                                              ? model.half_target_denormals
+                                              : model.denormals;
             for (int c = 0; c < fi.channels; ++c) {
-              const float sfv = raster::blendFactor(sf, c, src, dst, k),
-                          dfv = raster::blendFactor(df, c, src, dst, k);
-              float r =
-                  !unorm && model.float_blend == raster::FloatBlend::Gallivm
-                      ? raster::blendGallivm(op, sf, df, src[c], sfv, dst[c], dfv, model.denormals)
-                      : raster::blendEquation(op, src[c], sfv, dst[c], dfv, model.denormals);
+              const float sfv = raster::blendFactor(gs, c, src, dst, k),
+                          dfv = raster::blendFactor(gd, c, src, dst, k);
+              float r = gallivm ? raster::blendGallivm(op, gs, gd, src[c], sfv, dst[c], dfv, den,
+                                                       fi.channels == 1)
+                                : raster::blendEquation(op, src[c], sfv, dst[c], dfv, den);
               if (unorm) r = r < 0.0f ? 0.0f : (r > 1.0f ? 1.0f : r);
               raster::encodeChannel(f, expect, c, r, model);
             }

@@ -50,7 +50,7 @@ TEST(UnormConversion, FloatEvaluatedTruncationRoundsUpJustBelowHalf) {
 // tie) and 63 up to k + 1 (every odd k above 128, the exact product below it)
 // (TextureCrossCheck.FloatToUnorm8WritesEqualLlvmpipeUnderItsPreset).
 TEST(UnormConversion, FloatProductNearestEvenTakesTheFloatTie) {
-  const UnormRounding f = UnormRounding::FloatNearestEven, n = UnormRounding::NearestEven;
+  const UnormRounding f = UnormRounding::Gallivm, n = UnormRounding::NearestEven;
   const float half_code = std::bit_cast<float>(0x3b008081u);
   EXPECT_EQ(half_code, 0.5f / 255.0f);
   EXPECT_EQ(raster::unormFromFloat(half_code, 8, n), 1u);
@@ -79,7 +79,7 @@ TEST(UnormConversion, All256RoundTrip) {
     EXPECT_EQ(f, static_cast<float>(k) / 255.0f);
     EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::AddHalfTruncate), k);
     EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::NearestEven), k);
-    EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::FloatNearestEven), k);
+    EXPECT_EQ(raster::unormFromFloat(f, 8, UnormRounding::Gallivm), k);
   }
   for (uint32_t k = 0; k < 65536; k += 257) {
     EXPECT_EQ(raster::unormFromFloat(raster::floatFromUnorm(k, 16), 16, UnormRounding::NearestEven),
@@ -193,12 +193,15 @@ TEST(PrecisionModel, PresetFieldsAreTheDocumentedOnes) {
   EXPECT_EQ(d.denormals, Denormals::FlushToZero);
   EXPECT_EQ(d.unorm8_blend, Unorm8Blend::Float);
   EXPECT_EQ(d.float_blend, FloatBlend::Products);
-  EXPECT_EQ(l.unorm_rounding, UnormRounding::FloatNearestEven);
+  EXPECT_EQ(l.unorm_rounding, UnormRounding::Gallivm);
   EXPECT_EQ(l.half_rounding, HalfRounding::TowardZeroSaturate);
   EXPECT_EQ(l.denormals, Denormals::FlushToZero);
   EXPECT_EQ(r.half_target_denormals, Denormals::Keep);
   EXPECT_EQ(d.half_target_denormals, Denormals::FlushToZero);
   EXPECT_EQ(l.half_target_denormals, Denormals::Keep);
+  EXPECT_EQ(r.unorm16_blend, Unorm16Blend::Float);
+  EXPECT_EQ(d.unorm16_blend, Unorm16Blend::Float);
+  EXPECT_EQ(l.unorm16_blend, Unorm16Blend::Integer);
   EXPECT_EQ(l.unorm8_blend, Unorm8Blend::Integer);
   EXPECT_EQ(l.float_blend, FloatBlend::Gallivm);
   for (const PrecisionModel& m : {r, d}) {

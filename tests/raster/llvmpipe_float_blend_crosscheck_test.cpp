@@ -121,6 +121,20 @@ struct Bits {
   std::vector<uint32_t> ours, theirs;
 };
 
+// The stored bits of every channel of a surface (32-bit floats, half codes,
+// 16-bit UNORM values), as OsMesaPeer::readChannels returns llvmpipe's.
+std::vector<uint32_t> storedChannels(const raster::ColorSurface& s) {
+  const raster::FormatInfo fi = raster::formatInfo(s.format());
+  const int bytes = fi.bytes_per_pixel / fi.channels;
+  std::vector<uint32_t> bits;
+  for (size_t i = 0; i < s.bytes().size(); i += bytes) {
+    uint32_t v = 0;
+    std::memcpy(&v, s.bytes().data() + i, bytes);
+    bits.push_back(v);
+  }
+  return bits;
+}
+
 Bits blendBoth(const Layout& l, raster::ColorFormat format, const Mode& m,
                const raster::PrecisionModel& model) {
   raster::PipelineState write, blend;
@@ -133,36 +147,13 @@ Bits blendBoth(const Layout& l, raster::ColorFormat format, const Mode& m,
   testing_support::drawColoredQuads(d, ours, write, dq);
   testing_support::drawColoredQuads(d, ours, blend, sq);
   peer::OsMesaPeer gl(l.size, l.size);
-  if (format == raster::ColorFormat::RGBA16F) {
-    gl.useHalfTarget();
-  } else {
-    gl.useFloatTarget();
-  }
+  gl.useTarget(format);
   const uint8_t zero[4] = {0, 0, 0, 0};
   gl.clear(zero, 1.0f, 0);
   gl.draw(write, dq.clip, dq.color, dq.indices);
   gl.draw(blend, sq.clip, sq.color, sq.indices);
   gl.finish();
-  Bits b;
-  const size_t values = static_cast<size_t>(l.size) * l.size * 4;
-  if (format == raster::ColorFormat::RGBA16F) {
-    const std::vector<uint16_t> t = gl.readColorHalf();
-    for (size_t i = 0; i < values; ++i) {
-      uint16_t o;
-      std::memcpy(&o, ours.bytes().data() + 2 * i, 2);
-      b.ours.push_back(o);
-      b.theirs.push_back(t[i]);
-    }
-  } else {
-    const std::vector<float> t = gl.readColorFloat();
-    for (size_t i = 0; i < values; ++i) {
-      uint32_t o;
-      std::memcpy(&o, ours.bytes().data() + 4 * i, 4);
-      b.ours.push_back(o);
-      b.theirs.push_back(std::bit_cast<uint32_t>(t[i]));
-    }
-  }
-  return b;
+  return {storedChannels(ours), gl.readChannels(format)};
 }
 
 int crosscheckSize() {
@@ -172,44 +163,73 @@ int crosscheckSize() {
 
 class FloatBlend : public ::testing::TestWithParam<raster::ColorFormat> {};
 
+std::string formatName(raster::ColorFormat f) {
+  switch (f) {
+    case raster::ColorFormat::RGBA16F:
+      return "Rgba16f";
+    case raster::ColorFormat::RGBA32F:
+      return "Rgba32f";
+    case raster::ColorFormat::R32F:
+      return "R32f";
+    case raster::ColorFormat::RG16F:
+      return "Rg16f";
+    default:
+      return "R16Unorm";
+  }
+}
+
+// PENUMBRA_CROSSCHECK_PRESETS=1 also counts the values that differ under the
+// reference and d3d11 presets (printed, not asserted).
+bool everyPreset() {
+  const char* v = std::getenv("PENUMBRA_CROSSCHECK_PRESETS");
+  return v != nullptr && std::string(v) == "1";
+}
+
 TEST_P(FloatBlend, EveryModeEqualsLlvmpipeUnderItsModel) {
   const Layout l = makeLayout(crosscheckSize());
-  size_t differing = 0, modes_differing = 0, values = 0;
-  std::string first;
-  for (const Mode& m : everyMode()) {
-    const Bits b = blendBoth(l, GetParam(), m, raster::llvmpipeModel());
-    size_t here = 0;
-    for (size_t i = 0; i < b.ours.size(); ++i) {
-      if (b.ours[i] == b.theirs[i]) continue;
-      if (here++ == 0 && first.size() < 2000) {
-        const size_t px = i / 4;
-        char line[256];
-        std::snprintf(line, sizeof line,
-                      "op %d src %d dst %d pixel %zu ch %zu: dst %.9g src %.9g -> ours 0x%x "
-                      "llvmpipe 0x%x\n",
-                      static_cast<int>(m.op), static_cast<int>(m.src), static_cast<int>(m.dst), px,
-                      i % 4, static_cast<double>(l.dst[px][i % 4]),
-                      static_cast<double>(l.src[px][i % 4]), b.ours[i], b.theirs[i]);
-        first += line;
+  const int channels = raster::formatInfo(GetParam()).channels;
+  std::vector<const char*> presets = {"llvmpipe"};
+  if (everyPreset()) presets.insert(presets.end(), {"reference", "d3d11"});
+  for (const char* preset : presets) {
+    size_t differing = 0, modes_differing = 0, values = 0;
+    std::string first;
+    for (const Mode& m : everyMode()) {
+      const Bits b = blendBoth(l, GetParam(), m, *raster::presetModel(preset));
+      size_t here = 0;
+      for (size_t i = 0; i < b.ours.size(); ++i) {
+        if (b.ours[i] == b.theirs[i]) continue;
+        if (here++ == 0 && first.size() < 2000) {
+          const size_t px = i / channels, ch = i % channels;
+          char line[256];
+          std::snprintf(line, sizeof line,
+                        "op %d src %d dst %d pixel %zu ch %zu: dst %.9g src %.9g -> ours 0x%x "
+                        "llvmpipe 0x%x\n",
+                        static_cast<int>(m.op), static_cast<int>(m.src), static_cast<int>(m.dst),
+                        px, ch, static_cast<double>(l.dst[px][ch]),
+                        static_cast<double>(l.src[px][ch]), b.ours[i], b.theirs[i]);
+          first += line;
+        }
       }
+      differing += here;
+      modes_differing += here != 0;
+      values += b.ours.size();
     }
-    differing += here;
-    modes_differing += here != 0;
-    values += b.ours.size();
+    std::printf("%s under %s: %zu of %zu values differ in %zu modes\n",
+                formatName(GetParam()).c_str(), preset, differing, values, modes_differing);
+    if (std::string(preset) == "llvmpipe") {
+      EXPECT_EQ(differing, 0u) << differing << " of " << values << " values differ in "
+                               << modes_differing << " modes; first of each:\n"
+                               << first;
+    }
   }
-  EXPECT_EQ(differing, 0u) << differing << " of " << values << " values differ in "
-                           << modes_differing << " modes; first of each:\n"
-                           << first;
 }
 
 INSTANTIATE_TEST_SUITE_P(Formats, FloatBlend,
                          ::testing::Values(raster::ColorFormat::RGBA16F,
-                                           raster::ColorFormat::RGBA32F),
-                         [](const auto& info) {
-                           return info.param == raster::ColorFormat::RGBA16F
-                                      ? std::string("Rgba16f")
-                                      : std::string("Rgba32f");
-                         });
+                                           raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
+                                           raster::ColorFormat::RG16F,
+                                           raster::ColorFormat::R16_UNORM),
+                         [](const auto& info) { return formatName(info.param); });
 
 }  // namespace
 
@@ -293,11 +313,7 @@ Bits blendSpecial(const SpecialLayout& l, raster::ColorFormat format, const Mode
            shaders::ClipPositionVertex{}, ValueProgram{&l.src, l.size});
   }
   peer::OsMesaPeer gl(l.size, l.size);
-  if (format == raster::ColorFormat::RGBA16F) {
-    gl.useHalfTarget();
-  } else {
-    gl.useFloatTarget();
-  }
+  gl.useTarget(format);
   gl.useFragmentProgram(kTexelProgram);
   gl.setUniform("inv_size", 1.0f / static_cast<float>(l.size));
   const uint8_t zero[4] = {0, 0, 0, 0};
@@ -311,30 +327,20 @@ Bits blendSpecial(const SpecialLayout& l, raster::ColorFormat format, const Mode
     gl.draw(blend, quad, {}, idx);
   }
   gl.finish();
-  Bits b;
-  const size_t values = static_cast<size_t>(l.size) * l.size * 4;
-  auto nan_as_one = [&](uint32_t bits, bool half) {
+  const raster::FormatInfo fi = raster::formatInfo(format);
+  const bool half = fi.kind == raster::ChannelKind::Half;
+  const bool unorm = fi.kind == raster::ChannelKind::Unorm;
+  auto nan_as_one = [&](uint32_t bits) {
+    if (unorm) return bits;
     const bool nan = half ? (bits & 0x7c00u) == 0x7c00u && (bits & 0x3ffu) != 0
                           : std::isnan(std::bit_cast<float>(bits));
     return nan ? 0xffffffffu : bits;
   };
-  if (format == raster::ColorFormat::RGBA16F) {
-    const std::vector<uint16_t> t = gl.readColorHalf();
-    for (size_t i = 0; i < values; ++i) {
-      uint16_t o;
-      std::memcpy(&o, ours.bytes().data() + 2 * i, 2);
-      b.ours.push_back(nan_as_one(o, true));
-      b.theirs.push_back(nan_as_one(t[i], true));
-    }
-  } else {
-    const std::vector<float> t = gl.readColorFloat();
-    for (size_t i = 0; i < values; ++i) {
-      uint32_t o;
-      std::memcpy(&o, ours.bytes().data() + 4 * i, 4);
-      b.ours.push_back(nan_as_one(o, false));
-      b.theirs.push_back(nan_as_one(std::bit_cast<uint32_t>(t[i]), false));
-    }
-  }
+  Bits b{storedChannels(ours), gl.readChannels(format)};
+  for (uint32_t& v : b.ours)
+    v = nan_as_one(v);
+  for (uint32_t& v : b.theirs)
+    v = nan_as_one(v);
   return b;
 }
 
@@ -343,7 +349,7 @@ class SpecialInputs : public ::testing::TestWithParam<raster::ColorFormat> {};
 // The plain write first (no mode), then every mode.
 TEST_P(SpecialInputs, SignedZerosDenormalsInfinitiesAndNanEqualLlvmpipe) {
   const SpecialLayout l = specialLayout();
-  const std::vector<float> vals = specialValues();
+  const int channels = raster::formatInfo(GetParam()).channels;
   std::vector<Mode> modes = everyMode();
   size_t differing = 0, modes_differing = 0, values = 0;
   std::string first;
@@ -354,15 +360,15 @@ TEST_P(SpecialInputs, SignedZerosDenormalsInfinitiesAndNanEqualLlvmpipe) {
     for (size_t i = 0; i < b.ours.size(); ++i) {
       if (b.ours[i] == b.theirs[i]) continue;
       if (here++ == 0 && first.size() < 3000) {
-        const size_t px = i / 4;
+        const size_t px = i / channels, ch = i % channels;
         char line[256];
         std::snprintf(line, sizeof line,
                       "%s op %d src %d dst %d pixel %zu ch %zu: dst %.9g src %.9g -> ours 0x%x "
                       "llvmpipe 0x%x\n",
                       m == nullptr ? "write" : "blend", m ? static_cast<int>(m->op) : -1,
-                      m ? static_cast<int>(m->src) : -1, m ? static_cast<int>(m->dst) : -1, px,
-                      i % 4, static_cast<double>(l.dst[px][i % 4]),
-                      static_cast<double>(l.src[px][i % 4]), b.ours[i], b.theirs[i]);
+                      m ? static_cast<int>(m->src) : -1, m ? static_cast<int>(m->dst) : -1, px, ch,
+                      static_cast<double>(l.dst[px][ch]), static_cast<double>(l.src[px][ch]),
+                      b.ours[i], b.theirs[i]);
         first += line;
       }
     }
@@ -378,11 +384,9 @@ TEST_P(SpecialInputs, SignedZerosDenormalsInfinitiesAndNanEqualLlvmpipe) {
 
 INSTANTIATE_TEST_SUITE_P(Formats, SpecialInputs,
                          ::testing::Values(raster::ColorFormat::RGBA16F,
-                                           raster::ColorFormat::RGBA32F),
-                         [](const auto& info) {
-                           return info.param == raster::ColorFormat::RGBA16F
-                                      ? std::string("Rgba16f")
-                                      : std::string("Rgba32f");
-                         });
+                                           raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
+                                           raster::ColorFormat::RG16F,
+                                           raster::ColorFormat::R16_UNORM),
+                         [](const auto& info) { return formatName(info.param); });
 
 }  // namespace

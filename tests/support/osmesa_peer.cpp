@@ -246,6 +246,52 @@ void OsMesaPeer::useHalfTarget() {
   attachFloatTargets(1, GL_RGBA16F);
 }
 
+namespace {
+
+struct GlFormat {
+  GLenum internal, format, type;
+  int channels;
+};
+
+GlFormat glFormatOf(raster::ColorFormat f) {
+  switch (f) {
+    case raster::ColorFormat::RGBA32F:
+      return {GL_RGBA32F, GL_RGBA, GL_FLOAT, 4};
+    case raster::ColorFormat::R32F:
+      return {GL_R32F, GL_RED, GL_FLOAT, 1};
+    case raster::ColorFormat::RGBA16F:
+      return {GL_RGBA16F, GL_RGBA, GL_HALF_FLOAT, 4};
+    case raster::ColorFormat::RG16F:
+      return {GL_RG16F, GL_RG, GL_HALF_FLOAT, 2};
+    case raster::ColorFormat::R16_UNORM:
+      return {GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1};
+    default:
+      throw std::runtime_error("OsMesaPeer: no GL target for this format");
+  }
+}
+
+}  // namespace
+
+void OsMesaPeer::useTarget(raster::ColorFormat format) {
+  attachFloatTargets(1, glFormatOf(format).internal);
+}
+
+std::vector<uint32_t> OsMesaPeer::readChannels(raster::ColorFormat format) const {
+  const GlFormat g = glFormatOf(format);
+  const size_t n = static_cast<size_t>(width_) * height_ * g.channels;
+  std::vector<uint32_t> bits(n);
+  if (g.type == GL_FLOAT) {
+    glReadPixels(0, 0, width_, height_, g.format, g.type, bits.data());
+    return bits;
+  }
+  std::vector<uint16_t> codes(n);
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, width_, height_, g.format, g.type, codes.data());
+  for (size_t i = 0; i < n; ++i)
+    bits[i] = codes[i];
+  return bits;
+}
+
 void OsMesaPeer::useFloatTarget(int count) {
   attachFloatTargets(count, GL_RGBA32F);
 }
