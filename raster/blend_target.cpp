@@ -91,10 +91,21 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
 }
 
 // UNORM8 blending in 8-bit integers (the llvmpipe model).
+// llvmpipe's 8-bit lerp (lp_build_lerp on normalized bytes, weights not
+// prescaled: x + (x >> 7) in [0, 256], then pmulhrsw's rounding):
+// v0 + ((x' (v1 - v0) + 128) >> 8), the shift flooring.
+uint8_t lerpNorm8(int x, int v0, int v1) {
+  const int xs = x + (x >> 7);
+  return static_cast<uint8_t>(v0 + ((xs * (v1 - v0) + 128) >> 8));
+}
+
 void unorm8IntegerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask,
                         const glm::vec4* color) {
   const FormatInfo fi = formatInfo(f);
-  const BlendState& b = t.blend;
+  const BlendState b = fi.channels < 4 ? withoutDestinationAlpha(t.blend) : t.blend;
+  // One channel: a complementary pair with ADD is a lerp (lp_build_blend).
+  const bool lerp = fi.channels == 1 && b.color_op == BlendOp::Add &&
+                    complementaryFactors(b.src_color, b.dst_color);
   const UnormRounding rnd = t.model.unorm_rounding;
   uint8_t k[4];
   for (int c = 0; c < 4; ++c)
@@ -112,6 +123,11 @@ void unorm8IntegerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, u
       const bool alpha = c == 3;
       const uint8_t sf = blendFactor8(alpha ? b.src_alpha : b.src_color, c, src, dst, k);
       const uint8_t df = blendFactor8(alpha ? b.dst_alpha : b.dst_color, c, src, dst, k);
+      if (lerp) {
+        p[c] = !inverseFactor(b.src_color) ? lerpNorm8(sf, dst[c], src[c])
+                                           : lerpNorm8(df, src[c], dst[c]);
+        continue;
+      }
       p[c] = blendEquation8(alpha ? b.alpha_op : b.color_op, src[c], sf, dst[c], df);
     }
   });

@@ -243,6 +243,25 @@ TEST(Blend, GallivmFormsForOneChannelNoAlphaAnd16BitUnorm) {
   drawOnce(u, blendState(BlendOp::Add, BlendFactor::Zero, BlendFactor::OneMinusSrcColor),
            Solid{glm::vec4(0.5f)});
   EXPECT_EQ(stored(), 0x8000u);  // in float: 0.5 x 65535 = 32767.5, to even
+  // R8 in 8-bit integers, one channel: SRC_COLOR/ONE_MINUS_SRC_COLOR of
+  // s = 0.5 (128) onto 0 is the lerp 0 + ((129 x 128 + 128) >> 8) = 65, the
+  // weight 128 + (128 >> 7); the products m(128, 128) + m(0, 127) give 64;
+  // ONE_MINUS_SRC_COLOR/SRC_COLOR onto 85 is 128 + ((129 x -43 + 128) >> 8) =
+  // 128 - 22 = 106, the shift flooring.
+  raster::ColorSurface r8(8, 8, ColorFormat::R8_UNORM);
+  r8.clearColor(glm::vec4(0.0f), lp);
+  drawOnce(r8, blendState(BlendOp::Add, BlendFactor::SrcColor, BlendFactor::OneMinusSrcColor),
+           Solid{glm::vec4(0.5f)}, lp);
+  EXPECT_EQ(r8.row(0)[0], 65);
+  r8.clearColor(glm::vec4(85.0f / 255.0f), lp);
+  drawOnce(r8, blendState(BlendOp::Add, BlendFactor::OneMinusSrcColor, BlendFactor::SrcColor),
+           Solid{glm::vec4(0.5f)}, lp);
+  EXPECT_EQ(r8.row(0)[0], 106);
+  raster::ColorSurface rgba8(8, 8);
+  rgba8.clear({0, 0, 0, 0});
+  drawOnce(rgba8, blendState(BlendOp::Add, BlendFactor::SrcColor, BlendFactor::OneMinusSrcColor),
+           Solid{glm::vec4(0.5f)}, lp);
+  EXPECT_EQ(rgba8.row(0)[0], 64);  // four channels: the products
 }
 
 // llvmpipe's float blend (FloatBlend::Gallivm) by hand: a ZERO factor is no

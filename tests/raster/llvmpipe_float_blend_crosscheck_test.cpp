@@ -173,6 +173,8 @@ std::string formatName(raster::ColorFormat f) {
       return "R32f";
     case raster::ColorFormat::RG16F:
       return "Rg16f";
+    case raster::ColorFormat::R8_UNORM:
+      return "R8Unorm";
     default:
       return "R16Unorm";
   }
@@ -228,7 +230,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, FloatBlend,
                          ::testing::Values(raster::ColorFormat::RGBA16F,
                                            raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
                                            raster::ColorFormat::RG16F,
-                                           raster::ColorFormat::R16_UNORM),
+                                           raster::ColorFormat::R16_UNORM,
+                                           raster::ColorFormat::R8_UNORM),
                          [](const auto& info) { return formatName(info.param); });
 
 }  // namespace
@@ -386,7 +389,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, SpecialInputs,
                          ::testing::Values(raster::ColorFormat::RGBA16F,
                                            raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
                                            raster::ColorFormat::RG16F,
-                                           raster::ColorFormat::R16_UNORM),
+                                           raster::ColorFormat::R16_UNORM,
+                                           raster::ColorFormat::R8_UNORM),
                          [](const auto& info) { return formatName(info.param); });
 
 }  // namespace

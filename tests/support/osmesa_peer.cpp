@@ -265,6 +265,8 @@ GlFormat glFormatOf(raster::ColorFormat f) {
       return {GL_RG16F, GL_RG, GL_HALF_FLOAT, 2};
     case raster::ColorFormat::R16_UNORM:
       return {GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1};
+    case raster::ColorFormat::R8_UNORM:
+      return {GL_R8, GL_RED, GL_UNSIGNED_BYTE, 1};
     default:
       throw std::runtime_error("OsMesaPeer: no GL target for this format");
   }
@@ -284,8 +286,15 @@ std::vector<uint32_t> OsMesaPeer::readChannels(raster::ColorFormat format) const
     glReadPixels(0, 0, width_, height_, g.format, g.type, bits.data());
     return bits;
   }
-  std::vector<uint16_t> codes(n);
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  if (g.type == GL_UNSIGNED_BYTE) {
+    std::vector<uint8_t> bytes(n);
+    glReadPixels(0, 0, width_, height_, g.format, g.type, bytes.data());
+    for (size_t i = 0; i < n; ++i)
+      bits[i] = bytes[i];
+    return bits;
+  }
+  std::vector<uint16_t> codes(n);
   glReadPixels(0, 0, width_, height_, g.format, g.type, codes.data());
   for (size_t i = 0; i < n; ++i)
     bits[i] = codes[i];
