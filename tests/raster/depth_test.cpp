@@ -26,6 +26,15 @@ TEST(Depth24, ConversionEdges) {
   EXPECT_EQ(raster::depth24FromFloat(std::ldexp(1.0f, -24)), 1u);
   // 1 - 2^-24: (2^24 - 1)(1 - 2^-24) + 0.5 = 16777214.50000006 -> 16777214.
   EXPECT_EQ(raster::depth24FromFloat(std::nextafter(1.0f, 0.0f)), 16777214u);
+  // Back to float, d / (2^24 - 1) correctly rounded: 8388608 / 16777215 =
+  // 0.5 + 2.98023241e-8, just past the midpoint 0.5 + 2^-25 of 0.5 and the
+  // next float, so 0.5 + 2^-24; 1 / 16777215 = 5.96046483e-8, nearest float
+  // 0x33800001 (2^-24 is 0x33800000); 16777214 / 16777215 = 1 - 5.96e-8,
+  // which is the float 1 - 2^-24.
+  EXPECT_EQ(raster::floatFromDepth24(8388608u), 0.5f + 0x1p-24f);
+  EXPECT_EQ(std::bit_cast<uint32_t>(raster::floatFromDepth24(1u)), 0x33800001u);
+  EXPECT_EQ(raster::floatFromDepth24(16777214u), 1.0f - 0x1p-24f);
+  EXPECT_EQ(raster::floatFromDepth24(16777215u), 1.0f);
 }
 
 TEST(Depth24, EveryValueRoundTrips) {

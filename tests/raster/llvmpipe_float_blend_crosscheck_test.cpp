@@ -175,6 +175,8 @@ std::string formatName(raster::ColorFormat f) {
       return "Rg16f";
     case raster::ColorFormat::R8_UNORM:
       return "R8Unorm";
+    case raster::ColorFormat::RGBA8_UNORM:
+      return "Rgba8Unorm";
     default:
       return "R16Unorm";
   }
@@ -231,7 +233,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, FloatBlend,
                                            raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
                                            raster::ColorFormat::RG16F,
                                            raster::ColorFormat::R16_UNORM,
-                                           raster::ColorFormat::R8_UNORM),
+                                           raster::ColorFormat::R8_UNORM,
+                                           raster::ColorFormat::RGBA8_UNORM),
                          [](const auto& info) { return formatName(info.param); });
 
 }  // namespace
@@ -390,7 +393,8 @@ INSTANTIATE_TEST_SUITE_P(Formats, SpecialInputs,
                                            raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
                                            raster::ColorFormat::RG16F,
                                            raster::ColorFormat::R16_UNORM,
-                                           raster::ColorFormat::R8_UNORM),
+                                           raster::ColorFormat::R8_UNORM,
+                                           raster::ColorFormat::RGBA8_UNORM),
                          [](const auto& info) { return formatName(info.param); });
 
 }  // namespace

@@ -267,6 +267,8 @@ GlFormat glFormatOf(raster::ColorFormat f) {
       return {GL_R16, GL_RED, GL_UNSIGNED_SHORT, 1};
     case raster::ColorFormat::R8_UNORM:
       return {GL_R8, GL_RED, GL_UNSIGNED_BYTE, 1};
+    case raster::ColorFormat::RGBA8_UNORM:
+      return {GL_RGBA8, GL_RGBA, GL_UNSIGNED_BYTE, 4};
     default:
       throw std::runtime_error("OsMesaPeer: no GL target for this format");
   }

@@ -53,10 +53,10 @@ class OsMesaPeer {
   void useFloatTarget(int count = 1);
   // The same with RGBA16F attachments (GL_RGBA16F renderbuffers).
   void useHalfTarget();
-  // One colour attachment of any of raster's float, half, 16-bit or 8-bit
-  // single-channel UNORM formats (GL_RGBA32F, GL_R32F, GL_RGBA16F, GL_RG16F,
-  // GL_R16, GL_R8), and its stored channels read back as their bits (32-bit
-  // floats, half codes, UNORM values), width*height*channels.
+  // One colour attachment of any of raster's float, half and UNORM formats
+  // (GL_RGBA32F, GL_R32F, GL_RGBA16F, GL_RG16F, GL_R16, GL_R8, GL_RGBA8),
+  // and its stored channels read back as their bits (32-bit floats, half
+  // codes, UNORM values), width*height*channels.
   void useTarget(raster::ColorFormat format);
   std::vector<uint32_t> readChannels(raster::ColorFormat format) const;
   // A GLSL 1.20 fragment program for the draws from now on (the vertex
