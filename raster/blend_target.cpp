@@ -90,7 +90,6 @@ void floatBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t 
   });
 }
 
-// UNORM8 blending in 8-bit integers (the llvmpipe model).
 // llvmpipe's 8-bit lerp (lp_build_lerp on normalized bytes, weights not
 // prescaled: x + (x >> 7) in [0, 256], then pmulhrsw's rounding):
 // v0 + ((x' (v1 - v0) + 128) >> 8), the shift flooring.
@@ -99,6 +98,7 @@ uint8_t lerpNorm8(int x, int v0, int v1) {
   return static_cast<uint8_t>(v0 + ((xs * (v1 - v0) + 128) >> 8));
 }
 
+// UNORM8 blending in 8-bit integers (the llvmpipe model).
 void unorm8IntegerBlock(const TargetContext& t, ColorFormat f, int ox, int oy, uint64_t mask,
                         const glm::vec4* color) {
   const FormatInfo fi = formatInfo(f);
