@@ -163,6 +163,12 @@ int crosscheckSize() {
 
 class FloatBlend : public ::testing::TestWithParam<raster::ColorFormat> {};
 
+// Every target format GL renders that raster blends in float or UNORM.
+const auto kTargets = ::testing::Values(
+    raster::ColorFormat::RGBA16F, raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
+    raster::ColorFormat::RG16F, raster::ColorFormat::R16_UNORM, raster::ColorFormat::R8_UNORM,
+    raster::ColorFormat::RGBA8_UNORM);
+
 std::string formatName(raster::ColorFormat f) {
   switch (f) {
     case raster::ColorFormat::RGBA16F:
@@ -228,13 +234,7 @@ TEST_P(FloatBlend, EveryModeEqualsLlvmpipeUnderItsModel) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, FloatBlend,
-                         ::testing::Values(raster::ColorFormat::RGBA16F,
-                                           raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
-                                           raster::ColorFormat::RG16F,
-                                           raster::ColorFormat::R16_UNORM,
-                                           raster::ColorFormat::R8_UNORM,
-                                           raster::ColorFormat::RGBA8_UNORM),
+INSTANTIATE_TEST_SUITE_P(Formats, FloatBlend, kTargets,
                          [](const auto& info) { return formatName(info.param); });
 
 }  // namespace
@@ -388,13 +388,7 @@ TEST_P(SpecialInputs, SignedZerosDenormalsInfinitiesAndNanEqualLlvmpipe) {
                            << first;
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, SpecialInputs,
-                         ::testing::Values(raster::ColorFormat::RGBA16F,
-                                           raster::ColorFormat::RGBA32F, raster::ColorFormat::R32F,
-                                           raster::ColorFormat::RG16F,
-                                           raster::ColorFormat::R16_UNORM,
-                                           raster::ColorFormat::R8_UNORM,
-                                           raster::ColorFormat::RGBA8_UNORM),
+INSTANTIATE_TEST_SUITE_P(Formats, SpecialInputs, kTargets,
                          [](const auto& info) { return formatName(info.param); });
 
 }  // namespace
