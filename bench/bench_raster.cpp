@@ -1,16 +1,22 @@
-// bench_raster: fill-rate cases of raster at 1024 x 1024, and llvmpipe
-// (through OSMesa) doing the same work in the same process. items_per_second
-// is fragments per second. llvmpipe's thread count is LP_NUM_THREADS, fixed
-// when its screen is created, so bench/run_fill.sh runs this binary once per
-// thread count; penumbra's cases take the count as their argument.
+// bench_raster: fill-rate and frame-pass cases of raster at 1024 x 1024, and
+// llvmpipe (through OSMesa) doing the same work in the same process;
+// items_per_second is fragments per second for fill/, triangles for
+// frame/prepass_bunny. memory/first_touch measures the machine, not raster. llvmpipe's thread count
+// is LP_NUM_THREADS, fixed when its screen is created, so bench/run_fill.sh runs this binary once
+// per thread count; penumbra's cases take the count as their argument.
 #include <benchmark/benchmark.h>
 
+#include <sys/mman.h>
+
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/device.hpp"
+#include "raster/plane_memory.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "tests/support/osmesa_peer.hpp"
 
@@ -145,6 +151,70 @@ void llvmpipeStencil(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(stencilPassFragments()));
 }
 
+// --- frame/prepass_bunny: the default scene's depth prepass (SCENE.md pass
+// A: bunny and ground, 3,676 triangles, most of them a few pixels), the depth
+// cleared and both objects drawn each frame. Setup-bound; items are triangles.
+
+int64_t prepassTriangles() {
+  return static_cast<int64_t>(scene().bunny.indices.size() + scene().ground.indices.size()) / 3;
+}
+
+void penumbraPrepass(benchmark::State& state) {
+  raster::Device d({.threads = static_cast<int>(state.range(0))});
+  raster::DepthStencilSurface ds(kSize, kSize, raster::DepthFormat::D24_UNORM_S8_UINT);
+  raster::Framebuffer fb;
+  fb.depth_stencil = &ds;
+  const raster::PipelineState s = prepassState();
+  for (auto _ : state) {
+    ds.clear(1.0f, 0);
+    d.beginBatch();  // as the frame draws it (pipeline::drawDepthPrepass in one batch)
+    for (const pipeline::ClipMesh* m : {&scene().bunny, &scene().ground}) {
+      d.draw(fb, s, std::span<const glm::vec4>(m->clip), std::span<const uint32_t>(m->indices),
+             shaders::ClipPositionVertex{}, raster::NullFragment{});
+    }
+    d.submitBatch();
+  }
+  state.SetItemsProcessed(state.iterations() * prepassTriangles());
+}
+
+void llvmpipePrepass(benchmark::State& state) {
+  peer::OsMesaPeer gl(kSize, kSize);  // its own context, current from here on
+  const raster::PipelineState s = prepassState();
+  const uint8_t black[4] = {0, 0, 0, 0};
+  for (auto _ : state) {
+    gl.clear(black, 1.0f, 0);
+    for (const pipeline::ClipMesh* m : {&scene().bunny, &scene().ground})
+      gl.draw(s, m->clip, {}, m->indices);
+    gl.finish();
+  }
+  state.SetItemsProcessed(state.iterations() * prepassTriangles());
+}
+
+// --- memory/first_touch: what a frame pays for memory it touches for the
+// first time (64 MiB mapped, written once, unmapped), on 4 KiB pages and on
+// 2 MiB pages (MADV_HUGEPAGE, as raster's planes are); items are bytes.
+
+void firstTouch(benchmark::State& state, bool huge) {
+  constexpr size_t kBytes = size_t{64} << 20;
+  for (auto _ : state) {
+    const size_t span = kBytes + raster::kHugePageBytes;
+    void* raw = mmap(nullptr, span, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    if (raw == MAP_FAILED) {
+      state.SkipWithError("mmap failed");
+      break;
+    }
+    const size_t head =
+        (raster::kHugePageBytes - reinterpret_cast<uintptr_t>(raw) % raster::kHugePageBytes) %
+        raster::kHugePageBytes;
+    char* p = static_cast<char*>(raw) + head;
+    if (huge) (void)madvise(p, kBytes, MADV_HUGEPAGE);
+    std::memset(p, 1, kBytes);
+    benchmark::DoNotOptimize(p[kBytes - 1]);
+    munmap(raw, span);
+  }
+  state.SetBytesProcessed(state.iterations() * static_cast<int64_t>(kBytes));
+}
+
 // --- blending: 64 full-screen quads, ONE/ONE, into RGBA8, RGBA32F, 4 x RGBA32F.
 
 struct ConstantMrt4 {
@@ -238,12 +308,22 @@ int main(int argc, char** argv) {
           penumbraBlend(s, raster::ColorFormat::RGBA32F, 4, ConstantMrt4{});
         },
         t);
+    ours("frame/prepass_bunny/penumbra", penumbraPrepass, t);
   }
+  benchmark::RegisterBenchmark("memory/first_touch/4k_pages",
+                               [](benchmark::State& s) { firstTouch(s, false); })
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+  benchmark::RegisterBenchmark("memory/first_touch/2m_pages",
+                               [](benchmark::State& s) { firstTouch(s, true); })
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
   peer("fill/depth_only", llvmpipeDepthOnly);
   peer("fill/stencil_two_sided", llvmpipeStencil);
   peer("fill/blend_rgba8_add", [](benchmark::State& s) { llvmpipeBlend(s, 0); });
   peer("fill/blend_rgba32f_add", [](benchmark::State& s) { llvmpipeBlend(s, 1); });
   peer("fill/mrt4_rgba32f_add", [](benchmark::State& s) { llvmpipeBlend(s, 4); });
+  peer("frame/prepass_bunny", llvmpipePrepass);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

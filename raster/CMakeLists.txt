@@ -11,6 +11,7 @@ add_library(penumbra_raster
   primitive_stage.cpp
   setup_triangle.cpp
   state.cpp
+  plane_memory.cpp
   surface.cpp
   texture.cpp)
 add_library(penumbra::raster ALIAS penumbra_raster)

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <chrono>
 #include <cmath>
 #include <string>
 #include <tuple>
@@ -56,6 +57,21 @@ void depthBoundsKeys(DepthFormat f, float lo, float hi, uint32_t& lo_key, uint32
 }
 
 }  // namespace
+
+void startWorkerThreads(int threads) {
+  const int n = resolveThreads(threads);
+  // Never destroyed: its tasks may still run while the program exits.
+  static auto* arena = new tbb::task_arena(tbb::task_arena::automatic);
+  // One task per worker, each holding its thread a moment so that the next
+  // task needs another: the arena asks for all of them.
+  for (int i = 1; i < n; ++i) {
+    arena->enqueue([] {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::microseconds(200);
+      while (std::chrono::steady_clock::now() < until) {
+      }
+    });
+  }
+}
 
 Device::Device(DeviceConfig config) : config_(config) {
   config_.threads = resolveThreads(config.threads);

@@ -40,6 +40,12 @@ struct DeviceConfig {
   PixelTrace* trace = nullptr;                  // record one pixel's history (pixel_trace.hpp)
 };
 
+// Starts the worker threads the devices of this process share, without
+// waiting for them: a program that calls it before its own setup (reading a
+// scene) does not pay for their creation in its first draw. threads as
+// DeviceConfig::threads (0 = all).
+void startWorkerThreads(int threads = 0);
+
 class Device {
  public:
   explicit Device(DeviceConfig config = {});

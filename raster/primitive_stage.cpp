@@ -22,6 +22,11 @@ void runPrimitiveStage(std::span<const float> vertices, int stride,
   const int varying_count = stride - 4;
   float clipped[kMaxClippedVertices * (4 + kMaxVaryings)];
   WindowVertex win[kMaxClippedVertices];
+  // Room for every triangle unclipped, at once: growing by doubling would
+  // touch twice the memory, and fresh memory is what a first frame pays for.
+  const size_t in = indices.size() / 3;
+  batch.triangles.reserve(batch.triangles.size() + in);
+  batch.varyings.reserve(batch.varyings.size() + in * 3 * static_cast<size_t>(varying_count));
 
   for (size_t i = 0; i + 2 < indices.size(); i += 3) {
     ++c.triangles_in;

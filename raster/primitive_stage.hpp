@@ -11,13 +11,16 @@
 #include "raster/bin.hpp"
 #include "raster/clip.hpp"
 #include "raster/counters.hpp"
+#include "raster/plane_memory.hpp"
 #include "raster/setup_triangle.hpp"
 
 namespace raster {
 
+// Plane storage: a large draw's arrays are on huge pages and, freed, pooled
+// for the next frame's (plane_memory.hpp: the first frame's faults).
 struct PrimitiveBatch {
-  std::vector<SetupTriangle> triangles;
-  std::vector<float> varyings;  // arena the triangles' `varyings` offsets point into
+  Plane<SetupTriangle> triangles;
+  Plane<float> varyings;  // arena the triangles' `varyings` offsets point into
   void clear() {
     triangles.clear();
     varyings.clear();

@@ -62,7 +62,7 @@ int64_t signedArea2(const WindowVertex& v0, const WindowVertex& v1, const Window
 }
 
 SetupResult setupTriangle(const WindowVertex (&in)[3], bool polygon_positive, bool front_facing,
-                          int varying_count, const WindowTransform& t, std::vector<float>& arena,
+                          int varying_count, const WindowTransform& t, Plane<float>& arena,
                           SetupTriangle& out) {
   int64_t area2 = signedArea2(in[0], in[1], in[2]);
   if (area2 == 0 || (area2 > 0) != polygon_positive) return SetupResult::Degenerate;

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "raster/depth_stencil.hpp"
+#include "raster/plane_memory.hpp"
 #include "raster/state.hpp"
 
 namespace raster {
@@ -67,7 +68,7 @@ enum class SetupResult { Ok, Degenerate, Empty };
 // sign of its area. A fan triangle of the other sign is a rounding sliver and,
 // like a zero-area one, counts as degenerate.
 SetupResult setupTriangle(const WindowVertex (&v)[3], bool polygon_positive, bool front_facing,
-                          int varying_count, const WindowTransform& t,
-                          std::vector<float>& varying_arena, SetupTriangle& out);
+                          int varying_count, const WindowTransform& t, Plane<float>& varying_arena,
+                          SetupTriangle& out);
 
 }  // namespace raster

@@ -71,8 +71,9 @@ DepthStencilSurface::DepthStencilSurface(int width, int height, DepthFormat form
     throw InvalidArgument("DepthStencilSurface: unknown format");
   }
   const size_t n = static_cast<size_t>(width) * height;
-  depth_.assign(n, 0);
-  stencil_.assign(n, 0);
+  storage_.assign(n + (n + 3) / 4, 0);
+  depth_ = std::span<uint32_t>(storage_.data(), n);
+  stencil_ = std::span<uint8_t>(reinterpret_cast<uint8_t*>(storage_.data() + n), n);
   hiz_min_.assign(static_cast<size_t>(blocks_x_) * blocks_y_, 0);
   hiz_max_.assign(hiz_min_.size(), 0);
 }

@@ -14,6 +14,7 @@
 #include "raster/depth_stencil.hpp"
 #include "raster/format.hpp"
 #include "raster/limits.hpp"
+#include "raster/plane_memory.hpp"
 #include "raster/precision_model.hpp"
 
 namespace raster {
@@ -46,7 +47,7 @@ class ColorSurface {
  private:
   int width_, height_;
   ColorFormat format_;
-  std::vector<uint8_t> bytes_;
+  Plane<uint8_t> bytes_;
 };
 
 // Depth keys (see depth_stencil.hpp) and 8-bit stencil in separate planes, plus
@@ -56,6 +57,11 @@ class ColorSurface {
 class DepthStencilSurface {
  public:
   DepthStencilSurface(int width, int height, DepthFormat format);
+  // The planes are views into one allocation: moved, never copied.
+  DepthStencilSurface(const DepthStencilSurface&) = delete;
+  DepthStencilSurface& operator=(const DepthStencilSurface&) = delete;
+  DepthStencilSurface(DepthStencilSurface&&) noexcept = default;
+  DepthStencilSurface& operator=(DepthStencilSurface&&) noexcept = default;
 
   int width() const { return width_; }
   int height() const { return height_; }
@@ -91,8 +97,12 @@ class DepthStencilSurface {
 
   int width_, height_, blocks_x_, blocks_y_;
   DepthFormat format_;
-  std::vector<uint32_t> depth_;
-  std::vector<uint8_t> stencil_;
+  // Depth keys then stencil bytes in one plane (5 bytes a pixel): a 512 x
+  // 512 surface is one huge page, where a separate 256 KiB stencil plane
+  // would be 64 small pages faulted in one by one (plane_memory.hpp).
+  Plane<uint32_t> storage_;
+  std::span<uint32_t> depth_;
+  std::span<uint8_t> stencil_;
   std::vector<uint32_t> hiz_min_, hiz_max_;
 };
 

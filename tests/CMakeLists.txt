@@ -18,6 +18,7 @@ add_executable(raster_tests
   raster/interpolation_test.cpp
   raster/packing_test.cpp
   raster/pixel_trace_test.cpp
+  raster/plane_memory_test.cpp
   raster/snapping_test.cpp
   raster/stencil_test.cpp
   raster/texture_test.cpp

@@ -29,6 +29,7 @@ struct RenderArgs {
   std::string precision;         // a preset model's name, "" = the reference model
   std::string integer_overflow;  // "saturate" or "wrap", "" = the model's
   std::optional<int> frame;      // --frame: replaces the scene's
+  int repeat = 1;                // --repeat: frames rendered in this process (cold, then warm)
 };
 
 struct GoldenArgs {

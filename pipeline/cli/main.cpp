@@ -75,6 +75,11 @@ void declareRender(CLI::App& app, Subcommands& c) {
                    "animation frame: which image of each emission sequence (replaces the scene's "
                    "\"frame\")")
       ->check(CLI::NonNegativeNumber);
+  c.render_app
+      ->add_option("--repeat", c.render.repeat,
+                   "render the frame N times in this process; stats.json gains every frame's "
+                   "and every pass's seconds (the first is the cold one)")
+      ->check(CLI::Range(1, 1000));
   addCommon(c.render_app, c.render.common);
 }
 
@@ -316,10 +321,11 @@ int run(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // Frames allocate and free surfaces of megabytes (cube maps, distortion
-  // maps, the techniques' buffers). glibc serves those from mmap and gives
-  // them back on free, so every frame faults its pages in again; kept in
-  // the heap they are reused warm. Invisible in every output.
+  // Frames allocate and free buffers of hundreds of kilobytes and more
+  // (setup arrays, bins, the techniques' tables; surfaces of 1 MiB and more
+  // have raster's plane pool, plane_memory.hpp). glibc serves large ones
+  // from mmap and gives them back on free, so every frame faults its pages
+  // in again; kept in the heap they are reused warm. Invisible in every output.
   mallopt(M_MMAP_THRESHOLD, 1 << 30);
   mallopt(M_TRIM_THRESHOLD, 1 << 30);
   try {

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <optional>
+#include <stdexcept>
+#include <vector>
 
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
@@ -17,6 +19,7 @@
 #include "pipeline/io/trace_json.hpp"
 #include "pipeline/scene/input_error.hpp"
 #include "pipeline/scene/scene.hpp"
+#include "raster/device.hpp"
 #include "raster/precision_model.hpp"
 
 namespace cli {
@@ -81,9 +84,41 @@ void writeText(const std::string& path, const std::string& text) {
   pipeline::writeFileAtomically(path, std::span<const char>(text.data(), text.size()));
 }
 
+// --repeat: the frame's seconds and each pass's, one entry per frame, the
+// first frame's (the cold one) first. The later frames run the same passes:
+// the pipeline is deterministic, so a different list is a bug.
+struct RepeatTimes {
+  std::vector<double> frames;
+  std::vector<std::vector<double>> passes;
+
+  void add(const pipeline::RenderResult& r) {
+    if (passes.empty()) passes.resize(r.passes.size());
+    if (passes.size() != r.passes.size()) {
+      throw std::logic_error("render --repeat: a later frame ran a different number of passes");
+    }
+    frames.push_back(r.seconds);
+    for (size_t i = 0; i < r.passes.size(); ++i)
+      passes[i].push_back(r.passes[i].seconds);
+  }
+
+  void addTo(nlohmann::json& stats) const {
+    stats["frame_seconds"] = frames;
+    for (size_t i = 0; i < passes.size(); ++i)
+      stats["passes"][i]["seconds_per_frame"] = passes[i];
+  }
+
+  // The median of the frames after the first (the first when there is one).
+  double warmMedian() const {
+    std::vector<double> warm(frames.begin() + (frames.size() > 1 ? 1 : 0), frames.end());
+    std::sort(warm.begin(), warm.end());
+    return warm[warm.size() / 2];
+  }
+};
+
 }  // namespace
 
 int runRender(const RenderArgs& args) {
+  raster::startWorkerThreads(args.common.threads);  // while the scene loads
   // Everything is validated before the first byte is written.
   const pipeline::Scene scene = pipeline::loadScene(args.scene, args.frame);
   pipeline::RenderOptions options;
@@ -139,6 +174,12 @@ int runRender(const RenderArgs& args) {
   options.on_pass = [&](const std::string& pass) { progress.step(pass); };
 
   const pipeline::RenderResult r = pipeline::render(scene, options);
+  RepeatTimes times;
+  times.add(r);
+  options.on_pass = nullptr;
+  options.trace = nullptr;  // the trace is the first frame's
+  for (int i = 1; i < args.repeat; ++i)
+    times.add(pipeline::render(scene, options));
   progress.done();
 
   const std::string& out = args.common.out_dir;
@@ -155,7 +196,9 @@ int runRender(const RenderArgs& args) {
         out + "/V" + suffix + "_heat.png",
         pipeline::withScaleBar(pipeline::heatMap(v, 0, 0.0f, 1.0f), pipeline::unitScale()));
   }
-  writeText(out + "/stats.json", pipeline::renderStats(scene, r).dump(2) + "\n");
+  nlohmann::json stats = pipeline::renderStats(scene, r);
+  if (args.repeat > 1) times.addTo(stats);
+  writeText(out + "/stats.json", stats.dump(2) + "\n");
   if (trace) {
     std::fputs(trace->table().c_str(), stdout);
     writeText(out + "/trace.json", pipeline::traceJson(*trace).dump(2) + "\n");
@@ -164,6 +207,10 @@ int runRender(const RenderArgs& args) {
     std::printf("%s: %s at %dx%d, %d threads, %.1f ms; wrote %s/lit.png, V.exr, stats.json\n",
                 scene.name.empty() ? scene.path.c_str() : scene.name.c_str(), r.technique.c_str(),
                 r.width, r.height, r.threads, r.seconds * 1e3, out.c_str());
+    if (args.repeat > 1) {
+      std::printf("%d frames: the first %.1f ms, the later ones' median %.1f ms\n", args.repeat,
+                  r.seconds * 1e3, times.warmMedian() * 1e3);
+    }
   }
   return 0;
 }

@@ -119,6 +119,38 @@ TEST(Cli, RenderWritesItsFilesAndTracesAPixel) {
       << v.out;
 }
 
+// --repeat: the frame rendered again in the same process; every frame's and
+// every pass's seconds in stats.json, the images and counters the first
+// frame's (the same as one render's).
+TEST(Cli, RepeatRecordsEveryFramesAndPasssSeconds) {
+  const std::string dir = testing_support::scratchDir();
+  const std::string args = "render " + dataPath("scenes/default.json") +
+                           " --size 64x64 --threads 2 -t wedge02 --out " + dir;
+  const CliRun once = run(args + "/once", dir);
+  const CliRun r = run(args + "/three --repeat 3", dir);
+  ASSERT_EQ(once.code, 0) << once.err;
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("3 frames: the first "), std::string::npos) << r.out;
+  const nlohmann::json a = nlohmann::json::parse(readText(dir + "/once/stats.json"));
+  const nlohmann::json b = nlohmann::json::parse(readText(dir + "/three/stats.json"));
+  EXPECT_FALSE(a.contains("frame_seconds"));
+  ASSERT_EQ(b["frame_seconds"].size(), 3u);
+  EXPECT_EQ(b["frame_seconds"][0], b["total_seconds"]);
+  ASSERT_EQ(a["passes"].size(), b["passes"].size());
+  for (size_t i = 0; i < b["passes"].size(); ++i) {
+    const nlohmann::json& p = b["passes"][i];
+    ASSERT_EQ(p["seconds_per_frame"].size(), 3u) << p["name"];
+    EXPECT_EQ(p["seconds_per_frame"][0], p["seconds"]) << p["name"];
+    EXPECT_EQ(p["counters"], a["passes"][i]["counters"]) << p["name"];
+  }
+  double sum = 0;
+  for (const nlohmann::json& p : b["passes"])
+    sum += p["seconds_per_frame"][2].get<double>();
+  EXPECT_LE(sum, b["frame_seconds"][2].get<double>() * (1 + 1e-9));
+  EXPECT_EQ(readText(dir + "/once/lit.png"), readText(dir + "/three/lit.png"));
+  EXPECT_EQ(readText(dir + "/once/V.exr"), readText(dir + "/three/V.exr"));
+}
+
 // Several lights: each light's passes say which light in stats.json and
 // in the dump file names (two lights' "resolve" dumps no longer differ only
 // by their number); one light keeps the plain names.
@@ -296,6 +328,7 @@ TEST(CliBadInput, EveryBadInputIsExitTwoOneLineNothingWritten) {
   expectBadInput("render " + scene + " --set extrusoin=3", "did you mean 'extrusion'?");
   expectBadInput("render " + scene + " --trace-pixel 600,3",
                  "--trace-pixel 600,3: outside the 512x512 image");
+  expectBadInput("render " + scene + " --repeat 0", "--repeat: Value 0 not in range 1 to 1000");
   expectBadInput("render " + scene + " --precision gpu",
                  "--precision gpu: expected reference, d3d11 or llvmpipe");
   expectBadInput("render " + scene + " --integer-overflow clamp",

@@ -155,7 +155,7 @@ bool setUp(const raster::WindowVertex (&v)[3], const raster::WindowTransform& t,
            raster::SetupTriangle& tri) {
   const int64_t area = raster::signedArea2(v[0], v[1], v[2]);
   if (area == 0) return false;
-  std::vector<float> arena;
+  raster::Plane<float> arena;
   return raster::setupTriangle(v, area > 0, true, 0, t, arena, tri) == raster::SetupResult::Ok;
 }
 

@@ -135,7 +135,9 @@ std::vector<uint32_t> storedChannels(const raster::ColorSurface& s) {
   return bits;
 }
 
-Bits blendBoth(const Layout& l, raster::ColorFormat format, const Mode& m,
+// gl: one peer per format for all modes (a context per mode cost most of the
+// suite's time), its target `format` already attached.
+Bits blendBoth(peer::OsMesaPeer& gl, const Layout& l, raster::ColorFormat format, const Mode& m,
                const raster::PrecisionModel& model) {
   raster::PipelineState write, blend;
   blend.blend[0] = {true, m.op, m.op, m.src, m.dst, m.src, m.dst};
@@ -146,8 +148,6 @@ Bits blendBoth(const Layout& l, raster::ColorFormat format, const Mode& m,
   raster::Device d({.threads = 2, .precision = model});
   testing_support::drawColoredQuads(d, ours, write, dq);
   testing_support::drawColoredQuads(d, ours, blend, sq);
-  peer::OsMesaPeer gl(l.size, l.size);
-  gl.useTarget(format);
   const uint8_t zero[4] = {0, 0, 0, 0};
   gl.clear(zero, 1.0f, 0);
   gl.draw(write, dq.clip, dq.color, dq.indices);
@@ -200,11 +200,13 @@ TEST_P(FloatBlend, EveryModeEqualsLlvmpipeUnderItsModel) {
   const int channels = raster::formatInfo(GetParam()).channels;
   std::vector<const char*> presets = {"llvmpipe"};
   if (everyPreset()) presets.insert(presets.end(), {"reference", "d3d11"});
+  peer::OsMesaPeer gl(l.size, l.size);
+  gl.useTarget(GetParam());
   for (const char* preset : presets) {
     size_t differing = 0, modes_differing = 0, values = 0;
     std::string first;
     for (const Mode& m : everyMode()) {
-      const Bits b = blendBoth(l, GetParam(), m, *raster::presetModel(preset));
+      const Bits b = blendBoth(gl, l, GetParam(), m, *raster::presetModel(preset));
       size_t here = 0;
       for (size_t i = 0; i < b.ours.size(); ++i) {
         if (b.ours[i] == b.theirs[i]) continue;
@@ -299,8 +301,10 @@ std::vector<float> flat(const std::vector<glm::vec4>& v) {
   return f;
 }
 
-Bits blendSpecial(const SpecialLayout& l, raster::ColorFormat format, const Mode* m,
-                  const raster::PrecisionModel& model) {
+// gl: one peer per format for all modes, its target `format` attached and
+// kTexelProgram in use.
+Bits blendSpecial(peer::OsMesaPeer& gl, const SpecialLayout& l, raster::ColorFormat format,
+                  const Mode* m, const raster::PrecisionModel& model) {
   raster::PipelineState write, blend;
   if (m != nullptr) blend.blend[0] = {true, m->op, m->op, m->src, m->dst, m->src, m->dst};
   blend.blend_constant = {0.3f, 0.7f, 2.0f, 0.5f};
@@ -318,10 +322,6 @@ Bits blendSpecial(const SpecialLayout& l, raster::ColorFormat format, const Mode
     d.draw(fb, blend, std::span<const glm::vec4>(quad), std::span<const uint32_t>(idx),
            shaders::ClipPositionVertex{}, ValueProgram{&l.src, l.size});
   }
-  peer::OsMesaPeer gl(l.size, l.size);
-  gl.useTarget(format);
-  gl.useFragmentProgram(kTexelProgram);
-  gl.setUniform("inv_size", 1.0f / static_cast<float>(l.size));
   const uint8_t zero[4] = {0, 0, 0, 0};
   gl.clear(zero, 1.0f, 0);
   const std::vector<float> dst = flat(l.dst), src = flat(l.src);
@@ -359,9 +359,13 @@ TEST_P(SpecialInputs, SignedZerosDenormalsInfinitiesAndNanEqualLlvmpipe) {
   std::vector<Mode> modes = everyMode();
   size_t differing = 0, modes_differing = 0, values = 0;
   std::string first;
+  peer::OsMesaPeer gl(l.size, l.size);
+  gl.useTarget(GetParam());
+  gl.useFragmentProgram(kTexelProgram);
+  gl.setUniform("inv_size", 1.0f / static_cast<float>(l.size));
   for (size_t k = 0; k <= modes.size(); ++k) {
     const Mode* m = k == 0 ? nullptr : &modes[k - 1];
-    const Bits b = blendSpecial(l, GetParam(), m, raster::llvmpipeModel());
+    const Bits b = blendSpecial(gl, l, GetParam(), m, raster::llvmpipeModel());
     size_t here = 0;
     for (size_t i = 0; i < b.ours.size(); ++i) {
       if (b.ours[i] == b.theirs[i]) continue;
