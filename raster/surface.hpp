@@ -50,7 +50,7 @@ class ColorSurface {
   Plane<uint8_t> bytes_;
 };
 
-// Depth keys (see depth_stencil.hpp) and 8-bit stencil in separate planes, plus
+// Depth keys (see depth_stencil.hpp) and 8-bit stencil, one plane after the other, plus
 // per 8x8 block the exact min and max depth key of the block's pixels
 // (pixels outside the surface do not count). The rasterizer keeps the summary
 // exact: every block it writes depth into is re-summarised before it moves on.
