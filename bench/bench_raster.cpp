@@ -8,6 +8,7 @@
 
 #include <sys/mman.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -18,6 +19,7 @@
 #include "raster/device.hpp"
 #include "raster/plane_memory.hpp"
 #include "shaders_cpp/basic.hpp"
+#include "shaders_cpp/lighting.hpp"
 #include "tests/support/osmesa_peer.hpp"
 
 namespace {
@@ -190,6 +192,121 @@ void llvmpipePrepass(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * prepassTriangles());
 }
 
+// --- frame/shade_blinn_phong: the shading pass's program (shaders::BlinnPhong:
+// 8 perspective-correct varyings, one light, one R32F V fetch at the pixel,
+// shininess 32) over a full-screen quad whose corners have different w, into
+// RGBA8 without depth or blending; llvmpipe runs a GLSL 1.20 program of the
+// same arithmetic with the varyings in gl_TexCoord[0..1]. Items are fragments.
+
+struct ShadeQuad {
+  std::vector<shaders::LitVertex> vertices;
+  std::vector<glm::vec4> clip, world, normal;  // the peer's arrays
+  std::vector<uint32_t> indices{0, 1, 2, 0, 2, 3};
+  ShadeQuad() {
+    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
+    const float w[4] = {1.0f, 1.5f, 2.0f, 1.25f};
+    const glm::vec3 normals[4] = {{0.1f, 1, 0}, {-0.1f, 1, 0.1f}, {0, 1, -0.2f}, {0.2f, 0.9f, 0}};
+    for (int k = 0; k < 4; ++k) {
+      const glm::vec4 c(corners[k].x * w[k], corners[k].y * w[k], 0.5f * w[k], w[k]);
+      const glm::vec3 p(2.0f * corners[k].x, 0.0f, -2.0f * corners[k].y);
+      vertices.push_back({c, p, normals[k], glm::vec2(0.5f * (corners[k] + 1.0f))});
+      clip.push_back(c);
+      world.emplace_back(p, 1.0f);
+      normal.emplace_back(normals[k], 0.0f);
+    }
+  }
+};
+
+// V with exact zeros (skipped lights) and values between.
+std::vector<float> shadeVisibility() {
+  std::vector<float> v(static_cast<size_t>(kSize) * kSize);
+  for (int y = 0; y < kSize; ++y) {
+    for (int x = 0; x < kSize; ++x)
+      v[static_cast<size_t>(y) * kSize + x] = static_cast<float>((7 * x + 13 * y) % 17) / 16.0f;
+  }
+  return v;
+}
+
+shaders::BlinnPhong shadeProgram(const raster::Texture* v) {
+  shaders::BlinnPhong fs;
+  fs.eye = {0.0f, 1.5f, 3.5f};
+  fs.ambient = glm::vec3(0.15f);
+  fs.diffuse = {0.9f, 0.85f, 0.8f};
+  fs.specular = glm::vec3(0.3f);
+  fs.shininess = 32;
+  fs.light_count = 1;
+  fs.lights[0] = {{1.5f, 3.0f, 1.0f}, glm::vec3(1.0f)};
+  fs.visibility[0] = v;
+  return fs;
+}
+
+constexpr const char* kBlinnPhongGlsl = R"(#version 120
+uniform sampler2D v_tex;
+uniform float inv_size;
+void main() {
+  const vec3 eye = vec3(0.0, 1.5, 3.5), light = vec3(1.5, 3.0, 1.0);
+  const vec3 kd = vec3(0.9, 0.85, 0.8), ks = vec3(0.3);
+  vec3 p = gl_TexCoord[0].xyz;
+  vec3 n = normalize(gl_TexCoord[1].xyz);
+  if (!gl_FrontFacing) n = -n;
+  vec3 e = normalize(eye - p);
+  vec3 c = vec3(0.15) * kd;
+  float v = texture2D(v_tex, gl_FragCoord.xy * inv_size).r;
+  if (v != 0.0) {
+    vec3 l = normalize(light - p);
+    float ndotl = dot(n, l);
+    if (ndotl > 0.0) {
+      vec3 h = normalize(l + e);
+      float s = max(dot(n, h), 0.0);
+      s *= s; s *= s; s *= s; s *= s; s *= s;
+      c += v * (kd * ndotl + ks * s);
+    }
+  }
+  gl_FragColor = vec4(c, 1.0);
+}
+)";
+
+void penumbraShade(benchmark::State& state) {
+  static const ShadeQuad quad;
+  raster::Device d({.threads = static_cast<int>(state.range(0))});
+  raster::ColorSurface v(kSize, kSize, raster::ColorFormat::R32F);
+  const std::vector<float> values = shadeVisibility();
+  for (int y = 0; y < kSize; ++y)
+    std::memcpy(v.row(y), values.data() + static_cast<size_t>(y) * kSize, kSize * sizeof(float));
+  const raster::Texture v_texture = raster::Texture::tex2D(v);
+  raster::ColorSurface lit(kSize, kSize, raster::ColorFormat::RGBA8_UNORM);
+  raster::Framebuffer fb;
+  fb.color[0] = &lit;
+  const raster::PipelineState s;
+  const shaders::BlinnPhong fs = shadeProgram(&v_texture);
+  for (auto _ : state) {
+    d.draw(fb, s, std::span<const shaders::LitVertex>(quad.vertices),
+           std::span<const uint32_t>(quad.indices), shaders::LitVertexProgram{}, fs);
+  }
+  if (lit.row(kSize / 2)[4 * (kSize / 2)] == 0) state.SkipWithError("the quad was not shaded");
+  state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
+}
+
+void llvmpipeShade(benchmark::State& state) {
+  static const ShadeQuad quad;
+  peer::OsMesaPeer gl(kSize, kSize);
+  std::vector<float> rgba;
+  for (const float x : shadeVisibility())
+    rgba.insert(rgba.end(), {x, 0.0f, 0.0f, 1.0f});
+  gl.useTexture(kSize, kSize, std::span<const float>(rgba), false);
+  gl.useFragmentProgram(kBlinnPhongGlsl);
+  gl.setUniform("inv_size", 1.0f / static_cast<float>(kSize));
+  const raster::PipelineState s;
+  for (auto _ : state) {
+    gl.draw(s, quad.clip, {}, quad.indices, quad.world, quad.normal);
+    gl.finish();
+  }
+  // Every pixel has the ambient term at least (0.135 in red, byte 34).
+  const std::vector<uint8_t> px = gl.readColor();
+  if (*std::min_element(px.begin(), px.end()) < 30) state.SkipWithError("llvmpipe shaded nothing");
+  state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
+}
+
 // --- memory/first_touch: what a frame pays for memory it touches for the
 // first time (64 MiB mapped, written once, unmapped), on 4 KiB pages and on
 // 2 MiB pages (MADV_HUGEPAGE, as raster's planes are); items are bytes.
@@ -309,6 +426,7 @@ int main(int argc, char** argv) {
         },
         t);
     ours("frame/prepass_bunny/penumbra", penumbraPrepass, t);
+    ours("frame/shade_blinn_phong/penumbra", penumbraShade, t);
   }
   benchmark::RegisterBenchmark("memory/first_touch/4k_pages",
                                [](benchmark::State& s) { firstTouch(s, false); })
@@ -324,6 +442,7 @@ int main(int argc, char** argv) {
   peer("fill/blend_rgba32f_add", [](benchmark::State& s) { llvmpipeBlend(s, 1); });
   peer("fill/mrt4_rgba32f_add", [](benchmark::State& s) { llvmpipeBlend(s, 4); });
   peer("frame/prepass_bunny", llvmpipePrepass);
+  peer("frame/shade_blinn_phong", llvmpipeShade);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -16,6 +16,7 @@ Texture Texture::tex1D(const ColorSurface& s) {
   t.kind_ = TextureKind::Tex1D;
   t.width_ = s.width(), t.height_ = 1;
   t.faces_[0] = &s;
+  if (s.format() == ColorFormat::R32F) t.r32f_ = s.row(0);
   return t;
 }
 
@@ -24,6 +25,7 @@ Texture Texture::tex2D(const ColorSurface& s) {
   t.kind_ = TextureKind::Tex2D;
   t.width_ = s.width(), t.height_ = s.height();
   t.faces_[0] = &s;
+  if (s.format() == ColorFormat::R32F) t.r32f_ = s.row(0);
   return t;
 }
 
@@ -74,7 +76,7 @@ bool Texture::reads(const void* surface) const {
   return false;
 }
 
-glm::vec4 Texture::fetch(int i, int j, int face) const {
+glm::vec4 Texture::fetchDecoded(int i, int j, int face) const {
   if (i < 0 || j < 0 || i >= width_ || j >= height_ || face < 0 ||
       face >= (kind_ == TextureKind::Cube ? 6 : 1)) {
     return glm::vec4(0.0f);

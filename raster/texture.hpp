@@ -10,6 +10,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -47,8 +48,18 @@ class Texture {
   bool reads(const void* surface) const;
 
   // Texel (i, j) of a face, decoded (texel.hpp; UNORM by division); outside
-  // the image: (0, 0, 0, 0).
-  glm::vec4 fetch(int i, int j, int face = 0) const;
+  // the image: (0, 0, 0, 0). An R32F face-0 texel is read here, inline: it
+  // is every shading pass's V fetch, where the general decode's calls and
+  // format switch were a third of the pass (bench/README.md, frame/shade).
+  glm::vec4 fetch(int i, int j, int face = 0) const {
+    if (r32f_ != nullptr && face == 0 && static_cast<unsigned>(i) < static_cast<unsigned>(width_) &&
+        static_cast<unsigned>(j) < static_cast<unsigned>(height_)) {
+      float v = 0.0f;
+      std::memcpy(&v, r32f_ + 4 * (static_cast<size_t>(j) * static_cast<size_t>(width_) + i), 4);
+      return {v, 0.0f, 0.0f, 1.0f};
+    }
+    return fetchDecoded(i, j, face);
+  }
   // The same with UNORM texels decoded by the model's rule (what sampling does).
   glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const;
   // An 8-bit UNORM colour texture (RGBA8, R8): the raw bytes of texel (i, j),
@@ -61,7 +72,10 @@ class Texture {
   int width_ = 0, height_ = 0;
   std::array<const ColorSurface*, 6> faces_{};
   const DepthStencilSurface* depth_ = nullptr;
-  bool stencil_ = false;  // depth_'s stencil plane rather than its depth
+  bool stencil_ = false;           // depth_'s stencil plane rather than its depth
+  const uint8_t* r32f_ = nullptr;  // face 0's bytes when it is R32F (rows of width_ floats)
+
+  glm::vec4 fetchDecoded(int i, int j, int face) const;
 };
 
 // The fixed-point texel coordinate of the bilinear rule: u - 1/2 in units of

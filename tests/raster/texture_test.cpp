@@ -233,3 +233,32 @@ TEST(Texture, RenderToTextureAndTheReadWriteHazard) {
 }
 
 }  // namespace
+
+namespace {
+
+// The inline R32F fetch reads the stored bits as the general decode does
+// (NaN payloads, -0, denormals kept), gives (v, 0, 0, 1), and outside the
+// image or on another face falls back to the general rule's (0, 0, 0, 0).
+TEST(Texture, R32fFetchIsTheStoredBitsAndOutsideIsZero) {
+  const float nan = std::bit_cast<float>(0x7fc12345u), denormal = std::bit_cast<float>(0x00000001u);
+  raster::ColorSurface s(3, 2, raster::ColorFormat::R32F);
+  const float values[6] = {-0.0f, nan, denormal, 1e30f, -2.5f, 0.25f};
+  for (int k = 0; k < 6; ++k)
+    std::memcpy(s.row(k / 3) + 4 * (k % 3), &values[k], 4);
+  for (const raster::Texture& tex : {raster::Texture::tex2D(s), raster::Texture::rectangle(s)}) {
+    for (int k = 0; k < 6; ++k) {
+      const glm::vec4 t = tex.fetch(k % 3, k / 3);
+      EXPECT_EQ(std::bit_cast<uint32_t>(t.r), std::bit_cast<uint32_t>(values[k])) << k;
+      EXPECT_EQ(std::bit_cast<uint32_t>(t.r), std::bit_cast<uint32_t>(s.texel(k % 3, k / 3).r));
+      EXPECT_EQ(t.g, 0.0f);
+      EXPECT_EQ(t.b, 0.0f);
+      EXPECT_EQ(t.a, 1.0f);
+    }
+    for (const auto [i, j, face] : {std::array{-1, 0, 0}, std::array{3, 0, 0}, std::array{0, 2, 0},
+                                    std::array{0, -1, 0}, std::array{0, 0, 1}}) {
+      EXPECT_EQ(tex.fetch(i, j, face), glm::vec4(0.0f)) << i << "," << j << " face " << face;
+    }
+  }
+}
+
+}  // namespace

@@ -54,7 +54,8 @@ struct OsMesaPeer::Impl {
 namespace {
 
 constexpr const char* kPassThroughVertex =
-    "#version 120\nvoid main() { gl_Position = gl_Vertex; gl_FrontColor = gl_Color; }\n";
+    "#version 120\nvoid main() { gl_Position = gl_Vertex; gl_FrontColor = gl_Color;\n"
+    "  gl_TexCoord[0] = gl_MultiTexCoord0; gl_TexCoord[1] = gl_MultiTexCoord1; }\n";
 
 // Compiles and links a vertex and a fragment program, and uses it.
 GLuint linkProgram(const char* vs, const char* fs) {
@@ -161,7 +162,9 @@ void OsMesaPeer::clear(const uint8_t rgba[4], float depth, uint8_t stencil) {
 }
 
 void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4> clip,
-                      std::span<const glm::vec4> colors, std::span<const uint32_t> indices) {
+                      std::span<const glm::vec4> colors, std::span<const uint32_t> indices,
+                      std::span<const glm::vec4> texcoords0,
+                      std::span<const glm::vec4> texcoords1) {
   const raster::DepthStencilState& d = s.depth_stencil;
   if (d.depth_test)
     glEnable(GL_DEPTH_TEST);
@@ -226,8 +229,20 @@ void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4>
     glDisableClientState(GL_COLOR_ARRAY);
     glColor4f(1.0f, 1.0f, 1.0f, 1.0f);
   }
+  const std::span<const glm::vec4> texcoords[2] = {texcoords0, texcoords1};
+  for (int unit = 0; unit < 2; ++unit) {
+    if (texcoords[unit].empty()) continue;
+    glClientActiveTexture(GL_TEXTURE0 + unit);
+    glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+    glTexCoordPointer(4, GL_FLOAT, 0, texcoords[unit].data());
+  }
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT,
                  indices.data());
+  for (int unit = 0; unit < 2; ++unit) {
+    glClientActiveTexture(GL_TEXTURE0 + unit);
+    glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+  }
+  glClientActiveTexture(GL_TEXTURE0);
   glDisableClientState(GL_VERTEX_ARRAY);
   glDisableClientState(GL_COLOR_ARRAY);
 }

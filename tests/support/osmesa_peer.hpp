@@ -43,8 +43,12 @@ class OsMesaPeer {
   // Draws with the state's depth, stencil, cull, colour mask and target 0's
   // blend state (viewport =
   // whole buffer). colors: one RGBA per vertex (empty means white).
+  // texcoords: up to two more vec4 per vertex, unclamped, the programs'
+  // gl_TexCoord[0] and gl_TexCoord[1] (eight varyings with the colour's four
+  // left over; empty spans are not sent).
   void draw(const raster::PipelineState& state, std::span<const glm::vec4> clip,
-            std::span<const glm::vec4> colors, std::span<const uint32_t> indices);
+            std::span<const glm::vec4> colors, std::span<const uint32_t> indices,
+            std::span<const glm::vec4> texcoords0 = {}, std::span<const glm::vec4> texcoords1 = {});
   void finish();
 
   // Renders into `count` RGBA32F colour attachments of a framebuffer object
