@@ -1,9 +1,12 @@
 // bench_raster: fill-rate and frame-pass cases of raster at 1024 x 1024, and
-// llvmpipe (through OSMesa) doing the same work in the same process;
-// items_per_second is fragments per second for fill/, triangles for
-// frame/prepass_bunny. memory/first_touch measures the machine, not raster. llvmpipe's thread count
-// is LP_NUM_THREADS, fixed when its screen is created, so bench/run_fill.sh runs this binary once
-// per thread count; penumbra's cases take the count as their argument.
+// llvmpipe (through OSMesa) doing the same work in the same process.
+// items_per_second is fragments per second, triangles for
+// frame/prepass_bunny; memory/first_touch measures the machine, not raster.
+// llvmpipe's thread count is LP_NUM_THREADS, fixed when its screen is
+// created, so bench/run_fill.sh runs this binary once per thread count;
+// penumbra's cases take the count as their argument. A peer's context is
+// current from its construction on: a case that shares llvmpipe() must run
+// before any case that constructs its own.
 #include <benchmark/benchmark.h>
 
 #include <sys/mman.h>
