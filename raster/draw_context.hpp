@@ -12,6 +12,7 @@
 #include "raster/blend_target.hpp"
 #include "raster/depth_stencil.hpp"
 #include "raster/fragment.hpp"
+#include "raster/fragment_lanes.hpp"
 #include "raster/limits.hpp"
 #include "raster/pixel_trace.hpp"
 #include "raster/setup_triangle.hpp"
@@ -135,6 +136,38 @@ inline void interpolateVaryings(const SetupTriangle& t, const float* arena, int6
   const float* d2 = a0 + 2 * N;
   for (int i = 0; i < N; ++i)
     out[i] = a0[i] + p1 * d1[i] + p2 * d2[i];
+}
+
+// The same rule for the eight samples of a block row, lane i at edge values
+// e_k = e_row_k + i sx_k: integers below 2^50, so forming them as sums of
+// doubles is exact, and every lane makes interpolateVaryings' operations in
+// its order (FragmentLanes.RowFormGivesTheSampleFormsBitsThroughWholeDraws).
+template <int N>
+inline void interpolateRowVaryings(const SetupTriangle& t, const float* arena,
+                                   const int64_t (&e_row)[3], const int64_t (&sx)[3],
+                                   std::array<simd::f8, N>& out) {
+  using namespace simd;
+  // In two halves of four lanes: GCC builds an eight-double vector's scalar
+  // operands through memory, which stalled the row on store forwarding.
+  const d4 lane[2] = {{0.0, 1.0, 2.0, 3.0}, {4.0, 5.0, 6.0, 7.0}};
+  f4 p[2][2];  // [k - 1][half]
+  for (int h = 0; h < 2; ++h) {
+    d4 w[3];
+    for (int k = 0; k < 3; ++k) {
+      const d4 e = static_cast<double>(e_row[k]) + lane[h] * static_cast<double>(sx[k]);
+      w[k] = e * t.inv_area2 * t.inv_w[k];
+    }
+    const d4 sum = w[0] + w[1] + w[2];
+    p[0][h] = __builtin_convertvector(w[1] / sum, f4);
+    p[1][h] = __builtin_convertvector(w[2] / sum, f4);
+  }
+  const f8 p1 = __builtin_shufflevector(p[0][0], p[0][1], 0, 1, 2, 3, 4, 5, 6, 7);
+  const f8 p2 = __builtin_shufflevector(p[1][0], p[1][1], 0, 1, 2, 3, 4, 5, 6, 7);
+  const float* a0 = arena + t.varyings;
+  const float* d1 = a0 + N;
+  const float* d2 = a0 + 2 * N;
+  for (int i = 0; i < N; ++i)
+    out[i] = splat<f8>(a0[i]) + p1 * d1[i] + p2 * d2[i];
 }
 
 }  // namespace raster

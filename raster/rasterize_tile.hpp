@@ -2,8 +2,10 @@
 // submission order. Per triangle and 8x8 block: the coverage mask
 // (block_coverage.hpp), the whole-block rejections (scissor, hierarchical
 // depth, depth bounds), then the block's shading: the vectorized
-// depth/stencil path of NullFragment draws, the colour-only path, or per
-// sample the early or late depth/stencil tests around the fragment program;
+// depth/stencil path of NullFragment draws, the colour-only path, the row
+// path of programs with a row form (early tests per sample, then the
+// program over a row's eight lanes), or per sample the early or late
+// depth/stencil tests around the fragment program;
 // the outputs are staged per block and merged into each target once.
 // Instantiated per fragment program, counting mode and trace policy
 // (tile_trace.hpp); nothing here is virtual.
@@ -21,6 +23,7 @@
 #include "raster/depth_stencil_block.hpp"
 #include "raster/draw_context.hpp"
 #include "raster/fragment.hpp"
+#include "raster/fragment_lanes.hpp"
 #include "raster/surface.hpp"
 #include "raster/tile_trace.hpp"
 
@@ -40,6 +43,26 @@ struct StagedBlock {
       if (ctx.integer_targets) icolor[t][bit] = out.icolor[t];
     }
     mask |= uint64_t{1} << bit;
+  }
+  // The lanes of `lanes` (row j's bits) from a row-form program.
+  void stageRow(int j, unsigned lanes, const FragmentLanesOutput<T>& out) {
+    static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
+    if (lanes == 0xffu) {
+      for (int t = 0; t < T; ++t) {
+        const simd::f8 c[4] = {out.color[t][0], out.color[t][1], out.color[t][2], out.color[t][3]};
+        simd::storeInterleaved(c, &color[t][8 * j]);
+      }
+      mask |= uint64_t{0xff} << (8 * j);
+      return;
+    }
+    for (unsigned m = lanes; m != 0; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      for (int t = 0; t < T; ++t) {
+        const auto& c = out.color[t];
+        color[t][8 * j + k] = glm::vec4(c[0][k], c[1][k], c[2][k], c[3][k]);
+      }
+    }
+    mask |= uint64_t{lanes} << (8 * j);
   }
   void merge(const DrawContext& ctx, int ox, int oy) {
     for (int t = 0; t < T; ++t)
@@ -254,6 +277,77 @@ bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const Triangl
   return true;
 }
 
+// The early tests of one covered sample (depth bounds, stencil, depth), with
+// their stencil side effects and counters; true when it goes on to be shaded.
+template <bool kCount>
+bool sampleSurvivesEarlyTests(const DrawContext& ctx, const StencilFaceState& sf, int x, int y,
+                              uint32_t key, DrawCounters& cnt) {
+  DepthStencilSurface* ds = ctx.depth_stencil;
+  if (ds == nullptr) return true;  // no surface: no test is enabled (validateDraw)
+  uint32_t* depth_px = ds->depthRow(y) + x;
+  if (ctx.depth_bounds_test &&
+      (*depth_px < ctx.depth_bounds_min_key || *depth_px > ctx.depth_bounds_max_key)) {
+    if constexpr (kCount) ++cnt.fragments_depth_bounds;
+    return false;
+  }
+  const TestFate fate = depthStencilTests(ctx, sf, key, depth_px, ds->stencilRow(y) + x);
+  if (fate == TestFate::Pass) return true;
+  if constexpr (kCount)
+    ++(fate == TestFate::DepthFail ? cnt.fragments_early_depth : cnt.fragments_early_stencil);
+  return false;
+}
+
+// A row-form program with early tests: per row, every covered sample's tests
+// in bit order, then the program once over the row's eight lanes, then the
+// depth writes of the samples that passed. The same results as shadeSamples:
+// a block's samples are distinct pixels, so no test reads another's write.
+template <LaneFragmentProgram FS, bool kCount>
+void shadeRows(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
+               const BlockPart& b, const float* zs, const uint32_t* keys, const FS& fs,
+               StagedBlock<FS::traits.color_targets>& staged, DrawCounters& cnt) {
+  constexpr int N = FS::traits.varyings, T = FS::traits.color_targets;
+  const StencilFaceState& sf = ctx.stencil_face[w.face];
+  bool wrote_depth = false;
+  for (int j = 0; j < 8; ++j) {
+    const unsigned row = static_cast<unsigned>(b.mask >> (8 * j)) & 0xffu;
+    unsigned pass = 0;
+    for (unsigned m = row; m != 0; m &= m - 1) {
+      const int k = std::countr_zero(m);
+      const uint32_t key = ctx.depth_test ? keys[8 * j + k] : 0;
+      if (sampleSurvivesEarlyTests<kCount>(ctx, sf, b.ox + k, b.oy + j, key, cnt)) pass |= 1u << k;
+    }
+    if (pass == 0) continue;
+    FragmentLanes<N> in;
+    in.model = ctx.model;
+    in.x = b.ox;
+    in.y = b.oy + j;
+    in.mask = pass;
+    in.z = simd::load<simd::f8>(zs + 8 * j);
+    in.front_facing = tri.front_facing;
+    in.primitive = tri.primitive;
+    if constexpr (N > 0) {
+      int64_t e_row[3];
+      for (int k = 0; k < 3; ++k)
+        e_row[k] = b.e_origin[k] + w.step_y[k] * j;
+      interpolateRowVaryings<N>(tri, ctx.varyings, e_row, w.step_x, in.varyings);
+    }
+    FragmentLanesOutput<T> out;
+    fs(in, out);
+    if constexpr (kCount) {
+      cnt.fragments_shaded += std::popcount(pass);
+      cnt.fragments_written += std::popcount(pass);
+    }
+    if (ctx.depth_write) {
+      uint32_t* depth_row = ctx.depth_stencil->depthRow(b.oy + j) + b.ox;
+      for (unsigned m = pass; m != 0; m &= m - 1)
+        depth_row[std::countr_zero(m)] = keys[8 * j + std::countr_zero(m)];
+      wrote_depth = true;
+    }
+    if constexpr (T > 0) staged.stageRow(j, pass, out);
+  }
+  if (wrote_depth) ctx.depth_stencil->summarizeBlock(b.bx, b.by);
+}
+
 // Every covered sample of the block in bit order, its outputs staged for the
 // merge; the block's depth summary refreshed when one wrote depth.
 template <FragmentProgram FS, bool kCount, class Trace>
@@ -296,7 +390,12 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
       return;
     }
   }
-  shadeSamples<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, trace);
+  bool rows = false;
+  if constexpr (LaneFragmentProgram<FS>) {
+    rows = ctx.early_tests && !ctx.integer_targets && !trace.active();
+    if (rows) shadeRows<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt);
+  }
+  if (!rows) shadeSamples<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, trace);
   if constexpr (T > 0) {
     if (trace.pending()) {
       trace.mergeTraced(T, [&] { staged.merge(ctx, b.ox, b.oy); });

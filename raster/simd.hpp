@@ -1,13 +1,18 @@
-// Four-lane vectors through the GCC/Clang vector extensions, for the block
-// loops of the rasterizer. Each lane does exactly the IEEE operation the
-// scalar rule does (no FMA: -ffp-contract=off applies), so vector and scalar
-// paths give the same bits; SSE2 is enough, wider ISAs only go faster.
+// Four- and eight-lane vectors through the GCC/Clang vector extensions, for
+// the block loops of the rasterizer and the fragment programs' row form
+// (fragment_lanes.hpp). Each lane does exactly the IEEE operation the scalar
+// rule does (no FMA: -ffp-contract=off applies), so vector and scalar paths
+// give the same bits; SSE2 is enough, wider ISAs only go faster.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
 #include <utility>
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 namespace raster::simd {
 
@@ -16,6 +21,8 @@ typedef float f4 __attribute__((vector_size(16)));
 typedef int32_t i4 __attribute__((vector_size(16)));
 typedef uint32_t u4 __attribute__((vector_size(16)));
 typedef uint8_t b4 __attribute__((vector_size(4)));
+typedef float f8 __attribute__((vector_size(32)));
+typedef int32_t i8 __attribute__((vector_size(32)));  // f8 comparisons: all ones or zeros
 
 template <class V, class T>
 inline V load(const T* p) {
@@ -30,9 +37,11 @@ inline void store(T* p, V v) {
 template <class V>
 using Lane = std::remove_cvref_t<decltype(std::declval<V>()[0])>;
 
+// Every lane s. s - 0 is s for every s, -0 included (V{} + s would turn -0
+// into +0), and compiles to one broadcast.
 template <class V>
 inline V splat(Lane<V> s) {
-  return V{} + s;
+  return s - V{};
 }
 
 // Lane-wise select by an all-ones / all-zeros mask.
@@ -67,6 +76,51 @@ inline u4 minOf(u4 a, u4 b) {
 }
 inline u4 maxOf(u4 a, u4 b) {
   return select(a > b, a, b);
+}
+
+inline f8 select(i8 mask, f8 a, f8 b) {
+  return reinterpret_cast<f8>((reinterpret_cast<i8>(a) & mask) | (reinterpret_cast<i8>(b) & ~mask));
+}
+// Bit i set when lane i of the mask is set.
+inline unsigned bitsOf(i8 mask) {
+#if defined(__AVX__)
+  return static_cast<unsigned>(_mm256_movemask_ps(reinterpret_cast<__m256>(mask)));
+#else
+  unsigned bits = 0;
+  for (int i = 0; i < 8; ++i)
+    bits |= (mask[i] != 0 ? 1u : 0u) << i;
+  return bits;
+#endif
+}
+// The correctly rounded square root of every lane (IEEE, as sqrtss).
+inline f8 sqrt(f8 v) {
+#if defined(__AVX__)
+  return reinterpret_cast<f8>(_mm256_sqrt_ps(reinterpret_cast<__m256>(v)));
+#else
+  f8 r;
+  for (int i = 0; i < 8; ++i)
+    r[i] = std::sqrt(v[i]);
+  return r;
+#endif
+}
+
+// Four channel vectors of eight pixels to the pixels' RGBA, pixel after
+// pixel (32 floats, 128 bytes at out): a 4 x 8 transpose by shuffles.
+inline void storeInterleaved(const f8 (&channel)[4], void* out) {
+  auto* bytes = static_cast<unsigned char*>(out);
+  const f8 rg_lo = __builtin_shufflevector(channel[0], channel[1], 0, 8, 1, 9, 4, 12, 5, 13);
+  const f8 rg_hi = __builtin_shufflevector(channel[0], channel[1], 2, 10, 3, 11, 6, 14, 7, 15);
+  const f8 ba_lo = __builtin_shufflevector(channel[2], channel[3], 0, 8, 1, 9, 4, 12, 5, 13);
+  const f8 ba_hi = __builtin_shufflevector(channel[2], channel[3], 2, 10, 3, 11, 6, 14, 7, 15);
+  // px04: pixels 0 and 4, and so on.
+  const f8 px04 = __builtin_shufflevector(rg_lo, ba_lo, 0, 1, 8, 9, 4, 5, 12, 13);
+  const f8 px15 = __builtin_shufflevector(rg_lo, ba_lo, 2, 3, 10, 11, 6, 7, 14, 15);
+  const f8 px26 = __builtin_shufflevector(rg_hi, ba_hi, 0, 1, 8, 9, 4, 5, 12, 13);
+  const f8 px37 = __builtin_shufflevector(rg_hi, ba_hi, 2, 3, 10, 11, 6, 7, 14, 15);
+  store(bytes, __builtin_shufflevector(px04, px15, 0, 1, 2, 3, 8, 9, 10, 11));
+  store(bytes + 32, __builtin_shufflevector(px26, px37, 0, 1, 2, 3, 8, 9, 10, 11));
+  store(bytes + 64, __builtin_shufflevector(px04, px15, 4, 5, 6, 7, 12, 13, 14, 15));
+  store(bytes + 96, __builtin_shufflevector(px26, px37, 4, 5, 6, 7, 12, 13, 14, 15));
 }
 
 }  // namespace raster::simd

@@ -60,6 +60,15 @@ class Texture {
     }
     return fetchDecoded(i, j, face);
   }
+  // Texels i .. i + n - 1 of row j of an R32F face 0, when they all lie in
+  // the image: their bytes as stored, 4 a texel (what fetch reads); else nullptr.
+  const uint8_t* r32fSpan(int i, int j, int n) const {
+    if (r32f_ == nullptr || i < 0 || n < 0 || i > width_ - n ||
+        static_cast<unsigned>(j) >= static_cast<unsigned>(height_)) {
+      return nullptr;
+    }
+    return r32f_ + 4 * (static_cast<size_t>(j) * static_cast<size_t>(width_) + i);
+  }
   // The same with UNORM texels decoded by the model's rule (what sampling does).
   glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const;
   // An 8-bit UNORM colour texture (RGBA8, R8): the raw bytes of texel (i, j),

@@ -13,6 +13,7 @@
 
 #include <array>
 #include <cstdint>
+#include <type_traits>
 
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
@@ -21,6 +22,7 @@
 
 #include "raster/fragment.hpp"
 #include "raster/texture.hpp"
+#include "shaders_cpp/lanes.hpp"
 
 namespace shaders {
 
@@ -41,10 +43,16 @@ struct LitVertexProgram {
 };
 
 // x^n for an integer n >= 0, by squaring (the same products on every
-// machine), in T (float in the programs, double in the twins).
+// machine), in T (float in the programs, simd::f8 in their row form, double
+// in the twins).
 template <class T>
 T powIntT(T x, int n) {
-  T result = 1, base = x;
+  T result, base = x;
+  if constexpr (std::is_arithmetic_v<T>) {
+    result = 1;
+  } else {
+    result = raster::simd::splat<T>(1);  // a lane vector (lanes.hpp)
+  }
   while (n > 0) {
     if (n & 1) result *= base;
     base *= base;
@@ -85,33 +93,50 @@ struct BlinnPhong {
     return all;
   }
 
-  void operator()(const raster::FragmentInput<8>& in, raster::FragmentOutput<1>& out) const {
-    const glm::vec3 p(in.varyings[0], in.varyings[1], in.varyings[2]);
-    glm::vec3 n = glm::normalize(glm::vec3(in.varyings[3], in.varyings[4], in.varyings[5]));
+  // One sample or a block row's eight lanes (raster/fragment_lanes.hpp), one body.
+  template <class In, class Out>
+  void operator()(const In& in, Out& out) const {
+    using F = lanes::LaneOf<In>;
+    const lanes::Vec3<F> c = shade(in);
+    lanes::writeColor(out, 0, lanes::Vec4<F>{c.x, c.y, c.z, lanes::broadcast<F>(1.0f)});
+  }
+
+ private:
+  template <class In>
+  auto shade(const In& in) const {
+    using F = lanes::LaneOf<In>;
+    using V = lanes::Vec3<F>;
+    const V p{in.varyings[0], in.varyings[1], in.varyings[2]};
+    V n = lanes::normalize(V{in.varyings[3], in.varyings[4], in.varyings[5]});
     if (!in.front_facing) n = -n;
-    glm::vec3 kd = diffuse;
+    V kd = lanes::broadcast<F>(diffuse);
     if (albedo != nullptr) {
-      kd *= glm::vec3(
-          raster::sample(*albedo, albedo_sampler, *in.model, in.varyings[6], in.varyings[7]));
+      const auto t = lanes::sampleAt(*albedo, albedo_sampler, in, in.varyings[6], in.varyings[7]);
+      kd = kd * V{t.x, t.y, t.z};
     }
-    const glm::vec3 e = glm::normalize(eye - p);
-    glm::vec3 c = ambient * kd;
+    const V ks = lanes::broadcast<F>(specular);
+    const V e = lanes::normalize(lanes::broadcast<F>(eye) - p);
+    V c = lanes::broadcast<F>(ambient) * kd;
     for (int i = 0; i < light_count; ++i) {
+      const V radiance = lanes::broadcast<F>(lights[i].radiance);
       if (direct[i] != nullptr) {
-        const glm::vec4 d = direct[i]->fetch(in.x, in.y);
-        c += lights[i].radiance * (kd * d.x + specular * d.y);
+        const auto d = lanes::fetchAtPixel(*direct[i], in);
+        c = c + radiance * (kd * d.x + ks * d.y);
         continue;
       }
-      const float v = visibility[i] != nullptr ? visibility[i]->fetch(in.x, in.y).r : 1.0f;
-      if (v == 0.0f) continue;
-      const glm::vec3 l = glm::normalize(lights[i].position - p);
-      const float ndotl = glm::dot(n, l);
-      if (ndotl <= 0.0f) continue;
-      const glm::vec3 h = glm::normalize(l + e);
-      const float ndoth = glm::max(glm::dot(n, h), 0.0f);
-      c += (v * lights[i].radiance) * (kd * ndotl + specular * powInt(ndoth, shininess));
+      const F v = visibility[i] != nullptr ? lanes::fetchRedAtPixel(*visibility[i], in)
+                                           : lanes::broadcast<F>(1.0f);
+      auto lit = v != 0.0f;
+      if (!lanes::any(lit)) continue;
+      const V l = lanes::normalize(lanes::broadcast<F>(lights[i].position) - p);
+      const F ndotl = lanes::dot(n, l);
+      lit = lanes::andNot(lit, ndotl <= 0.0f);
+      if (!lanes::any(lit)) continue;
+      const V h = lanes::normalize(l + e);
+      const F ndoth = lanes::max(lanes::dot(n, h), lanes::broadcast<F>(0.0f));
+      c = lanes::select(lit, c + (v * radiance) * (kd * ndotl + ks * powIntT(ndoth, shininess)), c);
     }
-    out.color[0] = glm::vec4(c, 1.0f);
+    return c;
   }
 };
 

@@ -13,6 +13,7 @@ add_executable(raster_tests
   raster/depth_test.cpp
   raster/determinism_test.cpp
   raster/fill_rule_test.cpp
+  raster/fragment_lanes_test.cpp
   raster/float_counters_test.cpp
   raster/golden_hash_test.cpp
   raster/interpolation_test.cpp

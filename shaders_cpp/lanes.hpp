@@ -1,0 +1,185 @@
+// Arithmetic written once for both forms of a fragment program: F = float
+// (one sample, raster::FragmentInput) or simd::f8 (a block row's eight lanes,
+// raster::FragmentLanes). Every operation is the IEEE operation glm performs,
+// in glm's order (dot: (x x' + y y') + z z'; normalize: v * (1 / sqrt(dot));
+// max(x, y): x < y ? y : x), so a program written on these gives the bits
+// its glm form gave, in either form. Branches become masks: `lit` lanes take
+// the new value, the others keep theirs; `any` lets a body skip work no lane
+// needs, which is the one-sample form's early `continue`.
+#pragma once
+
+#include <bit>
+#include <cmath>
+#include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
+#include <type_traits>
+#include <utility>
+
+#include "raster/fragment.hpp"
+#include "raster/fragment_lanes.hpp"
+#include "raster/simd.hpp"
+#include "raster/texture.hpp"
+
+namespace shaders::lanes {
+
+using raster::simd::f8;
+
+template <class F>
+using Mask = decltype(F{} < F{});  // bool, or simd::i8
+
+// s in every lane.
+template <class F>
+F broadcast(float s) {
+  if constexpr (std::is_same_v<F, float>) {
+    return s;
+  } else {
+    return raster::simd::splat<F>(s);
+  }
+}
+inline float select(bool m, float a, float b) {
+  return m ? a : b;
+}
+inline f8 select(raster::simd::i8 m, f8 a, f8 b) {
+  return raster::simd::select(m, a, b);
+}
+inline bool any(bool m) {
+  return m;
+}
+inline bool any(raster::simd::i8 m) {
+  return raster::simd::bitsOf(m) != 0;
+}
+inline bool andNot(bool a, bool b) {
+  return a && !b;
+}
+inline raster::simd::i8 andNot(raster::simd::i8 a, raster::simd::i8 b) {
+  return a & ~b;
+}
+inline float sqrt(float x) {
+  return std::sqrt(x);
+}
+inline f8 sqrt(f8 x) {
+  return raster::simd::sqrt(x);
+}
+template <class F>
+F max(F x, F y) {
+  return select(x < y, y, x);
+}
+
+template <class F>
+struct Vec3 {
+  F x, y, z;
+};
+template <class F>
+Vec3<F> broadcast(const glm::vec3& v) {
+  return {broadcast<F>(v.x), broadcast<F>(v.y), broadcast<F>(v.z)};
+}
+template <class F>
+Vec3<F> operator+(const Vec3<F>& a, const Vec3<F>& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+template <class F>
+Vec3<F> operator-(const Vec3<F>& a, const Vec3<F>& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+template <class F>
+Vec3<F> operator-(const Vec3<F>& a) {
+  return {-a.x, -a.y, -a.z};
+}
+template <class F>
+Vec3<F> operator*(const Vec3<F>& a, const Vec3<F>& b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
+template <class F>
+Vec3<F> operator*(const Vec3<F>& a, F s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+template <class F>
+Vec3<F> operator*(F s, const Vec3<F>& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+template <class F>
+F dot(const Vec3<F>& a, const Vec3<F>& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+template <class F>
+Vec3<F> normalize(const Vec3<F>& v) {
+  return v * (broadcast<F>(1.0f) / sqrt(dot(v, v)));
+}
+template <class F>
+Vec3<F> select(Mask<F> m, const Vec3<F>& a, const Vec3<F>& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
+
+template <class F>
+struct Vec4 {
+  F x, y, z, w;
+};
+
+// The lane type of a program input: float or simd::f8.
+template <class In>
+using LaneOf = std::remove_cvref_t<decltype(std::declval<In>().varyings[0])>;
+
+// Texel fetch at the sample's pixel (Texture::fetch), lane by lane; lanes
+// outside the mask read nothing and are 0.
+template <int N>
+Vec4<float> fetchAtPixel(const raster::Texture& tex, const raster::FragmentInput<N>& in) {
+  const glm::vec4 t = tex.fetch(in.x, in.y);
+  return {t.x, t.y, t.z, t.w};
+}
+template <int N>
+Vec4<f8> fetchAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& in) {
+  Vec4<f8> r{};
+  for (unsigned m = in.mask; m != 0; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    const glm::vec4 t = tex.fetch(in.x + k, in.y);
+    r.x[k] = t.x, r.y[k] = t.y, r.z[k] = t.z, r.w[k] = t.w;
+  }
+  return r;
+}
+// The red channel alone (a V texture's fetch).
+template <int N>
+float fetchRedAtPixel(const raster::Texture& tex, const raster::FragmentInput<N>& in) {
+  return tex.fetch(in.x, in.y).r;
+}
+template <int N>
+f8 fetchRedAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& in) {
+  if (in.mask == 0xffu) {
+    if (const uint8_t* row = tex.r32fSpan(in.x, in.y, 8)) return raster::simd::load<f8>(row);
+  }
+  f8 r{};
+  for (unsigned m = in.mask; m != 0; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    r[k] = tex.fetch(in.x + k, in.y).r;
+  }
+  return r;
+}
+// raster::sample at (s, t), lane by lane.
+template <int N>
+Vec4<float> sampleAt(const raster::Texture& tex, const raster::SamplerState& sampler,
+                     const raster::FragmentInput<N>& in, float s, float t) {
+  const glm::vec4 c = raster::sample(tex, sampler, *in.model, s, t);
+  return {c.x, c.y, c.z, c.w};
+}
+template <int N>
+Vec4<f8> sampleAt(const raster::Texture& tex, const raster::SamplerState& sampler,
+                  const raster::FragmentLanes<N>& in, f8 s, f8 t) {
+  Vec4<f8> r{};
+  for (unsigned m = in.mask; m != 0; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    const glm::vec4 c = raster::sample(tex, sampler, *in.model, s[k], t[k]);
+    r.x[k] = c.x, r.y[k] = c.y, r.z[k] = c.z, r.w[k] = c.w;
+  }
+  return r;
+}
+
+// Colour output t of either form.
+template <int T>
+void writeColor(raster::FragmentOutput<T>& out, int t, const Vec4<float>& c) {
+  out.color[t] = glm::vec4(c.x, c.y, c.z, c.w);
+}
+template <int T>
+void writeColor(raster::FragmentLanesOutput<T>& out, int t, const Vec4<f8>& c) {
+  out.color[t] = {c.x, c.y, c.z, c.w};
+}
+
+}  // namespace shaders::lanes
