@@ -14,6 +14,7 @@
 #include "raster/fixed_point.hpp"
 #include "raster/limits.hpp"
 #include "raster/setup_triangle.hpp"
+#include "raster/simd.hpp"
 #include "raster/surface.hpp"
 
 namespace raster::detail {
@@ -135,22 +136,34 @@ inline bool blockEdges(const SetupTriangle& tri, const TriangleWalk& w, const in
 }
 
 // The coverage mask: the whole box when accepted, else every sample's biased
-// edge values (the top-left rule lives in the bias). False when it is empty.
+// edge values (the top-left rule lives in the bias), a row of 8 at a time in
+// two vectors of four int64 lanes: sample (i, j) holds
+// e_origin + bias + step_y j + step_x i, the same integers a per-sample loop
+// steps to, and is covered when no edge is negative (the sign bit of their OR).
+// Columns outside the box are masked off. False when the mask is empty.
 inline bool blockCoverage(const SetupTriangle& tri, const TriangleWalk& w, BlockPart& b) {
+  const int i0 = b.x0 - b.ox, i1 = b.x1 - b.ox, j0 = b.y0 - b.oy, j1 = b.y1 - b.oy;
   if (b.accept) {
-    b.mask = rectMask(b.x0 - b.ox, b.y0 - b.oy, b.x1 - b.ox, b.y1 - b.oy);
+    b.mask = rectMask(i0, j0, i1, j1);
     return true;
   }
+  simd::l4 lo[3], hi[3], down[3];
+  for (int k = 0; k < 3; ++k) {
+    const int64_t sx = w.step_x[k];
+    const int64_t e = b.e_origin[k] + tri.edge[k].bias + w.step_y[k] * j0;
+    lo[k] = simd::l4{e, e + sx, e + 2 * sx, e + 3 * sx};
+    hi[k] = lo[k] + simd::splat<simd::l4>(4 * sx);
+    down[k] = simd::splat<simd::l4>(w.step_y[k]);
+  }
+  const uint64_t columns = ((uint64_t{1} << (i1 - i0 + 1)) - 1) << i0;
   uint64_t mask = 0;
-  for (int y = b.y0; y <= b.y1; ++y) {
-    const int j = y - b.oy;
-    int64_t e[3];
-    for (int k = 0; k < 3; ++k)
-      e[k] = b.e_origin[k] + tri.edge[k].bias + w.step_y[k] * j + w.step_x[k] * (b.x0 - b.ox);
-    for (int x = b.x0; x <= b.x1; ++x) {
-      if ((e[0] | e[1] | e[2]) >= 0) mask |= uint64_t{1} << (j * 8 + (x - b.ox));
-      for (int k = 0; k < 3; ++k)
-        e[k] += w.step_x[k];
+  for (int j = j0; j <= j1; ++j) {
+    const unsigned outside =
+        simd::signBits(lo[0] | lo[1] | lo[2]) | simd::signBits(hi[0] | hi[1] | hi[2]) << 4;
+    mask |= (~uint64_t{outside} & columns) << (8 * j);
+    for (int k = 0; k < 3; ++k) {
+      lo[k] += down[k];
+      hi[k] += down[k];
     }
   }
   b.mask = mask;

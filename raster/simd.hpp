@@ -23,6 +23,7 @@ typedef uint32_t u4 __attribute__((vector_size(16)));
 typedef uint8_t b4 __attribute__((vector_size(4)));
 typedef float f8 __attribute__((vector_size(32)));
 typedef int32_t i8 __attribute__((vector_size(32)));  // f8 comparisons: all ones or zeros
+typedef int64_t l4 __attribute__((vector_size(32)));  // edge values
 
 template <class V, class T>
 inline V load(const T* p) {
@@ -42,6 +43,18 @@ using Lane = std::remove_cvref_t<decltype(std::declval<V>()[0])>;
 template <class V>
 inline V splat(Lane<V> s) {
   return s - V{};
+}
+
+// Bit i set when lane i is negative.
+inline unsigned signBits(l4 v) {
+#if defined(__AVX__)
+  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(v)));
+#else
+  unsigned m = 0;
+  for (int i = 0; i < 4; ++i)
+    m |= static_cast<unsigned>(v[i] < 0) << i;
+  return m;
+#endif
 }
 
 // Lane-wise select by an all-ones / all-zeros mask.

@@ -15,8 +15,7 @@ Texture Texture::tex1D(const ColorSurface& s) {
   Texture t;
   t.kind_ = TextureKind::Tex1D;
   t.width_ = s.width(), t.height_ = 1;
-  t.faces_[0] = &s;
-  if (s.format() == ColorFormat::R32F) t.r32f_ = s.row(0);
+  t.setFaces({&s});
   return t;
 }
 
@@ -24,8 +23,7 @@ Texture Texture::tex2D(const ColorSurface& s) {
   Texture t;
   t.kind_ = TextureKind::Tex2D;
   t.width_ = s.width(), t.height_ = s.height();
-  t.faces_[0] = &s;
-  if (s.format() == ColorFormat::R32F) t.r32f_ = s.row(0);
+  t.setFaces({&s});
   return t;
 }
 
@@ -63,8 +61,33 @@ Texture Texture::cube(const std::array<const ColorSurface*, 6>& faces) {
   Texture t;
   t.kind_ = TextureKind::Cube;
   t.width_ = t.height_ = faces[0]->width();
-  t.faces_ = faces;
+  t.setFaces(faces);
   return t;
+}
+
+void Texture::setFaces(const std::array<const ColorSurface*, 6>& faces) {
+  faces_ = faces;
+  switch (faces[0]->format()) {
+    case ColorFormat::R32F:
+      fast_ = FastFormat::R32F;
+      break;
+    case ColorFormat::RGBA32F:
+      fast_ = FastFormat::RGBA32F;
+      break;
+    case ColorFormat::RGBA16F:
+      fast_ = FastFormat::RGBA16F;
+      break;
+    case ColorFormat::RGBA8_UNORM:
+      fast_ = FastFormat::RGBA8;
+      break;
+    case ColorFormat::R16_UNORM:
+      fast_ = FastFormat::R16;
+      break;
+    default:
+      fast_ = FastFormat::None;
+      return;
+  }
+  texel_bytes_ = static_cast<uint8_t>(bytesPerPixel(faces[0]->format()));
 }
 
 bool Texture::reads(const void* surface) const {

@@ -14,6 +14,7 @@
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
+#include "raster/convert.hpp"
 #include "raster/precision_model.hpp"
 #include "raster/surface.hpp"
 
@@ -48,26 +49,28 @@ class Texture {
   bool reads(const void* surface) const;
 
   // Texel (i, j) of a face, decoded (texel.hpp; UNORM by division); outside
-  // the image: (0, 0, 0, 0). An R32F face-0 texel is read here, inline: it
-  // is every shading pass's V fetch, where the general decode's calls and
-  // format switch were a third of the pass (bench/README.md, frame/shade).
+  // the image: (0, 0, 0, 0). The formats the techniques sample per fragment
+  // (R32F V and totals, RGBA16F and RGBA32F positions, RGBA8 tables and packed targets,
+  // R16 angle cubes) are decoded here, inline, by the same rule as
+  // decodeTexel: the general decode's calls and per-channel format switch
+  // were a third of the shading pass and 8% of ssv03's wedge halves
+  // (bench/README.md).
   glm::vec4 fetch(int i, int j, int face = 0) const {
-    if (r32f_ != nullptr && face == 0 && static_cast<unsigned>(i) < static_cast<unsigned>(width_) &&
+    if (fast_ != FastFormat::None && static_cast<unsigned>(face) < faces_.size() &&
+        static_cast<unsigned>(i) < static_cast<unsigned>(width_) &&
         static_cast<unsigned>(j) < static_cast<unsigned>(height_)) {
-      float v = 0.0f;
-      std::memcpy(&v, r32f_ + 4 * (static_cast<size_t>(j) * static_cast<size_t>(width_) + i), 4);
-      return {v, 0.0f, 0.0f, 1.0f};
+      return decodeFast(fast_, texelBytes(i, j, face));
     }
     return fetchDecoded(i, j, face);
   }
   // Texels i .. i + n - 1 of row j of an R32F face 0, when they all lie in
   // the image: their bytes as stored, 4 a texel (what fetch reads); else nullptr.
   const uint8_t* r32fSpan(int i, int j, int n) const {
-    if (r32f_ == nullptr || i < 0 || n < 0 || i > width_ - n ||
+    if (fast_ != FastFormat::R32F || i < 0 || n < 0 || i > width_ - n ||
         static_cast<unsigned>(j) >= static_cast<unsigned>(height_)) {
       return nullptr;
     }
-    return r32f_ + 4 * (static_cast<size_t>(j) * static_cast<size_t>(width_) + i);
+    return texelBytes(i, j, 0);
   }
   // The same with UNORM texels decoded by the model's rule (what sampling does).
   glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const;
@@ -81,9 +84,55 @@ class Texture {
   int width_ = 0, height_ = 0;
   std::array<const ColorSurface*, 6> faces_{};
   const DepthStencilSurface* depth_ = nullptr;
-  bool stencil_ = false;           // depth_'s stencil plane rather than its depth
-  const uint8_t* r32f_ = nullptr;  // face 0's bytes when it is R32F (rows of width_ floats)
+  // The formats fetch decodes inline; None: every other format, and depth
+  // and stencil textures.
+  enum class FastFormat : uint8_t { None, R32F, RGBA32F, RGBA16F, RGBA8, R16 };
+  bool stencil_ = false;  // depth_'s stencil plane rather than its depth
+  FastFormat fast_ = FastFormat::None;
+  uint8_t texel_bytes_ = 0;  // fast_'s bytes a texel
 
+  void setFaces(const std::array<const ColorSurface*, 6>& faces);
+  // The surface is read through faces_ at each fetch, not through a pointer
+  // kept at construction: a pass may assign a new surface to the object a
+  // texture views.
+  const uint8_t* texelBytes(int i, int j, int face) const {
+    const ColorSurface* s = faces_[face];
+    return s == nullptr ? nullptr
+                        : s->row(j) + static_cast<size_t>(texel_bytes_) * static_cast<size_t>(i);
+  }
+  // A texel of a fast format (p non-null) by decodeTexel's rule with UNORM
+  // by division; p null (a missing face): (0, 0, 0, 0).
+  static glm::vec4 decodeFast(FastFormat f, const uint8_t* p) {
+    if (p == nullptr) return glm::vec4(0.0f);
+    switch (f) {
+      case FastFormat::R32F: {
+        float v = 0.0f;
+        std::memcpy(&v, p, 4);
+        return {v, 0.0f, 0.0f, 1.0f};
+      }
+      case FastFormat::RGBA32F: {
+        std::array<float, 4> v{};
+        std::memcpy(v.data(), p, 16);
+        return {v[0], v[1], v[2], v[3]};
+      }
+      case FastFormat::RGBA16F: {
+        std::array<uint16_t, 4> h{};
+        std::memcpy(h.data(), p, 8);
+        return {floatFromHalf(h[0]), floatFromHalf(h[1]), floatFromHalf(h[2]), floatFromHalf(h[3])};
+      }
+      case FastFormat::RGBA8:
+        return {static_cast<float>(p[0]) / 255.0f, static_cast<float>(p[1]) / 255.0f,
+                static_cast<float>(p[2]) / 255.0f, static_cast<float>(p[3]) / 255.0f};
+      case FastFormat::R16: {
+        uint16_t v = 0;
+        std::memcpy(&v, p, 2);
+        return {static_cast<float>(v) / 65535.0f, 0.0f, 0.0f, 1.0f};
+      }
+      case FastFormat::None:
+        break;
+    }
+    return glm::vec4(0.0f);
+  }
   glm::vec4 fetchDecoded(int i, int j, int face) const;
 };
 

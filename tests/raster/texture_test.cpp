@@ -7,8 +7,11 @@
 #include <bit>
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <vector>
 
 #include "raster/convert.hpp"
+#include "raster/texel.hpp"
 #include "raster/texture.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
 
@@ -259,6 +262,118 @@ TEST(Texture, R32fFetchIsTheStoredBitsAndOutsideIsZero) {
       EXPECT_EQ(tex.fetch(i, j, face), glm::vec4(0.0f)) << i << "," << j << " face " << face;
     }
   }
+}
+
+}  // namespace
+
+namespace {
+
+uint32_t bits(float v) {
+  return std::bit_cast<uint32_t>(v);
+}
+
+void expectFetchIsTheGeneralDecode(const raster::Texture& tex, const raster::ColorSurface& s,
+                                   int face) {
+  for (int j = 0; j < s.height(); ++j) {
+    for (int i = 0; i < s.width(); ++i) {
+      const glm::vec4 fast = tex.fetch(i, j, face);
+      const glm::vec4 general = raster::decodeTexel(
+          s.format(), s.row(j) + static_cast<size_t>(i) * raster::bytesPerPixel(s.format()));
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(bits(fast[c]), bits(general[c]))
+            << i << "," << j << " face " << face << " c" << c;
+    }
+  }
+}
+
+// Every fast format's inline fetch gives decodeTexel's bits for every stored
+// value (all 256 bytes in each RGBA8 channel, all 65536 R16 values, float
+// NaN payloads, -0 and denormals), the hand-computed quotients at the UNORM
+// edges, every half (denormals, -0, infinities, NaN payloads), and each
+// cube face its own texels.
+TEST(Texture, InlineFetchOfEveryFastFormatIsTheGeneralDecode) {
+  raster::ColorSurface rgba8(256, 1, raster::ColorFormat::RGBA8_UNORM);
+  for (int i = 0; i < 256; ++i) {
+    for (int c = 0; c < 4; ++c)
+      rgba8.row(0)[4 * i + c] = static_cast<uint8_t>(i + 64 * c);
+  }
+  const raster::Texture t8 = raster::Texture::tex2D(rgba8);
+  expectFetchIsTheGeneralDecode(t8, rgba8, 0);
+  EXPECT_EQ(bits(t8.fetch(1, 0).r), 0x3b808081u);    // 1 / 255
+  EXPECT_EQ(bits(t8.fetch(128, 0).r), 0x3f008081u);  // 128 / 255
+  EXPECT_EQ(bits(t8.fetch(254, 0).r), 0x3f7efeffu);  // 254 / 255
+  EXPECT_EQ(t8.fetch(255, 0).r, 1.0f);
+  EXPECT_EQ(t8.fetch(0, 0).r, 0.0f);
+
+  raster::ColorSurface r16(256, 256, raster::ColorFormat::R16_UNORM);
+  for (int v = 0; v < 65536; ++v) {
+    const auto u = static_cast<uint16_t>(v);
+    std::memcpy(r16.row(v / 256) + 2 * (v % 256), &u, 2);
+  }
+  const raster::Texture t16 = raster::Texture::tex2D(r16);
+  expectFetchIsTheGeneralDecode(t16, r16, 0);
+  EXPECT_EQ(bits(t16.fetch(1, 0).r), 0x37800080u);      // 1 / 65535
+  EXPECT_EQ(bits(t16.fetch(0, 128).r), 0x3f000080u);    // 32768 / 65535
+  EXPECT_EQ(bits(t16.fetch(254, 255).r), 0x3f7fff00u);  // 65534 / 65535
+  EXPECT_EQ(t16.fetch(255, 255), glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
+
+  raster::ColorSurface rgba32(2, 2, raster::ColorFormat::RGBA32F);
+  const float specials[16] = {-0.0f,
+                              std::bit_cast<float>(0x7fc12345u),
+                              std::bit_cast<float>(0x00000001u),
+                              -1e38f,
+                              1.0f,
+                              2.0f,
+                              3.0f,
+                              std::bit_cast<float>(0xffc00001u),
+                              0.5f,
+                              -0.25f,
+                              1e-40f,
+                              7.0f,
+                              std::numeric_limits<float>::infinity(),
+                              0.0f,
+                              -3.0f,
+                              1e30f};
+  std::memcpy(rgba32.row(0), specials, sizeof specials);
+  const raster::Texture t32 = raster::Texture::tex2D(rgba32);
+  expectFetchIsTheGeneralDecode(t32, rgba32, 0);
+  EXPECT_EQ(bits(t32.fetch(0, 0).g), 0x7fc12345u);
+  EXPECT_EQ(bits(t32.fetch(1, 0).a), 0xffc00001u);
+
+  raster::ColorSurface rgba16f(128, 128, raster::ColorFormat::RGBA16F);  // every half, once
+  for (int v = 0; v < 65536; ++v) {
+    const auto h = static_cast<uint16_t>(v);
+    std::memcpy(rgba16f.row(v / 512) + 2 * (v % 512), &h, 2);
+  }
+  const raster::Texture t16f = raster::Texture::tex2D(rgba16f);
+  expectFetchIsTheGeneralDecode(t16f, rgba16f, 0);
+  EXPECT_EQ(bits(t16f.fetch(0, 0).g), 0x33800000u);     // half 0x0001: 2^-24
+  EXPECT_EQ(bits(t16f.fetch(0, 0).r), 0x00000000u);     // half 0x0000
+  EXPECT_EQ(bits(t16f.fetch(0, 64).r), 0x80000000u);    // half 0x8000: -0
+  EXPECT_EQ(bits(t16f.fetch(127, 61).a), 0x477fe000u);  // half 0x7bff: 65504
+  EXPECT_EQ(bits(t16f.fetch(0, 62).r), 0x7f800000u);    // half 0x7c00: +inf
+  EXPECT_EQ(bits(t16f.fetch(0, 62).g), 0x7f802000u);    // half 0x7c01: a signalling NaN, kept
+
+  // The cube: face f's texels hold f, so a fetch that read face 0 for
+  // every face would fail.
+  std::vector<raster::ColorSurface> faces;
+  for (int f = 0; f < 6; ++f) {
+    faces.emplace_back(2, 2, raster::ColorFormat::R16_UNORM);
+    const uint16_t v[4] = {static_cast<uint16_t>(f), static_cast<uint16_t>(100 + f),
+                           static_cast<uint16_t>(200 + f), 65535};
+    std::memcpy(faces.back().row(0), v, sizeof v);
+  }
+  const raster::Texture cube =
+      raster::Texture::cube({&faces[0], &faces[1], &faces[2], &faces[3], &faces[4], &faces[5]});
+  for (int f = 0; f < 6; ++f)
+    expectFetchIsTheGeneralDecode(cube, faces[f], f);
+  EXPECT_EQ(bits(cube.fetch(0, 0, 5).r), bits(5.0f / 65535.0f));
+  for (const auto [i, j, face] : {std::array{-1, 0, 0}, std::array{2, 0, 3}, std::array{0, 2, 5},
+                                  std::array{0, 0, 6}, std::array{0, 0, -1}}) {
+    EXPECT_EQ(cube.fetch(i, j, face), glm::vec4(0.0f)) << i << "," << j << " face " << face;
+  }
+  EXPECT_EQ(t8.fetch(0, 0, 1), glm::vec4(0.0f));  // a 2D texture has no face 1
+  EXPECT_EQ(t8.fetch(256, 0), glm::vec4(0.0f));
 }
 
 }  // namespace
