@@ -364,6 +364,21 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
   }
 }
 
+// RGBA16F written without blending: each channel's halfFromFloat under the
+// model's rounding, as encodeChannel, without its per-channel format lookup
+// (the receiver positions of ssv03 and the maps of ssoc07 and flood04).
+void rgba16fWriteKernel(const TargetContext& t, int ox, int oy, uint64_t mask,
+                        const glm::vec4* color) {
+  ColorSurface& s = *t.surface;
+  const HalfRounding rounding = t.model.half_rounding;
+  forEachSample(mask, ox, oy, [&](int bit, int x, int y) {
+    const std::array<uint16_t, 4> h = {
+        halfFromFloat(color[bit].r, rounding), halfFromFloat(color[bit].g, rounding),
+        halfFromFloat(color[bit].b, rounding), halfFromFloat(color[bit].a, rounding)};
+    std::memcpy(s.row(y) + 8 * static_cast<size_t>(x), h.data(), 8);
+  });
+}
+
 }  // namespace
 
 void writeTargetBlock(const TargetContext& t, int ox, int oy, uint64_t mask, const glm::vec4* color,
@@ -384,6 +399,10 @@ void writeTargetBlock(const TargetContext& t, int ox, int oy, uint64_t mask, con
         return;
       case ColorFormat::RGBA8_UNORM:
         rgba8Kernel(t, ox, oy, mask, color, additive);
+        return;
+      case ColorFormat::RGBA16F:
+        if (additive) break;
+        rgba16fWriteKernel(t, ox, oy, mask, color);
         return;
       default:
         break;

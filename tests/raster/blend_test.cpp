@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "raster/blend.hpp"
+#include "raster/blend_probe.hpp"
 #include "raster/convert.hpp"
 #include "raster/texel.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
@@ -555,6 +556,52 @@ TEST(Blend, MultipleRenderTargetsEachWithItsFormatAndState) {
   EXPECT_EQ(a.row(5)[22], 255);
   EXPECT_EQ(b.texel(5, 5), glm::vec4(2.5f));
   EXPECT_EQ(c.texel(5, 5).r, 3.0f);
+}
+
+}  // namespace
+
+namespace {
+
+// A plain write to RGBA16F (its own kernel) is each channel's halfFromFloat
+// under the model's rounding: the hand-computed halves at the rounding
+// edges, for both rules.
+TEST(Blend, PlainRgba16fWritesRoundEachChannelByTheModelsRule) {
+  struct Case {
+    float v;
+    uint16_t nearest_even, toward_zero;
+  };
+  const Case cases[] = {
+      {1.0f, 0x3c00, 0x3c00},
+      {-0.0f, 0x8000, 0x8000},
+      {65520.0f, 0x7c00, 0x7bff},                           // the tie above 65504: even is infinity
+      {0x1p-25f, 0x0000, 0x0000},                           // half the least denormal: tie to 0
+      {0x1.8p-25f, 0x0001, 0x0000},                         // three quarters of it
+      {1.0f + 0x1p-11f, 0x3c00, 0x3c00},                    // a tie between 1 and 1 + 2^-10
+      {1.0f + 0x1.8p-11f, 0x3c01, 0x3c00},                  // above the tie
+      {std::bit_cast<float>(0x7fc12345u), 0x7e09, 0x7e09},  // NaN: quiet, top payload
+      {std::numeric_limits<float>::infinity(), 0x7c00, 0x7c00},
+  };
+  for (const raster::HalfRounding rounding :
+       {raster::HalfRounding::NearestEven, raster::HalfRounding::TowardZeroSaturate}) {
+    raster::PrecisionModel model = raster::referenceModel();
+    model.half_rounding = rounding;
+    raster::BlendProbe probe(ColorFormat::RGBA16F, 9, 1, model);
+    for (int x = 0; x < 9; ++x) {
+      const float v = cases[x].v;
+      probe.blend(x, 0, glm::vec4(v, -v, 2.0f * v, 1.0f));
+    }
+    for (int x = 0; x < 9; ++x) {
+      const Case& c = cases[x];
+      uint16_t h[4];
+      std::memcpy(h, probe.texelBytes(x, 0), 8);
+      const uint16_t want =
+          rounding == raster::HalfRounding::NearestEven ? c.nearest_even : c.toward_zero;
+      EXPECT_EQ(h[0], want) << x;
+      EXPECT_EQ(h[1], want ^ 0x8000) << x;  // -v
+      EXPECT_EQ(h[2], raster::halfFromFloat(2.0f * c.v, rounding)) << x;
+      EXPECT_EQ(h[3], 0x3c00) << x;
+    }
+  }
 }
 
 }  // namespace
