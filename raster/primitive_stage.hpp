@@ -6,7 +6,6 @@
 
 #include <cstdint>
 #include <span>
-#include <vector>
 
 #include "raster/bin.hpp"
 #include "raster/clip.hpp"

@@ -6,7 +6,6 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
 
 #include "raster/depth_stencil.hpp"
 #include "raster/plane_memory.hpp"

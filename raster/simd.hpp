@@ -45,15 +45,20 @@ inline V splat(Lane<V> s) {
   return s - V{};
 }
 
-// Bit i set when lane i is negative.
+// Bit i set when lane i is negative: the portable form of a movemask (a
+// comparison's all-ones lanes are negative).
+template <class V>
+inline unsigned signBitsByLane(V v) {
+  unsigned m = 0;
+  for (int i = 0; i < static_cast<int>(sizeof(V) / sizeof(v[0])); ++i)
+    m |= static_cast<unsigned>(v[i] < 0) << i;
+  return m;
+}
 inline unsigned signBits(l4 v) {
 #if defined(__AVX__)
   return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(v)));
 #else
-  unsigned m = 0;
-  for (int i = 0; i < 4; ++i)
-    m |= static_cast<unsigned>(v[i] < 0) << i;
-  return m;
+  return signBitsByLane(v);
 #endif
 }
 
@@ -99,10 +104,7 @@ inline unsigned bitsOf(i8 mask) {
 #if defined(__AVX__)
   return static_cast<unsigned>(_mm256_movemask_ps(reinterpret_cast<__m256>(mask)));
 #else
-  unsigned bits = 0;
-  for (int i = 0; i < 8; ++i)
-    bits |= (mask[i] != 0 ? 1u : 0u) << i;
-  return bits;
+  return signBitsByLane(mask);
 #endif
 }
 // The correctly rounded square root of every lane (IEEE, as sqrtss).

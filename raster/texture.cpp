@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <string>
+#include <utility>
 
 #include "raster/error.hpp"
 #include "raster/texel.hpp"
@@ -66,28 +67,18 @@ Texture Texture::cube(const std::array<const ColorSurface*, 6>& faces) {
 }
 
 void Texture::setFaces(const std::array<const ColorSurface*, 6>& faces) {
+  constexpr std::pair<ColorFormat, FastFormat> kFast[] = {
+      {ColorFormat::R32F, FastFormat::R32F},
+      {ColorFormat::RGBA32F, FastFormat::RGBA32F},
+      {ColorFormat::RGBA16F, FastFormat::RGBA16F},
+      {ColorFormat::RGBA8_UNORM, FastFormat::RGBA8},
+      {ColorFormat::R16_UNORM, FastFormat::R16}};
   faces_ = faces;
-  switch (faces[0]->format()) {
-    case ColorFormat::R32F:
-      fast_ = FastFormat::R32F;
-      break;
-    case ColorFormat::RGBA32F:
-      fast_ = FastFormat::RGBA32F;
-      break;
-    case ColorFormat::RGBA16F:
-      fast_ = FastFormat::RGBA16F;
-      break;
-    case ColorFormat::RGBA8_UNORM:
-      fast_ = FastFormat::RGBA8;
-      break;
-    case ColorFormat::R16_UNORM:
-      fast_ = FastFormat::R16;
-      break;
-    default:
-      fast_ = FastFormat::None;
-      return;
+  const ColorFormat format = faces[0]->format();
+  for (const auto& [color_format, fast] : kFast) {
+    if (color_format == format) fast_ = fast;
   }
-  texel_bytes_ = static_cast<uint8_t>(bytesPerPixel(faces[0]->format()));
+  texel_bytes_ = static_cast<uint8_t>(bytesPerPixel(format));
 }
 
 bool Texture::reads(const void* surface) const {

@@ -15,7 +15,6 @@
 #include <cstdint>
 #include <type_traits>
 
-#include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "raster/convert.hpp"
@@ -374,6 +375,27 @@ TEST(Texture, InlineFetchOfEveryFastFormatIsTheGeneralDecode) {
   }
   EXPECT_EQ(t8.fetch(0, 0, 1), glm::vec4(0.0f));  // a 2D texture has no face 1
   EXPECT_EQ(t8.fetch(256, 0), glm::vec4(0.0f));
+}
+
+}  // namespace
+
+namespace {
+
+// A texture reads the surface object it views as it is at the fetch: a pass
+// that assigns a new surface of the same size and format to that object is
+// read, not the bytes the texture saw when it was made.
+TEST(Texture, FetchReadsTheViewedSurfaceAsItIsNow) {
+  for (const raster::ColorFormat f : {raster::ColorFormat::RGBA8_UNORM,
+                                      raster::ColorFormat::RGBA16F, raster::ColorFormat::R32F}) {
+    raster::ColorSurface s(4, 4, f);
+    s.clearColor(glm::vec4(0.25f));
+    const raster::Texture tex = raster::Texture::tex2D(s);
+    EXPECT_EQ(tex.fetch(3, 3).r, s.texel(3, 3).r);
+    raster::ColorSurface replacement(4, 4, f);
+    replacement.clearColor(glm::vec4(1.0f));
+    s = std::move(replacement);
+    EXPECT_EQ(tex.fetch(3, 3).r, 1.0f) << static_cast<int>(f);
+  }
 }
 
 }  // namespace
