@@ -17,10 +17,12 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/device.hpp"
 #include "raster/plane_memory.hpp"
+#include "raster/texture.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/lighting.hpp"
 #include "tests/support/osmesa_peer.hpp"
@@ -310,6 +312,94 @@ void llvmpipeShade(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
 }
 
+// --- frame/resolve_textured: a receiver pass sampling two textures: a
+// perspective-correct texture coordinate over the same quad, two 512 x 512
+// RGBA8 textures (a light and an albedo) sampled bilinearly, clamped to edge,
+// magnified 2x, their product written to RGBA8. llvmpipe runs the GLSL
+// program of the same arithmetic (its own filter rounding). Items are
+// fragments.
+
+constexpr int kTextureSize = 512;
+
+std::vector<uint8_t> resolveTexels(int seed) {
+  std::vector<uint8_t> t(static_cast<size_t>(kTextureSize) * kTextureSize * 4);
+  for (size_t i = 0; i < t.size(); ++i)
+    t[i] = static_cast<uint8_t>((i * (37 + 2 * seed) + (i >> 11) * 11 + seed * 101) % 256);
+  return t;
+}
+
+struct ResolveTextured {
+  static constexpr raster::FragmentTraits traits{.varyings = 8, .color_targets = 1};
+  const raster::Texture* light = nullptr;
+  const raster::Texture* albedo = nullptr;
+  void operator()(const raster::FragmentInput<8>& in, raster::FragmentOutput<1>& out) const {
+    const raster::SamplerState bilinear{raster::Filter::Bilinear};
+    const float s = in.varyings[6], t = in.varyings[7];
+    out.color[0] = raster::sample(*light, bilinear, *in.model, s, t) *
+                   raster::sample(*albedo, bilinear, *in.model, s, t);
+  }
+};
+
+constexpr const char* kResolveTexturedGlsl = R"(#version 120
+uniform sampler2D light_tex;
+uniform sampler2D albedo_tex;
+void main() {
+  vec2 uv = gl_TexCoord[0].xy;
+  gl_FragColor = texture2D(light_tex, uv) * texture2D(albedo_tex, uv);
+}
+)";
+
+void penumbraResolveTextured(benchmark::State& state) {
+  static const ShadeQuad quad;
+  raster::Device d({.threads = static_cast<int>(state.range(0))});
+  std::vector<raster::ColorSurface> textures;
+  for (int k = 0; k < 2; ++k) {
+    textures.emplace_back(kTextureSize, kTextureSize, raster::ColorFormat::RGBA8_UNORM);
+    const std::vector<uint8_t> texels = resolveTexels(k);
+    for (int y = 0; y < kTextureSize; ++y)
+      std::memcpy(textures[k].row(y), texels.data() + static_cast<size_t>(y) * kTextureSize * 4,
+                  kTextureSize * 4);
+  }
+  const raster::Texture light = raster::Texture::tex2D(textures[0]);
+  const raster::Texture albedo = raster::Texture::tex2D(textures[1]);
+  raster::ColorSurface out(kSize, kSize, raster::ColorFormat::RGBA8_UNORM);
+  raster::Framebuffer fb;
+  fb.color[0] = &out;
+  const raster::PipelineState s;
+  const ResolveTextured fs{&light, &albedo};
+  for (auto _ : state) {
+    d.draw(fb, s, std::span<const shaders::LitVertex>(quad.vertices),
+           std::span<const uint32_t>(quad.indices), shaders::LitVertexProgram{}, fs);
+  }
+  const uint8_t* mid = out.row(kSize / 2);
+  if (std::all_of(mid, mid + 4 * kSize, [](uint8_t b) { return b == 0; }))
+    state.SkipWithError("the quad was not drawn");
+  state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
+}
+
+void llvmpipeResolveTextured(benchmark::State& state) {
+  static const ShadeQuad quad;
+  peer::OsMesaPeer gl(kSize, kSize);
+  gl.useFragmentProgram(kResolveTexturedGlsl);
+  for (int k = 0; k < 2; ++k) {
+    const std::vector<uint8_t> texels = resolveTexels(k);
+    gl.useTexture(kTextureSize, kTextureSize, std::span<const uint8_t>(texels), true, k);
+  }
+  gl.setSampler("light_tex", 0);
+  gl.setSampler("albedo_tex", 1);
+  std::vector<glm::vec4> uv;
+  for (const shaders::LitVertex& v : quad.vertices)
+    uv.emplace_back(v.uv, 0.0f, 1.0f);
+  const raster::PipelineState s;
+  for (auto _ : state) {
+    gl.draw(s, quad.clip, {}, quad.indices, uv);
+    gl.finish();
+  }
+  const std::vector<uint8_t> px = gl.readColor();
+  if (*std::max_element(px.begin(), px.end()) == 0) state.SkipWithError("llvmpipe drew nothing");
+  state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
+}
+
 // --- memory/first_touch: what a frame pays for memory it touches for the
 // first time (64 MiB mapped, written once, unmapped), on 4 KiB pages and on
 // 2 MiB pages (MADV_HUGEPAGE, as raster's planes are); items are bytes.
@@ -430,6 +520,7 @@ int main(int argc, char** argv) {
         t);
     ours("frame/prepass_bunny/penumbra", penumbraPrepass, t);
     ours("frame/shade_blinn_phong/penumbra", penumbraShade, t);
+    ours("frame/resolve_textured/penumbra", penumbraResolveTextured, t);
   }
   benchmark::RegisterBenchmark("memory/first_touch/4k_pages",
                                [](benchmark::State& s) { firstTouch(s, false); })
@@ -446,6 +537,7 @@ int main(int argc, char** argv) {
   peer("fill/mrt4_rgba32f_add", [](benchmark::State& s) { llvmpipeBlend(s, 4); });
   peer("frame/prepass_bunny", llvmpipePrepass);
   peer("frame/shade_blinn_phong", llvmpipeShade);
+  peer("frame/resolve_textured", llvmpipeResolveTextured);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -101,9 +101,9 @@ glm::vec4 Texture::fetchDecoded(int i, int j, int face) const {
   return faces_[face]->texel(i, j);
 }
 
-glm::vec4 Texture::fetch(int i, int j, int face, const PrecisionModel& model) const {
-  if (model.unorm_decode == UnormDecode::Divide || depth_ != nullptr || i < 0 || j < 0 ||
-      i >= width_ || j >= height_ || face < 0 || face >= (kind_ == TextureKind::Cube ? 6 : 1)) {
+glm::vec4 Texture::fetchByModel(int i, int j, int face, const PrecisionModel& model) const {
+  if (depth_ != nullptr || i < 0 || j < 0 || i >= width_ || j >= height_ || face < 0 ||
+      face >= (kind_ == TextureKind::Cube ? 6 : 1)) {
     return fetch(i, j, face);
   }
   const ColorSurface& s = *faces_[face];

@@ -16,6 +16,7 @@
 
 #include "raster/convert.hpp"
 #include "raster/precision_model.hpp"
+#include "raster/simd.hpp"
 #include "raster/surface.hpp"
 
 namespace raster {
@@ -73,7 +74,10 @@ class Texture {
     return texelBytes(i, j, 0);
   }
   // The same with UNORM texels decoded by the model's rule (what sampling does).
-  glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const;
+  glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const {
+    return model.unorm_decode == UnormDecode::Divide ? fetch(i, j, face)
+                                                     : fetchByModel(i, j, face, model);
+  }
   // An 8-bit UNORM colour texture (RGBA8, R8): the raw bytes of texel (i, j),
   // clamped into the image (the fixed-point filter reads them); else nullptr.
   const uint8_t* unorm8Texel(int i, int j, int face) const;
@@ -120,9 +124,12 @@ class Texture {
         std::memcpy(h.data(), p, 8);
         return {floatFromHalf(h[0]), floatFromHalf(h[1]), floatFromHalf(h[2]), floatFromHalf(h[3])};
       }
-      case FastFormat::RGBA8:
-        return {static_cast<float>(p[0]) / 255.0f, static_cast<float>(p[1]) / 255.0f,
-                static_cast<float>(p[2]) / 255.0f, static_cast<float>(p[3]) / 255.0f};
+      case FastFormat::RGBA8: {  // one vector division: each lane the scalar quotient
+        simd::b4 bytes;
+        std::memcpy(&bytes, p, 4);
+        const simd::f4 v = __builtin_convertvector(bytes, simd::f4) / simd::splat<simd::f4>(255.0f);
+        return {v[0], v[1], v[2], v[3]};
+      }
       case FastFormat::R16: {
         uint16_t v = 0;
         std::memcpy(&v, p, 2);
@@ -134,6 +141,7 @@ class Texture {
     return glm::vec4(0.0f);
   }
   glm::vec4 fetchDecoded(int i, int j, int face) const;
+  glm::vec4 fetchByModel(int i, int j, int face, const PrecisionModel& model) const;
 };
 
 // The fixed-point texel coordinate of the bilinear rule: u - 1/2 in units of

@@ -48,7 +48,7 @@ struct OsMesaPeer::Impl {
   OSMesaContext ctx = nullptr;
   std::vector<uint8_t> buffer;
   GLuint program = 0;
-  GLuint texture = 0;
+  GLuint textures[2] = {0, 0};  // units 0 and 1
 };
 
 namespace {
@@ -90,30 +90,40 @@ void OsMesaPeer::setUniform(const std::string& name, float value) {
   glUniform1f(at, value);
 }
 
-void OsMesaPeer::useTexture(int width, int height, std::span<const uint8_t> rgba8, bool bilinear) {
+void OsMesaPeer::setSampler(const std::string& name, int unit) {
+  const GLint at = glGetUniformLocation(impl_->program, name.c_str());
+  if (at < 0) throw std::runtime_error("OsMesaPeer: no uniform " + name);
+  glUniform1i(at, unit);
+}
+
+void OsMesaPeer::useTexture(int width, int height, std::span<const uint8_t> rgba8, bool bilinear,
+                            int unit) {
   if (rgba8.size() != static_cast<size_t>(width) * height * 4)
     throw std::runtime_error("OsMesaPeer: texel count does not match the texture's size");
-  uploadTexture(width, height, GL_RGBA8, GL_UNSIGNED_BYTE, rgba8.data(), bilinear);
+  uploadTexture(width, height, GL_RGBA8, GL_UNSIGNED_BYTE, rgba8.data(), bilinear, unit);
 }
 
-void OsMesaPeer::useTexture(int width, int height, std::span<const uint16_t> rgba16f,
-                            bool bilinear) {
+void OsMesaPeer::useTexture(int width, int height, std::span<const uint16_t> rgba16f, bool bilinear,
+                            int unit) {
   if (rgba16f.size() != static_cast<size_t>(width) * height * 4)
     throw std::runtime_error("OsMesaPeer: texel count does not match the texture's size");
-  uploadTexture(width, height, GL_RGBA16F, GL_HALF_FLOAT, rgba16f.data(), bilinear);
+  uploadTexture(width, height, GL_RGBA16F, GL_HALF_FLOAT, rgba16f.data(), bilinear, unit);
 }
 
-void OsMesaPeer::useTexture(int width, int height, std::span<const float> rgba32f, bool bilinear) {
+void OsMesaPeer::useTexture(int width, int height, std::span<const float> rgba32f, bool bilinear,
+                            int unit) {
   if (rgba32f.size() != static_cast<size_t>(width) * height * 4)
     throw std::runtime_error("OsMesaPeer: texel count does not match the texture's size");
-  uploadTexture(width, height, GL_RGBA32F, GL_FLOAT, rgba32f.data(), bilinear);
+  uploadTexture(width, height, GL_RGBA32F, GL_FLOAT, rgba32f.data(), bilinear, unit);
 }
 
 void OsMesaPeer::uploadTexture(int width, int height, unsigned internal_format, unsigned type,
-                               const void* texels, bool bilinear) {
-  if (impl_->texture == 0) glGenTextures(1, &impl_->texture);
-  glActiveTexture(GL_TEXTURE0);
-  glBindTexture(GL_TEXTURE_2D, impl_->texture);
+                               const void* texels, bool bilinear, int unit) {
+  if (unit < 0 || unit > 1) throw std::runtime_error("OsMesaPeer: texture unit is not 0 or 1");
+  GLuint& texture = impl_->textures[unit];
+  if (texture == 0) glGenTextures(1, &texture);
+  glActiveTexture(GL_TEXTURE0 + unit);
+  glBindTexture(GL_TEXTURE_2D, texture);
   glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
   glTexImage2D(GL_TEXTURE_2D, 0, static_cast<GLint>(internal_format), width, height, 0, GL_RGBA,
                type, texels);
@@ -123,6 +133,7 @@ void OsMesaPeer::uploadTexture(int width, int height, unsigned internal_format, 
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
   glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAX_LEVEL, 0);
+  glActiveTexture(GL_TEXTURE0);
   if (glGetError() != GL_NO_ERROR) throw std::runtime_error("OsMesaPeer: texture upload failed");
 }
 

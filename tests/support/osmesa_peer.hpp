@@ -68,13 +68,19 @@ class OsMesaPeer {
   // uniforms set by name.
   void useFragmentProgram(const std::string& glsl);
   void setUniform(const std::string& name, float value);
-  // A 2D texture on unit 0 (the programs' sampler uniforms default to it):
-  // one level, clamp to edge, nearest or bilinear, texel (i, j) at
-  // s = (i + 1/2) / width, t = (j + 1/2) / height as raster stores it
-  // (row 0 first). RGBA8 bytes, RGBA16F half codes, or RGBA32F floats.
-  void useTexture(int width, int height, std::span<const uint8_t> rgba8, bool bilinear);
-  void useTexture(int width, int height, std::span<const uint16_t> rgba16f, bool bilinear);
-  void useTexture(int width, int height, std::span<const float> rgba32f, bool bilinear);
+  // A 2D texture on unit 0 or 1 (the programs' sampler uniforms default to
+  // unit 0; setSampler points one at unit 1): one level, clamp to edge,
+  // nearest or bilinear, texel (i, j) at s = (i + 1/2) / width,
+  // t = (j + 1/2) / height as raster stores it (row 0 first). RGBA8 bytes,
+  // RGBA16F half codes, or RGBA32F floats.
+  void useTexture(int width, int height, std::span<const uint8_t> rgba8, bool bilinear,
+                  int unit = 0);
+  void useTexture(int width, int height, std::span<const uint16_t> rgba16f, bool bilinear,
+                  int unit = 0);
+  void useTexture(int width, int height, std::span<const float> rgba32f, bool bilinear,
+                  int unit = 0);
+  // The current program's sampler uniform `name` reads texture unit `unit`.
+  void setSampler(const std::string& name, int unit);
   std::vector<uint8_t> readColor() const;       // RGBA8, width*height*4
   std::vector<float> readColorFloat() const;    // RGBA32F, width*height*4
   std::vector<uint16_t> readColorHalf() const;  // a half target's codes, width*height*4
@@ -88,7 +94,7 @@ class OsMesaPeer {
   struct Impl;
   void attachFloatTargets(int count, unsigned internal_format);
   void uploadTexture(int width, int height, unsigned internal_format, unsigned type,
-                     const void* texels, bool bilinear);
+                     const void* texels, bool bilinear, int unit);
   std::unique_ptr<Impl> impl_;
   std::vector<glm::vec4> flipped_;
   int width_, height_;
