@@ -366,7 +366,7 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
 
 // RGBA16F written without blending: each channel's halfFromFloat under the
 // model's rounding, as encodeChannel, without its per-channel format lookup
-// (the receiver positions of ssv03 and the maps of ssoc07 and flood04).
+// (ssv03's receiver positions, the rgba16f options of ssoc07 and flood04).
 void rgba16fWriteKernel(const TargetContext& t, int ox, int oy, uint64_t mask,
                         const glm::vec4* color) {
   ColorSurface& s = *t.surface;

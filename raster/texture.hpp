@@ -54,7 +54,7 @@ class Texture {
   // (R32F V and totals, RGBA16F and RGBA32F positions, RGBA8 tables and packed targets,
   // R16 angle cubes) are decoded here, inline, by the same rule as
   // decodeTexel: the general decode's calls and per-channel format switch
-  // were a third of the shading pass and 8% of ssv03's wedge halves
+  // were a third of the shading pass and 8% of an ssv03 frame
   // (bench/README.md).
   glm::vec4 fetch(int i, int j, int face = 0) const {
     if (fast_ != FastFormat::None && static_cast<unsigned>(face) < faces_.size() &&
