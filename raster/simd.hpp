@@ -45,21 +45,20 @@ inline V splat(Lane<V> s) {
   return s - V{};
 }
 
-// Bit i set when lane i is negative: the portable form of a movemask (a
-// comparison's all-ones lanes are negative).
+// Bit i set when lane i is negative (a comparison's all-ones lanes are):
+// a movemask where AVX has one for the type, else lane by lane.
 template <class V>
-inline unsigned signBitsByLane(V v) {
+inline unsigned signBits(V v) {
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<V, l4>)
+    return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(v)));
+  if constexpr (std::is_same_v<V, i8>)
+    return static_cast<unsigned>(_mm256_movemask_ps(reinterpret_cast<__m256>(v)));
+#endif
   unsigned m = 0;
   for (int i = 0; i < static_cast<int>(sizeof(V) / sizeof(v[0])); ++i)
     m |= static_cast<unsigned>(v[i] < 0) << i;
   return m;
-}
-inline unsigned signBits(l4 v) {
-#if defined(__AVX__)
-  return static_cast<unsigned>(_mm256_movemask_pd(reinterpret_cast<__m256d>(v)));
-#else
-  return signBitsByLane(v);
-#endif
 }
 
 // Lane-wise select by an all-ones / all-zeros mask.
@@ -101,11 +100,7 @@ inline f8 select(i8 mask, f8 a, f8 b) {
 }
 // Bit i set when lane i of the mask is set.
 inline unsigned bitsOf(i8 mask) {
-#if defined(__AVX__)
-  return static_cast<unsigned>(_mm256_movemask_ps(reinterpret_cast<__m256>(mask)));
-#else
-  return signBitsByLane(mask);
-#endif
+  return signBits(mask);
 }
 // The correctly rounded square root of every lane (IEEE, as sqrtss).
 inline f8 sqrt(f8 v) {

@@ -119,8 +119,20 @@ struct Vec4 {
 template <class In>
 using LaneOf = std::remove_cvref_t<decltype(std::declval<In>().varyings[0])>;
 
-// Texel fetch at the sample's pixel (Texture::fetch), lane by lane; lanes
-// outside the mask read nothing and are 0.
+// The four channels of texel(k) for every lane k of the mask; lanes outside
+// it read nothing and are 0.
+template <class Texel>
+Vec4<f8> gatherLanes(unsigned mask, const Texel& texel) {
+  Vec4<f8> r{};
+  for (unsigned m = mask; m != 0; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    const glm::vec4 t = texel(k);
+    r.x[k] = t.x, r.y[k] = t.y, r.z[k] = t.z, r.w[k] = t.w;
+  }
+  return r;
+}
+
+// Texel fetch at the sample's pixel (Texture::fetch), lane by lane.
 template <int N>
 Vec4<float> fetchAtPixel(const raster::Texture& tex, const raster::FragmentInput<N>& in) {
   const glm::vec4 t = tex.fetch(in.x, in.y);
@@ -128,15 +140,9 @@ Vec4<float> fetchAtPixel(const raster::Texture& tex, const raster::FragmentInput
 }
 template <int N>
 Vec4<f8> fetchAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& in) {
-  Vec4<f8> r{};
-  for (unsigned m = in.mask; m != 0; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    const glm::vec4 t = tex.fetch(in.x + k, in.y);
-    r.x[k] = t.x, r.y[k] = t.y, r.z[k] = t.z, r.w[k] = t.w;
-  }
-  return r;
+  return gatherLanes(in.mask, [&](int k) { return tex.fetch(in.x + k, in.y); });
 }
-// The red channel alone (a V texture's fetch).
+// The red channel alone (a V texture's fetch): a full R32F row is one load.
 template <int N>
 float fetchRedAtPixel(const raster::Texture& tex, const raster::FragmentInput<N>& in) {
   return tex.fetch(in.x, in.y).r;
@@ -146,12 +152,7 @@ f8 fetchRedAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& i
   if (in.mask == 0xffu) {
     if (const uint8_t* row = tex.r32fSpan(in.x, in.y, 8)) return raster::simd::load<f8>(row);
   }
-  f8 r{};
-  for (unsigned m = in.mask; m != 0; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    r[k] = tex.fetch(in.x + k, in.y).r;
-  }
-  return r;
+  return fetchAtPixel(tex, in).x;
 }
 // raster::sample at (s, t), lane by lane.
 template <int N>
@@ -163,13 +164,8 @@ Vec4<float> sampleAt(const raster::Texture& tex, const raster::SamplerState& sam
 template <int N>
 Vec4<f8> sampleAt(const raster::Texture& tex, const raster::SamplerState& sampler,
                   const raster::FragmentLanes<N>& in, f8 s, f8 t) {
-  Vec4<f8> r{};
-  for (unsigned m = in.mask; m != 0; m &= m - 1) {
-    const int k = std::countr_zero(m);
-    const glm::vec4 c = raster::sample(tex, sampler, *in.model, s[k], t[k]);
-    r.x[k] = c.x, r.y[k] = c.y, r.z[k] = c.z, r.w[k] = c.w;
-  }
-  return r;
+  return gatherLanes(in.mask,
+                     [&](int k) { return raster::sample(tex, sampler, *in.model, s[k], t[k]); });
 }
 
 // Colour output t of either form.
