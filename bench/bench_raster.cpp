@@ -21,7 +21,9 @@
 
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/device.hpp"
+#include "raster/fragment_lanes.hpp"
 #include "raster/plane_memory.hpp"
+#include "raster/sample_lanes.hpp"
 #include "raster/texture.hpp"
 #include "shaders_cpp/basic.hpp"
 #include "shaders_cpp/lighting.hpp"
@@ -337,6 +339,14 @@ struct ResolveTextured {
     const float s = in.varyings[6], t = in.varyings[7];
     out.color[0] = raster::sample(*light, bilinear, *in.model, s, t) *
                    raster::sample(*albedo, bilinear, *in.model, s, t);
+  }
+  // The row form: each lane the product above (sampleLanes gives sample()'s bits).
+  void operator()(const raster::FragmentLanes<8>& in, raster::FragmentLanesOutput<1>& out) const {
+    const raster::SamplerState bilinear{raster::Filter::Bilinear};
+    const raster::simd::f8 s = in.varyings[6], t = in.varyings[7];
+    const raster::TexelLanes l = raster::sampleLanes(*light, bilinear, *in.model, s, t, in.mask);
+    const raster::TexelLanes a = raster::sampleLanes(*albedo, bilinear, *in.model, s, t, in.mask);
+    out.color[0] = {l.r * a.r, l.g * a.g, l.b * a.b, l.a * a.a};
   }
 };
 

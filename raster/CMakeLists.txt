@@ -9,6 +9,7 @@ add_library(penumbra_raster
   pixel_trace.cpp
   precision_model.cpp
   primitive_stage.cpp
+  sample_lanes.cpp
   setup_triangle.cpp
   state.cpp
   plane_memory.cpp

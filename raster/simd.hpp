@@ -98,6 +98,11 @@ inline u4 maxOf(u4 a, u4 b) {
 inline f8 select(i8 mask, f8 a, f8 b) {
   return reinterpret_cast<f8>((reinterpret_cast<i8>(a) & mask) | (reinterpret_cast<i8>(b) & ~mask));
 }
+// The mask of lanes whose bit is set in the low eight bits of m.
+inline i8 laneMask8(unsigned m) {
+  const i8 bits = {1, 2, 4, 8, 16, 32, 64, 128};
+  return (splat<i8>(static_cast<int32_t>(m)) & bits) != 0;
+}
 // Bit i set when lane i of the mask is set.
 inline unsigned bitsOf(i8 mask) {
   return signBits(mask);

@@ -82,6 +82,9 @@ class Texture {
   // clamped into the image (the fixed-point filter reads them); else nullptr.
   const uint8_t* unorm8Texel(int i, int j, int face) const;
   int channels() const;  // the format's channels (depth, stencil: 1)
+  // The colour surface a face views now; nullptr for depth and stencil
+  // textures (the row form of sampling reads the surface itself).
+  const ColorSurface* colorFace(int face) const { return faces_[face]; }
 
  private:
   TextureKind kind_ = TextureKind::Tex2D;

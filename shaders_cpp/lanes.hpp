@@ -17,6 +17,7 @@
 
 #include "raster/fragment.hpp"
 #include "raster/fragment_lanes.hpp"
+#include "raster/sample_lanes.hpp"
 #include "raster/simd.hpp"
 #include "raster/texture.hpp"
 
@@ -154,7 +155,7 @@ f8 fetchRedAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& i
   }
   return fetchAtPixel(tex, in).x;
 }
-// raster::sample at (s, t), lane by lane.
+// raster::sample at (s, t): the row form through raster::sampleLanes.
 template <int N>
 Vec4<float> sampleAt(const raster::Texture& tex, const raster::SamplerState& sampler,
                      const raster::FragmentInput<N>& in, float s, float t) {
@@ -164,8 +165,8 @@ Vec4<float> sampleAt(const raster::Texture& tex, const raster::SamplerState& sam
 template <int N>
 Vec4<f8> sampleAt(const raster::Texture& tex, const raster::SamplerState& sampler,
                   const raster::FragmentLanes<N>& in, f8 s, f8 t) {
-  return gatherLanes(in.mask,
-                     [&](int k) { return raster::sample(tex, sampler, *in.model, s[k], t[k]); });
+  const raster::TexelLanes c = raster::sampleLanes(tex, sampler, *in.model, s, t, in.mask);
+  return {c.r, c.g, c.b, c.a};
 }
 
 // Colour output t of either form.

@@ -20,6 +20,7 @@ add_executable(raster_tests
   raster/packing_test.cpp
   raster/pixel_trace_test.cpp
   raster/plane_memory_test.cpp
+  raster/sample_lanes_test.cpp
   raster/snapping_test.cpp
   raster/stencil_test.cpp
   raster/texture_test.cpp

@@ -1,0 +1,267 @@
+#include "raster/sample_lanes.hpp"
+
+#include <bit>
+#include <cstdint>
+#include <limits>
+
+#include "raster/convert.hpp"
+#include "raster/surface.hpp"
+
+namespace raster {
+
+namespace {
+
+using simd::d4;
+using simd::f8;
+using simd::i8;
+
+// Beyond 2^18 texels the fixed-point coordinate of up to 12 sub-texel bits
+// would pass 2^31, the vector form's integers.
+constexpr float kLaneCoordinateLimit = 262144.0f;
+
+// Every lane's bits as int32, for the all-ones masks comparisons give.
+i8 selectInt(i8 mask, i8 a, i8 b) {
+  return (a & mask) | (b & ~mask);
+}
+i8 clampInt(i8 v, int lo, int hi) {
+  const i8 l = simd::splat<i8>(lo), h = simd::splat<i8>(hi);
+  v = selectInt(v < l, l, v);
+  return selectInt(v > h, h, v);
+}
+
+// wrapIndex lane by lane (texture.cpp): clamp into [0, n), or i mod n.
+i8 wrapLanes(i8 i, int n, Wrap w) {
+  if (w == Wrap::ClampToEdge) return clampInt(i, 0, n - 1);
+  const i8 r = i % simd::splat<i8>(n);
+  return selectInt(r < 0, r + n, r);
+}
+
+// subtexelCoordinate(u, bits) of every lane, as int32: (u - 1/2) 2^bits in
+// double (exact, as there), rounded to nearest even by adding 1.5 x 2^52,
+// whose sum is an integer-spaced double whose low word is the rounded
+// value's two's complement for |value| < 2^31.
+i8 subtexelLanes(f8 u, int bits) {
+  const auto scale = static_cast<double>(int64_t{1} << bits);
+  constexpr double kRound = 6755399441055744.0;  // 1.5 x 2^52
+  const d4 lo = __builtin_convertvector(__builtin_shufflevector(u, u, 0, 1, 2, 3), d4);
+  const d4 hi = __builtin_convertvector(__builtin_shufflevector(u, u, 4, 5, 6, 7), d4);
+  const d4 rlo = (lo - 0.5) * scale + kRound, rhi = (hi - 0.5) * scale + kRound;
+  return __builtin_shufflevector(reinterpret_cast<i8>(rlo), reinterpret_cast<i8>(rhi), 0, 2, 4, 6,
+                                 8, 10, 12, 14);
+}
+
+// floor(u) of every lane as int32 (|u| below the lane limit).
+i8 floorLanes(f8 u) {
+  const i8 t = __builtin_convertvector(u, i8);  // toward zero
+  const f8 back = __builtin_convertvector(t, f8);
+  return selectInt(back > u, t - 1, t);
+}
+
+// Texel (x, y) of face 0 for every lane: x, y in the image.
+struct Texels {
+  f8 c[4];
+};
+
+i8 gather32(const uint8_t* base, i8 offsets) {
+#if defined(__AVX2__)
+  return reinterpret_cast<i8>(_mm256_i32gather_epi32(reinterpret_cast<const int*>(base),
+                                                     reinterpret_cast<__m256i>(offsets), 1));
+#else
+  i8 r;
+  for (int k = 0; k < 8; ++k)
+    std::memcpy(&r[k], base + offsets[k], 4);
+  return r;
+#endif
+}
+
+// fl(a b + c), one rounding (vfmadd where the ISA has it, else std::fma: the same bits).
+f8 fusedMultiplyAdd(f8 a, f8 b, f8 c) {
+#if defined(__FMA__)
+  return reinterpret_cast<f8>(_mm256_fmadd_ps(
+      reinterpret_cast<__m256>(a), reinterpret_cast<__m256>(b), reinterpret_cast<__m256>(c)));
+#else
+  f8 r;
+  for (int k = 0; k < 8; ++k)
+    r[k] = std::fma(a[k], b[k], c[k]);
+  return r;
+#endif
+}
+
+// floatFromUnorm(byte, 8, Divide), the correctly rounded byte / 255, as
+// fl(byte hi + fl(byte lo)) with hi + lo = 1/255 to 48 bits: the exact
+// quotient of a byte lies at least 2^-33 (relative) from a rounding midpoint
+// (1/255's bits repeat every 8, so no 25 bits after the 24th are all zero
+// or all one) and the sum is within 2^-47 of it, so the one rounding gives
+// the quotient. Two cheap operations where the quotient is a vdivps;
+// SampleLanes.TheByteDecodeIsTheQuotientForEveryByte checks all 256.
+f8 unorm8Divide(f8 byte) {
+  constexpr float kHi = 1.0f / 255.0f;
+  constexpr auto kLo = static_cast<float>(1.0 / 255.0 - static_cast<double>(kHi));
+  return fusedMultiplyAdd(byte, simd::splat<f8>(kHi), byte * simd::splat<f8>(kLo));
+}
+
+// A fetch of face 0 at lanes' texels, by format: inlined into the filter.
+struct Rgba8Texels {
+  const uint8_t* base;
+  int pitch;
+  bool divide;  // the model's unorm_decode
+  Texels operator()(i8 x, i8 y) const {
+    const i8 v = gather32(base, y * pitch + x * 4);
+    Texels t;
+    for (int c = 0; c < 4; ++c) {
+      const f8 byte = __builtin_convertvector((v >> (8 * c)) & 255, f8);
+      t.c[c] = divide ? unorm8Divide(byte) : byte * simd::splat<f8>(1.0f / 255.0f);
+    }
+    return t;
+  }
+};
+struct R32fTexels {
+  const uint8_t* base;
+  int pitch;
+  Texels operator()(i8 x, i8 y) const {
+    return {{reinterpret_cast<f8>(gather32(base, y * pitch + x * 4)), f8{}, f8{},
+             simd::splat<f8>(1.0f)}};
+  }
+};
+struct Rgba32fTexels {
+  const uint8_t* base;
+  int pitch;
+  Texels operator()(i8 x, i8 y) const {
+    const i8 offsets = y * pitch + x * 16;
+    Texels t;
+    for (int c = 0; c < 4; ++c)
+      t.c[c] = reinterpret_cast<f8>(gather32(base + 4 * c, offsets));
+    return t;
+  }
+};
+// Every other format: Texture::fetch, one texel at a time.
+struct FetchedTexels {
+  const Texture* tex;
+  const PrecisionModel* model;
+  Texels operator()(i8 x, i8 y) const {
+    Texels t;
+    for (int k = 0; k < 8; ++k) {
+      const glm::vec4 v = tex->fetch(x[k], y[k], 0, *model);
+      for (int c = 0; c < 4; ++c)
+        t.c[c][k] = v[c];
+    }
+    return t;
+  }
+};
+
+TexelLanes perLane(const Texture& tex, const SamplerState& sm, const PrecisionModel& m, f8 s, f8 t,
+                   unsigned mask) {
+  TexelLanes r;
+  r.per_lane = true;
+  for (unsigned live = mask; live != 0; live &= live - 1) {
+    const int k = std::countr_zero(live);
+    const glm::vec4 v = sample(tex, sm, m, s[k], t[k]);
+    r.r[k] = v.r, r.g[k] = v.g, r.b[k] = v.b, r.a[k] = v.a;
+  }
+  return r;
+}
+
+// sampleFace's choice of filter (texture.cpp), where it is WeightedSum or nearest.
+bool vectorFormApplies(const Texture& tex, const ColorSurface* face, const SamplerState& sm,
+                       const PrecisionModel& m) {
+  // A surface of another size assigned to the viewed object: the texture's
+  // size no longer bounds the surface's rows, so no gather is safe.
+  if (face == nullptr || face->width() != tex.width() || face->height() != tex.height())
+    return false;
+  if (tex.kind() != TextureKind::Tex2D && tex.kind() != TextureKind::Rectangle) return false;
+  if (static_cast<int64_t>(face->pitch()) * face->height() > std::numeric_limits<int32_t>::max())
+    return false;
+  if (sm.filter == Filter::Nearest) return true;
+  const bool unorm8 =
+      face->format() == ColorFormat::RGBA8_UNORM || face->format() == ColorFormat::R8_UNORM;
+  if (m.unorm8_filter == Unorm8Filter::FixedPoint8 && unorm8) return false;
+  return m.float_filter == FloatFilter::WeightedSum;
+}
+
+f8 weightedSum(const f8 (&tap)[4], const f8 (&w)[4]) {
+  return ((tap[0] * w[0] + tap[1] * w[1]) + tap[2] * w[2]) + tap[3] * w[3];
+}
+
+template <class Fetch>
+TexelLanes bilinearLanes(const Texture& tex, const SamplerState& sm, const PrecisionModel& m,
+                         const Fetch& fetch, f8 u, f8 v) {
+  const int bits = m.subtexel_bits;
+  const i8 cu = subtexelLanes(u, bits), cv = subtexelLanes(v, bits);
+  const i8 frac = simd::splat<i8>((1 << bits) - 1);
+  const f8 scale = simd::splat<f8>(1.0f / static_cast<float>(int64_t{1} << bits));
+  const f8 a = __builtin_convertvector(cu & frac, f8) * scale;
+  const f8 b = __builtin_convertvector(cv & frac, f8) * scale;
+  const f8 one = simd::splat<f8>(1.0f);
+  const f8 w[4] = {(one - a) * (one - b), a * (one - b), (one - a) * b, a * b};
+  const i8 i0 = cu >> bits, j0 = cv >> bits;
+  const i8 x0 = wrapLanes(i0, tex.width(), sm.wrap_s),
+           x1 = wrapLanes(i0 + 1, tex.width(), sm.wrap_s);
+  const i8 y0 = wrapLanes(j0, tex.height(), sm.wrap_t);
+  const i8 y1 = wrapLanes(j0 + 1, tex.height(), sm.wrap_t);
+  const Texels t00 = fetch(x0, y0), t10 = fetch(x1, y0), t01 = fetch(x0, y1), t11 = fetch(x1, y1);
+  f8 out[4];
+  for (int c = 0; c < 4; ++c)
+    out[c] = weightedSum({t00.c[c], t10.c[c], t01.c[c], t11.c[c]}, w);
+  return {out[0], out[1], out[2], out[3]};
+}
+
+template <class Fetch>
+TexelLanes nearestLanes(const Texture& tex, const SamplerState& sm, const Fetch& fetch, f8 u,
+                        f8 v) {
+  const i8 i = wrapLanes(floorLanes(u), tex.width(), sm.wrap_s);
+  const i8 j = wrapLanes(floorLanes(v), tex.height(), sm.wrap_t);
+  const Texels t = fetch(i, j);
+  return {t.c[0], t.c[1], t.c[2], t.c[3]};
+}
+
+template <class Fetch>
+TexelLanes filterLanes(const Texture& tex, const SamplerState& sm, const PrecisionModel& m,
+                       const Fetch& fetch, f8 u, f8 v) {
+  return sm.filter == Filter::Nearest ? nearestLanes(tex, sm, fetch, u, v)
+                                      : bilinearLanes(tex, sm, m, fetch, u, v);
+}
+
+// The filter with the face's format's fetch.
+TexelLanes filterFace(const Texture& tex, const ColorSurface& face, const SamplerState& sm,
+                      const PrecisionModel& m, f8 u, f8 v) {
+  const uint8_t* base = face.row(0);
+  switch (face.format()) {
+    case ColorFormat::RGBA8_UNORM:
+      return filterLanes(
+          tex, sm, m, Rgba8Texels{base, face.pitch(), m.unorm_decode == UnormDecode::Divide}, u, v);
+    case ColorFormat::R32F:
+      return filterLanes(tex, sm, m, R32fTexels{base, face.pitch()}, u, v);
+    case ColorFormat::RGBA32F:
+      return filterLanes(tex, sm, m, Rgba32fTexels{base, face.pitch()}, u, v);
+    default:
+      return filterLanes(tex, sm, m, FetchedTexels{&tex, &m}, u, v);
+  }
+}
+
+}  // namespace
+
+TexelLanes sampleLanes(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
+                       f8 s, f8 t, unsigned mask) {
+  const ColorSurface* face = tex.colorFace(0);
+  if (!vectorFormApplies(tex, face, sampler, model))
+    return perLane(tex, sampler, model, s, t, mask);
+  // Lanes outside the mask sample texel (0, 0) and are zeroed below.
+  const i8 live = simd::laneMask8(mask);
+  const f8 zero{};
+  const bool normalized = tex.kind() != TextureKind::Rectangle;
+  f8 u = simd::select(live, s, zero), v = simd::select(live, t, zero);
+  if (normalized) {
+    u = u * static_cast<float>(tex.width());
+    v = v * static_cast<float>(tex.height());
+  }
+  // NaN fails both comparisons, so it goes lane by lane too.
+  const f8 limit = simd::splat<f8>(kLaneCoordinateLimit);
+  if (simd::bitsOf((u < limit) & (u > -limit) & (v < limit) & (v > -limit)) != 0xffu)
+    return perLane(tex, sampler, model, s, t, mask);
+  TexelLanes r = filterFace(tex, *face, sampler, model, u, v);
+  r.r = simd::select(live, r.r, zero), r.g = simd::select(live, r.g, zero);
+  r.b = simd::select(live, r.b, zero), r.a = simd::select(live, r.a, zero);
+  return r;
+}
+
+}  // namespace raster

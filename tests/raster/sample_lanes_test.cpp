@@ -1,0 +1,232 @@
+// The row form of sampling (raster/sample_lanes.hpp): every lane is the bits
+// sample() gives for its coordinates, for every format, filter, wrap mode
+// and precision model, at the rounding ties of the fixed-point coordinate;
+// the vector form runs where it is meant to, and what it does not cover
+// goes lane by lane.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "raster/sample_lanes.hpp"
+#include "raster/texture.hpp"
+
+namespace {
+
+using raster::ColorFormat;
+using raster::Filter;
+using raster::SamplerState;
+using raster::TexelLanes;
+using raster::Wrap;
+using raster::simd::f8;
+
+raster::ColorSurface randomSurface(ColorFormat format, int w, int h, uint32_t seed) {
+  raster::ColorSurface s(w, h, format);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> value(-2.0f, 2.0f);
+  for (int y = 0; y < h; ++y) {
+    uint8_t* row = s.row(y);
+    if (format == ColorFormat::R32F || format == ColorFormat::RGBA32F) {
+      for (int i = 0; i < s.pitch() / 4; ++i) {
+        const float v = value(rng);
+        std::memcpy(row + 4 * i, &v, 4);
+      }
+    } else {
+      for (int i = 0; i < s.pitch(); ++i)
+        row[i] = static_cast<uint8_t>(rng() >> 24);
+    }
+  }
+  return s;
+}
+
+// Lane k of the row form against sample(): the same bits (NaN: both NaN).
+void expectLanesAreSample(const raster::Texture& tex, const SamplerState& sm,
+                          const raster::PrecisionModel& m, const f8& s, const f8& t, unsigned mask,
+                          const TexelLanes& r, const std::string& where) {
+  for (int k = 0; k < 8; ++k) {
+    const float got[4] = {r.r[k], r.g[k], r.b[k], r.a[k]};
+    if ((mask >> k & 1u) == 0) {
+      for (float g : got)
+        ASSERT_EQ(std::bit_cast<uint32_t>(g), 0u) << where << " lane " << k << " (not live)";
+      continue;
+    }
+    const glm::vec4 want = raster::sample(tex, sm, m, s[k], t[k]);
+    for (int c = 0; c < 4; ++c) {
+      if (std::isnan(want[c]) && std::isnan(got[c])) continue;
+      ASSERT_EQ(std::bit_cast<uint32_t>(got[c]), std::bit_cast<uint32_t>(want[c]))
+          << where << " lane " << k << " channel " << c << " at (" << s[k] << ", " << t[k] << ")";
+    }
+  }
+}
+
+TEST(SampleLanes, EveryLaneIsSampleForEveryFormatFilterWrapAndModel) {
+  const ColorFormat formats[] = {ColorFormat::RGBA8_UNORM, ColorFormat::R8_UNORM,
+                                 ColorFormat::R16_UNORM,   ColorFormat::R32F,
+                                 ColorFormat::RGBA32F,     ColorFormat::RGBA16F};
+  raster::PrecisionModel coarse = raster::referenceModel();
+  coarse.subtexel_bits = 0;
+  raster::PrecisionModel fine = raster::referenceModel();
+  fine.subtexel_bits = 12;
+  raster::PrecisionModel reciprocal = raster::referenceModel();
+  reciprocal.unorm_decode = raster::UnormDecode::TimesReciprocal;
+  const raster::PrecisionModel models[] = {raster::referenceModel(), raster::llvmpipeModel(),
+                                           coarse, fine, reciprocal};
+  std::mt19937 rng(19);
+  std::uniform_real_distribution<float> coord(-0.75f, 1.75f);
+  std::uniform_int_distribution<unsigned> masks(1, 255);
+  int vector_calls = 0;
+  for (const ColorFormat format : formats) {
+    const raster::ColorSurface surface =
+        randomSurface(format, 13, 7, static_cast<uint32_t>(format));
+    for (const bool rect : {false, true}) {
+      const raster::Texture tex =
+          rect ? raster::Texture::rectangle(surface) : raster::Texture::tex2D(surface);
+      for (const Filter filter : {Filter::Nearest, Filter::Bilinear}) {
+        for (const Wrap wrap : {Wrap::ClampToEdge, Wrap::Repeat}) {
+          const SamplerState sm{filter, wrap, rect ? Wrap::ClampToEdge : wrap};
+          for (const raster::PrecisionModel& m : models) {
+            for (int round = 0; round < 40; ++round) {
+              f8 s, t;
+              for (int k = 0; k < 8; ++k) {
+                s[k] = coord(rng) * (rect ? 13.0f : 1.0f);
+                t[k] = coord(rng) * (rect ? 7.0f : 1.0f);
+              }
+              const unsigned mask = round % 2 == 0 ? 0xffu : masks(rng);
+              const TexelLanes r = raster::sampleLanes(tex, sm, m, s, t, mask);
+              vector_calls += r.per_lane ? 0 : 1;
+              expectLanesAreSample(
+                  tex, sm, m, s, t, mask, r,
+                  std::string(raster::formatInfo(format).name) + (rect ? " rectangle" : " 2D"));
+            }
+          }
+        }
+      }
+    }
+  }
+  // Nearest runs in vectors under every model; bilinear under every model
+  // but llvmpipe's (FixedPoint8 and FusedLerp go lane by lane).
+  const int rounds = 6 * 2 * 2 * 40;  // formats x kinds x wraps x rounds
+  EXPECT_EQ(vector_calls, rounds * 5 + rounds * 4);
+}
+
+// A rectangle of R32F texels 0, 1 (one row): u - 1/2 is the weight of
+// texel 1 before rounding to 8 bits, so the ties of nearbyint are exact.
+TEST(SampleLanes, TheFixedPointCoordinateRoundsTiesToEvenAsSampleDoes) {
+  raster::ColorSurface surface(2, 1, ColorFormat::R32F);
+  const float texels[2] = {0.0f, 1.0f};
+  std::memcpy(surface.row(0), texels, 8);
+  const raster::Texture tex = raster::Texture::rectangle(surface);
+  const SamplerState lin{Filter::Bilinear};
+  const raster::PrecisionModel m = raster::referenceModel();
+  // (u - 1/2) 256 = 0.5, 1.5, 2.5, 3.5, 254.5, 2.4999, 2.5001, 0.
+  f8 s = {0.5f + 0.5f / 256,   0.5f + 1.5f / 256,    0.5f + 2.5f / 256,    0.5f + 3.5f / 256,
+          0.5f + 254.5f / 256, 0.5f + 2.4999f / 256, 0.5f + 2.5001f / 256, 0.5f};
+  const f8 t = raster::simd::splat<f8>(0.5f);
+  const TexelLanes r = raster::sampleLanes(tex, lin, m, s, t, 0xffu);
+  ASSERT_FALSE(r.per_lane);
+  const float want[8] = {0.0f, 2.0f, 2.0f, 4.0f, 254.0f, 2.0f, 3.0f, 0.0f};
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_EQ(r.r[k], want[k] / 256.0f) << "lane " << k;
+    EXPECT_EQ(r.r[k], raster::sample(tex, lin, m, s[k], t[k]).r) << "lane " << k;
+  }
+}
+
+// The vector decode of a byte (no division) against the quotient, for every
+// byte in every channel, under both decode rules.
+TEST(SampleLanes, TheByteDecodeIsTheQuotientForEveryByte) {
+  raster::ColorSurface surface(256, 1, ColorFormat::RGBA8_UNORM);
+  for (int i = 0; i < 256; ++i) {
+    for (int c = 0; c < 4; ++c)
+      surface.row(0)[4 * i + c] = static_cast<uint8_t>(i + 64 * c);
+  }
+  const raster::Texture tex = raster::Texture::rectangle(surface);
+  raster::PrecisionModel reciprocal = raster::referenceModel();
+  reciprocal.unorm_decode = raster::UnormDecode::TimesReciprocal;
+  for (const raster::PrecisionModel& m : {raster::referenceModel(), reciprocal}) {
+    const bool divide = m.unorm_decode == raster::UnormDecode::Divide;
+    for (int i0 = 0; i0 < 256; i0 += 8) {
+      f8 s;
+      for (int k = 0; k < 8; ++k)
+        s[k] = static_cast<float>(i0 + k) + 0.5f;
+      const TexelLanes r =
+          raster::sampleLanes(tex, SamplerState{}, m, s, raster::simd::splat<f8>(0.5f), 0xffu);
+      ASSERT_FALSE(r.per_lane);
+      for (int k = 0; k < 8; ++k) {
+        const float got[4] = {r.r[k], r.g[k], r.b[k], r.a[k]};
+        for (int c = 0; c < 4; ++c) {
+          const auto byte = static_cast<float>((i0 + k + 64 * c) & 255);
+          const float want = divide ? byte / 255.0f : byte * (1.0f / 255.0f);
+          ASSERT_EQ(std::bit_cast<uint32_t>(got[c]), std::bit_cast<uint32_t>(want))
+              << "byte " << byte << (divide ? " divide" : " times reciprocal");
+        }
+      }
+    }
+  }
+}
+
+TEST(SampleLanes, WhatTheVectorFormDoesNotCoverGoesLaneByLane) {
+  const raster::ColorSurface surface = randomSurface(ColorFormat::RGBA8_UNORM, 16, 16, 3);
+  const raster::Texture tex = raster::Texture::tex2D(surface);
+  const SamplerState lin{Filter::Bilinear};
+  const raster::PrecisionModel m = raster::referenceModel();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  f8 s = raster::simd::splat<f8>(0.3f), t = raster::simd::splat<f8>(0.6f);
+  // A NaN outside the mask addresses nothing and keeps the vector form.
+  s[5] = nan;
+  TexelLanes r = raster::sampleLanes(tex, lin, m, s, t, 0xdfu);
+  EXPECT_FALSE(r.per_lane);
+  expectLanesAreSample(tex, lin, m, s, t, 0xdfu, r, "dead NaN");
+  // Live NaN, infinity, and a coordinate of 2^18 texels: lane by lane.
+  for (const float bad : {nan, inf, -inf, 262144.0f / 16.0f, -262144.0f / 16.0f}) {
+    f8 sb = s;
+    sb[2] = bad;
+    r = raster::sampleLanes(tex, lin, m, sb, t, 0xdfu);
+    EXPECT_TRUE(r.per_lane) << bad;
+    expectLanesAreSample(tex, lin, m, sb, t, 0xdfu, r, "live " + std::to_string(bad));
+  }
+  // Just inside the limit stays in vectors (repeat wraps it into the image).
+  f8 far = s;
+  far[2] = 262143.0f / 16.0f;
+  const SamplerState repeat{Filter::Bilinear, Wrap::Repeat, Wrap::Repeat};
+  r = raster::sampleLanes(tex, repeat, m, far, t, 0xdfu);
+  EXPECT_FALSE(r.per_lane);
+  expectLanesAreSample(tex, repeat, m, far, t, 0xdfu, r, "far");
+  // A 1D texture and a depth texture.
+  const raster::ColorSurface row = randomSurface(ColorFormat::R32F, 16, 1, 4);
+  const raster::Texture one_d = raster::Texture::tex1D(row);
+  r = raster::sampleLanes(one_d, lin, m, s, t, 0xdfu);
+  EXPECT_TRUE(r.per_lane);
+  expectLanesAreSample(one_d, lin, m, s, t, 0xdfu, r, "1D");
+  raster::DepthStencilSurface depth(16, 16, raster::DepthFormat::D32_FLOAT_S8_UINT);
+  depth.clear(0.25f, 0);
+  const raster::Texture depth_tex = raster::Texture::depth2D(depth);
+  r = raster::sampleLanes(depth_tex, lin, m, s, t, 0xdfu);
+  EXPECT_TRUE(r.per_lane);
+  expectLanesAreSample(depth_tex, lin, m, s, t, 0xdfu, r, "depth");
+}
+
+// A surface assigned to the object a texture views is what the next sample reads.
+TEST(SampleLanes, ReadsTheViewedSurfaceAsItIsNow) {
+  raster::ColorSurface surface = randomSurface(ColorFormat::RGBA8_UNORM, 8, 8, 5);
+  const raster::Texture tex = raster::Texture::tex2D(surface);
+  const SamplerState lin{Filter::Bilinear};
+  const raster::PrecisionModel m = raster::referenceModel();
+  const f8 s = raster::simd::splat<f8>(0.4f), t = raster::simd::splat<f8>(0.7f);
+  const TexelLanes before = raster::sampleLanes(tex, lin, m, s, t, 0xffu);
+  surface = randomSurface(ColorFormat::RGBA8_UNORM, 8, 8, 6);
+  const TexelLanes after = raster::sampleLanes(tex, lin, m, s, t, 0xffu);
+  ASSERT_FALSE(after.per_lane);
+  const raster::Texture fresh = raster::Texture::tex2D(surface);
+  EXPECT_NE(before.g[0], after.g[0]);
+  for (int k = 0; k < 8; ++k)
+    EXPECT_EQ(after.g[k], raster::sample(fresh, lin, m, s[k], t[k]).g) << k;
+}
+
+}  // namespace
