@@ -6,6 +6,7 @@
 
 #include "raster/convert.hpp"
 #include "raster/surface.hpp"
+#include "raster/unorm8_lanes.hpp"
 
 namespace raster {
 
@@ -74,32 +75,6 @@ i8 gather32(const uint8_t* base, i8 offsets) {
 #endif
 }
 
-// fl(a b + c), one rounding (vfmadd where the ISA has it, else std::fma: the same bits).
-f8 fusedMultiplyAdd(f8 a, f8 b, f8 c) {
-#if defined(__FMA__)
-  return reinterpret_cast<f8>(_mm256_fmadd_ps(
-      reinterpret_cast<__m256>(a), reinterpret_cast<__m256>(b), reinterpret_cast<__m256>(c)));
-#else
-  f8 r;
-  for (int k = 0; k < 8; ++k)
-    r[k] = std::fma(a[k], b[k], c[k]);
-  return r;
-#endif
-}
-
-// floatFromUnorm(byte, 8, Divide), the correctly rounded byte / 255, as
-// fl(byte hi + fl(byte lo)) with hi + lo = 1/255 to 48 bits: the exact
-// quotient of a byte lies at least 2^-33 (relative) from a rounding midpoint
-// (1/255's bits repeat every 8, so no 25 bits after the 24th are all zero
-// or all one) and the sum is within 2^-47 of it, so the one rounding gives
-// the quotient. Two cheap operations where the quotient is a vdivps;
-// SampleLanes.TheByteDecodeIsTheQuotientForEveryByte checks all 256.
-f8 unorm8Divide(f8 byte) {
-  constexpr float kHi = 1.0f / 255.0f;
-  constexpr auto kLo = static_cast<float>(1.0 / 255.0 - static_cast<double>(kHi));
-  return fusedMultiplyAdd(byte, simd::splat<f8>(kHi), byte * simd::splat<f8>(kLo));
-}
-
 // A fetch of face 0 at lanes' texels, by format: inlined into the filter.
 struct Rgba8Texels {
   const uint8_t* base;
@@ -110,7 +85,7 @@ struct Rgba8Texels {
     Texels t;
     for (int c = 0; c < 4; ++c) {
       const f8 byte = __builtin_convertvector((v >> (8 * c)) & 255, f8);
-      t.c[c] = divide ? unorm8Divide(byte) : byte * simd::splat<f8>(1.0f / 255.0f);
+      t.c[c] = divide ? unorm8DecodeLanes(byte) : byte * simd::splat<f8>(1.0f / 255.0f);
     }
     return t;
   }

@@ -119,6 +119,20 @@ inline f8 sqrt(f8 v) {
 #endif
 }
 
+// fl(a b + c) in every lane, one rounding: vfmadd where the ISA has it, else
+// std::fma (the same bits). Explicit, never a contraction of a b + c.
+inline f8 fma(f8 a, f8 b, f8 c) {
+#if defined(__FMA__)
+  return reinterpret_cast<f8>(_mm256_fmadd_ps(
+      reinterpret_cast<__m256>(a), reinterpret_cast<__m256>(b), reinterpret_cast<__m256>(c)));
+#else
+  f8 r;
+  for (int i = 0; i < 8; ++i)
+    r[i] = std::fma(a[i], b[i], c[i]);
+  return r;
+#endif
+}
+
 // Four channel vectors of eight pixels to the pixels' RGBA, pixel after
 // pixel (32 floats, 128 bytes at out): a 4 x 8 transpose by shuffles.
 inline void storeInterleaved(const f8 (&channel)[4], void* out) {

@@ -24,6 +24,7 @@ add_executable(raster_tests
   raster/snapping_test.cpp
   raster/stencil_test.cpp
   raster/texture_test.cpp
+  raster/unorm8_lanes_test.cpp
   raster/watertight_property_test.cpp)
 target_link_libraries(raster_tests PRIVATE penumbra_test_support GTest::gtest_main rapidcheck rapidcheck_gtest)
 gtest_discover_tests(raster_tests DISCOVERY_TIMEOUT 60)
