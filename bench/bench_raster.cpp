@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/wedge_pass.hpp"
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/device.hpp"
 #include "raster/fragment_lanes.hpp"
@@ -531,6 +532,7 @@ int main(int argc, char** argv) {
     ours("frame/prepass_bunny/penumbra", penumbraPrepass, t);
     ours("frame/shade_blinn_phong/penumbra", penumbraShade, t);
     ours("frame/resolve_textured/penumbra", penumbraResolveTextured, t);
+    ours("frame/wedge_pass/penumbra", bench::penumbraWedgePass, t);
   }
   benchmark::RegisterBenchmark("memory/first_touch/4k_pages",
                                [](benchmark::State& s) { firstTouch(s, false); })
@@ -548,6 +550,7 @@ int main(int argc, char** argv) {
   peer("frame/prepass_bunny", llvmpipePrepass);
   peer("frame/shade_blinn_phong", llvmpipeShade);
   peer("frame/resolve_textured", llvmpipeResolveTextured);
+  peer("frame/wedge_pass", bench::llvmpipeWedgePass);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

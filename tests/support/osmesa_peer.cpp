@@ -90,6 +90,21 @@ void OsMesaPeer::setUniform(const std::string& name, float value) {
   glUniform1f(at, value);
 }
 
+int OsMesaPeer::uniformLocation(const std::string& name) const {
+  const GLint at = glGetUniformLocation(impl_->program, name.c_str());
+  if (at < 0) throw std::runtime_error("OsMesaPeer: no uniform " + name);
+  return at;
+}
+
+void OsMesaPeer::setUniform(int location, const glm::vec4& value) {
+  glUniform4f(location, value.x, value.y, value.z, value.w);
+}
+
+void OsMesaPeer::setUniformMatrix(const std::string& name,
+                                  std::span<const float, 16> column_major) {
+  glUniformMatrix4fv(uniformLocation(name), 1, GL_FALSE, column_major.data());
+}
+
 void OsMesaPeer::setSampler(const std::string& name, int unit) {
   const GLint at = glGetUniformLocation(impl_->program, name.c_str());
   if (at < 0) throw std::runtime_error("OsMesaPeer: no uniform " + name);
@@ -172,6 +187,12 @@ void OsMesaPeer::clear(const uint8_t rgba[4], float depth, uint8_t stencil) {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
 }
 
+void OsMesaPeer::clearColor(const glm::vec4& rgba) {
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glClearColor(rgba.r, rgba.g, rgba.b, rgba.a);
+  glClear(GL_COLOR_BUFFER_BIT);
+}
+
 void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4> clip,
                       std::span<const glm::vec4> colors, std::span<const uint32_t> indices,
                       std::span<const glm::vec4> texcoords0,
@@ -183,6 +204,10 @@ void OsMesaPeer::draw(const raster::PipelineState& s, std::span<const glm::vec4>
     glDisable(GL_DEPTH_TEST);
   glDepthFunc(glCompare(d.depth_func));
   glDepthMask(d.depth_write ? GL_TRUE : GL_FALSE);
+  if (s.rasterizer.depth_clamp)
+    glEnable(GL_DEPTH_CLAMP);
+  else
+    glDisable(GL_DEPTH_CLAMP);
   if (d.stencil_test)
     glEnable(GL_STENCIL_TEST);
   else

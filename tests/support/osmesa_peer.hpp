@@ -40,8 +40,10 @@ class OsMesaPeer {
   ~OsMesaPeer();
 
   void clear(const uint8_t rgba[4], float depth, uint8_t stencil);
-  // Draws with the state's depth, stencil, cull, colour mask and target 0's
-  // blend state (viewport =
+  // The colour buffer alone, to any float value (a float target's clear).
+  void clearColor(const glm::vec4& rgba);
+  // Draws with the state's depth (and depth clamp), stencil, cull, colour
+  // mask and target 0's blend state (viewport =
   // whole buffer). colors: one RGBA per vertex (empty means white).
   // texcoords: up to two more vec4 per vertex, unclamped, the programs'
   // gl_TexCoord[0] and gl_TexCoord[1] (eight varyings with the colour's four
@@ -68,6 +70,11 @@ class OsMesaPeer {
   // uniforms set by name.
   void useFragmentProgram(const std::string& glsl);
   void setUniform(const std::string& name, float value);
+  // A uniform's location (looked up once, for uniforms set per draw), a
+  // vec4 set through it, and a column-major mat4 set by name.
+  int uniformLocation(const std::string& name) const;
+  void setUniform(int location, const glm::vec4& value);
+  void setUniformMatrix(const std::string& name, std::span<const float, 16> column_major);
   // A 2D texture on unit 0 or 1 (the programs' sampler uniforms default to
   // unit 0; setSampler points one at unit 1): one level, clamp to edge,
   // nearest or bilinear, texel (i, j) at s = (i + 1/2) / width,
