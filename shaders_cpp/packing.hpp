@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <glm/vec4.hpp>
@@ -130,8 +131,12 @@ struct FloatCounters {
   }
   int base() const { return 1 << bits; }
   int maxCounter() const { return base() - 1; }
-  // base^i: the value that adds one to counter i.
-  float unit(int i) const { return std::ldexp(1.0f, bits * i); }
+  // base^i: the value that adds one to counter i, 2^(bits i) built from its
+  // exponent bits (bits i <= 21, a normal float). std::ldexp, the same value
+  // through libm's scalbnf, was 12% of a dcs08 frame (bench/README.md).
+  float unit(int i) const {
+    return std::bit_cast<float>(static_cast<uint32_t>(127 + bits * i) << 23);
+  }
   // sum of base^i over the counters of `mask` (bit i: counter i), exact.
   float increment(uint32_t mask) const {
     float v = 0.0f;

@@ -37,6 +37,9 @@ TEST(FloatCounters, TheSlidesFourLayoutsSplit2To24Minus1Exactly) {
     // (base - 1) (1 + base + ... + base^(n-1)) = base^n - 1 = 2^24 - 1.
     EXPECT_EQ(static_cast<double>(c.maxCounter()) * c.ones(), 16777215.0) << bases[k];
   }
+  EXPECT_EQ(FloatCounters::ofBase(64).unit(0), 1.0f);
+  EXPECT_EQ(FloatCounters::ofBase(64).unit(3), 262144.0f);  // 64^3
+  EXPECT_EQ(FloatCounters::ofBase(256).unit(2), 65536.0f);
   EXPECT_EQ(FloatCounters::ofBase(64).ones(), 266305.0f);  // the slides' constant
   EXPECT_EQ(FloatCounters::ofBase(64).initial(3.0f), 798915.0f);
   EXPECT_EQ(FloatCounters::ofBase(32).per_channel, 0);  // not a layout of the slides
