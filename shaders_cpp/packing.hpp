@@ -153,9 +153,17 @@ struct FloatCounters {
   // floor(v / base^i) - base floor(v / base^(i + 1)), exact in float (the
   // divisions are by powers of two); a negative v decodes as its borrows
   // left it (-1 reads base - 1 in every counter).
+  // The divisions are multiplications by 2^-(bits i) and 2^-bits: a power of
+  // two's reciprocal is exact, so each product is the correctly rounded
+  // quotient itself, at a multiply's cost (a division per counter was the
+  // larger part of dcs08's visibility pass).
   float counter(float v, int i) const {
-    const float q = std::floor(v / unit(i));
-    return q - static_cast<float>(base()) * std::floor(q / static_cast<float>(base()));
+    const float q = std::floor(v * inverseUnit(i));
+    return q - static_cast<float>(base()) * std::floor(q * inverseUnit(1));
+  }
+  // 2^-(bits i), from its exponent bits.
+  float inverseUnit(int i) const {
+    return std::bit_cast<float>(static_cast<uint32_t>(127 - bits * i) << 23);
   }
 };
 

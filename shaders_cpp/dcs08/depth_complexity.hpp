@@ -361,7 +361,9 @@ struct DcsVisibility {
   }
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
     const DcsSettings& s = *settings;
-    std::array<int, kDcsMaxSamples> occluded{};  // Sat(D_i) in units
+    // Sat(D_i) in units; decodeOccludedUnits writes entries [0, samples), all
+    // that is read (zeroing all 128 was 4% of the pass).
+    std::array<int, kDcsMaxSamples> occluded;  // NOLINT(cppcoreguidelines-pro-type-member-init)
     const int occluded_units = decodeOccludedUnits(s, counters, in.x, in.y, occluded, counts);
     if (s.emission == nullptr) {
       const int all = s.samples * s.opacity_levels;

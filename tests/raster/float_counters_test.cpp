@@ -8,7 +8,10 @@
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
+#include <bit>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "raster/blend_probe.hpp"
@@ -44,6 +47,35 @@ TEST(FloatCounters, TheSlidesFourLayoutsSplit2To24Minus1Exactly) {
   EXPECT_EQ(FloatCounters::ofBase(64).initial(3.0f), 798915.0f);
   EXPECT_EQ(FloatCounters::ofBase(32).per_channel, 0);  // not a layout of the slides
   EXPECT_EQ(FloatCounters::ofBase(8).increment(0b10000001u), 1.0f + 2097152.0f);  // 8^0 + 8^7
+}
+
+// counter() multiplies by the reciprocal powers of two where the rule is
+// written with divisions: the same bits for every value, signs, zeros,
+// subnormals, the inexact range past 2^24, infinities and NaN included.
+TEST(FloatCounters, TheDecodeIsTheRuleWithItsDivisions) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const std::vector<float> values = {
+      0.0f,   -0.0f,   1.0f,    63.0f,   64.0f,       266305.0f,
+      -1.0f,  -65.0f,  1e-45f,  -1e-40f, 16777215.0f, 16777216.0f,
+      3.0e7f, 1.5e38f, -2.5e9f, inf,     -inf,        std::numeric_limits<float>::quiet_NaN()};
+  for (const int base : {256, 64, 16, 8}) {
+    const FloatCounters c = FloatCounters::ofBase(base);
+    for (const float v : values) {
+      for (int i = 0; i < c.per_channel; ++i) {
+        const float q = std::floor(v / std::ldexp(1.0f, c.bits * i));
+        const float want = q - static_cast<float>(base) * std::floor(q / static_cast<float>(base));
+        const float got = c.counter(v, i);
+        if (std::isnan(want)) {
+          EXPECT_TRUE(std::isnan(got)) << base << " " << v << " " << i;
+        } else {
+          EXPECT_EQ(std::bit_cast<uint32_t>(got), std::bit_cast<uint32_t>(want))
+              << "base " << base << " v " << v << " counter " << i;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(FloatCounters::ofBase(64).counter(266305.0f * 5.0f, 2), 5.0f);
+  EXPECT_EQ(FloatCounters::ofBase(64).counter(-1.0f, 3), 63.0f);  // a borrow reads base - 1
 }
 
 // The slides' example: two 4-bit counters, V += 0x11, += 0x46, -= 0x21.
