@@ -228,6 +228,7 @@ bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const Triangl
         e[k] = b.e_origin[k] + w.step_x[k] * i + w.step_y[k] * j;
       interpolateVaryings<N>(tri, ctx.varyings, e[0], e[1], e[2], in.varyings);
     }
+    out = {};  // what the program leaves unwritten is 0
     fs(in, out);
     if constexpr (kCount) ++cnt.fragments_shaded;
     if (traced) trace.shaded(out);
@@ -356,9 +357,12 @@ void shadeSamples(const DrawContext& ctx, const SetupTriangle& tri, const Triang
                   StagedBlock<FS::traits.color_targets>& staged, DrawCounters& cnt, Trace& trace) {
   constexpr int T = FS::traits.color_targets;
   bool wrote_depth = false;
+  // Zeroed by shadeSample for the samples it shades only: constructing it per
+  // sample zeroed dcs08's eight targets for every rejected one too (28% of
+  // its wedge program's samples).
+  FragmentOutput<T> out;
   for (uint64_t m = b.mask; m != 0; m &= m - 1) {
     const int bit = std::countr_zero(m);
-    FragmentOutput<T> out;
     if (!shadeSample<FS, kCount>(ctx, tri, w, b, bit, zs, keys, fs, out, cnt, trace)) continue;
     wrote_depth |= ctx.depth_write;
     if constexpr (T > 0) staged.stage(ctx, bit, out);
