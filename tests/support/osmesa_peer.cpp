@@ -85,9 +85,7 @@ void OsMesaPeer::useFragmentProgram(const std::string& glsl) {
 }
 
 void OsMesaPeer::setUniform(const std::string& name, float value) {
-  const GLint at = glGetUniformLocation(impl_->program, name.c_str());
-  if (at < 0) throw std::runtime_error("OsMesaPeer: no uniform " + name);
-  glUniform1f(at, value);
+  glUniform1f(uniformLocation(name), value);
 }
 
 int OsMesaPeer::uniformLocation(const std::string& name) const {
@@ -106,9 +104,7 @@ void OsMesaPeer::setUniformMatrix(const std::string& name,
 }
 
 void OsMesaPeer::setSampler(const std::string& name, int unit) {
-  const GLint at = glGetUniformLocation(impl_->program, name.c_str());
-  if (at < 0) throw std::runtime_error("OsMesaPeer: no uniform " + name);
-  glUniform1i(at, unit);
+  glUniform1i(uniformLocation(name), unit);
 }
 
 void OsMesaPeer::useTexture(int width, int height, std::span<const uint8_t> rgba8, bool bilinear,
