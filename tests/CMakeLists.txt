@@ -109,6 +109,22 @@ add_test(NAME bench_plot_smoke
          COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/plot.py
                  ${CMAKE_BINARY_DIR}/bench-quick/results.csv)
 set_tests_properties(bench_plot_smoke PROPERTIES FIXTURES_REQUIRED bench_quick_results)
+# bench/scale.py: its slope fits on hand-made points, then a small sweep of
+# each axis through the real binary and the log-log plot of both.
+add_test(NAME bench_scale_self_test COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scale.py --self-test)
+add_test(NAME bench_scale_smoke_pixels
+         COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scale.py pixels
+                 --techniques none hard-sv --sizes 32 64 --repeat 2
+                 --bin $<TARGET_FILE:penumbra> --out ${CMAKE_BINARY_DIR}/scale-smoke)
+add_test(NAME bench_scale_smoke_triangles
+         COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scale.py triangles
+                 --techniques none hard-sv --grids 1 2 --size 32 --repeat 2
+                 --bin $<TARGET_FILE:penumbra> --out ${CMAKE_BINARY_DIR}/scale-smoke)
+set_tests_properties(bench_scale_smoke_pixels bench_scale_smoke_triangles
+                     PROPERTIES FIXTURES_SETUP scale_smoke)
+add_test(NAME bench_scale_smoke_plot
+         COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/scale.py plot ${CMAKE_BINARY_DIR}/scale-smoke)
+set_tests_properties(bench_scale_smoke_plot PROPERTIES FIXTURES_REQUIRED scale_smoke)
 add_test(NAME stress_curves_plot_self_test
          COMMAND ${PENUMBRA_PYTHON3} ${PROJECT_SOURCE_DIR}/bench/plot_curves.py --self-test)
 add_test(NAME stress_curves_plot_smoke
