@@ -1,8 +1,9 @@
-// The vectorized depth/stencil stage of NullFragment draws: depth test,
-// depth write and the stencil ops of a whole 8x8 block, four samples at a
-// time, with the block's hierarchical-depth summary kept exact. The
-// per-sample path of rasterize_tile.hpp is its scalar reference; every
-// stencil and depth test runs both (docs/precision.md, "Stencil").
+// The vectorized depth/stencil stage of a whole 8x8 block, four samples at a
+// time: for NullFragment draws the depth test, depth write and stencil ops,
+// with the block's hierarchical-depth summary kept exact; for any draw whose
+// tests change nothing, the early tests alone. The per-sample path of
+// rasterize_tile.hpp is their scalar reference; the stencil and depth tests
+// run both (docs/precision.md, "Stencil" and "Early and late tests").
 #pragma once
 
 #include <algorithm>
@@ -13,6 +14,71 @@
 #include "raster/surface.hpp"
 
 namespace raster::detail {
+
+// compare() (depth_stencil.hpp) of four lanes: "incoming FUNC stored",
+// all ones where it holds.
+inline simd::i4 compareLanes(CompareFunc f, simd::u4 incoming, simd::u4 stored) {
+  switch (f) {
+    case CompareFunc::Never:
+      return simd::i4{};
+    case CompareFunc::Less:
+      return incoming < stored;
+    case CompareFunc::Equal:
+      return incoming == stored;
+    case CompareFunc::LessEqual:
+      return incoming <= stored;
+    case CompareFunc::Greater:
+      return incoming > stored;
+    case CompareFunc::NotEqual:
+      return incoming != stored;
+    case CompareFunc::GreaterEqual:
+      return incoming >= stored;
+    case CompareFunc::Always:
+      break;
+  }
+  return simd::splat<simd::i4>(-1);
+}
+
+// The early stencil and depth tests of the covered samples of one full 8x8
+// block, for a face whose tests change nothing (DrawContext::quiet_tests):
+// the samples that pass both, and those that fail the stencil test and, of
+// the rest, the depth test, as the per-sample tests decide them one by one.
+struct EarlyTestMasks {
+  uint64_t passed = 0, stencil_failed = 0, depth_failed = 0;
+};
+inline EarlyTestMasks earlyTestsBlock(const DrawContext& ctx, int face,
+                                      const DepthStencilSurface& ds, int ox, int oy, uint64_t mask,
+                                      const uint32_t* keys) {
+  using namespace simd;
+  const StencilFaceState& sf = ctx.stencil_face[face];
+  const u4 rmask = splat<u4>(sf.read_mask);
+  const u4 ref = splat<u4>(uint32_t{sf.ref} & sf.read_mask);
+  const CompareFunc sfunc = ctx.stencil_test ? sf.func : CompareFunc::Always;
+  const CompareFunc dfunc = ctx.depth_func;
+  EarlyTestMasks r;
+  for (int j = 0; j < 8; ++j) {
+    const unsigned m = static_cast<unsigned>(mask >> (8 * j)) & 0xffu;
+    if (m == 0) continue;
+    const uint32_t* drow = ds.depthKeys().data() + static_cast<size_t>(oy + j) * ds.width() + ox;
+    const uint8_t* srow = ds.stencil().data() + static_cast<size_t>(oy + j) * ds.width() + ox;
+    for (int h = 0; h < 2; ++h) {
+      const unsigned mh = (m >> (4 * h)) & 0xfu;
+      if (mh == 0) continue;
+      const int at = 8 * j + 4 * h;
+      const u4 st = __builtin_convertvector(load<b4>(srow + 4 * h), u4);
+      const i4 s_pass = compareLanes(sfunc, ref, st & rmask);
+      // Without a depth test the keys were never computed.
+      const i4 d_pass = ctx.depth_test
+                            ? compareLanes(dfunc, load<u4>(keys + at), load<u4>(drow + 4 * h))
+                            : splat<i4>(-1);
+      const uint64_t s_bits = bitsOf(s_pass), d_bits = bitsOf(d_pass);
+      r.stencil_failed |= (mh & ~s_bits) << at;
+      r.depth_failed |= (mh & s_bits & ~d_bits) << at;
+      r.passed |= (mh & s_bits & d_bits) << at;
+    }
+  }
+  return r;
+}
 
 // Depth test and stencil update of the covered samples of one full 8x8 block
 // for a NullFragment draw (DrawContext::block_path): the same tests and ops as
@@ -27,27 +93,7 @@ inline uint64_t depthStencilBlock(const DrawContext& ctx, int face, DepthStencil
   const u4 fa = splat<u4>(f_op.a), fx = splat<u4>(f_op.x), fd = splat<u4>(f_op.d);
   const u4 wm = splat<u4>(ctx.stencil_face[face].write_mask);
   const CompareFunc func = ctx.depth_test ? ctx.depth_func : CompareFunc::Always;
-  auto depthPass = [func](u4 k, u4 d) -> i4 {
-    switch (func) {
-      case CompareFunc::Never:
-        return i4{};
-      case CompareFunc::Less:
-        return k < d;
-      case CompareFunc::Equal:
-        return k == d;
-      case CompareFunc::LessEqual:
-        return k <= d;
-      case CompareFunc::Greater:
-        return k > d;
-      case CompareFunc::NotEqual:
-        return k != d;
-      case CompareFunc::GreaterEqual:
-        return k >= d;
-      case CompareFunc::Always:
-        break;
-    }
-    return splat<i4>(-1);
-  };
+  auto depthPass = [func](u4 k, u4 d) { return compareLanes(func, k, d); };
   uint64_t passed = 0;
   u4 lo = splat<u4>(UINT32_MAX), hi = splat<u4>(0);  // block summary, when depth is written
   for (int j = 0; j < 8; ++j) {

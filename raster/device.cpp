@@ -401,6 +401,9 @@ void chooseFastPaths(DrawContext& c, const DepthStencilState& d, const FragmentT
               affineStencilOp(f.depth_fail, f.ref, c.stencil_zfail_op[face]);
     }
     c.block_path[face] = block && c.depth_stencil != nullptr;
+    c.quiet_tests[face] = c.early_tests && !c.depth_bounds_test && c.depth_stencil != nullptr &&
+                          (c.depth_test || c.stencil_test) &&
+                          (!c.stencil_test || !faceModifiesStencil(f));
   }
 }
 

@@ -57,6 +57,10 @@ struct DrawContext {
   };
   bool block_path[2] = {};
   AffineStencilOp stencil_pass_op[2], stencil_zfail_op[2];
+  // Early tests that write nothing to the stencil (its ops Keep or its write
+  // mask 0) and no depth bounds: a full block's tests run at once, before any
+  // sample is shaded (depth_stencil_block.hpp), per face.
+  bool quiet_tests[2] = {};
 
   PixelTrace* trace = nullptr;  // the device's pixel history, if any
   int draw_index = 0;           // this draw's number on its device

@@ -137,6 +137,25 @@ bool nullBlockPath(const DrawContext& ctx, const TriangleWalk& w, const BlockPar
   return true;
 }
 
+// A block inside the surface whose tests change nothing (quiet_tests): every
+// covered sample's early tests at once, the failures counted as the
+// per-sample tests count them, and the block's mask cut to the samples that
+// pass, which are then shaded untested (`pretested`). False when none passes.
+template <bool kCount>
+bool blockPassesQuietTests(const DrawContext& ctx, const TriangleWalk& w, BlockPart& b,
+                           const uint32_t* keys, DrawCounters& cnt, bool& pretested) {
+  const DepthStencilSurface& ds = *ctx.depth_stencil;
+  if (b.ox + kBlockSize > ds.width() || b.oy + kBlockSize > ds.height()) return true;
+  const EarlyTestMasks t = earlyTestsBlock(ctx, w.face, ds, b.ox, b.oy, b.mask, keys);
+  if constexpr (kCount) {
+    cnt.fragments_early_stencil += std::popcount(t.stencil_failed);
+    cnt.fragments_early_depth += std::popcount(t.depth_failed);
+  }
+  b.mask = t.passed;
+  pretested = true;
+  return t.passed != 0;
+}
+
 // Colour-only draws (no depth, stencil or bounds test, no varyings): shade
 // every covered sample and stage its outputs.
 template <FragmentProgram FS, bool kCount>
@@ -196,7 +215,8 @@ inline FragmentFate traceFate(TestFate fate, bool early) {
 template <FragmentProgram FS, bool kCount, class Trace>
 bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
                  const BlockPart& b, int bit, const float* zs, const uint32_t* keys, const FS& fs,
-                 FragmentOutput<FS::traits.color_targets>& out, DrawCounters& cnt, Trace& trace) {
+                 FragmentOutput<FS::traits.color_targets>& out, DrawCounters& cnt, Trace& trace,
+                 bool pretested) {
   constexpr FragmentTraits kTraits = FS::traits;
   constexpr int N = kTraits.varyings;
   const int i = bit & 7, j = bit >> 3;
@@ -244,7 +264,8 @@ bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const Triangl
 
   const StencilFaceState& sf = ctx.stencil_face[w.face];
   if (ctx.early_tests) {
-    const TestFate fate = depthStencilTests(ctx, sf, key, depth_px, stencil_px);
+    const TestFate fate =
+        pretested ? TestFate::Pass : depthStencilTests(ctx, sf, key, depth_px, stencil_px);
     if (fate != TestFate::Pass) {
       if constexpr (kCount)
         ++(fate == TestFate::DepthFail ? cnt.fragments_early_depth : cnt.fragments_early_stencil);
@@ -305,14 +326,14 @@ bool sampleSurvivesEarlyTests(const DrawContext& ctx, const StencilFaceState& sf
 template <LaneFragmentProgram FS, bool kCount>
 void shadeRows(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
                const BlockPart& b, const float* zs, const uint32_t* keys, const FS& fs,
-               StagedBlock<FS::traits.color_targets>& staged, DrawCounters& cnt) {
+               StagedBlock<FS::traits.color_targets>& staged, DrawCounters& cnt, bool pretested) {
   constexpr int N = FS::traits.varyings, T = FS::traits.color_targets;
   const StencilFaceState& sf = ctx.stencil_face[w.face];
   bool wrote_depth = false;
   for (int j = 0; j < 8; ++j) {
     const unsigned row = static_cast<unsigned>(b.mask >> (8 * j)) & 0xffu;
-    unsigned pass = 0;
-    for (unsigned m = row; m != 0; m &= m - 1) {
+    unsigned pass = pretested ? row : 0;
+    for (unsigned m = pretested ? 0 : row; m != 0; m &= m - 1) {
       const int k = std::countr_zero(m);
       const uint32_t key = ctx.depth_test ? keys[8 * j + k] : 0;
       if (sampleSurvivesEarlyTests<kCount>(ctx, sf, b.ox + k, b.oy + j, key, cnt)) pass |= 1u << k;
@@ -354,7 +375,8 @@ void shadeRows(const DrawContext& ctx, const SetupTriangle& tri, const TriangleW
 template <FragmentProgram FS, bool kCount, class Trace>
 void shadeSamples(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
                   const BlockPart& b, const float* zs, const uint32_t* keys, const FS& fs,
-                  StagedBlock<FS::traits.color_targets>& staged, DrawCounters& cnt, Trace& trace) {
+                  StagedBlock<FS::traits.color_targets>& staged, DrawCounters& cnt, Trace& trace,
+                  bool pretested) {
   constexpr int T = FS::traits.color_targets;
   bool wrote_depth = false;
   // Zeroed by shadeSample for the samples it shades only: constructing it per
@@ -363,7 +385,8 @@ void shadeSamples(const DrawContext& ctx, const SetupTriangle& tri, const Triang
   FragmentOutput<T> out;
   for (uint64_t m = b.mask; m != 0; m &= m - 1) {
     const int bit = std::countr_zero(m);
-    if (!shadeSample<FS, kCount>(ctx, tri, w, b, bit, zs, keys, fs, out, cnt, trace)) continue;
+    if (!shadeSample<FS, kCount>(ctx, tri, w, b, bit, zs, keys, fs, out, cnt, trace, pretested))
+      continue;
     wrote_depth |= ctx.depth_write;
     if constexpr (T > 0) staged.stage(ctx, bit, out);
   }
@@ -386,6 +409,10 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
   if constexpr (std::is_same_v<FS, NullFragment>) {
     if (!trace.active() && nullBlockPath<kCount>(ctx, w, b, keys, cnt)) return;
   }
+  bool pretested = false;
+  if (ctx.quiet_tests[w.face] && !trace.active()) {
+    if (!blockPassesQuietTests<kCount>(ctx, w, b, keys, cnt, pretested)) return;
+  }
   StagedBlock<T> staged;
   if constexpr (T > 0 && kTraits.varyings == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
     if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test && !trace.active()) {
@@ -397,9 +424,9 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
   bool rows = false;
   if constexpr (LaneFragmentProgram<FS>) {
     rows = ctx.early_tests && !ctx.integer_targets && !trace.active();
-    if (rows) shadeRows<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt);
+    if (rows) shadeRows<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, pretested);
   }
-  if (!rows) shadeSamples<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, trace);
+  if (!rows) shadeSamples<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, trace, pretested);
   if constexpr (T > 0) {
     if (trace.pending()) {
       trace.mergeTraced(T, [&] { staged.merge(ctx, b.ox, b.oy); });

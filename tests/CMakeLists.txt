@@ -12,6 +12,7 @@ add_executable(raster_tests
   raster/counters_test.cpp
   raster/depth_test.cpp
   raster/determinism_test.cpp
+  raster/early_tests_block_test.cpp
   raster/fill_rule_test.cpp
   raster/fragment_lanes_test.cpp
   raster/float_counters_test.cpp

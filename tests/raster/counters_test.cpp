@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "shaders_cpp/basic.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
@@ -77,6 +78,46 @@ TEST(Counters, HierarchicalDepthStaysOffWhenDepthFailChangesStencil) {
   EXPECT_EQ(c.fragments_early_depth, 64u * 64u);
   EXPECT_EQ(t.ds.stencilAt(10, 10), 1);
   expectPartitions(c);
+}
+
+// A colour draw whose tests write nothing (stencil NOTEQUAL 0 with Keep ops,
+// depth LESS without writes) runs a block's tests at once where the block
+// lies inside the surface (DrawContext::quiet_tests) and sample by sample at
+// a ragged edge (60 = 7.5 blocks): stencil failures counted apart from depth
+// failures, and the colour written exactly where both pass.
+TEST(Counters, QuietTestsCountStencilAndDepthFailuresApart) {
+  for (const int size : {64, 60}) {
+    Target t(size, size);
+    for (int y = 0; y < size; ++y) {
+      for (int x = 0; x < size; ++x) {
+        t.ds.stencilRow(y)[x] = x < 32 ? 1 : 0;
+        if (y < 16) t.ds.depthRow(y)[x] = 0;  // nearer than the quad
+      }
+    }
+    raster::Device d({.threads = 2, .tile_size = 16, .counters = true});
+    raster::PipelineState s;
+    s.depth_stencil.depth_test = true;
+    s.depth_stencil.depth_write = false;
+    s.depth_stencil.hierarchical_depth = false;  // the summaries were not refreshed above
+    s.depth_stencil.stencil_test = true;
+    s.depth_stencil.front.func = s.depth_stencil.back.func = raster::CompareFunc::NotEqual;
+    const std::vector<glm::vec4> v = quad(-1, -1, 1, 1, 0);
+    const raster::DrawCounters c =
+        d.draw(t.fb, s, std::span<const glm::vec4>(v), shaders::ClipPositionVertex{},
+               shaders::ConstantColor{glm::vec4(1.0f)});
+    const uint64_t n = static_cast<uint64_t>(size);
+    EXPECT_EQ(c.fragments_rasterized, n * n) << size;
+    EXPECT_EQ(c.fragments_early_stencil, (n - 32) * n) << size;
+    EXPECT_EQ(c.fragments_early_depth, 32u * 16u) << size;
+    EXPECT_EQ(c.fragments_shaded, 32u * (n - 16)) << size;
+    EXPECT_EQ(c.fragments_written, 32u * (n - 16)) << size;
+    expectPartitions(c);
+    for (int y = 0; y < size; ++y) {
+      for (int x = 0; x < size; ++x)
+        ASSERT_EQ(t.color.row(y)[4 * x], x < 32 && y >= 16 ? 255 : 0)
+            << size << " " << x << "," << y;
+    }
+  }
 }
 
 TEST(Counters, ScissorStencilCullDegenerateAndNonFinite) {
