@@ -7,6 +7,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <type_traits>
 
 #include "raster/limits.hpp"
 #include "raster/state.hpp"
@@ -44,10 +45,14 @@ inline float clampDepth(float z, float lo, float hi) {
 }
 
 // "fragment FUNC stored": e.g. Less passes when the incoming value is smaller.
-inline bool compare(CompareFunc f, uint32_t incoming, uint32_t stored) {
+// T is uint32_t (bool result) or a vector of unsigned lanes (all ones where
+// it holds), so the per-sample and the block tests share one rule.
+template <class T>
+auto compareAs(CompareFunc f, T incoming, T stored) -> decltype(incoming < stored) {
+  using Result = decltype(incoming < stored);
   switch (f) {
     case CompareFunc::Never:
-      return false;
+      return Result{};
     case CompareFunc::Less:
       return incoming < stored;
     case CompareFunc::Equal:
@@ -61,9 +66,16 @@ inline bool compare(CompareFunc f, uint32_t incoming, uint32_t stored) {
     case CompareFunc::GreaterEqual:
       return incoming >= stored;
     case CompareFunc::Always:
-      return true;
+      if constexpr (std::is_same_v<Result, bool>) {
+        return true;
+      } else {
+        return ~Result{};
+      }
   }
-  return false;
+  return Result{};
+}
+inline bool compare(CompareFunc f, uint32_t incoming, uint32_t stored) {
+  return compareAs(f, incoming, stored);
 }
 
 // GL stencil test: (ref & mask) FUNC (stored & mask).

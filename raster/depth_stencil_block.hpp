@@ -9,35 +9,12 @@
 #include <algorithm>
 #include <cstdint>
 
+#include "raster/depth_stencil.hpp"
 #include "raster/draw_context.hpp"
 #include "raster/simd.hpp"
 #include "raster/surface.hpp"
 
 namespace raster::detail {
-
-// compare() (depth_stencil.hpp) of four lanes: "incoming FUNC stored",
-// all ones where it holds.
-inline simd::i4 compareLanes(CompareFunc f, simd::u4 incoming, simd::u4 stored) {
-  switch (f) {
-    case CompareFunc::Never:
-      return simd::i4{};
-    case CompareFunc::Less:
-      return incoming < stored;
-    case CompareFunc::Equal:
-      return incoming == stored;
-    case CompareFunc::LessEqual:
-      return incoming <= stored;
-    case CompareFunc::Greater:
-      return incoming > stored;
-    case CompareFunc::NotEqual:
-      return incoming != stored;
-    case CompareFunc::GreaterEqual:
-      return incoming >= stored;
-    case CompareFunc::Always:
-      break;
-  }
-  return simd::splat<simd::i4>(-1);
-}
 
 // The early stencil and depth tests of the covered samples of one full 8x8
 // block, for a face whose tests change nothing (DrawContext::quiet_tests):
@@ -66,10 +43,10 @@ inline EarlyTestMasks earlyTestsBlock(const DrawContext& ctx, int face,
       if (mh == 0) continue;
       const int at = 8 * j + 4 * h;
       const u4 st = __builtin_convertvector(load<b4>(srow + 4 * h), u4);
-      const i4 s_pass = compareLanes(sfunc, ref, st & rmask);
+      const i4 s_pass = compareAs(sfunc, ref, st & rmask);
       // Without a depth test the keys were never computed.
       const i4 d_pass = ctx.depth_test
-                            ? compareLanes(dfunc, load<u4>(keys + at), load<u4>(drow + 4 * h))
+                            ? compareAs(dfunc, load<u4>(keys + at), load<u4>(drow + 4 * h))
                             : splat<i4>(-1);
       const uint64_t s_bits = bitsOf(s_pass), d_bits = bitsOf(d_pass);
       r.stencil_failed |= (mh & ~s_bits) << at;
@@ -93,7 +70,7 @@ inline uint64_t depthStencilBlock(const DrawContext& ctx, int face, DepthStencil
   const u4 fa = splat<u4>(f_op.a), fx = splat<u4>(f_op.x), fd = splat<u4>(f_op.d);
   const u4 wm = splat<u4>(ctx.stencil_face[face].write_mask);
   const CompareFunc func = ctx.depth_test ? ctx.depth_func : CompareFunc::Always;
-  auto depthPass = [func](u4 k, u4 d) { return compareLanes(func, k, d); };
+  auto depthPass = [func](u4 k, u4 d) { return compareAs(func, k, d); };
   uint64_t passed = 0;
   u4 lo = splat<u4>(UINT32_MAX), hi = splat<u4>(0);  // block summary, when depth is written
   for (int j = 0; j < 8; ++j) {
