@@ -36,8 +36,8 @@ inline EarlyTestMasks earlyTestsBlock(const DrawContext& ctx, int face,
   for (int j = 0; j < 8; ++j) {
     const unsigned m = static_cast<unsigned>(mask >> (8 * j)) & 0xffu;
     if (m == 0) continue;
-    const uint32_t* drow = ds.depthKeys().data() + static_cast<size_t>(oy + j) * ds.width() + ox;
-    const uint8_t* srow = ds.stencil().data() + static_cast<size_t>(oy + j) * ds.width() + ox;
+    const uint32_t* drow = ds.depthRow(oy + j) + ox;
+    const uint8_t* srow = ds.stencilRow(oy + j) + ox;
     for (int h = 0; h < 2; ++h) {
       const unsigned mh = (m >> (4 * h)) & 0xfu;
       if (mh == 0) continue;

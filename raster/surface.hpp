@@ -82,6 +82,10 @@ class DepthStencilSurface {
   // must call summarizeBlock() for each block they touched.
   uint32_t* depthRow(int y) { return depth_.data() + static_cast<size_t>(y) * width_; }
   uint8_t* stencilRow(int y) { return stencil_.data() + static_cast<size_t>(y) * width_; }
+  const uint32_t* depthRow(int y) const { return depth_.data() + static_cast<size_t>(y) * width_; }
+  const uint8_t* stencilRow(int y) const {
+    return stencil_.data() + static_cast<size_t>(y) * width_;
+  }
   uint32_t blockMin(int bx, int by) const { return hiz_min_[blockIndex(bx, by)]; }
   uint32_t blockMax(int bx, int by) const { return hiz_max_[blockIndex(bx, by)]; }
   void summarizeBlock(int bx, int by);
