@@ -1,6 +1,7 @@
 #include "raster/texture.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <string>
 #include <utility>
 
@@ -125,7 +126,13 @@ int Texture::channels() const {
 }
 
 int64_t subtexelCoordinate(double u, int bits) {
-  return static_cast<int64_t>(std::nearbyint((u - 0.5) * static_cast<double>(int64_t{1} << bits)));
+  const double c = std::nearbyint((u - 0.5) * static_cast<double>(int64_t{1} << bits));
+  // Converting NaN or a value outside int64_t is undefined in C++; x86's
+  // conversion answers the "integer indefinite" -2^63 there, which every
+  // build so far has produced, so the rule spells that answer out.
+  constexpr double kLimit = 9223372036854775808.0;  // 2^63
+  if (!(c >= -kLimit && c < kLimit)) return std::numeric_limits<int64_t>::min();
+  return static_cast<int64_t>(c);
 }
 
 namespace {

@@ -148,7 +148,8 @@ class Texture {
 };
 
 // The fixed-point texel coordinate of the bilinear rule: u - 1/2 in units of
-// 2^-bits, rounded to nearest even (exact in double for |u| < 2^40).
+// 2^-bits, rounded to nearest even (exact in double for |u| < 2^40); NaN,
+// infinities and results outside int64_t give -2^63.
 int64_t subtexelCoordinate(double u, int bits);
 
 // Sampling. s, t are normalised for 1D, 2D and cube faces, texels for

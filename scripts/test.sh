@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# Sets up and runs the whole test suite three times: GCC -O3 with warnings as
-# errors, Clang -O0 (plus short libFuzzer runs of the scene and mesh
-# loaders), and GCC -O1 with AddressSanitizer + UndefinedBehaviorSanitizer;
-# every suite checks data/golden with 1 thread and with all threads, so the
-# bytes cannot depend on compiler, optimiser or thread count. Then builds
+# Sets up and runs the whole test suite twice: GCC -O3 with warnings as
+# errors, and Clang -O0 with AddressSanitizer + UndefinedBehaviorSanitizer
+# (plus short libFuzzer runs of the scene, mesh and render fuzzers); both
+# suites check data/golden with 1 thread and with all threads, so the bytes
+# cannot depend on compiler, optimiser or thread count. Then builds
 # examples/packing_test (packing and golden tests) against a fresh install.
+# (Until session 20 the sanitizers had a GCC -O1 suite of their own, beside
+# a plain Clang -O0 one: its build alone took 20 minutes of CI's 45.)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -30,12 +32,11 @@ cmake --build build-packing-test -j"$jobs"
 if ldd build-packing-test/golden_frame_test | grep -q libembree; then
   echo "installed package: a consumer of penumbra::pipeline links Embree"; exit 1
 fi
-run_suite clang-O0 -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g"
 # Mesa's llvmpipe keeps its JIT and screen alive until exit: leak reports
 # there are not ours, so leak detection covers penumbra's own suites only.
 ASAN_OPTIONS=detect_leaks=1 LSAN_OPTIONS="suppressions=$PWD/tests/lsan.supp" \
-  run_suite sanitize -DCMAKE_CXX_COMPILER=g++ -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DPENUMBRA_SANITIZE=ON
+  run_suite clang-O0-sanitize -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE=Debug \
+    -DCMAKE_CXX_FLAGS_DEBUG="-O0 -g" -DPENUMBRA_SANITIZE=ON
 # The bench must keep building, although it is not run here.
 cmake -S . -B build-gcc-release -DPENUMBRA_BUILD_BENCH=ON > /dev/null
 cmake --build build-gcc-release -j"$jobs" --target bench_raster

@@ -69,23 +69,28 @@ add_executable(stress_tests pipeline/stress_invariants_test.cpp)
 target_link_libraries(stress_tests PRIVATE penumbra_stress GTest::gtest_main rapidcheck rapidcheck_gtest)
 gtest_discover_tests(stress_tests DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=25 seed=1")
 
-if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND NOT PENUMBRA_SANITIZE)
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
   add_subdirectory(fuzz)
 endif()
 
 # penumbra's own goldens (data/golden): one hash for every compiler,
 # optimisation level and thread count. Each suite of scripts/test.sh runs
 # both; a mismatch leaves actual/expected/diff/heat images in golden-report-*.
+# The longest tests of a suite (4-5 minutes each under -O0 and ASan) carry a
+# COST, so a fresh build's ctest -j starts them first instead of leaving
+# them for a tail on one core.
 foreach(threads 1 0)
   add_test(NAME golden_check_threads_${threads}
            COMMAND penumbra golden check ${PROJECT_SOURCE_DIR}/data/golden --threads ${threads}
                    --quiet --report ${CMAKE_BINARY_DIR}/golden-report-${threads})
+  set_tests_properties(golden_check_threads_${threads} PROPERTIES COST 300)
 endforeach()
 
 # The stress suite's smoke run: its quick cases through every technique's
 # default and twin at 48 x 48; exit 1 on a broken invariant.
 add_test(NAME stress_quick_smoke
          COMMAND penumbra stress --quick --quiet --out ${CMAKE_BINARY_DIR}/stress-quick --cache "")
+set_tests_properties(stress_quick_smoke PROPERTIES COST 100)
 # The stability curves' smoke run (3 points an axis at 32 x 32) and their plot.
 add_test(NAME stress_curves_smoke
          COMMAND penumbra stress --curves --quick --quiet --out ${CMAKE_BINARY_DIR}/stress-curves

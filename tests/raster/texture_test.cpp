@@ -44,6 +44,17 @@ TEST(Texture, BilinearWeightsAreQuantizedToSubtexelBits) {
   // 4 bits is 8.5 units -> 8 (weight 1/2); 0.5 + 3/32 is 9.5 -> 10.
   EXPECT_EQ(raster::sample(tex, lin, m, (1.0f + 1.0f / 32.0f) / 2.0f).r, 0.5f);
   EXPECT_EQ(raster::subtexelCoordinate(1.0 + 3.0 / 32.0, 4), 10);
+  // Outside int64_t the coordinate is x86's integer indefinite, -2^63. At
+  // u = 2^55 (double's spacing 8 there) u - 1/2 rounds back to 2^55, and
+  // 2^55 2^8 = 2^63 is one past int64_t; the double below, 2^55 - 8, gives
+  // 2^63 - 2^11, in range.
+  const int64_t indefinite = std::numeric_limits<int64_t>::min();
+  EXPECT_EQ(raster::subtexelCoordinate(std::numeric_limits<double>::quiet_NaN(), 8), indefinite);
+  EXPECT_EQ(raster::subtexelCoordinate(std::numeric_limits<double>::infinity(), 8), indefinite);
+  EXPECT_EQ(raster::subtexelCoordinate(-std::numeric_limits<double>::infinity(), 8), indefinite);
+  EXPECT_EQ(raster::subtexelCoordinate(36028797018963968.0, 8), indefinite);
+  EXPECT_EQ(raster::subtexelCoordinate(36028797018963968.0 - 8.0, 8),
+            std::numeric_limits<int64_t>::max() - 2047);
   m.subtexel_bits = 8;
   // At texel centres the weights are 0 and 1: the texel itself.
   EXPECT_EQ(raster::sample(tex, lin, m, 0.75f).r, 1.0f);
