@@ -117,7 +117,7 @@ void Device::checkBatchRules(const Framebuffer& fb, const std::vector<const Text
 void Device::record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
                     const std::vector<const Texture*>& sampled) {
   // prepare() has validated the framebuffer and set fb_width_, fb_height_.
-  if (!recorded_.empty() && (fb_width_ != batch_width_ || fb_height_ != batch_height_)) {
+  if (batch_draws_ > 0 && (fb_width_ != batch_width_ || fb_height_ != batch_height_)) {
     throw InvalidArgument("draw: the batch renders " + std::to_string(batch_width_) + "x" +
                           std::to_string(batch_height_) + " targets; this draw's are " +
                           std::to_string(fb_width_) + "x" + std::to_string(fb_height_));
@@ -136,6 +136,21 @@ void Device::record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
   for (const Texture* t : sampled)
     add(batch_sampled_, t);
   recorded_.push_back(std::move(draw));
+  ++batch_draws_;
+  if (recorded_.size() >= static_cast<size_t>(std::max(config_.batch_run_draws, 1))) runRecorded();
+}
+
+std::unique_ptr<Device::RecordedDraw> Device::takeRecord() {
+  std::unique_ptr<RecordedDraw> rec;
+  if (spare_records_.empty()) {
+    rec = std::make_unique<RecordedDraw>();
+  } else {
+    rec = std::move(spare_records_.back());
+    spare_records_.pop_back();
+  }
+  std::swap(rec->prims, batch_);
+  std::swap(rec->bins, bins_);
+  return rec;
 }
 
 void Device::discardBatch() noexcept {
@@ -143,51 +158,68 @@ void Device::discardBatch() noexcept {
   recorded_.clear();
   batch_written_.clear();
   batch_sampled_.clear();
+  batch_draws_ = 0;
+  batch_counters_ = {};
+  batch_tiles_.clear();
+}
+
+void Device::runRecorded() {
+  if (recorded_.empty()) return;
+  ++batch_runs_;
+  const TileBins& grid = recorded_.front()->bins;
+  batch_tiles_.resize(static_cast<size_t>(grid.tilesX()) * grid.tilesY(), 0);
+  std::vector<char> used(batch_tiles_.size(), 0);
+  for (const auto& d : recorded_) {
+    for (int t : d->bins.nonEmptyTiles())
+      used[t] = 1;
+  }
+  std::vector<int> tiles;
+  for (size_t t = 0; t < used.size(); ++t) {
+    if (used[t]) tiles.push_back(static_cast<int>(t));
+    batch_tiles_[t] |= used[t];
+  }
+  tile_counters_.assign(tiles.size(), DrawCounters{});
+  struct Job {
+    const std::vector<std::unique_ptr<RecordedDraw>>* draws;
+    const std::vector<int>* tiles;
+    DrawCounters* counters;
+    bool count;
+  } job{&recorded_, &tiles, tile_counters_.data(), config_.counters};
+  runTilesParallel(
+      tiles,
+      [](void* user, int i) {
+        const Job& j = *static_cast<const Job*>(user);
+        const int tile = (*j.tiles)[i];
+        for (const auto& d : *j.draws) {
+          if (!d->bins.bin(tile).empty()) d->run(*d, tile, j.count, j.counters[i]);
+        }
+      },
+      &job);
+  if (config_.counters) {
+    for (const auto& d : recorded_)
+      batch_counters_ += d->counters;
+    for (const DrawCounters& c : tile_counters_)
+      batch_counters_ += c;
+  }
+  // The records' buffers are reused by the next draws; the programs, which
+  // may hold references into the caller's data, are let go now.
+  for (auto& d : recorded_) {
+    d->program.reset();
+    spare_records_.push_back(std::move(d));
+  }
+  recorded_.clear();
 }
 
 DrawCounters Device::submitBatch() {
   if (!batching_) throw InvalidArgument("submitBatch: no batch is open");
-  batching_ = false;
+  runRecorded();
   DrawCounters total;
-  if (!recorded_.empty()) {
-    const TileBins& grid = recorded_.front()->bins;
-    std::vector<char> used(static_cast<size_t>(grid.tilesX()) * grid.tilesY(), 0);
-    for (const auto& d : recorded_) {
-      for (int t : d->bins.nonEmptyTiles())
-        used[t] = 1;
-    }
-    std::vector<int> tiles;
-    for (size_t t = 0; t < used.size(); ++t) {
-      if (used[t]) tiles.push_back(static_cast<int>(t));
-    }
-    tile_counters_.assign(tiles.size(), DrawCounters{});
-    struct Job {
-      const std::vector<std::unique_ptr<RecordedDraw>>* draws;
-      const std::vector<int>* tiles;
-      DrawCounters* counters;
-      bool count;
-    } job{&recorded_, &tiles, tile_counters_.data(), config_.counters};
-    runTilesParallel(
-        tiles,
-        [](void* user, int i) {
-          const Job& j = *static_cast<const Job*>(user);
-          const int tile = (*j.tiles)[i];
-          for (const auto& d : *j.draws) {
-            if (!d->bins.bin(tile).empty()) d->run(*d, tile, j.count, j.counters[i]);
-          }
-        },
-        &job);
-    if (config_.counters) {
-      for (const auto& d : recorded_)
-        total += d->counters;
-      for (const DrawCounters& c : tile_counters_)
-        total += c;
-      total.tiles_touched = tiles.size();
-    }
+  if (config_.counters && batch_draws_ > 0) {
+    total = batch_counters_;
+    total.tiles_touched =
+        static_cast<uint64_t>(std::count(batch_tiles_.begin(), batch_tiles_.end(), char{1}));
   }
-  recorded_.clear();
-  batch_written_.clear();
-  batch_sampled_.clear();
+  discardBatch();
   return total;
 }
 

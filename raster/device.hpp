@@ -38,6 +38,10 @@ struct DeviceConfig {
   bool counters = false;                        // fill DrawCounters (a separate inner loop)
   PrecisionModel precision = referenceModel();  // the arithmetic choices (precision_model.hpp)
   PixelTrace* trace = nullptr;                  // record one pixel's history (pixel_trace.hpp)
+  // A batch runs its recorded draws once this many wait, so its memory stays
+  // bounded (dcs08 records a draw per half-wedge: a million at 1M
+  // triangles); any value >= 1 gives the same bytes and counters.
+  int batch_run_draws = 4096;
 };
 
 // Starts the worker threads the devices of this process share, without
@@ -77,10 +81,15 @@ class Device {
   // have one framebuffer size; a draw may not sample a surface an earlier draw
   // of the batch renders into, nor render into one an earlier draw samples.
   // Surfaces, textures and the programs' data must outlive submitBatch().
+  // Every DeviceConfig::batch_run_draws draws the recorded ones run early;
+  // each tile still sees every draw in order, so that changes no byte.
   void beginBatch();
   DrawCounters submitBatch();
-  // Drops the open batch's recorded draws unrun (BatchScope, on an exception).
+  // Drops the open batch's draws not yet run (BatchScope, on an exception).
   void discardBatch() noexcept;
+  // How many times this device has run a batch's recorded draws (early runs
+  // and submits): what Determinism.BatchEqualsImmediateDraws checks.
+  uint64_t batchRuns() const { return batch_runs_; }
 
   // Non-indexed triangle list: vertices 3k, 3k+1, 3k+2 form triangle k.
   template <class VIn, class VS, FragmentProgram FS>
@@ -108,6 +117,12 @@ class Device {
   void checkBatchRules(const Framebuffer& fb, const std::vector<const Texture*>& sampled);
   void record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
               const std::vector<const Texture*>& sampled);
+  // A recorded draw to fill: a spare one (its buffers' capacity kept) swapped
+  // with the device's primitive batch and bins, or a new one.
+  std::unique_ptr<RecordedDraw> takeRecord();
+  // Runs the recorded draws tile by tile, adds their counters and tiles to
+  // the batch's and keeps the records as spares.
+  void runRecorded();
 
   // Runs fn(user, i) for i in [0, tiles.size()), spread over the workers.
   void runTilesParallel(const std::vector<int>& tiles, void (*fn)(void*, int), void* user);
@@ -126,7 +141,10 @@ class Device {
   std::vector<DrawCounters> tile_counters_;
   bool batching_ = false;
   int draw_count_ = 0;
-  std::vector<std::unique_ptr<RecordedDraw>> recorded_;
+  std::vector<std::unique_ptr<RecordedDraw>> recorded_, spare_records_;
+  uint64_t batch_draws_ = 0, batch_runs_ = 0;  // draws of the open batch; runs ever
+  DrawCounters batch_counters_;                // of the draws already run
+  std::vector<char> batch_tiles_;              // tiles the batch's run draws touched
   std::vector<const void*> batch_written_;     // distinct surfaces the batch renders into
   std::vector<const Texture*> batch_sampled_;  // distinct textures its programs sample
   int fb_width_ = 0, fb_height_ = 0;           // of the draw being prepared
@@ -228,10 +246,8 @@ DrawCounters Device::draw(const Framebuffer& fb, const PipelineState& state,
   ctx_.bins = &bins_;
 
   if (batching_) {
-    auto rec = std::make_unique<RecordedDraw>();
+    std::unique_ptr<RecordedDraw> rec = takeRecord();
     rec->ctx = ctx_;
-    rec->prims = std::move(batch_);
-    rec->bins = std::move(bins_);
     rec->ctx.triangles = rec->prims.triangles.data();
     rec->ctx.varyings = rec->prims.varyings.data();
     rec->ctx.bins = &rec->bins;

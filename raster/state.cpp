@@ -9,22 +9,24 @@
 namespace raster {
 namespace {
 
-void require(bool ok, const char* field, const std::string& why) {
+// The message is built only for a state that fails: a draw validates its
+// state every time, and dcs08 makes a draw per half-wedge.
+void require(bool ok, const char* field, const char* why) {
   if (!ok) throw InvalidArgument(std::string("invalid pipeline state: ") + field + ": " + why);
 }
 
 template <class E>
-void requireEnum(E value, E last, const char* field) {
-  require(static_cast<unsigned>(value) <= static_cast<unsigned>(last), field,
-          "unknown enum value " + std::to_string(static_cast<unsigned>(value)));
+void requireEnum(E value, E last, const char* field, const char* part = "") {
+  if (static_cast<unsigned>(value) <= static_cast<unsigned>(last)) return;
+  throw InvalidArgument(std::string("invalid pipeline state: ") + field + part +
+                        ": unknown enum value " + std::to_string(static_cast<unsigned>(value)));
 }
 
 void validateFace(const StencilFaceState& f, const char* which) {
-  const std::string w(which);
-  requireEnum(f.fail, StencilOp::DecrWrap, (w + ".fail").c_str());
-  requireEnum(f.depth_fail, StencilOp::DecrWrap, (w + ".depth_fail").c_str());
-  requireEnum(f.pass, StencilOp::DecrWrap, (w + ".pass").c_str());
-  requireEnum(f.func, CompareFunc::Always, (w + ".func").c_str());
+  requireEnum(f.fail, StencilOp::DecrWrap, which, ".fail");
+  requireEnum(f.depth_fail, StencilOp::DecrWrap, which, ".depth_fail");
+  requireEnum(f.pass, StencilOp::DecrWrap, which, ".pass");
+  requireEnum(f.func, CompareFunc::Always, which, ".func");
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <stdexcept>
+#include <utility>
 
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/texture.hpp"
@@ -100,15 +101,18 @@ TEST(Determinism, RandomTrianglesIdenticalAcrossTileSizes) {
 namespace {
 
 // Deferred execution must not change a byte: the bunny_plane passes and a
-// stack of blended quads, drawn one by one and as one batch.
+// stack of blended quads, drawn one by one and as one batch, whose recorded
+// draws run at the submit only or every 7 draws (their buffers then reused).
 TEST(Determinism, BatchEqualsImmediateDraws) {
   const pipeline::BunnyPlaneScene scene = pipeline::makeBunnyPlane(256, 256);
-  for (int threads : {1, 2}) {
+  for (const auto& [threads, run_draws] : {std::pair{1, 4096}, {2, 4096}, {1, 7}, {2, 7}}) {
     testing_support::Target a(256, 256), b(256, 256);
     raster::Device immediate({.threads = threads, .counters = true}),
-        batched({.threads = threads, .counters = true});
+        batched({.threads = threads, .counters = true, .batch_run_draws = run_draws});
     raster::DrawCounters ci, cb;
+    int draws = 0;
     auto passes = [&](raster::Device& d, testing_support::Target& t, raster::DrawCounters& total) {
+      draws = 0;
       for (const pipeline::ClipMesh* m : {&scene.bunny, &scene.ground}) {
         std::vector<shaders::ColoredVertex> v;
         for (size_t i = 0; i < m->clip.size(); ++i)
@@ -117,9 +121,11 @@ TEST(Determinism, BatchEqualsImmediateDraws) {
                         std::span<const shaders::ColoredVertex>(v),
                         std::span<const uint32_t>(m->indices), shaders::ColoredVertexProgram{},
                         shaders::InterpolatedColor{});
+        ++draws;
       }
       total += testing_support::drawClip(d, t, pipeline::zpassShadowVolumeState(false),
                                          scene.shadow_quads.clip, scene.shadow_quads.indices);
+      ++draws;
       raster::PipelineState over;
       over.blend[0] = {true,
                        raster::BlendOp::Add,
@@ -138,6 +144,7 @@ TEST(Determinism, BatchEqualsImmediateDraws) {
         total += d.draw(t.fb, over, std::span<const shaders::ColoredVertex>(v),
                         std::span<const uint32_t>(set.indices).subspan(i, 3),
                         shaders::ColoredVertexProgram{}, shaders::InterpolatedColor{});
+        ++draws;
       }
     };
     passes(immediate, a, ci);
@@ -145,12 +152,16 @@ TEST(Determinism, BatchEqualsImmediateDraws) {
     raster::DrawCounters recorded;  // draw() reports the primitive stage; submitBatch() the totals
     passes(batched, b, recorded);
     cb = batched.submitBatch();
+    EXPECT_EQ(batched.batchRuns(), run_draws == 7 ? static_cast<uint64_t>((draws + 6) / 7) : 1u)
+        << draws << " draws";
     EXPECT_TRUE(
         std::equal(a.color.bytes().begin(), a.color.bytes().end(), b.color.bytes().begin()));
     EXPECT_TRUE(
         std::equal(a.ds.depthKeys().begin(), a.ds.depthKeys().end(), b.ds.depthKeys().begin()));
     EXPECT_TRUE(std::equal(a.ds.stencil().begin(), a.ds.stencil().end(), b.ds.stencil().begin()));
-    ci.tiles_touched = cb.tiles_touched = 0;  // per draw vs per batch
+    // Per draw vs per batch: the batch's tiles are those of all its runs.
+    EXPECT_EQ(cb.tiles_touched, 16u);
+    ci.tiles_touched = cb.tiles_touched = 0;
     EXPECT_EQ(ci, cb);
   }
 }
@@ -231,6 +242,35 @@ TEST(Determinism, BatchScopeDiscardsAnUnsubmittedBatch) {
     EXPECT_GT(c.fragments_written, 0u);
   }
   EXPECT_THROW(d.submitBatch(), raster::InvalidArgument);  // submit closed it
+}
+
+// A batch whose draws run one at a time (batch_run_draws = 1) counts what one
+// run of all of them counts: each tile once however many runs touched it,
+// here tile 0 by the first two draws and the opposite corner's tile by the
+// third, each a right triangle of 6.4 x 6.4 pixels inside its tile.
+TEST(Determinism, EarlyRunsOfABatchCountEachTileOnce) {
+  const std::vector<glm::vec4> corner = {{-1, -1, 0, 1}, {-0.9f, -1, 0, 1}, {-1, -0.9f, 0, 1}};
+  const std::vector<glm::vec4> opposite = {{1, 1, 0, 1}, {0.9f, 1, 0, 1}, {1, 0.9f, 0, 1}};
+  raster::DrawCounters totals[2];
+  uint64_t runs[2] = {};
+  for (const int run_draws : {1, 4096}) {
+    raster::ColorSurface a(128, 128);
+    raster::Framebuffer to_a;
+    to_a.color[0] = &a;
+    raster::Device d({.threads = 1, .counters = true, .batch_run_draws = run_draws});
+    raster::BatchScope batch(d);
+    for (const std::vector<glm::vec4>* tri : {&corner, &corner, &opposite}) {
+      d.draw(to_a, raster::PipelineState{}, std::span<const glm::vec4>(*tri),
+             shaders::ClipPositionVertex{}, shaders::ConstantColor{glm::vec4(1.0f)});
+    }
+    totals[run_draws == 1 ? 0 : 1] = batch.submit();
+    runs[run_draws == 1 ? 0 : 1] = d.batchRuns();
+  }
+  EXPECT_EQ(runs[0], 3u);
+  EXPECT_EQ(runs[1], 1u);
+  EXPECT_EQ(totals[0].tiles_touched, 2u);
+  EXPECT_EQ(totals[0], totals[1]);
+  EXPECT_EQ(totals[0].triangles_in, 3u);
 }
 
 }  // namespace
