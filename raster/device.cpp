@@ -6,6 +6,7 @@
 #include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <chrono>
 #include <cmath>
@@ -101,8 +102,9 @@ void Device::checkBatchRules(const Framebuffer& fb, const std::vector<const Text
       }
     }
   }
-  std::vector<const void*> targets(fb.color.begin(), fb.color.end());
-  targets.push_back(fb.depth_stencil);
+  std::array<const void*, kMaxColorTargets + 1> targets{};
+  std::copy(fb.color.begin(), fb.color.end(), targets.begin());
+  targets.back() = fb.depth_stencil;
   for (const void* t : targets) {
     for (const Texture* tex : batch_sampled_) {
       if (tex->reads(t)) {
@@ -170,8 +172,8 @@ void Device::runRecorded() {
   batch_tiles_.resize(static_cast<size_t>(grid.tilesX()) * grid.tilesY(), 0);
   std::vector<char> used(batch_tiles_.size(), 0);
   for (const auto& d : recorded_) {
-    for (int t : d->bins.nonEmptyTiles())
-      used[t] = 1;
+    for (size_t t = 0; t < used.size(); ++t)
+      used[t] |= static_cast<char>(!d->bins.bin(static_cast<int>(t)).empty());
   }
   std::vector<int> tiles;
   for (size_t t = 0; t < used.size(); ++t) {
