@@ -81,6 +81,10 @@ Device::Device(DeviceConfig config) : config_(config) {
     throw InvalidArgument("DeviceConfig.tile_size " + std::to_string(config.tile_size) +
                           " is not a power of two in [8, 256]");
   }
+  if (config.batch_run_draws < 1) {
+    throw InvalidArgument("DeviceConfig.batch_run_draws " + std::to_string(config.batch_run_draws) +
+                          " must be at least 1");
+  }
   validateModel(config_.precision);
   workers_ = std::make_unique<Workers>(config_.threads);
 }
@@ -139,7 +143,7 @@ void Device::record(std::unique_ptr<RecordedDraw> draw, const Framebuffer& fb,
     add(batch_sampled_, t);
   recorded_.push_back(std::move(draw));
   ++batch_draws_;
-  if (recorded_.size() >= static_cast<size_t>(std::max(config_.batch_run_draws, 1))) runRecorded();
+  if (recorded_.size() >= static_cast<size_t>(config_.batch_run_draws)) runRecorded();
 }
 
 std::unique_ptr<Device::RecordedDraw> Device::takeRecord() {

@@ -40,7 +40,7 @@ struct DeviceConfig {
   PixelTrace* trace = nullptr;                  // record one pixel's history (pixel_trace.hpp)
   // A batch runs its recorded draws once this many wait, so its memory stays
   // bounded (dcs08 records a draw per half-wedge: a million at 1M
-  // triangles); any value >= 1 gives the same bytes and counters.
+  // triangles); any value >= 1 gives the same bytes and counters (0 is refused).
   int batch_run_draws = 4096;
 };
 

@@ -271,6 +271,7 @@ TEST(Determinism, EarlyRunsOfABatchCountEachTileOnce) {
   EXPECT_EQ(totals[0].tiles_touched, 2u);
   EXPECT_EQ(totals[0], totals[1]);
   EXPECT_EQ(totals[0].triangles_in, 3u);
+  EXPECT_THROW(raster::Device({.batch_run_draws = 0}), raster::InvalidArgument);
 }
 
 }  // namespace
