@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstring>
 
 #include "raster/simd.hpp"
@@ -288,6 +289,29 @@ simd::u4 unorm8FromClamped(simd::f4 v, UnormRounding rnd) {
   return reinterpret_cast<u4>(__builtin_convertvector((x + 0x1p52) - 0x1p52, i4));
 }
 
+// ONE/ONE onto a full RGBA8 row under the float evaluation, as bytes: the
+// saturating sum of each channel's destination byte k and rne(fl(255 v)),
+// which is the rule's rounding of fl(v + fl(k/255)) (any of the three UNORM
+// roundings) whenever fl(255 v) lies within 1/2 - 2^-12 of an integer
+// (docs/precision.md 11, "additive RGBA8 as bytes"). False, the row
+// untouched, when a channel is nearer a tie: then the float rule decides.
+// `v` holds the 32 clamped sources in the row's byte order.
+bool addRowAsBytes(const float (&v)[32], uint8_t* p) {
+  constexpr float kTieMargin = 0.5f - 0x1p-12f;
+  int32_t q[32];
+  int near_tie = 0;
+  for (int k = 0; k < 32; ++k) {
+    const float x = v[k] * 255.0f;
+    const float r = (x + 0x1p23f) - 0x1p23f;  // rne, for x in [0, 255]
+    near_tie |= static_cast<int>(std::fabs(x - r) > kTieMargin);  // x - r is exact
+    q[k] = static_cast<int32_t>(r);
+  }
+  if (near_tie != 0) return false;
+  for (int k = 0; k < 32; ++k)
+    p[k] = static_cast<uint8_t>(std::min(q[k] + static_cast<int32_t>(p[k]), 255));
+  return true;
+}
+
 void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const glm::vec4* color,
                  bool additive) {
   using namespace simd;
@@ -335,6 +359,7 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
         v[4 * i + c] = src[i][c];
     for (float& x : v)
       x = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
+    if (additive && !integer && addRowAsBytes(v, p)) continue;
     int32_t q[32];
     if (additive && !integer) {
       for (int k = 0; k < 32; ++k) {

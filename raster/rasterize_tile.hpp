@@ -156,13 +156,45 @@ bool blockPassesQuietTests(const DrawContext& ctx, const TriangleWalk& w, BlockP
   return t.passed != 0;
 }
 
+// The row form's input for the lanes `pass` of block row j, without varyings.
+template <int N>
+FragmentLanes<N> rowInput(const DrawContext& ctx, const SetupTriangle& tri, const BlockPart& b,
+                          int j, unsigned pass, const float* zs) {
+  FragmentLanes<N> in;
+  in.model = ctx.model;
+  in.x = b.ox;
+  in.y = b.oy + j;
+  in.mask = pass;
+  in.z = simd::load<simd::f8>(zs + 8 * j);
+  in.front_facing = tri.front_facing;
+  in.primitive = tri.primitive;
+  return in;
+}
+
 // Colour-only draws (no depth, stencil or bounds test, no varyings): shade
-// every covered sample and stage its outputs.
+// every covered sample and stage its outputs, a row at a time where the
+// program has the row form.
 template <FragmentProgram FS, bool kCount>
 void shadeColourOnly(const DrawContext& ctx, const SetupTriangle& tri, const BlockPart& b,
                      const float* zs, const FS& fs, StagedBlock<FS::traits.color_targets>& staged,
                      DrawCounters& cnt) {
   constexpr int T = FS::traits.color_targets;
+  if constexpr (kCount) {
+    cnt.fragments_shaded += std::popcount(b.mask);
+    cnt.fragments_written += std::popcount(b.mask);
+  }
+  if constexpr (LaneFragmentProgram<FS>) {
+    if (!ctx.integer_targets) {
+      for (int j = 0; j < 8; ++j) {
+        const unsigned row = static_cast<unsigned>(b.mask >> (8 * j)) & 0xffu;
+        if (row == 0) continue;
+        FragmentLanesOutput<T> out;
+        fs(rowInput<0>(ctx, tri, b, j, row, zs), out);
+        staged.stageRow(j, row, out);
+      }
+      return;
+    }
+  }
   for (uint64_t m = b.mask; m != 0; m &= m - 1) {
     const int bit = std::countr_zero(m);
     FragmentInput<0> in;
@@ -175,10 +207,6 @@ void shadeColourOnly(const DrawContext& ctx, const SetupTriangle& tri, const Blo
     FragmentOutput<T> out;
     fs(in, out);
     staged.stage(ctx, bit, out);
-  }
-  if constexpr (kCount) {
-    cnt.fragments_shaded += std::popcount(b.mask);
-    cnt.fragments_written += std::popcount(b.mask);
   }
 }
 
@@ -339,14 +367,7 @@ void shadeRows(const DrawContext& ctx, const SetupTriangle& tri, const TriangleW
       if (sampleSurvivesEarlyTests<kCount>(ctx, sf, b.ox + k, b.oy + j, key, cnt)) pass |= 1u << k;
     }
     if (pass == 0) continue;
-    FragmentLanes<N> in;
-    in.model = ctx.model;
-    in.x = b.ox;
-    in.y = b.oy + j;
-    in.mask = pass;
-    in.z = simd::load<simd::f8>(zs + 8 * j);
-    in.front_facing = tri.front_facing;
-    in.primitive = tri.primitive;
+    FragmentLanes<N> in = rowInput<N>(ctx, tri, b, j, pass, zs);
     if constexpr (N > 0) {
       int64_t e_row[3];
       for (int k = 0; k < 3; ++k)

@@ -8,6 +8,7 @@
 #include <glm/vec4.hpp>
 
 #include "raster/fragment.hpp"
+#include "raster/fragment_lanes.hpp"
 
 namespace shaders {
 
@@ -32,6 +33,11 @@ struct ConstantColor {
   glm::vec4 color{1.0f};
   void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<1>& out) const {
     out.color[0] = color;
+  }
+  // The row form: the same bits in every lane (splat keeps -0).
+  void operator()(const raster::FragmentLanes<0>&, raster::FragmentLanesOutput<1>& out) const {
+    for (int c = 0; c < 4; ++c)
+      out.color[0][c] = raster::simd::splat<raster::simd::f8>(color[c]);
   }
 };
 

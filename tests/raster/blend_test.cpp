@@ -5,10 +5,12 @@
 // (docs/precision.md, "Blending").
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "raster/blend.hpp"
 #include "raster/blend_probe.hpp"
@@ -79,6 +81,109 @@ TEST(Blend, UnormInputsAndResultSaturate) {
   drawOnce(t, blendState(BlendOp::Subtract, BlendFactor::One, BlendFactor::One),
            Solid{glm::vec4(0.0f)});
   EXPECT_EQ(t.row(0)[1], 0);  // 0 - 10/255 clamps to 0
+}
+
+// Every 64 pixels of a 512-pixel row share one source, vs[8 y + x / 64],
+// in every channel.
+struct SpanSource {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  const std::vector<float>* vs = nullptr;
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    out.color[0] = glm::vec4((*vs)[static_cast<size_t>(8 * in.y + in.x / 64)]);
+  }
+};
+
+float floatFromBits(uint32_t b) {
+  return std::bit_cast<float>(b);
+}
+
+// The additive kernel adds bytes where 255 v is clear of a tie
+// (docs/precision.md 11, "additive RGBA8 as bytes"): against the float rule
+// on every destination byte, for sources around every tie (k + 1/2)/255 and
+// the kernel's margin, and a stride through [0, 1], under each rounding.
+TEST(Blend, AdditiveRgba8AsBytesIsTheFloatRuleAtEveryTie) {
+  std::vector<float> vs = {0.0f, -0.0f, 1.0f, 2.0f, -1.0f, std::numeric_limits<float>::quiet_NaN()};
+  auto around = [&](float c, int ulps) {
+    for (int d = -ulps; d <= ulps; ++d)
+      vs.push_back(floatFromBits(static_cast<uint32_t>(std::bit_cast<int32_t>(c) + d)));
+  };
+  for (int j = 0; j < 255; ++j) {
+    const float tie = (static_cast<float>(j) + 0.5f) / 255.0f;
+    around(tie, 16);
+    around((static_cast<float>(j) + 0.5f - 0x1p-12f) / 255.0f, 4);
+    around((static_cast<float>(j) + 0.5f + 0x1p-12f) / 255.0f, 4);
+  }
+  for (uint32_t b = 0; b < 0x3f800000u; b += 0x3f800000u / 2048)
+    vs.push_back(floatFromBits(b));
+  vs.resize((vs.size() + 7) / 8 * 8, 0.0f);
+  const int rows = static_cast<int>(vs.size() / 8);
+  for (raster::UnormRounding rounding :
+       {raster::UnormRounding::NearestEven, raster::UnormRounding::AddHalfTruncate,
+        raster::UnormRounding::Gallivm}) {
+    raster::PrecisionModel model = raster::referenceModel();
+    model.unorm_rounding = rounding;
+    // Channel c of pixel x holds destination byte (4x + c) mod 256.
+    raster::ColorSurface t(512, rows);
+    for (int y = 0; y < rows; ++y)
+      for (int k = 0; k < 2048; ++k)
+        t.row(y)[k] = static_cast<uint8_t>(k);
+    raster::Device d({.threads = 1, .precision = model});
+    raster::Framebuffer fb;
+    fb.color[0] = &t;
+    d.draw(fb, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One),
+           std::span<const glm::vec4>(kFullScreen), shaders::ClipPositionVertex{}, SpanSource{&vs});
+    int naive_differs = 0;
+    for (size_t i = 0; i < vs.size(); ++i) {
+      const float v = vs[i];
+      const uint8_t* p = t.row(static_cast<int>(i / 8)) + 256 * (i % 8);
+      const float c = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;
+      const float near = std::nearbyint(c * 255.0f);
+      for (int k = 0; k < 256; ++k) {
+        const float sum = c + raster::floatFromUnorm(static_cast<uint32_t>(k), 8);
+        const uint32_t rule =
+            raster::unormFromFloat(sum > 0.0f ? (sum < 1.0f ? sum : 1.0f) : 0.0f, 8, rounding);
+        naive_differs += std::min(static_cast<int>(near) + k, 255) != static_cast<int>(rule);
+        ASSERT_EQ(p[k], rule) << "v " << v << " bits " << std::hex
+                                     << std::bit_cast<uint32_t>(v) << std::dec << " k " << k
+                                     << " rounding " << static_cast<int>(rounding);
+      }
+    }
+    // Near the ties the byte sum is wrong, so the kernel must have refused it there.
+    EXPECT_GT(naive_differs, 1000) << static_cast<int>(rounding);
+  }
+}
+
+// Columns 0-3 write fl(0.5/255), columns 4-7 write 0.5.
+struct TieColumns {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    out.color[0] = glm::vec4(in.x < 4 ? std::bit_cast<float>(0x3b008081u) : 0.5f);
+  }
+};
+
+// Hand-computed: fl(0.5/255) = 0x3b008081 and 0.5 are ties of fl(255 v)
+// (0.5 and 127.5 exactly, which rne takes to 0 and 128), where the float sum
+// rounds the other way: under NearestEven 0x3b008081 + k/255 gives k + 1 for
+// k = 0, 1, 2, 100 (the byte sum k), 0.5 + 1/255 gives 128 and 0.5 + 2/255
+// 129 (the byte sum 129 and 130).
+TEST(Blend, AdditiveRgba8AtTiesByHand) {
+  raster::ColorSurface t(8, 8);
+  const uint8_t ks[8] = {0, 1, 2, 100, 1, 2, 0, 0};
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x)
+      for (int c = 0; c < 4; ++c)
+        t.row(y)[4 * x + c] = ks[x];
+  // One triangle over the whole surface, so every block row is full and
+  // takes the kernel's row form (the quad's diagonal would split them).
+  const std::vector<glm::vec4> cover = {{-1, -1, 0, 1}, {3, -1, 0, 1}, {-1, 3, 0, 1}};
+  raster::Device d({.threads = 1});
+  raster::Framebuffer fb;
+  fb.color[0] = &t;
+  d.draw(fb, blendState(BlendOp::Add, BlendFactor::One, BlendFactor::One),
+         std::span<const glm::vec4>(cover), shaders::ClipPositionVertex{}, TieColumns{});
+  const uint8_t expect[8] = {1, 2, 3, 101, 128, 129, 128, 128};
+  for (int x = 0; x < 8; ++x)
+    EXPECT_EQ(t.row(5)[4 * x + 2], expect[x]) << x;
 }
 
 TEST(Blend, Float32CountingIsExactBelow2To24AndRoundsAbove) {
