@@ -302,7 +302,7 @@ bool addRowAsBytes(const float (&v)[32], uint8_t* p) {
   int near_tie = 0;
   for (int k = 0; k < 32; ++k) {
     const float x = v[k] * 255.0f;
-    const float r = (x + 0x1p23f) - 0x1p23f;  // rne, for x in [0, 255]
+    const float r = (x + 0x1p23f) - 0x1p23f;                      // rne, for x in [0, 255]
     near_tie |= static_cast<int>(std::fabs(x - r) > kTieMargin);  // x - r is exact
     q[k] = static_cast<int32_t>(r);
   }

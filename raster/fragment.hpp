@@ -19,6 +19,9 @@ struct FragmentTraits {
   int color_targets = 0;      // outputs 0 .. color_targets-1
   bool writes_depth = false;  // program replaces the interpolated depth
   bool may_discard = false;   // program may set FragmentOutput::discard
+  // False: the program never reads FragmentInput::z (FragmentLanes::z), so a
+  // draw without a depth test need not interpolate it; the input then holds 0.
+  bool reads_depth = true;
 };
 
 template <int N>

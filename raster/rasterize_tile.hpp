@@ -414,8 +414,9 @@ void shadeSamples(const DrawContext& ctx, const SetupTriangle& tri, const Triang
   if (wrote_depth) ctx.depth_stencil->summarizeBlock(b.bx, b.by);
 }
 
-// One block of a triangle after its coverage: rejections, depth, then the
-// first shading path that applies, and the merge.
+// One block of a triangle after its coverage: rejections; then either the
+// colour-only path (depth interpolated only for a program that reads it), or
+// depth and the first shading path that applies; and the merge.
 template <FragmentProgram FS, bool kCount, class Trace>
 void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
                 BlockPart& b, const FS& fs, DrawCounters& cnt, Trace& trace) {
@@ -424,6 +425,19 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
   if (!blockSurvivesRejection<kCount>(ctx, w, b, cnt, trace)) return;
   alignas(32) float zs[64];
   alignas(32) uint32_t keys[64];
+  StagedBlock<T> staged;
+  if constexpr (T > 0 && kTraits.varyings == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
+    if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test && !trace.active()) {
+      if constexpr (kTraits.reads_depth) {
+        blockDepth(ctx, tri, w, b, zs, keys);
+      } else {
+        std::fill_n(zs, 64, 0.0f);
+      }
+      shadeColourOnly<FS, kCount>(ctx, tri, b, zs, fs, staged, cnt);
+      staged.merge(ctx, b.ox, b.oy);
+      return;
+    }
+  }
   blockDepth(ctx, tri, w, b, zs, keys);
   trace.depthReady(zs);
 
@@ -433,14 +447,6 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
   bool pretested = false;
   if (ctx.quiet_tests[w.face] && !trace.active()) {
     if (!blockPassesQuietTests<kCount>(ctx, w, b, keys, cnt, pretested)) return;
-  }
-  StagedBlock<T> staged;
-  if constexpr (T > 0 && kTraits.varyings == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
-    if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test && !trace.active()) {
-      shadeColourOnly<FS, kCount>(ctx, tri, b, zs, fs, staged, cnt);
-      staged.merge(ctx, b.ox, b.oy);
-      return;
-    }
   }
   bool rows = false;
   if constexpr (LaneFragmentProgram<FS>) {

@@ -29,7 +29,7 @@ struct ColoredVertexProgram {
 };
 
 struct ConstantColor {
-  static constexpr raster::FragmentTraits traits{.color_targets = 1};
+  static constexpr raster::FragmentTraits traits{.color_targets = 1, .reads_depth = false};
   glm::vec4 color{1.0f};
   void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<1>& out) const {
     out.color[0] = color;

@@ -143,9 +143,9 @@ TEST(Blend, AdditiveRgba8AsBytesIsTheFloatRuleAtEveryTie) {
         const uint32_t rule =
             raster::unormFromFloat(sum > 0.0f ? (sum < 1.0f ? sum : 1.0f) : 0.0f, 8, rounding);
         naive_differs += std::min(static_cast<int>(near) + k, 255) != static_cast<int>(rule);
-        ASSERT_EQ(p[k], rule) << "v " << v << " bits " << std::hex
-                                     << std::bit_cast<uint32_t>(v) << std::dec << " k " << k
-                                     << " rounding " << static_cast<int>(rounding);
+        ASSERT_EQ(p[k], rule) << "v " << v << " bits " << std::hex << std::bit_cast<uint32_t>(v)
+                              << std::dec << " k " << k << " rounding "
+                              << static_cast<int>(rounding);
       }
     }
     // Near the ties the byte sum is wrong, so the kernel must have refused it there.

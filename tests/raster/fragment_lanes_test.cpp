@@ -273,6 +273,114 @@ TEST(FragmentLanes, RowFormGivesTheSampleFormsBitsThroughWholeDraws) {
   }
 }
 
+// Writes (z, z, z, 1) and counts the calls of each form; kReads is its
+// traits' reads_depth, kRows whether it has the row form.
+template <bool kReads, bool kRows>
+struct DepthProbe {
+  static constexpr raster::FragmentTraits traits{.color_targets = 1, .reads_depth = kReads};
+  std::atomic<int>* rows;
+  std::atomic<int>* samples;
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    ++*samples;
+    out.color[0] = glm::vec4(in.z, in.z, in.z, 1.0f);
+  }
+  void operator()(const raster::FragmentLanes<0>& in,
+                  raster::FragmentLanesOutput<1>& out) const requires kRows {
+    ++*rows;
+    out.color[0] = {in.z, in.z, in.z, raster::simd::splat<f8>(1.0f)};
+  }
+};
+
+// ConstantColor through its one-sample form only.
+struct ConstantSamples {
+  static constexpr raster::FragmentTraits traits = shaders::ConstantColor::traits;
+  shaders::ConstantColor fs;
+  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
+    fs(in, out);
+  }
+};
+
+// The RGBA32F target after drawing `clip` with fs, colour only unless
+// depth_test (ALWAYS, no writes).
+template <class FS>
+std::vector<float> drawColourOnly(const std::vector<glm::vec4>& clip, const FS& fs, int w, int h,
+                                  bool depth_test = false) {
+  raster::ColorSurface color(w, h, raster::ColorFormat::RGBA32F);
+  color.clearColor({0.0f, 0.0f, 0.0f, 0.0f});
+  raster::DepthStencilSurface ds(w, h, raster::DepthFormat::D24_UNORM_S8_UINT);
+  raster::Framebuffer fb;
+  fb.color[0] = &color;
+  if (depth_test) fb.depth_stencil = &ds;
+  raster::PipelineState s;
+  s.rasterizer.cull = raster::CullMode::None;
+  s.depth_stencil.depth_test = depth_test;
+  s.depth_stencil.depth_write = false;
+  s.depth_stencil.depth_func = raster::CompareFunc::Always;
+  raster::Device device({.threads = 2});
+  device.draw(fb, s, std::span<const glm::vec4>(clip), shaders::ClipPositionVertex{}, fs);
+  std::vector<float> out;
+  for (int y = 0; y < h; ++y) {
+    const float* row = reinterpret_cast<const float*>(color.row(y));
+    out.insert(out.end(), row, row + 4 * w);
+  }
+  return out;
+}
+
+TEST(FragmentLanes, ColourOnlyDrawsTakeTheRowFormAndInterpolateDepthOnlyForAReader) {
+  const int w = 70, h = 45;
+  std::vector<glm::vec4> clip;
+  for (const Vert& v : randomScene(5, w, h, 20))
+    clip.push_back(v.clip);
+  std::atomic<int> rows = 0, samples = 0;
+  const std::vector<float> reader_rows =
+      drawColourOnly(clip, DepthProbe<true, true>{&rows, &samples}, w, h);
+  EXPECT_GT(rows.load(), 0);
+  EXPECT_EQ(samples.load(), 0);
+  const std::vector<float> reader_samples =
+      drawColourOnly(clip, DepthProbe<true, false>{&rows, &samples}, w, h);
+  EXPECT_GT(samples.load(), 0);
+  size_t shaded = 0, nonzero = 0, differ = 0;
+  for (size_t i = 0; i < reader_rows.size(); i += 4) {
+    shaded += reader_rows[i + 3] == 1.0f;
+    nonzero += reader_rows[i] != 0.0f;
+    for (size_t c = 0; c < 4; ++c)
+      differ += !sameFloat(reader_rows[i + c], reader_samples[i + c]);
+  }
+  EXPECT_EQ(differ, 0u);
+  EXPECT_GT(shaded, reader_rows.size() / 8);
+  EXPECT_GT(nonzero, shaded / 2) << "the scene's depths are mostly not 0";
+
+  // A program that says it never reads z sees +0 in a colour-only draw, and
+  // the interpolated depth wherever a depth test needs it anyway.
+  const std::vector<float> blind =
+      drawColourOnly(clip, DepthProbe<false, true>{&rows, &samples}, w, h);
+  size_t blind_shaded = 0, blind_nonzero = 0;
+  for (size_t i = 0; i < blind.size(); i += 4) {
+    blind_shaded += blind[i + 3] == 1.0f;
+    blind_nonzero += std::bit_cast<uint32_t>(blind[i]) != 0u;
+  }
+  EXPECT_EQ(blind_shaded, shaded);
+  EXPECT_EQ(blind_nonzero, 0u);
+  const std::vector<float> tested =
+      drawColourOnly(clip, DepthProbe<false, true>{&rows, &samples}, w, h, true);
+  differ = 0;
+  for (size_t i = 0; i < tested.size(); ++i)
+    differ += !sameFloat(tested[i], reader_rows[i]);
+  EXPECT_EQ(differ, 0u);
+
+  // ConstantColor's row form writes its sample form's bits: -0, NaN, a denormal.
+  const shaders::ConstantColor constant{
+      glm::vec4(-0.0f, std::numeric_limits<float>::quiet_NaN(), 1e-40f, 0.3f)};
+  static_assert(raster::LaneFragmentProgram<shaders::ConstantColor>);
+  const std::vector<float> a = drawColourOnly(clip, constant, w, h);
+  const std::vector<float> b = drawColourOnly(clip, ConstantSamples{constant}, w, h);
+  ASSERT_EQ(a.size(), b.size());
+  differ = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    differ += std::bit_cast<uint32_t>(a[i]) != std::bit_cast<uint32_t>(b[i]);
+  EXPECT_EQ(differ, 0u);
+}
+
 // BlinnPhong as it was written on glm before it had a row form (lighting.hpp
 // at 8d8b7b9), one sample.
 glm::vec4 glmBlinnPhong(const shaders::BlinnPhong& fs, const raster::FragmentInput<8>& in) {
