@@ -439,11 +439,17 @@ void firstTouch(benchmark::State& state, bool huge) {
 // --- blending: 64 full-screen quads, ONE/ONE, into RGBA8, RGBA32F, 4 x RGBA32F.
 
 struct ConstantMrt4 {
-  static constexpr raster::FragmentTraits traits{.color_targets = 4};
+  static constexpr raster::FragmentTraits traits{.color_targets = 4, .reads_depth = false};
   glm::vec4 color{0.001f, 0.002f, 0.003f, 0.004f};
   void operator()(const raster::FragmentInput<0>&, raster::FragmentOutput<4>& out) const {
     for (int t = 0; t < 4; ++t)
       out.color[t] = color;
+  }
+  // The row form, as shaders::ConstantColor's.
+  void operator()(const raster::FragmentLanes<0>&, raster::FragmentLanesOutput<4>& out) const {
+    for (int t = 0; t < 4; ++t)
+      for (int c = 0; c < 4; ++c)
+        out.color[t][c] = raster::simd::splat<raster::simd::f8>(color[c]);
   }
 };
 

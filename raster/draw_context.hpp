@@ -84,8 +84,8 @@ inline float interpolateDepth(const SetupTriangle& t, int64_t e1, int64_t e2, fl
 // vectorize it: e_k at sample (i, j) is e_k(origin) + i sx_k + j sy_k, an
 // integer below 2^50, so forming it as a sum of doubles is exact and the
 // result is bit-identical to interpolateDepth (tests/raster/depth_test.cpp
-// compares the two). Fills z and, when `keys` is non-null, the depth keys, for
-// the rows whose bit is set in row_mask.
+// compares the two). Fills z and the depth keys, each where it is non-null,
+// for the rows whose bit is set in row_mask.
 inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int64_t e2_origin,
                                   int64_t sx1, int64_t sy1, int64_t sx2, int64_t sy2,
                                   unsigned row_mask, float min_depth, float max_depth,
@@ -99,6 +99,7 @@ inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int
   const f4 zmin = splat<f4>(t.zmin), zmax = splat<f4>(t.zmax), bias = splat<f4>(t.bias);
   const f4 lo = splat<f4>(min_depth + 0.0f), hi = splat<f4>(max_depth);
   const bool d24 = format == DepthFormat::D24_UNORM_S8_UINT;
+  if (z == nullptr && keys == nullptr) return;
   for (int j = 0; j < 8; ++j) {
     if (!(row_mask & (1u << j))) continue;
     const double r1 = static_cast<double>(e1_origin + sy1 * j);
@@ -112,7 +113,7 @@ inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int
       v = v + bias;
       v = maxOf(v, lo);  // as clampDepth: -0 -> +0
       v = minOf(v, hi);
-      store(z + 8 * j + 4 * h, v);
+      if (z != nullptr) store(z + 8 * j + 4 * h, v);
       if (keys == nullptr) continue;
       if (d24) {
         const d4 k = __builtin_convertvector(v, d4) * double{kDepth24Max} + 0.5;

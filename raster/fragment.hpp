@@ -19,8 +19,10 @@ struct FragmentTraits {
   int color_targets = 0;      // outputs 0 .. color_targets-1
   bool writes_depth = false;  // program replaces the interpolated depth
   bool may_discard = false;   // program may set FragmentOutput::discard
-  // False: the program never reads FragmentInput::z (FragmentLanes::z), so a
-  // draw without a depth test need not interpolate it; the input then holds 0.
+  // False: the program never reads FragmentInput::z (FragmentLanes::z), so
+  // its draws interpolate depth only for the depth test's keys (and a traced
+  // pixel's history, whose block's inputs then carry it); elsewhere the
+  // input holds 0.
   bool reads_depth = true;
 };
 
@@ -68,7 +70,7 @@ concept FragmentProgram = requires(const FS& fs, const FragmentInput<FS::traits.
 
 // A program that only lets depth and stencil happen (colour writes off).
 struct NullFragment {
-  static constexpr FragmentTraits traits{};
+  static constexpr FragmentTraits traits{.reads_depth = false};
   void operator()(const FragmentInput<0>&, FragmentOutput<0>&) const {}
 };
 

@@ -106,8 +106,8 @@ bool blockSurvivesRejection(const DrawContext& ctx, const TriangleWalk& w, Block
   return true;
 }
 
-// The depth of every covered row's samples (and their keys when the draw
-// tests depth), vectorized.
+// The depth of every covered row's samples (when zs is non-null) and their
+// keys (when the draw tests depth), vectorized.
 inline void blockDepth(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
                        const BlockPart& b, float* zs, uint32_t* keys) {
   unsigned row_mask = 0;
@@ -165,7 +165,7 @@ FragmentLanes<N> rowInput(const DrawContext& ctx, const SetupTriangle& tri, cons
   in.x = b.ox;
   in.y = b.oy + j;
   in.mask = pass;
-  in.z = simd::load<simd::f8>(zs + 8 * j);
+  in.z = zs != nullptr ? simd::load<simd::f8>(zs + 8 * j) : simd::f8{};
   in.front_facing = tri.front_facing;
   in.primitive = tri.primitive;
   return in;
@@ -201,7 +201,7 @@ void shadeColourOnly(const DrawContext& ctx, const SetupTriangle& tri, const Blo
     in.model = ctx.model;
     in.x = b.ox + (bit & 7);
     in.y = b.oy + (bit >> 3);
-    in.z = zs[bit];
+    in.z = zs != nullptr ? zs[bit] : 0.0f;
     in.front_facing = tri.front_facing;
     in.primitive = tri.primitive;
     FragmentOutput<T> out;
@@ -267,7 +267,7 @@ bool shadeSample(const DrawContext& ctx, const SetupTriangle& tri, const Triangl
   in.y = y;
   in.front_facing = tri.front_facing;
   in.primitive = tri.primitive;
-  in.z = zs[bit];
+  in.z = zs != nullptr ? zs[bit] : 0.0f;
   uint32_t key = ctx.depth_test ? keys[bit] : 0;
   auto shade = [&]() -> bool {
     if constexpr (N > 0) {
@@ -414,9 +414,9 @@ void shadeSamples(const DrawContext& ctx, const SetupTriangle& tri, const Triang
   if (wrote_depth) ctx.depth_stencil->summarizeBlock(b.bx, b.by);
 }
 
-// One block of a triangle after its coverage: rejections; then either the
-// colour-only path (depth interpolated only for a program that reads it), or
-// depth and the first shading path that applies; and the merge.
+// One block of a triangle after its coverage: rejections, depth (the keys
+// for the tests, the values only for a program that reads them), then the
+// first shading path that applies, and the merge.
 template <FragmentProgram FS, bool kCount, class Trace>
 void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const TriangleWalk& w,
                 BlockPart& b, const FS& fs, DrawCounters& cnt, Trace& trace) {
@@ -425,20 +425,18 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
   if (!blockSurvivesRejection<kCount>(ctx, w, b, cnt, trace)) return;
   alignas(32) float zs[64];
   alignas(32) uint32_t keys[64];
+  // Depth for the program only where it reads it (or a trace records it);
+  // the tests' keys whenever there is a depth test.
+  float* const z = kTraits.reads_depth || trace.active() ? zs : nullptr;
+  blockDepth(ctx, tri, w, b, z, keys);
   StagedBlock<T> staged;
   if constexpr (T > 0 && kTraits.varyings == 0 && !kTraits.may_discard && !kTraits.writes_depth) {
     if (!ctx.depth_test && !ctx.stencil_test && !ctx.depth_bounds_test && !trace.active()) {
-      if constexpr (kTraits.reads_depth) {
-        blockDepth(ctx, tri, w, b, zs, keys);
-      } else {
-        std::fill_n(zs, 64, 0.0f);
-      }
-      shadeColourOnly<FS, kCount>(ctx, tri, b, zs, fs, staged, cnt);
+      shadeColourOnly<FS, kCount>(ctx, tri, b, z, fs, staged, cnt);
       staged.merge(ctx, b.ox, b.oy);
       return;
     }
   }
-  blockDepth(ctx, tri, w, b, zs, keys);
   trace.depthReady(zs);
 
   if constexpr (std::is_same_v<FS, NullFragment>) {
@@ -451,9 +449,9 @@ void shadeBlock(const DrawContext& ctx, const SetupTriangle& tri, const Triangle
   bool rows = false;
   if constexpr (LaneFragmentProgram<FS>) {
     rows = ctx.early_tests && !ctx.integer_targets && !trace.active();
-    if (rows) shadeRows<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, pretested);
+    if (rows) shadeRows<FS, kCount>(ctx, tri, w, b, z, keys, fs, staged, cnt, pretested);
   }
-  if (!rows) shadeSamples<FS, kCount>(ctx, tri, w, b, zs, keys, fs, staged, cnt, trace, pretested);
+  if (!rows) shadeSamples<FS, kCount>(ctx, tri, w, b, z, keys, fs, staged, cnt, trace, pretested);
   if constexpr (T > 0) {
     if (trace.pending()) {
       trace.mergeTraced(T, [&] { staged.merge(ctx, b.ox, b.oy); });

@@ -301,10 +301,11 @@ struct ConstantSamples {
 };
 
 // The RGBA32F target after drawing `clip` with fs, colour only unless
-// depth_test (ALWAYS, no writes).
+// `depth` is given: then depth LESS with writes into it.
 template <class FS>
 std::vector<float> drawColourOnly(const std::vector<glm::vec4>& clip, const FS& fs, int w, int h,
-                                  bool depth_test = false) {
+                                  std::vector<uint32_t>* depth = nullptr) {
+  const bool depth_test = depth != nullptr;
   raster::ColorSurface color(w, h, raster::ColorFormat::RGBA32F);
   color.clearColor({0.0f, 0.0f, 0.0f, 0.0f});
   raster::DepthStencilSurface ds(w, h, raster::DepthFormat::D24_UNORM_S8_UINT);
@@ -314,14 +315,16 @@ std::vector<float> drawColourOnly(const std::vector<glm::vec4>& clip, const FS& 
   raster::PipelineState s;
   s.rasterizer.cull = raster::CullMode::None;
   s.depth_stencil.depth_test = depth_test;
-  s.depth_stencil.depth_write = false;
-  s.depth_stencil.depth_func = raster::CompareFunc::Always;
+  s.depth_stencil.depth_write = depth_test;
+  s.depth_stencil.depth_func = raster::CompareFunc::Less;
+  ds.clear(1.0f, 0);
   raster::Device device({.threads = 2});
   device.draw(fb, s, std::span<const glm::vec4>(clip), shaders::ClipPositionVertex{}, fs);
   std::vector<float> out;
   for (int y = 0; y < h; ++y) {
     const float* row = reinterpret_cast<const float*>(color.row(y));
     out.insert(out.end(), row, row + 4 * w);
+    if (depth != nullptr) depth->insert(depth->end(), ds.depthRow(y), ds.depthRow(y) + w);
   }
   return out;
 }
@@ -350,8 +353,8 @@ TEST(FragmentLanes, ColourOnlyDrawsTakeTheRowFormAndInterpolateDepthOnlyForARead
   EXPECT_GT(shaded, reader_rows.size() / 8);
   EXPECT_GT(nonzero, shaded / 2) << "the scene's depths are mostly not 0";
 
-  // A program that says it never reads z sees +0 in a colour-only draw, and
-  // the interpolated depth wherever a depth test needs it anyway.
+  // A program that says it never reads z sees +0, while the depth test it
+  // draws under still tests and writes the interpolated depth.
   const std::vector<float> blind =
       drawColourOnly(clip, DepthProbe<false, true>{&rows, &samples}, w, h);
   size_t blind_shaded = 0, blind_nonzero = 0;
@@ -361,12 +364,21 @@ TEST(FragmentLanes, ColourOnlyDrawsTakeTheRowFormAndInterpolateDepthOnlyForARead
   }
   EXPECT_EQ(blind_shaded, shaded);
   EXPECT_EQ(blind_nonzero, 0u);
+  std::vector<uint32_t> reader_depth, blind_depth;
   const std::vector<float> tested =
-      drawColourOnly(clip, DepthProbe<false, true>{&rows, &samples}, w, h, true);
-  differ = 0;
-  for (size_t i = 0; i < tested.size(); ++i)
-    differ += !sameFloat(tested[i], reader_rows[i]);
-  EXPECT_EQ(differ, 0u);
+      drawColourOnly(clip, DepthProbe<true, true>{&rows, &samples}, w, h, &reader_depth);
+  const std::vector<float> blind_tested =
+      drawColourOnly(clip, DepthProbe<false, true>{&rows, &samples}, w, h, &blind_depth);
+  EXPECT_EQ(blind_depth, reader_depth);
+  size_t nearer = 0, blind_written_nonzero = 0, alpha_differ = 0;
+  for (size_t i = 0; i < tested.size(); i += 4) {
+    nearer += tested[i] != reader_rows[i];  // the nearest fragment, not the last
+    alpha_differ += tested[i + 3] != blind_tested[i + 3];
+    blind_written_nonzero += std::bit_cast<uint32_t>(blind_tested[i]) != 0u;
+  }
+  EXPECT_GT(nearer, 0u) << "the depth test must decide some of the overlaps";
+  EXPECT_EQ(alpha_differ, 0u);
+  EXPECT_EQ(blind_written_nonzero, 0u);
 
   // ConstantColor's row form writes its sample form's bits: -0, NaN, a denormal.
   const shaders::ConstantColor constant{
