@@ -89,7 +89,8 @@ struct SpanSource {
   static constexpr raster::FragmentTraits traits{.color_targets = 1};
   const std::vector<float>* vs = nullptr;
   void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    out.color[0] = glm::vec4((*vs)[static_cast<size_t>(8 * in.y + in.x / 64)]);
+    const size_t i = 8 * static_cast<size_t>(in.y) + static_cast<size_t>(in.x / 64);
+    out.color[0] = glm::vec4((*vs)[i]);
   }
 };
 
