@@ -10,6 +10,7 @@
 #include <type_traits>
 
 #include "raster/limits.hpp"
+#include "raster/simd.hpp"
 #include "raster/state.hpp"
 
 namespace raster {
@@ -23,6 +24,21 @@ enum class DepthFormat : uint8_t { D24_UNORM_S8_UINT, D32_FLOAT_S8_UINT };
 inline uint32_t depth24FromFloat(float z) {
   // NOLINTNEXTLINE(bugprone-incorrect-roundings): "+0.5 and truncate" is the rule itself
   return static_cast<uint32_t>(static_cast<double>(z) * double{kDepth24Max} + 0.5);
+}
+
+// The same rule for eight depths at once, in float (docs/precision.md,
+// "D24 in float"): with x = z 2^24 (exact), z (2^24 - 1) + 1/2 = x - z + 1/2,
+// whose floor is x - 1 for z > 1/2 (x is then an integer and 0 < z - 1/2 <
+// 1/2), and otherwise ceil(x - 1/2), because z is below the spacing 2^-k of
+// x's fraction there and so moves x - z + 1/2 across no integer that x + 1/2
+// rounded half down does not; x - 1/2 is exact for x >= 1/2 and rounds into
+// [-1/2, 0] below. Every float of [0, 1] gives depth24FromFloat's value
+// (Depth24.FloatFormIsTheRuleOnEveryFloat, exhaustive in the stress suite).
+inline simd::u8 depth24FromFloat(simd::f8 z) {
+  using namespace simd;
+  const f8 x = z * 16777216.0f;
+  const f8 d = select(z > 0.5f, x - 1.0f, simd::ceil(x - 0.5f));
+  return reinterpret_cast<u8>(__builtin_convertvector(d, i8));
 }
 
 // D24 value to float: d / (2^24 - 1), correctly rounded (one division).

@@ -84,44 +84,50 @@ inline float interpolateDepth(const SetupTriangle& t, int64_t e1, int64_t e2, fl
 // vectorize it: e_k at sample (i, j) is e_k(origin) + i sx_k + j sy_k, an
 // integer below 2^50, so forming it as a sum of doubles is exact and the
 // result is bit-identical to interpolateDepth (tests/raster/depth_test.cpp
-// compares the two). Fills z and the depth keys, each where it is non-null,
-// for the rows whose bit is set in row_mask.
+// compares the two). The double sum runs four lanes at a time, the clamps and
+// the D24 conversion eight (depth24FromFloat's float form). A triangle of
+// constant depth (dz1 = dz2 = 0, z0 != 0) has z0 + (+-0) + (+-0) = z0 at
+// every sample, so one row serves the block. Fills z and the depth keys,
+// each where it is non-null, for the rows whose bit is set in row_mask.
 inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int64_t e2_origin,
                                   int64_t sx1, int64_t sy1, int64_t sx2, int64_t sy2,
                                   unsigned row_mask, float min_depth, float max_depth,
                                   DepthFormat format, float* z, uint32_t* keys) {
   using namespace simd;
+  if (z == nullptr && keys == nullptr) return;
+  const f8 zmin = splat<f8>(t.zmin), zmax = splat<f8>(t.zmax), bias = splat<f8>(t.bias);
+  const f8 lo = splat<f8>(min_depth + 0.0f), hi = splat<f8>(max_depth);
+  const bool d24 = format == DepthFormat::D24_UNORM_S8_UINT;
+  auto finishRow = [&](f8 v, int j) {
+    v = maxOf(zmin, v);
+    v = minOf(v, zmax);
+    v = v + bias;
+    v = maxOf(v, lo);  // as clampDepth: -0 -> +0
+    v = minOf(v, hi);
+    if (z != nullptr) store(z + 8 * j, v);
+    if (keys != nullptr) store(keys + 8 * j, d24 ? depth24FromFloat(v) : reinterpret_cast<u8>(v));
+  };
+  if (t.dz1 == 0.0 && t.dz2 == 0.0 && t.z0 != 0.0) {
+    for (int j = 0; j < 8; ++j)
+      if (row_mask & (1u << j)) finishRow(splat<f8>(static_cast<float>(t.z0)), j);
+    return;
+  }
   const d4 lane = {0.0, 1.0, 2.0, 3.0};
   // i * s_k for lanes i = 0..3 and 4..7, exact (integers below 2^50).
   const d4 dx1[2] = {lane * static_cast<double>(sx1), (lane + 4.0) * static_cast<double>(sx1)};
   const d4 dx2[2] = {lane * static_cast<double>(sx2), (lane + 4.0) * static_cast<double>(sx2)};
   const double inv = t.inv_area2, z0 = t.z0, dz1 = t.dz1, dz2 = t.dz2;
-  const f4 zmin = splat<f4>(t.zmin), zmax = splat<f4>(t.zmax), bias = splat<f4>(t.bias);
-  const f4 lo = splat<f4>(min_depth + 0.0f), hi = splat<f4>(max_depth);
-  const bool d24 = format == DepthFormat::D24_UNORM_S8_UINT;
-  if (z == nullptr && keys == nullptr) return;
   for (int j = 0; j < 8; ++j) {
     if (!(row_mask & (1u << j))) continue;
     const double r1 = static_cast<double>(e1_origin + sy1 * j);
     const double r2 = static_cast<double>(e2_origin + sy2 * j);
+    f4 half[2];
     for (int h = 0; h < 2; ++h) {
       const d4 b1 = (r1 + dx1[h]) * inv;
       const d4 b2 = (r2 + dx2[h]) * inv;
-      f4 v = __builtin_convertvector(z0 + b1 * dz1 + b2 * dz2, f4);
-      v = maxOf(zmin, v);
-      v = minOf(v, zmax);
-      v = v + bias;
-      v = maxOf(v, lo);  // as clampDepth: -0 -> +0
-      v = minOf(v, hi);
-      if (z != nullptr) store(z + 8 * j + 4 * h, v);
-      if (keys == nullptr) continue;
-      if (d24) {
-        const d4 k = __builtin_convertvector(v, d4) * double{kDepth24Max} + 0.5;
-        store(keys + 8 * j + 4 * h, __builtin_convertvector(k, i4));
-      } else {
-        store(keys + 8 * j + 4 * h, reinterpret_cast<u4>(v));
-      }
+      half[h] = __builtin_convertvector(z0 + b1 * dz1 + b2 * dz2, f4);
     }
+    finishRow(join(half[0], half[1]), j);
   }
 }
 

@@ -21,8 +21,10 @@ typedef float f4 __attribute__((vector_size(16)));
 typedef int32_t i4 __attribute__((vector_size(16)));
 typedef uint32_t u4 __attribute__((vector_size(16)));
 typedef uint8_t b4 __attribute__((vector_size(4)));
+typedef uint8_t b8 __attribute__((vector_size(8)));
 typedef float f8 __attribute__((vector_size(32)));
 typedef int32_t i8 __attribute__((vector_size(32)));  // f8 comparisons: all ones or zeros
+typedef uint32_t u8 __attribute__((vector_size(32)));  // eight unsigned lanes (depth keys)
 typedef int64_t l4 __attribute__((vector_size(32)));  // edge values
 
 template <class V, class T>
@@ -98,6 +100,26 @@ inline u4 maxOf(u4 a, u4 b) {
 inline f8 select(i8 mask, f8 a, f8 b) {
   return reinterpret_cast<f8>((reinterpret_cast<i8>(a) & mask) | (reinterpret_cast<i8>(b) & ~mask));
 }
+inline u8 select(i8 mask, u8 a, u8 b) {
+  return (a & reinterpret_cast<u8>(mask)) | (b & ~reinterpret_cast<u8>(mask));
+}
+// As the four-lane maxOf and minOf: (a > b ? a : b) and (a < b ? a : b).
+inline f8 maxOf(f8 a, f8 b) {
+  return select(a > b, a, b);
+}
+inline f8 minOf(f8 a, f8 b) {
+  return select(a < b, a, b);
+}
+inline u8 minOf(u8 a, u8 b) {
+  return select(reinterpret_cast<i8>(a < b), a, b);
+}
+inline u8 maxOf(u8 a, u8 b) {
+  return select(reinterpret_cast<i8>(a > b), a, b);
+}
+// The lanes' low and high halves as one vector of eight.
+inline f8 join(f4 lo, f4 hi) {
+  return __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7);
+}
 // The mask of lanes whose bit is set in the low eight bits of m.
 inline i8 laneMask8(unsigned m) {
   const i8 bits = {1, 2, 4, 8, 16, 32, 64, 128};
@@ -115,6 +137,20 @@ inline f8 sqrt(f8 v) {
   f8 r;
   for (int i = 0; i < 8; ++i)
     r[i] = std::sqrt(v[i]);
+  return r;
+#endif
+}
+
+// The least integer not below each lane (IEEE roundToIntegralTowardPositive,
+// exact), as std::ceil.
+inline f8 ceil(f8 v) {
+#if defined(__AVX__)
+  return reinterpret_cast<f8>(
+      _mm256_round_ps(reinterpret_cast<__m256>(v), _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC));
+#else
+  f8 r;
+  for (int i = 0; i < 8; ++i)
+    r[i] = std::ceil(v[i]);
   return r;
 #endif
 }

@@ -44,6 +44,63 @@ TEST(Depth24, EveryValueRoundTrips) {
   }
 }
 
+// The eight-lane float form of the D24 rule (precision.md, "D24 in float")
+// against the scalar double form on every float of [0, 1] (about 1.07e9, a
+// second at -O2); an unoptimized build takes every 61st and all of the
+// powers of two and their neighbours, where the two branches of the float
+// form meet.
+TEST(Depth24, FloatFormIsTheRuleOnEveryFloat) {
+#if defined(__OPTIMIZE__)
+  constexpr uint32_t kStride = 1;
+#else
+  constexpr uint32_t kStride = 61;
+#endif
+  const uint32_t one = std::bit_cast<uint32_t>(1.0f);
+  std::vector<uint32_t> edges;
+  for (int e = -149; e <= 0; ++e) {
+    const uint32_t p = std::bit_cast<uint32_t>(std::ldexp(1.0f, e));
+    for (uint32_t d = 0; d < 64; ++d) {
+      if (p >= d) edges.push_back(p - d);
+      if (p + d <= one) edges.push_back(p + d);
+    }
+  }
+  uint64_t wrong = 0, checked = 0;
+  auto check = [&](const uint32_t (&bits)[8]) {
+    raster::simd::f8 z;
+    for (int i = 0; i < 8; ++i)
+      z[i] = std::bit_cast<float>(bits[i]);
+    const raster::simd::u8 k = raster::depth24FromFloat(z);
+    for (int i = 0; i < 8; ++i) {
+      ++checked;
+      if (k[i] != raster::depth24FromFloat(z[i]) && ++wrong <= 4)
+        ADD_FAILURE() << "z bits " << std::hex << bits[i] << std::dec << ": float form " << k[i]
+                      << ", rule " << raster::depth24FromFloat(z[i]);
+    }
+  };
+  uint32_t bits[8];
+  for (uint64_t b = 0; b <= one; b += 8 * uint64_t{kStride}) {
+    for (uint32_t i = 0; i < 8; ++i)
+      bits[i] = static_cast<uint32_t>(std::min<uint64_t>(b + i * uint64_t{kStride}, one));
+    check(bits);
+  }
+  for (size_t at = 0; at < edges.size(); at += 8) {
+    for (size_t i = 0; i < 8; ++i)
+      bits[i] = edges[std::min(at + i, edges.size() - 1)];
+    check(bits);
+  }
+  EXPECT_EQ(wrong, 0u) << "of " << checked;
+  // By hand: 0.5 -> 2^23 (the tie x - 1/2 = 8388607.5 rounds up: ceil), the
+  // next float 0.5 + 2^-24 -> x - 1 = 2^23, 2^-25 -> ceil(1/2 - 1/2) = 0,
+  // 2^-24 -> ceil(1 - 1/2) = 1, 3 * 2^-25 -> ceil(1.5 - 1/2) = 1 (the rule:
+  // 1.49999996 truncated), 1 -> 2^24 - 1.
+  const raster::simd::f8 z = {0.5f,      0.5f + 0x1p-24f, 0x1p-25f, 0x1p-24f,
+                              0x3p-25f, 1.0f,            0.0f,     0.75f};
+  const raster::simd::u8 k = raster::depth24FromFloat(z);
+  const uint32_t want[8] = {8388608u, 8388608u, 0u, 1u, 1u, 16777215u, 0u, 12582911u};
+  for (int i = 0; i < 8; ++i)
+    EXPECT_EQ(k[i], want[i]) << "lane " << i;
+}
+
 TEST(Depth, ClampMapsNanAndNegativeZeroToPositiveZero) {
   EXPECT_EQ(std::bit_cast<uint32_t>(raster::clampDepth(-0.0f, 0.0f, 1.0f)), 0u);
   EXPECT_EQ(std::bit_cast<uint32_t>(raster::clampDepth(std::nanf(""), 0.0f, 1.0f)), 0u);
@@ -175,6 +232,9 @@ TEST(DepthBias, SlopeIsTheSnappedPlanesGradientAsWritten) {
       v[k].x = rng.range(0, 64 * 256);
       v[k].y = rng.range(0, 64 * 256);
       v[k].z = static_cast<float>(rng.range(0, 1 << 24)) / static_cast<float>(1 << 24);
+      // Every fourth triangle of constant depth (one row serves its block),
+      // every sixteenth at depth 0 (which the constant path leaves alone).
+      if (trial % 4 == 0) v[k].z = trial % 16 == 0 ? 0.0f : v[0].z;
       v[k].inv_w = 1.0f;
       v[k].varyings = nullptr;
     }
@@ -283,6 +343,9 @@ TEST(DepthInterpolation, BlockFormEqualsScalarRuleBitForBit) {
       v[k].x = rng.range(-64 * 256, 128 * 256);
       v[k].y = rng.range(-64 * 256, 128 * 256);
       v[k].z = static_cast<float>(rng.range(0, 1 << 24)) / static_cast<float>(1 << 24);
+      // Every fourth triangle of constant depth (one row serves its block),
+      // every sixteenth at depth 0 (which the constant path leaves alone).
+      if (trial % 4 == 0) v[k].z = trial % 16 == 0 ? 0.0f : v[0].z;
       v[k].inv_w = 1.0f;
       v[k].varyings = clip[k];
     }
