@@ -295,20 +295,24 @@ simd::u4 unorm8FromClamped(simd::f4 v, UnormRounding rnd) {
 // roundings) whenever fl(255 v) lies within 1/2 - 2^-12 of an integer
 // (docs/precision.md 11, "additive RGBA8 as bytes"). False, the row
 // untouched, when a channel is nearer a tie: then the float rule decides.
-// `v` holds the 32 clamped sources in the row's byte order.
-bool addRowAsBytes(const float (&v)[32], uint8_t* p) {
-  constexpr float kTieMargin = 0.5f - 0x1p-12f;
-  int32_t q[32];
-  int near_tie = 0;
-  for (int k = 0; k < 32; ++k) {
-    const float x = v[k] * 255.0f;
-    const float r = (x + 0x1p23f) - 0x1p23f;                      // rne, for x in [0, 255]
-    near_tie |= static_cast<int>(std::fabs(x - r) > kTieMargin);  // x - r is exact
-    q[k] = static_cast<int32_t>(r);
+// `src` holds the row's eight sources, unclamped; v is clamp01 of each.
+bool addRowAsBytes(const glm::vec4* src, uint8_t* p) {
+  using namespace simd;
+  static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
+  const f8 zero = splat<f8>(0.0f), one = splat<f8>(1.0f);
+  const f8 margin = splat<f8>(0.5f - 0x1p-12f);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(src);
+  i8 q[4];
+  i8 near_tie{};
+  for (int k = 0; k < 4; ++k) {
+    const f8 x = minOf(maxOf(load<f8>(bytes + 32 * k), zero), one) * 255.0f;  // NaN -> 0
+    const f8 r = (x + 0x1p23f) - 0x1p23f;  // rne, for x in [0, 255]
+    const f8 d = x - r;                    // exact
+    near_tie |= (d > margin) | (-d > margin);
+    q[k] = __builtin_convertvector(r, i8);
   }
-  if (near_tie != 0) return false;
-  for (int k = 0; k < 32; ++k)
-    p[k] = static_cast<uint8_t>(std::min(q[k] + static_cast<int32_t>(p[k]), 255));
+  if (signBits(near_tie) != 0) return false;
+  addBytesSaturated(q, p);
   return true;
 }
 
@@ -351,6 +355,7 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
       }
       continue;
     }
+    if (additive && !integer && addRowAsBytes(src, p)) continue;
     // A full row: 32 channels as plain loops the compiler vectorizes; the
     // same operations as one_sample, lane by lane.
     float v[32];
@@ -359,7 +364,6 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
         v[4 * i + c] = src[i][c];
     for (float& x : v)
       x = x > 0.0f ? (x < 1.0f ? x : 1.0f) : 0.0f;
-    if (additive && !integer && addRowAsBytes(v, p)) continue;
     int32_t q[32];
     if (additive && !integer) {
       for (int k = 0; k < 32; ++k) {

@@ -33,7 +33,7 @@ inline uint32_t depth24FromFloat(float z) {
 // x's fraction there and so moves x - z + 1/2 across no integer that x + 1/2
 // rounded half down does not; x - 1/2 is exact for x >= 1/2 and rounds into
 // [-1/2, 0] below. Every float of [0, 1] gives depth24FromFloat's value
-// (Depth24.FloatFormIsTheRuleOnEveryFloat, exhaustive in the stress suite).
+// (Depth24.FloatFormIsTheRuleOnEveryFloat checks every one).
 inline simd::u8 depth24FromFloat(simd::f8 z) {
   using namespace simd;
   const f8 x = z * 16777216.0f;

@@ -98,18 +98,26 @@ inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int
   const f8 zmin = splat<f8>(t.zmin), zmax = splat<f8>(t.zmax), bias = splat<f8>(t.bias);
   const f8 lo = splat<f8>(min_depth + 0.0f), hi = splat<f8>(max_depth);
   const bool d24 = format == DepthFormat::D24_UNORM_S8_UINT;
-  auto finishRow = [&](f8 v, int j) {
+  struct Row {
+    f8 z;
+    u8 keys;
+  };
+  auto finish = [&](f8 v) {
     v = maxOf(zmin, v);
     v = minOf(v, zmax);
     v = v + bias;
     v = maxOf(v, lo);  // as clampDepth: -0 -> +0
     v = minOf(v, hi);
-    if (z != nullptr) store(z + 8 * j, v);
-    if (keys != nullptr) store(keys + 8 * j, d24 ? depth24FromFloat(v) : reinterpret_cast<u8>(v));
+    return Row{v, d24 ? depth24FromFloat(v) : reinterpret_cast<u8>(v)};
+  };
+  auto storeRow = [&](const Row& r, int j) {
+    if (z != nullptr) store(z + 8 * j, r.z);
+    if (keys != nullptr) store(keys + 8 * j, r.keys);
   };
   if (t.dz1 == 0.0 && t.dz2 == 0.0 && t.z0 != 0.0) {
+    const Row r = finish(splat<f8>(static_cast<float>(t.z0)));
     for (int j = 0; j < 8; ++j)
-      if (row_mask & (1u << j)) finishRow(splat<f8>(static_cast<float>(t.z0)), j);
+      if (row_mask & (1u << j)) storeRow(r, j);
     return;
   }
   const d4 lane = {0.0, 1.0, 2.0, 3.0};
@@ -127,7 +135,7 @@ inline void interpolateBlockDepth(const SetupTriangle& t, int64_t e1_origin, int
       const d4 b2 = (r2 + dx2[h]) * inv;
       half[h] = __builtin_convertvector(z0 + b1 * dz1 + b2 * dz2, f4);
     }
-    finishRow(join(half[0], half[1]), j);
+    storeRow(finish(join(half[0], half[1])), j);
   }
 }
 

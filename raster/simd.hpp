@@ -5,6 +5,7 @@
 // give the same bits; SSE2 is enough, wider ISAs only go faster.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -23,9 +24,9 @@ typedef uint32_t u4 __attribute__((vector_size(16)));
 typedef uint8_t b4 __attribute__((vector_size(4)));
 typedef uint8_t b8 __attribute__((vector_size(8)));
 typedef float f8 __attribute__((vector_size(32)));
-typedef int32_t i8 __attribute__((vector_size(32)));  // f8 comparisons: all ones or zeros
+typedef int32_t i8 __attribute__((vector_size(32)));   // f8 comparisons: all ones or zeros
 typedef uint32_t u8 __attribute__((vector_size(32)));  // eight unsigned lanes (depth keys)
-typedef int64_t l4 __attribute__((vector_size(32)));  // edge values
+typedef int64_t l4 __attribute__((vector_size(32)));   // edge values
 
 template <class V, class T>
 inline V load(const T* p) {
@@ -70,12 +71,21 @@ inline f4 select(i4 mask, f4 a, f4 b) {
 inline u4 select(i4 mask, u4 a, u4 b) {
   return (a & reinterpret_cast<u4>(mask)) | (b & ~reinterpret_cast<u4>(mask));
 }
-// (a > b ? a : b) and (a < b ? a : b) lane by lane: the x86 maxss/minss rules.
+// (a > b ? a : b) and (a < b ? a : b) lane by lane: the x86 maxps/minps rules
+// (b for a NaN and for equal zeros), so the instructions where there are some.
 inline f4 maxOf(f4 a, f4 b) {
+#if defined(__AVX__)
+  return reinterpret_cast<f4>(_mm_max_ps(reinterpret_cast<__m128>(a), reinterpret_cast<__m128>(b)));
+#else
   return select(a > b, a, b);
+#endif
 }
 inline f4 minOf(f4 a, f4 b) {
+#if defined(__AVX__)
+  return reinterpret_cast<f4>(_mm_min_ps(reinterpret_cast<__m128>(a), reinterpret_cast<__m128>(b)));
+#else
   return select(a < b, a, b);
+#endif
 }
 
 // The mask of lanes whose bit is set in the low four bits of m.
@@ -91,10 +101,20 @@ inline unsigned bitsOf(i4 mask) {
 }
 
 inline u4 minOf(u4 a, u4 b) {
+#if defined(__AVX__)
+  return reinterpret_cast<u4>(
+      _mm_min_epu32(reinterpret_cast<__m128i>(a), reinterpret_cast<__m128i>(b)));
+#else
   return select(a < b, a, b);
+#endif
 }
 inline u4 maxOf(u4 a, u4 b) {
+#if defined(__AVX__)
+  return reinterpret_cast<u4>(
+      _mm_max_epu32(reinterpret_cast<__m128i>(a), reinterpret_cast<__m128i>(b)));
+#else
   return select(a > b, a, b);
+#endif
 }
 
 inline f8 select(i8 mask, f8 a, f8 b) {
@@ -103,18 +123,38 @@ inline f8 select(i8 mask, f8 a, f8 b) {
 inline u8 select(i8 mask, u8 a, u8 b) {
   return (a & reinterpret_cast<u8>(mask)) | (b & ~reinterpret_cast<u8>(mask));
 }
-// As the four-lane maxOf and minOf: (a > b ? a : b) and (a < b ? a : b).
+// As the four-lane maxOf and minOf.
 inline f8 maxOf(f8 a, f8 b) {
+#if defined(__AVX__)
+  return reinterpret_cast<f8>(
+      _mm256_max_ps(reinterpret_cast<__m256>(a), reinterpret_cast<__m256>(b)));
+#else
   return select(a > b, a, b);
+#endif
 }
 inline f8 minOf(f8 a, f8 b) {
+#if defined(__AVX__)
+  return reinterpret_cast<f8>(
+      _mm256_min_ps(reinterpret_cast<__m256>(a), reinterpret_cast<__m256>(b)));
+#else
   return select(a < b, a, b);
+#endif
 }
 inline u8 minOf(u8 a, u8 b) {
+#if defined(__AVX2__)
+  return reinterpret_cast<u8>(
+      _mm256_min_epu32(reinterpret_cast<__m256i>(a), reinterpret_cast<__m256i>(b)));
+#else
   return select(reinterpret_cast<i8>(a < b), a, b);
+#endif
 }
 inline u8 maxOf(u8 a, u8 b) {
+#if defined(__AVX2__)
+  return reinterpret_cast<u8>(
+      _mm256_max_epu32(reinterpret_cast<__m256i>(a), reinterpret_cast<__m256i>(b)));
+#else
   return select(reinterpret_cast<i8>(a > b), a, b);
+#endif
 }
 // The lanes' low and high halves as one vector of eight.
 inline f8 join(f4 lo, f4 hi) {
@@ -166,6 +206,26 @@ inline f8 fma(f8 a, f8 b, f8 c) {
   for (int i = 0; i < 8; ++i)
     r[i] = std::fma(a[i], b[i], c[i]);
   return r;
+#endif
+}
+
+// p[i] = min(p[i] + q[i / 8][i % 8], 255) for the 32 bytes at p, where every
+// lane of q holds an integer in [0, 255]: packed to bytes and added with
+// unsigned saturation (vpaddusb) where AVX2 is there.
+inline void addBytesSaturated(const i8 (&q)[4], uint8_t* p) {
+#if defined(__AVX2__)
+  const __m256i ab =
+      _mm256_packus_epi32(reinterpret_cast<__m256i>(q[0]), reinterpret_cast<__m256i>(q[1]));
+  const __m256i cd =
+      _mm256_packus_epi32(reinterpret_cast<__m256i>(q[2]), reinterpret_cast<__m256i>(q[3]));
+  // The packs interleave per 128-bit half: dwords a0 b0 c0 d0 a1 b1 c1 d1.
+  const __m256i in_order = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(ab, cd),
+                                                       _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+  const __m256i dst = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_adds_epu8(in_order, dst));
+#else
+  for (int k = 0; k < 32; ++k)
+    p[k] = static_cast<uint8_t>(std::min(q[k / 8][k % 8] + int32_t{p[k]}, 255));
 #endif
 }
 

@@ -65,7 +65,7 @@ TEST(Depth24, FloatFormIsTheRuleOnEveryFloat) {
     }
   }
   uint64_t wrong = 0, checked = 0;
-  auto check = [&](const uint32_t (&bits)[8]) {
+  auto check = [&](const uint32_t(&bits)[8]) {
     raster::simd::f8 z;
     for (int i = 0; i < 8; ++i)
       z[i] = std::bit_cast<float>(bits[i]);
@@ -93,8 +93,8 @@ TEST(Depth24, FloatFormIsTheRuleOnEveryFloat) {
   // next float 0.5 + 2^-24 -> x - 1 = 2^23, 2^-25 -> ceil(1/2 - 1/2) = 0,
   // 2^-24 -> ceil(1 - 1/2) = 1, 3 * 2^-25 -> ceil(1.5 - 1/2) = 1 (the rule:
   // 1.49999996 truncated), 1 -> 2^24 - 1.
-  const raster::simd::f8 z = {0.5f,      0.5f + 0x1p-24f, 0x1p-25f, 0x1p-24f,
-                              0x3p-25f, 1.0f,            0.0f,     0.75f};
+  const raster::simd::f8 z = {0.5f, 0.5f + 0x1p-24f, 0x1p-25f, 0x1p-24f, 0x3p-25f, 1.0f, 0.0f,
+                              0.75f};
   const raster::simd::u8 k = raster::depth24FromFloat(z);
   const uint32_t want[8] = {8388608u, 8388608u, 0u, 1u, 1u, 16777215u, 0u, 12582911u};
   for (int i = 0; i < 8; ++i)
