@@ -289,20 +289,16 @@ simd::u4 unorm8FromClamped(simd::f4 v, UnormRounding rnd) {
   return reinterpret_cast<u4>(__builtin_convertvector((x + 0x1p52) - 0x1p52, i4));
 }
 
-// ONE/ONE onto a full RGBA8 row under the float evaluation, as bytes: the
-// saturating sum of each channel's destination byte k and rne(fl(255 v)),
-// which is the rule's rounding of fl(v + fl(k/255)) (any of the three UNORM
-// roundings) whenever fl(255 v) lies within 1/2 - 2^-12 of an integer
-// (docs/precision.md 11, "additive RGBA8 as bytes"). False, the row
-// untouched, when a channel is nearer a tie: then the float rule decides.
-// `src` holds the row's eight sources, unclamped; v is clamp01 of each.
-bool addRowAsBytes(const glm::vec4* src, uint8_t* p) {
+// rne(fl(255 v)) of the 32 channels of a full RGBA8 row, v = clamp01 of each
+// of `src`'s eight sources, in q (row byte order, four f8 lanes); false when
+// some channel's fl(255 v) lies farther than 1/2 - 2^-12 from its integer,
+// nearer a tie than docs/precision.md 11's byte forms allow.
+bool roundRowClearOfTies(const glm::vec4* src, simd::i8 (&q)[4]) {
   using namespace simd;
   static_assert(sizeof(glm::vec4) == 4 * sizeof(float));
   const f8 zero = splat<f8>(0.0f), one = splat<f8>(1.0f);
   const f8 margin = splat<f8>(0.5f - 0x1p-12f);
   const auto* bytes = reinterpret_cast<const unsigned char*>(src);
-  i8 q[4];
   i8 near_tie{};
   for (int k = 0; k < 4; ++k) {
     const f8 x = minOf(maxOf(load<f8>(bytes + 32 * k), zero), one) * 255.0f;  // NaN -> 0
@@ -311,9 +307,7 @@ bool addRowAsBytes(const glm::vec4* src, uint8_t* p) {
     near_tie |= (d > margin) | (-d > margin);
     q[k] = __builtin_convertvector(r, i8);
   }
-  if (signBits(near_tie) != 0) return false;
-  addBytesSaturated(q, p);
-  return true;
+  return signBits(near_tie) == 0;
 }
 
 void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const glm::vec4* color,
@@ -355,7 +349,20 @@ void rgba8Kernel(const TargetContext& t, int ox, int oy, uint64_t mask, const gl
       }
       continue;
     }
-    if (additive && !integer && addRowAsBytes(src, p)) continue;
+    // ONE/ONE under the float evaluation adds bytes, and a plain NearestEven
+    // write stores them, where no channel is near a tie (precision.md 11,
+    // "Additive RGBA8 as bytes" and "Plain RGBA8 writes in float").
+    if ((additive && !integer) || (!additive && rnd == UnormRounding::NearestEven)) {
+      i8 q[4];
+      if (roundRowClearOfTies(src, q)) {
+        if (additive) {
+          addBytesSaturated(q, p);
+        } else {
+          storeBytes(q, p);
+        }
+        continue;
+      }
+    }
     // A full row: 32 channels as plain loops the compiler vectorizes; the
     // same operations as one_sample, lane by lane.
     float v[32];

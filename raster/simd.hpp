@@ -209,23 +209,39 @@ inline f8 fma(f8 a, f8 b, f8 c) {
 #endif
 }
 
-// p[i] = min(p[i] + q[i / 8][i % 8], 255) for the 32 bytes at p, where every
-// lane of q holds an integer in [0, 255]: packed to bytes and added with
-// unsigned saturation (vpaddusb) where AVX2 is there.
-inline void addBytesSaturated(const i8 (&q)[4], uint8_t* p) {
 #if defined(__AVX2__)
+// The 32 lanes of q, each an integer in [0, 255], as bytes in lane order.
+inline __m256i packBytes(const i8 (&q)[4]) {
   const __m256i ab =
       _mm256_packus_epi32(reinterpret_cast<__m256i>(q[0]), reinterpret_cast<__m256i>(q[1]));
   const __m256i cd =
       _mm256_packus_epi32(reinterpret_cast<__m256i>(q[2]), reinterpret_cast<__m256i>(q[3]));
   // The packs interleave per 128-bit half: dwords a0 b0 c0 d0 a1 b1 c1 d1.
-  const __m256i in_order = _mm256_permutevar8x32_epi32(_mm256_packus_epi16(ab, cd),
-                                                       _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+  return _mm256_permutevar8x32_epi32(_mm256_packus_epi16(ab, cd),
+                                     _mm256_setr_epi32(0, 4, 1, 5, 2, 6, 3, 7));
+}
+#endif
+
+// p[i] = min(p[i] + q[i / 8][i % 8], 255) for the 32 bytes at p, where every
+// lane of q holds an integer in [0, 255]: packed to bytes and added with
+// unsigned saturation (vpaddusb) where AVX2 is there.
+inline void addBytesSaturated(const i8 (&q)[4], uint8_t* p) {
+#if defined(__AVX2__)
   const __m256i dst = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
-  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_adds_epu8(in_order, dst));
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), _mm256_adds_epu8(packBytes(q), dst));
 #else
   for (int k = 0; k < 32; ++k)
     p[k] = static_cast<uint8_t>(std::min(q[k / 8][k % 8] + int32_t{p[k]}, 255));
+#endif
+}
+
+// p[i] = q[i / 8][i % 8] for the 32 bytes at p, each lane an integer in [0, 255].
+inline void storeBytes(const i8 (&q)[4], uint8_t* p) {
+#if defined(__AVX2__)
+  _mm256_storeu_si256(reinterpret_cast<__m256i*>(p), packBytes(q));
+#else
+  for (int k = 0; k < 32; ++k)
+    p[k] = static_cast<uint8_t>(q[k / 8][k % 8]);
 #endif
 }
 

@@ -102,7 +102,10 @@ float floatFromBits(uint32_t b) {
 // (docs/precision.md 11, "additive RGBA8 as bytes"): against the float rule
 // on every destination byte, for sources around every tie (k + 1/2)/255 and
 // the kernel's margin, and a stride through [0, 1], under each rounding.
-TEST(Blend, AdditiveRgba8AsBytesIsTheFloatRuleAtEveryTie) {
+// Sources within 16 ulps of every tie (j + 1/2)/255 and 4 ulps of both of
+// the byte forms' margins (j + 1/2 -+ 2^-12)/255, a stride through [0, 1],
+// and NaN, -0, 2, -1; padded to whole rows of eight.
+std::vector<float> sourcesAroundTies() {
   std::vector<float> vs = {0.0f, -0.0f, 1.0f, 2.0f, -1.0f, std::numeric_limits<float>::quiet_NaN()};
   auto around = [&](float c, int ulps) {
     for (int d = -ulps; d <= ulps; ++d)
@@ -117,12 +120,24 @@ TEST(Blend, AdditiveRgba8AsBytesIsTheFloatRuleAtEveryTie) {
   for (uint32_t b = 0; b < 0x3f800000u; b += 0x3f800000u / 2048)
     vs.push_back(floatFromBits(b));
   vs.resize((vs.size() + 7) / 8 * 8, 0.0f);
+  return vs;
+}
+
+constexpr raster::UnormRounding kRoundings[] = {raster::UnormRounding::NearestEven,
+                                                raster::UnormRounding::AddHalfTruncate,
+                                                raster::UnormRounding::Gallivm};
+
+raster::PrecisionModel modelRounding(raster::UnormRounding rounding) {
+  raster::PrecisionModel model = raster::referenceModel();
+  model.unorm_rounding = rounding;
+  return model;
+}
+
+TEST(Blend, AdditiveRgba8AsBytesIsTheFloatRuleAtEveryTie) {
+  const std::vector<float> vs = sourcesAroundTies();
   const int rows = static_cast<int>(vs.size() / 8);
-  for (raster::UnormRounding rounding :
-       {raster::UnormRounding::NearestEven, raster::UnormRounding::AddHalfTruncate,
-        raster::UnormRounding::Gallivm}) {
-    raster::PrecisionModel model = raster::referenceModel();
-    model.unorm_rounding = rounding;
+  for (raster::UnormRounding rounding : kRoundings) {
+    const raster::PrecisionModel model = modelRounding(rounding);
     // Channel c of pixel x holds destination byte (4x + c) mod 256.
     raster::ColorSurface t(512, rows);
     for (int y = 0; y < rows; ++y)
@@ -185,6 +200,55 @@ TEST(Blend, AdditiveRgba8AtTiesByHand) {
   const uint8_t expect[8] = {1, 2, 3, 101, 128, 129, 128, 128};
   for (int x = 0; x < 8; ++x)
     EXPECT_EQ(t.row(5)[4 * x + 2], expect[x]) << x;
+}
+
+// A plain RGBA8 write under NearestEven stores rne(fl(255 v)) where that is
+// clear of a tie (docs/precision.md 11, "Plain RGBA8 writes in float"):
+// against the rule, rne of the exact product, for the sources of the
+// additive test, under each rounding (the other two take the float product
+// by their rule anyway).
+TEST(Blend, PlainRgba8WriteInFloatIsTheRuleAtEveryTie) {
+  const std::vector<float> vs = sourcesAroundTies();
+  const int rows = static_cast<int>(vs.size() / 8);
+  for (raster::UnormRounding rounding : kRoundings) {
+    const raster::PrecisionModel model = modelRounding(rounding);
+    raster::ColorSurface t(512, rows);
+    raster::Device d({.threads = 1, .precision = model});
+    raster::Framebuffer fb;
+    fb.color[0] = &t;
+    d.draw(fb, raster::PipelineState{}, std::span<const glm::vec4>(kFullScreen),
+           shaders::ClipPositionVertex{}, SpanSource{&vs});
+    int float_differs = 0;
+    for (size_t i = 0; i < vs.size(); ++i) {
+      const float c = vs[i] > 0.0f ? (vs[i] < 1.0f ? vs[i] : 1.0f) : 0.0f;
+      const uint32_t rule = raster::unormFromFloat(c, 8, rounding);
+      float_differs += static_cast<uint32_t>(std::nearbyint(c * 255.0f)) != rule;
+      const uint8_t* p = t.row(static_cast<int>(i / 8)) + 256 * (i % 8);
+      for (int k = 0; k < 256; ++k)
+        ASSERT_EQ(p[k], rule) << "v bits " << std::hex << std::bit_cast<uint32_t>(vs[i]) << std::dec
+                              << " pixel byte " << k << " rounding " << static_cast<int>(rounding);
+    }
+    // rne(fl(255 v)) is not the NearestEven rule near its ties, so the
+    // kernel must have refused the float form there.
+    if (rounding == raster::UnormRounding::NearestEven) {
+      EXPECT_GT(float_differs, 0);
+    }
+  }
+}
+
+// By hand: fl(0.5/255) = 0x3b008081 has fl(255 v) = 0.5 exactly, which rne
+// takes to 0, but 255 v itself is above 1/2, so the NearestEven rule writes 1;
+// 0.5 gives 127.5 exactly in both, and 128.
+TEST(Blend, PlainRgba8WriteAtATieByHand) {
+  raster::ColorSurface t(8, 8);
+  const std::vector<glm::vec4> cover = {{-1, -1, 0, 1}, {3, -1, 0, 1}, {-1, 3, 0, 1}};
+  raster::Device d({.threads = 1});
+  raster::Framebuffer fb;
+  fb.color[0] = &t;
+  d.draw(fb, raster::PipelineState{}, std::span<const glm::vec4>(cover),
+         shaders::ClipPositionVertex{}, TieColumns{});
+  for (int x = 0; x < 8; ++x)
+    EXPECT_EQ(t.row(5)[4 * x + 1], x < 4 ? 1 : 128) << x;
 }
 
 TEST(Blend, Float32CountingIsExactBelow2To24AndRoundsAbove) {
