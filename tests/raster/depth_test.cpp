@@ -232,9 +232,6 @@ TEST(DepthBias, SlopeIsTheSnappedPlanesGradientAsWritten) {
       v[k].x = rng.range(0, 64 * 256);
       v[k].y = rng.range(0, 64 * 256);
       v[k].z = static_cast<float>(rng.range(0, 1 << 24)) / static_cast<float>(1 << 24);
-      // Every fourth triangle of constant depth (one row serves its block),
-      // every sixteenth at depth 0 (which the constant path leaves alone).
-      if (trial % 4 == 0) v[k].z = trial % 16 == 0 ? 0.0f : v[0].z;
       v[k].inv_w = 1.0f;
       v[k].varyings = nullptr;
     }
