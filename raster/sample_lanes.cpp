@@ -15,6 +15,7 @@ namespace {
 using simd::d4;
 using simd::f8;
 using simd::i8;
+using simd::u8;
 
 // Beyond 2^18 texels the fixed-point coordinate of up to 12 sub-texel bits
 // would pass 2^31, the vector form's integers.
@@ -26,8 +27,14 @@ i8 selectInt(i8 mask, i8 a, i8 b) {
 }
 i8 clampInt(i8 v, int lo, int hi) {
   const i8 l = simd::splat<i8>(lo), h = simd::splat<i8>(hi);
+#if defined(__AVX2__)
+  // vpmaxsd/vpminsd: GCC made the selects below two compares and two blends.
+  const __m256i low = _mm256_max_epi32(reinterpret_cast<__m256i>(v), reinterpret_cast<__m256i>(l));
+  return reinterpret_cast<i8>(_mm256_min_epi32(low, reinterpret_cast<__m256i>(h)));
+#else
   v = selectInt(v < l, l, v);
   return selectInt(v > h, h, v);
+#endif
 }
 
 // wrapIndex lane by lane (texture.cpp): clamp into [0, n), or i mod n.
@@ -41,7 +48,19 @@ i8 wrapLanes(i8 i, int n, Wrap w) {
 // double (exact, as there), rounded to nearest even by adding 1.5 x 2^52,
 // whose sum is an integer-spaced double whose low word is the rounded
 // value's two's complement for |value| < 2^31.
+//
+// From 2 bits on, in float: u 2^bits is exact (a power-of-two scale below
+// 2^30), and 2^(bits-1) is an even integer, so subtracting it after rounding
+// moves neither the nearest integer nor a tie's even choice; cvtps2dq rounds
+// to nearest even (the default MXCSR, as the double form's sum assumes).
 i8 subtexelLanes(f8 u, int bits) {
+#if defined(__AVX__)
+  if (bits >= 2) {
+    const f8 x = u * static_cast<float>(1 << bits);
+    const i8 r = reinterpret_cast<i8>(_mm256_cvtps_epi32(reinterpret_cast<__m256>(x)));
+    return r - (1 << (bits - 1));
+  }
+#endif
   const auto scale = static_cast<double>(int64_t{1} << bits);
   constexpr double kRound = 6755399441055744.0;  // 1.5 x 2^52
   const d4 lo = __builtin_convertvector(__builtin_shufflevector(u, u, 0, 1, 2, 3), d4);
@@ -81,10 +100,12 @@ struct Rgba8Texels {
   int pitch;
   bool divide;  // the model's unorm_decode
   Texels operator()(i8 x, i8 y) const {
-    const i8 v = gather32(base, y * pitch + x * 4);
+    // Unsigned, so that the top byte needs no mask after its shift.
+    const u8 v = reinterpret_cast<u8>(gather32(base, y * pitch + x * 4));
     Texels t;
     for (int c = 0; c < 4; ++c) {
-      const f8 byte = __builtin_convertvector((v >> (8 * c)) & 255, f8);
+      const u8 channel = c == 3 ? v >> 24 : (v >> (8 * c)) & 255u;
+      const f8 byte = __builtin_convertvector(reinterpret_cast<i8>(channel), f8);
       t.c[c] = divide ? unorm8DecodeLanes(byte) : byte * simd::splat<f8>(1.0f / 255.0f);
     }
     return t;

@@ -137,6 +137,78 @@ TEST(SampleLanes, TheFixedPointCoordinateRoundsTiesToEvenAsSampleDoes) {
   }
 }
 
+// From 2 sub-texel bits on, the vector form rounds u 2^bits in float and
+// subtracts 2^(bits - 1) (sample_lanes.cpp): by hand at 2 bits, where the
+// even integer subtracted is smallest, (u - 1/2) 4 = 0.5, 1.5, 2.5, 3.5 are
+// ties to 0, 2, 2, 4; 1 and 3 are exact; -0.5 is a tie to 0.
+TEST(SampleLanes, TheFloatCoordinateRoundsTiesToEvenAtTwoBits) {
+  raster::ColorSurface surface(2, 1, ColorFormat::R32F);
+  const float texels[2] = {0.0f, 1.0f};
+  std::memcpy(surface.row(0), texels, 8);
+  const raster::Texture tex = raster::Texture::rectangle(surface);
+  const SamplerState lin{Filter::Bilinear};
+  raster::PrecisionModel m = raster::referenceModel();
+  m.subtexel_bits = 2;
+  const f8 s = {0.625f, 0.875f, 1.125f, 1.375f, 0.75f, 1.25f, 0.375f, 0.5f};
+  const TexelLanes r = raster::sampleLanes(tex, lin, m, s, raster::simd::splat<f8>(0.5f), 0xffu);
+  ASSERT_FALSE(r.per_lane);
+  const float want[8] = {0.0f, 0.5f, 0.5f, 1.0f, 0.25f, 0.75f, 0.0f, 0.0f};
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_EQ(r.r[k], want[k]) << "lane " << k;
+    EXPECT_EQ(r.r[k], raster::sample(tex, lin, m, s[k], 0.5f).r) << "lane " << k;
+  }
+}
+
+// Every sub-texel precision (0 and 1 take the double form, 2..12 the float
+// one) at the coordinate's ties, a float either side of each, negative
+// coordinates and ones near the vector form's limit of 2^18 texels, where
+// u 2^12 nears 2^30: every lane is sample()'s bits.
+TEST(SampleLanes, TheCoordinateIsTheDoubleRuleAtEveryBitCount) {
+  constexpr int kW = 64;
+  raster::ColorSurface surface(kW, 2, ColorFormat::R32F);
+  for (int y = 0; y < 2; ++y) {
+    for (int x = 0; x < kW; ++x) {
+      const auto v = static_cast<float>(x + kW * y);
+      std::memcpy(surface.row(y) + 4 * x, &v, 4);
+    }
+  }
+  const raster::Texture tex = raster::Texture::rectangle(surface);
+  const SamplerState lin{Filter::Bilinear, Wrap::Repeat, Wrap::ClampToEdge};
+  std::vector<float> us;
+  for (int bits = 0; bits <= 12; ++bits) {
+    const double step = 1.0 / static_cast<double>(1 << bits);
+    for (const double n : {0.0, 1.0, 2.0, 3.0, 7.0, 100.0, 4095.0, -1.0, -2.0, -3.0, -4096.0})
+      us.push_back(static_cast<float>(0.5 + (n + 0.5) * step));
+  }
+  for (const float big : {262143.0f, 262143.5f, 131072.25f, -262143.0f, -131071.75f, 0.0f, -0.0f,
+                          0x1p-30f, -0x1p-30f})
+    us.push_back(big);
+  std::vector<float> lanes;
+  for (const float u : us) {
+    lanes.push_back(u);
+    lanes.push_back(std::nextafter(u, -INFINITY));
+    lanes.push_back(std::nextafter(u, INFINITY));
+  }
+  while (lanes.size() % 8 != 0)
+    lanes.push_back(0.5f);
+  int vector_calls = 0, calls = 0;
+  for (int bits = 0; bits <= 12; ++bits) {
+    raster::PrecisionModel m = raster::referenceModel();
+    m.subtexel_bits = static_cast<uint8_t>(bits);
+    for (size_t i = 0; i < lanes.size(); i += 8) {
+      f8 s;
+      for (int k = 0; k < 8; ++k)
+        s[k] = lanes[i + k];
+      const f8 t = raster::simd::splat<f8>(1.0f) - s * (1.0f / 262144.0f);
+      const TexelLanes r = raster::sampleLanes(tex, lin, m, s, t, 0xffu);
+      ++calls;
+      vector_calls += r.per_lane ? 0 : 1;
+      expectLanesAreSample(tex, lin, m, s, t, 0xffu, r, "bits " + std::to_string(bits));
+    }
+  }
+  EXPECT_EQ(vector_calls, calls);  // every lane below the limit: none went lane by lane
+}
+
 // The vector decode of a byte (no division) against the quotient, for every
 // byte in every channel, under both decode rules.
 TEST(SampleLanes, TheByteDecodeIsTheQuotientForEveryByte) {
