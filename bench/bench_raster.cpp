@@ -341,12 +341,15 @@ struct ResolveTextured {
     out.color[0] = raster::sample(*light, bilinear, *in.model, s, t) *
                    raster::sample(*albedo, bilinear, *in.model, s, t);
   }
-  // The row form: each lane the product above (sampleLanes gives sample()'s bits).
+  // The row form: each lane the product above (sampleLanes gives sample()'s
+  // bits; the two textures of one size share their taps).
   void operator()(const raster::FragmentLanes<8>& in, raster::FragmentLanesOutput<1>& out) const {
     const raster::SamplerState bilinear{raster::Filter::Bilinear};
     const raster::simd::f8 s = in.varyings[6], t = in.varyings[7];
-    const raster::TexelLanes l = raster::sampleLanes(*light, bilinear, *in.model, s, t, in.mask);
-    const raster::TexelLanes a = raster::sampleLanes(*albedo, bilinear, *in.model, s, t, in.mask);
+    const raster::Texture* const textures[2] = {light, albedo};
+    raster::TexelLanes c[2];
+    raster::sampleLanes(textures, bilinear, *in.model, s, t, in.mask, c);
+    const raster::TexelLanes &l = c[0], &a = c[1];
     out.color[0] = {l.r * a.r, l.g * a.g, l.b * a.b, l.a * a.a};
   }
 };

@@ -1,6 +1,7 @@
 #include "raster/sample_lanes.hpp"
 
 #include <bit>
+#include <cassert>
 #include <cstdint>
 #include <limits>
 
@@ -174,90 +175,137 @@ bool vectorFormApplies(const Texture& tex, const ColorSurface* face, const Sampl
   return m.float_filter == FloatFilter::WeightedSum;
 }
 
-f8 weightedSum(const f8 (&tap)[4], const f8 (&w)[4]) {
-  return ((tap[0] * w[0] + tap[1] * w[1]) + tap[2] * w[2]) + tap[3] * w[3];
-}
+// The texels a filter reads for every lane and their weights: nearest reads
+// (x0, y0) alone; bilinear reads (x0|x1, y0|y1) with w. They depend on the
+// texture's size, the sampler and the model only, so textures of one size
+// sampled at one coordinate share them.
+struct Taps {
+  bool bilinear = false;
+  i8 x0, x1, y0, y1;
+  f8 w[4];
+};
 
-template <class Fetch>
-TexelLanes bilinearLanes(const Texture& tex, const SamplerState& sm, const PrecisionModel& m,
-                         const Fetch& fetch, f8 u, f8 v) {
-  const int bits = m.subtexel_bits;
+Taps bilinearTaps(int width, int height, const SamplerState& sm, int bits, f8 u, f8 v) {
   const i8 cu = subtexelLanes(u, bits), cv = subtexelLanes(v, bits);
   const i8 frac = simd::splat<i8>((1 << bits) - 1);
   const f8 scale = simd::splat<f8>(1.0f / static_cast<float>(int64_t{1} << bits));
   const f8 a = __builtin_convertvector(cu & frac, f8) * scale;
   const f8 b = __builtin_convertvector(cv & frac, f8) * scale;
   const f8 one = simd::splat<f8>(1.0f);
-  const f8 w[4] = {(one - a) * (one - b), a * (one - b), (one - a) * b, a * b};
+  Taps taps;
+  taps.bilinear = true;
+  taps.w[0] = (one - a) * (one - b), taps.w[1] = a * (one - b);
+  taps.w[2] = (one - a) * b, taps.w[3] = a * b;
   const i8 i0 = cu >> bits, j0 = cv >> bits;
-  const i8 x0 = wrapLanes(i0, tex.width(), sm.wrap_s),
-           x1 = wrapLanes(i0 + 1, tex.width(), sm.wrap_s);
-  const i8 y0 = wrapLanes(j0, tex.height(), sm.wrap_t);
-  const i8 y1 = wrapLanes(j0 + 1, tex.height(), sm.wrap_t);
-  const Texels t00 = fetch(x0, y0), t10 = fetch(x1, y0), t01 = fetch(x0, y1), t11 = fetch(x1, y1);
-  f8 out[4];
+  taps.x0 = wrapLanes(i0, width, sm.wrap_s), taps.x1 = wrapLanes(i0 + 1, width, sm.wrap_s);
+  taps.y0 = wrapLanes(j0, height, sm.wrap_t), taps.y1 = wrapLanes(j0 + 1, height, sm.wrap_t);
+  return taps;
+}
+
+Taps tapsOf(int width, int height, const SamplerState& sm, const PrecisionModel& m, f8 u, f8 v) {
+  if (sm.filter != Filter::Nearest) return bilinearTaps(width, height, sm, m.subtexel_bits, u, v);
+  Taps taps;
+  taps.x0 = wrapLanes(floorLanes(u), width, sm.wrap_s);
+  taps.y0 = wrapLanes(floorLanes(v), height, sm.wrap_t);
+  return taps;
+}
+
+// Tap by tap, each decoded tap folded into the sums at once, so that one
+// tap's channels are live, not four taps' sixteen vectors (which spilled
+// out of the sixteen ymm registers); the sums keep WeightedSum's order,
+// ((t00 w0 + t10 w1) + t01 w2) + t11 w3.
+template <class Fetch>
+TexelLanes filterLanes(const Fetch& fetch, const Taps& taps) {
+  Texels t = fetch(taps.x0, taps.y0);
+  if (!taps.bilinear) return {t.c[0], t.c[1], t.c[2], t.c[3]};
+  f8 sum[4];
   for (int c = 0; c < 4; ++c)
-    out[c] = weightedSum({t00.c[c], t10.c[c], t01.c[c], t11.c[c]}, w);
-  return {out[0], out[1], out[2], out[3]};
-}
-
-template <class Fetch>
-TexelLanes nearestLanes(const Texture& tex, const SamplerState& sm, const Fetch& fetch, f8 u,
-                        f8 v) {
-  const i8 i = wrapLanes(floorLanes(u), tex.width(), sm.wrap_s);
-  const i8 j = wrapLanes(floorLanes(v), tex.height(), sm.wrap_t);
-  const Texels t = fetch(i, j);
-  return {t.c[0], t.c[1], t.c[2], t.c[3]};
-}
-
-template <class Fetch>
-TexelLanes filterLanes(const Texture& tex, const SamplerState& sm, const PrecisionModel& m,
-                       const Fetch& fetch, f8 u, f8 v) {
-  return sm.filter == Filter::Nearest ? nearestLanes(tex, sm, fetch, u, v)
-                                      : bilinearLanes(tex, sm, m, fetch, u, v);
+    sum[c] = t.c[c] * taps.w[0];
+  const i8* const xs[3] = {&taps.x1, &taps.x0, &taps.x1};
+  const i8* const ys[3] = {&taps.y0, &taps.y1, &taps.y1};
+  for (int k = 0; k < 3; ++k) {
+    t = fetch(*xs[k], *ys[k]);
+    for (int c = 0; c < 4; ++c)
+      sum[c] = sum[c] + t.c[c] * taps.w[k + 1];
+  }
+  return {sum[0], sum[1], sum[2], sum[3]};
 }
 
 // The filter with the face's format's fetch.
-TexelLanes filterFace(const Texture& tex, const ColorSurface& face, const SamplerState& sm,
-                      const PrecisionModel& m, f8 u, f8 v) {
+TexelLanes filterFace(const Texture& tex, const ColorSurface& face, const PrecisionModel& m,
+                      const Taps& taps) {
   const uint8_t* base = face.row(0);
   switch (face.format()) {
     case ColorFormat::RGBA8_UNORM:
-      return filterLanes(
-          tex, sm, m, Rgba8Texels{base, face.pitch(), m.unorm_decode == UnormDecode::Divide}, u, v);
+      return filterLanes(Rgba8Texels{base, face.pitch(), m.unorm_decode == UnormDecode::Divide},
+                         taps);
     case ColorFormat::R32F:
-      return filterLanes(tex, sm, m, R32fTexels{base, face.pitch()}, u, v);
+      return filterLanes(R32fTexels{base, face.pitch()}, taps);
     case ColorFormat::RGBA32F:
-      return filterLanes(tex, sm, m, Rgba32fTexels{base, face.pitch()}, u, v);
+      return filterLanes(Rgba32fTexels{base, face.pitch()}, taps);
     default:
-      return filterLanes(tex, sm, m, FetchedTexels{&tex, &m}, u, v);
+      return filterLanes(FetchedTexels{&tex, &m}, taps);
   }
+}
+
+// The live lanes' coordinates in texels, or false where a lane is beyond the
+// vector form's limit (NaN fails both comparisons, so it is too).
+bool texelCoordinates(const Texture& tex, f8 s, f8 t, i8 live, f8& u, f8& v) {
+  const f8 zero{};
+  u = simd::select(live, s, zero), v = simd::select(live, t, zero);
+  if (tex.kind() != TextureKind::Rectangle) {
+    u = u * static_cast<float>(tex.width());
+    v = v * static_cast<float>(tex.height());
+  }
+  const f8 limit = simd::splat<f8>(kLaneCoordinateLimit);
+  return simd::bitsOf((u < limit) & (u > -limit) & (v < limit) & (v > -limit)) == 0xffu;
+}
+
+// What one texture's taps are good for: another texture of its kind and size.
+struct SharedTaps {
+  const Texture* owner = nullptr;
+  Taps taps;
+  bool fits(const Texture& tex) const {
+    return owner != nullptr && owner->kind() == tex.kind() && owner->width() == tex.width() &&
+           owner->height() == tex.height();
+  }
+};
+
+TexelLanes sampleOne(const Texture& tex, const SamplerState& sm, const PrecisionModel& m, f8 s,
+                     f8 t, unsigned mask, SharedTaps& shared) {
+  const ColorSurface* face = tex.colorFace(0);
+  if (!vectorFormApplies(tex, face, sm, m)) return perLane(tex, sm, m, s, t, mask);
+  // Lanes outside the mask sample texel (0, 0) and are zeroed below.
+  const i8 live = simd::laneMask8(mask);
+  const bool reused = shared.fits(tex);
+  if (!reused) {
+    f8 u, v;
+    if (!texelCoordinates(tex, s, t, live, u, v)) return perLane(tex, sm, m, s, t, mask);
+    shared = {&tex, tapsOf(tex.width(), tex.height(), sm, m, u, v)};
+  }
+  TexelLanes r = filterFace(tex, *face, m, shared.taps);
+  const f8 zero{};
+  r.r = simd::select(live, r.r, zero), r.g = simd::select(live, r.g, zero);
+  r.b = simd::select(live, r.b, zero), r.a = simd::select(live, r.a, zero);
+  r.shared_taps = reused;
+  return r;
 }
 
 }  // namespace
 
 TexelLanes sampleLanes(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
                        f8 s, f8 t, unsigned mask) {
-  const ColorSurface* face = tex.colorFace(0);
-  if (!vectorFormApplies(tex, face, sampler, model))
-    return perLane(tex, sampler, model, s, t, mask);
-  // Lanes outside the mask sample texel (0, 0) and are zeroed below.
-  const i8 live = simd::laneMask8(mask);
-  const f8 zero{};
-  const bool normalized = tex.kind() != TextureKind::Rectangle;
-  f8 u = simd::select(live, s, zero), v = simd::select(live, t, zero);
-  if (normalized) {
-    u = u * static_cast<float>(tex.width());
-    v = v * static_cast<float>(tex.height());
-  }
-  // NaN fails both comparisons, so it goes lane by lane too.
-  const f8 limit = simd::splat<f8>(kLaneCoordinateLimit);
-  if (simd::bitsOf((u < limit) & (u > -limit) & (v < limit) & (v > -limit)) != 0xffu)
-    return perLane(tex, sampler, model, s, t, mask);
-  TexelLanes r = filterFace(tex, *face, sampler, model, u, v);
-  r.r = simd::select(live, r.r, zero), r.g = simd::select(live, r.g, zero);
-  r.b = simd::select(live, r.b, zero), r.a = simd::select(live, r.a, zero);
-  return r;
+  SharedTaps none;
+  return sampleOne(tex, sampler, model, s, t, mask, none);
+}
+
+void sampleLanes(std::span<const Texture* const> textures, const SamplerState& sampler,
+                 const PrecisionModel& model, f8 s, f8 t, unsigned mask,
+                 std::span<TexelLanes> out) {
+  assert(out.size() == textures.size());
+  SharedTaps shared;
+  for (size_t i = 0; i < textures.size(); ++i)
+    out[i] = sampleOne(*textures[i], sampler, model, s, t, mask, shared);
 }
 
 }  // namespace raster

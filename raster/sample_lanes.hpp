@@ -8,7 +8,12 @@
 // texel at a time. What the vector form does not cover (1D and cube textures,
 // the FixedPoint8 and FusedLerp filters, depth textures, coordinates beyond
 // 2^18 texels, NaN or infinite ones) is sampled lane by lane by sample().
+// Several textures sampled at one coordinate (a receiver reading a light and
+// an albedo, a G-buffer's planes) share the coordinate's taps and weights
+// among those of one kind and size.
 #pragma once
+
+#include <span>
 
 #include "raster/simd.hpp"
 #include "raster/texture.hpp"
@@ -18,10 +23,17 @@ namespace raster {
 struct TexelLanes {
   simd::f8 r{}, g{}, b{}, a{};  // lane k: sample() at (s[k], t[k]); lanes outside the mask 0
   bool per_lane = false;        // sample() ran lane by lane (the vector form did not apply)
+  bool shared_taps = false;     // the taps of an earlier texture of the same call were reused
 };
 
 // Lanes outside `mask` may hold anything (NaN included); they address no memory.
 TexelLanes sampleLanes(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
                        simd::f8 s, simd::f8 t, unsigned mask);
+
+// out[i] = sampleLanes(*textures[i], ...), bit for bit; a texture of the kind
+// and size of the last one whose taps were computed in vectors reuses them.
+void sampleLanes(std::span<const Texture* const> textures, const SamplerState& sampler,
+                 const PrecisionModel& model, simd::f8 s, simd::f8 t, unsigned mask,
+                 std::span<TexelLanes> out);
 
 }  // namespace raster

@@ -284,6 +284,84 @@ TEST(SampleLanes, WhatTheVectorFormDoesNotCoverGoesLaneByLane) {
   expectLanesAreSample(depth_tex, lin, m, s, t, 0xdfu, r, "depth");
 }
 
+// Textures sampled at one coordinate in one call: each result is the
+// texture's own sampleLanes, bit for bit, and a texture of the kind and size
+// of the last one whose taps ran in vectors reuses them (shared_taps).
+TEST(SampleLanes, TexturesSampledTogetherAreEachSampledAlone) {
+  const raster::ColorSurface light = randomSurface(ColorFormat::RGBA8_UNORM, 13, 7, 11);
+  const raster::ColorSurface albedo = randomSurface(ColorFormat::RGBA8_UNORM, 13, 7, 12);
+  const raster::ColorSurface depth = randomSurface(ColorFormat::R32F, 13, 7, 13);
+  const raster::ColorSurface narrow = randomSurface(ColorFormat::RGBA8_UNORM, 9, 7, 14);
+  const raster::ColorSurface half = randomSurface(ColorFormat::RGBA16F, 13, 7, 15);
+  const raster::Texture textures[] = {
+      raster::Texture::tex2D(light),      raster::Texture::tex2D(albedo),
+      raster::Texture::tex2D(depth),      raster::Texture::tex2D(narrow),
+      raster::Texture::tex2D(half),       raster::Texture::rectangle(light),
+      raster::Texture::rectangle(albedo),
+  };
+  const raster::Texture* const all[] = {&textures[0], &textures[1], &textures[2], &textures[3],
+                                        &textures[4], &textures[5], &textures[6]};
+  // Under the reference model every texture runs in vectors: the albedo and
+  // the R32F texture reuse the light's taps, the 9-wide one computes its own,
+  // the RGBA16F one after it too, the first rectangle its own, the second
+  // rectangle the first's.
+  const bool reference_shares[] = {false, true, true, false, false, false, true};
+  const raster::PrecisionModel models[] = {raster::referenceModel(), raster::llvmpipeModel()};
+  std::mt19937 rng(24);
+  std::uniform_real_distribution<float> coord(-0.75f, 1.75f);
+  std::uniform_int_distribution<unsigned> masks(1, 255);
+  int shared = 0;
+  for (int model = 0; model < 2; ++model) {
+    const raster::PrecisionModel& m = models[model];
+    for (const Filter filter : {Filter::Nearest, Filter::Bilinear}) {
+      for (const Wrap wrap : {Wrap::ClampToEdge, Wrap::Repeat}) {
+        const SamplerState sm{filter, wrap, wrap};
+        for (int round = 0; round < 20; ++round) {
+          f8 s, t;
+          for (int k = 0; k < 8; ++k)
+            s[k] = coord(rng), t[k] = coord(rng);
+          const unsigned mask = round % 2 == 0 ? 0xffu : masks(rng);
+          TexelLanes together[7];
+          raster::sampleLanes(all, sm, m, s, t, mask, together);
+          const raster::Texture* last_vector = nullptr;
+          for (int i = 0; i < 7; ++i) {
+            const raster::Texture& tex = textures[i];
+            const std::string where = "texture " + std::to_string(i);
+            const TexelLanes alone = raster::sampleLanes(tex, sm, m, s, t, mask);
+            ASSERT_FALSE(alone.shared_taps) << where;
+            ASSERT_EQ(together[i].per_lane, alone.per_lane) << where;
+            for (int k = 0; k < 8; ++k) {
+              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].r[k]),
+                        std::bit_cast<uint32_t>(alone.r[k]))
+                  << where << " lane " << k;
+              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].g[k]),
+                        std::bit_cast<uint32_t>(alone.g[k]))
+                  << where << " lane " << k;
+              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].b[k]),
+                        std::bit_cast<uint32_t>(alone.b[k]))
+                  << where << " lane " << k;
+              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].a[k]),
+                        std::bit_cast<uint32_t>(alone.a[k]))
+                  << where << " lane " << k;
+            }
+            expectLanesAreSample(tex, sm, m, s, t, mask, together[i], where);
+            const bool fits = last_vector != nullptr && last_vector->kind() == tex.kind() &&
+                              last_vector->width() == tex.width() &&
+                              last_vector->height() == tex.height();
+            EXPECT_EQ(together[i].shared_taps, !alone.per_lane && fits) << where;
+            if (model == 0) {
+              EXPECT_EQ(together[i].shared_taps, reference_shares[i]) << where;
+            }
+            if (!alone.per_lane && !together[i].shared_taps) last_vector = &tex;
+            shared += together[i].shared_taps ? 1 : 0;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(shared, 0);
+}
+
 // A surface assigned to the object a texture views is what the next sample reads.
 TEST(SampleLanes, ReadsTheViewedSurfaceAsItIsNow) {
   raster::ColorSurface surface = randomSurface(ColorFormat::RGBA8_UNORM, 8, 8, 5);
