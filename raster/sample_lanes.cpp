@@ -185,29 +185,32 @@ struct Taps {
   f8 w[4];
 };
 
-Taps bilinearTaps(int width, int height, const SamplerState& sm, int bits, f8 u, f8 v) {
+void setBilinearTaps(int width, int height, const SamplerState& sm, int bits, f8 u, f8 v,
+                     Taps& taps) {
   const i8 cu = subtexelLanes(u, bits), cv = subtexelLanes(v, bits);
   const i8 frac = simd::splat<i8>((1 << bits) - 1);
   const f8 scale = simd::splat<f8>(1.0f / static_cast<float>(int64_t{1} << bits));
   const f8 a = __builtin_convertvector(cu & frac, f8) * scale;
   const f8 b = __builtin_convertvector(cv & frac, f8) * scale;
   const f8 one = simd::splat<f8>(1.0f);
-  Taps taps;
   taps.bilinear = true;
   taps.w[0] = (one - a) * (one - b), taps.w[1] = a * (one - b);
   taps.w[2] = (one - a) * b, taps.w[3] = a * b;
   const i8 i0 = cu >> bits, j0 = cv >> bits;
   taps.x0 = wrapLanes(i0, width, sm.wrap_s), taps.x1 = wrapLanes(i0 + 1, width, sm.wrap_s);
   taps.y0 = wrapLanes(j0, height, sm.wrap_t), taps.y1 = wrapLanes(j0 + 1, height, sm.wrap_t);
-  return taps;
 }
 
-Taps tapsOf(int width, int height, const SamplerState& sm, const PrecisionModel& m, f8 u, f8 v) {
-  if (sm.filter != Filter::Nearest) return bilinearTaps(width, height, sm, m.subtexel_bits, u, v);
-  Taps taps;
+// In place, as sampleOne's result (below).
+void setTaps(int width, int height, const SamplerState& sm, const PrecisionModel& m, f8 u, f8 v,
+             Taps& taps) {
+  if (sm.filter != Filter::Nearest) {
+    setBilinearTaps(width, height, sm, m.subtexel_bits, u, v, taps);
+    return;
+  }
+  taps.bilinear = false;
   taps.x0 = wrapLanes(floorLanes(u), width, sm.wrap_s);
   taps.y0 = wrapLanes(floorLanes(v), height, sm.wrap_t);
-  return taps;
 }
 
 // Tap by tap, each decoded tap folded into the sums at once, so that one
@@ -271,24 +274,34 @@ struct SharedTaps {
   }
 };
 
-TexelLanes sampleOne(const Texture& tex, const SamplerState& sm, const PrecisionModel& m, f8 s,
-                     f8 t, unsigned mask, SharedTaps& shared) {
+// Written into `out` in place: a TexelLanes returned and then assigned was
+// copied in sixteen-byte halves, which the caller's thirty-two-byte loads
+// could not forward from.
+void sampleOne(const Texture& tex, const SamplerState& sm, const PrecisionModel& m, f8 s, f8 t,
+               unsigned mask, SharedTaps& shared, TexelLanes& out) {
   const ColorSurface* face = tex.colorFace(0);
-  if (!vectorFormApplies(tex, face, sm, m)) return perLane(tex, sm, m, s, t, mask);
+  if (!vectorFormApplies(tex, face, sm, m)) {
+    out = perLane(tex, sm, m, s, t, mask);
+    return;
+  }
   // Lanes outside the mask sample texel (0, 0) and are zeroed below.
   const i8 live = simd::laneMask8(mask);
   const bool reused = shared.fits(tex);
   if (!reused) {
     f8 u, v;
-    if (!texelCoordinates(tex, s, t, live, u, v)) return perLane(tex, sm, m, s, t, mask);
-    shared = {&tex, tapsOf(tex.width(), tex.height(), sm, m, u, v)};
+    if (!texelCoordinates(tex, s, t, live, u, v)) {
+      out = perLane(tex, sm, m, s, t, mask);
+      return;
+    }
+    shared.owner = &tex;
+    setTaps(tex.width(), tex.height(), sm, m, u, v, shared.taps);
   }
-  TexelLanes r = filterFace(tex, *face, m, shared.taps);
+  const TexelLanes r = filterFace(tex, *face, m, shared.taps);
   const f8 zero{};
-  r.r = simd::select(live, r.r, zero), r.g = simd::select(live, r.g, zero);
-  r.b = simd::select(live, r.b, zero), r.a = simd::select(live, r.a, zero);
-  r.shared_taps = reused;
-  return r;
+  out.r = simd::select(live, r.r, zero), out.g = simd::select(live, r.g, zero);
+  out.b = simd::select(live, r.b, zero), out.a = simd::select(live, r.a, zero);
+  out.per_lane = false;
+  out.shared_taps = reused;
 }
 
 }  // namespace
@@ -296,7 +309,9 @@ TexelLanes sampleOne(const Texture& tex, const SamplerState& sm, const Precision
 TexelLanes sampleLanes(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
                        f8 s, f8 t, unsigned mask) {
   SharedTaps none;
-  return sampleOne(tex, sampler, model, s, t, mask, none);
+  TexelLanes r;
+  sampleOne(tex, sampler, model, s, t, mask, none, r);
+  return r;
 }
 
 void sampleLanes(std::span<const Texture* const> textures, const SamplerState& sampler,
@@ -305,7 +320,7 @@ void sampleLanes(std::span<const Texture* const> textures, const SamplerState& s
   assert(out.size() == textures.size());
   SharedTaps shared;
   for (size_t i = 0; i < textures.size(); ++i)
-    out[i] = sampleOne(*textures[i], sampler, model, s, t, mask, shared);
+    sampleOne(*textures[i], sampler, model, s, t, mask, shared, out[i]);
 }
 
 }  // namespace raster
