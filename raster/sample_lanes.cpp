@@ -148,7 +148,7 @@ struct FetchedTexels {
 
 TexelLanes perLane(const Texture& tex, const SamplerState& sm, const PrecisionModel& m, f8 s, f8 t,
                    unsigned mask) {
-  TexelLanes r;
+  TexelLanes r{};
   r.per_lane = true;
   for (unsigned live = mask; live != 0; live &= live - 1) {
     const int k = std::countr_zero(live);

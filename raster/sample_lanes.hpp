@@ -20,10 +20,12 @@
 
 namespace raster {
 
+// The channels have no initializer, so that a program's result array costs
+// no zeroing before sampleLanes writes it (TexelLanes{} is all zeros).
 struct TexelLanes {
-  simd::f8 r{}, g{}, b{}, a{};  // lane k: sample() at (s[k], t[k]); lanes outside the mask 0
-  bool per_lane = false;        // sample() ran lane by lane (the vector form did not apply)
-  bool shared_taps = false;     // the taps of an earlier texture of the same call were reused
+  simd::f8 r, g, b, a;       // lane k: sample() at (s[k], t[k]); lanes outside the mask 0
+  bool per_lane = false;     // sample() ran lane by lane (the vector form did not apply)
+  bool shared_taps = false;  // the taps of an earlier texture of the same call were reused
 };
 
 // Lanes outside `mask` may hold anything (NaN included); they address no memory.
