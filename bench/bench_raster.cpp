@@ -19,6 +19,8 @@
 #include <string>
 #include <vector>
 
+#include "bench/resolve_textured.hpp"
+#include "bench/shade_quad.hpp"
 #include "bench/wedge_pass.hpp"
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/device.hpp"
@@ -32,7 +34,12 @@
 
 namespace {
 
+using bench::kTextureSize;
+using bench::resolveTexels;
+using bench::ShadeQuad;
+
 constexpr int kSize = 1024;
+static_assert(bench::kResolveSize == kSize, "resolve_textured counts kSize x kSize fragments");
 constexpr int kQuads = 64;
 
 // 64 full-screen quads, each nearer than the last so every fragment passes LESS.
@@ -206,25 +213,6 @@ void llvmpipePrepass(benchmark::State& state) {
 // RGBA8 without depth or blending; llvmpipe runs a GLSL 1.20 program of the
 // same arithmetic with the varyings in gl_TexCoord[0..1]. Items are fragments.
 
-struct ShadeQuad {
-  std::vector<shaders::LitVertex> vertices;
-  std::vector<glm::vec4> clip, world, normal;  // the peer's arrays
-  std::vector<uint32_t> indices{0, 1, 2, 0, 2, 3};
-  ShadeQuad() {
-    const glm::vec2 corners[4] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-    const float w[4] = {1.0f, 1.5f, 2.0f, 1.25f};
-    const glm::vec3 normals[4] = {{0.1f, 1, 0}, {-0.1f, 1, 0.1f}, {0, 1, -0.2f}, {0.2f, 0.9f, 0}};
-    for (int k = 0; k < 4; ++k) {
-      const glm::vec4 c(corners[k].x * w[k], corners[k].y * w[k], 0.5f * w[k], w[k]);
-      const glm::vec3 p(2.0f * corners[k].x, 0.0f, -2.0f * corners[k].y);
-      vertices.push_back({c, p, normals[k], glm::vec2(0.5f * (corners[k] + 1.0f))});
-      clip.push_back(c);
-      world.emplace_back(p, 1.0f);
-      normal.emplace_back(normals[k], 0.0f);
-    }
-  }
-};
-
 // V with exact zeros (skipped lights) and values between.
 std::vector<float> shadeVisibility() {
   std::vector<float> v(static_cast<size_t>(kSize) * kSize);
@@ -315,44 +303,8 @@ void llvmpipeShade(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
 }
 
-// --- frame/resolve_textured: a receiver pass sampling two textures: a
-// perspective-correct texture coordinate over the same quad, two 512 x 512
-// RGBA8 textures (a light and an albedo) sampled bilinearly, clamped to edge,
-// magnified 2x, their product written to RGBA8. llvmpipe runs the GLSL
-// program of the same arithmetic (its own filter rounding). Items are
-// fragments.
-
-constexpr int kTextureSize = 512;
-
-std::vector<uint8_t> resolveTexels(int seed) {
-  std::vector<uint8_t> t(static_cast<size_t>(kTextureSize) * kTextureSize * 4);
-  for (size_t i = 0; i < t.size(); ++i)
-    t[i] = static_cast<uint8_t>((i * (37 + 2 * seed) + (i >> 11) * 11 + seed * 101) % 256);
-  return t;
-}
-
-struct ResolveTextured {
-  static constexpr raster::FragmentTraits traits{.varyings = 8, .color_targets = 1};
-  const raster::Texture* light = nullptr;
-  const raster::Texture* albedo = nullptr;
-  void operator()(const raster::FragmentInput<8>& in, raster::FragmentOutput<1>& out) const {
-    const raster::SamplerState bilinear{raster::Filter::Bilinear};
-    const float s = in.varyings[6], t = in.varyings[7];
-    out.color[0] = raster::sample(*light, bilinear, *in.model, s, t) *
-                   raster::sample(*albedo, bilinear, *in.model, s, t);
-  }
-  // The row form: each lane the product above (sampleLanes gives sample()'s
-  // bits; the two textures of one size share their taps).
-  void operator()(const raster::FragmentLanes<8>& in, raster::FragmentLanesOutput<1>& out) const {
-    const raster::SamplerState bilinear{raster::Filter::Bilinear};
-    const raster::simd::f8 s = in.varyings[6], t = in.varyings[7];
-    const raster::Texture* const textures[2] = {light, albedo};
-    raster::TexelLanes c[2];
-    raster::sampleLanes(textures, bilinear, *in.model, s, t, in.mask, c);
-    const raster::TexelLanes &l = c[0], &a = c[1];
-    out.color[0] = {l.r * a.r, l.g * a.g, l.b * a.b, l.a * a.a};
-  }
-};
+// --- frame/resolve_textured (bench/resolve_textured.hpp): llvmpipe runs the
+// GLSL program of the same arithmetic (its own filter rounding).
 
 constexpr const char* kResolveTexturedGlsl = R"(#version 120
 uniform sampler2D light_tex;
@@ -363,31 +315,13 @@ void main() {
 }
 )";
 
+// The intro of bench/resolve_textured.hpp says what is drawn.
 void penumbraResolveTextured(benchmark::State& state) {
-  static const ShadeQuad quad;
+  bench::ResolveTexturedPass pass;
   raster::Device d({.threads = static_cast<int>(state.range(0))});
-  std::vector<raster::ColorSurface> textures;
-  for (int k = 0; k < 2; ++k) {
-    textures.emplace_back(kTextureSize, kTextureSize, raster::ColorFormat::RGBA8_UNORM);
-    const std::vector<uint8_t> texels = resolveTexels(k);
-    for (int y = 0; y < kTextureSize; ++y)
-      std::memcpy(textures[k].row(y), texels.data() + static_cast<size_t>(y) * kTextureSize * 4,
-                  kTextureSize * 4);
-  }
-  const raster::Texture light = raster::Texture::tex2D(textures[0]);
-  const raster::Texture albedo = raster::Texture::tex2D(textures[1]);
-  raster::ColorSurface out(kSize, kSize, raster::ColorFormat::RGBA8_UNORM);
-  raster::Framebuffer fb;
-  fb.color[0] = &out;
-  const raster::PipelineState s;
-  const ResolveTextured fs{&light, &albedo};
-  for (auto _ : state) {
-    d.draw(fb, s, std::span<const shaders::LitVertex>(quad.vertices),
-           std::span<const uint32_t>(quad.indices), shaders::LitVertexProgram{}, fs);
-  }
-  const uint8_t* mid = out.row(kSize / 2);
-  if (std::all_of(mid, mid + 4 * kSize, [](uint8_t b) { return b == 0; }))
-    state.SkipWithError("the quad was not drawn");
+  for (auto _ : state)
+    pass.draw(d);
+  if (!pass.drew()) state.SkipWithError("the quad was not drawn");
   state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
 }
 

@@ -115,12 +115,18 @@ TEST(SampleLanes, EveryLaneIsSampleForEveryFormatFilterWrapAndModel) {
   EXPECT_EQ(vector_calls, rounds * 5 + rounds * 4);
 }
 
-// A rectangle of R32F texels 0, 1 (one row): u - 1/2 is the weight of
-// texel 1 before rounding to 8 bits, so the ties of nearbyint are exact.
-TEST(SampleLanes, TheFixedPointCoordinateRoundsTiesToEvenAsSampleDoes) {
+// One row of R32F texels 0, 1: bilinear gives texel 1's weight.
+raster::ColorSurface rampSurface() {
   raster::ColorSurface surface(2, 1, ColorFormat::R32F);
   const float texels[2] = {0.0f, 1.0f};
   std::memcpy(surface.row(0), texels, 8);
+  return surface;
+}
+
+// A rectangle of R32F texels 0, 1 (one row): u - 1/2 is the weight of
+// texel 1 before rounding to 8 bits, so the ties of nearbyint are exact.
+TEST(SampleLanes, TheFixedPointCoordinateRoundsTiesToEvenAsSampleDoes) {
+  const raster::ColorSurface surface = rampSurface();
   const raster::Texture tex = raster::Texture::rectangle(surface);
   const SamplerState lin{Filter::Bilinear};
   const raster::PrecisionModel m = raster::referenceModel();
@@ -142,9 +148,7 @@ TEST(SampleLanes, TheFixedPointCoordinateRoundsTiesToEvenAsSampleDoes) {
 // even integer subtracted is smallest, (u - 1/2) 4 = 0.5, 1.5, 2.5, 3.5 are
 // ties to 0, 2, 2, 4; 1 and 3 are exact; -0.5 is a tie to 0.
 TEST(SampleLanes, TheFloatCoordinateRoundsTiesToEvenAtTwoBits) {
-  raster::ColorSurface surface(2, 1, ColorFormat::R32F);
-  const float texels[2] = {0.0f, 1.0f};
-  std::memcpy(surface.row(0), texels, 8);
+  const raster::ColorSurface surface = rampSurface();
   const raster::Texture tex = raster::Texture::rectangle(surface);
   const SamplerState lin{Filter::Bilinear};
   raster::PrecisionModel m = raster::referenceModel();
