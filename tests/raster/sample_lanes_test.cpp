@@ -334,19 +334,13 @@ TEST(SampleLanes, TexturesSampledTogetherAreEachSampledAlone) {
             const TexelLanes alone = raster::sampleLanes(tex, sm, m, s, t, mask);
             ASSERT_FALSE(alone.shared_taps) << where;
             ASSERT_EQ(together[i].per_lane, alone.per_lane) << where;
-            for (int k = 0; k < 8; ++k) {
-              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].r[k]),
-                        std::bit_cast<uint32_t>(alone.r[k]))
-                  << where << " lane " << k;
-              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].g[k]),
-                        std::bit_cast<uint32_t>(alone.g[k]))
-                  << where << " lane " << k;
-              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].b[k]),
-                        std::bit_cast<uint32_t>(alone.b[k]))
-                  << where << " lane " << k;
-              ASSERT_EQ(std::bit_cast<uint32_t>(together[i].a[k]),
-                        std::bit_cast<uint32_t>(alone.a[k]))
-                  << where << " lane " << k;
+            const f8 got[4] = {together[i].r, together[i].g, together[i].b, together[i].a};
+            const f8 want[4] = {alone.r, alone.g, alone.b, alone.a};
+            for (int c = 0; c < 4; ++c) {
+              for (int k = 0; k < 8; ++k) {
+                ASSERT_EQ(std::bit_cast<uint32_t>(got[c][k]), std::bit_cast<uint32_t>(want[c][k]))
+                    << where << " channel " << c << " lane " << k;
+              }
             }
             expectLanesAreSample(tex, sm, m, s, t, mask, together[i], where);
             const bool fits = last_vector != nullptr && last_vector->kind() == tex.kind() &&
