@@ -1,5 +1,5 @@
 // frame/resolve_textured: a receiver pass sampling two textures: a
-// perspective-correct texture coordinate over the same quad, two 512 x 512
+// perspective-correct texture coordinate over ShadeQuad, two 512 x 512
 // RGBA8 textures (a light and an albedo) sampled bilinearly, clamped to edge,
 // magnified 2x, their product written to RGBA8. Items are fragments. The
 // pass lives apart from bench_raster.cpp so that bench/resolve_textured_once

@@ -177,8 +177,8 @@ bool vectorFormApplies(const Texture& tex, const ColorSurface* face, const Sampl
 
 // The texels a filter reads for every lane and their weights: nearest reads
 // (x0, y0) alone; bilinear reads (x0|x1, y0|y1) with w. They depend on the
-// texture's size, the sampler and the model only, so textures of one size
-// sampled at one coordinate share them.
+// coordinate, the texture's kind and size, the sampler and the model only,
+// so textures of one kind and size sampled at one coordinate share them.
 struct Taps {
   bool bilinear = false;
   i8 x0, x1, y0, y1;

@@ -32,8 +32,9 @@ struct TexelLanes {
 TexelLanes sampleLanes(const Texture& tex, const SamplerState& sampler, const PrecisionModel& model,
                        simd::f8 s, simd::f8 t, unsigned mask);
 
-// out[i] = sampleLanes(*textures[i], ...), bit for bit; a texture of the kind
-// and size of the last one whose taps were computed in vectors reuses them.
+// out[i] = sampleLanes(*textures[i], ...), bit for bit (no texture null,
+// out.size() == textures.size()); a texture of the kind and size of the
+// last one whose taps were computed in vectors reuses them.
 void sampleLanes(std::span<const Texture* const> textures, const SamplerState& sampler,
                  const PrecisionModel& model, simd::f8 s, simd::f8 t, unsigned mask,
                  std::span<TexelLanes> out);
