@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/receiver_passes.hpp"
 #include "bench/resolve_textured.hpp"
 #include "bench/shade_quad.hpp"
 #include "bench/wedge_pass.hpp"
@@ -476,6 +477,9 @@ int main(int argc, char** argv) {
     ours("frame/shade_blinn_phong/penumbra", penumbraShade, t);
     ours("frame/resolve_textured/penumbra", penumbraResolveTextured, t);
     ours("frame/wedge_pass/penumbra", bench::penumbraWedgePass, t);
+    ours("frame/receiver_positions/penumbra", bench::penumbraReceiverPositions, t);
+    ours("frame/li_resolve/penumbra", bench::penumbraLiResolve, t);
+    ours("frame/depth_copy/penumbra", bench::penumbraDepthCopy, t);
   }
   benchmark::RegisterBenchmark("memory/first_touch/4k_pages",
                                [](benchmark::State& s) { firstTouch(s, false); })
@@ -494,6 +498,9 @@ int main(int argc, char** argv) {
   peer("frame/shade_blinn_phong", llvmpipeShade);
   peer("frame/resolve_textured", llvmpipeResolveTextured);
   peer("frame/wedge_pass", bench::llvmpipeWedgePass);
+  peer("frame/receiver_positions", bench::llvmpipeReceiverPositions);
+  peer("frame/li_resolve", bench::llvmpipeLiResolve);
+  peer("frame/depth_copy", bench::llvmpipeDepthCopy);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

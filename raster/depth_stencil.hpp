@@ -46,6 +46,19 @@ inline float floatFromDepth24(uint32_t d) {
   return static_cast<float>(static_cast<double>(d) / double{kDepth24Max});
 }
 
+// Eight keys of a format decoded as depthFromKey decodes each: D24 by the
+// same double division, rounded once to float (cvtpd2ps rounds to nearest,
+// as the cast does); D32_FLOAT keys are the floats' bits.
+inline simd::f8 depthsFromKeys(DepthFormat f, simd::u8 keys) {
+  using namespace simd;
+  if (f != DepthFormat::D24_UNORM_S8_UINT) return reinterpret_cast<f8>(keys);
+  const i8 k = reinterpret_cast<i8>(keys);  // below 2^24: exact as int32 and double
+  const d4 den = splat<d4>(double{kDepth24Max});
+  const d4 lo = __builtin_convertvector(i4{k[0], k[1], k[2], k[3]}, d4) / den;
+  const d4 hi = __builtin_convertvector(i4{k[4], k[5], k[6], k[7]}, d4) / den;
+  return join(__builtin_convertvector(lo, f4), __builtin_convertvector(hi, f4));
+}
+
 inline uint32_t depthKey(DepthFormat f, float z) {
   return f == DepthFormat::D24_UNORM_S8_UINT ? depth24FromFloat(z) : std::bit_cast<uint32_t>(z);
 }

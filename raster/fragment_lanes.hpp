@@ -29,7 +29,15 @@ struct FragmentLanes {  // NOLINT(clang-analyzer-optin.performance.Padding): N =
 
 template <int T>
 struct FragmentLanesOutput {
-  std::array<std::array<simd::f8, 4>, T> color{};  // [target][channel], lane k = pixel k
+  std::array<std::array<simd::f8, 4>, T> color;  // [target][channel], lane k = pixel k
+  // Zero until the program writes, as FragmentOutput. Stored channel by
+  // channel rather than value-initialized: GCC zeroed the aggregate with
+  // `rep stos` every row, and it cannot drop those stores when the program
+  // writes every channel, as it drops these (bench/README.md, session 24).
+  FragmentLanesOutput() {
+    for (auto& target : color)
+      target.fill(simd::f8{});
+  }
 };
 
 // Integer outputs, discard and depth replacement stay one sample at a time.

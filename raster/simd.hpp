@@ -195,6 +195,20 @@ inline f8 ceil(f8 v) {
 #endif
 }
 
+// Each lane rounded to an integer in the current rounding mode, as
+// std::nearbyint (exact).
+inline f8 nearbyint(f8 v) {
+#if defined(__AVX__)
+  return reinterpret_cast<f8>(
+      _mm256_round_ps(reinterpret_cast<__m256>(v), _MM_FROUND_CUR_DIRECTION | _MM_FROUND_NO_EXC));
+#else
+  f8 r;
+  for (int i = 0; i < 8; ++i)
+    r[i] = std::nearbyint(v[i]);
+  return r;
+#endif
+}
+
 // fl(a b + c) in every lane, one rounding: vfmadd where the ISA has it, else
 // std::fma (the same bits). Explicit, never a contraction of a b + c.
 inline f8 fma(f8 a, f8 b, f8 c) {

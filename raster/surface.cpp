@@ -1,6 +1,7 @@
 #include "raster/surface.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <string>
 
 #include "raster/error.hpp"
@@ -31,8 +32,7 @@ void ColorSurface::clear(const std::array<uint8_t, 4>& rgba) {
     throw InvalidArgument(std::string("ColorSurface::clear(bytes) needs RGBA8_UNORM, surface is ") +
                           formatInfo(format_).name);
   }
-  for (size_t i = 0; i < bytes_.size(); i += 4)
-    std::copy(rgba.begin(), rgba.end(), &bytes_[i]);
+  fillWith(rgba);
 }
 
 void ColorSurface::clearColor(const glm::vec4& value, const PrecisionModel& model) {
@@ -42,8 +42,7 @@ void ColorSurface::clearColor(const glm::vec4& value, const PrecisionModel& mode
   std::vector<uint8_t> texel(static_cast<size_t>(bpp));
   for (int c = 0; c < formatInfo(format_).channels; ++c)
     encodeChannel(format_, texel.data(), c, value[c], model);
-  for (size_t i = 0; i < bytes_.size(); i += bpp)
-    std::copy(texel.begin(), texel.end(), &bytes_[i]);
+  fillWith(texel);
 }
 
 void ColorSurface::clearInteger(int64_t value) {
@@ -52,8 +51,17 @@ void ColorSurface::clearInteger(int64_t value) {
   const int bpp = bytesPerPixel(format_);
   std::vector<uint8_t> texel(static_cast<size_t>(bpp));
   encodeInteger(format_, texel.data(), value, IntegerOverflow::Saturate);
-  for (size_t i = 0; i < bytes_.size(); i += bpp)
-    std::copy(texel.begin(), texel.end(), &bytes_[i]);
+  fillWith(texel);
+}
+
+// The texel repeated over the surface: the filled part doubled by one
+// memcpy each time (a copy of the texel per pixel was a call per pixel,
+// 17% of ssv03's receiver-positions pass; bench/README.md).
+void ColorSurface::fillWith(std::span<const uint8_t> texel) {
+  if (bytes_.empty()) return;
+  std::memcpy(bytes_.data(), texel.data(), texel.size());
+  for (size_t filled = texel.size(); filled < bytes_.size(); filled *= 2)
+    std::memcpy(bytes_.data() + filled, bytes_.data(), std::min(filled, bytes_.size() - filled));
 }
 
 glm::vec4 ColorSurface::texel(int x, int y) const {

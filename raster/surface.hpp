@@ -48,6 +48,7 @@ class ColorSurface {
   int width_, height_;
   ColorFormat format_;
   Plane<uint8_t> bytes_;
+  void fillWith(std::span<const uint8_t> texel);  // every pixel = texel
 };
 
 // Depth keys (see depth_stencil.hpp) and 8-bit stencil, one plane after the other, plus

@@ -69,11 +69,9 @@ Texture Texture::cube(const std::array<const ColorSurface*, 6>& faces) {
 
 void Texture::setFaces(const std::array<const ColorSurface*, 6>& faces) {
   constexpr std::pair<ColorFormat, FastFormat> kFast[] = {
-      {ColorFormat::R32F, FastFormat::R32F},
-      {ColorFormat::RGBA32F, FastFormat::RGBA32F},
-      {ColorFormat::RGBA16F, FastFormat::RGBA16F},
-      {ColorFormat::RGBA8_UNORM, FastFormat::RGBA8},
-      {ColorFormat::R16_UNORM, FastFormat::R16}};
+      {ColorFormat::R32F, FastFormat::R32F},       {ColorFormat::RGBA32F, FastFormat::RGBA32F},
+      {ColorFormat::RGBA16F, FastFormat::RGBA16F}, {ColorFormat::RGBA8_UNORM, FastFormat::RGBA8},
+      {ColorFormat::R16_UNORM, FastFormat::R16},   {ColorFormat::R16_SINT, FastFormat::R16_SINT}};
   faces_ = faces;
   const ColorFormat format = faces[0]->format();
   for (const auto& [color_format, fast] : kFast) {

@@ -52,7 +52,7 @@ class Texture {
   // Texel (i, j) of a face, decoded (texel.hpp; UNORM by division); outside
   // the image: (0, 0, 0, 0). The formats the techniques sample per fragment
   // (R32F V and totals, RGBA16F and RGBA32F positions, RGBA8 tables and packed targets,
-  // R16 angle cubes) are decoded here, inline, by the same rule as
+  // R16 angle cubes, R16_SINT light intensities) are decoded here, inline, by the same rule as
   // decodeTexel: the general decode's calls and per-channel format switch
   // were a third of the shading pass and 8% of an ssv03 frame
   // (bench/README.md).
@@ -64,14 +64,31 @@ class Texture {
     }
     return fetchDecoded(i, j, face);
   }
-  // Texels i .. i + n - 1 of row j of an R32F face 0, when they all lie in
-  // the image: their bytes as stored, 4 a texel (what fetch reads); else nullptr.
-  const uint8_t* r32fSpan(int i, int j, int n) const {
-    if (fast_ != FastFormat::R32F || i < 0 || n < 0 || i > width_ - n ||
-        static_cast<unsigned>(j) >= static_cast<unsigned>(height_)) {
-      return nullptr;
+  // The red channel of texels i .. i + 7 of row j of face 0 as fetch
+  // decodes them, for the formats passes read one texel a pixel of (R32F,
+  // R16_SINT, depth): true when the format is one of them and all eight lie
+  // in the image.
+  bool fetchRedRow8(int i, int j, simd::f8& red) const {
+    if (i < 0 || i > width_ - 8 || static_cast<unsigned>(j) >= static_cast<unsigned>(height_))
+      return false;
+    if (depth_ != nullptr) {
+      if (stencil_) return false;
+      const uint32_t* keys = depth_->depthKeys().data() + static_cast<size_t>(j) * width_ + i;
+      red = depthsFromKeys(depth_->format(), simd::load<simd::u8>(keys));
+      return true;
     }
-    return texelBytes(i, j, 0);
+    const uint8_t* p = texelBytes(i, j, 0);
+    if (p == nullptr) return false;
+    if (fast_ == FastFormat::R32F) {
+      red = simd::load<simd::f8>(p);
+      return true;
+    }
+    if (fast_ == FastFormat::R16_SINT) {  // int16 to float is exact
+      typedef int16_t s16x8 __attribute__((vector_size(16)));
+      red = __builtin_convertvector(simd::load<s16x8>(p), simd::f8);
+      return true;
+    }
+    return false;
   }
   // The same with UNORM texels decoded by the model's rule (what sampling does).
   glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const {
@@ -93,7 +110,7 @@ class Texture {
   const DepthStencilSurface* depth_ = nullptr;
   // The formats fetch decodes inline; None: every other format, and depth
   // and stencil textures.
-  enum class FastFormat : uint8_t { None, R32F, RGBA32F, RGBA16F, RGBA8, R16 };
+  enum class FastFormat : uint8_t { None, R32F, RGBA32F, RGBA16F, RGBA8, R16, R16_SINT };
   bool stencil_ = false;  // depth_'s stencil plane rather than its depth
   FastFormat fast_ = FastFormat::None;
   uint8_t texel_bytes_ = 0;  // fast_'s bytes a texel
@@ -137,6 +154,11 @@ class Texture {
         uint16_t v = 0;
         std::memcpy(&v, p, 2);
         return {static_cast<float>(v) / 65535.0f, 0.0f, 0.0f, 1.0f};
+      }
+      case FastFormat::R16_SINT: {  // decodeTexel: the integer as a float
+        int16_t v = 0;
+        std::memcpy(&v, p, 2);
+        return {static_cast<float>(v), 0.0f, 0.0f, 1.0f};
       }
       case FastFormat::None:
         break;

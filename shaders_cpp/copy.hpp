@@ -7,6 +7,7 @@
 
 #include "raster/fragment.hpp"
 #include "raster/texture.hpp"
+#include "shaders_cpp/lanes.hpp"
 
 namespace shaders {
 
@@ -15,8 +16,12 @@ struct CopyTexel {
   const raster::Texture* source = nullptr;
   float scale = 1.0f;
   auto sampledTextures() const { return std::array{source}; }
-  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    out.color[0] = glm::vec4(source->fetch(in.x, in.y).r * scale);
+  // One sample or a block row's eight lanes (raster/fragment_lanes.hpp), one body.
+  template <class In, class Out>
+  void operator()(const In& in, Out& out) const {
+    using F = lanes::LaneOf<In>;
+    const F v = lanes::fetchRedAtPixel(*source, in) * scale;
+    lanes::writeColor(out, 0, lanes::Vec4<F>{v, v, v, v});
   }
 };
 

@@ -8,6 +8,7 @@
 // needs, which is the one-sample form's early `continue`.
 #pragma once
 
+#include <atomic>
 #include <bit>
 #include <cmath>
 #include <glm/vec3.hpp>
@@ -60,6 +61,29 @@ inline float sqrt(float x) {
 }
 inline f8 sqrt(f8 x) {
   return raster::simd::sqrt(x);
+}
+// std::clamp's comparisons in its order: x < lo ? lo : (hi < x ? hi : x), so
+// NaN passes through.
+inline float clamp(float x, float lo, float hi) {
+  return x < lo ? lo : (hi < x ? hi : x);
+}
+inline f8 clamp(f8 x, float lo, float hi) {
+  const f8 l = raster::simd::splat<f8>(lo), h = raster::simd::splat<f8>(hi);
+  return select(x < l, l, select(h < x, h, x));
+}
+// !std::isfinite: the exponent is all ones (infinities and NaN).
+inline bool notFinite(float x) {
+  return !std::isfinite(x);
+}
+inline raster::simd::i8 notFinite(f8 x) {
+  const auto e = raster::simd::splat<raster::simd::i8>(0x7f800000);
+  return (std::bit_cast<raster::simd::i8>(x) & e) == e;
+}
+inline float nearbyint(float x) {
+  return std::nearbyint(x);
+}
+inline f8 nearbyint(f8 x) {
+  return raster::simd::nearbyint(x);
 }
 template <class F>
 F max(F x, F y) {
@@ -124,7 +148,7 @@ using LaneOf = std::remove_cvref_t<decltype(std::declval<In>().varyings[0])>;
 // it read nothing and are 0.
 template <class Texel>
 Vec4<f8> gatherLanes(unsigned mask, const Texel& texel) {
-  Vec4<f8> r{};
+  Vec4<f8> r{f8{}, f8{}, f8{}, f8{}};  // not r{}: GCC zeroes that with `rep stos`
   for (unsigned m = mask; m != 0; m &= m - 1) {
     const int k = std::countr_zero(m);
     const glm::vec4 t = texel(k);
@@ -143,17 +167,22 @@ template <int N>
 Vec4<f8> fetchAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& in) {
   return gatherLanes(in.mask, [&](int k) { return tex.fetch(in.x + k, in.y); });
 }
-// The red channel alone (a V texture's fetch): a full R32F row is one load.
+// The red channel alone (a V texture's fetch): a full row of the formats of
+// Texture::fetchRedRow8 is one load, other rows fetch lane by lane (0
+// outside the mask).
 template <int N>
 float fetchRedAtPixel(const raster::Texture& tex, const raster::FragmentInput<N>& in) {
   return tex.fetch(in.x, in.y).r;
 }
 template <int N>
 f8 fetchRedAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& in) {
-  if (in.mask == 0xffu) {
-    if (const uint8_t* row = tex.r32fSpan(in.x, in.y, 8)) return raster::simd::load<f8>(row);
+  f8 red{};
+  if (in.mask == 0xffu && tex.fetchRedRow8(in.x, in.y, red)) return red;
+  for (unsigned m = in.mask; m != 0; m &= m - 1) {
+    const int k = std::countr_zero(m);
+    red[k] = tex.fetch(in.x + k, in.y).r;
   }
-  return fetchAtPixel(tex, in).x;
+  return red;
 }
 // raster::sample at (s, t): the row form through raster::sampleLanes.
 template <int N>
@@ -167,6 +196,19 @@ Vec4<f8> sampleAt(const raster::Texture& tex, const raster::SamplerState& sample
                   const raster::FragmentLanes<N>& in, f8 s, f8 t) {
   const raster::TexelLanes c = raster::sampleLanes(tex, sampler, *in.model, s, t, in.mask);
   return {c.r, c.g, c.b, c.a};
+}
+
+// Adds the shaded samples where m holds to a counter of the frame's: one
+// sample adds 1 or 0; a row adds its lanes in one fetch_add, or none.
+template <int N>
+void countWhere(std::atomic<uint64_t>& counter, const raster::FragmentInput<N>& /*in*/, bool m) {
+  if (m) counter.fetch_add(1, std::memory_order_relaxed);
+}
+template <int N>
+void countWhere(std::atomic<uint64_t>& counter, const raster::FragmentLanes<N>& in,
+                raster::simd::i8 m) {
+  const int n = std::popcount(raster::simd::bitsOf(m) & in.mask);
+  if (n != 0) counter.fetch_add(static_cast<uint64_t>(n), std::memory_order_relaxed);
 }
 
 // Colour output t of either form.

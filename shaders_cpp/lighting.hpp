@@ -142,8 +142,13 @@ struct BlinnPhong {
 // Writes the receivers' world positions (LitVertex varyings 0-2), w = 1.
 struct WorldPosition {
   static constexpr raster::FragmentTraits traits{.varyings = 3, .color_targets = 1};
-  void operator()(const raster::FragmentInput<3>& in, raster::FragmentOutput<1>& out) const {
-    out.color[0] = glm::vec4(in.varyings[0], in.varyings[1], in.varyings[2], 1.0f);
+  // One sample or a block row's eight lanes (raster/fragment_lanes.hpp), one body.
+  template <class In, class Out>
+  void operator()(const In& in, Out& out) const {
+    using F = lanes::LaneOf<In>;
+    lanes::writeColor(
+        out, 0,
+        lanes::Vec4<F>{in.varyings[0], in.varyings[1], in.varyings[2], lanes::broadcast<F>(1.0f)});
   }
 };
 

@@ -24,6 +24,7 @@ add_executable(raster_tests
   raster/sample_lanes_test.cpp
   raster/snapping_test.cpp
   raster/stencil_test.cpp
+  raster/surface_clear_test.cpp
   raster/texture_test.cpp
   raster/unorm8_lanes_test.cpp
   raster/watertight_property_test.cpp)

@@ -28,6 +28,7 @@
 #include "raster/fragment.hpp"
 #include "raster/texture.hpp"
 #include "shaders_cpp/gpu_math.hpp"
+#include "shaders_cpp/lanes.hpp"
 #include "shaders_cpp/packing.hpp"
 #include "shaders_cpp/ssv03/edge_coverage.hpp"
 #include "shaders_cpp/ssv03/textured_coverage.hpp"
@@ -180,6 +181,17 @@ struct SsvDecode {
   CarryPacking packing;
   float max() const { return packed ? static_cast<float>(packing.maxValue()) : 1.0f; }
   float value(const glm::vec4& t) const { return packed ? packing.decode(t) : t.r; }
+  // value() in either form of a program (lanes.hpp): CarryPacking::decode's
+  // operations, channel by channel.
+  template <class F>
+  F value(const lanes::Vec4<F>& t) const {
+    if (!packed) return t.x;
+    const F channel[4] = {t.x, t.y, t.z, t.w};
+    F v = lanes::broadcast<F>(0.0f);
+    for (int i = packing.channels - 1; i >= 0; --i)
+      v = v * static_cast<float>(1 << packing.data_bits) + lanes::nearbyint(channel[i] * 255.0f);
+    return v;
+  }
 };
 
 // V = clamp(1 + (inner - outer) / max, 0, 1), counting what the clamp
@@ -200,16 +212,20 @@ struct SsvResolve {
   SsvDecode decode;
   std::atomic<uint64_t>* counts = nullptr;  // kSsvResolveCounts of them
   auto sampledTextures() const { return std::array{inner, outer}; }
-  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    const float a = decode.value(inner->fetch(in.x, in.y));
-    const float s = decode.value(outer->fetch(in.x, in.y));
-    const float v = 1.0f + (a - s) / decode.max();
+  // One sample or a block row's eight lanes (raster/fragment_lanes.hpp), one body.
+  template <class In, class Out>
+  void operator()(const In& in, Out& out) const {
+    using F = lanes::LaneOf<In>;
+    const F a = decode.value(lanes::fetchAtPixel(*inner, in));
+    const F s = decode.value(lanes::fetchAtPixel(*outer, in));
+    const F v = lanes::broadcast<F>(1.0f) + (a - s) / decode.max();
     if (counts != nullptr) {
-      if (!std::isfinite(v)) counts[kSsvNotFinite].fetch_add(1, std::memory_order_relaxed);
-      if (v < 0.0f) counts[kSsvBelowZero].fetch_add(1, std::memory_order_relaxed);
-      if (v > 1.0f) counts[kSsvAboveOne].fetch_add(1, std::memory_order_relaxed);
+      lanes::countWhere(counts[kSsvNotFinite], in, lanes::notFinite(v));
+      lanes::countWhere(counts[kSsvBelowZero], in, v < 0.0f);
+      lanes::countWhere(counts[kSsvAboveOne], in, v > 1.0f);
     }
-    out.color[0] = glm::vec4(std::clamp(v, 0.0f, 1.0f));
+    const F c = lanes::clamp(v, 0.0f, 1.0f);
+    lanes::writeColor(out, 0, lanes::Vec4<F>{c, c, c, c});
   }
 };
 

@@ -30,6 +30,7 @@
 
 #include "raster/fragment.hpp"
 #include "raster/texture.hpp"
+#include "shaders_cpp/lanes.hpp"
 
 namespace shaders {
 
@@ -267,14 +268,18 @@ struct LightIntensityResolve {
   float k = 255.0f;
   std::atomic<uint64_t>* counts = nullptr;  // kResolveCounts of them
   auto sampledTextures() const { return std::array{source}; }
-  void operator()(const raster::FragmentInput<0>& in, raster::FragmentOutput<1>& out) const {
-    const float li = source->fetch(in.x, in.y).r;
+  // One sample or a block row's eight lanes (raster/fragment_lanes.hpp), one body.
+  template <class In, class Out>
+  void operator()(const In& in, Out& out) const {
+    using F = lanes::LaneOf<In>;
+    const F li = lanes::fetchRedAtPixel(*source, in);
     if (counts != nullptr) {
-      if (!std::isfinite(li)) counts[kNotFinite].fetch_add(1, std::memory_order_relaxed);
-      if (li < 0.0f) counts[kBelowZero].fetch_add(1, std::memory_order_relaxed);
-      if (li > k) counts[kAboveK].fetch_add(1, std::memory_order_relaxed);
+      lanes::countWhere(counts[kNotFinite], in, lanes::notFinite(li));
+      lanes::countWhere(counts[kBelowZero], in, li < 0.0f);
+      lanes::countWhere(counts[kAboveK], in, li > k);
     }
-    out.color[0] = glm::vec4(std::clamp(li, 0.0f, k) / k);
+    const F v = lanes::clamp(li, 0.0f, k) / k;
+    lanes::writeColor(out, 0, lanes::Vec4<F>{v, v, v, v});
   }
 };
 

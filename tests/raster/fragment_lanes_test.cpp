@@ -5,6 +5,7 @@
 // row form.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -14,7 +15,10 @@
 
 #include <glm/geometric.hpp>
 
+#include "shaders_cpp/copy.hpp"
 #include "shaders_cpp/lighting.hpp"
+#include "shaders_cpp/ssv03/soft_shadow_volume.hpp"
+#include "shaders_cpp/wedge02/penumbra_wedge.hpp"
 #include "tests/support/raster_draw_helpers.hpp"
 
 namespace {
@@ -42,7 +46,8 @@ template <class FS>
 struct SampleFormOnly {
   static constexpr raster::FragmentTraits traits = FS::traits;
   FS fs;
-  auto sampledTextures() const { return fs.sampledTextures(); }
+  auto sampledTextures() const requires requires(const FS& f) { f.sampledTextures(); }
+  { return fs.sampledTextures(); }
   void operator()(const raster::FragmentInput<traits.varyings>& in,
                   raster::FragmentOutput<traits.color_targets>& out) const {
     fs(in, out);
@@ -50,6 +55,10 @@ struct SampleFormOnly {
 };
 static_assert(!raster::LaneFragmentProgram<SampleFormOnly<shaders::BlinnPhong>>);
 static_assert(raster::LaneFragmentProgram<shaders::BlinnPhong>);
+static_assert(raster::LaneFragmentProgram<shaders::WorldPosition>);
+static_assert(raster::LaneFragmentProgram<shaders::LightIntensityResolve>);
+static_assert(raster::LaneFragmentProgram<shaders::CopyTexel>);
+static_assert(raster::LaneFragmentProgram<shaders::SsvResolve>);
 
 struct Vert {
   glm::vec4 clip;
@@ -486,6 +495,121 @@ TEST(FragmentLanes, BlinnPhongRowsEqualItsGlmFormOnSpecialInputs) {
   EXPECT_GT(nan_out, 100u) << "the special inputs must reach the output";
 }
 
+// The row and sample forms of a program through drawTwice: the same bits.
+template <class FS>
+void expectRowsAreSamples(const std::vector<Vert>& scene, const FS& rows_fs, const FS& samples_fs,
+                          int w, int h) {
+  const DrawResult rows = drawTwice(scene, rows_fs, w, h, true);
+  const DrawResult samples = drawTwice(scene, SampleFormOnly<FS>{samples_fs}, w, h, true);
+  ASSERT_EQ(rows.color.size(), samples.color.size());
+  size_t differ = 0;
+  for (size_t i = 0; i < rows.color.size(); ++i)
+    differ += !sameFloat(rows.color[i], samples.color[i]);
+  EXPECT_EQ(differ, 0u);
+  EXPECT_TRUE(rows.counters == samples.counters);
+  EXPECT_GT(rows.counters.fragments_shaded, static_cast<uint64_t>(w * h / 4));
+}
+
+// The per-pixel passes' programs (world positions, wedge02's and ssv03's
+// resolves with their clamp counters, the depth copy) have row forms that give the sample
+// forms' bits and counts. Their textures are smaller than the target, so
+// rows run off the image (fetch gives 0 there), whole rows inside take
+// Texture::fetchRedRow8's loads, and partial rows fetch lane by lane.
+TEST(FragmentLanes, PerPixelProgramsRowsGiveTheirSampleFormsBitsAndCounts) {
+  const int w = 99, h = 85, tw = w - 13, th = h - 6;
+  const std::vector<Vert> scene = randomScene(7, w, h, 30);
+  expectRowsAreSamples(scene, shaders::WorldPosition{}, shaders::WorldPosition{}, w, h);
+
+  // Light intensities: R16_SINT over [-300, 600] (k = 255), and R32F with
+  // NaN, infinities, -0 and a denormal besides.
+  testing_support::Pcg32 rng(5);
+  raster::ColorSurface li16(tw, th, raster::ColorFormat::R16_SINT);
+  raster::ColorSurface li32(tw, th, raster::ColorFormat::R32F);
+  const float special[] = {std::numeric_limits<float>::quiet_NaN(),
+                           std::numeric_limits<float>::infinity(),
+                           -std::numeric_limits<float>::infinity(),
+                           -0.0f,
+                           1e-40f,
+                           255.0f};
+  for (int y = 0; y < th; ++y) {
+    for (int x = 0; x < tw; ++x) {
+      const auto i = static_cast<int16_t>(static_cast<int>(rng.range(0, 900)) - 300);
+      std::memcpy(li16.row(y) + 2 * x, &i, 2);
+      const float f = rng.range(0, 4) == 0 ? special[rng.range(0, 5)] : static_cast<float>(i);
+      std::memcpy(li32.row(y) + 4 * x, &f, 4);
+    }
+  }
+  for (const raster::ColorSurface* li : {&li16, &li32}) {
+    const raster::Texture source = raster::Texture::tex2D(*li);
+    std::array<std::atomic<uint64_t>, shaders::kResolveCounts> row_counts{}, sample_counts{};
+    shaders::LightIntensityResolve rows_fs, samples_fs;
+    rows_fs.source = samples_fs.source = &source;
+    rows_fs.counts = row_counts.data();
+    samples_fs.counts = sample_counts.data();
+    expectRowsAreSamples(scene, rows_fs, samples_fs, w, h);
+    for (int c = 0; c < shaders::kResolveCounts; ++c)
+      EXPECT_EQ(row_counts[c].load(), sample_counts[c].load()) << "count " << c;
+    EXPECT_GT(row_counts[shaders::kBelowZero].load(), 100u);
+    EXPECT_GT(row_counts[shaders::kAboveK].load(), 100u);
+    EXPECT_EQ(row_counts[shaders::kNotFinite].load() > 100u, li == &li32);
+  }
+
+  // ssv03's resolve: carry-packed RGBA8 targets (random bytes, so V leaves
+  // [0, 1] both ways), and float targets with the special values.
+  raster::ColorSurface inner8(tw, th), outer8(tw, th);
+  raster::ColorSurface inner32(tw, th, raster::ColorFormat::RGBA32F),
+      outer32(tw, th, raster::ColorFormat::RGBA32F);
+  for (int y = 0; y < th; ++y) {
+    for (int x = 0; x < 4 * tw; ++x) {
+      inner8.row(y)[x] = static_cast<uint8_t>(rng.range(0, 255));
+      outer8.row(y)[x] = static_cast<uint8_t>(rng.range(0, 255));
+      const float a = rng.range(0, 4) == 0 ? special[rng.range(0, 5)]
+                                           : static_cast<float>(rng.range(0, 64)) / 32.0f;
+      const float b = static_cast<float>(rng.range(0, 64)) / 32.0f;
+      std::memcpy(inner32.row(y) + 4 * x, &a, 4);
+      std::memcpy(outer32.row(y) + 4 * x, &b, 4);
+    }
+  }
+  for (bool packed : {true, false}) {
+    const raster::Texture inner = raster::Texture::tex2D(packed ? inner8 : inner32);
+    const raster::Texture outer = raster::Texture::tex2D(packed ? outer8 : outer32);
+    std::array<std::atomic<uint64_t>, shaders::kSsvResolveCounts> row_counts{}, sample_counts{};
+    shaders::SsvResolve rows_fs, samples_fs;
+    rows_fs.inner = samples_fs.inner = &inner;
+    rows_fs.outer = samples_fs.outer = &outer;
+    rows_fs.decode.packed = samples_fs.decode.packed = packed;
+    rows_fs.counts = row_counts.data();
+    samples_fs.counts = sample_counts.data();
+    expectRowsAreSamples(scene, rows_fs, samples_fs, w, h);
+    for (int c = 0; c < shaders::kSsvResolveCounts; ++c)
+      EXPECT_EQ(row_counts[c].load(), sample_counts[c].load()) << "count " << c;
+    EXPECT_GT(row_counts[shaders::kSsvBelowZero].load(), 100u);
+    EXPECT_GT(row_counts[shaders::kSsvAboveOne].load(), 100u);
+    EXPECT_EQ(row_counts[shaders::kSsvNotFinite].load() > 100u, !packed);
+  }
+
+  // The depth copy, from D24 and D32F depth textures, scaled.
+  for (raster::DepthFormat f :
+       {raster::DepthFormat::D24_UNORM_S8_UINT, raster::DepthFormat::D32_FLOAT_S8_UINT}) {
+    raster::DepthStencilSurface depth(tw, th, f);
+    depth.clear(0.5f, 0);
+    raster::Framebuffer fb;
+    fb.depth_stencil = &depth;
+    raster::PipelineState s;
+    s.rasterizer.cull = raster::CullMode::None;
+    s.depth_stencil.depth_test = true;
+    s.depth_stencil.depth_write = true;
+    s.depth_stencil.depth_func = raster::CompareFunc::Always;
+    raster::Device device({.threads = 1});
+    device.draw(fb, s, std::span<const Vert>(scene), VertProgram{}, raster::NullFragment{});
+    const raster::Texture source = raster::Texture::depth2D(depth);
+    shaders::CopyTexel fs;
+    fs.source = &source;
+    fs.scale = 3.0f;
+    expectRowsAreSamples(scene, fs, fs, w, h);
+  }
+}
+
 // lanes.hpp's operations at their edges, each lane against the float form
 // and against the value glm's rule gives, by hand.
 TEST(FragmentLanes, LaneOperationsEqualTheScalarOnesAtTheirEdges) {
@@ -511,6 +635,28 @@ TEST(FragmentLanes, LaneOperationsEqualTheScalarOnesAtTheirEdges) {
   }
   // Not NaN and not <= 0: 1, 1e-40 and 2 (lanes 3, 5, 7).
   EXPECT_EQ(active, 0b10101000u);
+
+  // clamp is std::clamp's order (NaN passes, -0 stays -0 inside [-0, 1] as
+  // std::clamp keeps it); notFinite is !std::isfinite.
+  const f8 c = {nan, -inf, inf, -0.0f, 1e-40f, 1.0f, 3.0e38f, 0.5f};
+  const float want_clamp[8] = {nan, 0.0f, 1.0f, -0.0f, 1e-40f, 1.0f, 1.0f, 0.5f};
+  const f8 clamped = lanes::clamp(c, 0.0f, 1.0f);
+  const unsigned not_finite = raster::simd::bitsOf(lanes::notFinite(c));
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_TRUE(sameFloat(clamped[k], want_clamp[k])) << "clamp, lane " << k;
+    EXPECT_TRUE(sameFloat(clamped[k], std::clamp(c[k], 0.0f, 1.0f))) << "clamp, lane " << k;
+    EXPECT_EQ((not_finite >> k) & 1u, lanes::notFinite(c[k]) ? 1u : 0u) << "notFinite, lane " << k;
+  }
+  EXPECT_EQ(not_finite, 0b00000111u);
+
+  // countWhere adds the shaded lanes where the mask holds, in one add.
+  std::atomic<uint64_t> counter = 0;
+  raster::FragmentLanes<0> row;
+  row.mask = 0b01101101u;
+  lanes::countWhere(counter, row, lanes::notFinite(c));  // lanes 0 and 2 are shaded
+  EXPECT_EQ(counter.load(), 2u);
+  lanes::countWhere(counter, raster::FragmentInput<0>{}, true);
+  EXPECT_EQ(counter.load(), 3u);
   EXPECT_EQ(std::bit_cast<uint32_t>(root[5]), std::bit_cast<uint32_t>(std::sqrt(1e-40f)));
 }
 

@@ -329,6 +329,13 @@ TEST(Texture, InlineFetchOfEveryFastFormatIsTheGeneralDecode) {
   EXPECT_EQ(bits(t16.fetch(254, 255).r), 0x3f7fff00u);  // 65534 / 65535
   EXPECT_EQ(t16.fetch(255, 255), glm::vec4(1.0f, 0.0f, 0.0f, 1.0f));
 
+  raster::ColorSurface s16(256, 256, raster::ColorFormat::R16_SINT);  // every value
+  for (int v = 0; v < 65536; ++v) {
+    const auto i = static_cast<int16_t>(v - 32768);
+    std::memcpy(s16.row(v / 256) + 2 * (v % 256), &i, 2);
+  }
+  expectFetchIsTheGeneralDecode(raster::Texture::tex2D(s16), s16, 0);
+
   raster::ColorSurface rgba32(2, 2, raster::ColorFormat::RGBA32F);
   const float specials[16] = {-0.0f,
                               std::bit_cast<float>(0x7fc12345u),
@@ -410,3 +417,70 @@ TEST(Texture, FetchReadsTheViewedSurfaceAsItIsNow) {
 }
 
 }  // namespace
+
+// Texture::fetchRedRow8: eight texels' red channels as fetch decodes each,
+// for R32F, R16_SINT and depth; false where the eight leave the image or the
+// format is another. D24 decodes by one double division rounded to float:
+// 8388608 / (2^24 - 1) = 0.5 + 2.98023241e-8 lies above the midpoint
+// 0.5 + 2^-25, so it rounds up to 0.5 + 2^-24 (0x3f000001).
+TEST(Texture, RedRowsAreEachTexelsFetch) {
+  const int w = 11, h = 3;
+  raster::ColorSurface r32(w, h, raster::ColorFormat::R32F);
+  raster::ColorSurface r16(w, h, raster::ColorFormat::R16_SINT);
+  raster::DepthStencilSurface d24(w, h, raster::DepthFormat::D24_UNORM_S8_UINT);
+  raster::DepthStencilSurface d32(w, h, raster::DepthFormat::D32_FLOAT_S8_UINT);
+  const int16_t ints[] = {-32768, 32767, -1, 0, 1, 255, -256, 12345};
+  const float floats[] = {-0.0f, std::numeric_limits<float>::quiet_NaN(), 1e-40f, -3.5f};
+  const uint32_t keys24[] = {0, 1, 16777215, 8388608, 4194304, 12582911, 2, 16777214};
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int16_t i = ints[(x + y) % 8];
+      std::memcpy(r16.row(y) + 2 * x, &i, 2);
+      const float f = floats[(x + 2 * y) % 4];
+      std::memcpy(r32.row(y) + 4 * x, &f, 4);
+      d24.depthRow(y)[x] = keys24[(x + 3 * y) % 8];
+      d32.depthRow(y)[x] = std::bit_cast<uint32_t>(static_cast<float>(x + y) / 7.0f);
+    }
+  }
+  const raster::Texture textures[] = {raster::Texture::tex2D(r32), raster::Texture::tex2D(r16),
+                                      raster::Texture::depth2D(d24), raster::Texture::depth2D(d32)};
+  for (const raster::Texture& t : textures) {
+    for (int j = -1; j <= h; ++j) {
+      for (int i = -1; i <= w - 7; ++i) {
+        raster::simd::f8 red{};
+        const bool inside = i >= 0 && i <= w - 8 && j >= 0 && j < h;
+        ASSERT_EQ(t.fetchRedRow8(i, j, red), inside) << i << ", " << j;
+        for (int k = 0; inside && k < 8; ++k) {
+          const float want = t.fetch(i + k, j).r;
+          EXPECT_EQ(std::bit_cast<uint32_t>(red[k]), std::bit_cast<uint32_t>(want))
+              << "texel " << i + k << ", " << j;
+        }
+      }
+    }
+  }
+  raster::simd::f8 red{};
+  ASSERT_TRUE(textures[1].fetchRedRow8(0, 0, red));
+  EXPECT_EQ(red[0], -32768.0f);
+  EXPECT_EQ(red[1], 32767.0f);
+  EXPECT_EQ(red[2], -1.0f);
+  ASSERT_TRUE(textures[2].fetchRedRow8(0, 0, red));
+  EXPECT_EQ(red[0], 0.0f);
+  EXPECT_EQ(red[1], static_cast<float>(1.0 / 16777215.0));
+  EXPECT_EQ(red[2], 1.0f);
+  EXPECT_EQ(std::bit_cast<uint32_t>(red[3]), 0x3f000001u);
+  // Stencil and formats without a row load.
+  raster::ColorSurface rgba8(w, h);
+  EXPECT_FALSE(raster::Texture::stencil2D(d24).fetchRedRow8(0, 0, red));
+  EXPECT_FALSE(raster::Texture::tex2D(rgba8).fetchRedRow8(0, 0, red));
+}
+
+// R16_SINT is fetched inline (a fast format): the integer as a float.
+TEST(Texture, SignedIntegerTexelsFetchAsTheirValue) {
+  raster::ColorSurface s(2, 1, raster::ColorFormat::R16_SINT);
+  const int16_t v[2] = {-32768, 300};
+  std::memcpy(s.row(0), v, 4);
+  const raster::Texture t = raster::Texture::tex2D(s);
+  EXPECT_EQ(t.fetch(0, 0), glm::vec4(-32768.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(t.fetch(1, 0), glm::vec4(300.0f, 0.0f, 0.0f, 1.0f));
+  EXPECT_EQ(t.fetch(2, 0), glm::vec4(0.0f));
+}
