@@ -22,6 +22,7 @@
 #include "bench/receiver_passes.hpp"
 #include "bench/resolve_textured.hpp"
 #include "bench/shade_quad.hpp"
+#include "bench/umbra_counts.hpp"
 #include "bench/wedge_pass.hpp"
 #include "pipeline/scene/bunny_plane.hpp"
 #include "raster/device.hpp"
@@ -480,6 +481,7 @@ int main(int argc, char** argv) {
     ours("frame/receiver_positions/penumbra", bench::penumbraReceiverPositions, t);
     ours("frame/li_resolve/penumbra", bench::penumbraLiResolve, t);
     ours("frame/depth_copy/penumbra", bench::penumbraDepthCopy, t);
+    ours("frame/umbra_counts/penumbra", bench::penumbraUmbraCounts, t);
   }
   benchmark::RegisterBenchmark("memory/first_touch/4k_pages",
                                [](benchmark::State& s) { firstTouch(s, false); })
@@ -501,6 +503,7 @@ int main(int argc, char** argv) {
   peer("frame/receiver_positions", bench::llvmpipeReceiverPositions);
   peer("frame/li_resolve", bench::llvmpipeLiResolve);
   peer("frame/depth_copy", bench::llvmpipeDepthCopy);
+  peer("frame/umbra_counts", bench::llvmpipeUmbraCounts);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -90,6 +90,32 @@ class Texture {
     }
     return false;
   }
+  // Texels i .. i + 7 of row j of face 0, all four channels as fetch decodes
+  // them, for RGBA8 (each byte / 255, one division a lane as decodeFast's)
+  // and R32F ((v, 0, 0, 1)): true when the format is one of them and all
+  // eight lie in the image.
+  bool fetchRow8(int i, int j, std::array<simd::f8, 4>& rgba) const {
+    if (depth_ != nullptr || i < 0 || i > width_ - 8 ||
+        static_cast<unsigned>(j) >= static_cast<unsigned>(height_)) {
+      return false;
+    }
+    const uint8_t* p = texelBytes(i, j, 0);
+    if (p == nullptr) return false;
+    if (fast_ == FastFormat::RGBA8) {
+      const simd::u8 texels = simd::load<simd::u8>(p);
+      for (int c = 0; c < 4; ++c) {
+        const simd::u8 byte = (texels >> (8 * c)) & 0xffu;
+        rgba[c] = __builtin_convertvector(reinterpret_cast<simd::i8>(byte), simd::f8) /
+                  simd::splat<simd::f8>(255.0f);
+      }
+      return true;
+    }
+    if (fast_ == FastFormat::R32F) {
+      rgba = {simd::load<simd::f8>(p), simd::f8{}, simd::f8{}, simd::splat<simd::f8>(1.0f)};
+      return true;
+    }
+    return false;
+  }
   // The same with UNORM texels decoded by the model's rule (what sampling does).
   glm::vec4 fetch(int i, int j, int face, const PrecisionModel& model) const {
     return model.unorm_decode == UnormDecode::Divide ? fetch(i, j, face)

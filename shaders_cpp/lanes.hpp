@@ -8,6 +8,7 @@
 // needs, which is the one-sample form's early `continue`.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <bit>
 #include <cmath>
@@ -163,8 +164,11 @@ Vec4<float> fetchAtPixel(const raster::Texture& tex, const raster::FragmentInput
   const glm::vec4 t = tex.fetch(in.x, in.y);
   return {t.x, t.y, t.z, t.w};
 }
+// A full row of Texture::fetchRow8's formats is one load.
 template <int N>
 Vec4<f8> fetchAtPixel(const raster::Texture& tex, const raster::FragmentLanes<N>& in) {
+  std::array<f8, 4> t;
+  if (in.mask == 0xffu && tex.fetchRow8(in.x, in.y, t)) return {t[0], t[1], t[2], t[3]};
   return gatherLanes(in.mask, [&](int k) { return tex.fetch(in.x + k, in.y); });
 }
 // The red channel alone (a V texture's fetch): a full row of the formats of

@@ -484,3 +484,42 @@ TEST(Texture, SignedIntegerTexelsFetchAsTheirValue) {
   EXPECT_EQ(t.fetch(1, 0), glm::vec4(300.0f, 0.0f, 0.0f, 1.0f));
   EXPECT_EQ(t.fetch(2, 0), glm::vec4(0.0f));
 }
+
+// Texture::fetchRow8: eight texels' four channels as fetch decodes each, for
+// RGBA8 (every byte value) and R32F; false off the image and for other
+// formats.
+TEST(Texture, RowsAreEachTexelsFetch) {
+  const int w = 70, h = 2;
+  raster::ColorSurface rgba8(w, h);
+  raster::ColorSurface r32(w, h, raster::ColorFormat::R32F);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < 4 * w; ++x)
+      rgba8.row(y)[x] = static_cast<uint8_t>(x * 7 + y * 3);  // all 256 values
+    for (int x = 0; x < w; ++x) {
+      const float f = x % 5 == 0 ? std::numeric_limits<float>::quiet_NaN() : -0.75f * x;
+      std::memcpy(r32.row(y) + 4 * x, &f, 4);
+    }
+  }
+  for (const raster::Texture& t : {raster::Texture::tex2D(rgba8), raster::Texture::tex2D(r32)}) {
+    for (int j = -1; j <= h; ++j) {
+      for (int i = -1; i <= w - 7; ++i) {
+        std::array<raster::simd::f8, 4> row{};
+        const bool inside = i >= 0 && i <= w - 8 && j >= 0 && j < h;
+        ASSERT_EQ(t.fetchRow8(i, j, row), inside) << i << ", " << j;
+        for (int k = 0; inside && k < 8; ++k) {
+          const glm::vec4 want = t.fetch(i + k, j);
+          for (int c = 0; c < 4; ++c)
+            EXPECT_EQ(bits(row[c][k]), bits(want[c])) << i + k << ", " << j << " c" << c;
+        }
+      }
+    }
+  }
+  std::array<raster::simd::f8, 4> row{};
+  ASSERT_TRUE(raster::Texture::tex2D(rgba8).fetchRow8(0, 0, row));
+  EXPECT_EQ(bits(row[1][0]), 0x3ce0e0e1u);  // byte 7: 7 / 255
+  EXPECT_EQ(row[3][0], 21.0f / 255.0f);
+  raster::ColorSurface rgba32(w, h, raster::ColorFormat::RGBA32F);
+  EXPECT_FALSE(raster::Texture::tex2D(rgba32).fetchRow8(0, 0, row));
+  raster::DepthStencilSurface d(w, h, raster::DepthFormat::D24_UNORM_S8_UINT);
+  EXPECT_FALSE(raster::Texture::depth2D(d).fetchRow8(0, 0, row));
+}
