@@ -45,18 +45,6 @@ float biasUnit(const WindowTransform& t, float zmax) {
 
 }  // namespace
 
-WindowVertex toWindow(const float* clip, const WindowTransform& t) {
-  const float w = clip[3];
-  const float nx = clip[0] / w, ny = clip[1] / w, nz = clip[2] / w;
-  WindowVertex v;
-  v.x = snapToFixed(nx * t.sx + t.tx);
-  v.y = snapToFixed(ny * t.sy + t.ty);
-  v.z = nz * t.sz + t.tz;
-  v.inv_w = 1.0f / w;
-  v.varyings = clip + 4;
-  return v;
-}
-
 int64_t signedArea2(const WindowVertex& v0, const WindowVertex& v1, const WindowVertex& v2) {
   return (v1.x - v0.x) * (v2.y - v0.y) - (v1.y - v0.y) * (v2.x - v0.x);
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "raster/depth_stencil.hpp"
+#include "raster/fixed_point.hpp"
 #include "raster/plane_memory.hpp"
 #include "raster/state.hpp"
 
@@ -55,7 +56,20 @@ struct WindowVertex {
 };
 
 // Divide, viewport transform and snap of one clip-space vertex [x, y, z, w, ...].
-WindowVertex toWindow(const float* clip, const WindowTransform& t);
+// Inline: called out of line, its result came back through memory that the
+// primitive stage's 16-byte loads could not forward from (bench/README.md,
+// session 24).
+inline WindowVertex toWindow(const float* clip, const WindowTransform& t) {
+  const float w = clip[3];
+  const float nx = clip[0] / w, ny = clip[1] / w, nz = clip[2] / w;
+  WindowVertex v;
+  v.x = snapToFixed(nx * t.sx + t.tx);
+  v.y = snapToFixed(ny * t.sy + t.ty);
+  v.z = nz * t.sz + t.tz;
+  v.inv_w = 1.0f / w;
+  v.varyings = clip + 4;
+  return v;
+}
 
 // Twice the signed area of the snapped triangle, in window coordinates (y down):
 // > 0 is clockwise as seen on screen, and so clockwise in NDC too.
