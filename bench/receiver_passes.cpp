@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <memory>
 #include <numeric>
 #include <span>
 #include <vector>
@@ -195,20 +196,25 @@ Agreement compareRed(const raster::ColorSurface& ours, const std::vector<float>&
   return a;
 }
 
-template <class Pass>
+using Pass = raster::DrawCounters (*)(PenumbraReceivers&);
+
+// The pass's counters, from a device that counts (the timed ones do not).
+raster::DrawCounters countedPass(Pass pass) {
+  PenumbraReceivers counted(1, true);
+  return pass(counted);
+}
+
 void timePenumbra(benchmark::State& state, Pass pass) {
   PenumbraReceivers frame(static_cast<int>(state.range(0)));
   for (auto _ : state)
     pass(frame);
-  PenumbraReceivers counted(1, true);
-  const raster::DrawCounters c = pass(counted);
+  const raster::DrawCounters c = countedPass(pass);
   state.counters["fragments_rasterized"] = static_cast<double>(c.fragments_rasterized);
   state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(c.fragments_shaded));
 }
 
-int64_t fragmentsShaded(raster::DrawCounters (*pass)(PenumbraReceivers&)) {
-  PenumbraReceivers counted(1, true);
-  return static_cast<int64_t>(pass(counted).fragments_shaded);
+int64_t fragmentsShaded(Pass pass) {
+  return static_cast<int64_t>(countedPass(pass).fragments_shaded);
 }
 
 raster::DrawCounters positionsPass(PenumbraReceivers& f) {
