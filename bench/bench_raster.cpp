@@ -12,6 +12,7 @@
 #include <sys/mman.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
@@ -306,7 +307,10 @@ void llvmpipeShade(benchmark::State& state) {
 }
 
 // --- frame/resolve_textured (bench/resolve_textured.hpp): llvmpipe runs the
-// GLSL program of the same arithmetic (its own filter rounding).
+// GLSL program of the same arithmetic. penumbra runs it under the reference
+// model (WeightedSum in float: the frames' default) and under the llvmpipe
+// preset (FixedPoint8 on the bytes, llvmpipe's own filter), whose image the
+// llvmpipe case compares with its own.
 
 constexpr const char* kResolveTexturedGlsl = R"(#version 120
 uniform sampler2D light_tex;
@@ -318,13 +322,38 @@ void main() {
 )";
 
 // The intro of bench/resolve_textured.hpp says what is drawn.
-void penumbraResolveTextured(benchmark::State& state) {
+void penumbraResolveTextured(benchmark::State& state, const raster::PrecisionModel& model) {
   bench::ResolveTexturedPass pass;
-  raster::Device d({.threads = static_cast<int>(state.range(0))});
+  raster::Device d({.threads = static_cast<int>(state.range(0)), .precision = model});
   for (auto _ : state)
     pass.draw(d);
   if (!pass.drew()) state.SkipWithError("the quad was not drawn");
   state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
+}
+
+// llvmpipe's image against penumbra's under the llvmpipe preset: the
+// filters' arithmetic is the same, the texture coordinates are each side's
+// own perspective interpolation, so a pixel whose coordinate crosses a
+// 1/256-texel step differs by the step's share of its texels' difference.
+void reportResolveAgreement(benchmark::State& state, const std::vector<uint8_t>& theirs) {
+  bench::ResolveTexturedPass pass;
+  raster::Device d({.threads = 1, .precision = raster::llvmpipeModel()});
+  pass.draw(d);
+  int64_t off = 0;
+  int largest = 0;
+  for (int y = 0; y < kSize; ++y) {
+    const uint8_t* ours = pass.target().row(y);
+    const uint8_t* row = theirs.data() + static_cast<size_t>(y) * kSize * 4;
+    for (int x = 0; x < kSize; ++x) {
+      int pixel_largest = 0;
+      for (int c = 0; c < 4; ++c)
+        pixel_largest = std::max(pixel_largest, std::abs(ours[4 * x + c] - row[4 * x + c]));
+      off += pixel_largest != 0 ? 1 : 0;
+      largest = std::max(largest, pixel_largest);
+    }
+  }
+  state.counters["pixels_off_llvmpipe_preset"] = static_cast<double>(off);
+  state.counters["largest_byte_difference"] = largest;
 }
 
 void llvmpipeResolveTextured(benchmark::State& state) {
@@ -347,6 +376,7 @@ void llvmpipeResolveTextured(benchmark::State& state) {
   }
   const std::vector<uint8_t> px = gl.readColor();
   if (*std::max_element(px.begin(), px.end()) == 0) state.SkipWithError("llvmpipe drew nothing");
+  reportResolveAgreement(state, px);
   state.SetItemsProcessed(state.iterations() * int64_t{kSize} * kSize);
 }
 
@@ -476,7 +506,12 @@ int main(int argc, char** argv) {
         t);
     ours("frame/prepass_bunny/penumbra", penumbraPrepass, t);
     ours("frame/shade_blinn_phong/penumbra", penumbraShade, t);
-    ours("frame/resolve_textured/penumbra", penumbraResolveTextured, t);
+    ours(
+        "frame/resolve_textured/penumbra",
+        [](benchmark::State& s) { penumbraResolveTextured(s, raster::referenceModel()); }, t);
+    ours(
+        "frame/resolve_textured/penumbra_llvmpipe_preset",
+        [](benchmark::State& s) { penumbraResolveTextured(s, raster::llvmpipeModel()); }, t);
     ours("frame/wedge_pass/penumbra", bench::penumbraWedgePass, t);
     ours("frame/receiver_positions/penumbra", bench::penumbraReceiverPositions, t);
     ours("frame/li_resolve/penumbra", bench::penumbraLiResolve, t);

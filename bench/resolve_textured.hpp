@@ -58,6 +58,7 @@ class ResolveTexturedPass {
   ResolveTexturedPass();
   void draw(raster::Device& d);
   bool drew() const;  // the target's middle row is not all zero
+  const raster::ColorSurface& target() const { return out_; }
 
  private:
   ShadeQuad quad_;

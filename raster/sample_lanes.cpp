@@ -18,6 +18,11 @@ using simd::f8;
 using simd::i8;
 using simd::u8;
 
+typedef uint16_t w16
+    __attribute__((vector_size(32)));  // sixteen 16-bit lanes: four channels of four texels
+typedef uint8_t b16 __attribute__((vector_size(16)));
+typedef uint8_t b32 __attribute__((vector_size(32)));
+
 // Beyond 2^18 texels the fixed-point coordinate of up to 12 sub-texel bits
 // would pass 2^31, the vector form's integers.
 constexpr float kLaneCoordinateLimit = 262144.0f;
@@ -95,21 +100,26 @@ i8 gather32(const uint8_t* base, i8 offsets) {
 #endif
 }
 
+// Eight RGBA8 texels, one a lane, decoded by the model's unorm_decode
+// (`divide`: UnormDecode::Divide).
+Texels decodeRgba8(u8 v, bool divide) {
+  Texels t;
+  for (int c = 0; c < 4; ++c) {
+    // Unsigned, so that the top byte needs no mask after its shift.
+    const u8 channel = c == 3 ? v >> 24 : (v >> (8 * c)) & 255u;
+    const f8 byte = __builtin_convertvector(reinterpret_cast<i8>(channel), f8);
+    t.c[c] = divide ? unorm8DecodeLanes(byte) : byte * simd::splat<f8>(1.0f / 255.0f);
+  }
+  return t;
+}
+
 // A fetch of face 0 at lanes' texels, by format: inlined into the filter.
 struct Rgba8Texels {
   const uint8_t* base;
   int pitch;
   bool divide;  // the model's unorm_decode
   Texels operator()(i8 x, i8 y) const {
-    // Unsigned, so that the top byte needs no mask after its shift.
-    const u8 v = reinterpret_cast<u8>(gather32(base, y * pitch + x * 4));
-    Texels t;
-    for (int c = 0; c < 4; ++c) {
-      const u8 channel = c == 3 ? v >> 24 : (v >> (8 * c)) & 255u;
-      const f8 byte = __builtin_convertvector(reinterpret_cast<i8>(channel), f8);
-      t.c[c] = divide ? unorm8DecodeLanes(byte) : byte * simd::splat<f8>(1.0f / 255.0f);
-    }
-    return t;
+    return decodeRgba8(reinterpret_cast<u8>(gather32(base, y * pitch + x * 4)), divide);
   }
 };
 struct R32fTexels {
@@ -158,7 +168,15 @@ TexelLanes perLane(const Texture& tex, const SamplerState& sm, const PrecisionMo
   return r;
 }
 
-// sampleFace's choice of filter (texture.cpp), where it is WeightedSum or nearest.
+// sample() filters the face's bytes (Unorm8Filter::FixedPoint8) rather than
+// their decoded values.
+bool filtersBytes(const ColorSurface& face, const SamplerState& sm, const PrecisionModel& m) {
+  return sm.filter != Filter::Nearest && m.unorm8_filter == Unorm8Filter::FixedPoint8 &&
+         (face.format() == ColorFormat::RGBA8_UNORM || face.format() == ColorFormat::R8_UNORM);
+}
+
+// sampleFace's choice of filter (texture.cpp), where it is WeightedSum,
+// FixedPoint8 on RGBA8, or nearest.
 bool vectorFormApplies(const Texture& tex, const ColorSurface* face, const SamplerState& sm,
                        const PrecisionModel& m) {
   // A surface of another size assigned to the viewed object: the texture's
@@ -169,46 +187,65 @@ bool vectorFormApplies(const Texture& tex, const ColorSurface* face, const Sampl
   if (static_cast<int64_t>(face->pitch()) * face->height() > std::numeric_limits<int32_t>::max())
     return false;
   if (sm.filter == Filter::Nearest) return true;
-  const bool unorm8 =
-      face->format() == ColorFormat::RGBA8_UNORM || face->format() == ColorFormat::R8_UNORM;
-  if (m.unorm8_filter == Unorm8Filter::FixedPoint8 && unorm8) return false;
+  // R8's four-byte gathers could read past the surface's last texel.
+  if (filtersBytes(*face, sm, m)) return face->format() == ColorFormat::RGBA8_UNORM;
   return m.float_filter == FloatFilter::WeightedSum;
 }
 
 // The texels a filter reads for every lane and their weights: nearest reads
-// (x0, y0) alone; bilinear reads (x0|x1, y0|y1) with w. They depend on the
-// coordinate, the texture's kind and size, the sampler and the model only,
-// so textures of one kind and size sampled at one coordinate share them.
+// (x0, y0) alone; bilinear reads (x0|x1, y0|y1) with w, or, filtering bytes,
+// with the 8-bit weights wu, wv, each lane's weight repeated over its
+// texel's four channels in the 16-bit layout of filterBytes (lanes 0-3 in
+// `lo`, 4-7 in `hi`). They depend on the coordinate, the texture's kind and
+// size, the sampler and the model, and on whether bytes are filtered, only,
+// so textures of one kind and size filtered alike share them.
 struct Taps {
   bool bilinear = false;
+  bool bytes = false;
   i8 x0, x1, y0, y1;
   f8 w[4];
+  w16 wu_lo, wu_hi, wv_lo, wv_hi;
 };
 
-void setBilinearTaps(int width, int height, const SamplerState& sm, int bits, f8 u, f8 v,
-                     Taps& taps) {
+// A lane's weight (0-255) over its texel's four 16-bit channels.
+void spreadWeights(i8 w, w16& lo, w16& hi) {
+  const w16 h = reinterpret_cast<w16>(w);  // lane k's weight in 16-bit lane 2k
+  lo = __builtin_shufflevector(h, h, 0, 0, 0, 0, 2, 2, 2, 2, 4, 4, 4, 4, 6, 6, 6, 6);
+  hi = __builtin_shufflevector(h, h, 8, 8, 8, 8, 10, 10, 10, 10, 12, 12, 12, 12, 14, 14, 14, 14);
+}
+
+void setBilinearTaps(int width, int height, const SamplerState& sm, int bits, bool bytes, f8 u,
+                     f8 v, Taps& taps) {
   const i8 cu = subtexelLanes(u, bits), cv = subtexelLanes(v, bits);
   const i8 frac = simd::splat<i8>((1 << bits) - 1);
-  const f8 scale = simd::splat<f8>(1.0f / static_cast<float>(int64_t{1} << bits));
-  const f8 a = __builtin_convertvector(cu & frac, f8) * scale;
-  const f8 b = __builtin_convertvector(cv & frac, f8) * scale;
-  const f8 one = simd::splat<f8>(1.0f);
   taps.bilinear = true;
-  taps.w[0] = (one - a) * (one - b), taps.w[1] = a * (one - b);
-  taps.w[2] = (one - a) * b, taps.w[3] = a * b;
+  taps.bytes = bytes;
+  if (bytes) {
+    spreadWeights(cu & frac, taps.wu_lo, taps.wu_hi);
+    spreadWeights(cv & frac, taps.wv_lo, taps.wv_hi);
+  } else {
+    const f8 scale = simd::splat<f8>(1.0f / static_cast<float>(int64_t{1} << bits));
+    const f8 a = __builtin_convertvector(cu & frac, f8) * scale;
+    const f8 b = __builtin_convertvector(cv & frac, f8) * scale;
+    const f8 one = simd::splat<f8>(1.0f);
+    taps.w[0] = (one - a) * (one - b), taps.w[1] = a * (one - b);
+    taps.w[2] = (one - a) * b, taps.w[3] = a * b;
+  }
   const i8 i0 = cu >> bits, j0 = cv >> bits;
   taps.x0 = wrapLanes(i0, width, sm.wrap_s), taps.x1 = wrapLanes(i0 + 1, width, sm.wrap_s);
   taps.y0 = wrapLanes(j0, height, sm.wrap_t), taps.y1 = wrapLanes(j0 + 1, height, sm.wrap_t);
 }
 
-// In place, as sampleOne's result (below).
-void setTaps(int width, int height, const SamplerState& sm, const PrecisionModel& m, f8 u, f8 v,
-             Taps& taps) {
+// In place, as sampleOne's result (below). FixedPoint8 takes 8 sub-texel
+// bits whatever the model's subtexel_bits.
+void setTaps(int width, int height, const SamplerState& sm, const PrecisionModel& m, bool bytes,
+             f8 u, f8 v, Taps& taps) {
   if (sm.filter != Filter::Nearest) {
-    setBilinearTaps(width, height, sm, m.subtexel_bits, u, v, taps);
+    setBilinearTaps(width, height, sm, bytes ? 8 : m.subtexel_bits, bytes, u, v, taps);
     return;
   }
   taps.bilinear = false;
+  taps.bytes = false;
   taps.x0 = wrapLanes(floorLanes(u), width, sm.wrap_s);
   taps.y0 = wrapLanes(floorLanes(v), height, sm.wrap_t);
 }
@@ -234,9 +271,54 @@ TexelLanes filterLanes(const Fetch& fetch, const Taps& taps) {
   return {sum[0], sum[1], sum[2], sum[3]};
 }
 
+// Four texels' four channels, one a 16-bit lane, from eight RGBA8 texels.
+struct ByteHalves {
+  w16 lo, hi;  // texels 0-3, 4-7
+};
+ByteHalves widen(i8 texels) {
+  const b32 v = reinterpret_cast<b32>(texels);
+  const b16 lo =
+      __builtin_shufflevector(v, v, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15);
+  const b16 hi =
+      __builtin_shufflevector(v, v, 16, 17, 18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
+  return {__builtin_convertvector(lo, w16), __builtin_convertvector(hi, w16)};
+}
+
+// lerp8(w, p, q) = p + ((w (q - p) + 128) >> 8), the shift flooring
+// (texture.cpp), in 16-bit lanes that wrap: w (q - p) reaches +-65025, but
+// the result lies between p and q, so only bits 8-15 of w (q - p) + 128 count,
+// and those are the same modulo 2^16: (X mod 2^16) >> 8 is floor(X / 256) mod
+// 256, and adding p modulo 2^16 leaves the result in the low byte.
+w16 lerpBytes(w16 w, w16 p, w16 q) {
+  return (p + ((w * (q - p) + 128) >> 8)) & 255;
+}
+ByteHalves lerpBytes(w16 w_lo, w16 w_hi, ByteHalves p, ByteHalves q) {
+  return {lerpBytes(w_lo, p.lo, q.lo), lerpBytes(w_hi, p.hi, q.hi)};
+}
+
+// Unorm8Filter::FixedPoint8 on RGBA8 (bilinearFixed8 in texture.cpp): the
+// bytes lerped along x, then y, then decoded.
+TexelLanes filterBytes(const ColorSurface& face, bool divide, const Taps& taps) {
+  const uint8_t* base = face.row(0);
+  const int pitch = face.pitch();
+  const auto fetch = [&](i8 x, i8 y) { return widen(gather32(base, y * pitch + x * 4)); };
+  const ByteHalves top =
+      lerpBytes(taps.wu_lo, taps.wu_hi, fetch(taps.x0, taps.y0), fetch(taps.x1, taps.y0));
+  const ByteHalves bottom =
+      lerpBytes(taps.wu_lo, taps.wu_hi, fetch(taps.x0, taps.y1), fetch(taps.x1, taps.y1));
+  const ByteHalves r = lerpBytes(taps.wv_lo, taps.wv_hi, top, bottom);
+  const b16 lo = __builtin_convertvector(r.lo, b16), hi = __builtin_convertvector(r.hi, b16);
+  const b32 packed =
+      __builtin_shufflevector(lo, hi, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17,
+                              18, 19, 20, 21, 22, 23, 24, 25, 26, 27, 28, 29, 30, 31);
+  const Texels t = decodeRgba8(reinterpret_cast<u8>(packed), divide);
+  return {t.c[0], t.c[1], t.c[2], t.c[3]};
+}
+
 // The filter with the face's format's fetch.
 TexelLanes filterFace(const Texture& tex, const ColorSurface& face, const PrecisionModel& m,
                       const Taps& taps) {
+  if (taps.bytes) return filterBytes(face, m.unorm_decode == UnormDecode::Divide, taps);
   const uint8_t* base = face.row(0);
   switch (face.format()) {
     case ColorFormat::RGBA8_UNORM:
@@ -264,13 +346,14 @@ bool texelCoordinates(const Texture& tex, f8 s, f8 t, i8 live, f8& u, f8& v) {
   return simd::bitsOf((u < limit) & (u > -limit) & (v < limit) & (v > -limit)) == 0xffu;
 }
 
-// What one texture's taps are good for: another texture of its kind and size.
+// What one texture's taps are good for: another texture of its kind and
+// size, filtered alike (bytes or values).
 struct SharedTaps {
   const Texture* owner = nullptr;
   Taps taps;
-  bool fits(const Texture& tex) const {
+  bool fits(const Texture& tex, bool bytes) const {
     return owner != nullptr && owner->kind() == tex.kind() && owner->width() == tex.width() &&
-           owner->height() == tex.height();
+           owner->height() == tex.height() && taps.bytes == bytes;
   }
 };
 
@@ -286,7 +369,8 @@ void sampleOne(const Texture& tex, const SamplerState& sm, const PrecisionModel&
   }
   // Lanes outside the mask sample texel (0, 0) and are zeroed below.
   const i8 live = simd::laneMask8(mask);
-  const bool reused = shared.fits(tex);
+  const bool bytes = filtersBytes(*face, sm, m);
+  const bool reused = shared.fits(tex, bytes);
   if (!reused) {
     f8 u, v;
     if (!texelCoordinates(tex, s, t, live, u, v)) {
@@ -294,7 +378,7 @@ void sampleOne(const Texture& tex, const SamplerState& sm, const PrecisionModel&
       return;
     }
     shared.owner = &tex;
-    setTaps(tex.width(), tex.height(), sm, m, u, v, shared.taps);
+    setTaps(tex.width(), tex.height(), sm, m, bytes, u, v, shared.taps);
   }
   const TexelLanes r = filterFace(tex, *face, m, shared.taps);
   const f8 zero{};

@@ -1,12 +1,13 @@
 // The row form of sample(): eight lanes' texture coordinates filtered at once
 // (a fragment program's row form, fragment_lanes.hpp), each lane the bits
 // sample() gives for its coordinates. 2D and rectangle textures, nearest and
-// WeightedSum bilinear filtering, clamp-to-edge and repeat, are computed lane
-// by lane in vectors: the fixed-point coordinate by the double rule of
-// subtexelCoordinate, the taps by integer compares, RGBA8, R32F and RGBA32F
-// texels gathered and decoded in vectors, every other format fetched one
-// texel at a time. What the vector form does not cover (1D and cube textures,
-// the FixedPoint8 and FusedLerp filters, depth textures, coordinates beyond
+// WeightedSum bilinear filtering, FixedPoint8 on RGBA8, clamp-to-edge and
+// repeat, are computed lane by lane in vectors: the fixed-point coordinate by
+// the double rule of subtexelCoordinate, the taps by integer compares, RGBA8,
+// R32F and RGBA32F texels gathered and decoded in vectors (FixedPoint8's
+// bytes lerped in 16-bit lanes first), every other format fetched one texel
+// at a time. What the vector form does not cover (1D and cube textures, the
+// FusedLerp filter, FixedPoint8 on R8, depth textures, coordinates beyond
 // 2^18 texels, NaN or infinite ones) is sampled lane by lane by sample().
 // Several textures sampled at one coordinate (a receiver reading a light and
 // an albedo, a G-buffer's planes) share the coordinate's taps and weights

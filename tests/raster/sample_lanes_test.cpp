@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "raster/convert.hpp"
 #include "raster/sample_lanes.hpp"
 #include "raster/texture.hpp"
 
@@ -75,8 +76,11 @@ TEST(SampleLanes, EveryLaneIsSampleForEveryFormatFilterWrapAndModel) {
   fine.subtexel_bits = 12;
   raster::PrecisionModel reciprocal = raster::referenceModel();
   reciprocal.unorm_decode = raster::UnormDecode::TimesReciprocal;
-  const raster::PrecisionModel models[] = {raster::referenceModel(), raster::llvmpipeModel(),
-                                           coarse, fine, reciprocal};
+  // Bytes filtered at 8 sub-texel bits, every other format's values at 0.
+  raster::PrecisionModel coarse_bytes = coarse;
+  coarse_bytes.unorm8_filter = raster::Unorm8Filter::FixedPoint8;
+  const raster::PrecisionModel models[] = {
+      raster::referenceModel(), raster::llvmpipeModel(), coarse, fine, reciprocal, coarse_bytes};
   std::mt19937 rng(19);
   std::uniform_real_distribution<float> coord(-0.75f, 1.75f);
   std::uniform_int_distribution<unsigned> masks(1, 255);
@@ -109,10 +113,13 @@ TEST(SampleLanes, EveryLaneIsSampleForEveryFormatFilterWrapAndModel) {
       }
     }
   }
-  // Nearest runs in vectors under every model; bilinear under every model
-  // but llvmpipe's (FixedPoint8 and FusedLerp go lane by lane).
-  const int rounds = 6 * 2 * 2 * 40;  // formats x kinds x wraps x rounds
-  EXPECT_EQ(vector_calls, rounds * 5 + rounds * 4);
+  // Nearest runs in vectors under every model. Bilinear runs in vectors
+  // under the four WeightedSum models that filter values; under llvmpipe's
+  // on RGBA8 alone (FixedPoint8 in bytes; FusedLerp goes lane by lane);
+  // under coarse_bytes on every format but R8 (whose bytes go lane by lane).
+  const int per_format = 2 * 2 * 40;  // kinds x wraps x rounds
+  const int rounds = 6 * per_format;
+  EXPECT_EQ(vector_calls, rounds * 6 + rounds * 4 + per_format + 5 * per_format);
 }
 
 // One row of R32F texels 0, 1: bilinear gives texel 1's weight.
@@ -140,6 +147,51 @@ TEST(SampleLanes, TheFixedPointCoordinateRoundsTiesToEvenAsSampleDoes) {
   for (int k = 0; k < 8; ++k) {
     EXPECT_EQ(r.r[k], want[k] / 256.0f) << "lane " << k;
     EXPECT_EQ(r.r[k], raster::sample(tex, lin, m, s[k], t[k]).r) << "lane " << k;
+  }
+}
+
+// FixedPoint8's lerps in the vector form's wrapping 16-bit lanes, by hand
+// (lerp8(w, p, q) = p + ((w (q - p) + 128) >> 8), x then y) on a 2 x 2
+// rectangle whose channels step by +-255, where w (q - p) reaches +-65025,
+// outside int16: lerp8(255, 0, 255) = 65153 >> 8 = 254, lerp8(255, 255, 0)
+// = 255 + (-64897 >> 8) = 1, lerp8(255, 200, 0) = 200 - 199 = 1; with
+// wv = 255 the second lerp8(255, 254, 13) = 254 + (-61327 >> 8) = 14.
+TEST(SampleLanes, TheByteFilterLerpsAsTextureDoesAtTheLargestSteps) {
+  raster::ColorSurface surface(2, 2);
+  const uint8_t texels[2][2][4] = {{{0, 255, 10, 200}, {255, 0, 13, 0}},
+                                   {{10, 13, 255, 0}, {13, 0, 0, 255}}};
+  for (int j = 0; j < 2; ++j)
+    std::memcpy(surface.row(j), texels[j], 8);
+  const raster::Texture tex = raster::Texture::rectangle(surface);
+  const SamplerState lin{Filter::Bilinear};
+  // (u - 1/2) 256 is the weight exactly: wu, wv = (255, 0), (255, 255),
+  // (0, 255), (128, 64), (1, 254), then (0, 0) three times.
+  const int wu[8] = {255, 255, 0, 128, 1, 0, 0, 0}, wv[8] = {0, 255, 255, 64, 254, 0, 0, 0};
+  f8 s, t;
+  for (int k = 0; k < 8; ++k) {
+    s[k] = 0.5f + static_cast<float>(wu[k]) / 256.0f;
+    t[k] = 0.5f + static_cast<float>(wv[k]) / 256.0f;
+  }
+  const uint8_t want[5][4] = {
+      {254, 1, 13, 1}, {14, 0, 1, 253}, {10, 14, 254, 1}, {99, 98, 41, 107}, {10, 15, 252, 3}};
+  for (const raster::PrecisionModel& m : {raster::llvmpipeModel(), [] {
+                                            raster::PrecisionModel bytes = raster::referenceModel();
+                                            bytes.unorm8_filter = raster::Unorm8Filter::FixedPoint8;
+                                            return bytes;
+                                          }()}) {
+    const TexelLanes r = raster::sampleLanes(tex, lin, m, s, t, 0xffu);
+    ASSERT_FALSE(r.per_lane);
+    for (int k = 0; k < 5; ++k) {
+      const float got[4] = {r.r[k], r.g[k], r.b[k], r.a[k]};
+      for (int c = 0; c < 4; ++c) {
+        EXPECT_EQ(std::bit_cast<uint32_t>(got[c]),
+                  std::bit_cast<uint32_t>(raster::floatFromUnorm(want[k][c], 8, m.unorm_decode)))
+            << "lane " << k << " channel " << c;
+      }
+      const glm::vec4 v = raster::sample(tex, lin, m, s[k], t[k]);
+      EXPECT_EQ(got[0], v.r) << "lane " << k;
+      EXPECT_EQ(got[3], v.a) << "lane " << k;
+    }
   }
 }
 
@@ -310,12 +362,18 @@ TEST(SampleLanes, TexturesSampledTogetherAreEachSampledAlone) {
   // the RGBA16F one after it too, the first rectangle its own, the second
   // rectangle the first's.
   const bool reference_shares[] = {false, true, true, false, false, false, true};
-  const raster::PrecisionModel models[] = {raster::referenceModel(), raster::llvmpipeModel()};
+  // Bytes filtered (RGBA8) and values (R32F, RGBA16F) both in vectors: the
+  // R32F texture, of the light's size, computes its own taps.
+  raster::PrecisionModel bytes = raster::referenceModel();
+  bytes.unorm8_filter = raster::Unorm8Filter::FixedPoint8;
+  const bool bytes_shares[] = {false, true, false, false, false, false, true};
+  const raster::PrecisionModel models[] = {raster::referenceModel(), raster::llvmpipeModel(),
+                                           bytes};
   std::mt19937 rng(24);
   std::uniform_real_distribution<float> coord(-0.75f, 1.75f);
   std::uniform_int_distribution<unsigned> masks(1, 255);
   int shared = 0;
-  for (int model = 0; model < 2; ++model) {
+  for (int model = 0; model < 3; ++model) {
     const raster::PrecisionModel& m = models[model];
     for (const Filter filter : {Filter::Nearest, Filter::Bilinear}) {
       for (const Wrap wrap : {Wrap::ClampToEdge, Wrap::Repeat}) {
@@ -328,6 +386,7 @@ TEST(SampleLanes, TexturesSampledTogetherAreEachSampledAlone) {
           TexelLanes together[7];
           raster::sampleLanes(all, sm, m, s, t, mask, together);
           const raster::Texture* last_vector = nullptr;
+          bool last_filtered_bytes = false;
           for (int i = 0; i < 7; ++i) {
             const raster::Texture& tex = textures[i];
             const std::string where = "texture " + std::to_string(i);
@@ -343,14 +402,22 @@ TEST(SampleLanes, TexturesSampledTogetherAreEachSampledAlone) {
               }
             }
             expectLanesAreSample(tex, sm, m, s, t, mask, together[i], where);
+            const bool filters_bytes = filter == Filter::Bilinear &&
+                                       m.unorm8_filter == raster::Unorm8Filter::FixedPoint8 &&
+                                       tex.colorFace(0)->format() == ColorFormat::RGBA8_UNORM;
             const bool fits = last_vector != nullptr && last_vector->kind() == tex.kind() &&
                               last_vector->width() == tex.width() &&
-                              last_vector->height() == tex.height();
+                              last_vector->height() == tex.height() &&
+                              last_filtered_bytes == filters_bytes;
             EXPECT_EQ(together[i].shared_taps, !alone.per_lane && fits) << where;
-            if (model == 0) {
-              EXPECT_EQ(together[i].shared_taps, reference_shares[i]) << where;
+            if (model == 0 || (model == 2 && filter == Filter::Bilinear)) {
+              EXPECT_EQ(together[i].shared_taps, (model == 0 ? reference_shares : bytes_shares)[i])
+                  << where;
             }
-            if (!alone.per_lane && !together[i].shared_taps) last_vector = &tex;
+            if (!alone.per_lane && !together[i].shared_taps) {
+              last_vector = &tex;
+              last_filtered_bytes = filters_bytes;
+            }
             shared += together[i].shared_taps ? 1 : 0;
           }
         }
