@@ -62,7 +62,7 @@ const ReceiverScene& receiverScene() {
   return r;
 }
 
-raster::PipelineState receiverState() {  // pipeline::drawReceivers' state
+raster::PipelineState receiverState() {  // pipeline::drawReceivers' state and batch
   raster::PipelineState s;
   s.depth_stencil.depth_test = true;
   s.depth_stencil.depth_func = raster::CompareFunc::Equal;
@@ -103,13 +103,13 @@ struct PenumbraReceivers {
     fb.color[0] = &target;
     fb.depth_stencil = &ds;
     const raster::PipelineState s = receiverState();
-    raster::DrawCounters all;
+    raster::BatchScope batch(device);  // as pipeline::drawReceivers batches them
     for (size_t o : receiverScene().receivers) {
-      all += device.draw(
-          fb, s, std::span<const shaders::LitVertex>(receiverScene().geometry.objects[o].corners),
-          shaders::LitVertexProgram{}, fs);
+      device.draw(fb, s,
+                  std::span<const shaders::LitVertex>(receiverScene().geometry.objects[o].corners),
+                  shaders::LitVertexProgram{}, fs);
     }
-    return all;
+    return batch.submit();
   }
 
   raster::DrawCounters receiverPositions() {

@@ -136,6 +136,31 @@ TEST(Render, StatsNameEveryPassCounterAndBuffer) {
   EXPECT_EQ(j["disk_lights"], nlohmann::json({"not a disk"}));
 }
 
+// drawReceivers batches its objects' draws, so the receiver pass counts
+// each tile once (a batch's tiles_touched is its tiles' union), as the
+// batched prepass of the same objects does: drawn one by one, the tiles
+// the bunny and the ground share counted twice. A batch is one submission
+// in the log's `draws`, as the prepass's is.
+TEST(Render, TheReceiverPassCountsEachTileOnce) {
+  pipeline::RenderOptions o;
+  o.width = o.height = 256;  // 16 tiles of 64
+  o.technique = "hard-sm";
+  const pipeline::RenderResult r = pipeline::render(defaultScene(), o);
+  const pipeline::PassRecord* prepass = nullptr;
+  const pipeline::PassRecord* lookup = nullptr;
+  for (const pipeline::PassRecord& p : r.passes) {
+    if (p.name == "depth prepass") prepass = &p;
+    if (p.name == "shadow lookup") lookup = &p;
+  }
+  ASSERT_NE(prepass, nullptr);
+  ASSERT_NE(lookup, nullptr);
+  EXPECT_EQ(lookup->draws, 1);
+  EXPECT_EQ(prepass->draws, 1);
+  EXPECT_EQ(lookup->counters.tiles_touched, prepass->counters.tiles_touched);
+  EXPECT_LE(lookup->counters.tiles_touched, 16u);
+  EXPECT_GT(lookup->counters.fragments_shaded, 0u);
+}
+
 // stats.json says which scene properties the technique modelled: the
 // translucent scene's opacity (summed by dcs08, drawn opaque by hard-sv)
 // and the disk scene's disk (sampled by dcs08 and accum, not by ssv03).
