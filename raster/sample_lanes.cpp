@@ -18,8 +18,8 @@ using simd::f8;
 using simd::i8;
 using simd::u8;
 
-typedef uint16_t w16
-    __attribute__((vector_size(32)));  // sixteen 16-bit lanes: four channels of four texels
+// Sixteen 16-bit lanes: the four channels of four texels.
+typedef uint16_t w16 __attribute__((vector_size(32)));
 typedef uint8_t b16 __attribute__((vector_size(16)));
 typedef uint8_t b32 __attribute__((vector_size(32)));
 

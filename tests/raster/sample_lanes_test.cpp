@@ -46,6 +46,14 @@ raster::ColorSurface randomSurface(ColorFormat format, int w, int h, uint32_t se
   return s;
 }
 
+// The reference model with 8-bit UNORM textures filtered in bytes
+// (FixedPoint8), every other format's values in float (WeightedSum).
+raster::PrecisionModel referenceFilteringBytes() {
+  raster::PrecisionModel m = raster::referenceModel();
+  m.unorm8_filter = raster::Unorm8Filter::FixedPoint8;
+  return m;
+}
+
 // Lane k of the row form against sample(): the same bits (NaN: both NaN).
 void expectLanesAreSample(const raster::Texture& tex, const SamplerState& sm,
                           const raster::PrecisionModel& m, const f8& s, const f8& t, unsigned mask,
@@ -174,11 +182,7 @@ TEST(SampleLanes, TheByteFilterLerpsAsTextureDoesAtTheLargestSteps) {
   }
   const uint8_t want[5][4] = {
       {254, 1, 13, 1}, {14, 0, 1, 253}, {10, 14, 254, 1}, {99, 98, 41, 107}, {10, 15, 252, 3}};
-  for (const raster::PrecisionModel& m : {raster::llvmpipeModel(), [] {
-                                            raster::PrecisionModel bytes = raster::referenceModel();
-                                            bytes.unorm8_filter = raster::Unorm8Filter::FixedPoint8;
-                                            return bytes;
-                                          }()}) {
+  for (const raster::PrecisionModel& m : {raster::llvmpipeModel(), referenceFilteringBytes()}) {
     const TexelLanes r = raster::sampleLanes(tex, lin, m, s, t, 0xffu);
     ASSERT_FALSE(r.per_lane);
     for (int k = 0; k < 5; ++k) {
@@ -364,8 +368,7 @@ TEST(SampleLanes, TexturesSampledTogetherAreEachSampledAlone) {
   const bool reference_shares[] = {false, true, true, false, false, false, true};
   // Bytes filtered (RGBA8) and values (R32F, RGBA16F) both in vectors: the
   // R32F texture, of the light's size, computes its own taps.
-  raster::PrecisionModel bytes = raster::referenceModel();
-  bytes.unorm8_filter = raster::Unorm8Filter::FixedPoint8;
+  const raster::PrecisionModel bytes = referenceFilteringBytes();
   const bool bytes_shares[] = {false, true, false, false, false, false, true};
   const raster::PrecisionModel models[] = {raster::referenceModel(), raster::llvmpipeModel(),
                                            bytes};
