@@ -108,5 +108,5 @@ target_link_libraries(penumbra_make_scenes PRIVATE penumbra_pipeline)
 # The program a user runs.
 add_executable(penumbra cli/main.cpp cli/bench_command.cpp cli/compare_command.cpp cli/demo_command.cpp cli/golden_command.cpp cli/progress.cpp
                         cli/reference_command.cpp cli/render_command.cpp
-                        cli/scene_commands.cpp cli/stress_command.cpp)
+                        cli/scene_commands.cpp cli/stress_command.cpp cli/warm_heap.cpp)
 target_link_libraries(penumbra PRIVATE penumbra_stress CLI11::CLI11)

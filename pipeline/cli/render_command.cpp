@@ -10,6 +10,7 @@
 
 #include "pipeline/cli/commands.hpp"
 #include "pipeline/cli/progress.hpp"
+#include "pipeline/cli/warm_heap.hpp"
 #include "pipeline/frame/frame_id.hpp"
 #include "pipeline/frame/render.hpp"
 #include "pipeline/io/atomic_file.hpp"
@@ -119,6 +120,7 @@ struct RepeatTimes {
 
 int runRender(const RenderArgs& args) {
   raster::startWorkerThreads(args.common.threads);  // while the scene loads
+  WarmHeap heap;                                    // faulted in while it loads
   // Everything is validated before the first byte is written.
   const pipeline::Scene scene = pipeline::loadScene(args.scene, args.frame);
   pipeline::RenderOptions options;
@@ -173,6 +175,7 @@ int runRender(const RenderArgs& args) {
   Progress progress("render " + args.technique, 0, args.common.quiet);
   options.on_pass = [&](const std::string& pass) { progress.step(pass); };
 
+  heap.ready();
   const pipeline::RenderResult r = pipeline::render(scene, options);
   RepeatTimes times;
   times.add(r);
