@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <cstdlib>
+#include <system_error>
 
 namespace cli {
 
@@ -33,7 +34,11 @@ WarmHeap::WarmHeap(size_t bytes) : bytes_(bytes) {
   (void)mallopt(M_TRIM_THRESHOLD, 256 << 20);
   block_ = static_cast<char*>(std::malloc(bytes_));
   if (block_ == nullptr) return;  // no warm heap; the frame faults as before
-  toucher_ = std::jthread([block = block_, n = bytes_] { faultIn(block, n); });
+  try {
+    toucher_ = std::thread([block = block_, n = bytes_] { faultIn(block, n); });
+  } catch (const std::system_error&) {
+    // No thread to spare: the block is freed cold, and the frame faults as before.
+  }
 }
 
 WarmHeap::~WarmHeap() {

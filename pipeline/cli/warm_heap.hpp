@@ -28,7 +28,7 @@ class WarmHeap {
  private:
   char* block_ = nullptr;
   size_t bytes_ = 0;
-  std::jthread toucher_;
+  std::thread toucher_;
 };
 
 }  // namespace cli
