@@ -38,6 +38,10 @@ endif()
 # Warnings and sanitizers: this build's own targets only, never exported.
 add_library(penumbra_warnings INTERFACE)
 target_compile_options(penumbra_warnings INTERFACE -Wall -Wextra)
+# Below AVX (PENUMBRA_ISA=x86-64) GCC notes that 32-byte vector arguments
+# change the ABI; every translation unit of a build shares one -march, so
+# the note says nothing about this build and would stop a -Werror one.
+target_compile_options(penumbra_warnings INTERFACE -Wno-psabi)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
   # GCC 12 at -O3 reports "literal" + std::string as overlapping memcpy
   # (GCC bug 105329, fixed in 13): a false positive in libstdc++ itself.
